@@ -1,0 +1,7 @@
+//! Controllers: the paper's P-I gain controller and its algebraic loop.
+
+pub mod gain_loop;
+pub mod pi_gain;
+
+pub use gain_loop::{solve_gain, LoopPoint, LoopSolution};
+pub use pi_gain::{PiGain, PiGainState};

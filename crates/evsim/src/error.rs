@@ -1,0 +1,158 @@
+//! The library's one error type. Every variant carries what a user needs to fix the input:
+//! where (file, line, key, column, step), what was found and what was expected.
+
+use std::path::PathBuf;
+
+/// Convenience alias used throughout the crate.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Everything that can go wrong in evsim.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read.
+    #[error("{}: cannot read: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+    /// A file or folder could not be written.
+    #[error("{}: cannot write: {source}", path.display())]
+    Write {
+        /// The file or folder.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+    /// A TOML document is malformed or does not match the expected keys.
+    #[error("{origin}: {message}")]
+    Toml {
+        /// The file (or `<embedded ...>`).
+        origin: String,
+        /// The parser's message, with line and column where it knows them.
+        message: String,
+    },
+    /// A key holds a value the model cannot accept.
+    #[error("{origin}: key `{key}`: {message}")]
+    InvalidValue {
+        /// The file (or `--set`).
+        origin: String,
+        /// Dotted key path, e.g. `motor.armature_resistance_ohm`.
+        key: String,
+        /// What was found and what was expected.
+        message: String,
+    },
+    /// A `--set key=value` override is malformed.
+    #[error("--set `{assignment}`: {message}")]
+    Override {
+        /// The assignment as given.
+        assignment: String,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// A cycle CSV file is malformed; `line` is 1-based and counts the header.
+    #[error("{origin}: line {line}{}: {message}", column.as_ref().map(|c| format!(", column `{c}`")).unwrap_or_default())]
+    Csv {
+        /// The file.
+        origin: String,
+        /// 1-based line number (the header is line 1); 0 when the whole file is at fault.
+        line: usize,
+        /// The column, where one is at fault.
+        column: Option<String>,
+        /// What was found and what was expected.
+        message: String,
+    },
+    /// The P-I gain loop has no solution: the controller would drive K without bound.
+    #[error("step {step} (t = {time_s} s): the gain loop has no finite solution ({message})")]
+    GainLoop {
+        /// Step index (0 is the initial state).
+        step: usize,
+        /// Simulation time.
+        time_s: f64,
+        /// The operating point.
+        message: String,
+    },
+    /// A signal became NaN or infinite during a run.
+    #[error("step {step} (t = {time_s} s): signal `{signal}` is not finite ({value})")]
+    NonFinite {
+        /// Step index (0 is the initial state).
+        step: usize,
+        /// Simulation time.
+        time_s: f64,
+        /// The signal's name, as in the time-series header.
+        signal: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A plot could not be drawn.
+    #[error("plot `{name}`: {message}")]
+    Plot {
+        /// The plot's file stem.
+        name: String,
+        /// What the drawing library said.
+        message: String,
+    },
+}
+
+impl Error {
+    /// True when the error is the user's input (file, key, value): the CLI exits with 2.
+    pub fn is_input_error(&self) -> bool {
+        matches!(
+            self,
+            Error::Read { .. }
+                | Error::Toml { .. }
+                | Error::InvalidValue { .. }
+                | Error::Override { .. }
+                | Error::Csv { .. }
+                | Error::GainLoop { .. }
+        )
+    }
+
+    pub(crate) fn invalid(origin: &str, key: &str, message: impl Into<String>) -> Self {
+        Error::InvalidValue {
+            origin: origin.to_string(),
+            key: key.to_string(),
+            message: message.into(),
+        }
+    }
+}
+
+/// Checks that a parameter is finite and strictly positive.
+pub(crate) fn require_positive(origin: &str, key: &str, value: f64) -> Result<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            origin,
+            key,
+            format!("found {value}, expected a finite number greater than 0"),
+        ))
+    }
+}
+
+/// Checks that a parameter is finite and not negative.
+pub(crate) fn require_non_negative(origin: &str, key: &str, value: f64) -> Result<()> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            origin,
+            key,
+            format!("found {value}, expected a finite number of 0 or more"),
+        ))
+    }
+}
+
+/// Checks that a parameter is finite.
+pub(crate) fn require_finite(origin: &str, key: &str, value: f64) -> Result<()> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            origin,
+            key,
+            format!("found {value}, expected a finite number"),
+        ))
+    }
+}

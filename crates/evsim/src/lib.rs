@@ -1,0 +1,37 @@
+//! # evsim
+//!
+//! Electric-vehicle drive-train simulation. This release reproduces the model of Mohd, Hassan &
+//! Aziz, "Mathematical Modeling and Simulation of an Electric Vehicle", J. Mech. Eng. Sci. 8
+//! (2015): a DC motor, an ideal controller of gain K, a battery with internal resistance and a
+//! P-I controller that sets K from the battery-voltage error, driven by a speed/torque cycle.
+//!
+//! The library does the physics and builds the results; it prints nothing and touches the file
+//! system only in explicit load and save functions.
+//!
+//! ```
+//! use evsim::{run_paper, Scenario};
+//!
+//! let scenario = Scenario::paper()?;
+//! let run = run_paper(&scenario.model, scenario.options, &scenario.origin)?;
+//! let s = &run.summary;
+//! assert!((s.motoring_energy_wh - 745.0).abs() < 7.45);
+//! assert!((s.regen_energy_wh + 413.0).abs() < 4.13);
+//! assert!(s.ledger_closure_relative_error < 1e-9);
+//! # Ok::<(), evsim::Error>(())
+//! ```
+#![deny(missing_docs)]
+
+pub mod components;
+pub mod control;
+pub mod cycle;
+mod error;
+pub mod ledger;
+pub mod output;
+pub mod quadrant;
+pub mod scenario;
+pub mod sim;
+
+pub use error::{Error, Result};
+pub use scenario::Scenario;
+pub use sim::paper::PaperRun;
+pub use sim::{run_paper, PaperModel, RunOptions};

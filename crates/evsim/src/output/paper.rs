@@ -1,0 +1,174 @@
+//! What a paper-model run produces: the five signal groups of the paper over time, and a summary.
+
+use serde::Serialize;
+
+use crate::ledger::PaperLedger;
+
+/// The paper's five simulation points, one entry per recorded step (structure of arrays).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PaperHistory {
+    /// Time, s.
+    pub time_s: Vec<f64>,
+    /// (1) Motor shaft ("road") speed ω, rad/s.
+    pub speed_rad_s: Vec<f64>,
+    /// (1) Shaft torque T, N·m.
+    pub torque_nm: Vec<f64>,
+    /// (1) Shaft power T·ω, W.
+    pub road_power_w: Vec<f64>,
+    /// (2) Motor voltage V_H, V.
+    pub motor_voltage_v: Vec<f64>,
+    /// (2) Motor current I_H, A.
+    pub motor_current_a: Vec<f64>,
+    /// (2) Motor electrical power V_H·I_H, W.
+    pub motor_power_w: Vec<f64>,
+    /// (3) Battery terminal voltage V_L, V.
+    pub battery_voltage_v: Vec<f64>,
+    /// (3) Battery current I_L (positive discharging), A.
+    pub battery_current_a: Vec<f64>,
+    /// (3) Battery power V_L·I_L, W.
+    pub battery_power_w: Vec<f64>,
+    /// (4) Battery error B_err = E_B(calculated) − E_B, V.
+    pub battery_error_v: Vec<f64>,
+    /// (5) Controller gain K.
+    pub gain: Vec<f64>,
+    /// Operating quadrant (paper's Figure 2), 0 at rest.
+    pub quadrant: Vec<u8>,
+}
+
+/// One recorded instant, as pushed into a [`PaperHistory`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PaperSample {
+    /// Time, s.
+    pub time_s: f64,
+    /// ω, rad/s.
+    pub speed_rad_s: f64,
+    /// T, N·m.
+    pub torque_nm: f64,
+    /// V_H, V.
+    pub motor_voltage_v: f64,
+    /// I_H, A.
+    pub motor_current_a: f64,
+    /// V_L, V.
+    pub battery_voltage_v: f64,
+    /// I_L, A.
+    pub battery_current_a: f64,
+    /// B_err, V.
+    pub battery_error_v: f64,
+    /// K.
+    pub gain: f64,
+}
+
+impl PaperHistory {
+    /// An empty history with room for `n` samples.
+    pub fn with_capacity(n: usize) -> Self {
+        let v = || Vec::with_capacity(n);
+        Self {
+            time_s: v(),
+            speed_rad_s: v(),
+            torque_nm: v(),
+            road_power_w: v(),
+            motor_voltage_v: v(),
+            motor_current_a: v(),
+            motor_power_w: v(),
+            battery_voltage_v: v(),
+            battery_current_a: v(),
+            battery_power_w: v(),
+            battery_error_v: v(),
+            gain: v(),
+            quadrant: Vec::with_capacity(n),
+        }
+    }
+
+    /// Number of recorded samples.
+    pub fn len(&self) -> usize {
+        self.time_s.len()
+    }
+
+    /// True when nothing was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.time_s.is_empty()
+    }
+
+    /// Appends one instant.
+    pub fn push(&mut self, s: &PaperSample) {
+        self.time_s.push(s.time_s);
+        self.speed_rad_s.push(s.speed_rad_s);
+        self.torque_nm.push(s.torque_nm);
+        self.road_power_w.push(s.torque_nm * s.speed_rad_s);
+        self.motor_voltage_v.push(s.motor_voltage_v);
+        self.motor_current_a.push(s.motor_current_a);
+        self.motor_power_w
+            .push(s.motor_voltage_v * s.motor_current_a);
+        self.battery_voltage_v.push(s.battery_voltage_v);
+        self.battery_current_a.push(s.battery_current_a);
+        self.battery_power_w
+            .push(s.battery_voltage_v * s.battery_current_a);
+        self.battery_error_v.push(s.battery_error_v);
+        self.gain.push(s.gain);
+        self.quadrant
+            .push(crate::quadrant::quadrant(s.speed_rad_s, s.torque_nm));
+    }
+
+    /// The numeric columns with their CSV header names (unit in each name), in file order.
+    pub fn columns(&self) -> [(&'static str, &[f64]); 12] {
+        [
+            ("time_s", &self.time_s),
+            ("speed_rad_s", &self.speed_rad_s),
+            ("torque_nm", &self.torque_nm),
+            ("road_power_w", &self.road_power_w),
+            ("motor_voltage_v", &self.motor_voltage_v),
+            ("motor_current_a", &self.motor_current_a),
+            ("motor_power_w", &self.motor_power_w),
+            ("battery_voltage_v", &self.battery_voltage_v),
+            ("battery_current_a", &self.battery_current_a),
+            ("battery_power_w", &self.battery_power_w),
+            ("battery_error_v", &self.battery_error_v),
+            ("gain", &self.gain),
+        ]
+    }
+}
+
+/// Figures of a whole paper-model run (written as `summary.json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PaperSummary {
+    /// Simulated span, s.
+    pub duration_s: f64,
+    /// Number of time steps.
+    pub steps: usize,
+    /// Step length, s.
+    pub time_step_s: f64,
+    /// Battery energy while motoring (battery power > 0), Wh.
+    pub motoring_energy_wh: f64,
+    /// Battery energy while regenerating (battery power < 0), Wh (negative).
+    pub regen_energy_wh: f64,
+    /// Sum of the two, Wh.
+    pub net_energy_wh: f64,
+    /// Smallest gain K.
+    pub gain_min: f64,
+    /// Largest gain K.
+    pub gain_max: f64,
+    /// Battery error at the first instant, V.
+    pub battery_error_initial_v: f64,
+    /// First time the battery error is within 1 V of zero, s (null if never).
+    pub battery_error_settle_time_s: Option<f64>,
+    /// Largest |B_err| after the error first comes within 1 V of zero, V.
+    pub battery_error_peak_after_start_v: f64,
+    /// Time of that peak, s.
+    pub battery_error_peak_after_start_time_s: Option<f64>,
+    /// Fraction of the recorded instants (every step) at which |B_err| < 1 V.
+    pub battery_error_within_1v_fraction: f64,
+    /// Largest motor voltage V_H, V.
+    pub motor_voltage_max_v: f64,
+    /// Largest motor current magnitude |I_H|, A.
+    pub motor_current_max_abs_a: f64,
+    /// Largest battery current (discharge), A.
+    pub battery_current_max_a: f64,
+    /// Smallest battery current (most negative: charge), A.
+    pub battery_current_min_a: f64,
+    /// Time spent in each quadrant 0 (rest), 1, 2, 3, 4, counted over the steps' end points, s.
+    pub quadrant_time_s: [f64; 5],
+    /// Energy by mechanism and its closure.
+    pub ledger: PaperLedger,
+    /// Closure of the ledger, relative to the battery's gross throughput.
+    pub ledger_closure_relative_error: f64,
+}

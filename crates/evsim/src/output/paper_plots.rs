@@ -1,0 +1,89 @@
+//! The paper's figures, drawn from a run's history.
+
+use super::plot::{Figure, Panel, Series};
+use super::PaperHistory;
+
+fn series<'a>(label: &str, values: &'a [f64], scale: f64) -> Series<'a> {
+    Series {
+        label: label.to_string(),
+        values,
+        scale,
+    }
+}
+
+fn panel<'a>(y_label: &str, series: Vec<Series<'a>>) -> Panel<'a> {
+    Panel {
+        y_label: y_label.to_string(),
+        series,
+    }
+}
+
+/// The figures equivalent to the paper's Figures 3, 5, 6, 7, 8 and 9.
+pub fn paper_figures(h: &PaperHistory) -> Vec<Figure<'_>> {
+    let x: &[f64] = &h.time_s;
+    let fig = |name: &str, title: &str, panels| Figure {
+        name: name.into(),
+        title: title.into(),
+        x_label: "time (s)".into(),
+        x,
+        panels,
+    };
+    vec![
+        fig(
+            "cycle",
+            "Drive cycle: motor speed and torque (paper Fig. 3)",
+            vec![
+                panel("speed ω (rad/s)", vec![series("", &h.speed_rad_s, 1.0)]),
+                panel("torque T (N·m)", vec![series("", &h.torque_nm, 1.0)]),
+            ],
+        ),
+        fig(
+            "road_power",
+            "Road (shaft) power T·ω (paper Fig. 5)",
+            vec![panel("power (kW)", vec![series("", &h.road_power_w, 1e-3)])],
+        ),
+        fig(
+            "motor",
+            "Motor voltage, current and power (paper Fig. 6)",
+            vec![
+                panel("voltage V_H (V)", vec![series("", &h.motor_voltage_v, 1.0)]),
+                panel("current I_H (A)", vec![series("", &h.motor_current_a, 1.0)]),
+                panel(
+                    "power V_H·I_H (kW)",
+                    vec![series("", &h.motor_power_w, 1e-3)],
+                ),
+            ],
+        ),
+        fig(
+            "battery",
+            "Battery voltage, current and power (paper Fig. 7)",
+            vec![
+                panel(
+                    "voltage V_L (V)",
+                    vec![series("", &h.battery_voltage_v, 1.0)],
+                ),
+                panel(
+                    "current I_L (A)",
+                    vec![series("", &h.battery_current_a, 1.0)],
+                ),
+                panel(
+                    "power V_L·I_L (kW)",
+                    vec![series("", &h.battery_power_w, 1e-3)],
+                ),
+            ],
+        ),
+        fig(
+            "battery_error",
+            "Battery error B_err = E_B(calculated) − E_B (paper Fig. 8)",
+            vec![panel(
+                "error (V)",
+                vec![series("", &h.battery_error_v, 1.0)],
+            )],
+        ),
+        fig(
+            "gain",
+            "Controller gain K (paper Fig. 9)",
+            vec![panel("gain K (–)", vec![series("", &h.gain, 1.0)])],
+        ),
+    ]
+}

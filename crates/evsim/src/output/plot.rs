@@ -1,0 +1,294 @@
+//! Plots: stacked time-series panels, rendered to SVG text or PNG bytes with an embedded font
+//! (DejaVu Sans), so that no system font library is needed.
+
+use std::sync::OnceLock;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+
+use crate::error::{Error, Result};
+
+static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+const FAMILY: &str = "sans-serif";
+
+/// Colours used for series, in order.
+pub const PALETTE: [RGBColor; 4] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+];
+
+/// One line in a panel.
+#[derive(Debug, Clone)]
+pub struct Series<'a> {
+    /// Legend text; an empty label draws no legend.
+    pub label: String,
+    /// Values, one per x.
+    pub values: &'a [f64],
+    /// Scale applied before drawing (e.g. 1e-3 for W → kW).
+    pub scale: f64,
+}
+
+/// One set of axes.
+#[derive(Debug, Clone)]
+pub struct Panel<'a> {
+    /// Y-axis label, with unit.
+    pub y_label: String,
+    /// Lines drawn in this panel.
+    pub series: Vec<Series<'a>>,
+}
+
+/// A figure: panels stacked over a shared x axis.
+#[derive(Debug, Clone)]
+pub struct Figure<'a> {
+    /// File stem (`battery_error` → `battery_error.svg`, `battery_error.png`).
+    pub name: String,
+    /// Title drawn at the top.
+    pub title: String,
+    /// X-axis label, with unit.
+    pub x_label: String,
+    /// X values shared by all series.
+    pub x: &'a [f64],
+    /// Panels, top to bottom.
+    pub panels: Vec<Panel<'a>>,
+}
+
+impl Figure<'_> {
+    /// Width and height in pixels.
+    pub fn size(&self) -> (u32, u32) {
+        (1000, 70 + 260 * self.panels.len() as u32)
+    }
+
+    /// Renders the figure as an SVG document.
+    pub fn to_svg(&self) -> Result<String> {
+        register_font();
+        let mut text = String::new();
+        {
+            let root = SVGBackend::with_string(&mut text, self.size()).into_drawing_area();
+            self.draw(&root).map_err(|e| self.error(e))?;
+            root.present().map_err(|e| self.error(e))?;
+        }
+        Ok(text)
+    }
+
+    /// Renders the figure as a PNG image.
+    pub fn to_png(&self) -> Result<Vec<u8>> {
+        register_font();
+        let (w, h) = self.size();
+        let mut pixels = vec![0u8; (w * h * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area();
+            self.draw(&root).map_err(|e| self.error(e))?;
+            root.present().map_err(|e| self.error(e))?;
+        }
+        let mut out = Vec::new();
+        let mut encoder = png::Encoder::new(&mut out, w, h);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header().map_err(|e| self.error(e))?;
+        writer
+            .write_image_data(&pixels)
+            .map_err(|e| self.error(e))?;
+        writer.finish().map_err(|e| self.error(e))?;
+        Ok(out)
+    }
+
+    fn error(&self, e: impl std::fmt::Display) -> Error {
+        Error::Plot {
+            name: self.name.clone(),
+            message: e.to_string(),
+        }
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        root.fill(&WHITE)?;
+        let root = root.titled(&self.title, (FAMILY, 26).into_font())?;
+        let areas = root.split_evenly((self.panels.len(), 1));
+        let (x0, x1) = padded_range(self.x.iter().copied(), 0.0);
+        for (k, (area, panel)) in areas.iter().zip(&self.panels).enumerate() {
+            let lines: Vec<Vec<(f64, f64)>> = panel
+                .series
+                .iter()
+                .map(|s| decimate(self.x, s.values, s.scale, 2400))
+                .collect();
+            let (y0, y1) = padded_range(lines.iter().flatten().map(|p| p.1), 0.06);
+            let last = k + 1 == self.panels.len();
+            let mut chart = ChartBuilder::on(area)
+                .margin(12)
+                .margin_right(28)
+                .x_label_area_size(if last { 46 } else { 28 })
+                .y_label_area_size(80)
+                .build_cartesian_2d(x0..x1, y0..y1)?;
+            let mut mesh = chart.configure_mesh();
+            mesh.y_desc(panel.y_label.as_str())
+                .label_style((FAMILY, 15))
+                .axis_desc_style((FAMILY, 17))
+                .light_line_style(RGBColor(235, 235, 235))
+                .bold_line_style(RGBColor(210, 210, 210));
+            if last {
+                mesh.x_desc(self.x_label.as_str());
+            }
+            mesh.draw()?;
+            if y0 < 0.0 && y1 > 0.0 {
+                chart.draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], BLACK.mix(0.5)))?;
+            }
+            let mut any_label = false;
+            for (i, (series, line)) in panel.series.iter().zip(lines).enumerate() {
+                let color = PALETTE[i % PALETTE.len()];
+                let drawn = chart.draw_series(LineSeries::new(line, color.stroke_width(2)))?;
+                if !series.label.is_empty() {
+                    any_label = true;
+                    drawn.label(series.label.as_str()).legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 20, y)], color.stroke_width(3))
+                    });
+                }
+            }
+            if any_label {
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::UpperRight)
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(RGBColor(180, 180, 180))
+                    .label_font((FAMILY, 15))
+                    .draw()?;
+            }
+        }
+        Ok(())
+    }
+}
+
+fn register_font() {
+    static DONE: OnceLock<()> = OnceLock::new();
+    DONE.get_or_init(|| {
+        // The font is part of the binary; failing to parse it would be a build defect that every
+        // plot test would show.
+        let _ = plotters::style::register_font(FAMILY, FontStyle::Normal, FONT);
+    });
+}
+
+/// A range covering the values with a relative margin; never empty, never non-finite.
+fn padded_range(values: impl Iterator<Item = f64>, margin: f64) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let span = hi - lo;
+    if span <= 1e-12 * hi.abs().max(1.0) {
+        let pad = 0.5 * hi.abs().max(1.0);
+        return (lo - pad, hi + pad);
+    }
+    (lo - margin * span, hi + margin * span)
+}
+
+/// Reduces a line to at most about `max_points` points, keeping each bucket's minimum and
+/// maximum in order, so that spikes stay visible.
+pub fn decimate(x: &[f64], y: &[f64], scale: f64, max_points: usize) -> Vec<(f64, f64)> {
+    let n = x.len().min(y.len());
+    if n <= max_points {
+        return (0..n).map(|i| (x[i], y[i] * scale)).collect();
+    }
+    let buckets = (max_points / 2).max(1);
+    let mut out = Vec::with_capacity(2 * buckets + 2);
+    for b in 0..buckets {
+        let (lo, hi) = (b * n / buckets, ((b + 1) * n / buckets).min(n));
+        if lo >= hi {
+            continue;
+        }
+        let (mut imin, mut imax) = (lo, lo);
+        for i in lo..hi {
+            if y[i] < y[imin] {
+                imin = i;
+            }
+            if y[i] > y[imax] {
+                imax = i;
+            }
+        }
+        let (first, second) = if imin <= imax {
+            (imin, imax)
+        } else {
+            (imax, imin)
+        };
+        out.push((x[first], y[first] * scale));
+        if second != first {
+            out.push((x[second], y[second] * scale));
+        }
+    }
+    if out.last().map(|p| p.0) != Some(x[n - 1]) {
+        out.push((x[n - 1], y[n - 1] * scale));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimation_keeps_spikes_and_ends() {
+        let x: Vec<f64> = (0..10_000).map(f64::from).collect();
+        let mut y = vec![0.0; 10_000];
+        y[5_123] = 23.5;
+        y[7_000] = -200.0;
+        let d = decimate(&x, &y, 1.0, 100);
+        assert!(d.len() <= 102);
+        assert!(d.iter().any(|p| p == &(5_123.0, 23.5)));
+        assert!(d.iter().any(|p| p == &(7_000.0, -200.0)));
+        assert_eq!(d.first().unwrap().0, 0.0);
+        assert_eq!(d.last().unwrap().0, 9_999.0);
+        assert!(d.windows(2).all(|w| w[0].0 < w[1].0), "x stays increasing");
+    }
+
+    #[test]
+    fn ranges_are_never_empty() {
+        assert_eq!(padded_range([2.0, 2.0].into_iter(), 0.1), (1.0, 3.0));
+        assert_eq!(padded_range([f64::NAN].into_iter(), 0.1), (0.0, 1.0));
+        let (lo, hi) = padded_range([0.0, 10.0].into_iter(), 0.1);
+        assert!((lo + 1.0).abs() < 1e-12 && (hi - 11.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn renders_svg_and_png_with_text() {
+        let x = [0.0, 1.0, 2.0];
+        let y = [0.0, 5.0, -1.0];
+        let fig = Figure {
+            name: "t".into(),
+            title: "Title Here".into(),
+            x_label: "time (s)".into(),
+            x: &x,
+            panels: vec![Panel {
+                y_label: "speed (rad/s)".into(),
+                series: vec![Series {
+                    label: "ω".into(),
+                    values: &y,
+                    scale: 1.0,
+                }],
+            }],
+        };
+        let svg = fig.to_svg().unwrap();
+        assert!(
+            svg.starts_with("<svg") && svg.contains("Title Here") && svg.contains("speed (rad/s)")
+        );
+        let png = fig.to_png().unwrap();
+        assert_eq!(&png[1..4], b"PNG");
+        // Text was rasterised: the title band holds dark pixels (it would be blank without a font).
+        let decoder = png::Decoder::new(std::io::Cursor::new(&png));
+        let mut reader = decoder.read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        let row = info.line_size;
+        let dark = buf[..row * 40]
+            .chunks(3)
+            .filter(|p| p[0] < 100 && p[1] < 100 && p[2] < 100)
+            .count();
+        assert!(dark > 50, "title text drawn ({dark} dark pixels)");
+    }
+}

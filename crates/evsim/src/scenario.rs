@@ -1,0 +1,271 @@
+//! Scenario files (TOML): what to simulate and how. Keys carry their units; unknown keys are
+//! errors. Any key can be overridden with `key.path=value` assignments (the CLI's `--set`).
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::components::{DcMotor, PaperBattery};
+use crate::control::PiGain;
+use crate::cycle::TorqueCycle;
+use crate::error::{Error, Result};
+use crate::sim::{PaperModel, RunOptions};
+
+/// The paper scenario shipped with evsim (`scenarios/paper.toml`).
+pub const PAPER_TOML: &str = include_str!("../../../scenarios/paper.toml");
+
+/// The name the embedded paper scenario goes by in messages.
+pub const PAPER_ORIGIN: &str = "<embedded scenarios/paper.toml>";
+
+/// A scenario file, as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScenarioFile {
+    #[serde(default)]
+    name: Option<String>,
+    #[serde(default)]
+    description: Option<String>,
+    #[serde(default)]
+    simulation: SimulationSection,
+    motor: DcMotor,
+    battery: PaperBattery,
+    controller: PiGain,
+    cycle: CycleSection,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SimulationSection {
+    #[serde(default = "default_step")]
+    time_step_s: f64,
+    #[serde(default = "default_save")]
+    save_interval: usize,
+}
+
+impl Default for SimulationSection {
+    fn default() -> Self {
+        Self {
+            time_step_s: default_step(),
+            save_interval: default_save(),
+        }
+    }
+}
+
+fn default_step() -> f64 {
+    1e-3
+}
+
+fn default_save() -> usize {
+    1
+}
+
+/// The cycle: a CSV file (relative to the scenario file) or the three columns inline.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CycleSection {
+    #[serde(default)]
+    file: Option<PathBuf>,
+    #[serde(default)]
+    time_s: Option<Vec<f64>>,
+    #[serde(default)]
+    speed_rad_s: Option<Vec<f64>>,
+    #[serde(default)]
+    torque_nm: Option<Vec<f64>>,
+}
+
+/// A loaded, validated paper-model scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// Display name.
+    pub name: String,
+    /// Free text from the file.
+    pub description: String,
+    /// Where it came from (a path or `<embedded ...>`), for messages.
+    pub origin: String,
+    /// The model to run.
+    pub model: PaperModel,
+    /// What to record.
+    pub options: RunOptions,
+}
+
+impl Scenario {
+    /// The embedded paper scenario.
+    pub fn paper() -> Result<Self> {
+        Self::from_toml_str(PAPER_ORIGIN, PAPER_TOML, None, &[])
+    }
+
+    /// Loads a scenario file, applying `key.path=value` overrides.
+    pub fn from_file(path: &Path, overrides: &[String]) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml_str(&path.display().to_string(), &text, path.parent(), overrides)
+    }
+
+    /// Parses a scenario from TOML text; relative cycle files are resolved against `base_dir`.
+    pub fn from_toml_str(
+        origin: &str,
+        text: &str,
+        base_dir: Option<&Path>,
+        overrides: &[String],
+    ) -> Result<Self> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let file: ScenarioFile = if overrides.is_empty() {
+            toml::from_str(text).map_err(|e| toml_error(origin, &e))?
+        } else {
+            let mut table: toml::Table =
+                toml::from_str(text).map_err(|e| toml_error(origin, &e))?;
+            for assignment in overrides {
+                apply_override(&mut table, assignment)?;
+            }
+            let origin = format!("{origin} (with --set)");
+            toml::Value::Table(table)
+                .try_into()
+                .map_err(|e| toml_error(&origin, &e))?
+        };
+        file.into_scenario(origin, base_dir)
+    }
+}
+
+impl ScenarioFile {
+    fn into_scenario(self, origin: &str, base_dir: Option<&Path>) -> Result<Scenario> {
+        let cycle = self.cycle.load(origin, base_dir)?;
+        let model = PaperModel {
+            cycle,
+            motor: self.motor,
+            battery: self.battery,
+            controller: self.controller,
+            time_step_s: self.simulation.time_step_s,
+        };
+        model.validate(origin)?;
+        Ok(Scenario {
+            name: self.name.unwrap_or_else(|| "unnamed scenario".into()),
+            description: self.description.unwrap_or_default(),
+            origin: origin.to_string(),
+            model,
+            options: RunOptions {
+                save_interval: self.simulation.save_interval,
+            },
+        })
+    }
+}
+
+impl CycleSection {
+    fn load(self, origin: &str, base_dir: Option<&Path>) -> Result<TorqueCycle> {
+        match (self.file, self.time_s, self.speed_rad_s, self.torque_nm) {
+            (Some(file), None, None, None) => {
+                let path = match base_dir {
+                    Some(dir) if file.is_relative() => dir.join(file),
+                    _ => file,
+                };
+                TorqueCycle::from_csv_file(&path)
+            }
+            (None, Some(t), Some(w), Some(q)) => {
+                for (key, len) in [("cycle.speed_rad_s", w.len()), ("cycle.torque_nm", q.len())] {
+                    if len != t.len() {
+                        return Err(Error::invalid(
+                            origin,
+                            key,
+                            format!("has {len} values but cycle.time_s has {}", t.len()),
+                        ));
+                    }
+                }
+                TorqueCycle::new(origin, 0, t, w, q).map_err(|e| match e {
+                    Error::Csv {
+                        column,
+                        message,
+                        line,
+                        ..
+                    } => Error::invalid(
+                        origin,
+                        &format!("cycle.{}", column.unwrap_or_else(|| "time_s".into())),
+                        if line > 0 {
+                            format!("value {line}: {message}")
+                        } else {
+                            message
+                        },
+                    ),
+                    other => other,
+                })
+            }
+            _ => Err(Error::invalid(
+                origin,
+                "cycle",
+                "give either `file` (a CSV with time_s,speed_rad_s,torque_nm) or all three of \
+                 `time_s`, `speed_rad_s` and `torque_nm`",
+            )),
+        }
+    }
+}
+
+fn toml_error(origin: &str, e: &toml::de::Error) -> Error {
+    Error::Toml {
+        origin: origin.to_string(),
+        message: e.to_string().trim_end().to_string(),
+    }
+}
+
+/// Sets `a.b.c = value` in a TOML table; the value is read as TOML (`1.5`, `true`, `"text"`,
+/// `[1, 2]`), and anything that is not valid TOML is taken as a string.
+pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<()> {
+    let bad = |message: &str| Error::Override {
+        assignment: assignment.to_string(),
+        message: message.to_string(),
+    };
+    let (path, raw) = assignment
+        .split_once('=')
+        .ok_or_else(|| bad("expected key.path=value"))?;
+    let path = path.trim();
+    let raw = raw.trim();
+    if path.is_empty() || path.split('.').any(|k| k.trim().is_empty()) {
+        return Err(bad("the key path is empty or has an empty part"));
+    }
+    if raw.is_empty() {
+        return Err(bad("the value is empty"));
+    }
+    let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+    let keys: Vec<&str> = path.split('.').map(str::trim).collect();
+    let mut current = table;
+    for (i, key) in keys.iter().enumerate() {
+        if i + 1 == keys.len() {
+            current.insert((*key).to_string(), value);
+            return Ok(());
+        }
+        let entry = current
+            .entry((*key).to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        current = entry.as_table_mut().ok_or_else(|| {
+            bad(&format!(
+                "`{}` is a value, not a section",
+                keys[..=i].join(".")
+            ))
+        })?;
+    }
+    unreachable!("the loop returns at the last key")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn override_sets_nested_values_as_toml() {
+        let mut t: toml::Table = toml::from_str("[motor]\na = 1.0\n").unwrap();
+        apply_override(&mut t, "motor.a=2.5").unwrap();
+        apply_override(&mut t, "motor.name=dc").unwrap();
+        apply_override(&mut t, "x.y.z = [1, 2]").unwrap();
+        assert_eq!(t["motor"]["a"].as_float(), Some(2.5));
+        assert_eq!(t["motor"]["name"].as_str(), Some("dc"));
+        assert_eq!(t["x"]["y"]["z"].as_array().map(Vec::len), Some(2));
+        let e = apply_override(&mut t, "motor.a.b=1")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`motor.a` is a value"), "{e}");
+        assert!(apply_override(&mut t, "novalue").is_err());
+        assert!(apply_override(&mut t, "motor..a=1").is_err());
+    }
+}

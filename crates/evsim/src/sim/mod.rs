@@ -1,0 +1,7 @@
+//! Simulation loops.
+
+pub mod paper;
+mod quadrature;
+
+pub use paper::{run_paper, PaperModel, RunOptions};
+pub use quadrature::split_quadratic;
