@@ -101,6 +101,7 @@ impl Error {
         matches!(
             self,
             Error::Read { .. }
+                | Error::Write { .. }
                 | Error::Toml { .. }
                 | Error::InvalidValue { .. }
                 | Error::Override { .. }

@@ -149,7 +149,8 @@ pub struct PaperSummary {
     pub gain_max: f64,
     /// Battery error at the first instant, V.
     pub battery_error_initial_v: f64,
-    /// First time the battery error is within 1 V of zero, s (null if never).
+    /// First time the battery error is within 1 V of zero (a sample inside ±1 V, or a change of
+    /// sign between two samples, which passes through the band), s; null if never.
     pub battery_error_settle_time_s: Option<f64>,
     /// Largest |B_err| after the error first comes within 1 V of zero, V.
     pub battery_error_peak_after_start_v: f64,

@@ -15,12 +15,21 @@ fn panel<'a>(y_label: &str, series: Vec<Series<'a>>) -> Panel<'a> {
     Panel {
         y_label: y_label.to_string(),
         series,
+        x_window: None,
     }
+}
+
+/// The same panel restricted to `span` seconds from `t0` (the start transient).
+fn zoom(mut p: Panel<'_>, t0: f64, span: f64) -> Panel<'_> {
+    p.y_label = format!("{} (first {span} s)", p.y_label);
+    p.x_window = Some((t0, t0 + span));
+    p
 }
 
 /// The figures equivalent to the paper's Figures 3, 5, 6, 7, 8 and 9.
 pub fn paper_figures(h: &PaperHistory) -> Vec<Figure<'_>> {
     let x: &[f64] = &h.time_s;
+    let t0 = x.first().copied().unwrap_or(0.0);
     let fig = |name: &str, title: &str, panels| Figure {
         name: name.into(),
         title: title.into(),
@@ -75,15 +84,22 @@ pub fn paper_figures(h: &PaperHistory) -> Vec<Figure<'_>> {
         fig(
             "battery_error",
             "Battery error B_err = E_B(calculated) − E_B (paper Fig. 8)",
-            vec![panel(
-                "error (V)",
-                vec![series("", &h.battery_error_v, 1.0)],
-            )],
+            vec![
+                panel("error (V)", vec![series("", &h.battery_error_v, 1.0)]),
+                zoom(
+                    panel("error (V)", vec![series("", &h.battery_error_v, 1.0)]),
+                    t0,
+                    1.0,
+                ),
+            ],
         ),
         fig(
             "gain",
             "Controller gain K (paper Fig. 9)",
-            vec![panel("gain K (–)", vec![series("", &h.gain, 1.0)])],
+            vec![
+                panel("gain K (–)", vec![series("", &h.gain, 1.0)]),
+                zoom(panel("gain K (–)", vec![series("", &h.gain, 1.0)]), t0, 1.0),
+            ],
         ),
     ]
 }

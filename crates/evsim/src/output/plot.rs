@@ -38,6 +38,8 @@ pub struct Panel<'a> {
     pub y_label: String,
     /// Lines drawn in this panel.
     pub series: Vec<Series<'a>>,
+    /// Draw only this span of x (a zoomed view), labelled on its own x axis; `None` for all.
+    pub x_window: Option<(f64, f64)>,
 }
 
 /// A figure: panels stacked over a shared x axis.
@@ -109,15 +111,32 @@ impl Figure<'_> {
         root.fill(&WHITE)?;
         let root = root.titled(&self.title, (FAMILY, 26).into_font())?;
         let areas = root.split_evenly((self.panels.len(), 1));
-        let (x0, x1) = padded_range(self.x.iter().copied(), 0.0);
+        let full = padded_range(self.x.iter().copied(), 0.0);
         for (k, (area, panel)) in areas.iter().zip(&self.panels).enumerate() {
+            let (x0, x1) = panel.x_window.unwrap_or(full);
+            let (i0, i1) = match panel.x_window {
+                Some((a, b)) => (
+                    self.x.partition_point(|&v| v < a),
+                    self.x.partition_point(|&v| v <= b),
+                ),
+                None => (0, self.x.len()),
+            };
             let lines: Vec<Vec<(f64, f64)>> = panel
                 .series
                 .iter()
-                .map(|s| decimate(self.x, s.values, s.scale, 2400))
+                .map(|s| {
+                    decimate(
+                        &self.x[i0..i1],
+                        &s.values[i0.min(s.values.len())..i1.min(s.values.len())],
+                        s.scale,
+                        2400,
+                    )
+                })
                 .collect();
             let (y0, y1) = padded_range(lines.iter().flatten().map(|p| p.1), 0.06);
-            let last = k + 1 == self.panels.len();
+            let last = k + 1 == self.panels.len()
+                || panel.x_window.is_some()
+                || self.panels[k + 1].x_window.is_some();
             let mut chart = ChartBuilder::on(area)
                 .margin(12)
                 .margin_right(28)
@@ -125,11 +144,16 @@ impl Figure<'_> {
                 .y_label_area_size(80)
                 .build_cartesian_2d(x0..x1, y0..y1)?;
             let mut mesh = chart.configure_mesh();
+            let tick = |v: &f64| tick_label(*v);
             mesh.y_desc(panel.y_label.as_str())
+                .x_labels(11)
+                .y_labels(7)
+                .x_label_formatter(&tick)
+                .y_label_formatter(&tick)
                 .label_style((FAMILY, 15))
                 .axis_desc_style((FAMILY, 17))
-                .light_line_style(RGBColor(235, 235, 235))
-                .bold_line_style(RGBColor(210, 210, 210));
+                .light_line_style(RGBColor(246, 246, 246))
+                .bold_line_style(RGBColor(220, 220, 220));
             if last {
                 mesh.x_desc(self.x_label.as_str());
             }
@@ -169,6 +193,17 @@ fn register_font() {
         // plot test would show.
         let _ = plotters::style::register_font(FAMILY, FontStyle::Normal, FONT);
     });
+}
+
+/// A tick label: at most four decimals, no trailing zeros, no "-0".
+fn tick_label(v: f64) -> String {
+    let s = format!("{v:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.replace('-', "−")
+    }
 }
 
 /// A range covering the values with a relative margin; never empty, never non-finite.
@@ -248,6 +283,14 @@ mod tests {
     }
 
     #[test]
+    fn tick_labels_are_short() {
+        assert_eq!(tick_label(10.0), "10");
+        assert_eq!(tick_label(0.30000000000000004), "0.3");
+        assert_eq!(tick_label(-0.0), "0");
+        assert_eq!(tick_label(-2.5), "−2.5");
+    }
+
+    #[test]
     fn ranges_are_never_empty() {
         assert_eq!(padded_range([2.0, 2.0].into_iter(), 0.1), (1.0, 3.0));
         assert_eq!(padded_range([f64::NAN].into_iter(), 0.1), (0.0, 1.0));
@@ -271,6 +314,7 @@ mod tests {
                     values: &y,
                     scale: 1.0,
                 }],
+                x_window: None,
             }],
         };
         let svg = fig.to_svg().unwrap();

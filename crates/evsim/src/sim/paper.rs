@@ -46,6 +46,8 @@ pub struct PaperRun {
     pub summary: PaperSummary,
     /// Recorded signals, if asked for.
     pub history: Option<PaperHistory>,
+    /// The controller's state at the end of the run.
+    pub final_controller: PiGainState,
 }
 
 /// The most steps a run may take (a 100 s cycle at 1 µs is 10⁸).
@@ -94,6 +96,7 @@ struct Stats {
     peak_after_time: Option<f64>,
     within_1v: usize,
     samples: usize,
+    last_error: f64,
     vh_max: f64,
     ih_max_abs: f64,
     il_max: f64,
@@ -112,6 +115,7 @@ impl Stats {
             peak_after_time: None,
             within_1v: 0,
             samples: 0,
+            last_error: error_initial,
             vh_max: f64::NEG_INFINITY,
             ih_max_abs: 0.0,
             il_max: f64::NEG_INFINITY,
@@ -134,9 +138,11 @@ impl Stats {
                 self.peak_after = abs;
                 self.peak_after_time = Some(t);
             }
-        } else if abs <= 1.0 {
+        } else if abs <= 1.0 || (self.samples > 0 && e.signum() != self.last_error.signum()) {
+            // Within 1 V, or across zero since the last sample (it passed through the band).
             self.settle_time = Some(t);
         }
+        self.last_error = e;
         self.samples += 1;
         self.vh_max = self.vh_max.max(vh);
         self.ih_max_abs = self.ih_max_abs.max(ih.abs());
@@ -382,7 +388,11 @@ pub fn run_paper(model: &PaperModel, options: RunOptions, origin: &str) -> Resul
         ledger_closure_relative_error: ledger.closure_relative_error,
         ledger,
     };
-    Ok(PaperRun { summary, history })
+    Ok(PaperRun {
+        summary,
+        history,
+        final_controller: state,
+    })
 }
 
 #[inline]

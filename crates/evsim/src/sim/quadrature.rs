@@ -13,7 +13,7 @@ pub fn split_quadratic(fa: f64, fm: f64, fb: f64, h: f64) -> (f64, f64) {
     // Extreme value inside the step, if any.
     let interior = if c2 != 0.0 {
         let s = -c1 / (2.0 * c2);
-        (s > 0.0 && s < 1.0).then(|| c0 + s * (c1 + s * c2))
+        (s > 0.0 && s < 1.0).then_some(c0 + s * (c1 + s * c2))
     } else {
         None
     };
