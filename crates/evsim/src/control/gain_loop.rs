@@ -82,14 +82,16 @@ pub fn solve_gain(
             Err(Unbounded)
         };
     }
+    // 1/(2a) and 1/g do not depend on c, so in a time-stepping loop (where c carries the
+    // integrator from step to step) they are computed off the critical path.
+    let inv_2a = 0.5 / a;
     let sq = d.sqrt();
-    // K* = (−b + √D)/(2a) = 2gV_H/(b + √D): use the form without cancellation.
+    // K* = (−b + √D)/(2a) = 2gV_H/(b + √D): use the form without cancellation. For a = 0,
+    // inv_2a is infinite and K* is not finite, which is handled below.
     let k = if b > 0.0 {
         2.0 * gv / (b + sq)
-    } else if a != 0.0 {
-        (sq - b) / (2.0 * a)
     } else {
-        f64::INFINITY
+        (sq - b) * inv_2a
     };
     if !k.is_finite() || (a <= 0.0 && k <= 0.0) {
         return if a > 0.0 {
@@ -99,9 +101,16 @@ pub fn solve_gain(
         };
     }
     if k >= k_min {
+        // At the root K = g·B_err + c, so B_err = (K − c)/g without a division on the critical
+        // path; the rounding it adds, ε·K/g, is why small g takes the direct form.
+        let battery_error_v = if g >= 1e-6 {
+            (k - c) * (1.0 / g)
+        } else {
+            point.battery_error(k)
+        };
         Ok(LoopSolution {
             gain: k,
-            battery_error_v: point.battery_error(k),
+            battery_error_v,
             saturated: false,
         })
     } else {

@@ -5,17 +5,25 @@
 //! the torque table the inductive voltage `L_H·dI/dt` jumps; the sample belongs to the step that
 //! ends). The first sample is the drive at rest before the cycle starts: zero current and, the
 //! current having been constant before, `dI/dt = 0`, which is what gives the paper's −200 V error
-//! at t = 0. Motor-side energies are exact integrals over the pieces of each step (the table's
-//! knots split a step); the P-I integral is trapezoidal (second order).
+//! at t = 0.
+//!
+//! Work is split by what it depends on. The motor side (current, voltage, power) is fixed by the
+//! cycle, linear or quadratic in time on each piece of the table: its energies are exact
+//! integrals computed once per piece, and its voltage and current are evaluated at the step ends
+//! from per-piece coefficients. Only the P-I loop and the battery side are stepped; the P-I
+//! integral is trapezoidal (second order).
 
 use super::quadrature::split_quadratic;
 use crate::components::{DcMotor, IdealController, PaperBattery};
 use crate::control::{gain_loop::Unbounded, LoopPoint, LoopSolution, PiGain, PiGainState};
 use crate::cycle::{Segment, TorqueCycle};
+
 use crate::error::{Error, Result};
-use crate::ledger::{PaperAccumulator, PaperLedger};
+use crate::ledger::{PaperAccumulator, PaperLedger, J_PER_WH};
 use crate::output::paper::{PaperHistory, PaperSample, PaperSummary};
 use crate::quadrant::quadrant;
+
+use super::paper_stats::Stats;
 
 /// Everything the paper's model needs.
 #[derive(Debug, Clone, PartialEq)]
@@ -86,72 +94,6 @@ impl PaperModel {
     }
 }
 
-/// Running statistics of the battery error and the other extremes.
-struct Stats {
-    gain_min: f64,
-    gain_max: f64,
-    error_initial: f64,
-    settle_time: Option<f64>,
-    peak_after: f64,
-    peak_after_time: Option<f64>,
-    within_1v: usize,
-    samples: usize,
-    last_error: f64,
-    vh_max: f64,
-    ih_max_abs: f64,
-    il_max: f64,
-    il_min: f64,
-    quadrant_steps: [usize; 5],
-}
-
-impl Stats {
-    fn new(error_initial: f64) -> Self {
-        Self {
-            gain_min: f64::INFINITY,
-            gain_max: f64::NEG_INFINITY,
-            error_initial,
-            settle_time: None,
-            peak_after: 0.0,
-            peak_after_time: None,
-            within_1v: 0,
-            samples: 0,
-            last_error: error_initial,
-            vh_max: f64::NEG_INFINITY,
-            ih_max_abs: 0.0,
-            il_max: f64::NEG_INFINITY,
-            il_min: f64::INFINITY,
-            quadrant_steps: [0; 5],
-        }
-    }
-
-    #[inline]
-    fn add(&mut self, t: f64, vh: f64, ih: f64, sol: &LoopSolution) {
-        let (k, e) = (sol.gain, sol.battery_error_v);
-        self.gain_min = self.gain_min.min(k);
-        self.gain_max = self.gain_max.max(k);
-        let abs = e.abs();
-        if abs < 1.0 {
-            self.within_1v += 1;
-        }
-        if self.settle_time.is_some() {
-            if abs > self.peak_after {
-                self.peak_after = abs;
-                self.peak_after_time = Some(t);
-            }
-        } else if abs <= 1.0 || (self.samples > 0 && e.signum() != self.last_error.signum()) {
-            // Within 1 V, or across zero since the last sample (it passed through the band).
-            self.settle_time = Some(t);
-        }
-        self.last_error = e;
-        self.samples += 1;
-        self.vh_max = self.vh_max.max(vh);
-        self.ih_max_abs = self.ih_max_abs.max(ih.abs());
-        let il = k * ih;
-        self.il_max = self.il_max.max(il);
-        self.il_min = self.il_min.min(il);
-    }
-}
-
 #[inline]
 fn point(battery: &PaperBattery, voltage_v: f64, current_a: f64) -> LoopPoint {
     LoopPoint {
@@ -162,13 +104,47 @@ fn point(battery: &PaperBattery, voltage_v: f64, current_a: f64) -> LoopPoint {
     }
 }
 
-/// Adds the exact integrals over `[a, b]` inside one piece of the cycle.
-#[inline]
-fn integrate_piece(motor: &DcMotor, seg: &Segment, a: f64, b: f64, acc: &mut PaperAccumulator) {
-    let h = b - a;
-    if h <= 0.0 {
-        return;
+/// One piece of the cycle with the motor's linear signals on it, relative to `t0`.
+#[derive(Debug, Clone, Copy)]
+struct Piece {
+    t0: f64,
+    t1: f64,
+    speed0: f64,
+    speed_rate: f64,
+    torque0: f64,
+    torque_rate: f64,
+    vh0: f64,
+    vh_rate: f64,
+    ih0: f64,
+    ih_rate: f64,
+}
+
+impl Piece {
+    fn new(motor: &DcMotor, s: &Segment) -> Self {
+        let at0 = motor.operating_point(s.torque0, s.torque_slope, s.speed0);
+        let at1 = motor.operating_point(s.torque(s.t1), s.torque_slope, s.speed(s.t1));
+        let h = s.t1 - s.t0;
+        Self {
+            t0: s.t0,
+            t1: s.t1,
+            speed0: s.speed0,
+            speed_rate: s.speed_slope,
+            torque0: s.torque0,
+            torque_rate: s.torque_slope,
+            vh0: at0.voltage_v,
+            vh_rate: (at1.voltage_v - at0.voltage_v) / h,
+            ih0: at0.current_a,
+            ih_rate: (at1.current_a - at0.current_a) / h,
+        }
     }
+}
+
+/// Adds the exact motor-side integrals over one whole piece of the cycle. On a piece the
+/// current and voltage are linear in time, so power, shaft power and copper loss are quadratics:
+/// Simpson's rule and the sign split of [`split_quadratic`] are exact for them.
+fn integrate_piece(motor: &DcMotor, seg: &Segment, acc: &mut PaperAccumulator) {
+    let (a, b) = (seg.t0, seg.t1);
+    let h = b - a;
     let m = 0.5 * (a + b);
     let (ta, tm, tb) = (seg.torque(a), seg.torque(m), seg.torque(b));
     let (wa, wm, wb) = (seg.speed(a), seg.speed(m), seg.speed(b));
@@ -191,30 +167,66 @@ fn integrate_piece(motor: &DcMotor, seg: &Segment, a: f64, b: f64, acc: &mut Pap
     acc.magnetic_j += motor.magnetic_energy(ib) - motor.magnetic_energy(ia);
 }
 
-fn loop_error(step: usize, t: f64, p: &LoopPoint) -> impl FnOnce(Unbounded) -> Error {
-    let message = format!(
-        "V_H = {} V, I_H = {} A; lower controller.kp_per_v or battery.resistance_ohm",
-        p.motor_voltage_v, p.motor_current_a
-    );
-    move |_| Error::GainLoop {
+/// The error for a loop with no solution; built only when it happens (never per step).
+#[cold]
+fn loop_error(step: usize, t: f64, p: &LoopPoint) -> Error {
+    Error::GainLoop {
         step,
         time_s: t,
-        message,
+        message: format!(
+            "V_H = {} V, I_H = {} A; lower controller.kp_per_v or battery.resistance_ohm",
+            p.motor_voltage_v, p.motor_current_a
+        ),
     }
 }
 
-fn check_finite(step: usize, t: f64, values: [(&'static str, f64); 4]) -> Result<()> {
-    for (signal, value) in values {
-        if !value.is_finite() {
-            return Err(Error::NonFinite {
-                step,
-                time_s: t,
-                signal,
-                value,
-            });
-        }
+#[cold]
+fn non_finite(step: usize, t: f64, values: [(&'static str, f64); 4]) -> Error {
+    let (signal, value) = values
+        .into_iter()
+        .find(|v| !v.1.is_finite())
+        .unwrap_or(("sum", f64::NAN));
+    Error::NonFinite {
+        step,
+        time_s: t,
+        signal,
+        value,
     }
-    Ok(())
+}
+
+/// Checks the step's signals; the common case costs one comparison.
+#[inline]
+fn check_finite(step: usize, t: f64, values: [(&'static str, f64); 4]) -> Result<()> {
+    let sum: f64 = values.iter().map(|v| v.1.abs()).sum();
+    if sum.is_finite() {
+        Ok(())
+    } else {
+        Err(non_finite(step, t, values))
+    }
+}
+
+/// Records one instant into the history.
+fn record(
+    h: &mut PaperHistory,
+    t: f64,
+    speed: f64,
+    torque: f64,
+    vh: f64,
+    ih: f64,
+    s: &LoopSolution,
+) {
+    let (vl, il) = IdealController::low_side(s.gain, vh, ih);
+    h.push(&PaperSample {
+        time_s: t,
+        speed_rad_s: speed,
+        torque_nm: torque,
+        motor_voltage_v: vh,
+        motor_current_a: ih,
+        battery_voltage_v: vl,
+        battery_current_a: il,
+        battery_error_v: s.battery_error_v,
+        gain: s.gain,
+    });
 }
 
 /// Runs the paper's model. The model is validated first (`origin` names it in errors).
@@ -227,81 +239,65 @@ pub fn run_paper(model: &PaperModel, options: RunOptions, origin: &str) -> Resul
         controller,
         time_step_s: dt,
     } = model;
+    let dt = *dt;
     let segs = cycle.segments();
-    let t0 = cycle.start_s();
-    let t_end = cycle.end_s();
+    let mut acc = PaperAccumulator::default();
+    for seg in &segs {
+        integrate_piece(motor, seg, &mut acc);
+    }
+    let pieces: Vec<Piece> = segs.iter().map(|s| Piece::new(motor, s)).collect();
+    let (t0, t_end) = (cycle.start_s(), cycle.end_s());
     let eps = 1e-9 * dt;
     let save = options.save_interval;
     let mut history = (save > 0).then(|| PaperHistory::with_capacity(steps / save + 2));
+    let signals = |vh: f64, ih: f64, s: &LoopSolution| {
+        [
+            ("motor_voltage_v", vh),
+            ("motor_current_a", ih),
+            ("gain", s.gain),
+            ("battery_error_v", s.battery_error_v),
+        ]
+    };
 
-    // The initial instant: at rest before the cycle, dI/dt = 0.
+    // The initial instant: at rest before the cycle, so dI/dt = 0.
     let mut state: PiGainState = controller.initial_state();
-    let first = &segs[0];
+    let first = &pieces[0];
     let op = motor.operating_point(first.torque0, 0.0, first.speed0);
     let p = point(battery, op.voltage_v, op.current_a);
     let sol = controller
         .solve_now(&state, &p)
-        .map_err(loop_error(0, t0, &p))?;
-    check_finite(
-        0,
-        t0,
-        [
-            ("motor_voltage_v", op.voltage_v),
-            ("motor_current_a", op.current_a),
-            ("gain", sol.gain),
-            ("battery_error_v", sol.battery_error_v),
-        ],
-    )?;
+        .map_err(|_: Unbounded| loop_error(0, t0, &p))?;
+    check_finite(0, t0, signals(op.voltage_v, op.current_a, &sol))?;
     let mut stats = Stats::new(sol.battery_error_v);
     stats.add(t0, op.voltage_v, op.current_a, &sol);
-    let record = |h: &mut Option<PaperHistory>,
-                  t: f64,
-                  w: f64,
-                  tq: f64,
-                  vh: f64,
-                  ih: f64,
-                  s: &LoopSolution| {
-        if let Some(h) = h {
-            let (vl, il) = IdealController::low_side(s.gain, vh, ih);
-            h.push(&PaperSample {
-                time_s: t,
-                speed_rad_s: w,
-                torque_nm: tq,
-                motor_voltage_v: vh,
-                motor_current_a: ih,
-                battery_voltage_v: vl,
-                battery_current_a: il,
-                battery_error_v: s.battery_error_v,
-                gain: s.gain,
-            });
-        }
-    };
-    record(
-        &mut history,
-        t0,
-        first.speed0,
-        first.torque0,
-        op.voltage_v,
-        op.current_a,
-        &sol,
-    );
+    if let Some(h) = &mut history {
+        record(
+            h,
+            t0,
+            first.speed0,
+            first.torque0,
+            op.voltage_v,
+            op.current_a,
+            &sol,
+        );
+    }
 
     // Just after t0 the first piece's slope applies.
-    let start = motor.operating_point(first.torque0, first.torque_slope, first.speed0);
-    let mut error_plus = if start.voltage_v == op.voltage_v {
-        sol.battery_error_v
-    } else {
-        let p = point(battery, start.voltage_v, start.current_a);
-        controller
-            .solve_now(&state, &p)
-            .map_err(loop_error(0, t0, &p))?
-            .battery_error_v
-    };
+    let mut error_plus = sol.battery_error_v;
     let mut il_plus = sol.gain * op.current_a;
-    let mut acc = PaperAccumulator::default();
+    if first.vh0 != op.voltage_v {
+        let p = point(battery, first.vh0, first.ih0);
+        let s = controller
+            .solve_now(&state, &p)
+            .map_err(|_: Unbounded| loop_error(0, t0, &p))?;
+        error_plus = s.battery_error_v;
+        il_plus = s.gain * first.ih0;
+    }
+    let half_r = 0.5 * dt * battery.resistance_ohm;
+    let mut resistive = 0.0;
     let mut j = 0usize;
-    let mut t_a = t0;
-    let last_seg = segs.len() - 1;
+    let last = pieces.len() - 1;
+    let mut until_save = save;
 
     for n in 1..=steps {
         let t_b = if n == steps {
@@ -309,69 +305,59 @@ pub fn run_paper(model: &PaperModel, options: RunOptions, origin: &str) -> Resul
         } else {
             t0 + n as f64 * dt
         };
-        // Exact motor-side integrals over [t_a, t_b], split at knots inside the step.
-        let mut a = t_a;
-        while j < last_seg && segs[j].t1 < t_b - eps {
-            integrate_piece(motor, &segs[j], a, segs[j].t1, &mut acc);
-            a = segs[j].t1;
+        // Knots strictly inside the step are passed over: the step ends on the piece after them.
+        while j < last && pieces[j].t1 < t_b - eps {
             j += 1;
         }
-        let seg = &segs[j];
-        integrate_piece(motor, seg, a, t_b, &mut acc);
-
-        // The end of the step (left limit) and the loop there.
-        let (w, tq) = (seg.speed(t_b), seg.torque(t_b));
-        let op = motor.operating_point(tq, seg.torque_slope, w);
-        let p = point(battery, op.voltage_v, op.current_a);
+        let pc = &pieces[j];
+        let since = t_b - pc.t0;
+        let vh = pc.vh0 + pc.vh_rate * since;
+        let ih = pc.ih0 + pc.ih_rate * since;
+        let p = point(battery, vh, ih);
         let sol = controller
-            .step(&mut state, error_plus, &p, *dt)
-            .map_err(loop_error(n, t_b, &p))?;
-        check_finite(
-            n,
-            t_b,
-            [
-                ("motor_voltage_v", op.voltage_v),
-                ("motor_current_a", op.current_a),
-                ("gain", sol.gain),
-                ("battery_error_v", sol.battery_error_v),
-            ],
-        )?;
-        let il = sol.gain * op.current_a;
-        acc.battery_resistive_j +=
-            0.5 * dt * battery.resistance_ohm * (il_plus * il_plus + il * il);
-        stats.add(t_b, op.voltage_v, op.current_a, &sol);
-        stats.quadrant_steps[quadrant(w, tq) as usize] += 1;
-        if save > 0 && (n % save == 0 || n == steps) {
-            record(&mut history, t_b, w, tq, op.voltage_v, op.current_a, &sol);
-        }
-
-        // The start of the next step (right limit): a new piece if t_b is its knot.
-        error_plus = sol.battery_error_v;
-        il_plus = il;
-        if j < last_seg && segs[j].t1 <= t_b + eps {
-            j += 1;
-            let next = &segs[j];
-            if next.torque_slope != seg.torque_slope {
-                let op = motor.operating_point(tq, next.torque_slope, w);
-                let p = point(battery, op.voltage_v, op.current_a);
-                let s = controller
-                    .solve_now(&state, &p)
-                    .map_err(loop_error(n, t_b, &p))?;
-                error_plus = s.battery_error_v;
-                il_plus = s.gain * op.current_a;
+            .step(&mut state, error_plus, &p, dt)
+            .map_err(|_: Unbounded| loop_error(n, t_b, &p))?;
+        check_finite(n, t_b, signals(vh, ih, &sol))?;
+        let il = sol.gain * ih;
+        resistive += half_r * (il_plus * il_plus + il * il);
+        stats.add(t_b, vh, ih, &sol);
+        let speed = pc.speed0 + pc.speed_rate * since;
+        let torque = pc.torque0 + pc.torque_rate * since;
+        stats.quadrant_steps[quadrant(speed, torque) as usize] += 1;
+        if let Some(h) = &mut history {
+            until_save -= 1;
+            if until_save == 0 || n == steps {
+                record(h, t_b, speed, torque, vh, ih, &sol);
+                until_save = save;
             }
         }
-        t_a = t_b;
+
+        // The start of the next step (right limit): a new piece if t_b is its knot, with a jump
+        // of L_H·dI/dt in the motor voltage if the torque's slope changes there.
+        error_plus = sol.battery_error_v;
+        il_plus = il;
+        if j < last && pc.t1 <= t_b + eps {
+            j += 1;
+            let next = &pieces[j];
+            if next.torque_rate != pc.torque_rate {
+                let p = point(battery, next.vh0, next.ih0);
+                let s = controller
+                    .solve_now(&state, &p)
+                    .map_err(|_: Unbounded| loop_error(n, t_b, &p))?;
+                error_plus = s.battery_error_v;
+                il_plus = s.gain * next.ih0;
+            }
+        }
     }
+    acc.battery_resistive_j = resistive;
 
     let ledger = PaperLedger::from_accumulator(&acc);
-    let q = stats.quadrant_steps.map(|c| c as f64 * dt);
     let summary = PaperSummary {
         duration_s: t_end - t0,
         steps,
-        time_step_s: *dt,
-        motoring_energy_wh: ledger_wh(acc.battery_positive_j),
-        regen_energy_wh: ledger_wh(acc.battery_negative_j),
+        time_step_s: dt,
+        motoring_energy_wh: acc.battery_positive_j / J_PER_WH,
+        regen_energy_wh: acc.battery_negative_j / J_PER_WH,
         net_energy_wh: ledger.battery_terminal_wh,
         gain_min: stats.gain_min,
         gain_max: stats.gain_max,
@@ -384,7 +370,7 @@ pub fn run_paper(model: &PaperModel, options: RunOptions, origin: &str) -> Resul
         motor_current_max_abs_a: stats.ih_max_abs,
         battery_current_max_a: stats.il_max,
         battery_current_min_a: stats.il_min,
-        quadrant_time_s: q,
+        quadrant_time_s: stats.quadrant_steps.map(|c| c as f64 * dt),
         ledger_closure_relative_error: ledger.closure_relative_error,
         ledger,
     };
@@ -393,9 +379,4 @@ pub fn run_paper(model: &PaperModel, options: RunOptions, origin: &str) -> Resul
         history,
         final_controller: state,
     })
-}
-
-#[inline]
-fn ledger_wh(j: f64) -> f64 {
-    j / crate::ledger::J_PER_WH
 }
