@@ -76,10 +76,7 @@ pub fn paper_table(
             "motor copper loss",
             format!("{:.1} Wh", s.ledger.motor_copper_loss_wh),
         ),
-        (
-            "ledger closure",
-            format!("{:.1e} (relative)", s.ledger_closure_relative_error),
-        ),
+        ("ledger closure", closure(s.ledger_closure_relative_error)),
         ("run time", format!("{:.2} ms", elapsed.as_secs_f64() * 1e3)),
     ];
     let width = rows.iter().map(|r| r.0.len()).max().unwrap_or(0);
@@ -98,4 +95,13 @@ pub fn paper_table(
         names.join(", ")
     )?;
     Ok(())
+}
+
+/// The ledger's relative closure, readable when it is exact to rounding.
+fn closure(relative: f64) -> String {
+    if relative < 1e-15 {
+        "exact to rounding (relative error < 1e-15)".to_string()
+    } else {
+        format!("{relative:.1e} (relative)")
+    }
 }
