@@ -14,18 +14,29 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run a scenario (the embedded paper scenario when none is given).
+    /// Run a scenario (the embedded paper scenario when none is given), or a vehicle on a cycle.
     Run(RunArgs),
+    /// List the built-in drive cycles, or write one out (`evsim cycles show udds`).
+    Cycles(CyclesArgs),
+    /// EPA-style label figures (city UDDS, highway HWFET) for a vehicle.
+    Label(LabelArgs),
 }
 
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Scenario file (TOML); default: the embedded scenarios/paper.toml.
+    /// Scenario file (TOML); default: the embedded scenarios/paper.toml. Not with --vehicle.
+    #[arg(conflicts_with = "vehicle")]
     pub scenario: Option<PathBuf>,
+    /// Vehicle file (TOML): run it backward-facing on --cycle.
+    #[arg(long)]
+    pub vehicle: Option<PathBuf>,
+    /// Drive cycle for --vehicle: a built-in name (see `evsim cycles`) or a CSV file.
+    #[arg(long, default_value = "udds", requires = "vehicle")]
+    pub cycle: String,
     /// Output folder for timeseries.csv, summary.json and the plots.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
-    /// Override a scenario key, e.g. --set motor.armature_inductance_h=0.02 (repeatable).
+    /// Override a key of the scenario or vehicle file, e.g. --set body.mass_kg=1800 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
     /// Record nothing per step: write summary.json only.
@@ -37,4 +48,35 @@ pub struct RunArgs {
     /// Print nothing on success.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct CyclesArgs {
+    #[command(subcommand)]
+    pub command: Option<CyclesCommand>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum CyclesCommand {
+    /// Write a cycle's trace as CSV and a plot.
+    Show {
+        /// Built-in name or CSV file.
+        name: String,
+        /// Output folder.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+}
+
+#[derive(Debug, Args)]
+pub struct LabelArgs {
+    /// Vehicle file (TOML).
+    #[arg(long)]
+    pub vehicle: PathBuf,
+    /// Override a key of the vehicle file (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Also write label.json into this folder.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }

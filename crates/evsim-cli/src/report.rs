@@ -105,3 +105,191 @@ fn closure(relative: f64) -> String {
         format!("{relative:.1e} (relative)")
     }
 }
+
+/// Prints a vehicle run's summary.
+pub fn vehicle_table(
+    out: &mut impl Write,
+    s: &evsim::output::VehicleSummary,
+    elapsed: Duration,
+    dir: &Path,
+    written: &[PathBuf],
+) -> io::Result<()> {
+    writeln!(out, "evsim · {} on {}", s.vehicle, s.cycle)?;
+    let l = &s.ledger;
+    let rows: Vec<(&str, String)> = vec![
+        (
+            "distance",
+            format!(
+                "{:.3} km of {:.3} km in {:.0} s",
+                s.distance_km, s.target_distance_km, s.duration_s
+            ),
+        ),
+        (
+            "battery energy",
+            format!(
+                "{:.1} Wh/km  ({:.1} Wh/mi)",
+                s.consumption_wh_per_km, s.consumption_wh_per_mi
+            ),
+        ),
+        (
+            "wall energy",
+            format!(
+                "{:.1} Wh/mi  ({:.1} MPGe unadjusted)",
+                s.consumption_wh_per_mi_wall, s.mpge_unadjusted
+            ),
+        ),
+        (
+            "wheel energy",
+            format!(
+                "+{:.1} / {:.1} Wh",
+                s.wheel_energy_positive_wh, s.wheel_energy_negative_wh
+            ),
+        ),
+        (
+            "regenerated",
+            format!(
+                "{:.1} Wh into the battery; friction brakes {:.1} Wh",
+                -s.regen_energy_wh, s.friction_brake_energy_wh
+            ),
+        ),
+        ("SOC", format!("{:.4} → {:.4}", s.soc_initial, s.soc_final)),
+        (
+            "range",
+            format!(
+                "{:.0} km at this consumption ({:.1} kWh usable)",
+                s.range_km, s.usable_energy_kwh
+            ),
+        ),
+        (
+            "trace",
+            if s.trace_miss_max_kmh > 0.1 {
+                format!(
+                    "missed by up to {:.1} km/h for {:.0} s",
+                    s.trace_miss_max_kmh, s.trace_miss_seconds
+                )
+            } else {
+                "followed".to_string()
+            },
+        ),
+        (
+            "losses",
+            format!(
+                "motor {:.1}, inverter {:.1}, driveline {:.1}, battery {:.1}, aux {:.1} Wh",
+                l.motor_wh, l.inverter_wh, l.driveline_wh, l.battery_resistive_wh, l.aux_wh
+            ),
+        ),
+        ("ledger closure", closure(l.closure_relative_error)),
+        ("run time", format!("{:.3} ms", elapsed.as_secs_f64() * 1e3)),
+    ];
+    print_rows(out, &rows)?;
+    print_written(
+        out,
+        dir,
+        written,
+        rows.iter().map(|r| r.0.len()).max().unwrap_or(0),
+    )
+}
+
+fn print_rows(out: &mut impl Write, rows: &[(&str, String)]) -> io::Result<()> {
+    let width = rows.iter().map(|r| r.0.len()).max().unwrap_or(0);
+    for (k, v) in rows {
+        writeln!(out, "  {k:<width$}  {v}")?;
+    }
+    Ok(())
+}
+
+fn print_written(
+    out: &mut impl Write,
+    dir: &Path,
+    written: &[PathBuf],
+    width: usize,
+) -> io::Result<()> {
+    let names: Vec<String> = written
+        .iter()
+        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+        .collect();
+    writeln!(
+        out,
+        "  {:<width$}  {}: {}",
+        "wrote",
+        dir.display(),
+        names.join(", ")
+    )
+}
+
+/// Prints cycle statistics.
+pub fn cycles_table(
+    out: &mut impl Write,
+    cycles: &[(String, evsim::cycle::CycleStats)],
+) -> io::Result<()> {
+    writeln!(
+        out,
+        "{:<18} {:>10} {:>13} {:>10} {:>11}",
+        "cycle", "duration s", "distance km", "max km/h", "mean km/h"
+    )?;
+    for (name, s) in cycles {
+        writeln!(
+            out,
+            "{:<18} {:>10.0} {:>13.3} {:>10.1} {:>11.1}",
+            name,
+            s.duration_s,
+            s.distance_m / 1000.0,
+            s.max_speed_mps * 3.6,
+            s.mean_speed_mps * 3.6
+        )?;
+    }
+    Ok(())
+}
+
+/// Prints the label.
+pub fn label_table(out: &mut impl Write, l: &evsim::label::Label) -> io::Result<()> {
+    writeln!(out, "evsim label · {}", l.vehicle)?;
+    writeln!(out, "  {:<28} {:>10} {:>10}", "", "city", "highway")?;
+    let row = |out: &mut dyn Write, name: &str, c: f64, h: f64, digits: usize| {
+        writeln!(out, "  {name:<28} {c:>10.digits$} {h:>10.digits$}")
+    };
+    row(
+        out,
+        "battery Wh/mi (unadjusted)",
+        l.city.battery_wh_per_mi,
+        l.highway.battery_wh_per_mi,
+        1,
+    )?;
+    row(
+        out,
+        "wall Wh/mi (unadjusted)",
+        l.city.wall_wh_per_mi,
+        l.highway.wall_wh_per_mi,
+        1,
+    )?;
+    row(
+        out,
+        "MPGe (unadjusted)",
+        l.city.mpge_unadjusted,
+        l.highway.mpge_unadjusted,
+        1,
+    )?;
+    row(
+        out,
+        "MPGe (label, x0.7)",
+        l.city.mpge_adjusted,
+        l.highway.mpge_adjusted,
+        0,
+    )?;
+    row(
+        out,
+        "range (label) mi",
+        l.city.range_mi,
+        l.highway.range_mi,
+        0,
+    )?;
+    writeln!(
+        out,
+        "  combined: {:.0} MPGe, {:.1} kWh/100 mi, range {:.0} mi ({:.0} km) from {:.1} kWh usable",
+        l.combined_mpge_adjusted,
+        l.combined_kwh_per_100mi,
+        l.range_mi,
+        l.range_km,
+        l.usable_energy_kwh
+    )
+}

@@ -80,6 +80,144 @@ impl PaperLedger {
     }
 }
 
+/// Running sums of a vehicle run, in joules (signed as in [`VehicleLedger`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct VehicleAccumulator {
+    /// Aerodynamic drag.
+    pub aero_j: f64,
+    /// Rolling resistance.
+    pub rolling_j: f64,
+    /// Work against grade (negative downhill).
+    pub grade_j: f64,
+    /// Change of kinetic energy, rotating parts included.
+    pub kinetic_j: f64,
+    /// Driveline loss.
+    pub driveline_j: f64,
+    /// Motor loss (copper loss for the DC machine).
+    pub motor_j: f64,
+    /// Change of the energy stored in the DC machine's inductance.
+    pub motor_magnetic_j: f64,
+    /// Inverter or controller loss.
+    pub inverter_j: f64,
+    /// Auxiliary load.
+    pub aux_j: f64,
+    /// Friction-brake dissipation.
+    pub friction_brake_j: f64,
+    /// Battery R0 loss.
+    pub battery_r0_j: f64,
+    /// Battery RC-resistor loss.
+    pub battery_rc_j: f64,
+    /// Change of the energy in the battery's RC capacitors.
+    pub battery_rc_stored_j: f64,
+    /// Chemical energy released while discharging.
+    pub battery_chemical_out_j: f64,
+    /// Chemical energy stored while charging (negative).
+    pub battery_chemical_in_j: f64,
+}
+
+/// Energy by mechanism for a vehicle run, Wh. Sources: the battery's chemical energy, net.
+/// Sinks: everything else. Kinetic and grade terms are negative when they give energy back.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct VehicleLedger {
+    /// Aerodynamic drag.
+    pub aero_wh: f64,
+    /// Rolling resistance (for coastdown road load, `A + B·v`).
+    pub rolling_wh: f64,
+    /// Work against grade.
+    pub grade_wh: f64,
+    /// Change of kinetic energy.
+    pub kinetic_wh: f64,
+    /// Driveline loss.
+    pub driveline_wh: f64,
+    /// Motor loss.
+    pub motor_wh: f64,
+    /// Change of the energy stored in the motor's inductance (DC machine).
+    pub motor_magnetic_wh: f64,
+    /// Inverter (or ideal controller) loss.
+    pub inverter_wh: f64,
+    /// Auxiliary load.
+    pub aux_wh: f64,
+    /// Friction brakes.
+    pub friction_brake_wh: f64,
+    /// Battery resistive loss (R0 and RC resistors).
+    pub battery_resistive_wh: f64,
+    /// Change of the energy in the battery's RC capacitors.
+    pub battery_rc_stored_wh: f64,
+    /// Chemical energy out of the battery (discharging).
+    pub battery_out_wh: f64,
+    /// Chemical energy into the battery (charging), negative.
+    pub battery_in_wh: f64,
+    /// |sources − sinks| ÷ the sum of all terms' magnitudes.
+    pub closure_relative_error: f64,
+}
+
+impl VehicleLedger {
+    /// Converts running sums into the ledger.
+    pub fn from_accumulator(a: &VehicleAccumulator) -> Self {
+        let sinks = [
+            a.aero_j,
+            a.rolling_j,
+            a.grade_j,
+            a.kinetic_j,
+            a.driveline_j,
+            a.motor_j,
+            a.motor_magnetic_j,
+            a.inverter_j,
+            a.aux_j,
+            a.friction_brake_j,
+            a.battery_r0_j,
+            a.battery_rc_j,
+            a.battery_rc_stored_j,
+        ];
+        let source = a.battery_chemical_out_j + a.battery_chemical_in_j;
+        let scale: f64 = sinks.iter().map(|v| v.abs()).sum::<f64>() + a.battery_chemical_out_j
+            - a.battery_chemical_in_j;
+        let residual = source - sinks.iter().sum::<f64>();
+        let wh = |j: f64| j / J_PER_WH;
+        Self {
+            aero_wh: wh(a.aero_j),
+            rolling_wh: wh(a.rolling_j),
+            grade_wh: wh(a.grade_j),
+            kinetic_wh: wh(a.kinetic_j),
+            driveline_wh: wh(a.driveline_j),
+            motor_wh: wh(a.motor_j),
+            motor_magnetic_wh: wh(a.motor_magnetic_j),
+            inverter_wh: wh(a.inverter_j),
+            aux_wh: wh(a.aux_j),
+            friction_brake_wh: wh(a.friction_brake_j),
+            battery_resistive_wh: wh(a.battery_r0_j + a.battery_rc_j),
+            battery_rc_stored_wh: wh(a.battery_rc_stored_j),
+            battery_out_wh: wh(a.battery_chemical_out_j),
+            battery_in_wh: wh(a.battery_chemical_in_j),
+            closure_relative_error: if scale > 0.0 {
+                residual.abs() / scale
+            } else {
+                residual.abs()
+            },
+        }
+    }
+
+    /// The terms as (label, Wh) pairs, sinks first, for tables and bar charts.
+    pub fn terms(&self) -> [(&'static str, f64); 14] {
+        [
+            ("aerodynamic", self.aero_wh),
+            ("rolling", self.rolling_wh),
+            ("grade", self.grade_wh),
+            ("kinetic (net)", self.kinetic_wh),
+            ("driveline", self.driveline_wh),
+            ("motor", self.motor_wh),
+            ("motor inductance", self.motor_magnetic_wh),
+            ("inverter", self.inverter_wh),
+            ("auxiliaries", self.aux_wh),
+            ("friction brakes", self.friction_brake_wh),
+            ("battery resistance", self.battery_resistive_wh),
+            ("battery RC stored", self.battery_rc_stored_wh),
+            ("battery out", self.battery_out_wh),
+            ("battery in", self.battery_in_wh),
+        ]
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

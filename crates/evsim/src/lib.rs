@@ -25,13 +25,19 @@ pub mod components;
 pub mod control;
 pub mod cycle;
 mod error;
+pub mod label;
 pub mod ledger;
 pub mod output;
 pub mod quadrant;
 pub mod scenario;
 pub mod sim;
+pub mod table;
+pub mod vehicle;
 
 pub use error::{Error, Result};
 pub use scenario::Scenario;
 pub use sim::paper::PaperRun;
-pub use sim::{run_paper, PaperModel, RunOptions};
+pub use sim::{
+    run_backward, run_paper, PaperModel, PreparedCycle, RunOptions, VehicleRun, VehicleRunOptions,
+};
+pub use vehicle::Vehicle;

@@ -23,6 +23,27 @@ pub fn write_paper_csv<W: Write>(history: &PaperHistory, mut out: W) -> std::io:
     out.flush()
 }
 
+/// Writes named columns of equal length as CSV.
+pub fn write_columns_csv<W: Write>(columns: &[(&str, &[f64])], mut out: W) -> std::io::Result<()> {
+    let header: Vec<&str> = columns.iter().map(|c| c.0).collect();
+    writeln!(out, "{}", header.join(","))?;
+    let rows = columns.iter().map(|c| c.1.len()).min().unwrap_or(0);
+    let mut line = String::with_capacity(256);
+    for i in 0..rows {
+        line.clear();
+        for (k, (_, values)) in columns.iter().enumerate() {
+            use std::fmt::Write as _;
+            if k > 0 {
+                line.push(',');
+            }
+            let _ = write!(line, "{}", values[i]);
+        }
+        line.push('\n');
+        out.write_all(line.as_bytes())?;
+    }
+    out.flush()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

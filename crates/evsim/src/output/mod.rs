@@ -5,6 +5,9 @@ pub mod paper;
 pub mod paper_plots;
 pub mod plot;
 mod save;
+pub mod vehicle;
+pub mod vehicle_plots;
 
 pub use paper::{PaperHistory, PaperSummary};
-pub use save::{save_paper_run, SaveOptions};
+pub use save::{save_cycle, save_paper_run, save_vehicle_run, SaveOptions};
+pub use vehicle::{VehicleHistory, VehicleSample, VehicleSummary};

@@ -57,51 +57,82 @@ pub struct Figure<'a> {
     pub panels: Vec<Panel<'a>>,
 }
 
-impl Figure<'_> {
+/// Something that draws itself on a plotters drawing area: a [`Figure`] of time series, or one
+/// of the charts in [`super::charts`]. [`to_svg`] and [`to_png`] render any of them.
+pub trait Chart {
+    /// File stem.
+    fn name(&self) -> &str;
     /// Width and height in pixels.
-    pub fn size(&self) -> (u32, u32) {
-        (1000, 70 + 260 * self.panels.len() as u32)
-    }
+    fn size(&self) -> (u32, u32);
+    /// Draws the chart.
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>>;
+}
 
+fn plot_error(name: &str, e: impl std::fmt::Display) -> Error {
+    Error::Plot {
+        name: name.to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// Renders a chart as an SVG document.
+pub fn to_svg(chart: &impl Chart) -> Result<String> {
+    register_font();
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, chart.size()).into_drawing_area();
+        chart.draw(&root).map_err(|e| plot_error(chart.name(), e))?;
+        root.present().map_err(|e| plot_error(chart.name(), e))?;
+    }
+    Ok(text)
+}
+
+/// Renders a chart as a PNG image (text drawn with the embedded font).
+pub fn to_png(chart: &impl Chart) -> Result<Vec<u8>> {
+    register_font();
+    let (w, h) = chart.size();
+    let err = |e: &dyn std::fmt::Display| plot_error(chart.name(), e);
+    let mut pixels = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area();
+        chart.draw(&root).map_err(|e| err(&e))?;
+        root.present().map_err(|e| err(&e))?;
+    }
+    let mut out = Vec::new();
+    let mut encoder = png::Encoder::new(&mut out, w, h);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    let mut writer = encoder.write_header().map_err(|e| err(&e))?;
+    writer.write_image_data(&pixels).map_err(|e| err(&e))?;
+    writer.finish().map_err(|e| err(&e))?;
+    Ok(out)
+}
+
+/// The font family registered for all charts.
+pub const FONT_FAMILY: &str = FAMILY;
+
+impl Figure<'_> {
     /// Renders the figure as an SVG document.
     pub fn to_svg(&self) -> Result<String> {
-        register_font();
-        let mut text = String::new();
-        {
-            let root = SVGBackend::with_string(&mut text, self.size()).into_drawing_area();
-            self.draw(&root).map_err(|e| self.error(e))?;
-            root.present().map_err(|e| self.error(e))?;
-        }
-        Ok(text)
+        to_svg(self)
     }
 
     /// Renders the figure as a PNG image.
     pub fn to_png(&self) -> Result<Vec<u8>> {
-        register_font();
-        let (w, h) = self.size();
-        let mut pixels = vec![0u8; (w * h * 3) as usize];
-        {
-            let root = BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area();
-            self.draw(&root).map_err(|e| self.error(e))?;
-            root.present().map_err(|e| self.error(e))?;
-        }
-        let mut out = Vec::new();
-        let mut encoder = png::Encoder::new(&mut out, w, h);
-        encoder.set_color(png::ColorType::Rgb);
-        encoder.set_depth(png::BitDepth::Eight);
-        let mut writer = encoder.write_header().map_err(|e| self.error(e))?;
-        writer
-            .write_image_data(&pixels)
-            .map_err(|e| self.error(e))?;
-        writer.finish().map_err(|e| self.error(e))?;
-        Ok(out)
+        to_png(self)
+    }
+}
+
+impl Chart for Figure<'_> {
+    fn name(&self) -> &str {
+        &self.name
     }
 
-    fn error(&self, e: impl std::fmt::Display) -> Error {
-        Error::Plot {
-            name: self.name.clone(),
-            message: e.to_string(),
-        }
+    fn size(&self) -> (u32, u32) {
+        (1000, 70 + 260 * self.panels.len() as u32)
     }
 
     fn draw<DB: DrawingBackend>(

@@ -57,13 +57,92 @@ pub fn save_paper_run(run: &PaperRun, dir: &Path, options: SaveOptions) -> Resul
     }
     if options.plots {
         for figure in paper_figures(history) {
-            let svg = dir.join(format!("{}.svg", figure.name));
-            fs::write(&svg, figure.to_svg()?).map_err(write_error(&svg))?;
-            let png = dir.join(format!("{}.png", figure.name));
-            fs::write(&png, figure.to_png()?).map_err(write_error(&png))?;
-            written.push(svg);
-            written.push(png);
+            written.extend(write_figure(dir, &figure)?);
         }
     }
+    Ok(written)
+}
+
+/// Writes a vehicle run's `summary.json`, `timeseries.csv` and plots into `dir`.
+pub fn save_vehicle_run(
+    run: &crate::sim::VehicleRun,
+    vehicle: &crate::vehicle::Vehicle,
+    dir: &Path,
+    options: SaveOptions,
+) -> Result<Vec<PathBuf>> {
+    fs::create_dir_all(dir).map_err(write_error(dir))?;
+    let mut written = Vec::new();
+    let path = dir.join("summary.json");
+    let json = serde_json::to_string_pretty(&run.summary).map_err(|e| Error::Write {
+        path: path.clone(),
+        source: std::io::Error::other(e),
+    })?;
+    fs::write(&path, json + "\n").map_err(write_error(&path))?;
+    written.push(path);
+    let Some(history) = &run.history else {
+        return Ok(written);
+    };
+    if options.timeseries {
+        let path = dir.join("timeseries.csv");
+        let file = fs::File::create(&path).map_err(write_error(&path))?;
+        super::csv_writer::write_columns_csv(&history.columns(), BufWriter::new(file))
+            .map_err(write_error(&path))?;
+        written.push(path);
+    }
+    if options.plots {
+        for figure in super::vehicle_plots::vehicle_figures(history, &run.summary, vehicle) {
+            written.extend(write_figure(dir, &figure)?);
+        }
+    }
+    Ok(written)
+}
+
+/// Writes one figure as SVG and PNG.
+fn write_figure(dir: &Path, figure: &super::plot::Figure<'_>) -> Result<[PathBuf; 2]> {
+    let svg = dir.join(format!("{}.svg", figure.name));
+    fs::write(&svg, figure.to_svg()?).map_err(write_error(&svg))?;
+    let png = dir.join(format!("{}.png", figure.name));
+    fs::write(&png, figure.to_png()?).map_err(write_error(&png))?;
+    Ok([svg, png])
+}
+
+/// Writes a cycle's trace (`NAME.csv`: time, speed in km/h, grade in %) and its plot.
+pub fn save_cycle(cycle: &crate::cycle::SpeedCycle, dir: &Path) -> Result<Vec<PathBuf>> {
+    fs::create_dir_all(dir).map_err(write_error(dir))?;
+    let kmh: Vec<f64> = cycle.speed_mps().iter().map(|v| v * 3.6).collect();
+    let pct: Vec<f64> = cycle.grade().iter().map(|g| g * 100.0).collect();
+    let path = dir.join(format!("{}.csv", cycle.name()));
+    let file = fs::File::create(&path).map_err(write_error(&path))?;
+    let columns = [
+        ("time_s", cycle.time_s()),
+        ("speed_kmh", &kmh[..]),
+        ("grade_pct", &pct[..]),
+    ];
+    super::csv_writer::write_columns_csv(&columns, BufWriter::new(file))
+        .map_err(write_error(&path))?;
+    let s = cycle.stats();
+    let figure = super::plot::Figure {
+        name: cycle.name().to_string(),
+        title: format!(
+            "{}: {:.0} s, {:.2} km, max {:.1} km/h",
+            cycle.name(),
+            s.duration_s,
+            s.distance_m / 1000.0,
+            s.max_speed_mps * 3.6
+        ),
+        x_label: "time (s)".into(),
+        x: cycle.time_s(),
+        panels: vec![super::plot::Panel {
+            y_label: "speed (km/h)".into(),
+            series: vec![super::plot::Series {
+                label: String::new(),
+                values: &kmh,
+                scale: 1.0,
+            }],
+            x_window: None,
+        }],
+    };
+    let mut written = vec![path];
+    written.extend(write_figure(dir, &figure)?);
     Ok(written)
 }

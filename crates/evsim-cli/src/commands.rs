@@ -1,0 +1,119 @@
+//! One function per subcommand: read the input, call the library, save, print.
+
+use std::io::Write;
+use std::time::Instant;
+
+use evsim::cycle::{builtin_names, resolve_cycle};
+use evsim::output::SaveOptions;
+use evsim::{PreparedCycle, Scenario, Vehicle, VehicleRunOptions};
+
+use crate::args::{CyclesArgs, CyclesCommand, LabelArgs, RunArgs};
+use crate::report;
+
+pub fn run(args: RunArgs) -> anyhow::Result<()> {
+    if args.vehicle.is_some() {
+        return run_vehicle(args);
+    }
+    let scenario = match &args.scenario {
+        Some(path) => Scenario::from_file(path, &args.set)?,
+        None => Scenario::from_toml_str(
+            evsim::scenario::PAPER_ORIGIN,
+            evsim::scenario::PAPER_TOML,
+            None,
+            &args.set,
+        )?,
+    };
+    let mut options = scenario.options;
+    if args.summary_only {
+        options.save_interval = 0;
+    }
+    let started = Instant::now();
+    let run = evsim::run_paper(&scenario.model, options, &scenario.origin)?;
+    let elapsed = started.elapsed();
+    let save = SaveOptions {
+        timeseries: true,
+        plots: !args.no_plots,
+    };
+    let written = evsim::output::save_paper_run(&run, &args.out, save)?;
+    if !args.quiet {
+        let mut out = std::io::stdout().lock();
+        report::paper_table(
+            &mut out,
+            &scenario,
+            &run.summary,
+            elapsed,
+            &args.out,
+            &written,
+        )?;
+        out.flush()?;
+    }
+    Ok(())
+}
+
+fn run_vehicle(args: RunArgs) -> anyhow::Result<()> {
+    let path = args.vehicle.as_ref().expect("checked by the caller");
+    let vehicle = Vehicle::from_file(path, &args.set)?;
+    let cycle = resolve_cycle(&args.cycle)?;
+    let prepared = PreparedCycle::new(&cycle);
+    let options = VehicleRunOptions {
+        save_interval: if args.summary_only { 0 } else { 1 },
+    };
+    let started = Instant::now();
+    let run = evsim::run_backward(&vehicle, &prepared, options)?;
+    let elapsed = started.elapsed();
+    let save = SaveOptions {
+        timeseries: true,
+        plots: !args.no_plots,
+    };
+    let written = evsim::output::save_vehicle_run(&run, &vehicle, &args.out, save)?;
+    if !args.quiet {
+        let mut out = std::io::stdout().lock();
+        report::vehicle_table(&mut out, &run.summary, elapsed, &args.out, &written)?;
+        out.flush()?;
+    }
+    Ok(())
+}
+
+pub fn cycles(args: CyclesArgs) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    match args.command {
+        None => {
+            let cycles: Vec<_> = builtin_names()
+                .iter()
+                .map(|n| resolve_cycle(n).map(|c| (n.to_string(), c.stats())))
+                .collect::<Result<_, _>>()?;
+            report::cycles_table(&mut out, &cycles)?;
+        }
+        Some(CyclesCommand::Show { name, out: dir }) => {
+            let cycle = resolve_cycle(&name)?;
+            let written = evsim::output::save_cycle(&cycle, &dir)?;
+            report::cycles_table(&mut out, &[(cycle.name().to_string(), cycle.stats())])?;
+            let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+            writeln!(out, "wrote {}", names.join(", "))?;
+        }
+    }
+    out.flush()?;
+    Ok(())
+}
+
+pub fn label(args: LabelArgs) -> anyhow::Result<()> {
+    let vehicle = Vehicle::from_file(&args.vehicle, &args.set)?;
+    let label = evsim::label::label(&vehicle)?;
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir).map_err(|source| evsim::Error::Write {
+            path: dir.clone(),
+            source,
+        })?;
+        let path = dir.join("label.json");
+        std::fs::write(&path, serde_json::to_string_pretty(&label)? + "\n").map_err(|source| {
+            evsim::Error::Write {
+                path: path.clone(),
+                source,
+            }
+        })?;
+    }
+    let mut out = std::io::stdout().lock();
+    report::label_table(&mut out, &label)?;
+    out.flush()?;
+    Ok(())
+}

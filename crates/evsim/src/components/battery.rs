@@ -1,0 +1,322 @@
+//! An equivalent-circuit battery pack: open-circuit voltage over state of charge, a series
+//! resistance R0 (constant or over SOC), and 0, 1 or 2 parallel RC pairs (Thevenin branches).
+//!
+//! Over a step of length h the current is held constant, so each RC voltage follows its exact
+//! exponential, `v(h) = I·R + (v₀ − I·R)·e^{−h/τ}`, and its mean over the step is
+//! `I·R·(1 − φ) + v₀·φ` with `φ = (τ/h)·(1 − e^{−h/τ})`. The mean terminal voltage is then affine
+//! in the current, `V = E − I·R_eff` with `E = OCV − Σ v₀·φ` and `R_eff = R0 + Σ R·(1 − φ)`, and the
+//! current for a power P is the stable root of `R_eff·I² − E·I + P = 0`. Energies per step follow
+//! from the same expressions, so the battery's own ledger (chemical = terminal + R0 loss + RC
+//! loss + RC stored) closes exactly.
+//!
+//! Currents are positive when discharging; powers positive out of the terminals.
+
+use crate::table::Table1;
+
+/// One RC pair.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RcPair {
+    /// Resistance, Ω.
+    pub resistance_ohm: f64,
+    /// Capacitance, F.
+    pub capacitance_f: f64,
+}
+
+/// A validated pack (pack-level values; cell values are scaled when the file is read).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pack {
+    /// Charge capacity, C.
+    pub capacity_c: f64,
+    /// Open-circuit voltage over SOC, V.
+    pub ocv: Table1,
+    /// Series resistance over SOC, Ω.
+    pub r0: Table1,
+    /// RC pairs (at most 2).
+    pub rc: Vec<RcPair>,
+    /// Usable window: no traction draw below `soc_min`, no charge above `soc_max`.
+    pub soc_min: f64,
+    /// Upper end of the usable window.
+    pub soc_max: f64,
+    /// Largest discharge current, A.
+    pub max_discharge_current_a: f64,
+    /// Largest charge current (a positive number), A.
+    pub max_charge_current_a: f64,
+    /// Largest discharge power at the terminals, W.
+    pub max_discharge_power_w: f64,
+    /// Largest charge power at the terminals (a positive number), W.
+    pub max_charge_power_w: f64,
+    /// Lowest terminal voltage, V (0 when not limited).
+    pub min_voltage_v: f64,
+    /// Highest terminal voltage, V (infinite when not limited).
+    pub max_voltage_v: f64,
+}
+
+/// What changes over time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PackState {
+    /// State of charge, 0 to 1.
+    pub soc: f64,
+    /// Voltage across each RC pair, V.
+    pub v_rc: [f64; 2],
+}
+
+/// Constants of one step length, computed once per distinct step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepConstants {
+    h: f64,
+    decay: [f64; 2],
+    phi: [f64; 2],
+}
+
+/// The circuit over one step: `V = e − i·r`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Circuit {
+    /// Open-circuit voltage at the step's start, V.
+    pub ocv_v: f64,
+    /// Effective source voltage, V.
+    pub e: f64,
+    /// Effective resistance, Ω.
+    pub r: f64,
+    r0: f64,
+}
+
+/// The result of a step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PackFlows {
+    /// Current, A (positive discharging).
+    pub current_a: f64,
+    /// Mean terminal voltage, V.
+    pub terminal_v: f64,
+    /// Terminal power, W.
+    pub power_w: f64,
+    /// Chemical energy released (OCV·I·h), J.
+    pub chemical_j: f64,
+    /// Loss in R0, J.
+    pub r0_loss_j: f64,
+    /// Loss in the RC resistors, J.
+    pub rc_loss_j: f64,
+    /// Change of the energy stored in the RC capacitors, J.
+    pub rc_stored_j: f64,
+}
+
+impl StepConstants {
+    /// The step length these constants are for, s.
+    pub fn h(&self) -> f64 {
+        self.h
+    }
+}
+
+impl Pack {
+    /// The state at a given SOC with relaxed RC pairs.
+    pub fn initial_state(&self, soc: f64) -> PackState {
+        PackState {
+            soc,
+            v_rc: [0.0; 2],
+        }
+    }
+
+    /// Step constants for a step of length `h`.
+    pub fn constants(&self, h: f64) -> StepConstants {
+        let mut c = StepConstants {
+            h,
+            decay: [0.0; 2],
+            phi: [0.0; 2],
+        };
+        for (k, p) in self.rc.iter().enumerate() {
+            let tau = p.resistance_ohm * p.capacitance_f;
+            let x = h / tau;
+            let decay = (-x).exp();
+            c.decay[k] = decay;
+            // φ = (1 − e^{−x})/x, with its series for small x.
+            c.phi[k] = if x < 1e-6 {
+                1.0 - 0.5 * x
+            } else {
+                -(-x).exp_m1() / x
+            };
+        }
+        c
+    }
+
+    /// The circuit seen over the next step from `state`.
+    #[inline]
+    pub fn circuit(&self, state: &PackState, k: &StepConstants) -> Circuit {
+        let ocv = self.ocv.eval(state.soc);
+        let r0 = self.r0.eval(state.soc);
+        let (mut e, mut r) = (ocv, r0);
+        for (j, p) in self.rc.iter().enumerate() {
+            e -= state.v_rc[j] * k.phi[j];
+            r += p.resistance_ohm * (1.0 - k.phi[j]);
+        }
+        Circuit {
+            ocv_v: ocv,
+            e,
+            r,
+            r0,
+        }
+    }
+
+    /// Largest terminal power the pack can deliver over the step (W, ≥ 0) and largest it can
+    /// take (W, ≤ 0), within its current, power, voltage and SOC limits.
+    #[inline]
+    pub fn available(&self, state: &PackState, c: &Circuit) -> (f64, f64) {
+        let discharge = if state.soc <= self.soc_min || c.e <= self.min_voltage_v {
+            0.0
+        } else {
+            let i = self
+                .max_discharge_current_a
+                .min((c.e - self.min_voltage_v) / c.r)
+                .min(0.5 * c.e / c.r);
+            ((c.e - i * c.r) * i)
+                .min(self.max_discharge_power_w)
+                .max(0.0)
+        };
+        let charge = if state.soc >= self.soc_max || c.e >= self.max_voltage_v {
+            0.0
+        } else {
+            let mut i = -self.max_charge_current_a;
+            if self.max_voltage_v.is_finite() {
+                i = i.max((c.e - self.max_voltage_v) / c.r);
+            }
+            ((c.e - i * c.r) * i).max(-self.max_charge_power_w).min(0.0)
+        };
+        (discharge, charge)
+    }
+
+    /// Current for a terminal power `p` (W), the stable root; `None` beyond the circuit's maximum.
+    #[inline]
+    pub fn current_for_power(c: &Circuit, p: f64) -> Option<f64> {
+        let d = c.e * c.e - 4.0 * c.r * p;
+        if d < 0.0 || c.e <= 0.0 {
+            return None;
+        }
+        Some(2.0 * p / (c.e + d.sqrt()))
+    }
+
+    /// Draws terminal power `p` for one step and updates the state. `p` must lie within
+    /// [`Pack::available`] plus any load the caller chooses to serve regardless (auxiliaries);
+    /// beyond the circuit's maximum the current is held at the maximum-power point.
+    pub fn step(&self, state: &mut PackState, k: &StepConstants, c: &Circuit, p: f64) -> PackFlows {
+        let i = Self::current_for_power(c, p).unwrap_or(0.5 * c.e / c.r);
+        let h = k.h;
+        let mut rc_total = 0.0;
+        let mut stored = 0.0;
+        for (j, pair) in self.rc.iter().enumerate() {
+            let v0 = state.v_rc[j];
+            let ir = i * pair.resistance_ohm;
+            let mean = ir * (1.0 - k.phi[j]) + v0 * k.phi[j];
+            let v1 = ir + (v0 - ir) * k.decay[j];
+            rc_total += i * mean * h;
+            stored += 0.5 * pair.capacitance_f * (v1 * v1 - v0 * v0);
+            state.v_rc[j] = v1;
+        }
+        let terminal_v = c.e - i * c.r;
+        state.soc -= i * h / self.capacity_c;
+        PackFlows {
+            current_a: i,
+            terminal_v,
+            power_w: terminal_v * i,
+            chemical_j: c.ocv_v * i * h,
+            r0_loss_j: i * i * c.r0 * h,
+            rc_loss_j: rc_total - stored,
+            rc_stored_j: stored,
+        }
+    }
+
+    /// Usable energy between `soc_min` and `soc_max` at open circuit, J.
+    pub fn usable_energy_j(&self) -> f64 {
+        self.capacity_c * self.ocv.mean(self.soc_min, self.soc_max) * (self.soc_max - self.soc_min)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pack(rc: Vec<RcPair>) -> Pack {
+        Pack {
+            capacity_c: 100.0 * 3600.0,
+            ocv: Table1::new("t", "s", "v", vec![0.0, 1.0], vec![300.0, 400.0]).unwrap(),
+            r0: Table1::constant(0.1),
+            rc,
+            soc_min: 0.05,
+            soc_max: 0.95,
+            max_discharge_current_a: 500.0,
+            max_charge_current_a: 200.0,
+            max_discharge_power_w: f64::INFINITY,
+            max_charge_power_w: f64::INFINITY,
+            min_voltage_v: 0.0,
+            max_voltage_v: f64::INFINITY,
+        }
+    }
+
+    #[test]
+    fn resistive_pack_by_hand() {
+        // SOC 0.5: OCV 350 V, R 0.1 Ω. P = 35 kW: 0.1·I² − 350·I + 35000 = 0 → I = 101.6 A.
+        let p = pack(vec![]);
+        let mut s = p.initial_state(0.5);
+        let k = p.constants(1.0);
+        let c = p.circuit(&s, &k);
+        let f = p.step(&mut s, &k, &c, 35_000.0);
+        let i = (350.0 - (350.0f64.powi(2) - 4.0 * 0.1 * 35_000.0).sqrt()) / 0.2;
+        assert!((f.current_a - i).abs() < 1e-9);
+        assert!((f.power_w - 35_000.0).abs() < 1e-6);
+        assert!((f.chemical_j - (f.power_w + f.r0_loss_j)).abs() < 1e-6);
+        // SOC falls by I·h/Q.
+        assert!((s.soc - (0.5 - i / 360_000.0)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn rc_pair_follows_its_exponential_and_the_ledger_closes() {
+        // Constant 100 A into one RC pair (R = 0.05 Ω, C = 1000 F, τ = 50 s) for 50 steps of 1 s:
+        // v(50 s) = I·R·(1 − e^{−1}) = 5·0.63212 = 3.1606 V.
+        let p = pack(vec![RcPair {
+            resistance_ohm: 0.05,
+            capacitance_f: 1000.0,
+        }]);
+        let mut s = p.initial_state(0.9);
+        let k = p.constants(1.0);
+        let (mut chem, mut out, mut loss) = (0.0, 0.0, 0.0);
+        for _ in 0..50 {
+            // Choose the power that gives 100 A on this step: P = (E − 100·R)·100.
+            let c = p.circuit(&s, &k);
+            let f = p.step(&mut s, &k, &c, (c.e - 100.0 * c.r) * 100.0);
+            assert!((f.current_a - 100.0).abs() < 1e-9);
+            chem += f.chemical_j;
+            out += f.power_w;
+            loss += f.r0_loss_j + f.rc_loss_j + f.rc_stored_j;
+        }
+        assert!((s.v_rc[0] - 5.0 * (1.0 - (-1.0f64).exp())).abs() < 1e-9);
+        assert!((chem - out - loss).abs() < 1e-6 * chem);
+        // Stored energy ½CV² at the end.
+        let stored = 0.5 * 1000.0 * s.v_rc[0].powi(2);
+        assert!(stored > 0.0);
+    }
+
+    #[test]
+    fn limits_by_hand() {
+        let p = pack(vec![]);
+        let s = p.initial_state(0.5);
+        let c = p.circuit(&s, &p.constants(1.0));
+        let (dis, chg) = p.available(&s, &c);
+        // Current limit 500 A: (350 − 50)·500 = 150 kW; charge 200 A: (350 + 20)·(−200) = −74 kW.
+        assert!(
+            (dis - 150_000.0).abs() < 1e-6 && (chg + 74_000.0).abs() < 1e-6,
+            "{dis} {chg}"
+        );
+        // Outside the window nothing is allowed in that direction.
+        let low = p.initial_state(0.05);
+        assert_eq!(
+            p.available(&low, &p.circuit(&low, &p.constants(1.0))).0,
+            0.0
+        );
+        let high = p.initial_state(0.95);
+        assert_eq!(
+            p.available(&high, &p.circuit(&high, &p.constants(1.0))).1,
+            0.0
+        );
+        // Beyond the circuit's maximum (E²/4R = 306 kW at SOC 0.5) there is no current.
+        assert!(Pack::current_for_power(&c, 400_000.0).is_none());
+        // Usable energy: 100 Ah · mean OCV over [0.05, 0.95] (350 V) · 0.9 = 31.5 kWh.
+        assert!((p.usable_energy_j() / 3.6e6 - 31.5).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,180 @@
+//! A map-based traction motor: a torque envelope `min(T_peak, P_peak/ω)` for motoring and for
+//! regeneration, a maximum speed, and an efficiency map over speed × |torque| (bilinear).
+//!
+//! The generic map (used when a file gives none) comes from a permanent-magnet loss model scaled
+//! to the motor's ratings, evaluated on a grid:
+//!
+//! `P_loss = P_peak · (c₀ + c_cu·(T/T_peak)² + c_fe·(ω/ω_max)^1.5 + c_w·(ω/ω_max)³)`
+//!
+//! with c₀ = 0.002 (fixed losses while the motor carries torque), c_cu = 0.03 (copper, ∝ torque²
+//! ∝ current²), c_fe = 0.016 (iron: hysteresis ∝ frequency and eddy currents ∝ frequency² at the
+//! constant flux of a PM machine, taken together as frequency^1.5) and c_w = 0.01 (windage and
+//! bearing friction, ∝ speed³). Efficiency is `P_mech / (P_mech + P_loss)` for motoring, and regeneration uses the
+//! same map (`P_elec = P_mech·η`). For a motor whose corner speed is a third of its top speed this
+//! gives 96.5 % at the corner (peak torque), up to 97.6 % along the power limit, about 94 % at a
+//! tenth of peak torque at mid speed, and a fall towards zero torque, the shape of published maps
+//! of PM traction motors.
+
+use crate::table::Table2;
+
+/// Loss-model coefficients of the generic map (fractions of peak power).
+pub const GENERIC_LOSS: [f64; 4] = [0.002, 0.03, 0.016, 0.01];
+
+/// A validated map motor.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapMotor {
+    /// Peak motoring power, W.
+    pub peak_power_w: f64,
+    /// Peak motoring torque, N·m.
+    pub peak_torque_nm: f64,
+    /// Peak regenerating power (positive), W.
+    pub regen_power_w: f64,
+    /// Peak regenerating torque (positive), N·m.
+    pub regen_torque_nm: f64,
+    /// Top speed, rad/s.
+    pub max_speed_rad_s: f64,
+    /// Efficiency over (speed rad/s, |torque| N·m).
+    pub efficiency: Table2,
+}
+
+impl MapMotor {
+    /// Largest motoring torque at `speed`, N·m.
+    #[inline]
+    pub fn max_torque(&self, speed: f64) -> f64 {
+        if speed > self.max_speed_rad_s {
+            return 0.0;
+        }
+        self.peak_torque_nm
+            .min(self.peak_power_w / speed.abs().max(1e-9))
+    }
+
+    /// Largest regenerating torque magnitude at `speed`, N·m.
+    #[inline]
+    pub fn max_regen_torque(&self, speed: f64) -> f64 {
+        if speed > self.max_speed_rad_s {
+            return 0.0;
+        }
+        self.regen_torque_nm
+            .min(self.regen_power_w / speed.abs().max(1e-9))
+    }
+
+    /// Efficiency at `(speed, torque)`.
+    #[inline]
+    pub fn efficiency(&self, speed: f64, torque: f64) -> f64 {
+        self.efficiency.eval(speed.abs(), torque.abs())
+    }
+
+    /// Electrical power for shaft power `torque·speed`: more than the shaft power when motoring,
+    /// less when regenerating. Returns `(electrical W, efficiency)`.
+    #[inline]
+    pub fn electrical_power(&self, speed: f64, torque: f64) -> (f64, f64) {
+        let mech = torque * speed;
+        let eta = self.efficiency(speed, torque);
+        (if mech >= 0.0 { mech / eta } else { mech * eta }, eta)
+    }
+}
+
+/// Efficiency of the generic PM loss model at `(speed, torque)` for the given ratings.
+pub fn generic_efficiency(
+    peak_power_w: f64,
+    peak_torque_nm: f64,
+    max_speed: f64,
+    speed: f64,
+    torque: f64,
+) -> f64 {
+    let [c0, cu, fe, w] = GENERIC_LOSS;
+    let (tr, sr) = (torque.abs() / peak_torque_nm, speed.abs() / max_speed);
+    let loss = peak_power_w * (c0 + cu * tr * tr + fe * sr * sr.sqrt() + w * sr * sr * sr);
+    let mech = torque.abs() * speed.abs();
+    if mech <= 0.0 {
+        return 0.5;
+    }
+    mech / (mech + loss)
+}
+
+/// The generic map on a grid: 25 speeds × 21 torques, each from 0 to the rating. The row and
+/// column at zero (where efficiency is undefined) copy their neighbours so that interpolation
+/// near zero stays sensible.
+pub fn generic_map(peak_power_w: f64, peak_torque_nm: f64, max_speed: f64) -> Table2 {
+    let speeds: Vec<f64> = (0..25).map(|i| max_speed * i as f64 / 24.0).collect();
+    let torques: Vec<f64> = (0..21).map(|j| peak_torque_nm * j as f64 / 20.0).collect();
+    let eta = |s: f64, t: f64| generic_efficiency(peak_power_w, peak_torque_nm, max_speed, s, t);
+    let rows: Vec<Vec<f64>> = speeds
+        .iter()
+        .map(|&s| {
+            let s = s.max(speeds[1]);
+            torques.iter().map(|&t| eta(s, t.max(torques[1]))).collect()
+        })
+        .collect();
+    Table2::new(
+        "<generic map>",
+        ["speed", "torque", "efficiency"],
+        speeds,
+        torques,
+        &rows,
+    )
+    .expect("the generic grid is increasing and finite")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn motor() -> MapMotor {
+        let (p, t, w) = (150_000.0, 300.0, 1500.0);
+        MapMotor {
+            peak_power_w: p,
+            peak_torque_nm: t,
+            regen_power_w: 100_000.0,
+            regen_torque_nm: 250.0,
+            max_speed_rad_s: w,
+            efficiency: generic_map(p, t, w),
+        }
+    }
+
+    #[test]
+    fn envelope_by_hand() {
+        let m = motor();
+        assert_eq!(m.max_torque(100.0), 300.0);
+        assert_eq!(m.max_torque(1000.0), 150.0); // 150 kW / 1000 rad/s
+        assert_eq!(m.max_regen_torque(1000.0), 100.0);
+        assert_eq!(m.max_regen_torque(10.0), 250.0);
+        assert_eq!(m.max_torque(1600.0), 0.0);
+        assert_eq!(m.max_torque(0.0), 300.0);
+    }
+
+    #[test]
+    fn generic_efficiency_by_hand() {
+        // Corner: T = 300, ω = 500 (= 150 kW), speed ratio 1/3.
+        // loss/P = 0.002 + 0.03 + 0.016·(1/3)^1.5 + 0.01/27 = 0.0354496 → η = 1/1.0354496.
+        let eta = generic_efficiency(150_000.0, 300.0, 1500.0, 500.0, 300.0);
+        assert!((eta - 1.0 / 1.035_449_6).abs() < 1e-7, "{eta}");
+        // The grid reproduces it at a grid point (ω = 500 is 8/24 of 1500, T = 300 is the last).
+        let m = motor();
+        assert!((m.efficiency(500.0, 300.0) - eta).abs() < 1e-12);
+        // Regeneration returns less than the shaft power, motoring asks more.
+        let (pe, e) = m.electrical_power(500.0, -100.0);
+        assert!((pe + 50_000.0 * e).abs() < 1e-9 && pe > -50_000.0);
+        let (pm, e) = m.electrical_power(500.0, 100.0);
+        assert!((pm - 50_000.0 / e).abs() < 1e-9);
+    }
+
+    #[test]
+    fn generic_map_is_plausible_everywhere() {
+        let m = motor();
+        let (lo, _) = m.efficiency.range();
+        assert!(lo > 0.3, "{lo}");
+        // Within the envelope the best point stays below 98 %.
+        let mut best: f64 = 0.0;
+        for i in 1..=60 {
+            let w = 1500.0 * i as f64 / 60.0;
+            for j in 1..=60 {
+                let t = m.max_torque(w) * j as f64 / 60.0;
+                best = best.max(m.efficiency(w, t));
+            }
+        }
+        assert!(best > 0.96 && best < 0.98, "{best}");
+        // Light torque at high speed is worse than mid-map.
+        assert!(m.efficiency(1200.0, 15.0) < m.efficiency(600.0, 150.0));
+    }
+}

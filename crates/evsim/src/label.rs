@@ -1,0 +1,116 @@
+//! EPA-style label figures from the city (UDDS) and highway (HWFET) cycles.
+//!
+//! - Unadjusted consumption per cycle: battery energy per mile, and wall (AC) energy per mile
+//!   (battery energy ÷ charger efficiency); MPGe = 33,705 Wh/gal ÷ wall Wh/mi.
+//! - Adjusted (label) MPGe: 0.7 × unadjusted, the EPA's option for BEVs in place of the
+//!   five-cycle test.
+//! - Combined: 55 % city, 45 % highway, harmonically (on fuel economy: `1/(0.55/c + 0.45/h)`).
+//! - Range: usable battery energy ÷ adjusted battery energy per mile, per cycle, and combined
+//!   55/45 arithmetically (the EPA combines ranges by distance share). EPA's own range test
+//!   drives the multi-cycle procedure to depletion; this uses the single-cycle consumption.
+
+use serde::Serialize;
+
+use crate::cycle::builtin;
+use crate::error::{Error, Result};
+use crate::sim::backward::{MI_KM, WH_PER_GALLON};
+use crate::sim::{run_backward, PreparedCycle, VehicleRunOptions};
+use crate::vehicle::Vehicle;
+
+/// The EPA's factor from unadjusted to label values for BEVs.
+pub const ADJUSTMENT: f64 = 0.7;
+/// Share of city driving in the combined figures.
+pub const CITY_SHARE: f64 = 0.55;
+
+/// Figures for one cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CycleFigures {
+    /// Battery energy per mile, unadjusted, Wh/mi.
+    pub battery_wh_per_mi: f64,
+    /// Wall energy per mile, unadjusted, Wh/mi.
+    pub wall_wh_per_mi: f64,
+    /// Unadjusted MPGe.
+    pub mpge_unadjusted: f64,
+    /// Adjusted (label) MPGe.
+    pub mpge_adjusted: f64,
+    /// Label range on this cycle's consumption, mi.
+    pub range_mi: f64,
+}
+
+/// The label.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Label {
+    /// Vehicle name.
+    pub vehicle: String,
+    /// City (UDDS).
+    pub city: CycleFigures,
+    /// Highway (HWFET).
+    pub highway: CycleFigures,
+    /// Combined unadjusted MPGe.
+    pub combined_mpge_unadjusted: f64,
+    /// Combined adjusted (label) MPGe.
+    pub combined_mpge_adjusted: f64,
+    /// Combined adjusted wall consumption, kWh per 100 mi (the label's figure).
+    pub combined_kwh_per_100mi: f64,
+    /// Combined label range, mi.
+    pub range_mi: f64,
+    /// Combined label range, km.
+    pub range_km: f64,
+    /// Usable battery energy, kWh.
+    pub usable_energy_kwh: f64,
+}
+
+fn figures(vehicle: &Vehicle, cycle: &str) -> Result<CycleFigures> {
+    let c = builtin(cycle)
+        .ok_or_else(|| Error::invalid("<label>", "cycle", format!("{cycle} is not built in")))?;
+    let run = run_backward(
+        vehicle,
+        &PreparedCycle::new(&c),
+        VehicleRunOptions { save_interval: 0 },
+    )?;
+    let s = run.summary;
+    let usable_wh = s.usable_energy_kwh * 1e3;
+    let adjusted_battery = s.consumption_wh_per_mi / ADJUSTMENT;
+    Ok(CycleFigures {
+        battery_wh_per_mi: s.consumption_wh_per_mi,
+        wall_wh_per_mi: s.consumption_wh_per_mi_wall,
+        mpge_unadjusted: s.mpge_unadjusted,
+        mpge_adjusted: ADJUSTMENT * s.mpge_unadjusted,
+        range_mi: if adjusted_battery > 0.0 {
+            usable_wh / adjusted_battery
+        } else {
+            0.0
+        },
+    })
+}
+
+/// Runs the city and highway cycles and derives the label.
+pub fn label(vehicle: &Vehicle) -> Result<Label> {
+    let city = figures(vehicle, "udds")?;
+    let highway = figures(vehicle, "hwfet")?;
+    let harmonic = |c: f64, h: f64| {
+        if c > 0.0 && h > 0.0 {
+            1.0 / (CITY_SHARE / c + (1.0 - CITY_SHARE) / h)
+        } else {
+            0.0
+        }
+    };
+    let combined_mpge_unadjusted = harmonic(city.mpge_unadjusted, highway.mpge_unadjusted);
+    let combined_mpge_adjusted = harmonic(city.mpge_adjusted, highway.mpge_adjusted);
+    let range_mi = CITY_SHARE * city.range_mi + (1.0 - CITY_SHARE) * highway.range_mi;
+    Ok(Label {
+        vehicle: vehicle.name.clone(),
+        city,
+        highway,
+        combined_mpge_unadjusted,
+        combined_mpge_adjusted,
+        combined_kwh_per_100mi: if combined_mpge_adjusted > 0.0 {
+            WH_PER_GALLON / combined_mpge_adjusted / 10.0
+        } else {
+            0.0
+        },
+        range_mi,
+        range_km: range_mi * MI_KM,
+        usable_energy_kwh: vehicle.battery.usable_energy_j() / 3.6e6,
+    })
+}

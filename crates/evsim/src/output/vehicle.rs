@@ -1,0 +1,156 @@
+//! What a vehicle run produces: per-step signals (structure of arrays) and a summary.
+
+use serde::Serialize;
+
+use crate::ledger::VehicleLedger;
+
+macro_rules! signals {
+    ($(#[$doc:meta] $field:ident: $column:literal,)*) => {
+        /// One recorded instant of a vehicle run.
+        #[derive(Debug, Clone, Copy, PartialEq, Default)]
+        pub struct VehicleSample {
+            $(#[$doc] pub $field: f64,)*
+        }
+
+        /// Recorded signals of a vehicle run, one entry per recorded step.
+        #[derive(Debug, Clone, PartialEq, Default)]
+        pub struct VehicleHistory {
+            $(#[$doc] pub $field: Vec<f64>,)*
+        }
+
+        impl VehicleHistory {
+            /// An empty history with room for `n` samples.
+            pub fn with_capacity(n: usize) -> Self {
+                Self { $($field: Vec::with_capacity(n),)* }
+            }
+
+            /// Appends one instant.
+            #[inline]
+            pub fn push(&mut self, s: &VehicleSample) {
+                $(self.$field.push(s.$field);)*
+            }
+
+            /// The columns with their CSV header names (unit in each name), in file order.
+            pub fn columns(&self) -> Vec<(&'static str, &[f64])> {
+                vec![$(($column, &self.$field[..]),)*]
+            }
+        }
+    };
+}
+
+signals! {
+    /// Time at the end of the step, s.
+    time_s: "time_s",
+    /// Speed the cycle asks for, km/h.
+    target_speed_kmh: "target_speed_kmh",
+    /// Speed achieved, km/h.
+    speed_kmh: "speed_kmh",
+    /// Shortfall, target minus achieved, km/h.
+    trace_shortfall_kmh: "trace_shortfall_kmh",
+    /// Grade, percent.
+    grade_pct: "grade_pct",
+    /// Tractive force at the wheels (mean over the step), N.
+    tractive_force_n: "tractive_force_n",
+    /// Tractive power at the wheels, W.
+    wheel_power_w: "wheel_power_w",
+    /// Motor speed, rpm.
+    motor_speed_rpm: "motor_speed_rpm",
+    /// Motor torque, N·m.
+    motor_torque_nm: "motor_torque_nm",
+    /// Motor efficiency (map motor) or shaft/electrical power ratio (DC), 0 when idle.
+    motor_efficiency: "motor_efficiency",
+    /// Operating quadrant (paper's Figure 2).
+    quadrant: "quadrant",
+    /// Motor electrical power, W.
+    motor_power_w: "motor_power_w",
+    /// Inverter DC-side power, W.
+    inverter_power_w: "inverter_power_w",
+    /// Battery terminal power (auxiliaries included), W.
+    battery_power_w: "battery_power_w",
+    /// Battery current, A.
+    battery_current_a: "battery_current_a",
+    /// Battery terminal voltage (mean over the step), V.
+    battery_voltage_v: "battery_voltage_v",
+    /// State of charge at the end of the step.
+    soc: "soc",
+    /// Friction-brake power (dissipated, ≥ 0), W.
+    friction_brake_power_w: "friction_brake_power_w",
+}
+
+impl VehicleHistory {
+    /// Number of recorded samples.
+    pub fn len(&self) -> usize {
+        self.time_s.len()
+    }
+
+    /// True when nothing was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.time_s.is_empty()
+    }
+}
+
+/// How often each limit bound during a run (counts of steps).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct LimitCounts {
+    /// Traction limited by the motor's torque or power envelope or its top speed.
+    pub motor: usize,
+    /// Traction limited by the battery (power, current, voltage or SOC window).
+    pub battery: usize,
+    /// Regeneration limited by the motor's regeneration envelope.
+    pub regen_motor: usize,
+    /// Regeneration limited by the battery's charge limits.
+    pub regen_battery: usize,
+}
+
+/// Figures of a whole vehicle run (written as `summary.json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VehicleSummary {
+    /// Vehicle name.
+    pub vehicle: String,
+    /// Cycle name.
+    pub cycle: String,
+    /// Simulated span, s.
+    pub duration_s: f64,
+    /// Distance driven, km.
+    pub distance_km: f64,
+    /// Distance the cycle asks for, km.
+    pub target_distance_km: f64,
+    /// Battery energy used (net chemical energy) per km driven, Wh/km.
+    pub consumption_wh_per_km: f64,
+    /// The same per mile, Wh/mi.
+    pub consumption_wh_per_mi: f64,
+    /// Wall (AC) energy per mile: battery energy ÷ charger efficiency, Wh/mi.
+    pub consumption_wh_per_mi_wall: f64,
+    /// Unadjusted miles per gallon equivalent, 33,705 Wh/gal ÷ wall Wh/mi.
+    pub mpge_unadjusted: f64,
+    /// Positive tractive energy at the wheels, Wh.
+    pub wheel_energy_positive_wh: f64,
+    /// Negative tractive energy at the wheels (braking demand), Wh.
+    pub wheel_energy_negative_wh: f64,
+    /// Energy out of the battery terminals, Wh.
+    pub battery_terminal_out_wh: f64,
+    /// Energy into the battery terminals while regenerating, Wh (negative).
+    pub regen_energy_wh: f64,
+    /// Energy dissipated by the friction brakes, Wh.
+    pub friction_brake_energy_wh: f64,
+    /// SOC at the start.
+    pub soc_initial: f64,
+    /// SOC at the end.
+    pub soc_final: f64,
+    /// Usable battery energy (open circuit, SOC window), kWh.
+    pub usable_energy_kwh: f64,
+    /// Range at this cycle's consumption: usable energy ÷ Wh/km, km.
+    pub range_km: f64,
+    /// Largest shortfall against the trace, km/h.
+    pub trace_miss_max_kmh: f64,
+    /// Time more than 0.1 km/h behind the trace, s.
+    pub trace_miss_seconds: f64,
+    /// Steps on which each limit bound.
+    pub limited_steps: LimitCounts,
+    /// Highest and lowest battery current, A.
+    pub battery_current_range_a: [f64; 2],
+    /// Highest and lowest battery terminal voltage, V.
+    pub battery_voltage_range_v: [f64; 2],
+    /// Energy by mechanism.
+    pub ledger: VehicleLedger,
+}

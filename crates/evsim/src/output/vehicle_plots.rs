@@ -1,0 +1,81 @@
+//! Figures of a vehicle run.
+
+use super::plot::{Figure, Panel, Series};
+use super::{VehicleHistory, VehicleSummary};
+use crate::vehicle::Vehicle;
+
+fn series<'a>(label: &str, values: &'a [f64], scale: f64) -> Series<'a> {
+    Series {
+        label: label.to_string(),
+        values,
+        scale,
+    }
+}
+
+fn panel<'a>(y_label: &str, series: Vec<Series<'a>>) -> Panel<'a> {
+    Panel {
+        y_label: y_label.to_string(),
+        series,
+        x_window: None,
+    }
+}
+
+/// Speed trace, power flow, battery state.
+pub fn vehicle_figures<'a>(
+    h: &'a VehicleHistory,
+    s: &VehicleSummary,
+    _v: &Vehicle,
+) -> Vec<Figure<'a>> {
+    let x: &[f64] = &h.time_s;
+    let title = |what: &str| format!("{what}: {} on {}", s.vehicle, s.cycle);
+    let fig = |name: &str, title: String, panels| Figure {
+        name: name.into(),
+        title,
+        x_label: "time (s)".into(),
+        x,
+        panels,
+    };
+    vec![
+        fig(
+            "speed",
+            title("Speed"),
+            vec![
+                panel(
+                    "speed (km/h)",
+                    vec![
+                        series("target", &h.target_speed_kmh, 1.0),
+                        series("achieved", &h.speed_kmh, 1.0),
+                    ],
+                ),
+                panel(
+                    "shortfall (km/h)",
+                    vec![series("", &h.trace_shortfall_kmh, 1.0)],
+                ),
+            ],
+        ),
+        fig(
+            "power",
+            title("Power flow"),
+            vec![panel(
+                "power (kW)",
+                vec![
+                    series("wheels", &h.wheel_power_w, 1e-3),
+                    series("battery", &h.battery_power_w, 1e-3),
+                    series("friction brakes", &h.friction_brake_power_w, -1e-3),
+                ],
+            )],
+        ),
+        fig(
+            "battery",
+            title("Battery"),
+            vec![
+                panel("SOC (%)", vec![series("", &h.soc, 100.0)]),
+                panel("current (A)", vec![series("", &h.battery_current_a, 1.0)]),
+                panel(
+                    "terminal voltage (V)",
+                    vec![series("", &h.battery_voltage_v, 1.0)],
+                ),
+            ],
+        ),
+    ]
+}

@@ -1,0 +1,73 @@
+//! Cycle-derived quantities, computed once per cycle and shared by every run on it.
+
+use crate::cycle::SpeedCycle;
+
+/// One step of a prepared cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CycleStep {
+    /// Time at the end of the step, s.
+    pub t: f64,
+    /// Step length, s.
+    pub h: f64,
+    /// Target speed at the end of the step, m/s.
+    pub v: f64,
+    /// Speed the trace starts the step at, m/s.
+    pub v_start: f64,
+    /// Mean grade over the step (rise over run).
+    pub grade: f64,
+    /// sin θ of that grade.
+    pub sin: f64,
+    /// cos θ of that grade.
+    pub cos: f64,
+}
+
+/// A cycle as steps, with its target distance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PreparedCycle {
+    /// Cycle name.
+    pub name: String,
+    /// Time of the first sample, s.
+    pub t0: f64,
+    /// Speed at the first sample, m/s.
+    pub v0: f64,
+    /// The steps.
+    pub steps: Vec<CycleStep>,
+    /// Distance of the trace (trapezoid rule), m.
+    pub distance_m: f64,
+}
+
+impl PreparedCycle {
+    /// Prepares a cycle.
+    pub fn new(cycle: &SpeedCycle) -> Self {
+        let (t, v, g) = (cycle.time_s(), cycle.speed_mps(), cycle.grade());
+        let mut steps = Vec::with_capacity(t.len().saturating_sub(1));
+        let mut distance_m = 0.0;
+        for i in 1..t.len() {
+            let h = t[i] - t[i - 1];
+            let grade = 0.5 * (g[i - 1] + g[i]);
+            let norm = (1.0 + grade * grade).sqrt();
+            distance_m += 0.5 * (v[i - 1] + v[i]) * h;
+            steps.push(CycleStep {
+                t: t[i],
+                h,
+                v: v[i],
+                v_start: v[i - 1],
+                grade,
+                sin: grade / norm,
+                cos: 1.0 / norm,
+            });
+        }
+        Self {
+            name: cycle.name().to_string(),
+            t0: t[0],
+            v0: v[0],
+            steps,
+            distance_m,
+        }
+    }
+
+    /// Span, s.
+    pub fn duration_s(&self) -> f64 {
+        self.steps.last().map_or(0.0, |s| s.t - self.t0)
+    }
+}

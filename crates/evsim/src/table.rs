@@ -1,0 +1,292 @@
+//! Interpolation tables: 1-D piecewise linear and 2-D bilinear, both clamped at their edges.
+//! Validation happens once, at construction, with errors that name the key.
+
+use crate::error::{Error, Result};
+
+/// A piecewise-linear function of one variable; constant beyond the first and last points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table1 {
+    x: Vec<f64>,
+    y: Vec<f64>,
+}
+
+fn check_axis(origin: &str, key: &str, x: &[f64]) -> Result<()> {
+    if x.is_empty() {
+        return Err(Error::invalid(
+            origin,
+            key,
+            "is empty; expected at least one value",
+        ));
+    }
+    if let Some(v) = x.iter().find(|v| !v.is_finite()) {
+        return Err(Error::invalid(
+            origin,
+            key,
+            format!("holds {v}; expected finite numbers"),
+        ));
+    }
+    if let Some(i) = x.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(Error::invalid(
+            origin,
+            key,
+            format!(
+                "is not increasing: {} follows {} (entry {})",
+                x[i + 1],
+                x[i],
+                i + 2
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Index `i` of the interval `[x[i], x[i+1]]` holding `v`, and the fraction along it, clamped.
+#[inline]
+fn locate(x: &[f64], v: f64) -> (usize, f64) {
+    let n = x.len();
+    if n == 1 || v <= x[0] {
+        return (0, 0.0);
+    }
+    if v >= x[n - 1] {
+        return (n - 2, 1.0);
+    }
+    let i = x.partition_point(|&p| p <= v) - 1;
+    (i, (v - x[i]) / (x[i + 1] - x[i]))
+}
+
+impl Table1 {
+    /// Builds a table; `x_key` and `y_key` name the columns in errors.
+    pub fn new(origin: &str, x_key: &str, y_key: &str, x: Vec<f64>, y: Vec<f64>) -> Result<Self> {
+        check_axis(origin, x_key, &x)?;
+        if y.len() != x.len() {
+            return Err(Error::invalid(
+                origin,
+                y_key,
+                format!("has {} values but {x_key} has {}", y.len(), x.len()),
+            ));
+        }
+        if let Some(v) = y.iter().find(|v| !v.is_finite()) {
+            return Err(Error::invalid(
+                origin,
+                y_key,
+                format!("holds {v}; expected finite numbers"),
+            ));
+        }
+        Ok(Self { x, y })
+    }
+
+    /// A table holding one value everywhere.
+    pub fn constant(y: f64) -> Self {
+        Self {
+            x: vec![0.0],
+            y: vec![y],
+        }
+    }
+
+    /// The value at `v`.
+    #[inline]
+    pub fn eval(&self, v: f64) -> f64 {
+        if self.x.len() == 1 {
+            return self.y[0];
+        }
+        let (i, f) = locate(&self.x, v);
+        self.y[i] + f * (self.y[i + 1] - self.y[i])
+    }
+
+    /// Breakpoints.
+    pub fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// Values at the breakpoints.
+    pub fn y(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// Mean value over `[a, b]` (exact for the piecewise-linear function).
+    pub fn mean(&self, a: f64, b: f64) -> f64 {
+        if b <= a {
+            return self.eval(a);
+        }
+        // Trapezoids between a, the breakpoints inside (a, b), and b.
+        let mut pts = vec![a];
+        pts.extend(self.x.iter().copied().filter(|&p| p > a && p < b));
+        pts.push(b);
+        let area: f64 = pts
+            .windows(2)
+            .map(|w| 0.5 * (self.eval(w[0]) + self.eval(w[1])) * (w[1] - w[0]))
+            .sum();
+        area / (b - a)
+    }
+}
+
+/// A function of two variables on a grid, bilinear inside and clamped at the edges.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table2 {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    /// Row-major: `z[i * y.len() + j]` is the value at `(x[i], y[j])`.
+    z: Vec<f64>,
+}
+
+impl Table2 {
+    /// Builds a grid from rows `z[i][j]` at `(x[i], y[j])`; keys name the parts in errors.
+    pub fn new(
+        origin: &str,
+        keys: [&str; 3],
+        x: Vec<f64>,
+        y: Vec<f64>,
+        rows: &[Vec<f64>],
+    ) -> Result<Self> {
+        let [x_key, y_key, z_key] = keys;
+        check_axis(origin, x_key, &x)?;
+        check_axis(origin, y_key, &y)?;
+        if rows.len() != x.len() {
+            return Err(Error::invalid(
+                origin,
+                z_key,
+                format!("has {} rows but {x_key} has {} values", rows.len(), x.len()),
+            ));
+        }
+        let mut z = Vec::with_capacity(x.len() * y.len());
+        for (i, row) in rows.iter().enumerate() {
+            if row.len() != y.len() {
+                return Err(Error::invalid(
+                    origin,
+                    z_key,
+                    format!(
+                        "row {} has {} values but {y_key} has {}",
+                        i + 1,
+                        row.len(),
+                        y.len()
+                    ),
+                ));
+            }
+            if let Some(v) = row.iter().find(|v| !v.is_finite()) {
+                return Err(Error::invalid(
+                    origin,
+                    z_key,
+                    format!("row {} holds {v}; expected finite numbers", i + 1),
+                ));
+            }
+            z.extend_from_slice(row);
+        }
+        Ok(Self { x, y, z })
+    }
+
+    /// The value at `(u, v)`.
+    #[inline]
+    pub fn eval(&self, u: f64, v: f64) -> f64 {
+        let ny = self.y.len();
+        let (i, fx) = locate(&self.x, u);
+        let (j, fy) = locate(&self.y, v);
+        let i1 = (i + 1).min(self.x.len() - 1);
+        let j1 = (j + 1).min(ny - 1);
+        let z00 = self.z[i * ny + j];
+        let z01 = self.z[i * ny + j1];
+        let z10 = self.z[i1 * ny + j];
+        let z11 = self.z[i1 * ny + j1];
+        let a = z00 + fy * (z01 - z00);
+        let b = z10 + fy * (z11 - z10);
+        a + fx * (b - a)
+    }
+
+    /// First axis.
+    pub fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// Second axis.
+    pub fn y(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// Smallest and largest value on the grid.
+    pub fn range(&self) -> (f64, f64) {
+        self.z
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_dimensional_by_hand() {
+        let t = Table1::new(
+            "t",
+            "soc",
+            "ocv_v",
+            vec![0.0, 0.5, 1.0],
+            vec![300.0, 350.0, 400.0],
+        )
+        .unwrap();
+        assert_eq!(t.eval(0.25), 325.0);
+        assert_eq!(t.eval(-1.0), 300.0);
+        assert_eq!(t.eval(2.0), 400.0);
+        assert!((t.mean(0.0, 1.0) - 350.0).abs() < 1e-12);
+        // Mean over [0.25, 0.75]: the function is linear, so the midpoint value.
+        assert!((t.mean(0.25, 0.75) - 350.0).abs() < 1e-12);
+        assert_eq!(Table1::constant(2.0).eval(9.0), 2.0);
+    }
+
+    #[test]
+    fn bilinear_by_hand() {
+        // z = x + 10·y on a 2×2 grid is reproduced exactly by bilinear interpolation.
+        let t = Table2::new(
+            "t",
+            ["x", "y", "z"],
+            vec![0.0, 2.0],
+            vec![0.0, 1.0],
+            &[vec![0.0, 10.0], vec![2.0, 12.0]],
+        )
+        .unwrap();
+        assert!((t.eval(0.5, 0.25) - 3.0).abs() < 1e-12);
+        assert_eq!(t.eval(5.0, 5.0), 12.0);
+        // z = x·y is bilinear too: at (1, 0.5) it is 0.5·(corner mix) = 1·0.5.
+        let p = Table2::new(
+            "t",
+            ["x", "y", "z"],
+            vec![0.0, 2.0],
+            vec![0.0, 1.0],
+            &[vec![0.0, 0.0], vec![0.0, 2.0]],
+        )
+        .unwrap();
+        assert!((p.eval(1.0, 0.5) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rejects_bad_tables_naming_the_key() {
+        let e = Table1::new(
+            "v.toml",
+            "battery.ocv_soc",
+            "battery.ocv_v",
+            vec![0.0, 0.5, 0.4],
+            vec![1.0; 3],
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("battery.ocv_soc") && e.contains("not increasing"),
+            "{e}"
+        );
+        let e = Table1::new("v.toml", "a", "b", vec![], vec![])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("empty"), "{e}");
+        let e = Table2::new(
+            "v.toml",
+            ["s", "t", "motor.efficiency"],
+            vec![0.0, 1.0],
+            vec![0.0],
+            &[vec![1.0], vec![1.0, 2.0]],
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("motor.efficiency") && e.contains("row 2"), "{e}");
+    }
+}

@@ -1,0 +1,99 @@
+//! Vehicles: body and road load, driveline, motor, inverter, battery, brakes, auxiliaries and
+//! charger, assembled from a TOML vehicle file (see [`file`]).
+
+pub mod file;
+pub mod road;
+
+use crate::components::{DcMotor, MapMotor, Pack};
+pub use road::{Driveline, Forces, RegenBlend, RoadLoad, G};
+
+/// The paper's DC machine as a traction motor, with its envelope.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DcTraction {
+    /// The machine's electrical constants.
+    pub machine: DcMotor,
+    /// Peak power, W.
+    pub peak_power_w: f64,
+    /// Peak torque (both directions), N·m.
+    pub peak_torque_nm: f64,
+    /// Top speed, rad/s.
+    pub max_speed_rad_s: f64,
+}
+
+impl DcTraction {
+    /// Largest torque magnitude at `speed`, N·m.
+    #[inline]
+    pub fn max_torque(&self, speed: f64) -> f64 {
+        if speed > self.max_speed_rad_s {
+            return 0.0;
+        }
+        self.peak_torque_nm
+            .min(self.peak_power_w / speed.abs().max(1e-9))
+    }
+}
+
+/// The traction motor.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Motor {
+    /// Map-based motor.
+    Map(MapMotor),
+    /// The paper's DC machine with an ideal controller.
+    Dc(DcTraction),
+}
+
+impl Motor {
+    /// Largest motoring torque at `speed`, N·m.
+    #[inline]
+    pub fn max_torque(&self, speed: f64) -> f64 {
+        match self {
+            Motor::Map(m) => m.max_torque(speed),
+            Motor::Dc(d) => d.max_torque(speed),
+        }
+    }
+
+    /// Largest regenerating torque magnitude at `speed`, N·m.
+    #[inline]
+    pub fn max_regen_torque(&self, speed: f64) -> f64 {
+        match self {
+            Motor::Map(m) => m.max_regen_torque(speed),
+            Motor::Dc(d) => d.max_torque(speed),
+        }
+    }
+
+    /// Top speed, rad/s.
+    pub fn max_speed(&self) -> f64 {
+        match self {
+            Motor::Map(m) => m.max_speed_rad_s,
+            Motor::Dc(d) => d.max_speed_rad_s,
+        }
+    }
+}
+
+/// A validated vehicle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vehicle {
+    /// Display name.
+    pub name: String,
+    /// Test mass, kg.
+    pub mass_kg: f64,
+    /// Mass for acceleration: test mass plus rotating inertia reflected to the wheels, kg.
+    pub inertial_mass_kg: f64,
+    /// Road load.
+    pub road_load: RoadLoad,
+    /// Driveline.
+    pub driveline: Driveline,
+    /// Traction motor.
+    pub motor: Motor,
+    /// Inverter efficiency (both directions).
+    pub inverter_efficiency: f64,
+    /// Battery pack.
+    pub battery: Pack,
+    /// SOC at the start of a run.
+    pub soc_initial: f64,
+    /// Regeneration blending.
+    pub regen: RegenBlend,
+    /// Auxiliary load, W.
+    pub aux_power_w: f64,
+    /// Charger efficiency (wall → battery).
+    pub charger_efficiency: f64,
+}

@@ -1,0 +1,172 @@
+//! Road load and driveline.
+
+/// Standard gravity, m/s².
+pub const G: f64 = 9.80665;
+
+/// Resistance to motion, from coastdown coefficients or from physical parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RoadLoad {
+    /// `F = A + B·v + C·v²` (plus grade). The coefficients come from coastdown tests and already
+    /// hold tyre, aerodynamic and driveline spin losses: `A + B·v` is booked as rolling, `C·v²` as
+    /// aerodynamic drag.
+    Coastdown {
+        /// A, N.
+        a_n: f64,
+        /// B, N/(m/s).
+        b_n_per_mps: f64,
+        /// C, N/(m/s)².
+        c_n_per_mps2: f64,
+    },
+    /// `F = ½·ρ·C_d·A·v² + m·g·C_rr·cos θ` (plus grade).
+    Physical {
+        /// Drag coefficient × frontal area, m².
+        drag_area_m2: f64,
+        /// Rolling-resistance coefficient.
+        rolling_resistance_coefficient: f64,
+        /// Air density, kg/m³.
+        air_density_kg_m3: f64,
+    },
+}
+
+/// Road-load forces at one instant, N.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Forces {
+    /// Aerodynamic drag.
+    pub aero: f64,
+    /// Rolling resistance (and, for coastdown, the other speed-proportional losses).
+    pub rolling: f64,
+    /// Grade: `m·g·sin θ`.
+    pub grade: f64,
+}
+
+impl RoadLoad {
+    /// Forces at speed `v` (m/s, ≥ 0) on a slope with `sin θ`, `cos θ`, for mass `m` (kg).
+    #[inline]
+    pub fn forces(&self, m: f64, v: f64, sin: f64, cos: f64) -> Forces {
+        let grade = m * G * sin;
+        match *self {
+            RoadLoad::Coastdown {
+                a_n,
+                b_n_per_mps,
+                c_n_per_mps2,
+            } => Forces {
+                aero: c_n_per_mps2 * v * v,
+                rolling: a_n + b_n_per_mps * v,
+                grade,
+            },
+            RoadLoad::Physical {
+                drag_area_m2,
+                rolling_resistance_coefficient,
+                air_density_kg_m3,
+            } => Forces {
+                aero: 0.5 * air_density_kg_m3 * drag_area_m2 * v * v,
+                rolling: m * G * rolling_resistance_coefficient * cos,
+                grade,
+            },
+        }
+    }
+}
+
+/// A single-speed reduction between motor and wheels.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Driveline {
+    /// Motor turns per wheel turn.
+    pub gear_ratio: f64,
+    /// Rolling radius, m.
+    pub wheel_radius_m: f64,
+    /// Efficiency while driving (motor → wheels).
+    pub efficiency: f64,
+    /// Efficiency while regenerating (wheels → motor).
+    pub regen_efficiency: f64,
+}
+
+impl Driveline {
+    /// Motor speed for a road speed, rad/s.
+    #[inline]
+    pub fn motor_speed(&self, v: f64) -> f64 {
+        v / self.wheel_radius_m * self.gear_ratio
+    }
+
+    /// Road speed for a motor speed, m/s.
+    #[inline]
+    pub fn road_speed(&self, motor_speed: f64) -> f64 {
+        motor_speed * self.wheel_radius_m / self.gear_ratio
+    }
+}
+
+/// How braking is shared between regeneration and the friction brakes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RegenBlend {
+    /// Fraction of the braking force asked of the motor at speed.
+    pub max_fraction: f64,
+    /// Below this speed there is no regeneration, m/s.
+    pub zero_speed_mps: f64,
+    /// Above this speed the full fraction applies, m/s; linear in between.
+    pub full_speed_mps: f64,
+}
+
+impl RegenBlend {
+    /// Fraction of the braking force asked of the motor at speed `v`.
+    #[inline]
+    pub fn fraction(&self, v: f64) -> f64 {
+        if v <= self.zero_speed_mps {
+            0.0
+        } else if v >= self.full_speed_mps {
+            self.max_fraction
+        } else {
+            self.max_fraction * (v - self.zero_speed_mps)
+                / (self.full_speed_mps - self.zero_speed_mps)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn road_load_by_hand() {
+        let c = RoadLoad::Coastdown {
+            a_n: 100.0,
+            b_n_per_mps: 2.0,
+            c_n_per_mps2: 0.4,
+        };
+        let f = c.forces(1500.0, 20.0, 0.0, 1.0);
+        assert_eq!((f.rolling, f.aero, f.grade), (140.0, 160.0, 0.0));
+        let p = RoadLoad::Physical {
+            drag_area_m2: 0.6,
+            rolling_resistance_coefficient: 0.01,
+            air_density_kg_m3: 1.2,
+        };
+        // ½·1.2·0.6·400 = 144 N; 1500·9.80665·0.01 = 147.1 N; 5 % grade: sin = 0.05/√1.0025.
+        let sin = 0.05 / 1.0025f64.sqrt();
+        let f = p.forces(1500.0, 20.0, sin, (1.0 - sin * sin).sqrt());
+        assert!((f.aero - 144.0).abs() < 1e-12);
+        assert!((f.grade - 1500.0 * G * sin).abs() < 1e-9);
+        assert!((f.rolling - 1500.0 * G * 0.01 * (1.0 - sin * sin).sqrt()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn regen_fades_linearly() {
+        let r = RegenBlend {
+            max_fraction: 0.9,
+            zero_speed_mps: 1.0,
+            full_speed_mps: 4.0,
+        };
+        assert_eq!(r.fraction(0.5), 0.0);
+        assert!((r.fraction(2.5) - 0.45).abs() < 1e-12);
+        assert_eq!(r.fraction(10.0), 0.9);
+    }
+
+    #[test]
+    fn gear_by_hand() {
+        let d = Driveline {
+            gear_ratio: 9.0,
+            wheel_radius_m: 0.3,
+            efficiency: 0.97,
+            regen_efficiency: 0.97,
+        };
+        assert!((d.motor_speed(30.0) - 900.0).abs() < 1e-12);
+        assert!((d.road_speed(900.0) - 30.0).abs() < 1e-12);
+    }
+}
