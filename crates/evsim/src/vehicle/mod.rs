@@ -1,7 +1,9 @@
 //! Vehicles: body and road load, driveline, motor, inverter, battery, brakes, auxiliaries and
 //! charger, assembled from a TOML vehicle file (see [`file`]).
 
+mod battery_file;
 pub mod file;
+mod motor_file;
 pub mod road;
 
 use crate::components::{DcMotor, MapMotor, Pack};

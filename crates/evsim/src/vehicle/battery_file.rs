@@ -1,0 +1,173 @@
+//! The `[battery]` section of a vehicle file: pack-level values, or cell values scaled by
+//! `cells_series` and `cells_parallel`.
+
+use serde::Deserialize;
+
+use super::file::{fraction, one, optional_positive};
+use crate::components::battery::RcPair;
+use crate::components::Pack;
+use crate::error::{require_non_negative, require_positive, Error, Result};
+use crate::table::Table1;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct BatteryFile {
+    capacity_kwh: Option<f64>,
+    capacity_ah: Option<f64>,
+    soc_initial: f64,
+    #[serde(default)]
+    soc_min: f64,
+    #[serde(default = "one")]
+    soc_max: f64,
+    ocv_soc: Vec<f64>,
+    ocv_v: Vec<f64>,
+    resistance_ohm: Option<f64>,
+    resistance_soc: Option<Vec<f64>>,
+    resistance_table_ohm: Option<Vec<f64>>,
+    #[serde(default)]
+    rc_resistance_ohm: Vec<f64>,
+    #[serde(default)]
+    rc_capacitance_f: Vec<f64>,
+    cells_series: Option<u32>,
+    cells_parallel: Option<u32>,
+    max_discharge_current_a: Option<f64>,
+    max_charge_current_a: Option<f64>,
+    max_discharge_power_kw: Option<f64>,
+    max_charge_power_kw: Option<f64>,
+    min_voltage_v: Option<f64>,
+    max_voltage_v: Option<f64>,
+}
+
+impl BatteryFile {
+    pub(super) fn build(&self, o: &str) -> Result<(Pack, f64)> {
+        let (ns, np) = match (self.cells_series, self.cells_parallel) {
+            (None, None) => (1.0, 1.0),
+            (Some(s), Some(p)) if s > 0 && p > 0 => (f64::from(s), f64::from(p)),
+            (Some(_), Some(_)) => return Err(Error::invalid(o, "battery.cells_series", "cells_series and cells_parallel must be at least 1")),
+            _ => return Err(Error::invalid(o, "battery.cells_series", "give both cells_series and cells_parallel (then OCV, resistance and capacity_ah are per cell), or neither")),
+        };
+        let ocv_v: Vec<f64> = self.ocv_v.iter().map(|v| v * ns).collect();
+        let ocv = Table1::new(
+            o,
+            "battery.ocv_soc",
+            "battery.ocv_v",
+            self.ocv_soc.clone(),
+            ocv_v,
+        )?;
+        if ocv.x()[0] < 0.0 || ocv.x()[ocv.x().len() - 1] > 1.0 {
+            return Err(Error::invalid(
+                o,
+                "battery.ocv_soc",
+                "holds values outside 0 to 1 (SOC is a fraction)",
+            ));
+        }
+        if let Some(i) = ocv.y().windows(2).position(|w| w[1] < w[0]) {
+            return Err(Error::invalid(o, "battery.ocv_v", format!("falls from {} to {} (entries {} and {}); open-circuit voltage must not fall as SOC rises", self.ocv_v[i], self.ocv_v[i + 1], i + 1, i + 2)));
+        }
+        if ocv.y()[0] <= 0.0 {
+            return Err(Error::invalid(o, "battery.ocv_v", "must be above 0 V"));
+        }
+        let scale_r = ns / np;
+        let r0 = match (
+            self.resistance_ohm,
+            &self.resistance_soc,
+            &self.resistance_table_ohm,
+        ) {
+            (Some(r), None, None) => {
+                require_positive(o, "battery.resistance_ohm", r)?;
+                Table1::constant(r * scale_r)
+            }
+            (None, Some(s), Some(r)) => {
+                if let Some(v) = r.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
+                    return Err(Error::invalid(
+                        o,
+                        "battery.resistance_table_ohm",
+                        format!("holds {v}; expected resistances above 0"),
+                    ));
+                }
+                Table1::new(
+                    o,
+                    "battery.resistance_soc",
+                    "battery.resistance_table_ohm",
+                    s.clone(),
+                    r.iter().map(|v| v * scale_r).collect(),
+                )?
+            }
+            _ => return Err(Error::invalid(
+                o,
+                "battery.resistance_ohm",
+                "give resistance_ohm (one value) or both resistance_soc and resistance_table_ohm",
+            )),
+        };
+        if self.rc_resistance_ohm.len() != self.rc_capacitance_f.len()
+            || self.rc_resistance_ohm.len() > 2
+        {
+            return Err(Error::invalid(o, "battery.rc_resistance_ohm", format!("has {} values and rc_capacitance_f {}; give 0, 1 or 2 RC pairs, one value each", self.rc_resistance_ohm.len(), self.rc_capacitance_f.len())));
+        }
+        let mut rc = Vec::new();
+        for (k, (&r, &c)) in self
+            .rc_resistance_ohm
+            .iter()
+            .zip(&self.rc_capacitance_f)
+            .enumerate()
+        {
+            require_positive(o, &format!("battery.rc_resistance_ohm[{k}]"), r)?;
+            require_positive(o, &format!("battery.rc_capacitance_f[{k}]"), c)?;
+            rc.push(RcPair {
+                resistance_ohm: r * scale_r,
+                capacitance_f: c * np / ns,
+            });
+        }
+        let capacity_ah = match (self.capacity_kwh, self.capacity_ah) {
+            (Some(kwh), None) => {
+                require_positive(o, "battery.capacity_kwh", kwh)?;
+                kwh * 1e3 / ocv.mean(0.0, 1.0)
+            }
+            (None, Some(ah)) => {
+                require_positive(o, "battery.capacity_ah", ah)?;
+                ah * np
+            }
+            _ => return Err(Error::invalid(o, "battery.capacity_kwh", "give capacity_kwh (pack energy at the mean open-circuit voltage) or capacity_ah, one of them")),
+        };
+        fraction(o, "battery.soc_initial", self.soc_initial, true)?;
+        fraction(o, "battery.soc_min", self.soc_min, true)?;
+        fraction(o, "battery.soc_max", self.soc_max, false)?;
+        if self.soc_min >= self.soc_max {
+            return Err(Error::invalid(
+                o,
+                "battery.soc_min",
+                format!("{} is not below soc_max ({})", self.soc_min, self.soc_max),
+            ));
+        }
+        let kw = |key: &str, v: Option<f64>| optional_positive(o, key, v.map(|x| x * 1e3));
+        let pack = Pack {
+            capacity_c: capacity_ah * 3600.0,
+            ocv,
+            r0,
+            rc,
+            soc_min: self.soc_min,
+            soc_max: self.soc_max,
+            max_discharge_current_a: optional_positive(
+                o,
+                "battery.max_discharge_current_a",
+                self.max_discharge_current_a,
+            )?,
+            max_charge_current_a: optional_positive(
+                o,
+                "battery.max_charge_current_a",
+                self.max_charge_current_a,
+            )?,
+            max_discharge_power_w: kw(
+                "battery.max_discharge_power_kw",
+                self.max_discharge_power_kw,
+            )?,
+            max_charge_power_w: kw("battery.max_charge_power_kw", self.max_charge_power_kw)?,
+            min_voltage_v: match self.min_voltage_v {
+                Some(v) => require_non_negative(o, "battery.min_voltage_v", v).map(|_| v * ns)?,
+                None => 0.0,
+            },
+            max_voltage_v: optional_positive(o, "battery.max_voltage_v", self.max_voltage_v)? * ns,
+        };
+        Ok((pack, self.soc_initial))
+    }
+}
