@@ -1,14 +1,11 @@
 //! Interpolation tables: 1-D piecewise linear and 2-D bilinear, both clamped at their edges.
 //! Validation happens once, at construction, with errors that name the key.
+//!
+//! Look-ups are cheap in a step loop: an evenly spaced axis is located by one multiplication,
+//! any other by first trying the interval found last time and its neighbours (`*_hinted`), since
+//! the arguments move little from one step to the next.
 
 use crate::error::{Error, Result};
-
-/// A piecewise-linear function of one variable; constant beyond the first and last points.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Table1 {
-    x: Vec<f64>,
-    y: Vec<f64>,
-}
 
 fn check_axis(origin: &str, key: &str, x: &[f64]) -> Result<()> {
     if x.is_empty() {
@@ -40,18 +37,66 @@ fn check_axis(origin: &str, key: &str, x: &[f64]) -> Result<()> {
     Ok(())
 }
 
-/// Index `i` of the interval `[x[i], x[i+1]]` holding `v`, and the fraction along it, clamped.
-#[inline]
-fn locate(x: &[f64], v: f64) -> (usize, f64) {
-    let n = x.len();
-    if n == 1 || v <= x[0] {
-        return (0, 0.0);
+/// An axis: its breakpoints and, when they are evenly spaced, the spacing's inverse.
+#[derive(Debug, Clone, PartialEq)]
+struct Axis {
+    x: Vec<f64>,
+    inv_step: Option<f64>,
+}
+
+impl Axis {
+    fn new(x: Vec<f64>) -> Self {
+        let n = x.len();
+        let inv_step = if n >= 2 {
+            let step = (x[n - 1] - x[0]) / (n - 1) as f64;
+            let tol = 1e-12 * x[0].abs().max(x[n - 1].abs()).max(step);
+            let even = x
+                .iter()
+                .enumerate()
+                .all(|(i, &v)| (v - (x[0] + step * i as f64)).abs() <= tol);
+            even.then_some(1.0 / step)
+        } else {
+            None
+        };
+        Self { x, inv_step }
     }
-    if v >= x[n - 1] {
-        return (n - 2, 1.0);
+
+    /// Interval index and fraction along it for `v`, clamped; `hint` is tried first and updated.
+    #[inline]
+    fn locate(&self, v: f64, hint: &mut usize) -> (usize, f64) {
+        let x = &self.x;
+        let n = x.len();
+        if n == 1 || v <= x[0] {
+            return (0, 0.0);
+        }
+        if v >= x[n - 1] {
+            return (n - 2, 1.0);
+        }
+        if let Some(inv) = self.inv_step {
+            let u = (v - x[0]) * inv;
+            let i = (u as usize).min(n - 2);
+            return (i, (u - i as f64).clamp(0.0, 1.0));
+        }
+        let h = (*hint).min(n - 2);
+        let i = if x[h] <= v && v < x[h + 1] {
+            h
+        } else if h + 2 < n && x[h + 1] <= v && v < x[h + 2] {
+            h + 1
+        } else if h >= 1 && x[h - 1] <= v && v < x[h] {
+            h - 1
+        } else {
+            x.partition_point(|&p| p <= v) - 1
+        };
+        *hint = i;
+        (i, (v - x[i]) / (x[i + 1] - x[i]))
     }
-    let i = x.partition_point(|&p| p <= v) - 1;
-    (i, (v - x[i]) / (x[i + 1] - x[i]))
+}
+
+/// A piecewise-linear function of one variable; constant beyond the first and last points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table1 {
+    x: Axis,
+    y: Vec<f64>,
 }
 
 impl Table1 {
@@ -72,13 +117,13 @@ impl Table1 {
                 format!("holds {v}; expected finite numbers"),
             ));
         }
-        Ok(Self { x, y })
+        Ok(Self { x: Axis::new(x), y })
     }
 
     /// A table holding one value everywhere.
     pub fn constant(y: f64) -> Self {
         Self {
-            x: vec![0.0],
+            x: Axis::new(vec![0.0]),
             y: vec![y],
         }
     }
@@ -86,16 +131,22 @@ impl Table1 {
     /// The value at `v`.
     #[inline]
     pub fn eval(&self, v: f64) -> f64 {
-        if self.x.len() == 1 {
+        self.eval_hinted(v, &mut 0)
+    }
+
+    /// The value at `v`, trying the interval in `hint` first (and leaving the one used there).
+    #[inline]
+    pub fn eval_hinted(&self, v: f64, hint: &mut usize) -> f64 {
+        if self.y.len() == 1 {
             return self.y[0];
         }
-        let (i, f) = locate(&self.x, v);
+        let (i, f) = self.x.locate(v, hint);
         self.y[i] + f * (self.y[i + 1] - self.y[i])
     }
 
     /// Breakpoints.
     pub fn x(&self) -> &[f64] {
-        &self.x
+        &self.x.x
     }
 
     /// Values at the breakpoints.
@@ -108,9 +159,8 @@ impl Table1 {
         if b <= a {
             return self.eval(a);
         }
-        // Trapezoids between a, the breakpoints inside (a, b), and b.
         let mut pts = vec![a];
-        pts.extend(self.x.iter().copied().filter(|&p| p > a && p < b));
+        pts.extend(self.x.x.iter().copied().filter(|&p| p > a && p < b));
         pts.push(b);
         let area: f64 = pts
             .windows(2)
@@ -123,9 +173,9 @@ impl Table1 {
 /// A function of two variables on a grid, bilinear inside and clamped at the edges.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table2 {
-    x: Vec<f64>,
-    y: Vec<f64>,
-    /// Row-major: `z[i * y.len() + j]` is the value at `(x[i], y[j])`.
+    x: Axis,
+    y: Axis,
+    /// Row-major: `z[i * ny + j]` is the value at `(x[i], y[j])`.
     z: Vec<f64>,
 }
 
@@ -171,16 +221,26 @@ impl Table2 {
             }
             z.extend_from_slice(row);
         }
-        Ok(Self { x, y, z })
+        Ok(Self {
+            x: Axis::new(x),
+            y: Axis::new(y),
+            z,
+        })
     }
 
     /// The value at `(u, v)`.
     #[inline]
     pub fn eval(&self, u: f64, v: f64) -> f64 {
-        let ny = self.y.len();
-        let (i, fx) = locate(&self.x, u);
-        let (j, fy) = locate(&self.y, v);
-        let i1 = (i + 1).min(self.x.len() - 1);
+        self.eval_hinted(u, v, &mut [0, 0])
+    }
+
+    /// The value at `(u, v)`, trying the cell in `hint` first (and leaving the one used there).
+    #[inline]
+    pub fn eval_hinted(&self, u: f64, v: f64, hint: &mut [usize; 2]) -> f64 {
+        let ny = self.y.x.len();
+        let (i, fx) = self.x.locate(u, &mut hint[0]);
+        let (j, fy) = self.y.locate(v, &mut hint[1]);
+        let i1 = (i + 1).min(self.x.x.len() - 1);
         let j1 = (j + 1).min(ny - 1);
         let z00 = self.z[i * ny + j];
         let z01 = self.z[i * ny + j1];
@@ -193,12 +253,12 @@ impl Table2 {
 
     /// First axis.
     pub fn x(&self) -> &[f64] {
-        &self.x
+        &self.x.x
     }
 
     /// Second axis.
     pub fn y(&self) -> &[f64] {
-        &self.y
+        &self.y.x
     }
 
     /// Smallest and largest value on the grid.
@@ -257,6 +317,36 @@ mod tests {
         )
         .unwrap();
         assert!((p.eval(1.0, 0.5) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn hinted_and_even_look_ups_agree_with_the_search() {
+        // Uneven axis (hint path) and even axis (multiplication path), against a direct formula.
+        let xs = vec![0.0, 0.1, 0.3, 0.35, 0.8, 1.0];
+        let ys: Vec<f64> = xs.iter().map(|x| 3.0 * x + 1.0).collect();
+        let uneven = Table1::new("t", "x", "y", xs, ys).unwrap();
+        let even = Table1::new(
+            "t",
+            "x",
+            "y",
+            vec![0.0, 0.25, 0.5, 0.75, 1.0],
+            vec![1.0, 1.75, 2.5, 3.25, 4.0],
+        )
+        .unwrap();
+        let mut hint = 0;
+        for k in 0..=1000 {
+            // Sweep back and forth so the hint is tried, missed and searched.
+            let v = if k % 7 == 0 {
+                1.0 - k as f64 / 1000.0
+            } else {
+                k as f64 / 1000.0
+            };
+            assert!(
+                (uneven.eval_hinted(v, &mut hint) - (3.0 * v + 1.0)).abs() < 1e-12,
+                "{v}"
+            );
+            assert!((even.eval(v) - (3.0 * v + 1.0)).abs() < 1e-12, "{v}");
+        }
     }
 
     #[test]

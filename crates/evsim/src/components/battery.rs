@@ -14,7 +14,7 @@
 use crate::table::Table1;
 
 /// One RC pair.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct RcPair {
     /// Resistance, Ω.
     pub resistance_ohm: f64,
@@ -31,8 +31,9 @@ pub struct Pack {
     pub ocv: Table1,
     /// Series resistance over SOC, Ω.
     pub r0: Table1,
-    /// RC pairs (at most 2).
-    pub rc: Vec<RcPair>,
+    /// RC pairs; an unused pair has zero resistance and capacitance (and then carries no
+    /// voltage), so that every step runs the same branch-free code.
+    pub rc: [RcPair; 2],
     /// Usable window: no traction draw below `soc_min`, no charge above `soc_max`.
     pub soc_min: f64,
     /// Upper end of the usable window.
@@ -58,6 +59,9 @@ pub struct PackState {
     pub soc: f64,
     /// Voltage across each RC pair, V.
     pub v_rc: [f64; 2],
+    /// Where the OCV and R0 look-ups found SOC last time (a search hint; never changes a
+    /// result).
+    pub hint: [usize; 2],
 }
 
 /// Constants of one step length, computed once per distinct step.
@@ -112,6 +116,7 @@ impl Pack {
         PackState {
             soc,
             v_rc: [0.0; 2],
+            hint: [0; 2],
         }
     }
 
@@ -138,10 +143,10 @@ impl Pack {
     }
 
     /// The circuit seen over the next step from `state`.
-    #[inline]
-    pub fn circuit(&self, state: &PackState, k: &StepConstants) -> Circuit {
-        let ocv = self.ocv.eval(state.soc);
-        let r0 = self.r0.eval(state.soc);
+    #[inline(always)]
+    pub fn circuit(&self, state: &mut PackState, k: &StepConstants) -> Circuit {
+        let ocv = self.ocv.eval_hinted(state.soc, &mut state.hint[0]);
+        let r0 = self.r0.eval_hinted(state.soc, &mut state.hint[1]);
         let (mut e, mut r) = (ocv, r0);
         for (j, p) in self.rc.iter().enumerate() {
             e -= state.v_rc[j] * k.phi[j];
@@ -159,13 +164,14 @@ impl Pack {
     /// take (W, ≤ 0), within its current, power, voltage and SOC limits.
     #[inline]
     pub fn available(&self, state: &PackState, c: &Circuit) -> (f64, f64) {
+        let inv_r = 1.0 / c.r;
         let discharge = if state.soc <= self.soc_min || c.e <= self.min_voltage_v {
             0.0
         } else {
             let i = self
                 .max_discharge_current_a
-                .min((c.e - self.min_voltage_v) / c.r)
-                .min(0.5 * c.e / c.r);
+                .min((c.e - self.min_voltage_v) * inv_r)
+                .min(0.5 * c.e * inv_r);
             ((c.e - i * c.r) * i)
                 .min(self.max_discharge_power_w)
                 .max(0.0)
@@ -175,7 +181,7 @@ impl Pack {
         } else {
             let mut i = -self.max_charge_current_a;
             if self.max_voltage_v.is_finite() {
-                i = i.max((c.e - self.max_voltage_v) / c.r);
+                i = i.max((c.e - self.max_voltage_v) * inv_r);
             }
             ((c.e - i * c.r) * i).max(-self.max_charge_power_w).min(0.0)
         };
@@ -195,6 +201,7 @@ impl Pack {
     /// Draws terminal power `p` for one step and updates the state. `p` must lie within
     /// [`Pack::available`] plus any load the caller chooses to serve regardless (auxiliaries);
     /// beyond the circuit's maximum the current is held at the maximum-power point.
+    #[inline]
     pub fn step(&self, state: &mut PackState, k: &StepConstants, c: &Circuit, p: f64) -> PackFlows {
         let i = Self::current_for_power(c, p).unwrap_or(0.5 * c.e / c.r);
         let h = k.h;
@@ -232,7 +239,7 @@ impl Pack {
 mod tests {
     use super::*;
 
-    fn pack(rc: Vec<RcPair>) -> Pack {
+    fn pack(rc: [RcPair; 2]) -> Pack {
         Pack {
             capacity_c: 100.0 * 3600.0,
             ocv: Table1::new("t", "s", "v", vec![0.0, 1.0], vec![300.0, 400.0]).unwrap(),
@@ -252,10 +259,10 @@ mod tests {
     #[test]
     fn resistive_pack_by_hand() {
         // SOC 0.5: OCV 350 V, R 0.1 Ω. P = 35 kW: 0.1·I² − 350·I + 35000 = 0 → I = 101.6 A.
-        let p = pack(vec![]);
+        let p = pack([RcPair::default(); 2]);
         let mut s = p.initial_state(0.5);
         let k = p.constants(1.0);
-        let c = p.circuit(&s, &k);
+        let c = p.circuit(&mut s, &k);
         let f = p.step(&mut s, &k, &c, 35_000.0);
         let i = (350.0 - (350.0f64.powi(2) - 4.0 * 0.1 * 35_000.0).sqrt()) / 0.2;
         assert!((f.current_a - i).abs() < 1e-9);
@@ -269,16 +276,19 @@ mod tests {
     fn rc_pair_follows_its_exponential_and_the_ledger_closes() {
         // Constant 100 A into one RC pair (R = 0.05 Ω, C = 1000 F, τ = 50 s) for 50 steps of 1 s:
         // v(50 s) = I·R·(1 − e^{−1}) = 5·0.63212 = 3.1606 V.
-        let p = pack(vec![RcPair {
-            resistance_ohm: 0.05,
-            capacitance_f: 1000.0,
-        }]);
+        let p = pack([
+            RcPair {
+                resistance_ohm: 0.05,
+                capacitance_f: 1000.0,
+            },
+            RcPair::default(),
+        ]);
         let mut s = p.initial_state(0.9);
         let k = p.constants(1.0);
         let (mut chem, mut out, mut loss) = (0.0, 0.0, 0.0);
         for _ in 0..50 {
             // Choose the power that gives 100 A on this step: P = (E − 100·R)·100.
-            let c = p.circuit(&s, &k);
+            let c = p.circuit(&mut s, &k);
             let f = p.step(&mut s, &k, &c, (c.e - 100.0 * c.r) * 100.0);
             assert!((f.current_a - 100.0).abs() < 1e-9);
             chem += f.chemical_j;
@@ -294,9 +304,9 @@ mod tests {
 
     #[test]
     fn limits_by_hand() {
-        let p = pack(vec![]);
+        let p = pack([RcPair::default(); 2]);
         let s = p.initial_state(0.5);
-        let c = p.circuit(&s, &p.constants(1.0));
+        let c = p.circuit(&mut s.clone(), &p.constants(1.0));
         let (dis, chg) = p.available(&s, &c);
         // Current limit 500 A: (350 − 50)·500 = 150 kW; charge 200 A: (350 + 20)·(−200) = −74 kW.
         assert!(

@@ -68,8 +68,19 @@ impl MapMotor {
     /// less when regenerating. Returns `(electrical W, efficiency)`.
     #[inline]
     pub fn electrical_power(&self, speed: f64, torque: f64) -> (f64, f64) {
+        self.electrical_power_hinted(speed, torque, &mut [0, 0])
+    }
+
+    /// [`MapMotor::electrical_power`] with a look-up hint carried from step to step.
+    #[inline]
+    pub fn electrical_power_hinted(
+        &self,
+        speed: f64,
+        torque: f64,
+        hint: &mut [usize; 2],
+    ) -> (f64, f64) {
         let mech = torque * speed;
-        let eta = self.efficiency(speed, torque);
+        let eta = self.efficiency.eval_hinted(speed.abs(), torque.abs(), hint);
         (if mech >= 0.0 { mech / eta } else { mech * eta }, eta)
     }
 }

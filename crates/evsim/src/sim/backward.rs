@@ -72,16 +72,41 @@ struct Ctx<'a> {
     available: (f64, f64),
     /// DC machine current at the end of the previous step, A.
     dc_current_prev: f64,
+    /// Efficiency-map look-up hint.
+    map_hint: std::cell::Cell<[usize; 2]>,
+    /// Motor torque per newton at the wheels while driving, r/(G·η), m.
+    traction_arm: f64,
+    /// Motor torque per newton at the wheels while regenerating, r·η/G, m.
+    regen_arm: f64,
+    /// 1 / inverter efficiency.
+    inv_inverter: f64,
+}
+
+impl<'a> Ctx<'a> {
+    fn new(veh: &'a Vehicle) -> Self {
+        let d = &veh.driveline;
+        Ctx {
+            veh,
+            available: (0.0, 0.0),
+            dc_current_prev: 0.0,
+            map_hint: std::cell::Cell::new([0, 0]),
+            traction_arm: d.wheel_radius_m / (d.gear_ratio * d.efficiency),
+            regen_arm: d.wheel_radius_m * d.regen_efficiency / d.gear_ratio,
+            inv_inverter: 1.0 / veh.inverter_efficiency,
+        }
+    }
 }
 
 impl Ctx<'_> {
     /// Electrical power and (for the DC machine) current, copper-loss share and magnetic energy
     /// change rate, for a motor operating point over a step of length `h`.
-    #[inline]
+    #[inline(always)]
     fn electrical(&self, speed: f64, torque: f64, h: f64) -> (f64, f64, f64, f64) {
         match &self.veh.motor {
             Motor::Map(m) => {
-                let (p, eta) = m.electrical_power(speed, torque);
+                let mut hint = self.map_hint.get();
+                let (p, eta) = m.electrical_power_hinted(speed, torque, &mut hint);
+                self.map_hint.set(hint);
                 (p, eta, 0.0, 0.0)
             }
             Motor::Dc(d) => {
@@ -102,15 +127,15 @@ impl Ctx<'_> {
     }
 
     fn dc_side(&self, electrical: f64) -> f64 {
-        let e = self.veh.inverter_efficiency;
         if electrical >= 0.0 {
-            electrical / e
+            electrical * self.inv_inverter
         } else {
-            electrical * e
+            electrical * self.veh.inverter_efficiency
         }
     }
 
     /// The step from `v0` to `v` under `s`. Traction beyond the limits is flagged, not clipped.
+    #[inline(always)]
     fn evaluate(&self, s: &CycleStep, v0: f64, v: f64) -> Step {
         let veh = self.veh;
         let d = &veh.driveline;
@@ -143,9 +168,8 @@ impl Ctx<'_> {
             motor_speed,
             ..Step::default()
         };
-        let wheel_torque = force * d.wheel_radius_m;
         if force >= 0.0 {
-            let torque = wheel_torque / (d.gear_ratio * d.efficiency);
+            let torque = force * self.traction_arm;
             out.motor_torque = torque;
             out.shaft = torque * motor_speed;
             if motor_speed > veh.motor.max_speed()
@@ -155,7 +179,7 @@ impl Ctx<'_> {
             }
         } else {
             // Braking: ask the motor for the regeneration fraction, within its envelope.
-            let ask = veh.regen.fraction(v_mean) * wheel_torque * d.regen_efficiency / d.gear_ratio;
+            let ask = veh.regen.fraction(v_mean) * force * self.regen_arm;
             let cap = veh.motor.max_regen_torque(motor_speed);
             if ask < -cap {
                 out.regen_limit = Limit::Motor;
@@ -187,7 +211,7 @@ impl Ctx<'_> {
     }
 
     /// Fills in the powers downstream of the motor torque.
-    #[inline]
+    #[inline(always)]
     fn finish(&self, out: &mut Step, h: f64) {
         let d = &self.veh.driveline;
         out.shaft = out.motor_torque * out.motor_speed;
@@ -217,11 +241,7 @@ pub fn run_backward(
     let pack = &veh.battery;
     let mut state = pack.initial_state(veh.soc_initial);
     let mut constants: Option<StepConstants> = None;
-    let mut ctx = Ctx {
-        veh,
-        available: (0.0, 0.0),
-        dc_current_prev: 0.0,
-    };
+    let mut ctx = Ctx::new(veh);
     let mut acc = VehicleAccumulator::default();
     let mut limits = LimitCounts::default();
     let save = options.save_interval;
@@ -235,7 +255,7 @@ pub fn run_backward(
         [f64::NEG_INFINITY, f64::INFINITY],
     );
     if let Some(h) = &mut history {
-        let c = pack.circuit(&state, &pack.constants(1.0));
+        let c = pack.circuit(&mut state, &pack.constants(1.0));
         h.push(&VehicleSample {
             time_s: cycle.t0,
             target_speed_kmh: cycle.v0 * 3.6,
@@ -256,7 +276,7 @@ pub fn run_backward(
                 c
             }
         };
-        let circuit: Circuit = pack.circuit(&state, &kc);
+        let circuit: Circuit = pack.circuit(&mut state, &kc);
         let (dis, chg) = pack.available(&state, &circuit);
         ctx.available = ((dis - veh.aux_power_w).max(0.0), chg);
         let mut step = ctx.evaluate(s, v_prev, s.v);
@@ -323,14 +343,18 @@ pub fn run_backward(
         if shortfall > 0.1 / 3.6 {
             miss_time += h;
         }
-        i_range = [
-            i_range[0].max(flows.current_a),
-            i_range[1].min(flows.current_a),
-        ];
-        v_range = [
-            v_range[0].max(flows.terminal_v),
-            v_range[1].min(flows.terminal_v),
-        ];
+        if flows.current_a > i_range[0] {
+            i_range[0] = flows.current_a;
+        }
+        if flows.current_a < i_range[1] {
+            i_range[1] = flows.current_a;
+        }
+        if flows.terminal_v > v_range[0] {
+            v_range[0] = flows.terminal_v;
+        }
+        if flows.terminal_v < v_range[1] {
+            v_range[1] = flows.terminal_v;
+        }
         v_prev = step.v;
 
         if let Some(hist) = &mut history {

@@ -104,7 +104,7 @@ impl BatteryFile {
         {
             return Err(Error::invalid(o, "battery.rc_resistance_ohm", format!("has {} values and rc_capacitance_f {}; give 0, 1 or 2 RC pairs, one value each", self.rc_resistance_ohm.len(), self.rc_capacitance_f.len())));
         }
-        let mut rc = Vec::new();
+        let mut rc = [RcPair::default(); 2];
         for (k, (&r, &c)) in self
             .rc_resistance_ohm
             .iter()
@@ -113,10 +113,10 @@ impl BatteryFile {
         {
             require_positive(o, &format!("battery.rc_resistance_ohm[{k}]"), r)?;
             require_positive(o, &format!("battery.rc_capacitance_f[{k}]"), c)?;
-            rc.push(RcPair {
+            rc[k] = RcPair {
                 resistance_ohm: r * scale_r,
                 capacitance_f: c * np / ns,
-            });
+            };
         }
         let capacity_ah = match (self.capacity_kwh, self.capacity_ah) {
             (Some(kwh), None) => {

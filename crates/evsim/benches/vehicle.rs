@@ -1,0 +1,34 @@
+//! A map-motor BEV (the Model 3 file) backward-facing on UDDS and HWFET: summary only and with
+//! the full history. The cycle is prepared once, outside the timing, as a batch would share it.
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use evsim::cycle::builtin;
+use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
+
+const MODEL3: &str = include_str!("../../../vehicles/tesla-model-3-lr-awd-2022.toml");
+
+fn vehicle(c: &mut Criterion) {
+    let v = Vehicle::from_toml_str("model 3", MODEL3, &[]).unwrap();
+    let mut g = c.benchmark_group("bev");
+    for name in ["udds", "hwfet"] {
+        let cycle = PreparedCycle::new(&builtin(name).unwrap());
+        for (label, save) in [("summary_only", 0), ("full_history", 1)] {
+            g.bench_function(format!("{name}/{label}"), |b| {
+                b.iter(|| {
+                    run_backward(
+                        black_box(&v),
+                        black_box(&cycle),
+                        VehicleRunOptions {
+                            save_interval: save,
+                        },
+                    )
+                    .unwrap()
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, vehicle);
+criterion_main!(benches);
