@@ -1,5 +1,6 @@
 //! Results: histories (structure of arrays), summaries, and their writers (CSV, JSON, plots).
 
+pub mod charts;
 pub mod csv_writer;
 pub mod paper;
 pub mod paper_plots;

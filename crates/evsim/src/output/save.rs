@@ -57,7 +57,7 @@ pub fn save_paper_run(run: &PaperRun, dir: &Path, options: SaveOptions) -> Resul
     }
     if options.plots {
         for figure in paper_figures(history) {
-            written.extend(write_figure(dir, &figure)?);
+            written.extend(write_chart(dir, &figure)?);
         }
     }
     Ok(written)
@@ -91,18 +91,23 @@ pub fn save_vehicle_run(
     }
     if options.plots {
         for figure in super::vehicle_plots::vehicle_figures(history, &run.summary, vehicle) {
-            written.extend(write_figure(dir, &figure)?);
+            written.extend(write_chart(dir, &figure)?);
         }
+        let charts = super::vehicle_plots::vehicle_charts(history, &run.summary, vehicle);
+        if let Some(map) = &charts.efficiency_map {
+            written.extend(write_chart(dir, map)?);
+        }
+        written.extend(write_chart(dir, &charts.ledger)?);
     }
     Ok(written)
 }
 
-/// Writes one figure as SVG and PNG.
-fn write_figure(dir: &Path, figure: &super::plot::Figure<'_>) -> Result<[PathBuf; 2]> {
-    let svg = dir.join(format!("{}.svg", figure.name));
-    fs::write(&svg, figure.to_svg()?).map_err(write_error(&svg))?;
-    let png = dir.join(format!("{}.png", figure.name));
-    fs::write(&png, figure.to_png()?).map_err(write_error(&png))?;
+/// Writes one chart as SVG and PNG.
+fn write_chart(dir: &Path, chart: &impl super::plot::Chart) -> Result<[PathBuf; 2]> {
+    let svg = dir.join(format!("{}.svg", chart.name()));
+    fs::write(&svg, super::plot::to_svg(chart)?).map_err(write_error(&svg))?;
+    let png = dir.join(format!("{}.png", chart.name()));
+    fs::write(&png, super::plot::to_png(chart)?).map_err(write_error(&png))?;
     Ok([svg, png])
 }
 
@@ -143,6 +148,6 @@ pub fn save_cycle(cycle: &crate::cycle::SpeedCycle, dir: &Path) -> Result<Vec<Pa
         }],
     };
     let mut written = vec![path];
-    written.extend(write_figure(dir, &figure)?);
+    written.extend(write_chart(dir, &figure)?);
     Ok(written)
 }

@@ -1,5 +1,6 @@
 //! Figures of a vehicle run.
 
+use super::charts::{EfficiencyMapChart, LedgerChart};
 use super::plot::{Figure, Panel, Series};
 use super::{VehicleHistory, VehicleSummary};
 use crate::vehicle::Vehicle;
@@ -78,4 +79,21 @@ pub fn vehicle_figures<'a>(
             ],
         ),
     ]
+}
+
+/// The charts of a vehicle run besides its time series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VehicleCharts {
+    /// Operating points over the motor's efficiency map; `None` for a motor without a map.
+    pub efficiency_map: Option<EfficiencyMapChart>,
+    /// The energy ledger as bars.
+    pub ledger: LedgerChart,
+}
+
+/// The efficiency map (map motors only) and the energy ledger.
+pub fn vehicle_charts(h: &VehicleHistory, s: &VehicleSummary, v: &Vehicle) -> VehicleCharts {
+    VehicleCharts {
+        efficiency_map: EfficiencyMapChart::new(h, s, v),
+        ledger: LedgerChart::new(s),
+    }
 }
