@@ -223,3 +223,48 @@ fn runs_are_bitwise_reproducible() {
     let b = run(&v, &cycle("wltc3b"), 1);
     assert_eq!(a, b);
 }
+
+#[test]
+fn soc_stays_inside_its_window_at_both_ends() {
+    // A small pack just below the top of its window, braking hard from 100 km/h: regeneration
+    // fills it to soc_max and no further. Then the same pack just above the bottom: traction
+    // empties it to soc_min and the vehicle falls behind the trace instead.
+    let brake = SpeedCycle::new(
+        "brake",
+        "test",
+        0,
+        vec![0.0, 1.0, 11.0],
+        vec![100.0 / 3.6, 100.0 / 3.6, 0.0],
+        vec![],
+    )
+    .unwrap();
+    let v = vehicle(
+        BOLT,
+        &[
+            "battery.capacity_ah=0.5",
+            "battery.soc_initial=0.9795",
+            "aux.power_w=0",
+        ],
+    );
+    let h = run(&v, &brake, 1).history.unwrap();
+    let top = h.soc.iter().cloned().fold(f64::MIN, f64::max);
+    assert!(top <= 0.98 + 1e-12 && top > 0.9799, "{top}");
+    let v = vehicle(
+        BOLT,
+        &[
+            "battery.capacity_ah=0.5",
+            "battery.soc_initial=0.0505",
+            "aux.power_w=0",
+        ],
+    );
+    let r = run(&v, &cycle("udds"), 1);
+    let low = r
+        .history
+        .unwrap()
+        .soc
+        .iter()
+        .cloned()
+        .fold(f64::MAX, f64::min);
+    assert!(low >= 0.05 - 1e-12, "{low}");
+    assert!(r.summary.trace_miss_max_kmh > 50.0 && r.summary.limited_steps.battery > 0);
+}

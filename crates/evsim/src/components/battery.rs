@@ -82,6 +82,8 @@ pub struct Circuit {
     /// Effective resistance, Ω.
     pub r: f64,
     r0: f64,
+    /// Step length, s.
+    h: f64,
 }
 
 /// The result of a step.
@@ -157,11 +159,13 @@ impl Pack {
             e,
             r,
             r0,
+            h: k.h,
         }
     }
 
     /// Largest terminal power the pack can deliver over the step (W, ≥ 0) and largest it can
-    /// take (W, ≤ 0), within its current, power, voltage and SOC limits.
+    /// take (W, ≤ 0), within its current, power, voltage and SOC limits. The SOC window bounds
+    /// the current too, so that one step cannot carry the SOC across either end of it.
     #[inline]
     pub fn available(&self, state: &PackState, c: &Circuit) -> (f64, f64) {
         let inv_r = 1.0 / c.r;
@@ -171,7 +175,8 @@ impl Pack {
             let i = self
                 .max_discharge_current_a
                 .min((c.e - self.min_voltage_v) * inv_r)
-                .min(0.5 * c.e * inv_r);
+                .min(0.5 * c.e * inv_r)
+                .min((state.soc - self.soc_min) * self.capacity_c / c.h);
             ((c.e - i * c.r) * i)
                 .min(self.max_discharge_power_w)
                 .max(0.0)
@@ -179,7 +184,8 @@ impl Pack {
         let charge = if state.soc >= self.soc_max || c.e >= self.max_voltage_v {
             0.0
         } else {
-            let mut i = -self.max_charge_current_a;
+            let mut i = (-self.max_charge_current_a)
+                .max(-(self.soc_max - state.soc) * self.capacity_c / c.h);
             if self.max_voltage_v.is_finite() {
                 i = i.max((c.e - self.max_voltage_v) * inv_r);
             }
@@ -314,16 +320,18 @@ mod tests {
             "{dis} {chg}"
         );
         // Outside the window nothing is allowed in that direction.
-        let low = p.initial_state(0.05);
-        assert_eq!(
-            p.available(&low, &p.circuit(&low, &p.constants(1.0))).0,
-            0.0
-        );
-        let high = p.initial_state(0.95);
-        assert_eq!(
-            p.available(&high, &p.circuit(&high, &p.constants(1.0))).1,
-            0.0
-        );
+        let mut low = p.initial_state(0.05);
+        let c_low = p.circuit(&mut low, &p.constants(1.0));
+        assert_eq!(p.available(&low, &c_low).0, 0.0);
+        let mut high = p.initial_state(0.95);
+        let c_high = p.circuit(&mut high, &p.constants(1.0));
+        assert_eq!(p.available(&high, &c_high).1, 0.0);
+        // Near the window's ends the SOC room bounds the current: 0.0001 of 100 Ah is 36 A for a
+        // 1 s step, so at most about (E − 36·R)·36 W.
+        let mut near = p.initial_state(0.0501);
+        let c_near = p.circuit(&mut near, &p.constants(1.0));
+        let i = 0.0001 * 360_000.0;
+        assert!((p.available(&near, &c_near).0 - (c_near.e - i * c_near.r) * i).abs() < 1e-6);
         // Beyond the circuit's maximum (E²/4R = 306 kW at SOC 0.5) there is no current.
         assert!(Pack::current_for_power(&c, 400_000.0).is_none());
         // Usable energy: 100 Ah · mean OCV over [0.05, 0.95] (350 V) · 0.9 = 31.5 kWh.

@@ -441,9 +441,13 @@ fn c_h(c: &StepConstants) -> f64 {
 
 /// The highest end speed in `[0, s.v]` the drive train can reach from `v0` (bisection).
 fn highest_reachable(ctx: &Ctx<'_>, s: &CycleStep, v0: f64) -> Step {
-    let (mut lo, mut hi) = (0.0, s.v);
     let mut best = ctx.evaluate(s, v0, 0.0);
-    best.limit = Limit::None;
+    if best.limit != Limit::None {
+        // Not even slowing to a stop within the step is possible under the limits (the battery
+        // is empty, say): no traction at all, the vehicle coasts.
+        return coast(ctx, s, v0);
+    }
+    let (mut lo, mut hi) = (0.0, s.v);
     for _ in 0..60 {
         let mid = 0.5 * (lo + hi);
         let t = ctx.evaluate(s, v0, mid);
@@ -457,6 +461,43 @@ fn highest_reachable(ctx: &Ctx<'_>, s: &CycleStep, v0: f64) -> Step {
             break;
         }
     }
+    best
+}
+
+/// The step with no tractive force: the end speed at which road load alone balances the
+/// deceleration. If road load would stop the vehicle within the step, it ends at rest and the
+/// road-load terms are scaled to the kinetic energy actually given up, so the books still close.
+#[cold]
+fn coast(ctx: &Ctx<'_>, s: &CycleStep, v0: f64) -> Step {
+    let at_rest = ctx.evaluate(s, v0, 0.0);
+    if at_rest.force > 0.0 {
+        let mut t = at_rest;
+        let road = t.aero + t.rolling + t.grade;
+        let k = if road > 0.0 { -t.inertia / road } else { 0.0 };
+        t.aero *= k;
+        t.rolling *= k;
+        t.grade *= k;
+        t.force = 0.0;
+        t.wheel = 0.0;
+        t.motor_torque = 0.0;
+        t.limit = Limit::None;
+        ctx.finish(&mut t, s.h);
+        return t;
+    }
+    // F(v) rises with v: bisect for F = 0 from below, keeping F ≤ 0 (no traction).
+    let (mut lo, mut hi) = (0.0, v0.max(s.v));
+    let mut best = at_rest;
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        let t = ctx.evaluate(s, v0, mid);
+        if t.force <= 0.0 {
+            lo = mid;
+            best = t;
+        } else {
+            hi = mid;
+        }
+    }
+    best.limit = Limit::None;
     best
 }
 
