@@ -40,8 +40,12 @@ pub struct RunArgs {
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
     /// Record nothing per step: write summary.json only.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "save_interval")]
     pub summary_only: bool,
+    /// Record every N-th step in timeseries.csv (default: the scenario's `save_interval`, or 1
+    /// for a vehicle; raised automatically, with a note, if the history would be too long).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub save_interval: Option<u64>,
     /// Skip the plots.
     #[arg(long)]
     pub no_plots: bool,

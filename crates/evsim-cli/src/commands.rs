@@ -24,9 +24,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         )?,
     };
     let mut options = scenario.options;
-    if args.summary_only {
-        options.save_interval = 0;
-    }
+    let steps = scenario.model.validate(&scenario.origin)?;
+    options.save_interval = save_interval(&args, options.save_interval, steps);
     let started = Instant::now();
     let run = evsim::run_paper(&scenario.model, options, &scenario.origin)?;
     let elapsed = started.elapsed();
@@ -72,6 +71,26 @@ fn run_vehicle(args: RunArgs) -> anyhow::Result<()> {
         out.flush()?;
     }
     Ok(())
+}
+
+/// The recording interval: none with --summary-only, --save-interval if given, else the
+/// default raised (with a note) so that the history stays within the library's cap.
+fn save_interval(args: &RunArgs, default: usize, steps: usize) -> usize {
+    if args.summary_only {
+        return 0;
+    }
+    if let Some(n) = args.save_interval {
+        return usize::try_from(n).unwrap_or(usize::MAX);
+    }
+    let cap = evsim::sim::MAX_HISTORY_ROWS;
+    if default > 0 && evsim::sim::history_rows(steps, default) > cap {
+        let k = evsim::sim::save_interval_for(steps, cap);
+        if !args.quiet {
+            eprintln!("evsim: note: {steps} steps; recording every {k}-th step to keep the history within {cap} rows (--save-interval to choose)");
+        }
+        return k;
+    }
+    default
 }
 
 pub fn cycles(args: CyclesArgs) -> anyhow::Result<()> {

@@ -145,6 +145,8 @@ pub struct VehicleSummary {
     pub trace_miss_max_kmh: f64,
     /// Time more than 0.1 km/h behind the trace, s.
     pub trace_miss_seconds: f64,
+    /// Auxiliary energy the pack could not serve (at the bottom of its window), Wh.
+    pub aux_unserved_wh: f64,
     /// Steps on which each limit bound.
     pub limited_steps: LimitCounts,
     /// Highest and lowest battery current, A.

@@ -9,7 +9,7 @@
 //! the energies of each step add up with no residual.
 
 use super::prepared::{CycleStep, PreparedCycle};
-use crate::components::battery::{Circuit, PackState, StepConstants};
+use crate::components::battery::{Circuit, StepConstants};
 use crate::error::{Error, Result};
 use crate::ledger::{VehicleAccumulator, VehicleLedger, J_PER_WH};
 use crate::output::vehicle::{LimitCounts, VehicleHistory, VehicleSample, VehicleSummary};
@@ -61,6 +61,7 @@ struct Step {
     eta: f64,
     dc: f64,
     terminal: f64,
+    aux: f64,
     dc_current: f64,
     limit: Limit,
     regen_limit: Limit,
@@ -70,6 +71,8 @@ struct Ctx<'a> {
     veh: &'a Vehicle,
     /// Largest terminal discharge and charge power over this step, W.
     available: (f64, f64),
+    /// Largest terminal discharge power over this step, auxiliaries included, W.
+    discharge_total: f64,
     /// DC machine current at the end of the previous step, A.
     dc_current_prev: f64,
     /// Efficiency-map look-up hint.
@@ -88,6 +91,7 @@ impl<'a> Ctx<'a> {
         Ctx {
             veh,
             available: (0.0, 0.0),
+            discharge_total: 0.0,
             dc_current_prev: 0.0,
             map_hint: std::cell::Cell::new([0, 0]),
             traction_arm: d.wheel_radius_m / (d.gear_ratio * d.efficiency),
@@ -228,7 +232,13 @@ impl Ctx<'_> {
         out.dc_current = i;
         out.magnetic = magnetic;
         out.dc = self.dc_side(p);
-        out.terminal = out.dc + self.veh.aux_power_w;
+        // Auxiliaries are served in full whenever the pack can; a pack at the bottom of its window
+        // serves what it has left (regenerated power included), and the rest goes unserved.
+        out.aux = self
+            .veh
+            .aux_power_w
+            .min((self.discharge_total - out.dc).max(0.0));
+        out.terminal = out.dc + out.aux;
     }
 }
 
@@ -238,6 +248,12 @@ pub fn run_backward(
     cycle: &PreparedCycle,
     options: VehicleRunOptions,
 ) -> Result<VehicleRun> {
+    super::check_history(
+        &cycle.name,
+        "save_interval",
+        cycle.steps.len(),
+        options.save_interval,
+    )?;
     let pack = &veh.battery;
     let mut state = pack.initial_state(veh.soc_initial);
     let mut constants: Option<StepConstants> = None;
@@ -250,6 +266,7 @@ pub fn run_backward(
     let mut v_prev = cycle.v0;
     let (mut wheel_pos, mut wheel_neg, mut terminal_out, mut regen) = (0.0, 0.0, 0.0, 0.0);
     let (mut miss_max, mut miss_time, mut distance) = (0.0f64, 0.0, 0.0);
+    let mut aux_unserved = 0.0;
     let (mut i_range, mut v_range) = (
         [f64::NEG_INFINITY, f64::INFINITY],
         [f64::NEG_INFINITY, f64::INFINITY],
@@ -279,6 +296,7 @@ pub fn run_backward(
         let circuit: Circuit = pack.circuit(&mut state, &kc);
         let (dis, chg) = pack.available(&state, &circuit);
         ctx.available = ((dis - veh.aux_power_w).max(0.0), chg);
+        ctx.discharge_total = dis;
         let mut step = ctx.evaluate(s, v_prev, s.v);
         if step.limit != Limit::None {
             match step.limit {
@@ -299,6 +317,9 @@ pub fn run_backward(
             k + 1,
             s.t,
             &[
+                ("tractive_force_n", step.force),
+                ("wheel_power_w", step.wheel),
+                ("motor_torque_nm", step.motor_torque),
                 ("battery_current_a", flows.current_a),
                 ("speed_kmh", step.v),
                 ("motor_power_w", step.electrical),
@@ -317,7 +338,8 @@ pub fn run_backward(
         acc.motor_j += (step.electrical - step.shaft - step.magnetic) * h;
         acc.motor_magnetic_j += step.magnetic * h;
         acc.inverter_j += (step.dc - step.electrical) * h;
-        acc.aux_j += veh.aux_power_w * h;
+        acc.aux_j += step.aux * h;
+        aux_unserved += (veh.aux_power_w - step.aux) * h;
         acc.friction_brake_j -= step.friction * h;
         acc.battery_r0_j += flows.r0_loss_j;
         acc.battery_rc_j += flows.rc_loss_j;
@@ -421,11 +443,24 @@ pub fn run_backward(
         },
         trace_miss_max_kmh: miss_max * 3.6,
         trace_miss_seconds: miss_time,
+        aux_unserved_wh: aux_unserved / J_PER_WH,
         limited_steps: limits,
         battery_current_range_a: if n > 0 { i_range } else { [0.0; 2] },
         battery_voltage_range_v: if n > 0 { v_range } else { [0.0; 2] },
         ledger,
     };
+    // Every ledger term feeds the closure, so one test covers them all.
+    let last = cycle.steps.last().map_or(cycle.t0, |s| s.t);
+    check(
+        n,
+        last,
+        &[
+            ("ledger", summary.ledger.closure_relative_error),
+            ("consumption_wh_per_km", summary.consumption_wh_per_km),
+            ("wheel_energy_negative_wh", summary.wheel_energy_negative_wh),
+            ("soc", summary.soc_final),
+        ],
+    )?;
     Ok(VehicleRun { summary, history })
 }
 
@@ -523,10 +558,4 @@ fn check(step: usize, t: f64, values: &[(&'static str, f64)]) -> Result<()> {
     } else {
         Err(non_finite(step, t, values))
     }
-}
-
-/// The state a run leaves behind is not needed by callers yet; kept for the forward mode.
-#[allow(dead_code)]
-fn _state_is_copy(s: PackState) -> PackState {
-    s
 }

@@ -10,3 +10,69 @@ pub use backward::{run_backward, VehicleRun, VehicleRunOptions};
 pub use paper::{run_paper, PaperModel, RunOptions};
 pub use prepared::PreparedCycle;
 pub use quadrature::split_quadratic;
+
+/// The most rows a recorded history may hold (about 150 to 300 MB); beyond it a run asks for a
+/// larger `save_interval` instead of exhausting memory.
+pub const MAX_HISTORY_ROWS: usize = 2_000_000;
+
+/// Rows a history of `steps` steps recorded every `save_interval` steps holds (first and last
+/// included).
+pub fn history_rows(steps: usize, save_interval: usize) -> usize {
+    if save_interval == 0 {
+        0
+    } else {
+        steps / save_interval + 2
+    }
+}
+
+/// The smallest save interval that keeps a history of `steps` steps within `max_rows`.
+pub fn save_interval_for(steps: usize, max_rows: usize) -> usize {
+    let mut k = (steps / max_rows.saturating_sub(2).max(1)).max(1);
+    while history_rows(steps, k) > max_rows {
+        k += 1;
+    }
+    k
+}
+
+/// Refuses a history that would not fit in [`MAX_HISTORY_ROWS`].
+pub(crate) fn check_history(
+    origin: &str,
+    key: &str,
+    steps: usize,
+    save_interval: usize,
+) -> crate::Result<()> {
+    let rows = history_rows(steps, save_interval);
+    if rows > MAX_HISTORY_ROWS {
+        return Err(crate::Error::invalid(
+            origin,
+            key,
+            format!(
+                "recording every {save_interval} step(s) of {steps} makes {rows} rows, more than the {MAX_HISTORY_ROWS} allowed; \
+                 record every {} steps or more, or record nothing (summary only)",
+                save_interval_for(steps, MAX_HISTORY_ROWS)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn save_interval_for_keeps_within_the_cap() {
+        assert_eq!(save_interval_for(1_000, 2_000_000), 1);
+        let k = save_interval_for(100_000_000, 2_000_000);
+        assert!(
+            history_rows(100_000_000, k) <= 2_000_000
+                && history_rows(100_000_000, k - 1) > 2_000_000
+        );
+        assert!(
+            check_history("s", "simulation.save_interval", 100_000_000, 1)
+                .unwrap_err()
+                .to_string()
+                .contains("record every")
+        );
+    }
+}

@@ -232,6 +232,12 @@ fn record(
 /// Runs the paper's model. The model is validated first (`origin` names it in errors).
 pub fn run_paper(model: &PaperModel, options: RunOptions, origin: &str) -> Result<PaperRun> {
     let steps = model.validate(origin)?;
+    super::check_history(
+        origin,
+        "simulation.save_interval",
+        steps,
+        options.save_interval,
+    )?;
     let PaperModel {
         cycle,
         motor,
