@@ -18,11 +18,7 @@ pub const MAX_HISTORY_ROWS: usize = 2_000_000;
 /// Rows a history of `steps` steps recorded every `save_interval` steps holds (first and last
 /// included).
 pub fn history_rows(steps: usize, save_interval: usize) -> usize {
-    if save_interval == 0 {
-        0
-    } else {
-        steps / save_interval + 2
-    }
+    steps.checked_div(save_interval).map_or(0, |rows| rows + 2)
 }
 
 /// The smallest save interval that keeps a history of `steps` steps within `max_rows`.
