@@ -52,7 +52,7 @@ pub enum Error {
         message: String,
     },
     /// A cycle CSV file is malformed; `line` is 1-based and counts the header.
-    #[error("{origin}: line {line}{}: {message}", column.as_ref().map(|c| format!(", column `{c}`")).unwrap_or_default())]
+    #[error("{origin}{}: {message}", csv_location(*line, column.as_deref()))]
     Csv {
         /// The file.
         origin: String,
@@ -93,6 +93,16 @@ pub enum Error {
         /// What the drawing library said.
         message: String,
     },
+}
+
+/// ": line 3, column `x`", or less where a part is unknown (line 0: the whole file).
+fn csv_location(line: usize, column: Option<&str>) -> String {
+    match (line, column) {
+        (0, None) => String::new(),
+        (0, Some(c)) => format!(": column `{c}`"),
+        (l, None) => format!(": line {l}"),
+        (l, Some(c)) => format!(": line {l}, column `{c}`"),
+    }
 }
 
 impl Error {

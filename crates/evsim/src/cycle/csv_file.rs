@@ -245,9 +245,32 @@ pub(crate) fn read_table(
         if !allowed.contains(name) {
             let hint = if name.parse::<f64>().is_ok() {
                 " (the file seems to have no header row)"
+            } else if name.contains(';') {
+                " (the file seems to use `;` between fields; evsim reads comma-separated values with a point as the decimal mark)"
+            } else if name.contains('\t') {
+                " (the file seems to use tabs between fields; evsim reads comma-separated values)"
             } else {
                 ""
             };
+            // A known quantity in another unit (`time_min`, `speed_kph`): say which names exist.
+            let stem = name.split('_').next().unwrap_or(name);
+            let same: Vec<&str> = allowed
+                .iter()
+                .copied()
+                .filter(|a| a.split('_').next() == Some(stem) && *a != *name)
+                .collect();
+            let unit_hint = if !same.is_empty() && hint.is_empty() {
+                format!(
+                    " (the unit is part of the name: use {}, converting the values)",
+                    same.iter()
+                        .map(|a| format!("`{a}`"))
+                        .collect::<Vec<_>>()
+                        .join(" or ")
+                )
+            } else {
+                String::new()
+            };
+            let hint = format!("{hint}{unit_hint}");
             return Err(err(
                 header_line,
                 Some(name),
