@@ -140,7 +140,7 @@ impl Chart for Figure<'_> {
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
         root.fill(&WHITE)?;
-        let root = root.titled(&self.title, (FAMILY, 26).into_font())?;
+        let root = root.titled(&self.title, (FAMILY, 30).into_font())?;
         let areas = root.split_evenly((self.panels.len(), 1));
         let full = padded_range(self.x.iter().copied(), 0.0);
         for (k, (area, panel)) in areas.iter().zip(&self.panels).enumerate() {
@@ -172,7 +172,7 @@ impl Chart for Figure<'_> {
                 .margin(12)
                 .margin_right(28)
                 .x_label_area_size(if last { 46 } else { 28 })
-                .y_label_area_size(80)
+                .y_label_area_size(90)
                 .build_cartesian_2d(x0..x1, y0..y1)?;
             let mut mesh = chart.configure_mesh();
             let tick = |v: &f64| tick_label(*v);
@@ -181,8 +181,8 @@ impl Chart for Figure<'_> {
                 .y_labels(7)
                 .x_label_formatter(&tick)
                 .y_label_formatter(&tick)
-                .label_style((FAMILY, 15))
-                .axis_desc_style((FAMILY, 17))
+                .label_style((FAMILY, 18))
+                .axis_desc_style((FAMILY, 20))
                 .light_line_style(RGBColor(246, 246, 246))
                 .bold_line_style(RGBColor(220, 220, 220));
             if last {
@@ -195,7 +195,14 @@ impl Chart for Figure<'_> {
             let mut any_label = false;
             for (i, (series, line)) in panel.series.iter().zip(lines).enumerate() {
                 let color = PALETTE[i % PALETTE.len()];
-                let drawn = chart.draw_series(LineSeries::new(line, color.stroke_width(2)))?;
+                // With several lines, the first is drawn wide and pale underneath, so that a line
+                // that lies on it (achieved speed on target speed) leaves it visible.
+                let style = if i == 0 && panel.series.len() > 1 {
+                    color.mix(0.45).stroke_width(5)
+                } else {
+                    color.stroke_width(2)
+                };
+                let drawn = chart.draw_series(LineSeries::new(line, style))?;
                 if !series.label.is_empty() {
                     any_label = true;
                     drawn.label(series.label.as_str()).legend(move |(x, y)| {
@@ -209,7 +216,7 @@ impl Chart for Figure<'_> {
                     .position(SeriesLabelPosition::UpperRight)
                     .background_style(WHITE.mix(0.85))
                     .border_style(RGBColor(180, 180, 180))
-                    .label_font((FAMILY, 15))
+                    .label_font((FAMILY, 18))
                     .draw()?;
             }
         }
