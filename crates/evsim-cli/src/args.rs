@@ -20,6 +20,45 @@ pub enum Command {
     Cycles(CyclesArgs),
     /// EPA-style label figures (city UDDS, highway HWFET) for a vehicle.
     Label(LabelArgs),
+    /// Run a sweep file (`evsim sweep SWEEP.toml`), or join shards (`evsim sweep merge ...`).
+    Sweep(SweepArgs),
+}
+
+#[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct SweepArgs {
+    #[command(subcommand)]
+    pub command: Option<SweepCommand>,
+    /// Sweep file (TOML).
+    pub file: Option<PathBuf>,
+    /// Output folder: results.csv (results-shard-I-of-N.csv with --shard).
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Run only the I-th of N disjoint slices of the cases (I from 1), e.g. --shard 3/16.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Continue an interrupted run: keep the rows already written, run the rest.
+    #[arg(long)]
+    pub resume: bool,
+    /// Cases per parallel chunk (rows are written after each chunk).
+    #[arg(long, default_value_t = 4096)]
+    pub chunk: usize,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum SweepCommand {
+    /// Join shard files into one, checking that no case is missing or duplicated.
+    Merge {
+        /// Shard files (results-shard-*.csv).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// The merged file.
+        #[arg(long, default_value = "results.csv")]
+        out: PathBuf,
+    },
 }
 
 #[derive(Debug, Args)]

@@ -4,6 +4,7 @@
 mod args;
 mod commands;
 mod report;
+mod sweep_cmd;
 
 use std::process::ExitCode;
 
@@ -24,6 +25,7 @@ fn main() -> ExitCode {
         Command::Run(args) => commands::run(args),
         Command::Cycles(args) => commands::cycles(args),
         Command::Label(args) => commands::label(args),
+        Command::Sweep(args) => sweep_cmd::sweep(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -31,6 +31,7 @@ pub mod output;
 pub mod quadrant;
 pub mod scenario;
 pub mod sim;
+pub mod sweep;
 pub mod table;
 pub mod vehicle;
 

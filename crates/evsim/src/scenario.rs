@@ -228,6 +228,16 @@ pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<()> {
         .ok()
         .and_then(|mut t| t.remove("v"))
         .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+    set_value(table, path, value).map_err(|message| bad(&message))
+}
+
+/// Sets the value at a dotted key path, creating sections as needed; the error names the part
+/// of the path that is a value, not a section.
+pub fn set_value(
+    table: &mut toml::Table,
+    path: &str,
+    value: toml::Value,
+) -> std::result::Result<(), String> {
     let keys: Vec<&str> = path.split('.').map(str::trim).collect();
     let mut current = table;
     for (i, key) in keys.iter().enumerate() {
@@ -238,14 +248,11 @@ pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<()> {
         let entry = current
             .entry((*key).to_string())
             .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        current = entry.as_table_mut().ok_or_else(|| {
-            bad(&format!(
-                "`{}` is a value, not a section",
-                keys[..=i].join(".")
-            ))
-        })?;
+        current = entry
+            .as_table_mut()
+            .ok_or_else(|| format!("`{}` is a value, not a section", keys[..=i].join(".")))?;
     }
-    unreachable!("the loop returns at the last key")
+    Err("the key path is empty".to_string())
 }
 
 #[cfg(test)]

@@ -1,4 +1,5 @@
-//! A temporary folder to run the binary in.
+//! A temporary folder to run the binary in (each test file uses part of it).
+#![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -189,6 +189,21 @@ impl Vehicle {
     }
 }
 
+impl Vehicle {
+    /// Builds a vehicle from an already parsed vehicle-file table (a sweep parses its base file
+    /// once and changes values in a copy of the table for each case).
+    pub fn from_table(origin: &str, table: toml::Table) -> Result<Self> {
+        let file: VehicleFile =
+            toml::Value::Table(table)
+                .try_into()
+                .map_err(|e: toml::de::Error| Error::Toml {
+                    origin: origin.to_string(),
+                    message: e.to_string().trim_end().to_string(),
+                })?;
+        file.build(origin)
+    }
+}
+
 impl VehicleFile {
     fn build(self, o: &str) -> Result<Vehicle> {
         let _ = &self.description;

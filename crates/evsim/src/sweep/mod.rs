@@ -1,0 +1,9 @@
+//! Sweeps: many cases of one base vehicle, with parameters varied over grids and random
+//! designs, run in parallel and streamed out in case order; shardable across machines.
+
+pub mod design;
+mod run;
+mod spec;
+
+pub use run::{figures, shard_range, Row, FIGURES};
+pub use spec::{Case, Parameter, Sweep, MAX_CASES};

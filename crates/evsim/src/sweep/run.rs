@@ -1,0 +1,159 @@
+//! Running a sweep: cases in parallel (rayon), rows handed to a sink in case order, a chunk at a
+//! time, so memory stays bounded and the output does not depend on the thread count.
+
+use std::ops::Range;
+
+use rayon::prelude::*;
+
+use super::spec::{Case, Sweep};
+use crate::error::Result;
+use crate::output::VehicleSummary;
+use crate::sim::{run_backward, VehicleRunOptions};
+
+/// What a case produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// The case's inputs.
+    pub case: Case,
+    /// Its summary, or the reason it could not run (an invalid combination of values, say).
+    pub outcome: std::result::Result<VehicleSummary, String>,
+}
+
+/// Summary figures written per case, with their column names.
+pub const FIGURES: [&str; 14] = [
+    "distance_km",
+    "duration_s",
+    "consumption_wh_per_km",
+    "consumption_wh_per_mi",
+    "consumption_wh_per_mi_wall",
+    "mpge_unadjusted",
+    "wheel_energy_positive_wh",
+    "wheel_energy_negative_wh",
+    "regen_energy_wh",
+    "friction_brake_energy_wh",
+    "soc_final",
+    "range_km",
+    "trace_miss_max_kmh",
+    "ledger_closure_relative_error",
+];
+
+/// The values of [`FIGURES`] for a summary.
+pub fn figures(s: &VehicleSummary) -> [f64; 14] {
+    [
+        s.distance_km,
+        s.duration_s,
+        s.consumption_wh_per_km,
+        s.consumption_wh_per_mi,
+        s.consumption_wh_per_mi_wall,
+        s.mpge_unadjusted,
+        s.wheel_energy_positive_wh,
+        s.wheel_energy_negative_wh,
+        s.regen_energy_wh,
+        s.friction_brake_energy_wh,
+        s.soc_final,
+        s.range_km,
+        s.trace_miss_max_kmh,
+        s.ledger.closure_relative_error,
+    ]
+}
+
+impl Sweep {
+    /// Runs one case.
+    pub fn run_case(&self, index: usize) -> Row {
+        let case = self.case(index);
+        let outcome = self
+            .vehicle(&case)
+            .and_then(|v| {
+                run_backward(
+                    &v,
+                    &self.cycles[case.cycle],
+                    VehicleRunOptions { save_interval: 0 },
+                )
+            })
+            .map(|r| r.summary)
+            .map_err(|e| e.to_string());
+        Row { case, outcome }
+    }
+
+    /// The CSV header: case, cycle, the parameters, the figures, error.
+    pub fn csv_header(&self) -> String {
+        let mut cols = vec!["case".to_string(), "cycle".to_string()];
+        cols.extend(self.parameters.iter().map(|p| p.key.clone()));
+        cols.extend(FIGURES.iter().map(|s| s.to_string()));
+        cols.push("error".to_string());
+        cols.join(",")
+    }
+
+    /// One CSV line for a row (no line end).
+    pub fn csv_line(&self, row: &Row) -> String {
+        use std::fmt::Write as _;
+        let mut line = format!("{},{}", row.case.index, self.cycles[row.case.cycle].name);
+        // `{:?}` is the shortest representation that reads back exactly, with an exponent
+        // for very small and very large values.
+        for v in &row.case.values {
+            let _ = write!(line, ",{v:?}");
+        }
+        match &row.outcome {
+            Ok(s) => {
+                for v in figures(s) {
+                    let _ = write!(line, ",{v:?}");
+                }
+                line.push(',');
+            }
+            Err(e) => {
+                line.push_str(&",".repeat(FIGURES.len()));
+                // Quote the message: it may hold commas.
+                let _ = write!(line, ",\"{}\"", e.replace('"', "'").replace('\n', " "));
+            }
+        }
+        line
+    }
+
+    /// Runs the cases in `range`, `chunk` at a time in parallel, handing each chunk's rows (in
+    /// case order) to `sink`. The rows and their order do not depend on the number of threads.
+    pub fn run_range(
+        &self,
+        range: Range<usize>,
+        chunk: usize,
+        mut sink: impl FnMut(&[Row]) -> Result<()>,
+    ) -> Result<()> {
+        let chunk = chunk.max(1);
+        let mut start = range.start;
+        while start < range.end {
+            let end = (start + chunk).min(range.end);
+            let rows: Vec<Row> = (start..end)
+                .into_par_iter()
+                .map(|i| self.run_case(i))
+                .collect();
+            sink(&rows)?;
+            start = end;
+        }
+        Ok(())
+    }
+}
+
+/// The `i`-th of `n` disjoint, contiguous slices of `0..total` (`i` from 0).
+pub fn shard_range(total: usize, i: usize, n: usize) -> Range<usize> {
+    let bound = |k: usize| ((total as u128 * k as u128) / n as u128) as usize;
+    bound(i)..bound(i + 1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_cover_once() {
+        for total in [0, 1, 7, 10_000, 1_000_003] {
+            for n in [1, 2, 3, 16] {
+                let mut next = 0;
+                for i in 0..n {
+                    let r = shard_range(total, i, n);
+                    assert_eq!(r.start, next);
+                    next = r.end;
+                }
+                assert_eq!(next, total);
+            }
+        }
+    }
+}

@@ -1,0 +1,383 @@
+//! The sweep file (TOML): a base vehicle, one or more cycles, and the parameters to vary.
+//!
+//! ```toml
+//! vehicle = "../vehicles/tesla-model-3-lr-awd-2022.toml"   # relative to this file
+//! cycles = ["udds", "hwfet"]
+//!
+//! [design]                 # for random parameters
+//! samples = 1000
+//! method = "latin_hypercube"   # or "random"
+//! seed = 42
+//!
+//! [[parameter]]
+//! key = "body.mass_kg"
+//! start = 1500.0
+//! stop = 2500.0
+//! step = 100.0             # or: values = [1500, 1800, 2100]
+//!
+//! [[parameter]]
+//! key = "road_load.c_n_per_mps2"
+//! uniform = [0.28, 0.36]   # or: normal = [mean, standard deviation]
+//! ```
+//!
+//! Grid parameters combine in full factorial; random parameters are drawn `samples` times for
+//! each grid point; every combination runs on every cycle. Case `i` is
+//! `((cycle · grid_points) + grid_point) · samples + sample`, and its values follow from `i`
+//! alone.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use serde::Deserialize;
+
+use super::design::{normal_quantile, permutation, unit, Axis, Method};
+use crate::cycle::resolve_cycle;
+use crate::error::{Error, Result};
+use crate::sim::PreparedCycle;
+use crate::vehicle::Vehicle;
+
+/// The most cases one sweep may define.
+pub const MAX_CASES: usize = 1_000_000_000;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SweepFile {
+    vehicle: PathBuf,
+    cycles: Vec<String>,
+    #[serde(default)]
+    design: DesignFile,
+    #[serde(default, rename = "parameter")]
+    parameters: Vec<ParameterFile>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DesignFile {
+    samples: Option<usize>,
+    method: Option<String>,
+    #[serde(default)]
+    seed: u64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ParameterFile {
+    key: String,
+    values: Option<Vec<f64>>,
+    start: Option<f64>,
+    stop: Option<f64>,
+    step: Option<f64>,
+    uniform: Option<[f64; 2]>,
+    normal: Option<[f64; 2]>,
+}
+
+/// One varied parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parameter {
+    /// Dotted key in the vehicle file.
+    pub key: String,
+    /// Its values.
+    pub axis: Axis,
+}
+
+/// A loaded sweep.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// The sweep file, for messages.
+    pub origin: String,
+    /// The base vehicle file, for messages.
+    pub vehicle_origin: String,
+    base: toml::Table,
+    /// The cycles, prepared once and shared by every case.
+    pub cycles: Vec<Arc<PreparedCycle>>,
+    /// The varied parameters, in file order.
+    pub parameters: Vec<Parameter>,
+    grid_sizes: Vec<usize>,
+    grid_points: usize,
+    samples: usize,
+    method: Method,
+    seed: u64,
+    /// Latin hypercube strata order per random parameter.
+    strata: Vec<Vec<u32>>,
+}
+
+/// One case's inputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// Index in the whole sweep.
+    pub index: usize,
+    /// Index into [`Sweep::cycles`].
+    pub cycle: usize,
+    /// One value per parameter, in [`Sweep::parameters`] order.
+    pub values: Vec<f64>,
+}
+
+impl Sweep {
+    /// Reads a sweep file and everything it names.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml_str(&path.display().to_string(), &text, path.parent())
+    }
+
+    /// Parses a sweep; relative paths are resolved against `base_dir`.
+    pub fn from_toml_str(origin: &str, text: &str, base_dir: Option<&Path>) -> Result<Self> {
+        let file: SweepFile = toml::from_str(text.strip_prefix('\u{feff}').unwrap_or(text))
+            .map_err(|e| Error::Toml {
+                origin: origin.to_string(),
+                message: e.to_string().trim_end().to_string(),
+            })?;
+        let vehicle_path = match base_dir {
+            Some(d) if file.vehicle.is_relative() => d.join(&file.vehicle),
+            _ => file.vehicle.clone(),
+        };
+        let vehicle_text =
+            std::fs::read_to_string(&vehicle_path).map_err(|source| Error::Read {
+                path: vehicle_path.clone(),
+                source,
+            })?;
+        let vehicle_origin = vehicle_path.display().to_string();
+        let base: toml::Table = toml::from_str(
+            vehicle_text
+                .strip_prefix('\u{feff}')
+                .unwrap_or(&vehicle_text),
+        )
+        .map_err(|e| Error::Toml {
+            origin: vehicle_origin.clone(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        // The base must be a valid vehicle on its own.
+        Vehicle::from_table(&vehicle_origin, base.clone())?;
+        if file.cycles.is_empty() {
+            return Err(Error::invalid(
+                origin,
+                "cycles",
+                "is empty; name at least one cycle",
+            ));
+        }
+        let mut cycles = Vec::new();
+        for name in &file.cycles {
+            let resolved = match base_dir {
+                Some(d)
+                    if crate::cycle::builtin(name).is_none() && Path::new(name).is_relative() =>
+                {
+                    d.join(name).display().to_string()
+                }
+                _ => name.clone(),
+            };
+            cycles.push(Arc::new(PreparedCycle::new(&resolve_cycle(&resolved)?)));
+        }
+        let mut parameters = Vec::new();
+        for (k, p) in file.parameters.iter().enumerate() {
+            parameters.push(p.axis(origin, k)?);
+        }
+        let random = parameters.iter().any(|p| !matches!(p.axis, Axis::Grid(_)));
+        let samples = match (random, file.design.samples) {
+            (true, Some(0)) | (true, None) => {
+                return Err(Error::invalid(
+                    origin,
+                    "design.samples",
+                    "random parameters need design.samples (at least 1)",
+                ))
+            }
+            (true, Some(n)) => n,
+            (false, Some(_)) => {
+                return Err(Error::invalid(
+                    origin,
+                    "design.samples",
+                    "there are no random parameters (uniform or normal) to sample",
+                ))
+            }
+            (false, None) => 1,
+        };
+        let method = match file.design.method.as_deref() {
+            None | Some("latin_hypercube") => Method::LatinHypercube,
+            Some("random") => Method::Random,
+            Some(other) => {
+                return Err(Error::invalid(
+                    origin,
+                    "design.method",
+                    format!("found \"{other}\", expected \"latin_hypercube\" or \"random\""),
+                ))
+            }
+        };
+        let grid_sizes: Vec<usize> = parameters
+            .iter()
+            .filter_map(|p| {
+                if let Axis::Grid(v) = &p.axis {
+                    Some(v.len())
+                } else {
+                    None
+                }
+            })
+            .collect();
+        let mut total: u128 = cycles.len() as u128 * samples as u128;
+        let mut grid_points = 1usize;
+        for &n in &grid_sizes {
+            total *= n as u128;
+            grid_points = grid_points.saturating_mul(n);
+        }
+        if total > MAX_CASES as u128 {
+            return Err(Error::invalid(
+                origin,
+                "parameter",
+                format!("the sweep defines {total} cases; at most {MAX_CASES} are allowed"),
+            ));
+        }
+        let seed = file.design.seed;
+        let strata = if method == Method::LatinHypercube {
+            parameters
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| !matches!(p.axis, Axis::Grid(_)))
+                .map(|(k, _)| permutation(samples, seed, k as u64))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        Ok(Self {
+            origin: origin.to_string(),
+            vehicle_origin,
+            base,
+            cycles,
+            parameters,
+            grid_sizes,
+            grid_points,
+            samples,
+            method,
+            seed,
+            strata,
+        })
+    }
+
+    /// Number of cases.
+    pub fn total_cases(&self) -> usize {
+        self.cycles.len() * self.grid_points * self.samples
+    }
+
+    /// The inputs of case `index` (< [`Sweep::total_cases`]).
+    pub fn case(&self, index: usize) -> Case {
+        let sample = index % self.samples;
+        let rest = index / self.samples;
+        let mut grid = rest % self.grid_points;
+        let cycle = rest / self.grid_points;
+        // Grid digits: the last grid parameter varies fastest.
+        let mut digits = vec![0usize; self.grid_sizes.len()];
+        for (d, &n) in digits.iter_mut().zip(&self.grid_sizes).rev() {
+            *d = grid % n;
+            grid /= n;
+        }
+        let (mut g, mut r) = (0, 0);
+        let values = self
+            .parameters
+            .iter()
+            .enumerate()
+            .map(|(k, p)| match &p.axis {
+                Axis::Grid(v) => {
+                    g += 1;
+                    v[digits[g - 1]]
+                }
+                random => {
+                    r += 1;
+                    let u = match self.method {
+                        Method::Random => unit(self.seed, sample as u64, k as u64),
+                        Method::LatinHypercube => {
+                            (f64::from(self.strata[r - 1][sample])
+                                + unit(self.seed, sample as u64, k as u64))
+                                / self.samples as f64
+                        }
+                    };
+                    match random {
+                        Axis::Uniform(lo, hi) => lo + (hi - lo) * u,
+                        Axis::Normal(mean, sd) => mean + sd * normal_quantile(u),
+                        Axis::Grid(_) => unreachable!(),
+                    }
+                }
+            })
+            .collect();
+        Case {
+            index,
+            cycle,
+            values,
+        }
+    }
+
+    /// The vehicle of a case: the base file with the case's values set.
+    pub fn vehicle(&self, case: &Case) -> Result<Vehicle> {
+        let mut table = self.base.clone();
+        for (p, v) in self.parameters.iter().zip(&case.values) {
+            crate::scenario::set_value(&mut table, &p.key, toml::Value::Float(*v))
+                .map_err(|m| Error::invalid(&self.origin, &p.key, m))?;
+        }
+        Vehicle::from_table(
+            &format!("{} (case {})", self.vehicle_origin, case.index),
+            table,
+        )
+    }
+}
+
+impl ParameterFile {
+    fn axis(&self, origin: &str, k: usize) -> Result<Parameter> {
+        let key = format!("parameter[{k}] ({})", self.key);
+        let finite = |v: f64, what: &str| {
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(Error::invalid(
+                    origin,
+                    &key,
+                    format!("{what} is {v}; expected a finite number"),
+                ))
+            }
+        };
+        let axis = match (&self.values, self.start, self.stop, self.step, self.uniform, self.normal) {
+            (Some(v), None, None, None, None, None) => {
+                if v.is_empty() {
+                    return Err(Error::invalid(origin, &key, "values is empty"));
+                }
+                for &x in v {
+                    finite(x, "a value")?;
+                }
+                Axis::Grid(v.clone())
+            }
+            (None, Some(a), Some(b), Some(h), None, None) => {
+                let (a, b, h) = (finite(a, "start")?, finite(b, "stop")?, finite(h, "step")?);
+                if h <= 0.0 || b < a {
+                    return Err(Error::invalid(origin, &key, "needs step > 0 and stop ≥ start"));
+                }
+                let n = ((b - a) / h + 1e-9).floor() as usize + 1;
+                if n > 100_000_000 {
+                    return Err(Error::invalid(origin, &key, format!("makes {n} values")));
+                }
+                Axis::Grid((0..n).map(|i| a + h * i as f64).collect())
+            }
+            (None, None, None, None, Some([lo, hi]), None) => {
+                let (lo, hi) = (finite(lo, "uniform's low end")?, finite(hi, "uniform's high end")?);
+                if hi <= lo {
+                    return Err(Error::invalid(origin, &key, "uniform = [low, high] needs high > low"));
+                }
+                Axis::Uniform(lo, hi)
+            }
+            (None, None, None, None, None, Some([m, sd])) => {
+                let (m, sd) = (finite(m, "normal's mean")?, finite(sd, "normal's standard deviation")?);
+                if sd <= 0.0 {
+                    return Err(Error::invalid(origin, &key, "normal = [mean, sd] needs sd > 0"));
+                }
+                Axis::Normal(m, sd)
+            }
+            _ => {
+                return Err(Error::invalid(
+                    origin,
+                    &key,
+                    "give exactly one of: values = [...], start/stop/step, uniform = [low, high], normal = [mean, sd]",
+                ))
+            }
+        };
+        Ok(Parameter {
+            key: self.key.clone(),
+            axis,
+        })
+    }
+}

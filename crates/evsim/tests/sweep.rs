@@ -1,0 +1,131 @@
+//! Sweeps: case enumeration by hand, design properties, and results independent of threads.
+
+use evsim::sweep::{design::Axis, Sweep};
+
+const VEHICLE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../vehicles/tesla-model-3-lr-awd-2022.toml"
+);
+
+fn sweep(body: &str) -> Sweep {
+    let text = format!("vehicle = \"{VEHICLE}\"\n{body}");
+    Sweep::from_toml_str("test.toml", &text, None).unwrap()
+}
+
+#[test]
+fn grid_cases_enumerate_in_order() {
+    let s = sweep(
+        "cycles = [\"udds\", \"hwfet\"]\n\
+         [[parameter]]\nkey = \"body.mass_kg\"\nvalues = [1500, 1600, 1700]\n\
+         [[parameter]]\nkey = \"aux.power_w\"\nstart = 0\nstop = 1000\nstep = 500\n",
+    );
+    // 2 cycles × 3 masses × 3 aux values.
+    assert_eq!(s.total_cases(), 18);
+    let c = s.case(0);
+    assert_eq!((c.cycle, c.values.clone()), (0, vec![1500.0, 0.0]));
+    // The last parameter varies fastest, then the earlier ones, then the cycle.
+    assert_eq!(s.case(1).values, vec![1500.0, 500.0]);
+    assert_eq!(s.case(3).values, vec![1600.0, 0.0]);
+    let c = s.case(17);
+    assert_eq!((c.cycle, c.values), (1, vec![1700.0, 1000.0]));
+    // A case's vehicle carries its values.
+    let v = s.vehicle(&s.case(5)).unwrap();
+    assert_eq!((v.mass_kg, v.aux_power_w), (1600.0, 1000.0));
+}
+
+#[test]
+fn latin_hypercube_fills_every_stratum_once() {
+    let n = 200;
+    let s = sweep(&format!(
+        "cycles = [\"udds\"]\n[design]\nsamples = {n}\nseed = 9\n\
+         [[parameter]]\nkey = \"body.mass_kg\"\nuniform = [1000, 3000]\n\
+         [[parameter]]\nkey = \"road_load.c_n_per_mps2\"\nnormal = [0.33, 0.02]\n"
+    ));
+    assert!(matches!(s.parameters[1].axis, Axis::Normal(..)));
+    let mut strata = vec![0usize; n];
+    let mut normals = Vec::new();
+    for i in 0..n {
+        let c = s.case(i);
+        let u = (c.values[0] - 1000.0) / 2000.0;
+        strata[(u * n as f64) as usize] += 1;
+        normals.push(c.values[1]);
+    }
+    assert!(strata.iter().all(|&k| k == 1), "one draw per stratum");
+    let mean = normals.iter().sum::<f64>() / n as f64;
+    let sd = (normals.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
+    assert!(
+        (mean - 0.33).abs() < 0.002 && (sd - 0.02).abs() < 0.002,
+        "{mean} {sd}"
+    );
+    // The same seed gives the same cases, another seed others.
+    let again = sweep(&format!(
+        "cycles = [\"udds\"]\n[design]\nsamples = {n}\nseed = 9\n\
+         [[parameter]]\nkey = \"body.mass_kg\"\nuniform = [1000, 3000]\n\
+         [[parameter]]\nkey = \"road_load.c_n_per_mps2\"\nnormal = [0.33, 0.02]\n"
+    ));
+    assert_eq!(s.case(57), again.case(57));
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let s = sweep(
+        "cycles = [\"udds\"]\n[design]\nsamples = 40\nmethod = \"random\"\nseed = 3\n\
+         [[parameter]]\nkey = \"body.mass_kg\"\nnormal = [1900, 400]\n",
+    );
+    let collect = |threads: usize, chunk: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut rows = Vec::new();
+            s.run_range(0..40, chunk, |r| {
+                rows.extend(r.iter().map(|row| s.csv_line(row)));
+                Ok(())
+            })
+            .unwrap();
+            rows
+        })
+    };
+    let one = collect(1, 7);
+    assert_eq!(one, collect(2, 40));
+    assert_eq!(one, collect(4, 3));
+    assert_eq!(one.len(), 40);
+}
+
+#[test]
+fn invalid_combinations_become_rows_with_a_reason() {
+    // A normal distribution reaches negative masses: those cases report why, the others run.
+    let s = sweep(
+        "cycles = [\"udds\"]\n[design]\nsamples = 200\nseed = 1\n\
+         [[parameter]]\nkey = \"body.mass_kg\"\nnormal = [100, 200]\n",
+    );
+    let rows: Vec<_> = (0..200).map(|i| s.run_case(i)).collect();
+    let bad = rows.iter().filter(|r| r.outcome.is_err()).count();
+    assert!(bad > 50 && bad < 150, "{bad}");
+    assert!(rows
+        .iter()
+        .filter_map(|r| r.outcome.as_ref().err())
+        .all(|e| e.contains("body.mass_kg")));
+}
+
+#[test]
+fn bad_sweep_files_name_the_key() {
+    let bad = |body: &str| {
+        Sweep::from_toml_str("s.toml", &format!("vehicle = \"{VEHICLE}\"\n{body}"), None)
+            .unwrap_err()
+            .to_string()
+    };
+    assert!(bad("cycles = []\n").contains("cycles"));
+    assert!(bad("cycles = [\"nosuch\"]\n").contains("nosuch"));
+    assert!(
+        bad("cycles = [\"udds\"]\n[[parameter]]\nkey = \"body.mass_kg\"\nuniform = [1, 2]\n")
+            .contains("design.samples")
+    );
+    assert!(bad(
+        "cycles = [\"udds\"]\n[[parameter]]\nkey = \"body.mass_kg\"\nvalues = [1]\nstart = 1\n"
+    )
+    .contains("exactly one of"));
+    assert!(bad("cycles = [\"udds\"]\n[[parameter]]\nkey = \"body.mass_kg\"\nstart = 2\nstop = 1\nstep = 1\n").contains("stop ≥ start"));
+    assert!(bad("cycles = [\"udds\"]\ncolour = 1\n").contains("unknown field `colour`"));
+}
