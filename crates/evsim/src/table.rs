@@ -42,6 +42,8 @@ fn check_axis(origin: &str, key: &str, x: &[f64]) -> Result<()> {
 struct Axis {
     x: Vec<f64>,
     inv_step: Option<f64>,
+    /// 1 / (x[i+1] − x[i]) for each interval: fractions without a division.
+    inv_width: Vec<f64>,
 }
 
 impl Axis {
@@ -58,7 +60,12 @@ impl Axis {
         } else {
             None
         };
-        Self { x, inv_step }
+        let inv_width = x.windows(2).map(|w| 1.0 / (w[1] - w[0])).collect();
+        Self {
+            x,
+            inv_step,
+            inv_width,
+        }
     }
 
     /// Interval index and fraction along it for `v`, clamped; `hint` is tried first and updated.
@@ -88,7 +95,7 @@ impl Axis {
             x.partition_point(|&p| p <= v) - 1
         };
         *hint = i;
-        (i, (v - x[i]) / (x[i + 1] - x[i]))
+        (i, (v - x[i]) * self.inv_width[i])
     }
 }
 

@@ -68,6 +68,8 @@ pub struct PackState {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepConstants {
     h: f64,
+    /// h / capacity: the SOC change per ampere, computed once.
+    h_over_q: f64,
     decay: [f64; 2],
     phi: [f64; 2],
 }
@@ -126,6 +128,7 @@ impl Pack {
     pub fn constants(&self, h: f64) -> StepConstants {
         let mut c = StepConstants {
             h,
+            h_over_q: h / self.capacity_c,
             decay: [0.0; 2],
             phi: [0.0; 2],
         };
@@ -197,11 +200,18 @@ impl Pack {
     /// Current for a terminal power `p` (W), the stable root; `None` beyond the circuit's maximum.
     #[inline]
     pub fn current_for_power(c: &Circuit, p: f64) -> Option<f64> {
-        let d = c.e * c.e - 4.0 * c.r * p;
+        let four_rp = 4.0 * c.r * p;
+        let d = c.e * c.e - four_rp;
         if d < 0.0 || c.e <= 0.0 {
             return None;
         }
-        Some(2.0 * p / (c.e + d.sqrt()))
+        // (E − √D)/(2R) keeps the division off the critical path (1/(2R) does not wait for the
+        // square root); where 4RP ≪ E² it would cancel, and 2P/(E + √D) is used instead.
+        if four_rp.abs() >= 1e-3 * c.e * c.e {
+            Some((c.e - d.sqrt()) * (0.5 / c.r))
+        } else {
+            Some(2.0 * p / (c.e + d.sqrt()))
+        }
     }
 
     /// Draws terminal power `p` for one step and updates the state. `p` must lie within
@@ -223,7 +233,7 @@ impl Pack {
             state.v_rc[j] = v1;
         }
         let terminal_v = c.e - i * c.r;
-        state.soc -= i * h / self.capacity_c;
+        state.soc -= i * k.h_over_q;
         PackFlows {
             current_a: i,
             terminal_v,
