@@ -1,8 +1,9 @@
-//! How long building a vehicle from its file takes (what a sweep pays per case if it rebuilds).
+//! How long building a vehicle takes: from its text, and from a parsed table as a sweep does
+//! for each case.
 use evsim::Vehicle;
 const MODEL3: &str = include_str!("../../../vehicles/tesla-model-3-lr-awd-2022.toml");
 fn main() {
-    let n = 2000;
+    let n = 3000;
     let t = std::time::Instant::now();
     for i in 0..n {
         let v =
@@ -20,6 +21,24 @@ fn main() {
     }
     println!(
         "table clone: {:.1} µs",
+        t.elapsed().as_secs_f64() / n as f64 * 1e6
+    );
+    let t = std::time::Instant::now();
+    for _ in 0..n {
+        std::hint::black_box(Vehicle::from_table("m3", table.clone()).unwrap());
+    }
+    println!(
+        "from_table: {:.1} µs",
+        t.elapsed().as_secs_f64() / n as f64 * 1e6
+    );
+    let t = std::time::Instant::now();
+    for _ in 0..n {
+        std::hint::black_box(evsim::components::map_motor::generic_map(
+            211e3, 510.0, 1885.0,
+        ));
+    }
+    println!(
+        "generic map: {:.1} µs",
         t.elapsed().as_secs_f64() / n as f64 * 1e6
     );
 }

@@ -69,7 +69,7 @@ impl Axis {
     }
 
     /// Interval index and fraction along it for `v`, clamped; `hint` is tried first and updated.
-    #[inline]
+    #[inline(always)]
     fn locate(&self, v: f64, hint: &mut usize) -> (usize, f64) {
         let x = &self.x;
         let n = x.len();
@@ -80,9 +80,11 @@ impl Axis {
             return (n - 2, 1.0);
         }
         if let Some(inv) = self.inv_step {
+            // x[0] < v < x[n-1], so 0 < u < n − 1 up to rounding: floor(u) is an interval.
             let u = (v - x[0]) * inv;
-            let i = (u as usize).min(n - 2);
-            return (i, (u - i as f64).clamp(0.0, 1.0));
+            let i = u as usize;
+            let i = if i > n - 2 { n - 2 } else { i };
+            return (i, u - i as f64);
         }
         let h = (*hint).min(n - 2);
         let i = if x[h] <= v && v < x[h + 1] {
@@ -242,13 +244,13 @@ impl Table2 {
     }
 
     /// The value at `(u, v)`, trying the cell in `hint` first (and leaving the one used there).
-    #[inline]
+    #[inline(always)]
     pub fn eval_hinted(&self, u: f64, v: f64, hint: &mut [usize; 2]) -> f64 {
         let ny = self.y.x.len();
         let (i, fx) = self.x.locate(u, &mut hint[0]);
         let (j, fy) = self.y.locate(v, &mut hint[1]);
-        let i1 = (i + 1).min(self.x.x.len() - 1);
-        let j1 = (j + 1).min(ny - 1);
+        let i1 = i + usize::from(self.x.x.len() > 1);
+        let j1 = j + usize::from(ny > 1);
         let z00 = self.z[i * ny + j];
         let z01 = self.z[i * ny + j1];
         let z10 = self.z[i1 * ny + j];

@@ -84,8 +84,8 @@ pub struct Circuit {
     /// Effective resistance, Ω.
     pub r: f64,
     r0: f64,
-    /// Step length, s.
-    h: f64,
+    /// Capacity over step length: the current that moves the SOC by 1 in one step, A.
+    q_over_h: f64,
 }
 
 /// The result of a step.
@@ -162,7 +162,7 @@ impl Pack {
             e,
             r,
             r0,
-            h: k.h,
+            q_over_h: 1.0 / k.h_over_q,
         }
     }
 
@@ -171,28 +171,47 @@ impl Pack {
     /// the current too, so that one step cannot carry the SOC across either end of it.
     #[inline]
     pub fn available(&self, state: &PackState, c: &Circuit) -> (f64, f64) {
+        // Plain comparisons rather than f64::min/max: the step loop checks every result for
+        // NaN itself, and this runs every step.
+        #[inline(always)]
+        fn lesser(a: f64, b: f64) -> f64 {
+            if b < a {
+                b
+            } else {
+                a
+            }
+        }
+        #[inline(always)]
+        fn greater(a: f64, b: f64) -> f64 {
+            if b > a {
+                b
+            } else {
+                a
+            }
+        }
         let inv_r = 1.0 / c.r;
         let discharge = if state.soc <= self.soc_min || c.e <= self.min_voltage_v {
             0.0
         } else {
-            let i = self
-                .max_discharge_current_a
-                .min((c.e - self.min_voltage_v) * inv_r)
-                .min(0.5 * c.e * inv_r)
-                .min((state.soc - self.soc_min) * self.capacity_c / c.h);
-            ((c.e - i * c.r) * i)
-                .min(self.max_discharge_power_w)
-                .max(0.0)
+            let mut i = lesser(
+                self.max_discharge_current_a,
+                (c.e - self.min_voltage_v) * inv_r,
+            );
+            i = lesser(i, 0.5 * c.e * inv_r);
+            i = lesser(i, (state.soc - self.soc_min) * c.q_over_h);
+            greater(lesser((c.e - i * c.r) * i, self.max_discharge_power_w), 0.0)
         };
         let charge = if state.soc >= self.soc_max || c.e >= self.max_voltage_v {
             0.0
         } else {
-            let mut i = (-self.max_charge_current_a)
-                .max(-(self.soc_max - state.soc) * self.capacity_c / c.h);
+            let mut i = greater(
+                -self.max_charge_current_a,
+                -(self.soc_max - state.soc) * c.q_over_h,
+            );
             if self.max_voltage_v.is_finite() {
-                i = i.max((c.e - self.max_voltage_v) * inv_r);
+                i = greater(i, (c.e - self.max_voltage_v) * inv_r);
             }
-            ((c.e - i * c.r) * i).max(-self.max_charge_power_w).min(0.0)
+            lesser(greater((c.e - i * c.r) * i, -self.max_charge_power_w), 0.0)
         };
         (discharge, charge)
     }
