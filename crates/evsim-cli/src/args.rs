@@ -22,6 +22,24 @@ pub enum Command {
     Label(LabelArgs),
     /// Run a sweep file (`evsim sweep SWEEP.toml`), or join shards (`evsim sweep merge ...`).
     Sweep(SweepArgs),
+    /// Time repeated backward-facing runs of a vehicle on a cycle; prints JSON (median, spread).
+    Bench(BenchArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Vehicle file (TOML).
+    #[arg(long)]
+    pub vehicle: PathBuf,
+    /// Built-in cycle or CSV file.
+    #[arg(long, default_value = "udds")]
+    pub cycle: String,
+    /// Timed runs (after 10 % as many untimed warm-up runs).
+    #[arg(long, default_value_t = 200)]
+    pub runs: usize,
+    /// Record the full history in each run (default: summary only).
+    #[arg(long)]
+    pub history: bool,
 }
 
 #[derive(Debug, Args)]

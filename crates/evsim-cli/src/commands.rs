@@ -7,7 +7,7 @@ use evsim::cycle::{builtin_names, resolve_cycle};
 use evsim::output::SaveOptions;
 use evsim::{PreparedCycle, Scenario, Vehicle, VehicleRunOptions};
 
-use crate::args::{CyclesArgs, CyclesCommand, LabelArgs, RunArgs};
+use crate::args::{BenchArgs, CyclesArgs, CyclesCommand, LabelArgs, RunArgs};
 use crate::report;
 
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
@@ -134,5 +134,41 @@ pub fn label(args: LabelArgs) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
     report::label_table(&mut out, &label)?;
     out.flush()?;
+    Ok(())
+}
+
+pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
+    let vehicle = Vehicle::from_file(&args.vehicle, &[])?;
+    let cycle = PreparedCycle::new(&resolve_cycle(&args.cycle)?);
+    let options = VehicleRunOptions {
+        save_interval: usize::from(args.history),
+    };
+    let runs = args.runs.max(1);
+    let mut last = None;
+    for _ in 0..runs.div_ceil(10) {
+        last = Some(evsim::run_backward(&vehicle, &cycle, options)?);
+    }
+    let mut times = Vec::with_capacity(runs);
+    for _ in 0..runs {
+        let t = Instant::now();
+        let run = evsim::run_backward(&vehicle, &cycle, options)?;
+        times.push(t.elapsed().as_secs_f64());
+        last = Some(run);
+    }
+    times.sort_by(f64::total_cmp);
+    let q = |f: f64| times[((times.len() - 1) as f64 * f).round() as usize] * 1e6;
+    let s = last.expect("at least one run").summary;
+    let report = serde_json::json!({
+        "vehicle": s.vehicle,
+        "cycle": s.cycle,
+        "runs": runs,
+        "steps": cycle.steps.len(),
+        "median_us": q(0.5),
+        "p10_us": q(0.1),
+        "p90_us": q(0.9),
+        "consumption_wh_per_km": s.consumption_wh_per_km,
+        "consumption_wh_per_mi_wall": s.consumption_wh_per_mi_wall,
+    });
+    println!("{}", serde_json::to_string_pretty(&report)?);
     Ok(())
 }

@@ -26,6 +26,7 @@ fn main() -> ExitCode {
         Command::Cycles(args) => commands::cycles(args),
         Command::Label(args) => commands::label(args),
         Command::Sweep(args) => sweep_cmd::sweep(args),
+        Command::Bench(args) => commands::bench(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
