@@ -123,13 +123,7 @@ pub fn label(args: LabelArgs) -> anyhow::Result<()> {
             path: dir.clone(),
             source,
         })?;
-        let path = dir.join("label.json");
-        std::fs::write(&path, serde_json::to_string_pretty(&label)? + "\n").map_err(|source| {
-            evsim::Error::Write {
-                path: path.clone(),
-                source,
-            }
-        })?;
+        evsim::output::write_json(&dir.join("label.json"), &label)?;
     }
     let mut out = std::io::stdout().lock();
     report::label_table(&mut out, &label)?;

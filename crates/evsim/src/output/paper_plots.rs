@@ -3,22 +3,6 @@
 use super::plot::{Figure, Panel, Series};
 use super::PaperHistory;
 
-fn series<'a>(label: &str, values: &'a [f64], scale: f64) -> Series<'a> {
-    Series {
-        label: label.to_string(),
-        values,
-        scale,
-    }
-}
-
-fn panel<'a>(y_label: &str, series: Vec<Series<'a>>) -> Panel<'a> {
-    Panel {
-        y_label: y_label.to_string(),
-        series,
-        x_window: None,
-    }
-}
-
 /// The same panel restricted to `span` seconds from `t0` (the start transient).
 fn zoom(mut p: Panel<'_>, t0: f64, span: f64) -> Panel<'_> {
     p.y_label = format!("{} (first {span} s)", p.y_label);
@@ -42,24 +26,36 @@ pub fn paper_figures(h: &PaperHistory) -> Vec<Figure<'_>> {
             "cycle",
             "Drive cycle: motor speed and torque (paper Fig. 3)",
             vec![
-                panel("speed ω (rad/s)", vec![series("", &h.speed_rad_s, 1.0)]),
-                panel("torque T (N·m)", vec![series("", &h.torque_nm, 1.0)]),
+                Panel::new(
+                    "speed ω (rad/s)",
+                    vec![Series::new("", &h.speed_rad_s, 1.0)],
+                ),
+                Panel::new("torque T (N·m)", vec![Series::new("", &h.torque_nm, 1.0)]),
             ],
         ),
         fig(
             "road_power",
             "Road (shaft) power T·ω (paper Fig. 5)",
-            vec![panel("power (kW)", vec![series("", &h.road_power_w, 1e-3)])],
+            vec![Panel::new(
+                "power (kW)",
+                vec![Series::new("", &h.road_power_w, 1e-3)],
+            )],
         ),
         fig(
             "motor",
             "Motor voltage, current and power (paper Fig. 6)",
             vec![
-                panel("voltage V_H (V)", vec![series("", &h.motor_voltage_v, 1.0)]),
-                panel("current I_H (A)", vec![series("", &h.motor_current_a, 1.0)]),
-                panel(
+                Panel::new(
+                    "voltage V_H (V)",
+                    vec![Series::new("", &h.motor_voltage_v, 1.0)],
+                ),
+                Panel::new(
+                    "current I_H (A)",
+                    vec![Series::new("", &h.motor_current_a, 1.0)],
+                ),
+                Panel::new(
                     "power V_H·I_H (kW)",
-                    vec![series("", &h.motor_power_w, 1e-3)],
+                    vec![Series::new("", &h.motor_power_w, 1e-3)],
                 ),
             ],
         ),
@@ -67,17 +63,17 @@ pub fn paper_figures(h: &PaperHistory) -> Vec<Figure<'_>> {
             "battery",
             "Battery voltage, current and power (paper Fig. 7)",
             vec![
-                panel(
+                Panel::new(
                     "voltage V_L (V)",
-                    vec![series("", &h.battery_voltage_v, 1.0)],
+                    vec![Series::new("", &h.battery_voltage_v, 1.0)],
                 ),
-                panel(
+                Panel::new(
                     "current I_L (A)",
-                    vec![series("", &h.battery_current_a, 1.0)],
+                    vec![Series::new("", &h.battery_current_a, 1.0)],
                 ),
-                panel(
+                Panel::new(
                     "power V_L·I_L (kW)",
-                    vec![series("", &h.battery_power_w, 1e-3)],
+                    vec![Series::new("", &h.battery_power_w, 1e-3)],
                 ),
             ],
         ),
@@ -85,9 +81,9 @@ pub fn paper_figures(h: &PaperHistory) -> Vec<Figure<'_>> {
             "battery_error",
             "Battery error B_err = E_B(calculated) − E_B (paper Fig. 8)",
             vec![
-                panel("error (V)", vec![series("", &h.battery_error_v, 1.0)]),
+                Panel::new("error (V)", vec![Series::new("", &h.battery_error_v, 1.0)]),
                 zoom(
-                    panel("error (V)", vec![series("", &h.battery_error_v, 1.0)]),
+                    Panel::new("error (V)", vec![Series::new("", &h.battery_error_v, 1.0)]),
                     t0,
                     1.0,
                 ),
@@ -97,8 +93,12 @@ pub fn paper_figures(h: &PaperHistory) -> Vec<Figure<'_>> {
             "gain",
             "Controller gain K (paper Fig. 9)",
             vec![
-                panel("gain K (–)", vec![series("", &h.gain, 1.0)]),
-                zoom(panel("gain K (–)", vec![series("", &h.gain, 1.0)]), t0, 1.0),
+                Panel::new("gain K (–)", vec![Series::new("", &h.gain, 1.0)]),
+                zoom(
+                    Panel::new("gain K (–)", vec![Series::new("", &h.gain, 1.0)]),
+                    t0,
+                    1.0,
+                ),
             ],
         ),
     ]

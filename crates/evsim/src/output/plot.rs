@@ -31,6 +31,17 @@ pub struct Series<'a> {
     pub scale: f64,
 }
 
+impl<'a> Series<'a> {
+    /// A line with its legend text (empty for none) and a scale applied before drawing.
+    pub fn new(label: &str, values: &'a [f64], scale: f64) -> Self {
+        Self {
+            label: label.to_string(),
+            values,
+            scale,
+        }
+    }
+}
+
 /// One set of axes.
 #[derive(Debug, Clone)]
 pub struct Panel<'a> {
@@ -40,6 +51,17 @@ pub struct Panel<'a> {
     pub series: Vec<Series<'a>>,
     /// Draw only this span of x (a zoomed view), labelled on its own x axis; `None` for all.
     pub x_window: Option<(f64, f64)>,
+}
+
+impl<'a> Panel<'a> {
+    /// Axes over the figure's whole x range.
+    pub fn new(y_label: &str, series: Vec<Series<'a>>) -> Self {
+        Self {
+            y_label: y_label.to_string(),
+            series,
+            x_window: None,
+        }
+    }
 }
 
 /// A figure: panels stacked over a shared x axis.

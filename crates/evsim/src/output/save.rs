@@ -34,18 +34,22 @@ fn write_error(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
     }
 }
 
+/// Writes a value as pretty-printed JSON (with a final line end) and returns the path.
+pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<PathBuf> {
+    let json = serde_json::to_string_pretty(value).map_err(|e| Error::Write {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e),
+    })?;
+    fs::write(path, json + "\n").map_err(write_error(path))?;
+    Ok(path.to_path_buf())
+}
+
 /// Writes `summary.json`, `timeseries.csv` and the plots into `dir` (created if missing);
 /// returns the files written.
 pub fn save_paper_run(run: &PaperRun, dir: &Path, options: SaveOptions) -> Result<Vec<PathBuf>> {
     fs::create_dir_all(dir).map_err(write_error(dir))?;
     let mut written = Vec::new();
-    let path = dir.join("summary.json");
-    let json = serde_json::to_string_pretty(&run.summary).map_err(|e| Error::Write {
-        path: path.clone(),
-        source: std::io::Error::other(e),
-    })?;
-    fs::write(&path, json + "\n").map_err(write_error(&path))?;
-    written.push(path);
+    written.push(write_json(&dir.join("summary.json"), &run.summary)?);
     let Some(history) = &run.history else {
         return Ok(written);
     };
@@ -72,13 +76,7 @@ pub fn save_vehicle_run(
 ) -> Result<Vec<PathBuf>> {
     fs::create_dir_all(dir).map_err(write_error(dir))?;
     let mut written = Vec::new();
-    let path = dir.join("summary.json");
-    let json = serde_json::to_string_pretty(&run.summary).map_err(|e| Error::Write {
-        path: path.clone(),
-        source: std::io::Error::other(e),
-    })?;
-    fs::write(&path, json + "\n").map_err(write_error(&path))?;
-    written.push(path);
+    written.push(write_json(&dir.join("summary.json"), &run.summary)?);
     let Some(history) = &run.history else {
         return Ok(written);
     };

@@ -5,22 +5,6 @@ use super::plot::{Figure, Panel, Series};
 use super::{VehicleHistory, VehicleSummary};
 use crate::vehicle::Vehicle;
 
-fn series<'a>(label: &str, values: &'a [f64], scale: f64) -> Series<'a> {
-    Series {
-        label: label.to_string(),
-        values,
-        scale,
-    }
-}
-
-fn panel<'a>(y_label: &str, series: Vec<Series<'a>>) -> Panel<'a> {
-    Panel {
-        y_label: y_label.to_string(),
-        series,
-        x_window: None,
-    }
-}
-
 /// Speed trace, power flow, battery state.
 pub fn vehicle_figures<'a>(
     h: &'a VehicleHistory,
@@ -41,28 +25,28 @@ pub fn vehicle_figures<'a>(
             "speed",
             title("Speed"),
             vec![
-                panel(
+                Panel::new(
                     "speed (km/h)",
                     vec![
-                        series("target", &h.target_speed_kmh, 1.0),
-                        series("achieved", &h.speed_kmh, 1.0),
+                        Series::new("target", &h.target_speed_kmh, 1.0),
+                        Series::new("achieved", &h.speed_kmh, 1.0),
                     ],
                 ),
-                panel(
+                Panel::new(
                     "shortfall (km/h)",
-                    vec![series("", &h.trace_shortfall_kmh, 1.0)],
+                    vec![Series::new("", &h.trace_shortfall_kmh, 1.0)],
                 ),
             ],
         ),
         fig(
             "power",
             title("Power flow"),
-            vec![panel(
+            vec![Panel::new(
                 "power (kW)",
                 vec![
-                    series("wheels", &h.wheel_power_w, 1e-3),
-                    series("battery", &h.battery_power_w, 1e-3),
-                    series("friction brakes", &h.friction_brake_power_w, -1e-3),
+                    Series::new("wheels", &h.wheel_power_w, 1e-3),
+                    Series::new("battery", &h.battery_power_w, 1e-3),
+                    Series::new("friction brakes", &h.friction_brake_power_w, -1e-3),
                 ],
             )],
         ),
@@ -70,11 +54,14 @@ pub fn vehicle_figures<'a>(
             "battery",
             title("Battery"),
             vec![
-                panel("SOC (%)", vec![series("", &h.soc, 100.0)]),
-                panel("current (A)", vec![series("", &h.battery_current_a, 1.0)]),
-                panel(
+                Panel::new("SOC (%)", vec![Series::new("", &h.soc, 100.0)]),
+                Panel::new(
+                    "current (A)",
+                    vec![Series::new("", &h.battery_current_a, 1.0)],
+                ),
+                Panel::new(
                     "terminal voltage (V)",
-                    vec![series("", &h.battery_voltage_v, 1.0)],
+                    vec![Series::new("", &h.battery_voltage_v, 1.0)],
                 ),
             ],
         ),
