@@ -90,6 +90,13 @@ pub struct RunArgs {
     /// Drive cycle for --vehicle: a built-in name (see `evsim cycles`) or a CSV file.
     #[arg(long, default_value = "udds", requires = "vehicle")]
     pub cycle: String,
+    /// For --vehicle: backward-facing (the trace is followed where the drive train can) or
+    /// forward-facing (a driver follows the trace; the speed is what the physics gives).
+    #[arg(long, value_enum, default_value = "backward", requires = "vehicle")]
+    pub mode: Mode,
+    /// Step of a forward-facing run, s.
+    #[arg(long, default_value_t = 0.1, requires = "vehicle")]
+    pub time_step: f64,
     /// Output folder for timeseries.csv, summary.json and the plots.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
@@ -109,6 +116,12 @@ pub struct RunArgs {
     /// Print nothing on success.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Mode {
+    Backward,
+    Forward,
 }
 
 #[derive(Debug, Args)]

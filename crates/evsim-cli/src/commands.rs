@@ -7,7 +7,7 @@ use evsim::cycle::{builtin_names, resolve_cycle};
 use evsim::output::SaveOptions;
 use evsim::{PreparedCycle, Scenario, Vehicle, VehicleRunOptions};
 
-use crate::args::{BenchArgs, CyclesArgs, CyclesCommand, LabelArgs, RunArgs};
+use crate::args::{BenchArgs, CyclesArgs, CyclesCommand, LabelArgs, Mode, RunArgs};
 use crate::report;
 
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
@@ -54,20 +54,49 @@ fn run_vehicle(args: RunArgs) -> anyhow::Result<()> {
     let vehicle = Vehicle::from_file(path, &args.set)?;
     let cycle = resolve_cycle(&args.cycle)?;
     let prepared = PreparedCycle::new(&cycle);
-    let options = VehicleRunOptions {
-        save_interval: if args.summary_only { 0 } else { 1 },
-    };
-    let started = Instant::now();
-    let run = evsim::run_backward(&vehicle, &prepared, options)?;
-    let elapsed = started.elapsed();
     let save = SaveOptions {
         timeseries: true,
         plots: !args.no_plots,
     };
-    let written = evsim::output::save_vehicle_run(&run, &vehicle, &args.out, save)?;
+    let started = Instant::now();
+    let (summary, forward, written) = match args.mode {
+        Mode::Backward => {
+            let options = VehicleRunOptions {
+                save_interval: save_interval(&args, 1, prepared.steps.len()),
+            };
+            let run = evsim::run_backward(&vehicle, &prepared, options)?;
+            let written = evsim::output::save_vehicle_run(&run, &vehicle, &args.out, save)?;
+            (run.summary, None, written)
+        }
+        Mode::Forward => {
+            let steps = prepared
+                .steps
+                .iter()
+                .map(|s| (s.h / args.time_step).ceil().max(1.0) as usize)
+                .sum();
+            let options = evsim::sim::ForwardOptions {
+                save_interval: save_interval(&args, 1, steps),
+                time_step_s: args.time_step,
+                ..Default::default()
+            };
+            let run = evsim::sim::run_forward(&vehicle, &prepared, options)?;
+            let written = evsim::output::save_forward_run(&run, &vehicle, &args.out, save)?;
+            let extra = (run.trace_error_max_kmh, run.tolerance);
+            (run.run.summary, Some(extra), written)
+        }
+    };
+    let elapsed = started.elapsed();
     if !args.quiet {
         let mut out = std::io::stdout().lock();
-        report::vehicle_table(&mut out, &run.summary, elapsed, &args.out, &written)?;
+        report::vehicle_table(&mut out, &summary, elapsed, &args.out, &written)?;
+        if let Some((max, tol)) = forward {
+            writeln!(
+                out,
+                "  forward-facing: trace error up to {max:.2} km/h; outside the EPA ±2 mph / ±1 s band {} time(s){}",
+                tol.violations,
+                tol.worst_time_s.map(|t| format!(", worst {:.1} km/h at t = {t:.0} s", tol.worst_kmh)).unwrap_or_default()
+            )?;
+        }
         out.flush()?;
     }
     Ok(())

@@ -10,5 +10,7 @@ pub mod vehicle;
 pub mod vehicle_plots;
 
 pub use paper::{PaperHistory, PaperSummary};
-pub use save::{save_cycle, save_paper_run, save_vehicle_run, write_json, SaveOptions};
+pub use save::{
+    save_cycle, save_forward_run, save_paper_run, save_vehicle_run, write_json, SaveOptions,
+};
 pub use vehicle::{VehicleHistory, VehicleSample, VehicleSummary};

@@ -149,3 +149,34 @@ pub fn save_cycle(cycle: &crate::cycle::SpeedCycle, dir: &Path) -> Result<Vec<Pa
     written.extend(write_chart(dir, &figure)?);
     Ok(written)
 }
+
+/// Writes a forward run like a backward one ([`save_vehicle_run`]); its `summary.json` adds
+/// `mode`, the trace error and the EPA tolerance report to the same figures.
+pub fn save_forward_run(
+    run: &crate::sim::ForwardRun,
+    vehicle: &crate::vehicle::Vehicle,
+    dir: &Path,
+    options: SaveOptions,
+) -> Result<Vec<PathBuf>> {
+    #[derive(serde::Serialize)]
+    struct Forward<'a> {
+        mode: &'static str,
+        #[serde(flatten)]
+        summary: &'a super::VehicleSummary,
+        trace_error_max_kmh: f64,
+        trace_error_rms_kmh: f64,
+        epa_tolerance: &'a crate::sim::tolerance::ToleranceReport,
+    }
+    let written = save_vehicle_run(&run.run, vehicle, dir, options)?;
+    write_json(
+        &dir.join("summary.json"),
+        &Forward {
+            mode: "forward",
+            summary: &run.run.summary,
+            trace_error_max_kmh: run.trace_error_max_kmh,
+            trace_error_rms_kmh: run.trace_error_rms_kmh,
+            epa_tolerance: &run.tolerance,
+        },
+    )?;
+    Ok(written)
+}

@@ -1,12 +1,16 @@
 //! Simulation loops.
 
 pub mod backward;
+pub mod forward;
 pub mod paper;
 mod paper_stats;
 pub mod prepared;
 mod quadrature;
+mod runner;
+pub mod tolerance;
 
 pub use backward::{run_backward, VehicleRun, VehicleRunOptions};
+pub use forward::{coast_down, run_forward, ForwardOptions, ForwardRun};
 pub use paper::{run_paper, PaperModel, RunOptions};
 pub use prepared::PreparedCycle;
 pub use quadrature::split_quadratic;

@@ -380,6 +380,22 @@ pub fn run_paper(model: &PaperModel, options: RunOptions, origin: &str) -> Resul
         ledger_closure_relative_error: ledger.closure_relative_error,
         ledger,
     };
+    // The energies (per piece) and the battery current (K·I_H) are products the step check does
+    // not see: extreme but finite inputs can overflow them. Every closure term feeds the ledger.
+    let s = &summary;
+    check_finite(
+        steps,
+        t_end,
+        [
+            ("ledger", s.ledger_closure_relative_error),
+            (
+                "battery_resistive_loss_wh",
+                s.ledger.battery_resistive_loss_wh,
+            ),
+            ("battery_current_a", s.battery_current_max_a),
+            ("battery_current_a", s.battery_current_min_a),
+        ],
+    )?;
     Ok(PaperRun {
         summary,
         history,

@@ -1,0 +1,164 @@
+//! The forward-facing vehicle run: a driver follows the trace, and the vehicle's speed is
+//! whatever the drive train delivers.
+//!
+//! The run steps on its own grid (`time_step_s`, 0.1 s by default), each cycle interval split
+//! evenly. Each step the driver asks for an end speed (feed-forward of the trace's acceleration
+//! plus P-I on the speed error); the drive train delivers it if every limit allows, or the
+//! highest end speed it can reach, exactly as a backward step would. The vehicle's speed is
+//! thus integrated by the implicit midpoint rule (the force over a step is evaluated at its
+//! mean speed): second order, A-stable, and with the same exact energy bookkeeping as the
+//! backward run, so both modes write the same signals and summaries and can be compared
+//! directly.
+//!
+//! The drive train's fast states (battery RC voltages, SOC) are stepped with exact exponential
+//! updates inside each step, so the step can be long compared with their time constants.
+
+use super::prepared::{CycleStep, PreparedCycle};
+use super::runner::Runner;
+use super::tolerance::{check as tolerance_check, ToleranceReport};
+use super::VehicleRun;
+use crate::control::{Driver, DriverState};
+use crate::error::{require_positive, Result};
+use crate::vehicle::Vehicle;
+
+/// How a forward run steps and records.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForwardOptions {
+    /// Record every n-th step (and the first and last); 0 records nothing.
+    pub save_interval: usize,
+    /// Step, s.
+    pub time_step_s: f64,
+    /// The driver.
+    pub driver: Driver,
+}
+
+impl Default for ForwardOptions {
+    fn default() -> Self {
+        Self {
+            save_interval: 1,
+            time_step_s: 0.1,
+            driver: Driver::default(),
+        }
+    }
+}
+
+/// A forward run: the same run record as a backward run, plus how well it followed the trace.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForwardRun {
+    /// Summary and history, as in the backward run.
+    pub run: VehicleRun,
+    /// The EPA tolerance check at the cycle's own sample times.
+    pub tolerance: ToleranceReport,
+    /// Largest |achieved − trace| at the cycle's sample times, km/h.
+    pub trace_error_max_kmh: f64,
+    /// Root mean square of achieved − trace at the cycle's sample times, km/h.
+    pub trace_error_rms_kmh: f64,
+}
+
+/// The trace's speed at time `t` (linear between samples, held beyond the ends).
+fn trace_at(cycle: &PreparedCycle, t: f64) -> f64 {
+    let steps = &cycle.steps;
+    if steps.is_empty() || t <= cycle.t0 {
+        return cycle.v0;
+    }
+    let k = steps.partition_point(|s| s.t < t);
+    match steps.get(k) {
+        Some(s) => s.v_start + (s.v - s.v_start) * (1.0 - (s.t - t) / s.h),
+        None => steps[steps.len() - 1].v,
+    }
+}
+
+/// Runs a vehicle over a cycle, forward-facing.
+pub fn run_forward(
+    veh: &Vehicle,
+    cycle: &PreparedCycle,
+    options: ForwardOptions,
+) -> Result<ForwardRun> {
+    require_positive(&cycle.name, "time_step_s", options.time_step_s)?;
+    options.driver.validate(&cycle.name, "driver")?;
+    let splits: Vec<usize> = cycle
+        .steps
+        .iter()
+        .map(|s| ((s.h / options.time_step_s).ceil() as usize).max(1))
+        .collect();
+    let total: usize = splits.iter().sum();
+    super::check_history(&cycle.name, "save_interval", total, options.save_interval)?;
+    let driver = options.driver;
+    let la = driver.look_ahead_s;
+    let mut runner = Runner::new(veh, cycle.t0, cycle.v0, options.save_interval, total);
+    let mut dstate = DriverState::default();
+    let mut achieved = Vec::with_capacity(cycle.steps.len() + 1);
+    achieved.push(cycle.v0);
+    let mut index = 0usize;
+    for (s, &m) in cycle.steps.iter().zip(&splits) {
+        let hs = s.h / m as f64;
+        let t_start = s.t - s.h;
+        for j in 0..m {
+            let ta = t_start + j as f64 * hs;
+            let tb = if j + 1 == m { s.t } else { ta + hs };
+            let v_ref_a = s.v_start + (s.v - s.v_start) * (j as f64 / m as f64);
+            let v_ref_b = s.v_start + (s.v - s.v_start) * ((j + 1) as f64 / m as f64);
+            let sub = CycleStep {
+                t: tb,
+                h: hs,
+                v: v_ref_b,
+                v_start: v_ref_a,
+                ..*s
+            };
+            let (ahead_a, ahead_b) = if la > 0.0 {
+                (trace_at(cycle, ta + la), trace_at(cycle, tb + la))
+            } else {
+                (v_ref_a, v_ref_b)
+            };
+            let v0 = runner.v;
+            let ask = driver.target(&dstate, v0, ahead_a, ahead_b, hs);
+            index += 1;
+            let (_, delivered) = runner.step(&sub, Some(ask), index, index == total)?;
+            driver.update(&mut dstate, v_ref_a - v0, hs, delivered);
+        }
+        achieved.push(runner.v);
+    }
+    let trace_t: Vec<f64> = std::iter::once(cycle.t0)
+        .chain(cycle.steps.iter().map(|s| s.t))
+        .collect();
+    let trace_v: Vec<f64> = std::iter::once(cycle.v0)
+        .chain(cycle.steps.iter().map(|s| s.v))
+        .collect();
+    let tolerance = tolerance_check(&trace_t, &trace_v, &trace_t, &achieved);
+    let (mut max, mut sq) = (0.0f64, 0.0);
+    for (a, r) in achieved.iter().zip(&trace_v) {
+        let e = (a - r).abs();
+        max = max.max(e);
+        sq += e * e;
+    }
+    let rms = (sq / achieved.len() as f64).sqrt();
+    Ok(ForwardRun {
+        run: runner.finish(cycle)?,
+        tolerance,
+        trace_error_max_kmh: max * 3.6,
+        trace_error_rms_kmh: rms * 3.6,
+    })
+}
+
+/// A coast-down: from speed `v0`, no tractive or braking force, for `duration` s in steps of
+/// `dt`; returns the speed at each step's end. Road load alone slows the vehicle.
+pub fn coast_down(veh: &Vehicle, v0: f64, duration: f64, dt: f64) -> Result<Vec<f64>> {
+    require_positive("coast-down", "dt", dt)?;
+    let n = (duration / dt).round().max(1.0) as usize;
+    let mut runner = Runner::new(veh, 0.0, v0, 0, n);
+    let mut speeds = Vec::with_capacity(n);
+    for k in 0..n {
+        let s = CycleStep {
+            t: (k + 1) as f64 * dt,
+            h: dt,
+            v: 0.0,
+            v_start: 0.0,
+            grade: 0.0,
+            sin: 0.0,
+            cos: 1.0,
+        };
+        runner.step(&s, None, k + 1, false)?;
+        speeds.push(runner.v);
+    }
+    Ok(speeds)
+}

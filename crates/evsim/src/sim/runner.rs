@@ -1,0 +1,311 @@
+//! The bookkeeping shared by the backward- and forward-facing vehicle runs: the battery's state,
+//! the energy ledger, limits, trace statistics and the history. A run hands it one step at a
+//! time with the end speed it asks for; it finds what the drive train can deliver, steps the
+//! battery once and records.
+
+use super::backward::{check, coast, highest_reachable, Ctx, Limit, Step, MI_KM, WH_PER_GALLON};
+use super::prepared::{CycleStep, PreparedCycle};
+use super::VehicleRun;
+use crate::components::battery::{PackState, StepConstants};
+use crate::error::Result;
+use crate::ledger::{VehicleAccumulator, VehicleLedger, J_PER_WH};
+use crate::output::vehicle::{LimitCounts, VehicleHistory, VehicleSample, VehicleSummary};
+use crate::quadrant::quadrant;
+use crate::vehicle::Vehicle;
+
+/// A vehicle run in progress.
+pub(super) struct Runner<'a> {
+    veh: &'a Vehicle,
+    ctx: Ctx<'a>,
+    state: PackState,
+    constants: Option<StepConstants>,
+    acc: VehicleAccumulator,
+    limits: LimitCounts,
+    history: Option<VehicleHistory>,
+    save: usize,
+    until_save: usize,
+    /// Achieved speed at the end of the last step, m/s.
+    pub v: f64,
+    wheel_pos: f64,
+    wheel_neg: f64,
+    terminal_out: f64,
+    regen: f64,
+    miss_max: f64,
+    miss_time: f64,
+    distance: f64,
+    aux_unserved: f64,
+    i_range: [f64; 2],
+    v_range: [f64; 2],
+    steps: usize,
+}
+
+impl<'a> Runner<'a> {
+    /// Starts at time `t0` and speed `v0`, recording every `save`-th step (0: none) of about
+    /// `steps` steps.
+    pub(super) fn new(veh: &'a Vehicle, t0: f64, v0: f64, save: usize, steps: usize) -> Self {
+        let pack = &veh.battery;
+        let mut state = pack.initial_state(veh.soc_initial);
+        let mut history =
+            (save > 0).then(|| VehicleHistory::with_capacity(steps / save.max(1) + 2));
+        if let Some(h) = &mut history {
+            let c = pack.circuit(&mut state, &pack.constants(1.0));
+            h.push(&VehicleSample {
+                time_s: t0,
+                target_speed_kmh: v0 * 3.6,
+                speed_kmh: v0 * 3.6,
+                battery_voltage_v: c.ocv_v,
+                soc: state.soc,
+                ..VehicleSample::default()
+            });
+        }
+        Self {
+            veh,
+            ctx: Ctx::new(veh),
+            state,
+            constants: None,
+            acc: VehicleAccumulator::default(),
+            limits: LimitCounts::default(),
+            history,
+            save,
+            until_save: save,
+            v: v0,
+            wheel_pos: 0.0,
+            wheel_neg: 0.0,
+            terminal_out: 0.0,
+            regen: 0.0,
+            miss_max: 0.0,
+            miss_time: 0.0,
+            distance: 0.0,
+            aux_unserved: 0.0,
+            i_range: [f64::NEG_INFINITY, f64::INFINITY],
+            v_range: [f64::NEG_INFINITY, f64::INFINITY],
+            steps: 0,
+        }
+    }
+
+    /// One step `s` (the trace's target at its end is `s.v`) asking for end speed `ask`, or, with
+    /// `None`, for no tractive or braking force at all (coasting); `index` numbers the step in
+    /// messages, `last` forces a history row. Returns the step as delivered and whether it
+    /// delivered what was asked.
+    #[inline]
+    pub(super) fn step(
+        &mut self,
+        s: &CycleStep,
+        ask: Option<f64>,
+        index: usize,
+        last: bool,
+    ) -> Result<(Step, bool)> {
+        let veh = self.veh;
+        let pack = &veh.battery;
+        let kc = match self.constants {
+            Some(c) if c.h() == s.h => c,
+            _ => {
+                let c = pack.constants(s.h);
+                self.constants = Some(c);
+                c
+            }
+        };
+        let circuit = pack.circuit(&mut self.state, &kc);
+        let (dis, chg) = pack.available(&self.state, &circuit);
+        self.ctx.available = ((dis - veh.aux_power_w).max(0.0), chg);
+        self.ctx.discharge_total = dis;
+        let (step, delivered) = match ask {
+            None => (coast(&self.ctx, s, self.v), true),
+            Some(ask) => {
+                let step = self.ctx.evaluate(s, self.v, ask);
+                match step.limit {
+                    Limit::None => (step, true),
+                    limit => {
+                        if limit == Limit::Motor {
+                            self.limits.motor += 1;
+                        } else {
+                            self.limits.battery += 1;
+                        }
+                        (
+                            highest_reachable(&self.ctx, &CycleStep { v: ask, ..*s }, self.v),
+                            false,
+                        )
+                    }
+                }
+            }
+        };
+        match step.regen_limit {
+            Limit::Motor => self.limits.regen_motor += 1,
+            Limit::Battery => self.limits.regen_battery += 1,
+            Limit::None => {}
+        }
+        let flows = pack.step(&mut self.state, &kc, &circuit, step.terminal);
+        self.ctx.dc_current_prev = step.dc_current;
+        check(
+            index,
+            s.t,
+            &[
+                ("tractive_force_n", step.force),
+                ("wheel_power_w", step.wheel),
+                ("motor_torque_nm", step.motor_torque),
+                ("battery_current_a", flows.current_a),
+                ("speed_kmh", step.v),
+                ("motor_power_w", step.electrical),
+                ("soc", self.state.soc),
+            ],
+        )?;
+
+        let h = s.h;
+        let vh = step.v_mean * h;
+        let acc = &mut self.acc;
+        acc.aero_j += step.aero * vh;
+        acc.rolling_j += step.rolling * vh;
+        acc.grade_j += step.grade * vh;
+        acc.kinetic_j += step.inertia * vh;
+        let drive_wheel = step.wheel - step.friction;
+        acc.driveline_j += (step.shaft - drive_wheel) * h;
+        acc.motor_j += (step.electrical - step.shaft - step.magnetic) * h;
+        acc.motor_magnetic_j += step.magnetic * h;
+        acc.inverter_j += (step.dc - step.electrical) * h;
+        acc.aux_j += step.aux * h;
+        self.aux_unserved += (veh.aux_power_w - step.aux) * h;
+        acc.friction_brake_j -= step.friction * h;
+        acc.battery_r0_j += flows.r0_loss_j;
+        acc.battery_rc_j += flows.rc_loss_j;
+        acc.battery_rc_stored_j += flows.rc_stored_j;
+        if flows.chemical_j >= 0.0 {
+            acc.battery_chemical_out_j += flows.chemical_j
+        } else {
+            acc.battery_chemical_in_j += flows.chemical_j
+        }
+        if step.wheel >= 0.0 {
+            self.wheel_pos += step.wheel * h
+        } else {
+            self.wheel_neg += step.wheel * h
+        }
+        if flows.power_w >= 0.0 {
+            self.terminal_out += flows.power_w * h
+        } else {
+            self.regen += flows.power_w * h
+        }
+        self.distance += vh;
+        let shortfall = s.v - step.v;
+        if shortfall > self.miss_max {
+            self.miss_max = shortfall;
+        }
+        if shortfall > 0.1 / 3.6 {
+            self.miss_time += h;
+        }
+        if flows.current_a > self.i_range[0] {
+            self.i_range[0] = flows.current_a;
+        }
+        if flows.current_a < self.i_range[1] {
+            self.i_range[1] = flows.current_a;
+        }
+        if flows.terminal_v > self.v_range[0] {
+            self.v_range[0] = flows.terminal_v;
+        }
+        if flows.terminal_v < self.v_range[1] {
+            self.v_range[1] = flows.terminal_v;
+        }
+        self.v = step.v;
+        self.steps += 1;
+
+        if let Some(hist) = &mut self.history {
+            self.until_save -= 1;
+            if self.until_save == 0 || last {
+                self.until_save = self.save;
+                hist.push(&VehicleSample {
+                    time_s: s.t,
+                    target_speed_kmh: s.v * 3.6,
+                    speed_kmh: step.v * 3.6,
+                    trace_shortfall_kmh: shortfall * 3.6,
+                    grade_pct: s.grade * 100.0,
+                    tractive_force_n: step.force,
+                    wheel_power_w: step.wheel,
+                    motor_speed_rpm: step.motor_speed * 30.0 / std::f64::consts::PI,
+                    motor_torque_nm: step.motor_torque,
+                    motor_efficiency: step.eta,
+                    quadrant: f64::from(quadrant(step.motor_speed, step.motor_torque)),
+                    motor_power_w: step.electrical,
+                    inverter_power_w: step.dc,
+                    battery_power_w: flows.power_w,
+                    battery_current_a: flows.current_a,
+                    battery_voltage_v: flows.terminal_v,
+                    soc: self.state.soc,
+                    friction_brake_power_w: -step.friction,
+                });
+            }
+        }
+        Ok((step, delivered))
+    }
+
+    /// The run's summary and history.
+    pub(super) fn finish(self, cycle: &PreparedCycle) -> Result<VehicleRun> {
+        let veh = self.veh;
+        let acc = &self.acc;
+        let ledger = VehicleLedger::from_accumulator(acc);
+        let net_chem_wh = (acc.battery_chemical_out_j + acc.battery_chemical_in_j) / J_PER_WH;
+        let km = self.distance / 1000.0;
+        let per_km = if km > 0.0 { net_chem_wh / km } else { 0.0 };
+        let per_mi = per_km * MI_KM;
+        let wall = per_mi / veh.charger_efficiency;
+        let usable_kwh = veh.battery.usable_energy_j() / 3.6e6;
+        let any = self.steps > 0;
+        let summary = VehicleSummary {
+            vehicle: veh.name.clone(),
+            cycle: cycle.name.clone(),
+            duration_s: cycle.duration_s(),
+            distance_km: km,
+            target_distance_km: cycle.distance_m / 1000.0,
+            consumption_wh_per_km: per_km,
+            consumption_wh_per_mi: per_mi,
+            consumption_wh_per_mi_wall: wall,
+            mpge_unadjusted: if wall > 0.0 {
+                WH_PER_GALLON / wall
+            } else {
+                0.0
+            },
+            wheel_energy_positive_wh: self.wheel_pos / J_PER_WH,
+            wheel_energy_negative_wh: self.wheel_neg / J_PER_WH,
+            battery_terminal_out_wh: self.terminal_out / J_PER_WH,
+            regen_energy_wh: self.regen / J_PER_WH,
+            friction_brake_energy_wh: ledger.friction_brake_wh,
+            soc_initial: veh.soc_initial,
+            soc_final: self.state.soc,
+            usable_energy_kwh: usable_kwh,
+            range_km: if per_km > 0.0 {
+                usable_kwh * 1e3 / per_km
+            } else {
+                0.0
+            },
+            trace_miss_max_kmh: self.miss_max * 3.6,
+            trace_miss_seconds: self.miss_time,
+            aux_unserved_wh: self.aux_unserved / J_PER_WH,
+            limited_steps: self.limits,
+            battery_current_range_a: if any { self.i_range } else { [0.0; 2] },
+            battery_voltage_range_v: if any { self.v_range } else { [0.0; 2] },
+            ledger,
+        };
+        // Every ledger term feeds the closure, so one test covers them all.
+        let last = cycle.steps.last().map_or(cycle.t0, |s| s.t);
+        check(
+            self.steps,
+            last,
+            &[
+                ("ledger", summary.ledger.closure_relative_error),
+                ("consumption_wh_per_km", summary.consumption_wh_per_km),
+                ("wheel_energy_negative_wh", summary.wheel_energy_negative_wh),
+                ("soc", summary.soc_final),
+                // Quotients and sums that extreme inputs overflow (a tiny charger efficiency or
+                // consumption, huge auxiliaries).
+                (
+                    "consumption_wh_per_mi_wall",
+                    summary.consumption_wh_per_mi_wall,
+                ),
+                ("mpge_unadjusted", summary.mpge_unadjusted),
+                ("range_km", summary.range_km),
+                ("aux_unserved_wh", summary.aux_unserved_wh),
+            ],
+        )?;
+        Ok(VehicleRun {
+            summary,
+            history: self.history,
+        })
+    }
+}

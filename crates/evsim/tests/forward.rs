@@ -1,0 +1,168 @@
+//! Forward-facing runs against the backward runs, the EPA speed tolerance, and analytic
+//! references: coast-down with road load alone, constant-power acceleration.
+
+use evsim::cycle::builtin;
+use evsim::sim::{coast_down, run_forward, ForwardOptions};
+use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
+
+const MODEL3: &str = include_str!("../../../vehicles/tesla-model-3-lr-awd-2022.toml");
+const BOLT: &str = include_str!("../../../vehicles/chevrolet-bolt-ev-2017.toml");
+
+fn vehicle(text: &str, set: &[&str]) -> Vehicle {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    Vehicle::from_toml_str("test", text, &set).unwrap()
+}
+
+#[test]
+fn forward_agrees_with_backward_and_stays_in_the_epa_band() {
+    for text in [MODEL3, BOLT] {
+        let v = vehicle(text, &[]);
+        for name in ["udds", "hwfet"] {
+            let c = PreparedCycle::new(&builtin(name).unwrap());
+            let back = run_backward(&v, &c, VehicleRunOptions { save_interval: 0 })
+                .unwrap()
+                .summary;
+            let fwd = run_forward(
+                &v,
+                &c,
+                ForwardOptions {
+                    save_interval: 0,
+                    ..ForwardOptions::default()
+                },
+            )
+            .unwrap();
+            let f = &fwd.run.summary;
+            let diff = f.consumption_wh_per_km / back.consumption_wh_per_km - 1.0;
+            eprintln!("{} {name}: forward {:.2} vs backward {:.2} Wh/km ({:+.3} %), max trace error {:.3} km/h", v.name, f.consumption_wh_per_km, back.consumption_wh_per_km, 100.0 * diff, fwd.trace_error_max_kmh);
+            assert!(diff.abs() < 0.02, "{name}: {diff}");
+            assert_eq!(fwd.tolerance.violations, 0, "{name}: {:?}", fwd.tolerance);
+            assert!(f.ledger.closure_relative_error < 1e-9);
+            assert!((f.distance_km / back.distance_km - 1.0).abs() < 0.01);
+        }
+    }
+}
+
+#[test]
+fn a_weak_vehicle_falls_behind_and_the_report_says_when() {
+    let v = vehicle(
+        MODEL3,
+        &["motor.peak_power_kw=40", "motor.peak_torque_nm=200"],
+    );
+    let c = PreparedCycle::new(&builtin("us06").unwrap());
+    let f = run_forward(
+        &v,
+        &c,
+        ForwardOptions {
+            save_interval: 0,
+            ..ForwardOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(
+        f.tolerance.violations > 10 && f.tolerance.worst_time_s.is_some(),
+        "{:?}",
+        f.tolerance
+    );
+    assert!(f.trace_error_max_kmh > 10.0);
+    assert!(f.run.summary.ledger.closure_relative_error < 1e-9);
+}
+
+#[test]
+fn coast_down_with_road_load_alone_matches_the_analytic_solution() {
+    // With B = 0 and no rotating inertia: m·dv/dt = −(A + C·v²), so
+    // v(t) = √(A/C)·tan(atan(v₀·√(C/A)) − t·√(A·C)/m).
+    let v = vehicle(MODEL3, &["road_load.b_n_per_mps=0"]);
+    let (a, c, m) = (155.60f64, 0.32942f64, 1927.8f64);
+    let v0 = 30.0;
+    let exact =
+        |t: f64| (a / c).sqrt() * ((v0 * (c / a).sqrt()).atan() - t * (a * c).sqrt() / m).tan();
+    let mut errors = Vec::new();
+    for dt in [1.0, 0.5, 0.25] {
+        let speeds = coast_down(&v, v0, 60.0, dt).unwrap();
+        let err = (speeds.last().unwrap() - exact(60.0)).abs();
+        errors.push(err);
+    }
+    assert!(errors[2] < 1e-4, "{errors:?}");
+    // The implicit midpoint rule is second order: halving the step quarters the error.
+    for w in errors.windows(2) {
+        let ratio = w[0] / w[1];
+        assert!((3.5..4.5).contains(&ratio), "{errors:?}");
+    }
+}
+
+#[test]
+fn constant_power_acceleration_matches_the_energy_balance() {
+    // No road load, lossless drive train, a motor limited by power alone: m·v·dv/dt = P, so
+    // v(t) = √(v₀² + 2·P·t/m). The midpoint step conserves kinetic energy exactly, at any step.
+    let without_generic = MODEL3.replace("generic_map_power_kw = 211.0\n", "");
+    let v = vehicle(
+        &without_generic,
+        &[
+            "road_load.a_n=0",
+            "road_load.b_n_per_mps=0",
+            "road_load.c_n_per_mps2=0",
+            "driveline.efficiency=1",
+            "inverter.efficiency=1",
+            "motor.peak_torque_nm=1000000",
+            "motor.peak_power_kw=100",
+            "motor.max_speed_rpm=100000",
+            "motor.efficiency_speed_rpm=[0, 100000]",
+            "motor.efficiency_torque_nm=[0, 1000000]",
+            "motor.efficiency=[[1.0, 1.0], [1.0, 1.0]]",
+            "aux.power_w=0",
+        ],
+    );
+    // A trace no vehicle could follow: full power from the first step to the last.
+    let text = "time_s,speed_mps\n0,5\n1,80\n20,80\n";
+    let cycle =
+        evsim::cycle::SpeedCycle::from_csv_bytes("flat out", "test", text.as_bytes()).unwrap();
+    let c = PreparedCycle::new(&cycle);
+    for dt in [0.5, 0.1] {
+        let f = run_forward(
+            &v,
+            &c,
+            ForwardOptions {
+                save_interval: 1,
+                time_step_s: dt,
+                ..ForwardOptions::default()
+            },
+        )
+        .unwrap();
+        let h = f.run.history.unwrap();
+        let m = 1927.8;
+        for (t, kmh) in h.time_s.iter().zip(&h.speed_kmh) {
+            let exact = (25.0 + 2.0 * 100_000.0 * t / m).sqrt();
+            assert!(
+                (kmh / 3.6 - exact).abs() < 1e-6 * exact,
+                "t = {t}: {} vs {exact}",
+                kmh / 3.6
+            );
+        }
+    }
+}
+
+#[test]
+fn the_result_converges_as_the_step_shrinks() {
+    let v = vehicle(MODEL3, &[]);
+    let c = PreparedCycle::new(&builtin("us06").unwrap());
+    let e = |dt: f64| {
+        run_forward(
+            &v,
+            &c,
+            ForwardOptions {
+                save_interval: 0,
+                time_step_s: dt,
+                ..ForwardOptions::default()
+            },
+        )
+        .unwrap()
+        .run
+        .summary
+        .consumption_wh_per_km
+    };
+    let (a, b, d) = (e(0.5), e(0.25), e(0.125));
+    assert!((c_diff(b, d)) < c_diff(a, b), "{a} {b} {d}");
+    fn c_diff(x: f64, y: f64) -> f64 {
+        (x - y).abs()
+    }
+}
