@@ -22,8 +22,23 @@ pub enum Command {
     Label(LabelArgs),
     /// Run a sweep file (`evsim sweep SWEEP.toml`), or join shards (`evsim sweep merge ...`).
     Sweep(SweepArgs),
+    /// Performance tests from forward-facing runs: acceleration, passing, top speed, grades.
+    Perf(PerfArgs),
     /// Time repeated backward-facing runs of a vehicle on a cycle; prints JSON (median, spread).
     Bench(BenchArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct PerfArgs {
+    /// Vehicle file (TOML).
+    #[arg(long)]
+    pub vehicle: PathBuf,
+    /// Override a key of the vehicle file (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Output folder for perf.json and the acceleration plot.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
 }
 
 #[derive(Debug, Args)]

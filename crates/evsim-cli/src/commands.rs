@@ -7,7 +7,7 @@ use evsim::cycle::{builtin_names, resolve_cycle};
 use evsim::output::SaveOptions;
 use evsim::{PreparedCycle, Scenario, Vehicle, VehicleRunOptions};
 
-use crate::args::{BenchArgs, CyclesArgs, CyclesCommand, LabelArgs, Mode, RunArgs};
+use crate::args::{BenchArgs, CyclesArgs, CyclesCommand, LabelArgs, Mode, PerfArgs, RunArgs};
 use crate::report;
 
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
@@ -193,5 +193,15 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
         "consumption_wh_per_mi_wall": s.consumption_wh_per_mi_wall,
     });
     println!("{}", serde_json::to_string_pretty(&report)?);
+    Ok(())
+}
+
+pub fn perf(args: PerfArgs) -> anyhow::Result<()> {
+    let vehicle = Vehicle::from_file(&args.vehicle, &args.set)?;
+    let p = evsim::sim::perf::performance(&vehicle)?;
+    let written = evsim::output::save_performance(&p, &args.out)?;
+    let mut out = std::io::stdout().lock();
+    report::perf_table(&mut out, &p, &args.out, &written)?;
+    out.flush()?;
     Ok(())
 }

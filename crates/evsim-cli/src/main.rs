@@ -27,6 +27,7 @@ fn main() -> ExitCode {
         Command::Label(args) => commands::label(args),
         Command::Sweep(args) => sweep_cmd::sweep(args),
         Command::Bench(args) => commands::bench(args),
+        Command::Perf(args) => commands::perf(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -293,3 +293,32 @@ pub fn label_table(out: &mut impl Write, l: &evsim::label::Label) -> io::Result<
         l.usable_energy_kwh
     )
 }
+
+/// Prints the performance figures.
+pub fn perf_table(
+    out: &mut impl Write,
+    p: &evsim::sim::perf::Performance,
+    dir: &Path,
+    written: &[PathBuf],
+) -> io::Result<()> {
+    writeln!(out, "evsim perf · {}", p.vehicle)?;
+    let secs = |v: Option<f64>| v.map_or("not reached".to_string(), |s| format!("{s:.2} s"));
+    let rows: Vec<(&str, String)> = vec![
+        ("0-100 km/h", secs(p.zero_to_100_kmh_s)),
+        ("0-60 mph", secs(p.zero_to_60_mph_s)),
+        ("80-120 km/h", secs(p.passing_80_120_kmh_s)),
+        ("top speed", format!("{:.1} km/h", p.top_speed_kmh)),
+        (
+            "grade held at 50 km/h",
+            format!("{:.1} %", p.max_grade_at_50_kmh_pct),
+        ),
+        ("hill start", format!("{:.1} %", p.hill_start_grade_pct)),
+    ];
+    print_rows(out, &rows)?;
+    print_written(
+        out,
+        dir,
+        written,
+        rows.iter().map(|r| r.0.len()).max().unwrap_or(0),
+    )
+}

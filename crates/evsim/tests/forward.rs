@@ -110,6 +110,8 @@ fn constant_power_acceleration_matches_the_energy_balance() {
             "motor.efficiency_torque_nm=[0, 1000000]",
             "motor.efficiency=[[1.0, 1.0], [1.0, 1.0]]",
             "aux.power_w=0",
+            // Tyres that never slip: the test is about power, not grip.
+            "body.tyre_friction_coefficient=100",
         ],
     );
     // A trace no vehicle could follow: full power from the first step to the last.
@@ -165,4 +167,28 @@ fn the_result_converges_as_the_step_shrinks() {
     fn c_diff(x: f64, y: f64) -> f64 {
         (x - y).abs()
     }
+}
+
+#[test]
+fn performance_figures_are_plausible_for_the_published_model_3() {
+    // Published for the 2022 Model 3 Long Range AWD: 0-60 mph in 4.2 s, 233 km/h (an electronic
+    // limit; the model has none and stops at the motors' 18,000 rpm, 251.8 km/h).
+    let p = evsim::sim::perf::performance(&vehicle(MODEL3, &[])).unwrap();
+    let z60 = p.zero_to_60_mph_s.unwrap();
+    assert!((3.6..5.0).contains(&z60), "{z60}");
+    assert!(
+        p.zero_to_100_kmh_s.unwrap() > z60,
+        "100 km/h is above 60 mph"
+    );
+    assert!((p.top_speed_kmh - 251.8).abs() < 0.5, "{}", p.top_speed_kmh);
+    // Grip bounds the grade: μ = 0.9 on all wheels, tan θ < 0.9.
+    assert!(
+        p.max_grade_at_50_kmh_pct < 90.0 && p.max_grade_at_50_kmh_pct > 60.0,
+        "{}",
+        p.max_grade_at_50_kmh_pct
+    );
+    assert!(p.hill_start_grade_pct <= p.max_grade_at_50_kmh_pct + 5.0);
+    // A front-wheel-drive car with 70 % of its weight on the driven axle and a smaller motor.
+    let b = evsim::sim::perf::performance(&vehicle(BOLT, &[])).unwrap();
+    assert!(b.zero_to_60_mph_s.unwrap() > z60 && b.top_speed_kmh < p.top_speed_kmh);
 }

@@ -37,25 +37,47 @@ pub struct MapMotor {
     pub efficiency: Table2,
 }
 
+/// The torque envelope of a traction motor: `min(T_peak, P_peak/|ω|)` up to its top speed, and
+/// nothing beyond it, N·m.
+#[inline]
+pub fn envelope_torque(
+    peak_torque_nm: f64,
+    peak_power_w: f64,
+    max_speed_rad_s: f64,
+    speed: f64,
+) -> f64 {
+    if speed > max_speed_rad_s {
+        return 0.0;
+    }
+    let by_power = peak_power_w / speed.abs().max(1e-9);
+    if by_power < peak_torque_nm {
+        by_power
+    } else {
+        peak_torque_nm
+    }
+}
+
 impl MapMotor {
     /// Largest motoring torque at `speed`, N·m.
     #[inline]
     pub fn max_torque(&self, speed: f64) -> f64 {
-        if speed > self.max_speed_rad_s {
-            return 0.0;
-        }
-        self.peak_torque_nm
-            .min(self.peak_power_w / speed.abs().max(1e-9))
+        envelope_torque(
+            self.peak_torque_nm,
+            self.peak_power_w,
+            self.max_speed_rad_s,
+            speed,
+        )
     }
 
     /// Largest regenerating torque magnitude at `speed`, N·m.
     #[inline]
     pub fn max_regen_torque(&self, speed: f64) -> f64 {
-        if speed > self.max_speed_rad_s {
-            return 0.0;
-        }
-        self.regen_torque_nm
-            .min(self.regen_power_w / speed.abs().max(1e-9))
+        envelope_torque(
+            self.regen_torque_nm,
+            self.regen_power_w,
+            self.max_speed_rad_s,
+            speed,
+        )
     }
 
     /// Efficiency at `(speed, torque)`.
@@ -106,7 +128,22 @@ pub fn generic_efficiency(
 /// The generic map on a grid: 25 speeds × 21 torques, each from 0 to the rating. The row and
 /// column at zero (where efficiency is undefined) copy their neighbours so that interpolation
 /// near zero stays sensible.
+///
+/// # Panics
+/// Where [`try_generic_map`] fails (ratings near the limits of `f64`).
 pub fn generic_map(peak_power_w: f64, peak_torque_nm: f64, max_speed: f64) -> Table2 {
+    try_generic_map(peak_power_w, peak_torque_nm, max_speed)
+        .expect("the generic grid is increasing and finite")
+}
+
+/// [`generic_map`], or an error naming the part at fault (`speed`, `torque` or `efficiency`)
+/// when the ratings are too extreme for it: a grid that overflows or does not increase, or
+/// efficiencies that are not above 0 and at most 1.
+pub fn try_generic_map(
+    peak_power_w: f64,
+    peak_torque_nm: f64,
+    max_speed: f64,
+) -> crate::Result<Table2> {
     let speeds: Vec<f64> = (0..25).map(|i| max_speed * i as f64 / 24.0).collect();
     let torques: Vec<f64> = (0..21).map(|j| peak_torque_nm * j as f64 / 20.0).collect();
     let eta = |s: f64, t: f64| generic_efficiency(peak_power_w, peak_torque_nm, max_speed, s, t);
@@ -117,14 +154,21 @@ pub fn generic_map(peak_power_w: f64, peak_torque_nm: f64, max_speed: f64) -> Ta
             torques.iter().map(|&t| eta(s, t.max(torques[1]))).collect()
         })
         .collect();
-    Table2::new(
-        "<generic map>",
+    let origin = "<generic map>";
+    let table = Table2::new(
+        origin,
         ["speed", "torque", "efficiency"],
         speeds,
         torques,
         &rows,
-    )
-    .expect("the generic grid is increasing and finite")
+    )?;
+    let (lo, hi) = table.range();
+    if !(lo > 0.0 && hi <= 1.0) {
+        let message =
+            format!("holds values from {lo} to {hi}; expected fractions above 0 and at most 1");
+        return Err(crate::Error::invalid(origin, "efficiency", message));
+    }
+    Ok(table)
 }
 
 #[cfg(test)]

@@ -180,3 +180,21 @@ pub fn save_forward_run(
     )?;
     Ok(written)
 }
+
+/// Writes `perf.json` and the acceleration run's plot.
+pub fn save_performance(p: &crate::sim::perf::Performance, dir: &Path) -> Result<Vec<PathBuf>> {
+    fs::create_dir_all(dir).map_err(write_error(dir))?;
+    let mut written = vec![write_json(&dir.join("perf.json"), p)?];
+    let figure = super::plot::Figure {
+        name: "acceleration".into(),
+        title: format!("Full-throttle acceleration: {}", p.vehicle),
+        x_label: "time (s)".into(),
+        x: &p.acceleration_time_s,
+        panels: vec![super::plot::Panel::new(
+            "speed (km/h)",
+            vec![super::plot::Series::new("", &p.acceleration_speed_kmh, 1.0)],
+        )],
+    };
+    written.extend(write_chart(dir, &figure)?);
+    Ok(written)
+}

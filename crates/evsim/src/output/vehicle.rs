@@ -96,6 +96,8 @@ pub struct LimitCounts {
     pub motor: usize,
     /// Traction limited by the battery (power, current, voltage or SOC window).
     pub battery: usize,
+    /// Traction limited by tyre grip on the driven wheels.
+    pub grip: usize,
     /// Regeneration limited by the motor's regeneration envelope.
     pub regen_motor: usize,
     /// Regeneration limited by the battery's charge limits.

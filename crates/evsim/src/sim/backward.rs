@@ -37,6 +37,7 @@ pub(super) enum Limit {
     None,
     Motor,
     Battery,
+    Grip,
 }
 
 /// Everything about one step at a candidate end speed.
@@ -178,6 +179,9 @@ impl Ctx<'_> {
                 || torque > veh.motor.max_torque(motor_speed) * (1.0 + 1e-12)
             {
                 out.limit = Limit::Motor;
+            } else if force > veh.grip * veh.mass_kg * crate::vehicle::G * s.cos {
+                // More than the driven tyres can carry: they would slip.
+                out.limit = Limit::Grip;
             }
         } else {
             // Braking: ask the motor for the regeneration fraction, within its envelope.

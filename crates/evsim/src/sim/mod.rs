@@ -4,6 +4,7 @@ pub mod backward;
 pub mod forward;
 pub mod paper;
 mod paper_stats;
+pub mod perf;
 pub mod prepared;
 mod quadrature;
 mod runner;

@@ -116,10 +116,10 @@ impl<'a> Runner<'a> {
                 match step.limit {
                     Limit::None => (step, true),
                     limit => {
-                        if limit == Limit::Motor {
-                            self.limits.motor += 1;
-                        } else {
-                            self.limits.battery += 1;
+                        match limit {
+                            Limit::Motor => self.limits.motor += 1,
+                            Limit::Grip => self.limits.grip += 1,
+                            _ => self.limits.battery += 1,
                         }
                         (
                             highest_reachable(&self.ctx, &CycleStep { v: ask, ..*s }, self.v),
@@ -132,7 +132,7 @@ impl<'a> Runner<'a> {
         match step.regen_limit {
             Limit::Motor => self.limits.regen_motor += 1,
             Limit::Battery => self.limits.regen_battery += 1,
-            Limit::None => {}
+            Limit::None | Limit::Grip => {}
         }
         let flows = pack.step(&mut self.state, &kc, &circuit, step.terminal);
         self.ctx.dc_current_prev = step.dc_current;

@@ -39,6 +39,14 @@ struct BodyFile {
     mass_kg: f64,
     #[serde(default)]
     rotating_inertia_kg_m2: f64,
+    #[serde(default = "default_friction")]
+    tyre_friction_coefficient: f64,
+    #[serde(default = "one")]
+    driven_axle_weight_fraction: f64,
+}
+
+fn default_friction() -> f64 {
+    0.9
 }
 
 #[derive(Debug, Deserialize)]
@@ -213,6 +221,17 @@ impl VehicleFile {
             "body.rotating_inertia_kg_m2",
             self.body.rotating_inertia_kg_m2,
         )?;
+        require_positive(
+            o,
+            "body.tyre_friction_coefficient",
+            self.body.tyre_friction_coefficient,
+        )?;
+        fraction(
+            o,
+            "body.driven_axle_weight_fraction",
+            self.body.driven_axle_weight_fraction,
+            false,
+        )?;
         let d = &self.driveline;
         require_positive(o, "driveline.gear_ratio", d.gear_ratio)?;
         require_positive(o, "driveline.wheel_radius_m", d.wheel_radius_m)?;
@@ -257,6 +276,7 @@ impl VehicleFile {
             name: self.name,
             mass_kg: self.body.mass_kg,
             inertial_mass_kg,
+            grip: self.body.tyre_friction_coefficient * self.body.driven_axle_weight_fraction,
             road_load,
             driveline,
             motor,

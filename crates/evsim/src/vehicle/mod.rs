@@ -26,11 +26,12 @@ impl DcTraction {
     /// Largest torque magnitude at `speed`, N·m.
     #[inline]
     pub fn max_torque(&self, speed: f64) -> f64 {
-        if speed > self.max_speed_rad_s {
-            return 0.0;
-        }
-        self.peak_torque_nm
-            .min(self.peak_power_w / speed.abs().max(1e-9))
+        crate::components::map_motor::envelope_torque(
+            self.peak_torque_nm,
+            self.peak_power_w,
+            self.max_speed_rad_s,
+            speed,
+        )
     }
 }
 
@@ -80,6 +81,9 @@ pub struct Vehicle {
     pub mass_kg: f64,
     /// Mass for acceleration: test mass plus rotating inertia reflected to the wheels, kg.
     pub inertial_mass_kg: f64,
+    /// Tyre friction coefficient × the share of the weight on driven wheels: the most tractive
+    /// force per newton of weight normal to the road before the driven wheels slip.
+    pub grip: f64,
     /// Road load.
     pub road_load: RoadLoad,
     /// Driveline.

@@ -4,7 +4,7 @@ use serde::Deserialize;
 
 use super::file::RPM;
 use super::{DcTraction, Motor};
-use crate::components::map_motor::generic_map;
+use crate::components::map_motor::try_generic_map;
 use crate::components::{DcMotor, MapMotor};
 use crate::error::{require_non_negative, require_positive, Error, Result};
 use crate::table::Table2;
@@ -77,7 +77,19 @@ impl MotorFile {
                             Some(v) => require_positive(o, "motor.generic_map_power_kw", v).map(|_| v * 1e3)?,
                             None => p,
                         };
-                        generic_map(loss_power, t, w)
+                        // Ratings near the limits of f64 overflow the grid or its efficiencies.
+                        try_generic_map(loss_power, t, w).map_err(|e| match e {
+                            Error::InvalidValue { key, message, .. } => {
+                                let file_key = match key.as_str() {
+                                    "speed" => "motor.max_speed_rpm",
+                                    "torque" => "motor.peak_torque_nm",
+                                    _ if self.generic_map_power_kw.is_some() => "motor.generic_map_power_kw",
+                                    _ => "motor.peak_power_kw",
+                                };
+                                Error::invalid(o, file_key, format!("is too extreme for the generic efficiency map (its {key} {message})"))
+                            }
+                            other => other,
+                        })?
                     }
                     (Some(s), Some(q), Some(rows)) => {
                         if self.generic_map_power_kw.is_some() {

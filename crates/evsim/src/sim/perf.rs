@@ -1,0 +1,162 @@
+//! Performance tests from forward-facing runs: acceleration (0–100 km/h, 0–60 mph), passing
+//! (80–120 km/h), top speed, the steepest grade held at 50 km/h and the steepest hill start.
+//!
+//! "Full throttle" asks each step for 15 m/s² more speed than the vehicle has (more than any
+//! road car's tyres give); the drive train delivers the most its motor, battery and limits
+//! allow. Tyre grip is not modelled, so a vehicle with more torque than grip is quicker here
+//! than on the road.
+
+use serde::Serialize;
+
+use super::prepared::CycleStep;
+use super::runner::Runner;
+use crate::error::Result;
+use crate::vehicle::Vehicle;
+
+/// What a full-throttle ask exceeds the current speed by, per second, m/s².
+const ASK_MPS2: f64 = 15.0;
+const DT: f64 = 0.05;
+
+/// The performance figures.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Performance {
+    /// Vehicle name.
+    pub vehicle: String,
+    /// 0 to 100 km/h, s (null if never reached).
+    pub zero_to_100_kmh_s: Option<f64>,
+    /// 0 to 60 mph, s.
+    pub zero_to_60_mph_s: Option<f64>,
+    /// 80 to 120 km/h, s.
+    pub passing_80_120_kmh_s: Option<f64>,
+    /// Top speed, km/h (where full throttle no longer accelerates, or the motor's top speed).
+    pub top_speed_kmh: f64,
+    /// The steepest grade held at a steady 50 km/h, %.
+    pub max_grade_at_50_kmh_pct: f64,
+    /// The steepest grade from which it starts and reaches 10 km/h within 10 s, %.
+    pub hill_start_grade_pct: f64,
+    /// The 0-to-top-speed run: time, s.
+    pub acceleration_time_s: Vec<f64>,
+    /// The 0-to-top-speed run: speed, km/h.
+    pub acceleration_speed_kmh: Vec<f64>,
+}
+
+fn flat(t: f64, grade: f64) -> CycleStep {
+    let norm = (1.0 + grade * grade).sqrt();
+    CycleStep {
+        t,
+        h: DT,
+        v: 0.0,
+        v_start: 0.0,
+        grade,
+        sin: grade / norm,
+        cos: 1.0 / norm,
+    }
+}
+
+/// Full throttle from `v0` for up to `duration` s on `grade`; returns (time, speed) at each step
+/// end, stopping early once `stop(v)` holds.
+fn full_throttle(
+    veh: &Vehicle,
+    v0: f64,
+    grade: f64,
+    duration: f64,
+    stop: impl Fn(f64, f64) -> bool,
+) -> Result<Vec<(f64, f64)>> {
+    let n = (duration / DT).round() as usize;
+    let mut r = Runner::new(veh, 0.0, v0, 0, n);
+    let mut out = vec![(0.0, v0)];
+    for k in 0..n {
+        let t = (k + 1) as f64 * DT;
+        let mut s = flat(t, grade);
+        s.v = r.v + ASK_MPS2 * DT;
+        r.step(&s, Some(s.v), k + 1, false)?;
+        let prev = out[out.len() - 1].1;
+        out.push((t, r.v));
+        if stop(prev, r.v) {
+            break;
+        }
+    }
+    Ok(out)
+}
+
+/// The time at which a run first reaches `v` (linear between steps), minus the time it first
+/// reaches `from`.
+fn time_between(run: &[(f64, f64)], from: f64, to: f64) -> Option<f64> {
+    let at = |v: f64| -> Option<f64> {
+        if run.first()?.1 >= v {
+            return Some(run[0].0);
+        }
+        run.windows(2)
+            .find(|w| w[1].1 >= v)
+            .map(|w| w[0].0 + (w[1].0 - w[0].0) * (v - w[0].1) / (w[1].1 - w[0].1))
+    };
+    Some(at(to)? - at(from)?)
+}
+
+/// Whether the vehicle holds `v` (m/s) for 10 s on `grade`: the ask is the same speed each step.
+fn holds(veh: &Vehicle, v: f64, grade: f64) -> Result<bool> {
+    let n = (10.0 / DT) as usize;
+    let mut r = Runner::new(veh, 0.0, v, 0, n);
+    for k in 0..n {
+        let mut s = flat((k + 1) as f64 * DT, grade);
+        s.v = v;
+        r.step(&s, Some(v), k + 1, false)?;
+    }
+    Ok(r.v >= v * (1.0 - 1e-3))
+}
+
+/// The largest grade in [0, 1) (rise over run) for which `ok(grade)`, by bisection.
+fn steepest(mut ok: impl FnMut(f64) -> Result<bool>) -> Result<f64> {
+    if !ok(0.0)? {
+        return Ok(0.0);
+    }
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..30 {
+        let mid = 0.5 * (lo + hi);
+        if ok(mid)? {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    Ok(lo)
+}
+
+/// Runs the performance tests.
+pub fn performance(veh: &Vehicle) -> Result<Performance> {
+    let kmh = |v: f64| v / 3.6;
+    // One run from rest to where full throttle stops accelerating (≤ 0.01 m/s² over a step).
+    let accel = full_throttle(veh, 0.0, 0.0, 600.0, |a, b| b > 1.0 && (b - a) / DT < 0.01)?;
+    let top = accel.iter().map(|p| p.1).fold(0.0, f64::max);
+    let passing = full_throttle(veh, kmh(80.0), 0.0, 120.0, |_, b| b >= kmh(120.0))?;
+    let max_grade = steepest(|g| holds(veh, kmh(50.0), g))?;
+    let hill_start = steepest(|g| {
+        Ok(full_throttle(veh, 0.0, g, 10.0, |_, b| b >= kmh(10.0))?
+            .last()
+            .is_some_and(|p| p.1 >= kmh(10.0)))
+    })?;
+    Ok(Performance {
+        vehicle: veh.name.clone(),
+        zero_to_100_kmh_s: time_between(&accel, 0.0, kmh(100.0)),
+        zero_to_60_mph_s: time_between(&accel, 0.0, 60.0 * 0.447_04),
+        passing_80_120_kmh_s: time_between(&passing, kmh(80.0), kmh(120.0)),
+        top_speed_kmh: top * 3.6,
+        max_grade_at_50_kmh_pct: 100.0 * max_grade,
+        hill_start_grade_pct: 100.0 * hill_start,
+        acceleration_time_s: accel.iter().map(|p| p.0).collect(),
+        acceleration_speed_kmh: accel.iter().map(|p| p.1 * 3.6).collect(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn time_between_interpolates() {
+        let run = [(0.0, 0.0), (1.0, 10.0), (2.0, 20.0)];
+        assert_eq!(time_between(&run, 0.0, 15.0), Some(1.5));
+        assert_eq!(time_between(&run, 5.0, 15.0), Some(1.0));
+        assert_eq!(time_between(&run, 0.0, 25.0), None);
+    }
+}
