@@ -79,22 +79,8 @@ pub fn paper_table(
         ("ledger closure", closure(s.ledger_closure_relative_error)),
         ("run time", format!("{:.2} ms", elapsed.as_secs_f64() * 1e3)),
     ];
-    let width = rows.iter().map(|r| r.0.len()).max().unwrap_or(0);
-    for (k, v) in rows {
-        writeln!(out, "  {k:<width$}  {v}")?;
-    }
-    let names: Vec<String> = written
-        .iter()
-        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
-        .collect();
-    writeln!(
-        out,
-        "  {:<width$}  {}: {}",
-        "wrote",
-        dir.display(),
-        names.join(", ")
-    )?;
-    Ok(())
+    print_rows(out, &rows)?;
+    print_written(out, dir, written, rows.iter().map(|r| r.0.len()).max().unwrap_or(0))
 }
 
 /// The ledger's relative closure, readable when it is exact to rounding.
