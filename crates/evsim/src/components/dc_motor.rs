@@ -94,6 +94,29 @@ impl DcMotor {
     pub fn magnetic_energy(&self, current_a: f64) -> f64 {
         0.5 * self.armature_inductance_h * current_a * current_a
     }
+
+    /// The decay factor `e^{−h/τ}` and the mean-weight `φ = (τ/h)(1 − e^{−h/τ})` of the armature
+    /// circuit over a step of length `h`, with τ = L_H/R_a.
+    #[inline]
+    fn armature_weights(&self, h: f64) -> (f64, f64) {
+        let x = h * self.armature_resistance_ohm / self.armature_inductance_h;
+        let decay = (-x).exp();
+        let phi = if x < 1e-6 {
+            1.0 - 0.5 * x
+        } else {
+            -(-x).exp_m1() / x
+        };
+        (decay, phi)
+    }
+
+    /// The armature current over a step of length `h` at constant terminal voltage and speed,
+    /// from `i0`: `i(t) = i_ss + (i0 − i_ss)·e^{−t/τ}`, `i_ss = (V − K_m·ω)/R_a`. Exact, for any
+    /// step, however short τ is. Returns `(current at the end, mean current)`, A.
+    pub fn armature_response(&self, i0: f64, voltage_v: f64, speed: f64, h: f64) -> (f64, f64) {
+        let (decay, phi) = self.armature_weights(h);
+        let i_ss = (voltage_v - self.back_emf(speed)) / self.armature_resistance_ohm;
+        (i_ss + (i0 - i_ss) * decay, i_ss + (i0 - i_ss) * phi)
+    }
 }
 
 #[cfg(test)]
@@ -117,6 +140,30 @@ mod tests {
         // 62.7·5 = 313.5 = 10·30 + 25·0.5 + 0.1·5·2 = 300 + 12.5 + 1.
         assert!((p.voltage_v * p.current_a - (300.0 + M.copper_loss(5.0) + 1.0)).abs() < 1e-12);
         assert_eq!(M.magnetic_energy(5.0), 1.25);
+    }
+
+    #[test]
+    fn rl_step_response_at_standstill() {
+        // 100 V onto R = 0.5 Ω, L = 0.1 H (τ = 0.2 s) at rest from 0 A:
+        // i(t) = 200·(1 − e^{−t/0.2}) A, mean over [0, h] = 200·(1 − (0.2/h)(1 − e^{−h/0.2})).
+        for h in [1e-4, 0.01, 0.2, 1.0, 10.0] {
+            let (end, mean) = M.armature_response(0.0, 100.0, 0.0, h);
+            let exact_end = 200.0 * (1.0 - (-h / 0.2f64).exp());
+            let exact_mean = 200.0 * (1.0 - 0.2 / h * (1.0 - (-h / 0.2f64).exp()));
+            assert!(
+                (end - exact_end).abs() < 1e-9 * 200.0,
+                "h = {h}: {end} vs {exact_end}"
+            );
+            assert!(
+                (mean - exact_mean).abs() < 1e-7 * 200.0,
+                "h = {h}: {mean} vs {exact_mean}"
+            );
+        }
+        // Two half steps are one whole step (the update is exact, not an approximation).
+        let (a, _) = M.armature_response(0.0, 100.0, 0.0, 0.05);
+        let (b, _) = M.armature_response(a, 100.0, 0.0, 0.05);
+        let (c, _) = M.armature_response(0.0, 100.0, 0.0, 0.1);
+        assert!((b - c).abs() < 1e-10);
     }
 
     #[test]
