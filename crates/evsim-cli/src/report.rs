@@ -80,7 +80,12 @@ pub fn paper_table(
         ("run time", format!("{:.2} ms", elapsed.as_secs_f64() * 1e3)),
     ];
     print_rows(out, &rows)?;
-    print_written(out, dir, written, rows.iter().map(|r| r.0.len()).max().unwrap_or(0))
+    print_written(
+        out,
+        dir,
+        written,
+        rows.iter().map(|r| r.0.len()).max().unwrap_or(0),
+    )
 }
 
 /// The ledger's relative closure, readable when it is exact to rounding.

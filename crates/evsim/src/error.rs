@@ -129,6 +129,39 @@ impl Error {
     }
 }
 
+/// Checks a step's signals for NaN and infinity; the common case costs one comparison (a sum
+/// of magnitudes is finite only if every term is). The error names the first bad signal.
+#[inline]
+pub(crate) fn check_finite(step: usize, time_s: f64, values: &[(&'static str, f64)]) -> Result<()> {
+    if values.iter().map(|v| v.1.abs()).sum::<f64>().is_finite() {
+        Ok(())
+    } else {
+        Err(non_finite(step, time_s, values))
+    }
+}
+
+#[cold]
+fn non_finite(step: usize, time_s: f64, values: &[(&'static str, f64)]) -> Error {
+    // All finite but the sum overflowed: report the largest.
+    let (signal, value) = values
+        .iter()
+        .copied()
+        .find(|v| !v.1.is_finite())
+        .or_else(|| {
+            values
+                .iter()
+                .copied()
+                .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+        })
+        .unwrap_or(("?", f64::NAN));
+    Error::NonFinite {
+        step,
+        time_s,
+        signal,
+        value,
+    }
+}
+
 /// Checks that a parameter is finite and strictly positive.
 pub(crate) fn require_positive(origin: &str, key: &str, value: f64) -> Result<()> {
     if value.is_finite() && value > 0.0 {

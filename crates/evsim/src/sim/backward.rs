@@ -10,7 +10,7 @@
 
 use super::prepared::{CycleStep, PreparedCycle};
 use super::runner::Runner;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::output::vehicle::{VehicleHistory, VehicleSummary};
 use crate::vehicle::{Motor, Vehicle};
 
@@ -335,28 +335,4 @@ pub(super) fn coast(ctx: &Ctx<'_>, s: &CycleStep, v0: f64) -> Step {
     }
     best.limit = Limit::None;
     best
-}
-
-#[cold]
-fn non_finite(step: usize, t: f64, values: &[(&'static str, f64)]) -> Error {
-    let (signal, value) = values
-        .iter()
-        .copied()
-        .find(|v| !v.1.is_finite())
-        .unwrap_or(("?", f64::NAN));
-    Error::NonFinite {
-        step,
-        time_s: t,
-        signal,
-        value,
-    }
-}
-
-#[inline]
-pub(super) fn check(step: usize, t: f64, values: &[(&'static str, f64)]) -> Result<()> {
-    if values.iter().map(|v| v.1.abs()).sum::<f64>().is_finite() {
-        Ok(())
-    } else {
-        Err(non_finite(step, t, values))
-    }
 }

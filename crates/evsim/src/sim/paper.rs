@@ -18,7 +18,7 @@ use crate::components::{DcMotor, IdealController, PaperBattery};
 use crate::control::{gain_loop::Unbounded, LoopPoint, LoopSolution, PiGain, PiGainState};
 use crate::cycle::{Segment, TorqueCycle};
 
-use crate::error::{Error, Result};
+use crate::error::{check_finite, Error, Result};
 use crate::ledger::{PaperAccumulator, PaperLedger, J_PER_WH};
 use crate::output::paper::{PaperHistory, PaperSample, PaperSummary};
 use crate::quadrant::quadrant;
@@ -180,31 +180,6 @@ fn loop_error(step: usize, t: f64, p: &LoopPoint) -> Error {
     }
 }
 
-#[cold]
-fn non_finite(step: usize, t: f64, values: [(&'static str, f64); 4]) -> Error {
-    let (signal, value) = values
-        .into_iter()
-        .find(|v| !v.1.is_finite())
-        .unwrap_or(("sum", f64::NAN));
-    Error::NonFinite {
-        step,
-        time_s: t,
-        signal,
-        value,
-    }
-}
-
-/// Checks the step's signals; the common case costs one comparison.
-#[inline]
-fn check_finite(step: usize, t: f64, values: [(&'static str, f64); 4]) -> Result<()> {
-    let sum: f64 = values.iter().map(|v| v.1.abs()).sum();
-    if sum.is_finite() {
-        Ok(())
-    } else {
-        Err(non_finite(step, t, values))
-    }
-}
-
 /// Records one instant into the history.
 fn record(
     h: &mut PaperHistory,
@@ -273,7 +248,7 @@ pub fn run_paper(model: &PaperModel, options: RunOptions, origin: &str) -> Resul
     let sol = controller
         .solve_now(&state, &p)
         .map_err(|_: Unbounded| loop_error(0, t0, &p))?;
-    check_finite(0, t0, signals(op.voltage_v, op.current_a, &sol))?;
+    check_finite(0, t0, &signals(op.voltage_v, op.current_a, &sol))?;
     let mut stats = Stats::new(sol.battery_error_v);
     stats.add(t0, op.voltage_v, op.current_a, &sol);
     if let Some(h) = &mut history {
@@ -323,7 +298,7 @@ pub fn run_paper(model: &PaperModel, options: RunOptions, origin: &str) -> Resul
         let sol = controller
             .step(&mut state, error_plus, &p, dt)
             .map_err(|_: Unbounded| loop_error(n, t_b, &p))?;
-        check_finite(n, t_b, signals(vh, ih, &sol))?;
+        check_finite(n, t_b, &signals(vh, ih, &sol))?;
         let il = sol.gain * ih;
         resistive += half_r * (il_plus * il_plus + il * il);
         stats.add(t_b, vh, ih, &sol);
@@ -386,7 +361,7 @@ pub fn run_paper(model: &PaperModel, options: RunOptions, origin: &str) -> Resul
     check_finite(
         steps,
         t_end,
-        [
+        &[
             ("ledger", s.ledger_closure_relative_error),
             (
                 "battery_resistive_loss_wh",

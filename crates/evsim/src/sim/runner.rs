@@ -3,11 +3,11 @@
 //! time with the end speed it asks for; it finds what the drive train can deliver, steps the
 //! battery once and records.
 
-use super::backward::{check, coast, highest_reachable, Ctx, Limit, Step, MI_KM, WH_PER_GALLON};
+use super::backward::{coast, highest_reachable, Ctx, Limit, Step, MI_KM, WH_PER_GALLON};
 use super::prepared::{CycleStep, PreparedCycle};
 use super::VehicleRun;
 use crate::components::battery::{PackState, StepConstants};
-use crate::error::Result;
+use crate::error::{check_finite as check, Result};
 use crate::ledger::{VehicleAccumulator, VehicleLedger, J_PER_WH};
 use crate::output::vehicle::{LimitCounts, VehicleHistory, VehicleSample, VehicleSummary};
 use crate::quadrant::quadrant;
