@@ -241,3 +241,43 @@ fn bad_set_values_name_the_key() {
         assert!(stderr(&o).contains(fragment), "{set}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn forward_runs_and_perf_write_their_reports() {
+    let sb = Sandbox::new();
+    let o = sb.evsim(&[
+        "run",
+        "--vehicle",
+        MODEL3_PATH,
+        "--cycle",
+        "hwfet",
+        "--mode",
+        "forward",
+        "--out",
+        "fw",
+        "--no-plots",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&sb.path("fw"));
+    assert_eq!(s["mode"], "forward");
+    assert_eq!(s["epa_tolerance"]["violations"], 0);
+    assert!(
+        s["trace_error_max_kmh"].as_f64().unwrap() < 3.2,
+        "within 2 mph"
+    );
+    // 765 s at 0.1 s: 7,650 rows and t = 0, plus the header.
+    let csv = std::fs::read_to_string(sb.path("fw/timeseries.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 7_652);
+    assert!(String::from_utf8(o.stdout).unwrap().contains("EPA"));
+    let o = sb.evsim(&["perf", "--vehicle", MODEL3_PATH, "--out", "p"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let p: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(sb.path("p/perf.json")).unwrap()).unwrap();
+    assert!(p["zero_to_100_kmh_s"].as_f64().unwrap() > 3.0);
+    assert!(sb.path("p/acceleration.png").exists());
+    let table = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        table.contains("0-100 km/h") && table.contains("top speed"),
+        "{table}"
+    );
+}
