@@ -94,7 +94,9 @@ impl Axis {
         } else if h >= 1 && x[h - 1] <= v && v < x[h] {
             h - 1
         } else {
-            x.partition_point(|&p| p <= v) - 1
+            // A NaN (for which every comparison fails) lands in the first interval and comes
+            // out as NaN, for the caller's finiteness check, instead of underflowing the index.
+            x.partition_point(|&p| p <= v).max(1) - 1
         };
         *hint = i;
         (i, (v - x[i]) * self.inv_width[i])

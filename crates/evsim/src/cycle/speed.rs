@@ -322,12 +322,47 @@ pub(super) fn validate(
         );
         return Err(fail(i, speed.name, message));
     }
+    // Results give speeds in km/h: m/s × 3.6 (larger than the km/h and mph columns' factors).
+    if let Some(i) = speed.values.iter().position(|&v| !(v * 3.6).is_finite()) {
+        let message = format!(
+            "found {} {}, too large to represent in km/h",
+            speed.values[i], speed.unit
+        );
+        return Err(fail(i, speed.name, message));
+    }
     if let Some(i) = grade.values.iter().position(|g| g.abs() > grade_limit) {
         let message = format!(
             "found {}{}, expected a grade from -{grade_limit} to {grade_limit}{}",
             grade.values[i], grade.unit, grade.unit
         );
         return Err(fail(i, grade.name, message));
+    }
+    // Values far apart (near f64::MAX, or a step of 1e-300 s between two speeds) overflow the
+    // span, an acceleration or the distance, and with them every figure of the cycle.
+    let (v, unit) = (speed.values, speed.unit);
+    let mut distance = 0.0;
+    for i in 1..n {
+        let h = time[i] - time[i - 1];
+        distance += 0.5 * (v[i - 1] + v[i]) * h;
+        let (column, message) = if !(time[i] - time[0]).is_finite() {
+            let (t0, t) = (time[0], time[i]);
+            (
+                "time_s",
+                format!("the span from {t0} s to {t} s is too large to represent"),
+            )
+        } else if !((v[i] - v[i - 1]) / h).is_finite() {
+            let (a, b) = (v[i - 1], v[i]);
+            let m = format!(
+                "{a} {unit} to {b} {unit} in {h} s: the acceleration is too large to represent"
+            );
+            (speed.name, m)
+        } else if !distance.is_finite() {
+            let m = "the distance up to this point is too large to represent".to_string();
+            (speed.name, m)
+        } else {
+            continue;
+        };
+        return Err(fail(i, column, message));
     }
     Ok(())
 }

@@ -111,6 +111,27 @@ impl TorqueCycle {
                 ),
             ));
         }
+        // Values far apart (near f64::MAX, or a step of 1e-300 s) overflow the span or a slope.
+        for i in 1..time_s.len() {
+            let h = time_s[i] - time_s[i - 1];
+            let (column, message) = if !(time_s[i] - time_s[0]).is_finite() {
+                let (t0, t) = (time_s[0], time_s[i]);
+                let m = format!("the span from {t0} s to {t} s is too large to represent");
+                ("time_s", m)
+            } else if let Some((name, a, b)) = [
+                ("speed_rad_s", speed_rad_s[i - 1], speed_rad_s[i]),
+                ("torque_nm", torque_nm[i - 1], torque_nm[i]),
+            ]
+            .into_iter()
+            .find(|(_, a, b)| !((b - a) / h).is_finite())
+            {
+                let m = format!("{a} to {b} in {h} s: the slope is too large to represent");
+                (name, m)
+            } else {
+                continue;
+            };
+            return Err(err(line_of(i), Some(column), message));
+        }
         Ok(Self {
             time_s,
             speed_rad_s,
@@ -194,7 +215,7 @@ impl TorqueCycle {
         if t >= self.time_s[n - 1] {
             return (self.speed_rad_s[n - 1], self.torque_nm[n - 1]);
         }
-        let i = self.time_s.partition_point(|&x| x <= t) - 1;
+        let i = self.time_s.partition_point(|&x| x <= t).max(1) - 1;
         let s = self.segment(i);
         (s.speed(t), s.torque(t))
     }

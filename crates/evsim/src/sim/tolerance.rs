@@ -31,7 +31,7 @@ pub fn check(trace_t: &[f64], trace_v: &[f64], t: &[f64], v: &[f64]) -> Toleranc
         if x >= trace_t[n - 1] {
             return trace_v[n - 1];
         }
-        let i = trace_t.partition_point(|&p| p <= x) - 1;
+        let i = trace_t.partition_point(|&p| p <= x).max(1) - 1;
         trace_v[i]
             + (trace_v[i + 1] - trace_v[i]) * (x - trace_t[i]) / (trace_t[i + 1] - trace_t[i])
     };

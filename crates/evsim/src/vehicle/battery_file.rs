@@ -168,6 +168,20 @@ impl BatteryFile {
             },
             max_voltage_v: optional_positive(o, "battery.max_voltage_v", self.max_voltage_v)? * ns,
         };
+        // A capacity near f64::MAX overflows once scaled to coulombs and joules.
+        let usable_j = pack.usable_energy_j();
+        if !usable_j.is_finite() {
+            let key = if self.capacity_kwh.is_some() {
+                "battery.capacity_kwh"
+            } else {
+                "battery.capacity_ah"
+            };
+            let message = format!(
+                "gives a pack of {} C with {usable_j} J usable, too large to represent",
+                pack.capacity_c
+            );
+            return Err(Error::invalid(o, key, message));
+        }
         Ok((pack, self.soc_initial))
     }
 }
