@@ -2,6 +2,7 @@
 
 pub mod charts;
 pub mod csv_writer;
+mod ledger_chart;
 pub mod paper;
 pub mod paper_plots;
 pub mod plot;
