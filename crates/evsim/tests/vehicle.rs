@@ -268,3 +268,36 @@ fn soc_stays_inside_its_window_at_both_ends() {
     assert!(low >= 0.05 - 1e-12, "{low}");
     assert!(r.summary.trace_miss_max_kmh > 50.0 && r.summary.limited_steps.battery > 0);
 }
+
+#[test]
+fn an_inverter_map_is_read_at_the_power_through_it() {
+    // Efficiency 90 % at no load to 98 % at 10 kW, linear: η(P) = 0.90 + 0.008·P/kW.
+    let text = MODEL3.replace(
+        "[inverter]\nefficiency = 0.975",
+        "[inverter]\nefficiency_power_kw = [0.0, 10.0]\nefficiency_table = [0.90, 0.98]",
+    );
+    assert_ne!(text, MODEL3);
+    let v = vehicle(&text, &[]);
+    let t: Vec<f64> = (0..=30).map(f64::from).collect();
+    let c = SpeedCycle::new("cruise", "test", 0, t, vec![15.0; 31], vec![]).unwrap();
+    let r = run(&v, &c, 1);
+    let h = r.history.unwrap();
+    for i in 1..h.len() {
+        let p = h.motor_power_w[i];
+        let eta = 0.90 + 0.008 * (p / 1000.0).min(10.0);
+        assert!(
+            (h.inverter_power_w[i] - p / eta).abs() < 1e-9 * p.abs(),
+            "step {i}"
+        );
+    }
+    assert!(r.summary.ledger.closure_relative_error < 1e-9);
+    // A map without its power axis is refused, naming the key.
+    let bad = MODEL3.replace(
+        "[inverter]\nefficiency = 0.975",
+        "[inverter]\nefficiency_table = [0.9, 0.98]",
+    );
+    let e = Vehicle::from_toml_str("v.toml", &bad, &[])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("inverter.efficiency_table"), "{e}");
+}

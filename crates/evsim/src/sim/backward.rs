@@ -80,8 +80,8 @@ pub(super) struct Ctx<'a> {
     traction_arm: f64,
     /// Motor torque per newton at the wheels while regenerating, r·η/G, m.
     regen_arm: f64,
-    /// 1 / inverter efficiency.
-    inv_inverter: f64,
+    /// The inverter's efficiency and its inverse when it is one value (no map to look up).
+    inverter_constant: Option<(f64, f64)>,
 }
 
 impl<'a> Ctx<'a> {
@@ -95,7 +95,8 @@ impl<'a> Ctx<'a> {
             map_hint: std::cell::Cell::new([0, 0]),
             traction_arm: d.wheel_radius_m / (d.gear_ratio * d.efficiency),
             regen_arm: d.wheel_radius_m * d.regen_efficiency / d.gear_ratio,
-            inv_inverter: 1.0 / veh.inverter_efficiency,
+            inverter_constant: (veh.inverter.x().len() == 1)
+                .then(|| (veh.inverter.y()[0], 1.0 / veh.inverter.y()[0])),
         }
     }
 }
@@ -130,10 +131,14 @@ impl Ctx<'_> {
     }
 
     fn dc_side(&self, electrical: f64) -> f64 {
+        let (eta, inv) = self.inverter_constant.unwrap_or_else(|| {
+            let eta = self.veh.inverter.eval(electrical.abs());
+            (eta, 1.0 / eta)
+        });
         if electrical >= 0.0 {
-            electrical * self.inv_inverter
+            electrical * inv
         } else {
-            electrical * self.veh.inverter_efficiency
+            electrical * eta
         }
     }
 

@@ -75,11 +75,50 @@ struct DrivelineFile {
 struct InverterFile {
     #[serde(default = "one")]
     efficiency: f64,
+    /// A map over the power through the inverter (either direction), instead of one value.
+    efficiency_power_kw: Option<Vec<f64>>,
+    efficiency_table: Option<Vec<f64>>,
 }
 
 impl Default for InverterFile {
     fn default() -> Self {
-        Self { efficiency: 1.0 }
+        Self {
+            efficiency: 1.0,
+            efficiency_power_kw: None,
+            efficiency_table: None,
+        }
+    }
+}
+
+impl InverterFile {
+    /// The efficiency over |power| in W: one value, or the map (linear, held beyond its ends).
+    fn build(&self, o: &str) -> Result<crate::table::Table1> {
+        match (&self.efficiency_power_kw, &self.efficiency_table) {
+            (None, None) => {
+                fraction(o, "inverter.efficiency", self.efficiency, false)?;
+                Ok(crate::table::Table1::constant(self.efficiency))
+            }
+            (Some(p), Some(e)) => {
+                for &v in e {
+                    fraction(o, "inverter.efficiency_table", v, false)?;
+                }
+                if p.iter().any(|&v| v < 0.0) {
+                    return Err(Error::invalid(o, "inverter.efficiency_power_kw", "holds a negative power; the map is over |power| and serves both directions"));
+                }
+                crate::table::Table1::new(
+                    o,
+                    "inverter.efficiency_power_kw",
+                    "inverter.efficiency_table",
+                    p.iter().map(|v| v * 1e3).collect(),
+                    e.clone(),
+                )
+            }
+            _ => Err(Error::invalid(
+                o,
+                "inverter.efficiency_table",
+                "a map needs both efficiency_power_kw and efficiency_table",
+            )),
+        }
     }
 }
 
@@ -249,7 +288,7 @@ impl VehicleFile {
         let r = d.wheel_radius_m;
         let inertial_mass_kg = self.body.mass_kg
             + (self.body.rotating_inertia_kg_m2 + rotor * d.gear_ratio * d.gear_ratio) / (r * r);
-        fraction(o, "inverter.efficiency", self.inverter.efficiency, false)?;
+        let inverter = self.inverter.build(o)?;
         let (battery, soc_initial) = self.battery.build(o)?;
         let b = &self.brakes;
         fraction(o, "brakes.regen_max_fraction", b.regen_max_fraction, true)?;
@@ -280,7 +319,7 @@ impl VehicleFile {
             road_load,
             driveline,
             motor,
-            inverter_efficiency: self.inverter.efficiency,
+            inverter,
             battery,
             soc_initial,
             regen,

@@ -90,8 +90,9 @@ pub struct Vehicle {
     pub driveline: Driveline,
     /// Traction motor.
     pub motor: Motor,
-    /// Inverter efficiency (both directions).
-    pub inverter_efficiency: f64,
+    /// Inverter efficiency over the power through it, |W| (both directions; one value when the
+    /// file gives one).
+    pub inverter: crate::table::Table1,
     /// Battery pack.
     pub battery: Pack,
     /// SOC at the start of a run.
