@@ -251,6 +251,17 @@ fn envelope_line(m: &MapMotor) -> Vec<(f64, f64)> {
     line
 }
 
+/// Fills `root` white and draws `title` (shrunk to fit the width); returns the area below it.
+pub(super) fn titled_body<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+) -> std::result::Result<DrawingArea<DB, Shift>, DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let (width, _) = root.dim_in_pixel();
+    let size = fitted_title_size(root, title, TITLE_TEXT, width - 40)?;
+    root.titled(title, (FONT_FAMILY, size).into_font())
+}
+
 /// Title font size: `preferred`, smaller (down to [`TEXT`]) if the text would not fit `width`.
 pub(super) fn fitted_title_size<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
@@ -343,10 +354,8 @@ impl Chart for EfficiencyMapChart {
         &self,
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-        root.fill(&WHITE)?;
         let (width, _) = root.dim_in_pixel();
-        let size = fitted_title_size(root, &self.title, TITLE_TEXT, width - 40)?;
-        let body = root.titled(&self.title, (FONT_FAMILY, size).into_font())?;
+        let body = titled_body(root, &self.title)?;
         let (plot_area, key_area) = body.split_horizontally(width - KEY_WIDTH);
         let (t_lo, t_hi) = (-1.06 * self.regen_torque_nm, 1.06 * self.peak_torque_nm);
         let x_hi = 1.03 * self.max_rpm;

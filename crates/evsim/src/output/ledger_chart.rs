@@ -5,7 +5,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::charts::{fitted_title_size, integer_tick, AXIS_TEXT, TEXT, TITLE_TEXT};
+use super::charts::{integer_tick, titled_body, AXIS_TEXT, TEXT};
 use super::plot::{Chart, FONT_FAMILY, PALETTE};
 use super::VehicleSummary;
 
@@ -137,10 +137,8 @@ impl Chart for LedgerChart {
         &self,
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-        root.fill(&WHITE)?;
         let (width, _) = root.dim_in_pixel();
-        let size = fitted_title_size(root, &self.title, TITLE_TEXT, width - 40)?;
-        let body = root.titled(&self.title, (FONT_FAMILY, size).into_font())?;
+        let body = titled_body(root, &self.title)?;
         let (legend_area, plot_area) = body.split_vertically(48);
 
         // Legend: one swatch per kind present, in a row.

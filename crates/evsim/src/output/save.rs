@@ -74,9 +74,20 @@ pub fn save_vehicle_run(
     dir: &Path,
     options: SaveOptions,
 ) -> Result<Vec<PathBuf>> {
+    save_vehicle_files(run, &run.summary, vehicle, dir, options)
+}
+
+/// [`save_vehicle_run`] with the summary to write given separately (a forward run adds to it).
+fn save_vehicle_files(
+    run: &crate::sim::VehicleRun,
+    summary: &impl serde::Serialize,
+    vehicle: &crate::vehicle::Vehicle,
+    dir: &Path,
+    options: SaveOptions,
+) -> Result<Vec<PathBuf>> {
     fs::create_dir_all(dir).map_err(write_error(dir))?;
     let mut written = Vec::new();
-    written.push(write_json(&dir.join("summary.json"), &run.summary)?);
+    written.push(write_json(&dir.join("summary.json"), summary)?);
     let Some(history) = &run.history else {
         return Ok(written);
     };
@@ -135,15 +146,10 @@ pub fn save_cycle(cycle: &crate::cycle::SpeedCycle, dir: &Path) -> Result<Vec<Pa
         ),
         x_label: "time (s)".into(),
         x: cycle.time_s(),
-        panels: vec![super::plot::Panel {
-            y_label: "speed (km/h)".into(),
-            series: vec![super::plot::Series {
-                label: String::new(),
-                values: &kmh,
-                scale: 1.0,
-            }],
-            x_window: None,
-        }],
+        panels: vec![super::plot::Panel::new(
+            "speed (km/h)",
+            vec![super::plot::Series::new("", &kmh, 1.0)],
+        )],
     };
     let mut written = vec![path];
     written.extend(write_chart(dir, &figure)?);
@@ -167,18 +173,14 @@ pub fn save_forward_run(
         trace_error_rms_kmh: f64,
         epa_tolerance: &'a crate::sim::tolerance::ToleranceReport,
     }
-    let written = save_vehicle_run(&run.run, vehicle, dir, options)?;
-    write_json(
-        &dir.join("summary.json"),
-        &Forward {
-            mode: "forward",
-            summary: &run.run.summary,
-            trace_error_max_kmh: run.trace_error_max_kmh,
-            trace_error_rms_kmh: run.trace_error_rms_kmh,
-            epa_tolerance: &run.tolerance,
-        },
-    )?;
-    Ok(written)
+    let summary = Forward {
+        mode: "forward",
+        summary: &run.run.summary,
+        trace_error_max_kmh: run.trace_error_max_kmh,
+        trace_error_rms_kmh: run.trace_error_rms_kmh,
+        epa_tolerance: &run.tolerance,
+    };
+    save_vehicle_files(&run.run, &summary, vehicle, dir, options)
 }
 
 /// Writes `perf.json` and the acceleration run's plot.
