@@ -44,6 +44,11 @@ struct Axis {
     inv_step: Option<f64>,
     /// 1 / (x[i+1] − x[i]) for each interval: fractions without a division.
     inv_width: Vec<f64>,
+    /// First and last breakpoint, and the last interval's index (0 for a single point), kept
+    /// beside the vector so that the edge tests need no bounds checks.
+    lo: f64,
+    hi: f64,
+    last: usize,
 }
 
 impl Axis {
@@ -62,8 +67,13 @@ impl Axis {
         };
         let inv_width = x.windows(2).map(|w| 1.0 / (w[1] - w[0])).collect();
         Self {
+            lo: x[0],
+            hi: x[n - 1],
+            last: n.saturating_sub(2),
+            // A single point is "evenly spaced" with nothing between: every value outside NaN is
+            // caught by the edge tests, and NaN comes out as NaN.
+            inv_step: if n == 1 { Some(0.0) } else { inv_step },
             x,
-            inv_step,
             inv_width,
         }
     }
@@ -71,21 +81,22 @@ impl Axis {
     /// Interval index and fraction along it for `v`, clamped; `hint` is tried first and updated.
     #[inline(always)]
     fn locate(&self, v: f64, hint: &mut usize) -> (usize, f64) {
-        let x = &self.x;
-        let n = x.len();
-        if n == 1 || v <= x[0] {
+        if v <= self.lo {
             return (0, 0.0);
         }
-        if v >= x[n - 1] {
-            return (n - 2, 1.0);
+        if v >= self.hi {
+            return (self.last, 1.0);
         }
         if let Some(inv) = self.inv_step {
             // x[0] < v < x[n-1], so 0 < u < n − 1 up to rounding: floor(u) is an interval.
-            let u = (v - x[0]) * inv;
-            let i = u as usize;
-            let i = if i > n - 2 { n - 2 } else { i };
-            return (i, u - i as f64);
+            // Through i64: a signed conversion is one instruction each way, an unsigned one a
+            // dozen (this runs twice a step in the motor map).
+            let u = (v - self.lo) * inv;
+            let i = (u as i64).min(self.last as i64);
+            return (i as usize, u - i as f64);
         }
+        let x = &self.x;
+        let n = x.len();
         let h = (*hint).min(n - 2);
         let i = if x[h] <= v && v < x[h + 1] {
             h
@@ -146,7 +157,7 @@ impl Table1 {
     }
 
     /// The value at `v`, trying the interval in `hint` first (and leaving the one used there).
-    #[inline]
+    #[inline(always)]
     pub fn eval_hinted(&self, v: f64, hint: &mut usize) -> f64 {
         if self.y.len() == 1 {
             return self.y[0];

@@ -13,6 +13,26 @@
 
 use crate::table::Table1;
 
+// Plain comparisons rather than f64::min/max in the limits: the step loop checks every result
+// for NaN itself, and these run every step.
+#[inline(always)]
+fn lesser(a: f64, b: f64) -> f64 {
+    if b < a {
+        b
+    } else {
+        a
+    }
+}
+
+#[inline(always)]
+fn greater(a: f64, b: f64) -> f64 {
+    if b > a {
+        b
+    } else {
+        a
+    }
+}
+
 /// One RC pair.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct RcPair {
@@ -70,12 +90,19 @@ pub struct StepConstants {
     h: f64,
     /// h / capacity: the SOC change per ampere, computed once.
     h_over_q: f64,
+    /// capacity / h, its inverse.
+    q_over_h: f64,
     decay: [f64; 2],
     phi: [f64; 2],
+    /// The RC pairs' share of the effective resistance, Σ R·(1 − φ), Ω.
+    r_rc: f64,
+    /// Pairs that carry voltage: all from the first up to the last with a time constant (an
+    /// unused pair would only add zeros).
+    active: usize,
 }
 
 /// The circuit over one step: `V = e − i·r`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Circuit {
     /// Open-circuit voltage at the step's start, V.
     pub ocv_v: f64,
@@ -129,10 +156,17 @@ impl Pack {
         let mut c = StepConstants {
             h,
             h_over_q: h / self.capacity_c,
+            q_over_h: self.capacity_c / h,
             decay: [0.0; 2],
             phi: [0.0; 2],
+            r_rc: 0.0,
+            active: self
+                .rc
+                .iter()
+                .rposition(|p| p.resistance_ohm * p.capacitance_f > 0.0)
+                .map_or(0, |k| k + 1),
         };
-        for (k, p) in self.rc.iter().enumerate() {
+        for (k, p) in self.rc.iter().enumerate().take(c.active) {
             let tau = p.resistance_ohm * p.capacitance_f;
             let x = h / tau;
             let decay = (-x).exp();
@@ -143,6 +177,7 @@ impl Pack {
             } else {
                 -(-x).exp_m1() / x
             };
+            c.r_rc += p.resistance_ohm * (1.0 - c.phi[k]);
         }
         c
     }
@@ -152,17 +187,16 @@ impl Pack {
     pub fn circuit(&self, state: &mut PackState, k: &StepConstants) -> Circuit {
         let ocv = self.ocv.eval_hinted(state.soc, &mut state.hint[0]);
         let r0 = self.r0.eval_hinted(state.soc, &mut state.hint[1]);
-        let (mut e, mut r) = (ocv, r0);
-        for (j, p) in self.rc.iter().enumerate() {
-            e -= state.v_rc[j] * k.phi[j];
-            r += p.resistance_ohm * (1.0 - k.phi[j]);
+        let mut e = ocv;
+        for (v, phi) in state.v_rc.iter().zip(&k.phi).take(k.active) {
+            e -= v * phi;
         }
         Circuit {
             ocv_v: ocv,
             e,
-            r,
+            r: r0 + k.r_rc,
             r0,
-            q_over_h: 1.0 / k.h_over_q,
+            q_over_h: k.q_over_h,
         }
     }
 
@@ -171,49 +205,42 @@ impl Pack {
     /// the current too, so that one step cannot carry the SOC across either end of it.
     #[inline]
     pub fn available(&self, state: &PackState, c: &Circuit) -> (f64, f64) {
-        // Plain comparisons rather than f64::min/max: the step loop checks every result for
-        // NaN itself, and this runs every step.
-        #[inline(always)]
-        fn lesser(a: f64, b: f64) -> f64 {
-            if b < a {
-                b
-            } else {
-                a
-            }
-        }
-        #[inline(always)]
-        fn greater(a: f64, b: f64) -> f64 {
-            if b > a {
-                b
-            } else {
-                a
-            }
+        (
+            self.available_discharge(state.soc, c),
+            self.available_charge(state.soc, c),
+        )
+    }
+
+    /// The discharge half of [`Pack::available`] at state of charge `soc`, W (≥ 0).
+    #[inline(always)]
+    pub fn available_discharge(&self, soc: f64, c: &Circuit) -> f64 {
+        if soc <= self.soc_min || c.e <= self.min_voltage_v {
+            return 0.0;
         }
         let inv_r = 1.0 / c.r;
-        let discharge = if state.soc <= self.soc_min || c.e <= self.min_voltage_v {
-            0.0
-        } else {
-            let mut i = lesser(
-                self.max_discharge_current_a,
-                (c.e - self.min_voltage_v) * inv_r,
-            );
-            i = lesser(i, 0.5 * c.e * inv_r);
-            i = lesser(i, (state.soc - self.soc_min) * c.q_over_h);
-            greater(lesser((c.e - i * c.r) * i, self.max_discharge_power_w), 0.0)
-        };
-        let charge = if state.soc >= self.soc_max || c.e >= self.max_voltage_v {
-            0.0
-        } else {
-            let mut i = greater(
-                -self.max_charge_current_a,
-                -(self.soc_max - state.soc) * c.q_over_h,
-            );
-            if self.max_voltage_v.is_finite() {
-                i = greater(i, (c.e - self.max_voltage_v) * inv_r);
-            }
-            lesser(greater((c.e - i * c.r) * i, -self.max_charge_power_w), 0.0)
-        };
-        (discharge, charge)
+        let mut i = lesser(
+            self.max_discharge_current_a,
+            (c.e - self.min_voltage_v) * inv_r,
+        );
+        i = lesser(i, 0.5 * c.e * inv_r);
+        i = lesser(i, (soc - self.soc_min) * c.q_over_h);
+        greater(lesser((c.e - i * c.r) * i, self.max_discharge_power_w), 0.0)
+    }
+
+    /// The charge half of [`Pack::available`] at state of charge `soc`, W (≤ 0).
+    #[inline]
+    pub fn available_charge(&self, soc: f64, c: &Circuit) -> f64 {
+        if soc >= self.soc_max || c.e >= self.max_voltage_v {
+            return 0.0;
+        }
+        let mut i = greater(
+            -self.max_charge_current_a,
+            -(self.soc_max - soc) * c.q_over_h,
+        );
+        if self.max_voltage_v.is_finite() {
+            i = greater(i, (c.e - self.max_voltage_v) / c.r);
+        }
+        lesser(greater((c.e - i * c.r) * i, -self.max_charge_power_w), 0.0)
     }
 
     /// Current for a terminal power `p` (W), the stable root; `None` beyond the circuit's maximum.
@@ -236,13 +263,13 @@ impl Pack {
     /// Draws terminal power `p` for one step and updates the state. `p` must lie within
     /// [`Pack::available`] plus any load the caller chooses to serve regardless (auxiliaries);
     /// beyond the circuit's maximum the current is held at the maximum-power point.
-    #[inline]
+    #[inline(always)]
     pub fn step(&self, state: &mut PackState, k: &StepConstants, c: &Circuit, p: f64) -> PackFlows {
         let i = Self::current_for_power(c, p).unwrap_or(0.5 * c.e / c.r);
         let h = k.h;
         let mut rc_total = 0.0;
         let mut stored = 0.0;
-        for (j, pair) in self.rc.iter().enumerate() {
+        for (j, pair) in self.rc.iter().enumerate().take(k.active) {
             let v0 = state.v_rc[j];
             let ir = i * pair.resistance_ohm;
             let mean = ir * (1.0 - k.phi[j]) + v0 * k.phi[j];

@@ -68,8 +68,10 @@ pub(super) struct Step {
 
 pub(super) struct Ctx<'a> {
     veh: &'a Vehicle,
-    /// Largest terminal discharge and charge power over this step, W.
-    pub(super) available: (f64, f64),
+    /// Largest terminal discharge power for traction over this step, W.
+    pub(super) available_traction: f64,
+    /// Largest terminal charge power over this step (≤ 0), W.
+    pub(super) available_charge: f64,
     /// Largest terminal discharge power over this step, auxiliaries included, W.
     pub(super) discharge_total: f64,
     /// DC machine current at the end of the previous step, A.
@@ -89,7 +91,8 @@ impl<'a> Ctx<'a> {
         let d = &veh.driveline;
         Ctx {
             veh,
-            available: (0.0, 0.0),
+            available_traction: 0.0,
+            available_charge: 0.0,
             discharge_total: 0.0,
             dc_current_prev: 0.0,
             map_hint: std::cell::Cell::new([0, 0]),
@@ -130,6 +133,7 @@ impl Ctx<'_> {
         }
     }
 
+    #[inline(always)]
     fn dc_side(&self, electrical: f64) -> f64 {
         let (eta, inv) = self.inverter_constant.unwrap_or_else(|| {
             let eta = self.veh.inverter.eval(electrical.abs());
@@ -198,7 +202,8 @@ impl Ctx<'_> {
             out.motor_torque = ask.max(-cap);
         }
         self.finish(&mut out, h);
-        if force < 0.0 && out.terminal < self.available.1 {
+        let charge = self.available_charge;
+        if force < 0.0 && out.terminal < charge {
             // The battery cannot take it all: lower the regeneration torque until it can.
             out.regen_limit = Limit::Battery;
             let (mut lo, mut hi) = (out.motor_torque, 0.0);
@@ -206,7 +211,7 @@ impl Ctx<'_> {
                 let mid = 0.5 * (lo + hi);
                 out.motor_torque = mid;
                 self.finish(&mut out, h);
-                if out.terminal < self.available.1 {
+                if out.terminal < charge {
                     lo = mid
                 } else {
                     hi = mid
@@ -215,7 +220,7 @@ impl Ctx<'_> {
             out.motor_torque = hi;
             self.finish(&mut out, h);
         }
-        if force >= 0.0 && out.limit == Limit::None && out.dc > self.available.0 {
+        if force >= 0.0 && out.limit == Limit::None && out.dc > self.available_traction {
             out.limit = Limit::Battery;
         }
         out

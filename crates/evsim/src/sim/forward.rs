@@ -113,7 +113,7 @@ pub fn run_forward(
             let v0 = runner.v;
             let ask = driver.target(&dstate, v0, ahead_a, ahead_b, hs);
             index += 1;
-            let (_, delivered) = runner.step(&sub, Some(ask), index, index == total)?;
+            let delivered = runner.step(&sub, Some(ask), index, index == total)?;
             driver.update(&mut dstate, v_ref_a - v0, hs, delivered);
         }
         achieved.push(runner.v);

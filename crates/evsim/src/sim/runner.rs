@@ -3,7 +3,7 @@
 //! time with the end speed it asks for; it finds what the drive train can deliver, steps the
 //! battery once and records.
 
-use super::backward::{coast, highest_reachable, Ctx, Limit, Step, MI_KM, WH_PER_GALLON};
+use super::backward::{coast, highest_reachable, Ctx, Limit, MI_KM, WH_PER_GALLON};
 use super::prepared::{CycleStep, PreparedCycle};
 use super::VehicleRun;
 use crate::components::battery::{PackState, StepConstants};
@@ -18,7 +18,8 @@ pub(super) struct Runner<'a> {
     veh: &'a Vehicle,
     ctx: Ctx<'a>,
     state: PackState,
-    constants: Option<StepConstants>,
+    /// The battery's constants for the current step length (recomputed when it changes).
+    constants: StepConstants,
     acc: VehicleAccumulator,
     limits: LimitCounts,
     history: Option<VehicleHistory>,
@@ -62,7 +63,7 @@ impl<'a> Runner<'a> {
             veh,
             ctx: Ctx::new(veh),
             state,
-            constants: None,
+            constants: pack.constants(f64::NAN),
             acc: VehicleAccumulator::default(),
             limits: LimitCounts::default(),
             history,
@@ -85,30 +86,28 @@ impl<'a> Runner<'a> {
 
     /// One step `s` (the trace's target at its end is `s.v`) asking for end speed `ask`, or, with
     /// `None`, for no tractive or braking force at all (coasting); `index` numbers the step in
-    /// messages, `last` forces a history row. Returns the step as delivered and whether it
-    /// delivered what was asked.
-    #[inline]
+    /// messages, `last` forces a history row. Returns whether the step delivered what was asked
+    /// (the achieved speed is then [`Runner::v`]).
+    #[inline(always)]
     pub(super) fn step(
         &mut self,
         s: &CycleStep,
         ask: Option<f64>,
         index: usize,
         last: bool,
-    ) -> Result<(Step, bool)> {
+    ) -> Result<bool> {
         let veh = self.veh;
         let pack = &veh.battery;
-        let kc = match self.constants {
-            Some(c) if c.h() == s.h => c,
-            _ => {
-                let c = pack.constants(s.h);
-                self.constants = Some(c);
-                c
-            }
-        };
-        let circuit = pack.circuit(&mut self.state, &kc);
-        let (dis, chg) = pack.available(&self.state, &circuit);
-        self.ctx.available = ((dis - veh.aux_power_w).max(0.0), chg);
+        // NaN at the start, so the first step always computes them.
+        if self.constants.h() != s.h {
+            self.constants = pack.constants(s.h);
+        }
+        let kc = &self.constants;
+        let circuit = pack.circuit(&mut self.state, kc);
+        let dis = pack.available_discharge(self.state.soc, &circuit);
+        self.ctx.available_traction = (dis - veh.aux_power_w).max(0.0);
         self.ctx.discharge_total = dis;
+        self.ctx.available_charge = pack.available_charge(self.state.soc, &circuit);
         let (step, delivered) = match ask {
             None => (coast(&self.ctx, s, self.v), true),
             Some(ask) => {
@@ -134,21 +133,32 @@ impl<'a> Runner<'a> {
             Limit::Battery => self.limits.regen_battery += 1,
             Limit::None | Limit::Grip => {}
         }
-        let flows = pack.step(&mut self.state, &kc, &circuit, step.terminal);
+        let flows = pack.step(&mut self.state, kc, &circuit, step.terminal);
         self.ctx.dc_current_prev = step.dc_current;
-        check(
-            index,
-            s.t,
-            &[
-                ("tractive_force_n", step.force),
-                ("wheel_power_w", step.wheel),
-                ("motor_torque_nm", step.motor_torque),
-                ("battery_current_a", flows.current_a),
-                ("speed_kmh", step.v),
-                ("motor_power_w", step.electrical),
-                ("soc", self.state.soc),
-            ],
-        )?;
+        // A NaN or infinity in any of these makes their plain sum non-finite: one comparison in
+        // the common case, the named check only when it fails.
+        let sum = step.force
+            + step.wheel
+            + step.motor_torque
+            + flows.current_a
+            + step.v
+            + step.electrical
+            + self.state.soc;
+        if !sum.is_finite() {
+            check(
+                index,
+                s.t,
+                &[
+                    ("tractive_force_n", step.force),
+                    ("wheel_power_w", step.wheel),
+                    ("motor_torque_nm", step.motor_torque),
+                    ("battery_current_a", flows.current_a),
+                    ("speed_kmh", step.v),
+                    ("motor_power_w", step.electrical),
+                    ("soc", self.state.soc),
+                ],
+            )?;
+        }
 
         let h = s.h;
         let vh = step.v_mean * h;
@@ -232,7 +242,7 @@ impl<'a> Runner<'a> {
                 });
             }
         }
-        Ok((step, delivered))
+        Ok(delivered)
     }
 
     /// The run's summary and history.
