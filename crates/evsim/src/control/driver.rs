@@ -60,7 +60,8 @@ impl Driver {
     }
 
     /// The end speed asked for over a step of length `h` from speed `v`, given the trace at the
-    /// step's start and end (looked ahead by `look_ahead_s` where the caller does so).
+    /// step's start and end (looked ahead by `look_ahead_s` where the caller does so). Where the
+    /// trace is at rest at both ends the driver holds the brake and asks for nothing.
     #[inline]
     pub fn target(
         &self,
@@ -70,6 +71,10 @@ impl Driver {
         v_ref_end: f64,
         h: f64,
     ) -> f64 {
+        if v_ref_start <= 0.0 && v_ref_end <= 0.0 {
+            // A stop in the trace: the driver holds the brake.
+            return 0.0;
+        }
         let feed_forward = (v_ref_end - v_ref_start) / h;
         let error = v_ref_start - v;
         let accel = feed_forward + self.kp_per_s * error + self.ki_per_s2 * state.integral_m;
@@ -77,10 +82,20 @@ impl Driver {
     }
 
     /// Advances the integral by the step's error, unless the drive train could not deliver
-    /// what was asked (then it holds: anti-windup).
+    /// what was asked (then it holds: anti-windup); clears it at a stop in the trace.
     #[inline]
-    pub fn update(&self, state: &mut DriverState, error_m_per_s: f64, h: f64, delivered: bool) {
-        if delivered {
+    pub fn update(
+        &self,
+        state: &mut DriverState,
+        error_m_per_s: f64,
+        h: f64,
+        delivered: bool,
+        stopped: bool,
+    ) {
+        if stopped {
+            // Held at a stop, there is nothing left to catch up.
+            state.integral_m = 0.0;
+        } else if delivered {
             state.integral_m += error_m_per_s * h;
         }
     }
@@ -106,9 +121,11 @@ mod tests {
     fn integral_holds_while_saturated() {
         let d = Driver::default();
         let mut s = DriverState::default();
-        d.update(&mut s, 2.0, 0.5, true);
+        d.update(&mut s, 2.0, 0.5, true, false);
         assert_eq!(s.integral_m, 1.0);
-        d.update(&mut s, 2.0, 0.5, false);
+        d.update(&mut s, 2.0, 0.5, false, false);
         assert_eq!(s.integral_m, 1.0);
+        d.update(&mut s, 2.0, 0.5, true, true);
+        assert_eq!(s.integral_m, 0.0);
     }
 }

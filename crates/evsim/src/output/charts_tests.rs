@@ -173,6 +173,9 @@ fn a_dc_motor_has_no_map_chart() {
         peak_power_w: 100_000.0,
         peak_torque_nm: 300.0,
         max_speed_rad_s: 1000.0,
+        max_voltage_v: 600.0,
+        current_loop_time_constant_s: 0.005,
+        gain_controller: None,
     });
     let h = VehicleHistory::default();
     assert!(EfficiencyMapChart::new(&h, &udds(&model3()).summary, &v).is_none());

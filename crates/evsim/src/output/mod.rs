@@ -2,6 +2,7 @@
 
 pub mod charts;
 pub mod csv_writer;
+pub mod dc_drive;
 mod ledger_chart;
 pub mod paper;
 pub mod paper_plots;
@@ -10,6 +11,7 @@ mod save;
 pub mod vehicle;
 pub mod vehicle_plots;
 
+pub use dc_drive::{DcDriveHistory, DcDriveSample, DcDriveSummary};
 pub use paper::{PaperHistory, PaperSummary};
 pub use save::{
     save_cycle, save_forward_run, save_paper_run, save_performance, save_vehicle_run, write_json,

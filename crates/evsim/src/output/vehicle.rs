@@ -4,21 +4,22 @@ use serde::Serialize;
 
 use crate::ledger::VehicleLedger;
 
+/// A sample struct and its structure-of-arrays history, with CSV column names.
 macro_rules! signals {
-    ($(#[$doc:meta] $field:ident: $column:literal,)*) => {
-        /// One recorded instant of a vehicle run.
+    ($sample:ident, $history:ident, $what:literal; $(#[$doc:meta] $field:ident: $column:literal,)*) => {
+        #[doc = concat!("One recorded instant of ", $what, ".")]
         #[derive(Debug, Clone, Copy, PartialEq, Default)]
-        pub struct VehicleSample {
+        pub struct $sample {
             $(#[$doc] pub $field: f64,)*
         }
 
-        /// Recorded signals of a vehicle run, one entry per recorded step.
+        #[doc = concat!("Recorded signals of ", $what, ", one entry per recorded step.")]
         #[derive(Debug, Clone, PartialEq, Default)]
-        pub struct VehicleHistory {
+        pub struct $history {
             $(#[$doc] pub $field: Vec<f64>,)*
         }
 
-        impl VehicleHistory {
+        impl $history {
             /// An empty history with room for `n` samples.
             pub fn with_capacity(n: usize) -> Self {
                 Self { $($field: Vec::with_capacity(n),)* }
@@ -26,7 +27,7 @@ macro_rules! signals {
 
             /// Appends one instant.
             #[inline]
-            pub fn push(&mut self, s: &VehicleSample) {
+            pub fn push(&mut self, s: &$sample) {
                 $(self.$field.push(s.$field);)*
             }
 
@@ -37,8 +38,10 @@ macro_rules! signals {
         }
     };
 }
+pub(crate) use signals;
 
 signals! {
+    VehicleSample, VehicleHistory, "a vehicle run";
     /// Time at the end of the step, s.
     time_s: "time_s",
     /// Speed the cycle asks for, km/h.

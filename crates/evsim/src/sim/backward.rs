@@ -146,9 +146,9 @@ impl Ctx<'_> {
         }
     }
 
-    /// The step from `v0` to `v` under `s`. Traction beyond the limits is flagged, not clipped.
+    /// The forces of the step from `v0` to `v` under `s`, and the motor's speed; no torque yet.
     #[inline(always)]
-    pub(super) fn evaluate(&self, s: &CycleStep, v0: f64, v: f64) -> Step {
+    pub(super) fn kinematics(&self, s: &CycleStep, v0: f64, v: f64) -> Step {
         let veh = self.veh;
         let d = &veh.driveline;
         let h = s.h;
@@ -167,8 +167,7 @@ impl Ctx<'_> {
         let inertia = veh.inertial_mass_kg * accel;
         let force = inertia + f.aero + f.rolling + f.grade;
         let wheel = force * v_mean;
-        let motor_speed = d.motor_speed(v_mean);
-        let mut out = Step {
+        Step {
             v,
             v_mean,
             aero: f.aero,
@@ -177,9 +176,29 @@ impl Ctx<'_> {
             inertia,
             force,
             wheel,
-            motor_speed,
+            motor_speed: d.motor_speed(v_mean),
             ..Step::default()
-        };
+        }
+    }
+
+    /// The force at the wheels that a motor torque gives: through the driveline's efficiency
+    /// one way when driving, the other when regenerating, N.
+    #[inline]
+    pub(super) fn wheel_force(&self, torque: f64) -> f64 {
+        if torque >= 0.0 {
+            torque / self.traction_arm
+        } else {
+            torque / self.regen_arm
+        }
+    }
+
+    /// The step from `v0` to `v` under `s`. Traction beyond the limits is flagged, not clipped.
+    #[inline(always)]
+    pub(super) fn evaluate(&self, s: &CycleStep, v0: f64, v: f64) -> Step {
+        let veh = self.veh;
+        let h = s.h;
+        let mut out = self.kinematics(s, v0, v);
+        let (force, motor_speed, v_mean) = (out.force, out.motor_speed, out.v_mean);
         if force >= 0.0 {
             let torque = force * self.traction_arm;
             out.motor_torque = torque;
@@ -243,7 +262,14 @@ impl Ctx<'_> {
         out.eta = eta;
         out.dc_current = i;
         out.magnetic = magnetic;
-        out.dc = self.dc_side(p);
+        self.supply(out);
+    }
+
+    /// Fills in the powers upstream of the motor's electrical power: inverter, auxiliaries and
+    /// the battery terminals.
+    #[inline(always)]
+    pub(super) fn supply(&self, out: &mut Step) {
+        out.dc = self.dc_side(out.electrical);
         // Auxiliaries are served in full whenever the pack can; a pack at the bottom of its window
         // serves what it has left (regenerated power included), and the rest goes unserved.
         out.aux = self

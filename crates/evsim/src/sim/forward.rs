@@ -19,6 +19,7 @@ use super::tolerance::{check as tolerance_check, ToleranceReport};
 use super::VehicleRun;
 use crate::control::{Driver, DriverState};
 use crate::error::{require_positive, Result};
+use crate::output::{DcDriveHistory, DcDriveSummary};
 use crate::vehicle::Vehicle;
 
 /// How a forward run steps and records.
@@ -53,6 +54,10 @@ pub struct ForwardRun {
     pub trace_error_max_kmh: f64,
     /// Root mean square of achieved − trace at the cycle's sample times, km/h.
     pub trace_error_rms_kmh: f64,
+    /// The DC drive train's figures, for a vehicle with the paper's DC machine.
+    pub dc_summary: Option<DcDriveSummary>,
+    /// Its armature and gain-loop signals, when a history was recorded.
+    pub dc_history: Option<DcDriveHistory>,
 }
 
 /// The trace's speed at time `t` (linear between samples, held beyond the ends).
@@ -85,7 +90,8 @@ pub fn run_forward(
     super::check_history(&cycle.name, "save_interval", total, options.save_interval)?;
     let driver = options.driver;
     let la = driver.look_ahead_s;
-    let mut runner = Runner::new(veh, cycle.t0, cycle.v0, options.save_interval, total);
+    let mut runner = Runner::new(veh, cycle.t0, cycle.v0, options.save_interval, total)
+        .with_dc_dynamics(cycle.t0);
     let mut dstate = DriverState::default();
     let mut achieved = Vec::with_capacity(cycle.steps.len() + 1);
     achieved.push(cycle.v0);
@@ -114,7 +120,8 @@ pub fn run_forward(
             let ask = driver.target(&dstate, v0, ahead_a, ahead_b, hs);
             index += 1;
             let delivered = runner.step(&sub, Some(ask), index, index == total)?;
-            driver.update(&mut dstate, v_ref_a - v0, hs, delivered);
+            let stopped = v_ref_a <= 0.0 && v_ref_b <= 0.0;
+            driver.update(&mut dstate, v_ref_a - v0, hs, delivered, stopped);
         }
         achieved.push(runner.v);
     }
@@ -132,11 +139,18 @@ pub fn run_forward(
         sq += e * e;
     }
     let rms = (sq / achieved.len() as f64).sqrt();
+    let t_end = cycle.steps.last().map_or(cycle.t0, |s| s.t);
+    let (dc_history, dc_summary) = match runner.dc.take().map(|d| d.finish(t_end)) {
+        Some((h, s)) => (h, Some(s)),
+        None => (None, None),
+    };
     Ok(ForwardRun {
         run: runner.finish(cycle)?,
         tolerance,
         trace_error_max_kmh: max * 3.6,
         trace_error_rms_kmh: rms * 3.6,
+        dc_summary,
+        dc_history,
     })
 }
 

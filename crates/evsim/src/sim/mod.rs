@@ -1,6 +1,7 @@
 //! Simulation loops.
 
 pub mod backward;
+mod dc_drive;
 pub mod forward;
 pub mod paper;
 mod paper_stats;

@@ -4,6 +4,7 @@
 //! battery once and records.
 
 use super::backward::{coast, highest_reachable, Ctx, Limit, MI_KM, WH_PER_GALLON};
+use super::dc_drive::DcDrive;
 use super::prepared::{CycleStep, PreparedCycle};
 use super::VehicleRun;
 use crate::components::battery::{PackState, StepConstants};
@@ -23,6 +24,9 @@ pub(super) struct Runner<'a> {
     acc: VehicleAccumulator,
     limits: LimitCounts,
     history: Option<VehicleHistory>,
+    /// The DC machine's armature current and the gain loop, when they are stepped as states of
+    /// their own (forward runs; see [`DcDrive`]).
+    pub dc: Option<DcDrive<'a>>,
     save: usize,
     until_save: usize,
     /// Achieved speed at the end of the last step, m/s.
@@ -67,6 +71,7 @@ impl<'a> Runner<'a> {
             acc: VehicleAccumulator::default(),
             limits: LimitCounts::default(),
             history,
+            dc: None,
             save,
             until_save: save,
             v: v0,
@@ -82,6 +87,15 @@ impl<'a> Runner<'a> {
             v_range: [f64::NEG_INFINITY, f64::INFINITY],
             steps: 0,
         }
+    }
+
+    /// Steps the DC machine's armature current (and the paper's gain loop, if the vehicle has
+    /// one) as states of their own, instead of taking the current the torque needs.
+    pub(super) fn with_dc_dynamics(mut self, t0: f64) -> Self {
+        if let crate::vehicle::Motor::Dc(d) = &self.veh.motor {
+            self.dc = Some(DcDrive::new(d, t0, self.history.is_some()));
+        }
+        self
     }
 
     /// One step `s` (the trace's target at its end is `s.v`) asking for end speed `ask`, or, with
@@ -128,6 +142,10 @@ impl<'a> Runner<'a> {
                 }
             }
         };
+        let step = match &mut self.dc {
+            Some(dc) => dc.respond(&self.ctx, s, self.v, &step),
+            None => step,
+        };
         match step.regen_limit {
             Limit::Motor => self.limits.regen_motor += 1,
             Limit::Battery => self.limits.regen_battery += 1,
@@ -135,6 +153,10 @@ impl<'a> Runner<'a> {
         }
         let flows = pack.step(&mut self.state, kc, &circuit, step.terminal);
         self.ctx.dc_current_prev = step.dc_current;
+        if let Some(dc) = &mut self.dc {
+            let record = self.history.is_some() && (self.until_save == 1 || last);
+            dc.after_pack(&circuit, s.t, s.h, index, record)?;
+        }
         // A NaN or infinity in any of these makes their plain sum non-finite: one comparison in
         // the common case, the named check only when it fails.
         let sum = step.force

@@ -20,6 +20,14 @@ pub struct DcTraction {
     pub peak_torque_nm: f64,
     /// Top speed, rad/s.
     pub max_speed_rad_s: f64,
+    /// Largest armature voltage the current controller can apply, V.
+    pub max_voltage_v: f64,
+    /// Time constant of the closed current loop, s: the armature current answers a new target
+    /// as `1 − e^{−t/τ_c}` (within the voltage limit).
+    pub current_loop_time_constant_s: f64,
+    /// The paper's P-I controller of the converter gain K on the battery error, if the vehicle
+    /// has one (forward-facing runs step it; it shapes no power, as the converter is ideal).
+    pub gain_controller: Option<crate::control::PiGain>,
 }
 
 impl DcTraction {

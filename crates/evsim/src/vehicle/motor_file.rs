@@ -6,6 +6,7 @@ use super::file::RPM;
 use super::{DcTraction, Motor};
 use crate::components::map_motor::try_generic_map;
 use crate::components::{DcMotor, MapMotor};
+use crate::control::PiGain;
 use crate::error::{require_non_negative, require_positive, Error, Result};
 use crate::table::Table2;
 
@@ -28,6 +29,9 @@ pub(super) struct MotorFile {
     torque_constant_nm_per_a: Option<f64>,
     armature_resistance_ohm: Option<f64>,
     armature_inductance_h: Option<f64>,
+    max_voltage_v: Option<f64>,
+    current_loop_time_constant_s: Option<f64>,
+    gain_controller: Option<PiGain>,
 }
 
 impl MotorFile {
@@ -56,6 +60,12 @@ impl MotorFile {
                         "motor.armature_inductance_h",
                         self.armature_inductance_h.is_some(),
                     ),
+                    ("motor.max_voltage_v", self.max_voltage_v.is_some()),
+                    (
+                        "motor.current_loop_time_constant_s",
+                        self.current_loop_time_constant_s.is_some(),
+                    ),
+                    ("motor.gain_controller", self.gain_controller.is_some()),
                 ] {
                     if present {
                         return Err(Error::invalid(
@@ -135,11 +145,32 @@ impl MotorFile {
                     )?,
                 };
                 machine.validate(o, "motor")?;
+                // By default, the voltage that drives peak torque at top speed: the back-EMF
+                // there plus the resistive drop of the peak current.
+                let max_voltage_v = match self.max_voltage_v {
+                    Some(v) => require_positive(o, "motor.max_voltage_v", v).map(|_| v)?,
+                    None => {
+                        machine.back_emf(w) + machine.armature_resistance_ohm * machine.current(t)
+                    }
+                };
+                // A chopper's current loop: a few milliseconds.
+                let tau_c = match self.current_loop_time_constant_s {
+                    Some(v) => {
+                        require_positive(o, "motor.current_loop_time_constant_s", v).map(|_| v)?
+                    }
+                    None => 0.005,
+                };
+                if let Some(g) = &self.gain_controller {
+                    g.validate(o, "motor.gain_controller")?;
+                }
                 Motor::Dc(DcTraction {
                     machine,
                     peak_power_w: p,
                     peak_torque_nm: t,
                     max_speed_rad_s: w,
+                    max_voltage_v,
+                    current_loop_time_constant_s: tau_c,
+                    gain_controller: self.gain_controller,
                 })
             }
             other => {

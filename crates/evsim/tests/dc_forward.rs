@@ -1,0 +1,123 @@
+//! The paper's DC drive train in a vehicle, forward-facing: the armature current as a state of
+//! its own under a current controller with a voltage limit, and the paper's P-I gain loop.
+
+use evsim::cycle::builtin;
+use evsim::sim::{run_forward, ForwardOptions};
+use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
+
+const PAPER_DC: &str = include_str!("../../../vehicles/paper-dc-ev.toml");
+
+fn vehicle(set: &[&str]) -> Vehicle {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    Vehicle::from_toml_str("paper-dc-ev.toml", PAPER_DC, &set).unwrap()
+}
+
+fn forward(v: &Vehicle, cycle: &str, dt: f64, save: usize) -> evsim::sim::ForwardRun {
+    let c = PreparedCycle::new(&builtin(cycle).unwrap());
+    run_forward(
+        v,
+        &c,
+        ForwardOptions {
+            save_interval: save,
+            time_step_s: dt,
+            ..ForwardOptions::default()
+        },
+    )
+    .unwrap()
+}
+
+/// The pack's source voltage at the file's initial SOC (0.9): 54 cells at 3.85 V.
+const E_START: f64 = 54.0 * 3.85;
+
+#[test]
+fn the_dc_drive_train_follows_udds_and_hwfet_as_the_backward_run_does() {
+    let v = vehicle(&[]);
+    for name in ["udds", "hwfet"] {
+        let c = PreparedCycle::new(&builtin(name).unwrap());
+        let back = run_backward(&v, &c, VehicleRunOptions { save_interval: 0 })
+            .unwrap()
+            .summary;
+        let f = forward(&v, name, 0.1, 0);
+        let s = &f.run.summary;
+        let diff = s.consumption_wh_per_km / back.consumption_wh_per_km - 1.0;
+        assert!(diff.abs() < 0.005, "{name}: {diff}");
+        assert_eq!(f.tolerance.violations, 0, "{name}");
+        assert!(s.ledger.closure_relative_error < 1e-9, "{name}");
+        let d = f.dc_summary.unwrap();
+        // Unlimited, the closed current loop (τ_c = 5 ms against 0.1 s steps) ends each step on
+        // its target: e^{−20} of the change is left.
+        assert_eq!(d.voltage_limited_steps, 0, "{name}");
+        assert!(
+            d.current_error_max_a < 1e-6 * d.armature_current_peak_a,
+            "{d:?}"
+        );
+        assert!(d.armature_voltage_peak_v < 600.0);
+    }
+}
+
+#[test]
+fn the_papers_gain_loop_in_a_vehicle_is_stable_and_its_error_is_large_only_at_the_start_and_at_sharp_changes(
+) {
+    let v = vehicle(&[]);
+    let f = forward(&v, "hwfet", 0.1, 1);
+    let d = f.dc_summary.unwrap();
+    let h = f.dc_history.unwrap();
+    // At rest no gain matches the pack: the error is −E, as the paper's −200 V at t = 0.
+    assert!((d.battery_error_initial_v + E_START).abs() < 1e-9, "{d:?}");
+    assert!((h.battery_error_v[0] + E_START).abs() < 1e-9);
+    // It settles within seconds of the start and stays within ±1 V nearly all the time.
+    assert!(d.battery_error_settling_s < 5.0, "{d:?}");
+    assert!(d.battery_error_fraction_within_1v > 0.99, "{d:?}");
+    // Bounded: K stays between its floor and the ratio the voltage limit allows over the pack.
+    assert!(
+        d.gain_range[0] >= 0.1 && d.gain_range[1] < 600.0 / 190.0,
+        "{d:?}"
+    );
+    // Large only at sharp changes: every step whose error exceeds 1 V (K free, after settling)
+    // has the armature voltage step by more than 1 V from the step before, or follows such a
+    // step within 0.3 s; in steady driving the error is a fraction of a volt.
+    let mut quiet = Vec::new();
+    for k in 4..h.len() {
+        if h.time_s[k] < d.battery_error_settling_s + 1.0 || h.controller_gain[k] <= 0.1 + 1e-12 {
+            continue;
+        }
+        let jumped = (k - 3..=k)
+            .any(|j| (h.armature_voltage_v[j] - h.armature_voltage_v[j - 1]).abs() > 1.0);
+        if !jumped {
+            quiet.push(h.battery_error_step_peak_v[k].abs());
+        }
+    }
+    let worst_quiet = quiet.iter().cloned().fold(0.0, f64::max);
+    assert!(quiet.len() > h.len() / 2, "{} of {}", quiet.len(), h.len());
+    assert!(worst_quiet < 1.0, "{worst_quiet}");
+    // The largest error after settling is where the trace's deceleration steps, well above that.
+    assert!(d.battery_error_peak_after_settling_v > 2.0, "{d:?}");
+    // On UDDS, with its 17 stops (each a fresh start from K's floor), still most of the time.
+    let u = forward(&v, "udds", 0.1, 0).dc_summary.unwrap();
+    assert!(u.battery_error_fraction_within_1v > 0.95, "{u:?}");
+    assert!(u.gain_saturated_s > 200.0, "{u:?}");
+}
+
+#[test]
+fn the_voltage_limit_caps_the_armature_and_the_vehicle_falls_behind() {
+    // 300 V is the back-EMF at 176 rad/s, 63 km/h: HWFET goes faster.
+    let v = vehicle(&["motor.max_voltage_v=300"]);
+    let f = forward(&v, "hwfet", 0.1, 0);
+    let d = f.dc_summary.unwrap();
+    assert!(d.voltage_limited_steps > 100, "{d:?}");
+    assert!(d.armature_voltage_peak_v <= 300.0 + 1e-9, "{d:?}");
+    assert!(f.run.summary.trace_miss_max_kmh > 10.0);
+    assert!(f.tolerance.violations > 0);
+    assert!(f.run.summary.ledger.closure_relative_error < 1e-9);
+}
+
+#[test]
+fn energy_converges_as_the_step_is_halved() {
+    let v = vehicle(&[]);
+    let e: Vec<f64> = [0.2, 0.1, 0.05]
+        .iter()
+        .map(|&dt| forward(&v, "udds", dt, 0).run.summary.consumption_wh_per_km)
+        .collect();
+    let (d1, d2) = ((e[0] - e[1]).abs(), (e[1] - e[2]).abs());
+    assert!(d2 < d1 && d2 < 1e-3 * e[2], "{e:?}");
+}
