@@ -24,6 +24,7 @@
 pub mod components;
 pub mod control;
 pub mod cycle;
+pub mod drive_scenario;
 mod error;
 pub mod label;
 pub mod ledger;
@@ -35,6 +36,7 @@ pub mod sweep;
 pub mod table;
 pub mod vehicle;
 
+pub use drive_scenario::{DriveScenario, RunMode};
 pub use error::{Error, Result};
 pub use scenario::Scenario;
 pub use sim::paper::PaperRun;

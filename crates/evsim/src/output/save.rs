@@ -172,6 +172,8 @@ pub fn save_forward_run(
         trace_error_max_kmh: f64,
         trace_error_rms_kmh: f64,
         epa_tolerance: &'a crate::sim::tolerance::ToleranceReport,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        dc_drive: Option<&'a super::DcDriveSummary>,
     }
     let summary = Forward {
         mode: "forward",
@@ -179,8 +181,59 @@ pub fn save_forward_run(
         trace_error_max_kmh: run.trace_error_max_kmh,
         trace_error_rms_kmh: run.trace_error_rms_kmh,
         epa_tolerance: &run.tolerance,
+        dc_drive: run.dc_summary.as_ref(),
     };
-    save_vehicle_files(&run.run, &summary, vehicle, dir, options)
+    let mut written = save_vehicle_files(&run.run, &summary, vehicle, dir, options)?;
+    if let Some(h) = run.dc_history.as_ref().filter(|h| !h.is_empty()) {
+        if options.timeseries {
+            let path = dir.join("dc_drive.csv");
+            let file = fs::File::create(&path).map_err(write_error(&path))?;
+            super::csv_writer::write_columns_csv(&h.columns(), BufWriter::new(file))
+                .map_err(write_error(&path))?;
+            written.push(path);
+        }
+        if options.plots {
+            written.extend(write_chart(dir, &dc_drive_figure(h, &vehicle.name))?);
+        }
+    }
+    Ok(written)
+}
+
+/// The DC drive train over a forward run: armature voltage, current (mean and target), and the
+/// gain loop's K and battery error (the error's in-step peaks, as the loop runs at 1 ms).
+fn dc_drive_figure<'a>(h: &'a super::DcDriveHistory, vehicle: &str) -> super::plot::Figure<'a> {
+    use super::plot::{Figure, Panel, Series};
+    Figure {
+        name: "dc_drive".into(),
+        title: format!("DC drive, forward: {vehicle}"),
+        x_label: "time (s)".into(),
+        x: &h.time_s,
+        panels: vec![
+            Panel::new(
+                "armature voltage (V)",
+                vec![Series::new("", &h.armature_voltage_v, 1.0)],
+            ),
+            Panel::new(
+                "armature current (A)",
+                vec![
+                    Series::new("mean over step", &h.armature_current_a, 1.0),
+                    Series::new("target", &h.armature_current_target_a, 1.0),
+                ],
+            ),
+            Panel::new(
+                "converter gain K",
+                vec![Series::new("", &h.controller_gain, 1.0)],
+            ),
+            Panel::new(
+                "battery error (V)",
+                vec![Series::new(
+                    "peak within step",
+                    &h.battery_error_step_peak_v,
+                    1.0,
+                )],
+            ),
+        ],
+    }
 }
 
 /// Writes `perf.json` and the acceleration run's plot.

@@ -1,0 +1,222 @@
+//! Drive scenarios (TOML): a vehicle file on a cycle, and how to run it.
+//!
+//! ```toml
+//! name = "Paper DC drive train on HWFET, forward-facing"
+//! vehicle = "../vehicles/paper-dc-ev.toml"   # relative to this file
+//! cycle = "hwfet"                            # a built-in name or a CSV file (relative)
+//! [simulation]
+//! mode = "forward"          # or "backward" (the default)
+//! time_step_s = 0.1         # forward only
+//! save_interval = 1         # record every n-th step; 0: summary only
+//! [driver]                  # forward only; the defaults shown
+//! kp_per_s = 2.0
+//! ki_per_s2 = 0.2
+//! look_ahead_s = 0.0
+//! ```
+//!
+//! Overrides (`--set`) whose key starts with `simulation.` or `driver.`, or is `name`,
+//! `vehicle` or `cycle`, set the scenario; any other sets the vehicle file.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::control::Driver;
+use crate::cycle::{builtin, resolve_cycle, SpeedCycle};
+use crate::error::{require_positive, Error, Result};
+use crate::scenario::apply_override;
+use crate::vehicle::Vehicle;
+
+/// Backward- or forward-facing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RunMode {
+    /// Quasi-static: the trace is followed where the drive train can.
+    #[default]
+    Backward,
+    /// A driver follows the trace; the speed is what the physics gives.
+    Forward,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DriveFile {
+    #[serde(default)]
+    name: Option<String>,
+    #[serde(default)]
+    description: Option<String>,
+    vehicle: PathBuf,
+    cycle: String,
+    #[serde(default)]
+    simulation: SimulationSection,
+    #[serde(default)]
+    driver: Driver,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SimulationSection {
+    #[serde(default)]
+    mode: RunMode,
+    #[serde(default = "default_step")]
+    time_step_s: f64,
+    #[serde(default = "default_save")]
+    save_interval: usize,
+}
+
+impl Default for SimulationSection {
+    fn default() -> Self {
+        Self {
+            mode: RunMode::default(),
+            time_step_s: default_step(),
+            save_interval: default_save(),
+        }
+    }
+}
+
+fn default_step() -> f64 {
+    0.1
+}
+
+fn default_save() -> usize {
+    1
+}
+
+/// A loaded drive scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriveScenario {
+    /// Display name (the vehicle's and the cycle's when the file gives none).
+    pub name: String,
+    /// Free text from the file.
+    pub description: String,
+    /// Where it came from, for messages.
+    pub origin: String,
+    /// The vehicle, with its overrides applied.
+    pub vehicle: Vehicle,
+    /// The cycle.
+    pub cycle: SpeedCycle,
+    /// Backward- or forward-facing.
+    pub mode: RunMode,
+    /// Step of a forward run, s.
+    pub time_step_s: f64,
+    /// Record every n-th step; 0 records nothing.
+    pub save_interval: usize,
+    /// The driver of a forward run.
+    pub driver: Driver,
+}
+
+/// Whether an override sets the scenario (rather than the vehicle).
+fn is_scenario_key(assignment: &str) -> bool {
+    let key = assignment.split('=').next().unwrap_or("").trim();
+    key.starts_with("simulation.")
+        || key.starts_with("driver.")
+        || matches!(key, "name" | "description" | "vehicle" | "cycle")
+}
+
+impl DriveScenario {
+    /// Whether TOML text is a drive scenario (it names a vehicle file) rather than a paper
+    /// scenario.
+    pub fn is_drive_scenario(text: &str) -> bool {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        toml::from_str::<toml::Table>(text).is_ok_and(|t| t.contains_key("vehicle"))
+    }
+
+    /// Loads a drive scenario file; relative vehicle and cycle paths are taken from its folder.
+    pub fn from_file(path: &Path, overrides: &[String]) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml_str(&path.display().to_string(), &text, path.parent(), overrides)
+    }
+
+    /// Parses a drive scenario from TOML text.
+    pub fn from_toml_str(
+        origin: &str,
+        text: &str,
+        base_dir: Option<&Path>,
+        overrides: &[String],
+    ) -> Result<Self> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let toml_error = |origin: &str, e: toml::de::Error| Error::Toml {
+            origin: origin.to_string(),
+            message: e.to_string().trim_end().to_string(),
+        };
+        let (own, for_vehicle): (Vec<String>, Vec<String>) =
+            overrides.iter().cloned().partition(|a| is_scenario_key(a));
+        let mut table: toml::Table = toml::from_str(text).map_err(|e| toml_error(origin, e))?;
+        for assignment in &own {
+            apply_override(&mut table, assignment)?;
+        }
+        let file: DriveFile = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e| toml_error(origin, e))?;
+        let sim = &file.simulation;
+        require_positive(origin, "simulation.time_step_s", sim.time_step_s)?;
+        file.driver.validate(origin, "driver")?;
+        let base = base_dir.unwrap_or_else(|| Path::new(""));
+        let vehicle = Vehicle::from_file(&base.join(&file.vehicle), &for_vehicle)?;
+        let cycle = match builtin(&file.cycle) {
+            Some(c) => c,
+            None => resolve_cycle(&base.join(&file.cycle).display().to_string())
+                .map_err(|e| Error::invalid(origin, "cycle", e.to_string()))?,
+        };
+        Ok(Self {
+            name: file
+                .name
+                .unwrap_or_else(|| format!("{} on {}", vehicle.name, cycle.name())),
+            description: file.description.unwrap_or_default(),
+            origin: origin.to_string(),
+            vehicle,
+            cycle,
+            mode: sim.mode,
+            time_step_s: sim.time_step_s,
+            save_interval: sim.save_interval,
+            driver: file.driver,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scenario_dir() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios")
+    }
+
+    #[test]
+    fn reads_mode_step_driver_and_splits_the_overrides() {
+        let text = "vehicle = \"../vehicles/paper-dc-ev.toml\"\ncycle = \"hwfet\"\n\
+                    [simulation]\nmode = \"forward\"\ntime_step_s = 0.05\n[driver]\nkp_per_s = 3.0\n";
+        assert!(DriveScenario::is_drive_scenario(text));
+        let set = vec![
+            "simulation.save_interval=5".to_string(),
+            "body.mass_kg=1500".to_string(),
+        ];
+        let s = DriveScenario::from_toml_str("t.toml", text, Some(&scenario_dir()), &set).unwrap();
+        assert_eq!(s.mode, RunMode::Forward);
+        assert_eq!((s.time_step_s, s.save_interval), (0.05, 5));
+        assert_eq!(s.driver.kp_per_s, 3.0);
+        assert_eq!(s.vehicle.mass_kg, 1500.0);
+        assert_eq!(s.cycle.name(), "hwfet");
+    }
+
+    #[test]
+    fn errors_name_the_key() {
+        let bad = "vehicle = \"../vehicles/paper-dc-ev.toml\"\ncycle = \"hwfet\"\n\
+                   [simulation]\nmode = \"sideways\"\n";
+        let e = DriveScenario::from_toml_str("t.toml", bad, Some(&scenario_dir()), &[])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("t.toml") && e.contains("sideways"), "{e}");
+        let bad = "vehicle = \"../vehicles/paper-dc-ev.toml\"\ncycle = \"nope\"\n";
+        let e = DriveScenario::from_toml_str("t.toml", bad, Some(&scenario_dir()), &[])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("t.toml") && e.contains("cycle"), "{e}");
+        assert!(!DriveScenario::is_drive_scenario(
+            crate::scenario::PAPER_TOML
+        ));
+    }
+}
