@@ -144,6 +144,34 @@ pub fn try_generic_map(
     peak_torque_nm: f64,
     max_speed: f64,
 ) -> crate::Result<Table2> {
+    // A sweep builds thousands of vehicles with the same motor: keep each thread's last map
+    // (its 525 efficiencies cost a power and a square root each).
+    thread_local! {
+        static LAST: std::cell::RefCell<Option<([u64; 3], Table2)>> =
+            const { std::cell::RefCell::new(None) };
+    }
+    let key = [
+        peak_power_w.to_bits(),
+        peak_torque_nm.to_bits(),
+        max_speed.to_bits(),
+    ];
+    if let Some(table) = LAST.with_borrow(|last| {
+        last.as_ref()
+            .filter(|(k, _)| *k == key)
+            .map(|(_, t)| t.clone())
+    }) {
+        return Ok(table);
+    }
+    let table = build_generic_map(peak_power_w, peak_torque_nm, max_speed)?;
+    LAST.with_borrow_mut(|last| *last = Some((key, table.clone())));
+    Ok(table)
+}
+
+fn build_generic_map(
+    peak_power_w: f64,
+    peak_torque_nm: f64,
+    max_speed: f64,
+) -> crate::Result<Table2> {
     let speeds: Vec<f64> = (0..25).map(|i| max_speed * i as f64 / 24.0).collect();
     let torques: Vec<f64> = (0..21).map(|j| peak_torque_nm * j as f64 / 20.0).collect();
     let eta = |s: f64, t: f64| generic_efficiency(peak_power_w, peak_torque_nm, max_speed, s, t);
@@ -212,6 +240,16 @@ mod tests {
         assert!((pe + 50_000.0 * e).abs() < 1e-9 && pe > -50_000.0);
         let (pm, e) = m.electrical_power(500.0, 100.0);
         assert!((pm - 50_000.0 / e).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_remembered_generic_map_is_the_one_built_for_those_ratings() {
+        let a = try_generic_map(200e3, 400.0, 1500.0).unwrap();
+        assert_eq!(a, build_generic_map(200e3, 400.0, 1500.0).unwrap());
+        let b = try_generic_map(100e3, 400.0, 1500.0).unwrap();
+        assert_ne!(a, b);
+        assert_eq!(b, build_generic_map(100e3, 400.0, 1500.0).unwrap());
+        assert_eq!(try_generic_map(200e3, 400.0, 1500.0).unwrap(), a);
     }
 
     #[test]
