@@ -64,13 +64,17 @@ pub struct SweepArgs {
     pub command: Option<SweepCommand>,
     /// Sweep file (TOML).
     pub file: Option<PathBuf>,
-    /// Output folder: results.csv (results-shard-I-of-N.csv with --shard).
+    /// Output folder: results.csv (results-shard-I-of-N.csv with --shard), or .parquet.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
+    /// Results file format; parquet needs an evsim built with `--features parquet`.
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: SweepFormat,
     /// Run only the I-th of N disjoint slices of the cases (I from 1), e.g. --shard 3/16.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
-    /// Continue an interrupted run: keep the rows already written, run the rest.
+    /// Continue an interrupted run: keep the rows already written, run the rest (Parquet: a
+    /// finished file is kept, an unfinished one cannot be appended to and is run again).
     #[arg(long)]
     pub resume: bool,
     /// Cases per parallel chunk (rows are written after each chunk).
@@ -85,14 +89,50 @@ pub struct SweepArgs {
 pub enum SweepCommand {
     /// Join shard files into one, checking that no case is missing or duplicated.
     Merge {
-        /// Shard files (results-shard-*.csv).
+        /// Shard files (results-shard-*.csv, or all .parquet).
         #[arg(required = true)]
         files: Vec<PathBuf>,
-        /// The merged file.
-        #[arg(long, default_value = "results.csv")]
-        out: PathBuf,
+        /// The merged file, in the shards' format [default: results.csv or results.parquet].
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
 }
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SweepFormat {
+    Csv,
+    Parquet,
+}
+
+impl SweepFormat {
+    /// The file extension.
+    pub fn extension(self) -> &'static str {
+        match self {
+            SweepFormat::Csv => "csv",
+            SweepFormat::Parquet => "parquet",
+        }
+    }
+
+    /// The format's name, for messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            SweepFormat::Csv => "CSV",
+            SweepFormat::Parquet => "Parquet",
+        }
+    }
+}
+
+/// A command-line mistake found after parsing (exit code 2, as clap's own).
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+impl std::fmt::Display for UsageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UsageError {}
 
 #[derive(Debug, Args)]
 pub struct RunArgs {

@@ -5,6 +5,8 @@ mod args;
 mod commands;
 mod report;
 mod sweep_cmd;
+#[cfg(feature = "parquet")]
+mod sweep_parquet;
 
 use std::process::ExitCode;
 
@@ -36,7 +38,8 @@ fn main() -> ExitCode {
             eprintln!("evsim: error: {e:#}");
             let input = e
                 .downcast_ref::<evsim::Error>()
-                .is_some_and(evsim::Error::is_input_error);
+                .is_some_and(evsim::Error::is_input_error)
+                || e.downcast_ref::<args::UsageError>().is_some();
             ExitCode::from(if input { 2 } else { 1 })
         }
     }

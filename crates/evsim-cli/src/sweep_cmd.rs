@@ -1,26 +1,28 @@
 //! `evsim sweep`: run a sweep (or one shard of it) into a CSV file, resumably, with a progress
-//! bar; `evsim sweep merge`: join shards and check the join.
+//! bar (or into Parquet, in `sweep_parquet`); `evsim sweep merge`: join shards and check the
+//! join.
 
 use std::fs::{self, File, OpenOptions};
 use std::io::{BufRead, BufReader, BufWriter, Write};
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, bail, Context};
 use evsim::sweep::{shard_range, Sweep};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::args::{SweepArgs, SweepCommand};
+use crate::args::{SweepArgs, SweepCommand, SweepFormat, UsageError};
 
 /// Which slice of which sweep a results file holds, in `NAME.meta` beside it (the CSV itself is
 /// one header row and one row per case).
-fn marker(total: usize, shard: (usize, usize), start: usize, end: usize) -> String {
+pub(crate) fn marker(total: usize, shard: (usize, usize), start: usize, end: usize) -> String {
     format!(
         "evsim-sweep total={total} shard={}/{} start={start} end={end}",
         shard.0, shard.1
     )
 }
 
-fn parse_marker(line: &str) -> Option<(usize, usize, usize)> {
+pub(crate) fn parse_marker(line: &str) -> Option<(usize, usize, usize)> {
     let rest = line.trim().strip_prefix("evsim-sweep ")?;
     let get = |k: &str| {
         rest.split(' ')
@@ -29,7 +31,7 @@ fn parse_marker(line: &str) -> Option<(usize, usize, usize)> {
     Some((get("total")?, get("start")?, get("end")?))
 }
 
-fn meta_path(csv: &Path) -> PathBuf {
+pub(crate) fn meta_path(csv: &Path) -> PathBuf {
     let mut name = csv.as_os_str().to_owned();
     name.push(".meta");
     PathBuf::from(name)
@@ -46,9 +48,26 @@ fn parse_shard(s: &str) -> anyhow::Result<(usize, usize)> {
     Ok((i, n))
 }
 
+/// What a run did: cases run, and how many of them could not run.
+pub(crate) struct Ran {
+    pub ran: usize,
+    pub failed: usize,
+}
+
+fn no_parquet() -> UsageError {
+    UsageError(
+        "this evsim was built without Parquet support: build it with `--features parquet` \
+         (e.g. cargo build --release --features parquet)"
+            .to_string(),
+    )
+}
+
 pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
-    if let Some(SweepCommand::Merge { files, out }) = args.command {
-        return merge(&files, &out);
+    if let Some(SweepCommand::Merge { files, out }) = &args.command {
+        return merge(files, out.as_deref());
+    }
+    if args.format == SweepFormat::Parquet && !cfg!(feature = "parquet") {
+        return Err(anyhow!(no_parquet()).context("--format parquet"));
     }
     let file = args
         .file
@@ -68,37 +87,13 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         path: args.out.clone(),
         source,
     })?;
-    let name = if shard.1 == 1 {
-        "results.csv".to_string()
+    let stem = if shard.1 == 1 {
+        "results".to_string()
     } else {
-        format!("results-shard-{}-of-{}.csv", shard.0, shard.1)
+        format!("results-shard-{}-of-{}", shard.0, shard.1)
     };
-    let path = args.out.join(name);
+    let path = args.out.join(format!("{stem}.{}", args.format.extension()));
     let meta = marker(total, shard, range.start, range.end);
-    let header = sweep.csv_header();
-    let start = if args.resume && path.exists() {
-        resume_point(&path, &meta, &header, range.start)?
-    } else {
-        range.start
-    };
-    let meta_file = meta_path(&path);
-    fs::write(&meta_file, format!("{meta}\n")).map_err(|source| evsim::Error::Write {
-        path: meta_file.clone(),
-        source,
-    })?;
-    let file = if start > range.start {
-        OpenOptions::new().append(true).open(&path)
-    } else {
-        File::create(&path)
-    }
-    .map_err(|source| evsim::Error::Write {
-        path: path.clone(),
-        source,
-    })?;
-    let mut w = BufWriter::with_capacity(1 << 20, file);
-    if start == range.start {
-        writeln!(w, "{header}")?;
-    }
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
@@ -109,27 +104,18 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
             .expect("the template is valid")
             .progress_chars("=> "),
     );
-    bar.set_position((start - range.start) as u64);
     let started = std::time::Instant::now();
-    let mut failed = 0usize;
-    sweep.run_range(start..range.end, args.chunk, |rows| {
-        for row in rows {
-            failed += usize::from(row.outcome.is_err());
-            writeln!(w, "{}", sweep.csv_line(row)).map_err(|source| evsim::Error::Write {
-                path: path.clone(),
-                source,
-            })?;
+    let Ran { ran, failed } = match args.format {
+        SweepFormat::Csv => write_csv(&sweep, &args, &path, &meta, range, &bar)?,
+        #[cfg(feature = "parquet")]
+        SweepFormat::Parquet => {
+            crate::sweep_parquet::write(&sweep, &args, &path, &meta, range, &bar)?
         }
-        w.flush().map_err(|source| evsim::Error::Write {
-            path: path.clone(),
-            source,
-        })?;
-        bar.inc(rows.len() as u64);
-        Ok(())
-    })?;
+        #[cfg(not(feature = "parquet"))]
+        SweepFormat::Parquet => return Err(no_parquet().into()),
+    };
     bar.finish_and_clear();
     if !args.quiet {
-        let ran = range.end - start;
         let secs = started.elapsed().as_secs_f64();
         eprintln!(
             "evsim sweep: {ran} cases in {secs:.2} s ({:.0} per second){}; wrote {}",
@@ -143,6 +129,63 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// Writes `.meta` beside a results file.
+pub(crate) fn write_meta(path: &Path, meta: &str) -> anyhow::Result<()> {
+    let meta_file = meta_path(path);
+    fs::write(&meta_file, format!("{meta}\n")).map_err(|source| evsim::Error::Write {
+        path: meta_file.clone(),
+        source,
+    })?;
+    Ok(())
+}
+
+/// Runs `range` into a CSV file (appending after the rows already there with `--resume`).
+fn write_csv(
+    sweep: &Sweep,
+    args: &SweepArgs,
+    path: &Path,
+    meta: &str,
+    range: Range<usize>,
+    bar: &ProgressBar,
+) -> anyhow::Result<Ran> {
+    let header = sweep.csv_header();
+    let start = if args.resume && path.exists() {
+        resume_point(path, meta, &header, range.start)?
+    } else {
+        range.start
+    };
+    write_meta(path, meta)?;
+    let write_error = |source| evsim::Error::Write {
+        path: path.to_path_buf(),
+        source,
+    };
+    let file = if start > range.start {
+        OpenOptions::new().append(true).open(path)
+    } else {
+        File::create(path)
+    }
+    .map_err(write_error)?;
+    let mut w = BufWriter::with_capacity(1 << 20, file);
+    if start == range.start {
+        writeln!(w, "{header}").map_err(write_error)?;
+    }
+    bar.set_position((start - range.start) as u64);
+    let mut failed = 0usize;
+    sweep.run_range(start..range.end, args.chunk, |rows| {
+        for row in rows {
+            failed += usize::from(row.outcome.is_err());
+            writeln!(w, "{}", sweep.csv_line(row)).map_err(write_error)?;
+        }
+        w.flush().map_err(write_error)?;
+        bar.inc(rows.len() as u64);
+        Ok(())
+    })?;
+    Ok(Ran {
+        ran: range.end - start,
+        failed,
+    })
 }
 
 /// Checks an existing results file against this run and returns the first case not yet in it,
@@ -181,7 +224,59 @@ fn resume_point(path: &Path, meta: &str, header: &str, start: usize) -> anyhow::
     Ok(last.map_or(start, |i| i + 1))
 }
 
-fn merge(files: &[PathBuf], out: &Path) -> anyhow::Result<()> {
+/// True when `path` starts with Parquet's magic bytes.
+fn is_parquet(path: &Path) -> anyhow::Result<bool> {
+    use std::io::Read as _;
+    let mut magic = [0u8; 4];
+    let mut f = File::open(path).map_err(|source| evsim::Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    Ok(f.read_exact(&mut magic).is_ok() && &magic == b"PAR1")
+}
+
+/// Joins shard files, all CSV or all Parquet, into `out` in the same format.
+fn merge(files: &[PathBuf], out: Option<&Path>) -> anyhow::Result<()> {
+    let kinds = files
+        .iter()
+        .map(|f| is_parquet(f))
+        .collect::<anyhow::Result<Vec<bool>>>()?;
+    let format = match (kinds.iter().all(|&p| p), kinds.iter().any(|&p| p)) {
+        (true, _) => SweepFormat::Parquet,
+        (false, false) => SweepFormat::Csv,
+        (false, true) => {
+            return Err(UsageError(
+                "sweep merge: the files mix CSV and Parquet; merge each format on its own"
+                    .to_string(),
+            )
+            .into())
+        }
+    };
+    let default = PathBuf::from(format!("results.{}", format.extension()));
+    let out = out.unwrap_or(&default);
+    let other = match format {
+        SweepFormat::Csv => SweepFormat::Parquet,
+        SweepFormat::Parquet => SweepFormat::Csv,
+    };
+    if out.extension().is_some_and(|e| e == other.extension()) {
+        return Err(UsageError(format!(
+            "sweep merge --out {}: the shards are {}, the merged file is too: name it .{}",
+            out.display(),
+            format.name(),
+            format.extension()
+        ))
+        .into());
+    }
+    match format {
+        SweepFormat::Csv => merge_csv(files, out),
+        #[cfg(feature = "parquet")]
+        SweepFormat::Parquet => crate::sweep_parquet::merge(files, out),
+        #[cfg(not(feature = "parquet"))]
+        SweepFormat::Parquet => Err(anyhow!(no_parquet()).context("sweep merge of Parquet files")),
+    }
+}
+
+fn merge_csv(files: &[PathBuf], out: &Path) -> anyhow::Result<()> {
     let mut total = None;
     let mut header: Option<String> = None;
     let mut rows: Vec<(usize, String)> = Vec::new();

@@ -85,6 +85,14 @@ pub enum Error {
         /// The offending value.
         value: f64,
     },
+    /// A Parquet file could not be written or read (feature `parquet`), or is not a sweep's.
+    #[error("{}: Parquet: {message}", path.display())]
+    Parquet {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, from the Parquet library or from the check of the columns.
+        message: String,
+    },
     /// A plot could not be drawn.
     #[error("plot `{name}`: {message}")]
     Plot {
@@ -116,6 +124,7 @@ impl Error {
                 | Error::InvalidValue { .. }
                 | Error::Override { .. }
                 | Error::Csv { .. }
+                | Error::Parquet { .. }
                 | Error::GainLoop { .. }
         )
     }

@@ -2,6 +2,10 @@
 //! designs, run in parallel and streamed out in case order; shardable across machines.
 
 pub mod design;
+#[cfg(feature = "parquet")]
+pub mod parquet;
+#[cfg(feature = "parquet")]
+mod parquet_read;
 mod run;
 mod spec;
 
