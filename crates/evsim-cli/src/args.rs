@@ -136,7 +136,9 @@ impl std::error::Error for UsageError {}
 
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Scenario file (TOML); default: the embedded scenarios/paper.toml. Not with --vehicle.
+    /// Scenario file (TOML): a paper scenario, or a drive scenario (a vehicle file on a cycle,
+    /// backward- or forward-facing); default: the embedded scenarios/paper.toml. Not with
+    /// --vehicle.
     #[arg(conflicts_with = "vehicle")]
     pub scenario: Option<PathBuf>,
     /// Vehicle file (TOML): run it backward-facing on --cycle.
@@ -145,13 +147,14 @@ pub struct RunArgs {
     /// Drive cycle for --vehicle: a built-in name (see `evsim cycles`) or a CSV file.
     #[arg(long, default_value = "udds", requires = "vehicle")]
     pub cycle: String,
-    /// For --vehicle: backward-facing (the trace is followed where the drive train can) or
+    /// For a vehicle: backward-facing (the trace is followed where the drive train can) or
     /// forward-facing (a driver follows the trace; the speed is what the physics gives).
-    #[arg(long, value_enum, default_value = "backward", requires = "vehicle")]
-    pub mode: Mode,
-    /// Step of a forward-facing run, s.
-    #[arg(long, default_value_t = 0.1, requires = "vehicle")]
-    pub time_step: f64,
+    /// Default: backward, or the drive scenario's `simulation.mode`.
+    #[arg(long, value_enum)]
+    pub mode: Option<Mode>,
+    /// Step of a forward-facing run, s (default 0.1, or the drive scenario's).
+    #[arg(long)]
+    pub time_step: Option<f64>,
     /// Output folder for timeseries.csv, summary.json and the plots.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,

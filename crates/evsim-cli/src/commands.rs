@@ -11,8 +11,42 @@ use crate::args::{BenchArgs, CyclesArgs, CyclesCommand, LabelArgs, Mode, PerfArg
 use crate::report;
 
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
-    if args.vehicle.is_some() {
-        return run_vehicle(args);
+    if let Some(path) = &args.vehicle {
+        let job = VehicleJob {
+            vehicle: Vehicle::from_file(path, &args.set)?,
+            cycle: resolve_cycle(&args.cycle)?,
+            mode: args.mode.unwrap_or(Mode::Backward),
+            time_step_s: args.time_step.unwrap_or(0.1),
+            save_interval: 1,
+            driver: evsim::control::Driver::default(),
+        };
+        return run_vehicle(&args, job);
+    }
+    if let Some(path) = &args.scenario {
+        let text = std::fs::read_to_string(path).map_err(|source| evsim::Error::Read {
+            path: path.clone(),
+            source,
+        })?;
+        if evsim::DriveScenario::is_drive_scenario(&text) {
+            let s = evsim::DriveScenario::from_file(path, &args.set)?;
+            let job = VehicleJob {
+                vehicle: s.vehicle,
+                cycle: s.cycle,
+                mode: args.mode.unwrap_or(match s.mode {
+                    evsim::RunMode::Backward => Mode::Backward,
+                    evsim::RunMode::Forward => Mode::Forward,
+                }),
+                time_step_s: args.time_step.unwrap_or(s.time_step_s),
+                save_interval: s.save_interval,
+                driver: s.driver,
+            };
+            return run_vehicle(&args, job);
+        }
+    }
+    if args.mode.is_some() || args.time_step.is_some() {
+        anyhow::bail!(crate::args::UsageError(
+            "--mode and --time-step apply to vehicle runs (--vehicle, or a drive scenario); the paper scenario prescribes its speed and torque".into()
+        ));
     }
     let scenario = match &args.scenario {
         Some(path) => Scenario::from_file(path, &args.set)?,
@@ -49,20 +83,36 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn run_vehicle(args: RunArgs) -> anyhow::Result<()> {
-    let path = args.vehicle.as_ref().expect("checked by the caller");
-    let vehicle = Vehicle::from_file(path, &args.set)?;
-    let cycle = resolve_cycle(&args.cycle)?;
+/// A vehicle run, from --vehicle or a drive scenario.
+struct VehicleJob {
+    vehicle: Vehicle,
+    cycle: evsim::cycle::SpeedCycle,
+    mode: Mode,
+    time_step_s: f64,
+    /// The recording interval unless the command line says otherwise.
+    save_interval: usize,
+    driver: evsim::control::Driver,
+}
+
+fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
+    let VehicleJob {
+        vehicle,
+        cycle,
+        mode,
+        time_step_s,
+        save_interval: default_save,
+        driver,
+    } = job;
     let prepared = PreparedCycle::new(&cycle);
     let save = SaveOptions {
         timeseries: true,
         plots: !args.no_plots,
     };
     let started = Instant::now();
-    let (summary, forward, written) = match args.mode {
+    let (summary, forward, written) = match mode {
         Mode::Backward => {
             let options = VehicleRunOptions {
-                save_interval: save_interval(&args, 1, prepared.steps.len()),
+                save_interval: save_interval(args, default_save, prepared.steps.len()),
             };
             let run = evsim::run_backward(&vehicle, &prepared, options)?;
             let written = evsim::output::save_vehicle_run(&run, &vehicle, &args.out, save)?;
@@ -72,16 +122,16 @@ fn run_vehicle(args: RunArgs) -> anyhow::Result<()> {
             let steps = prepared
                 .steps
                 .iter()
-                .map(|s| (s.h / args.time_step).ceil().max(1.0) as usize)
+                .map(|s| (s.h / time_step_s).ceil().max(1.0) as usize)
                 .sum();
             let options = evsim::sim::ForwardOptions {
-                save_interval: save_interval(&args, 1, steps),
-                time_step_s: args.time_step,
-                ..Default::default()
+                save_interval: save_interval(args, default_save, steps),
+                time_step_s,
+                driver,
             };
             let run = evsim::sim::run_forward(&vehicle, &prepared, options)?;
             let written = evsim::output::save_forward_run(&run, &vehicle, &args.out, save)?;
-            let extra = (run.trace_error_max_kmh, run.tolerance);
+            let extra = (run.trace_error_max_kmh, run.tolerance, run.dc_summary);
             (run.run.summary, Some(extra), written)
         }
     };
@@ -89,13 +139,16 @@ fn run_vehicle(args: RunArgs) -> anyhow::Result<()> {
     if !args.quiet {
         let mut out = std::io::stdout().lock();
         report::vehicle_table(&mut out, &summary, elapsed, &args.out, &written)?;
-        if let Some((max, tol)) = forward {
+        if let Some((max, tol, dc)) = forward {
             writeln!(
                 out,
                 "  forward-facing: trace error up to {max:.2} km/h; outside the EPA ±2 mph / ±1 s band {} time(s){}",
                 tol.violations,
                 tol.worst_time_s.map(|t| format!(", worst {:.1} km/h at t = {t:.0} s", tol.worst_kmh)).unwrap_or_default()
             )?;
+            if let Some(d) = dc {
+                report::dc_drive_lines(&mut out, &d)?;
+            }
         }
         out.flush()?;
     }

@@ -313,3 +313,28 @@ pub fn perf_table(
         rows.iter().map(|r| r.0.len()).max().unwrap_or(0),
     )
 }
+
+/// The DC drive train's lines after a forward run.
+pub fn dc_drive_lines(out: &mut impl Write, d: &evsim::output::DcDriveSummary) -> io::Result<()> {
+    writeln!(
+        out,
+        "  DC drive: armature up to {:.0} A and {:.0} V; voltage limit reached on {} step(s)",
+        d.armature_current_peak_a, d.armature_voltage_peak_v, d.voltage_limited_steps
+    )?;
+    if d.gain_controller {
+        writeln!(
+            out,
+            "  gain loop: B_err {:.1} V at the start, within 1 V after {:.2} s and {:.1} % of the time K is free; \
+             peak {:.2} V at t = {:.1} s; K {:.3} to {:.3}; K at its floor {:.0} s",
+            d.battery_error_initial_v,
+            d.battery_error_settling_s,
+            100.0 * d.battery_error_fraction_within_1v,
+            d.battery_error_peak_after_settling_v,
+            d.battery_error_peak_time_s,
+            d.gain_range[0],
+            d.gain_range[1],
+            d.gain_saturated_s
+        )?;
+    }
+    Ok(())
+}

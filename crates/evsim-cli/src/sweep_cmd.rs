@@ -76,10 +76,7 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     let sweep = Sweep::from_file(file)?;
     let total = sweep.total_cases();
     let shard = match &args.shard {
-        Some(s) => parse_shard(s).map_err(|e| evsim::Error::Override {
-            assignment: s.clone(),
-            message: e.to_string(),
-        })?,
+        Some(s) => parse_shard(s).map_err(|e| crate::args::UsageError(e.to_string()))?,
         None => (1, 1),
     };
     let range = shard_range(total, shard.0 - 1, shard.1);

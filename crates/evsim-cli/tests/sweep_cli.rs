@@ -352,3 +352,18 @@ mod parquet_output {
         );
     }
 }
+
+#[test]
+fn a_bad_shard_is_a_usage_error_naming_the_flag() {
+    let sb = Sandbox::new();
+    let file = small(&sb);
+    for bad in ["0/2", "3/2", "two", "1/0"] {
+        let o = sb.evsim(&["sweep", file.to_str().unwrap(), "--shard", bad, "-q"]);
+        assert_eq!(o.status.code(), Some(2), "{bad}");
+        let e = stderr(&o);
+        assert!(
+            e.contains(&format!("--shard {bad}")) && !e.contains("--set"),
+            "{e}"
+        );
+    }
+}

@@ -281,3 +281,49 @@ fn forward_runs_and_perf_write_their_reports() {
         "{table}"
     );
 }
+
+#[test]
+fn a_drive_scenario_runs_forward_with_the_dc_drive_train() {
+    let sb = Sandbox::new();
+    let scenario = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/paper-dc-hwfet-forward.toml"
+    );
+    let o = sb.evsim(&[
+        "run",
+        scenario,
+        "--set",
+        "simulation.save_interval=10",
+        "--out",
+        "dc",
+        "--no-plots",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&sb.path("dc"));
+    assert_eq!(s["mode"], "forward", "the scenario's mode");
+    let d = &s["dc_drive"];
+    assert_eq!(d["gain_controller"], true);
+    // At rest the loop sees the pack's source voltage alone: 54 cells × 3.85 V.
+    assert!((d["battery_error_initial_v"].as_f64().unwrap() + 207.9).abs() < 1e-9);
+    // 7,650 steps of 0.1 s, every 10th (765 rows), t = 0, and the header.
+    let csv = std::fs::read_to_string(sb.path("dc/dc_drive.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 767);
+    assert!(csv.starts_with("time_s,armature_voltage_v,armature_current_a,"));
+    assert!(String::from_utf8(o.stdout).unwrap().contains("gain loop"));
+    // --mode overrides the scenario's.
+    let o = sb.evsim(&[
+        "run",
+        scenario,
+        "--mode",
+        "backward",
+        "--out",
+        "b",
+        "--no-plots",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(summary(&sb.path("b")).get("mode").is_none());
+    // The paper scenario has no vehicle to drive forward.
+    let o = sb.evsim(&["run", "--mode", "forward"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--mode"), "{}", stderr(&o));
+}

@@ -200,7 +200,7 @@ impl SpeedCycle {
             };
             for i in skip..t.len() {
                 let ti = start + (t[i] - t0);
-                if time.last().map_or(true, |&last| ti > last) {
+                if time.last().is_none_or(|&last| ti > last) {
                     time.push(ti);
                     speed.push(v[i]);
                     grade.push(g[i]);
@@ -232,7 +232,7 @@ impl SpeedCycle {
         }
         let (mut time, mut speed, mut grade) = (Vec::new(), Vec::new(), Vec::new());
         let mut push = |ti: f64, (vi, gi): (f64, f64)| {
-            if time.last().map_or(true, |&last| ti > last) {
+            if time.last().is_none_or(|&last| ti > last) {
                 time.push(ti);
                 speed.push(vi);
                 grade.push(gi);
