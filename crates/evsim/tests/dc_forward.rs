@@ -121,3 +121,23 @@ fn energy_converges_as_the_step_is_halved() {
     let (d1, d2) = ((e[0] - e[1]).abs(), (e[1] - e[2]).abs());
     assert!(d2 < d1 && d2 < 1e-3 * e[2], "{e:?}");
 }
+
+#[test]
+fn full_throttle_acceleration_of_the_dc_car_matches_its_torque_and_power_limits() {
+    let v = vehicle(&[]);
+    let p = evsim::sim::perf::performance(&v).unwrap();
+    // By hand: 350 N·m × 3.0 × 0.97 / 0.30 m = 3,395 N at the wheels, less 106 N of rolling
+    // resistance, on 1,200 + 2.0/0.30² = 1,222 kg: 2.69 m/s² up to the corner speed
+    // (85 kW / 350 N·m = 242.9 rad/s, 24.3 m/s): 9.0 s; then at 85 kW × 0.97 to 27.78 m/s:
+    // 1,222·(27.78² − 24.3²)/(2·82,450) = 1.34 s. 10.4 s in all, before drag (about 3 %).
+    let by_hand = 10.4;
+    let t = p.zero_to_100_kmh_s.expect("reaches 100 km/h");
+    assert!(t > by_hand && t < by_hand * 1.06, "{t}");
+    // Top speed: the motor's 3,300 rpm at 3.0:1 on 0.30 m wheels.
+    let top = 3300.0 * std::f64::consts::PI / 30.0 * 0.30 / 3.0 * 3.6;
+    assert!(
+        (p.top_speed_kmh - top).abs() < 0.01 * top,
+        "{} vs {top}",
+        p.top_speed_kmh
+    );
+}

@@ -159,7 +159,7 @@ pub fn run_forward(
 pub fn coast_down(veh: &Vehicle, v0: f64, duration: f64, dt: f64) -> Result<Vec<f64>> {
     require_positive("coast-down", "dt", dt)?;
     let n = (duration / dt).round().max(1.0) as usize;
-    let mut runner = Runner::new(veh, 0.0, v0, 0, n);
+    let mut runner = Runner::new(veh, 0.0, v0, 0, n).with_dc_dynamics(0.0);
     let mut speeds = Vec::with_capacity(n);
     for k in 0..n {
         let s = CycleStep {

@@ -63,7 +63,7 @@ fn full_throttle(
     stop: impl Fn(f64, f64) -> bool,
 ) -> Result<Vec<(f64, f64)>> {
     let n = (duration / DT).round() as usize;
-    let mut r = Runner::new(veh, 0.0, v0, 0, n);
+    let mut r = Runner::new(veh, 0.0, v0, 0, n).with_dc_dynamics(0.0);
     let mut out = vec![(0.0, v0)];
     for k in 0..n {
         let t = (k + 1) as f64 * DT;
@@ -96,7 +96,7 @@ fn time_between(run: &[(f64, f64)], from: f64, to: f64) -> Option<f64> {
 /// Whether the vehicle holds `v` (m/s) for 10 s on `grade`: the ask is the same speed each step.
 fn holds(veh: &Vehicle, v: f64, grade: f64) -> Result<bool> {
     let n = (10.0 / DT) as usize;
-    let mut r = Runner::new(veh, 0.0, v, 0, n);
+    let mut r = Runner::new(veh, 0.0, v, 0, n).with_dc_dynamics(0.0);
     for k in 0..n {
         let mut s = flat((k + 1) as f64 * DT, grade);
         s.v = v;
