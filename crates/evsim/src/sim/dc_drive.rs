@@ -93,7 +93,9 @@ impl<'a> DcDrive<'a> {
     /// current controller aims at `asked`'s torque, and the end speed is the one at which the
     /// force balances the mean torque the armature current gives, plus the friction brakes'
     /// force, which answers at once and stays as `asked` has it.
-    pub(super) fn respond(&mut self, ctx: &Ctx<'_>, s: &CycleStep, v0: f64, asked: &Step) -> Step {
+    #[inline(never)]
+    pub(super) fn respond(&mut self, ctx: &Ctx<'_>, s: &CycleStep, v0: f64, step: &mut Step) {
+        let asked = *step;
         let m = self.motor;
         let k = &m.machine;
         let (w, follow) = match self.weights {
@@ -171,7 +173,7 @@ impl<'a> DcDrive<'a> {
         self.current_a = arm.end_current_a;
         self.target_a = target;
         self.last = arm;
-        out
+        *step = out;
     }
 
     /// After the battery's step (its circuit was `c`): steps the gain loop and records the step

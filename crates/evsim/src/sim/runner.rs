@@ -122,30 +122,27 @@ impl<'a> Runner<'a> {
         self.ctx.available_traction = (dis - veh.aux_power_w).max(0.0);
         self.ctx.discharge_total = dis;
         self.ctx.available_charge = pack.available_charge(self.state.soc, &circuit);
-        let (step, delivered) = match ask {
-            None => (coast(&self.ctx, s, self.v), true),
-            Some(ask) => {
-                let step = self.ctx.evaluate(s, self.v, ask);
-                match step.limit {
-                    Limit::None => (step, true),
-                    limit => {
-                        match limit {
-                            Limit::Motor => self.limits.motor += 1,
-                            Limit::Grip => self.limits.grip += 1,
-                            _ => self.limits.battery += 1,
-                        }
-                        (
-                            highest_reachable(&self.ctx, &CycleStep { v: ask, ..*s }, self.v),
-                            false,
-                        )
-                    }
-                }
+        // The step is built in one place and changed there: moving it through a tuple or a
+        // `match` cost a copy of its 200 bytes a step.
+        let mut delivered = true;
+        let mut step = match ask {
+            None => coast(&self.ctx, s, self.v),
+            Some(ask) => self.ctx.evaluate(s, self.v, ask),
+        };
+        if let (Some(ask), limit @ (Limit::Motor | Limit::Grip | Limit::Battery)) =
+            (ask, step.limit)
+        {
+            match limit {
+                Limit::Motor => self.limits.motor += 1,
+                Limit::Grip => self.limits.grip += 1,
+                _ => self.limits.battery += 1,
             }
-        };
-        let step = match &mut self.dc {
-            Some(dc) => dc.respond(&self.ctx, s, self.v, &step),
-            None => step,
-        };
+            step = highest_reachable(&self.ctx, &CycleStep { v: ask, ..*s }, self.v);
+            delivered = false;
+        }
+        if let Some(dc) = &mut self.dc {
+            dc.respond(&self.ctx, s, self.v, &mut step);
+        }
         match step.regen_limit {
             Limit::Motor => self.limits.regen_motor += 1,
             Limit::Battery => self.limits.regen_battery += 1,
