@@ -141,3 +141,26 @@ fn full_throttle_acceleration_of_the_dc_car_matches_its_torque_and_power_limits(
         p.top_speed_kmh
     );
 }
+
+#[test]
+fn one_very_long_step_stays_finite() {
+    // A two-point cycle of 20,000 s run as one step: the armature and the gain loop (capped at
+    // 100,000 sub-steps) stay finite and the books close.
+    let csv = b"time_s,speed_kmh\n0,0\n20000,0\n";
+    let cycle = evsim::cycle::SpeedCycle::from_csv_bytes("long", "long.csv", csv).unwrap();
+    let c = PreparedCycle::new(&cycle);
+    let f = run_forward(
+        &vehicle(&[]),
+        &c,
+        ForwardOptions {
+            save_interval: 1,
+            time_step_s: 1e5,
+            ..ForwardOptions::default()
+        },
+    )
+    .unwrap();
+    let d = f.dc_summary.unwrap();
+    assert!(d.gain_range.iter().all(|g| g.is_finite()), "{d:?}");
+    assert!(f.run.summary.ledger.closure_relative_error < 1e-9);
+    assert_eq!(f.dc_history.unwrap().len(), 2);
+}

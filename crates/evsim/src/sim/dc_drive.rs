@@ -29,6 +29,9 @@ use crate::vehicle::DcTraction;
 /// about 20 ms per unit of K with the paper's gains).
 const GAIN_STEP_S: f64 = 1e-3;
 
+/// The most gain-loop sub-steps in one vehicle step.
+const MAX_GAIN_STEPS: f64 = 100_000.0;
+
 /// The paper's gain loop inside a vehicle.
 struct GainLoop {
     pi: PiGain,
@@ -236,7 +239,9 @@ impl<'a> DcDrive<'a> {
                 // current along its exponential (the voltage and the pack's E and R hold over
                 // the vehicle step). The error at each sub-step's start is the last one's end,
                 // but for the first, where the voltage has just stepped (at the old K).
-                let n = (h / GAIN_STEP_S).ceil().max(1.0);
+                // (At most MAX_GAIN_STEPS a vehicle step: the solve is exact and stable at any
+                // step, so a very long step only resolves the loop more coarsely.)
+                let n = (h / GAIN_STEP_S).ceil().clamp(1.0, MAX_GAIN_STEPS);
                 let hs = h / n;
                 let decay = (-hs * k.armature_resistance_ohm / k.armature_inductance_h).exp();
                 let mut start = point.battery_error(g.gain);
@@ -306,7 +311,7 @@ impl<'a> DcDrive<'a> {
     /// The record and the summary.
     pub(super) fn finish(mut self, t_end: f64) -> (Option<DcDriveHistory>, DcDriveSummary) {
         let sum = &mut self.summary;
-        if self.gain.is_some() {
+        if self.gain.is_some() && self.steps > 0 {
             if !self.settled {
                 sum.battery_error_settling_s = t_end - self.t0;
             }
