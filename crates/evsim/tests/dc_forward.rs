@@ -164,3 +164,58 @@ fn one_very_long_step_stays_finite() {
     assert!(f.run.summary.ledger.closure_relative_error < 1e-9);
     assert_eq!(f.dc_history.unwrap().len(), 2);
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+
+    /// Random DC machines, current loops, voltage limits, gain-loop gains, steps and traces: a
+    /// run either ends with a typed error or with every figure finite, the voltage within its
+    /// limit and the books closed.
+    #[test]
+    fn random_dc_drive_trains_stay_finite_and_within_their_limits(
+        km in 0.5f64..3.0,
+        r in 0.01f64..0.5,
+        l in 1e-4f64..0.1,
+        vmax in 50.0f64..1000.0,
+        tau_c in 1e-4f64..0.1,
+        kp in 0.0f64..0.01,
+        ki in 0.0f64..2.0,
+        dt in 0.01f64..1.0,
+        speeds in proptest::collection::vec(0.0f64..120.0, 2..30),
+    ) {
+        let set: Vec<String> = vec![
+            format!("motor.torque_constant_nm_per_a={km}"),
+            format!("motor.armature_resistance_ohm={r}"),
+            format!("motor.armature_inductance_h={l}"),
+            format!("motor.max_voltage_v={vmax}"),
+            format!("motor.current_loop_time_constant_s={tau_c}"),
+            format!("motor.gain_controller.kp_per_v={kp}"),
+            format!("motor.gain_controller.ki_per_v_s={ki}"),
+        ];
+        let v = Vehicle::from_toml_str("paper-dc-ev.toml", PAPER_DC, &set).unwrap();
+        let mut csv = String::from("time_s,speed_kmh\n0,0\n");
+        for (k, s) in speeds.iter().enumerate() {
+            csv.push_str(&format!("{},{s}\n", 2 * (k + 1)));
+        }
+        let cycle = evsim::cycle::SpeedCycle::from_csv_bytes("random", "random.csv", csv.as_bytes()).unwrap();
+        let options = ForwardOptions { save_interval: 1, time_step_s: dt, ..ForwardOptions::default() };
+        match run_forward(&v, &PreparedCycle::new(&cycle), options) {
+            Ok(f) => {
+                let s = &f.run.summary;
+                proptest::prop_assert!(s.ledger.closure_relative_error < 1e-9, "{:?}", s.ledger);
+                let d = f.dc_summary.unwrap();
+                proptest::prop_assert!(d.armature_voltage_peak_v <= vmax * (1.0 + 1e-12), "{d:?}");
+                let json = serde_json::to_string(&d).unwrap();
+                proptest::prop_assert!(!json.contains("null"), "{json}");
+                let h = f.dc_history.unwrap();
+                for (name, col) in h.columns() {
+                    proptest::prop_assert!(col.iter().all(|x| x.is_finite()), "{name}");
+                }
+            }
+            Err(e) => {
+                let m = e.to_string();
+                proptest::prop_assert!(m.contains("step") || m.contains("key"), "{m}");
+            }
+        }
+    }
+}
