@@ -92,10 +92,11 @@ impl<'a> DcDrive<'a> {
         }
     }
 
-    /// The step as the drive train delivers it when the driver's torque would give `asked`: the
-    /// current controller aims at `asked`'s torque, and the end speed is the one at which the
-    /// force balances the mean torque the armature current gives, plus the friction brakes'
-    /// force, which answers at once and stays as `asked` has it.
+    /// Replaces `step` (the step the driver's torque would give with an instant current) by the
+    /// step as the drive train delivers it: the current controller aims at that step's torque,
+    /// and the end speed is the one at which the force balances the mean torque the armature
+    /// current gives, plus the friction brakes' force, which answers at once and stays as the
+    /// asked step has it.
     #[inline(never)]
     pub(super) fn respond(&mut self, ctx: &Ctx<'_>, s: &CycleStep, v0: f64, step: &mut Step) {
         let asked = *step;
