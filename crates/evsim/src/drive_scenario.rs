@@ -138,19 +138,15 @@ impl DriveScenario {
         overrides: &[String],
     ) -> Result<Self> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let toml_error = |origin: &str, e: toml::de::Error| Error::Toml {
-            origin: origin.to_string(),
-            message: e.to_string().trim_end().to_string(),
-        };
         let (own, for_vehicle): (Vec<String>, Vec<String>) =
             overrides.iter().cloned().partition(|a| is_scenario_key(a));
-        let mut table: toml::Table = toml::from_str(text).map_err(|e| toml_error(origin, e))?;
+        let mut table: toml::Table = toml::from_str(text).map_err(|e| Error::toml(origin, &e))?;
         for assignment in &own {
             apply_override(&mut table, assignment)?;
         }
         let file: DriveFile = toml::Value::Table(table)
             .try_into()
-            .map_err(|e| toml_error(origin, e))?;
+            .map_err(|e| Error::toml(origin, &e))?;
         let sim = &file.simulation;
         require_positive(origin, "simulation.time_step_s", sim.time_step_s)?;
         file.driver.validate(origin, "driver")?;

@@ -129,6 +129,14 @@ impl Error {
         )
     }
 
+    /// A TOML file (or table) that does not parse or does not fit its schema.
+    pub(crate) fn toml(origin: &str, e: &toml::de::Error) -> Self {
+        Error::Toml {
+            origin: origin.to_string(),
+            message: e.to_string().trim_end().to_string(),
+        }
+    }
+
     pub(crate) fn invalid(origin: &str, key: &str, message: impl Into<String>) -> Self {
         Error::InvalidValue {
             origin: origin.to_string(),

@@ -112,17 +112,17 @@ impl Scenario {
     ) -> Result<Self> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let file: ScenarioFile = if overrides.is_empty() {
-            toml::from_str(text).map_err(|e| toml_error(origin, &e))?
+            toml::from_str(text).map_err(|e| Error::toml(origin, &e))?
         } else {
             let mut table: toml::Table =
-                toml::from_str(text).map_err(|e| toml_error(origin, &e))?;
+                toml::from_str(text).map_err(|e| Error::toml(origin, &e))?;
             for assignment in overrides {
                 apply_override(&mut table, assignment)?;
             }
             let origin = format!("{origin} (with --set)");
             toml::Value::Table(table)
                 .try_into()
-                .map_err(|e| toml_error(&origin, &e))?
+                .map_err(|e| Error::toml(&origin, &e))?
         };
         file.into_scenario(origin, base_dir)
     }
@@ -196,13 +196,6 @@ impl CycleSection {
                  `time_s`, `speed_rad_s` and `torque_nm`",
             )),
         }
-    }
-}
-
-fn toml_error(origin: &str, e: &toml::de::Error) -> Error {
-    Error::Toml {
-        origin: origin.to_string(),
-        message: e.to_string().trim_end().to_string(),
     }
 }
 

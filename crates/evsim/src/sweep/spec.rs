@@ -125,10 +125,7 @@ impl Sweep {
     /// Parses a sweep; relative paths are resolved against `base_dir`.
     pub fn from_toml_str(origin: &str, text: &str, base_dir: Option<&Path>) -> Result<Self> {
         let file: SweepFile = toml::from_str(text.strip_prefix('\u{feff}').unwrap_or(text))
-            .map_err(|e| Error::Toml {
-                origin: origin.to_string(),
-                message: e.to_string().trim_end().to_string(),
-            })?;
+            .map_err(|e| Error::toml(origin, &e))?;
         let vehicle_path = match base_dir {
             Some(d) if file.vehicle.is_relative() => d.join(&file.vehicle),
             _ => file.vehicle.clone(),
@@ -144,10 +141,7 @@ impl Sweep {
                 .strip_prefix('\u{feff}')
                 .unwrap_or(&vehicle_text),
         )
-        .map_err(|e| Error::Toml {
-            origin: vehicle_origin.clone(),
-            message: e.to_string().trim_end().to_string(),
-        })?;
+        .map_err(|e| Error::toml(&vehicle_origin, &e))?;
         // The base must be a valid vehicle on its own.
         Vehicle::from_table(&vehicle_origin, base.clone())?;
         if file.cycles.is_empty() {

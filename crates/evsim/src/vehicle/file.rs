@@ -212,20 +212,17 @@ impl Vehicle {
     /// Parses and validates a vehicle from TOML text.
     pub fn from_toml_str(origin: &str, text: &str, overrides: &[String]) -> Result<Self> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let toml_error = |origin: &str, e: toml::de::Error| Error::Toml {
-            origin: origin.to_string(),
-            message: e.to_string().trim_end().to_string(),
-        };
         let file: VehicleFile = if overrides.is_empty() {
-            toml::from_str(text).map_err(|e| toml_error(origin, e))?
+            toml::from_str(text).map_err(|e| Error::toml(origin, &e))?
         } else {
-            let mut table: toml::Table = toml::from_str(text).map_err(|e| toml_error(origin, e))?;
+            let mut table: toml::Table =
+                toml::from_str(text).map_err(|e| Error::toml(origin, &e))?;
             for a in overrides {
                 apply_override(&mut table, a)?;
             }
             toml::Value::Table(table)
                 .try_into()
-                .map_err(|e| toml_error(&format!("{origin} (with --set)"), e))?
+                .map_err(|e| Error::toml(&format!("{origin} (with --set)"), &e))?
         };
         let origin = if overrides.is_empty() {
             origin.to_string()
@@ -240,13 +237,9 @@ impl Vehicle {
     /// Builds a vehicle from an already parsed vehicle-file table (a sweep parses its base file
     /// once and changes values in a copy of the table for each case).
     pub fn from_table(origin: &str, table: toml::Table) -> Result<Self> {
-        let file: VehicleFile =
-            toml::Value::Table(table)
-                .try_into()
-                .map_err(|e: toml::de::Error| Error::Toml {
-                    origin: origin.to_string(),
-                    message: e.to_string().trim_end().to_string(),
-                })?;
+        let file: VehicleFile = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| Error::toml(origin, &e))?;
         file.build(origin)
     }
 }
