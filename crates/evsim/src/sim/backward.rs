@@ -121,14 +121,7 @@ impl Ctx<'_> {
                 let i = k.current(torque);
                 let magnetic = (k.magnetic_energy(i) - k.magnetic_energy(self.dc_current_prev)) / h;
                 let p = torque * speed + k.copper_loss(i) + magnetic;
-                let eta = if p.abs() > 0.0 {
-                    (torque * speed / p)
-                        .abs()
-                        .min(1.0 / (torque * speed / p).abs())
-                } else {
-                    0.0
-                };
-                (p, eta, i, magnetic)
+                (p, power_ratio(torque * speed, p), i, magnetic)
             }
         }
     }
@@ -277,6 +270,18 @@ impl Ctx<'_> {
             .aux_power_w
             .min((self.discharge_total - out.dc).max(0.0));
         out.terminal = out.dc + out.aux;
+    }
+}
+
+/// A DC machine's efficiency as the ratio of shaft and electrical power, whichever way the power
+/// flows (≤ 1), 0 when idle.
+#[inline]
+pub(super) fn power_ratio(shaft: f64, electrical: f64) -> f64 {
+    if electrical.abs() > 0.0 {
+        let r = (shaft / electrical).abs();
+        r.min(1.0 / r)
+    } else {
+        0.0
     }
 }
 

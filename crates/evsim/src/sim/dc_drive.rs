@@ -16,7 +16,7 @@
 //! source voltage E and resistance R over the step (the pack's own law, `V = E − I·R`, is the
 //! paper's equation (6) with R_A = −R).
 
-use super::backward::{Ctx, Step};
+use super::backward::{power_ratio, Ctx, Step};
 use super::prepared::CycleStep;
 use crate::components::battery::Circuit;
 use crate::components::dc_motor::{ArmatureStep, ArmatureWeights};
@@ -163,13 +163,7 @@ impl<'a> DcDrive<'a> {
         out.electrical = arm.voltage_v * arm.mean_current_a;
         out.magnetic = (k.magnetic_energy(arm.end_current_a) - k.magnetic_energy(i0)) / s.h;
         out.dc_current = arm.end_current_a;
-        let p = out.electrical;
-        out.eta = if p.abs() > 0.0 {
-            let r = (out.shaft / p).abs();
-            r.min(1.0 / r)
-        } else {
-            0.0
-        };
+        out.eta = power_ratio(out.shaft, out.electrical);
         out.limit = asked.limit;
         out.regen_limit = asked.regen_limit;
         ctx.supply(&mut out);
