@@ -305,8 +305,16 @@ pub fn run_backward(
         cycle.steps.len(),
     );
     let n = cycle.steps.len();
-    for (k, s) in cycle.steps.iter().enumerate() {
-        runner.step(s, Some(s.v), k + 1, k + 1 == n)?;
+    let mut k = 0;
+    while k < n {
+        // In blocks while the trace is followed; a step at which a limit binds, one at a time.
+        let (taken, stopped) = runner.follow(&cycle.steps[k..], k, n)?;
+        k += taken;
+        if stopped {
+            let s = &cycle.steps[k];
+            runner.step(s, Some(s.v), k + 1, k + 1 == n)?;
+            k += 1;
+        }
     }
     runner.finish(cycle)
 }

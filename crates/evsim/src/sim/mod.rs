@@ -2,6 +2,8 @@
 
 pub mod backward;
 mod dc_drive;
+#[cfg(test)]
+mod follow_tests;
 pub mod forward;
 pub mod paper;
 mod paper_stats;

@@ -1,0 +1,77 @@
+//! The two-pass path of the backward run (`Runner::follow`) against stepping every step one at a
+//! time: the same runs to the bit, on cycles where limits bind and where they do not.
+
+use super::prepared::PreparedCycle;
+use super::runner::Runner;
+use super::{run_backward, VehicleRun, VehicleRunOptions};
+use crate::cycle::builtin;
+use crate::vehicle::Vehicle;
+
+const MODEL3: &str = include_str!("../../../../vehicles/tesla-model-3-lr-awd-2022.toml");
+const BOLT: &str = include_str!("../../../../vehicles/chevrolet-bolt-ev-2017.toml");
+
+/// The backward run with every step taken by `Runner::step`.
+fn one_at_a_time(veh: &Vehicle, cycle: &PreparedCycle, save: usize) -> VehicleRun {
+    let n = cycle.steps.len();
+    let mut r = Runner::new(veh, cycle.t0, cycle.v0, save, n);
+    for (k, s) in cycle.steps.iter().enumerate() {
+        r.step(s, Some(s.v), k + 1, k + 1 == n).unwrap();
+    }
+    r.finish(cycle).unwrap()
+}
+
+#[test]
+fn following_in_blocks_is_stepping_one_at_a_time_to_the_bit() {
+    type Binds = fn(&VehicleRun) -> bool;
+    let cases: [(&str, &[&str], &str, Binds); 6] = [
+        (MODEL3, &[], "udds", |_| true),
+        (MODEL3, &[], "us06", |_| true),
+        (BOLT, &[], "hwfet", |_| true),
+        // The motor's envelope binds, and regeneration its own.
+        (
+            MODEL3,
+            &[
+                "motor.peak_power_kw=40",
+                "motor.peak_torque_nm=150",
+                "motor.regen_peak_power_kw=20",
+            ],
+            "us06",
+            |r| r.summary.limited_steps.motor > 0 && r.summary.limited_steps.regen_motor > 0,
+        ),
+        // The battery's discharge and charge limits bind.
+        (
+            BOLT,
+            &[
+                "battery.max_discharge_power_kw=30",
+                "battery.max_charge_current_a=20",
+            ],
+            "us06",
+            |r| r.summary.limited_steps.battery > 0 && r.summary.limited_steps.regen_battery > 0,
+        ),
+        // A pack near the bottom of its window: the auxiliaries go unserved at the end.
+        (
+            MODEL3,
+            &["battery.soc_initial=0.052", "aux.power_w=3000"],
+            "udds",
+            |r| r.summary.aux_unserved_wh > 0.0,
+        ),
+    ];
+    for (text, set, cycle, binds) in cases {
+        let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+        let v = Vehicle::from_toml_str("t", text, &set).unwrap();
+        let c = PreparedCycle::new(&builtin(cycle).unwrap());
+        for save in [0, 1] {
+            let fast = run_backward(
+                &v,
+                &c,
+                VehicleRunOptions {
+                    save_interval: save,
+                },
+            )
+            .unwrap();
+            let slow = one_at_a_time(&v, &c, save);
+            assert!(binds(&slow), "{set:?} on {cycle}: the limit does not bind");
+            assert_eq!(fast, slow, "{set:?} on {cycle}, save {save}");
+        }
+    }
+}
