@@ -22,13 +22,15 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         };
         return run_vehicle(&args, job);
     }
-    if let Some(path) = &args.scenario {
-        let text = std::fs::read_to_string(path).map_err(|source| evsim::Error::Read {
-            path: path.clone(),
-            source,
-        })?;
-        if evsim::DriveScenario::is_drive_scenario(&text) {
-            let s = evsim::DriveScenario::from_file(path, &args.set)?;
+    // The scenario file, read once: a drive scenario or a paper scenario.
+    let file = match &args.scenario {
+        Some(path) => Some((path, evsim::read_text(path)?)),
+        None => None,
+    };
+    if let Some((path, text)) = &file {
+        if evsim::DriveScenario::is_drive_scenario(text) {
+            let origin = path.display().to_string();
+            let s = evsim::DriveScenario::from_toml_str(&origin, text, path.parent(), &args.set)?;
             let job = VehicleJob {
                 vehicle: s.vehicle,
                 cycle: s.cycle,
@@ -48,8 +50,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
             "--mode and --time-step apply to vehicle runs (--vehicle, or a drive scenario); the paper scenario prescribes its speed and torque".into()
         ));
     }
-    let scenario = match &args.scenario {
-        Some(path) => Scenario::from_file(path, &args.set)?,
+    let scenario = match &file {
+        Some((path, text)) => {
+            Scenario::from_toml_str(&path.display().to_string(), text, path.parent(), &args.set)?
+        }
         None => Scenario::from_toml_str(
             evsim::scenario::PAPER_ORIGIN,
             evsim::scenario::PAPER_TOML,

@@ -123,10 +123,7 @@ impl DriveScenario {
 
     /// Loads a drive scenario file; relative vehicle and cycle paths are taken from its folder.
     pub fn from_file(path: &Path, overrides: &[String]) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::error::read_text(path)?;
         Self::from_toml_str(&path.display().to_string(), &text, path.parent(), overrides)
     }
 

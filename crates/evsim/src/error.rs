@@ -146,6 +146,14 @@ impl Error {
     }
 }
 
+/// Reads a text file, naming it in the error.
+pub fn read_text(path: &std::path::Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
 /// Checks a step's signals for NaN and infinity; the common case costs one comparison (a sum
 /// of magnitudes is finite only if every term is). The error names the first bad signal.
 #[inline]

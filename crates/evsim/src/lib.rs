@@ -37,7 +37,7 @@ pub mod table;
 pub mod vehicle;
 
 pub use drive_scenario::{DriveScenario, RunMode};
-pub use error::{Error, Result};
+pub use error::{read_text, Error, Result};
 pub use scenario::Scenario;
 pub use sim::paper::PaperRun;
 pub use sim::{

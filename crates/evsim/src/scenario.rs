@@ -96,10 +96,7 @@ impl Scenario {
 
     /// Loads a scenario file, applying `key.path=value` overrides.
     pub fn from_file(path: &Path, overrides: &[String]) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::error::read_text(path)?;
         Self::from_toml_str(&path.display().to_string(), &text, path.parent(), overrides)
     }
 

@@ -27,6 +27,14 @@ impl Default for SaveOptions {
     }
 }
 
+/// Writes named columns as a CSV file at `path`.
+fn write_csv(path: PathBuf, columns: &[(&str, &[f64])]) -> Result<PathBuf> {
+    let file = fs::File::create(&path).map_err(write_error(&path))?;
+    super::csv_writer::write_columns_csv(columns, BufWriter::new(file))
+        .map_err(write_error(&path))?;
+    Ok(path)
+}
+
 fn write_error(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
     move |source| Error::Write {
         path: path.to_path_buf(),
@@ -92,11 +100,7 @@ fn save_vehicle_files(
         return Ok(written);
     };
     if options.timeseries {
-        let path = dir.join("timeseries.csv");
-        let file = fs::File::create(&path).map_err(write_error(&path))?;
-        super::csv_writer::write_columns_csv(&history.columns(), BufWriter::new(file))
-            .map_err(write_error(&path))?;
-        written.push(path);
+        written.push(write_csv(dir.join("timeseries.csv"), &history.columns())?);
     }
     if options.plots {
         for figure in super::vehicle_plots::vehicle_figures(history, &run.summary, vehicle) {
@@ -125,15 +129,12 @@ pub fn save_cycle(cycle: &crate::cycle::SpeedCycle, dir: &Path) -> Result<Vec<Pa
     fs::create_dir_all(dir).map_err(write_error(dir))?;
     let kmh: Vec<f64> = cycle.speed_mps().iter().map(|v| v * 3.6).collect();
     let pct: Vec<f64> = cycle.grade().iter().map(|g| g * 100.0).collect();
-    let path = dir.join(format!("{}.csv", cycle.name()));
-    let file = fs::File::create(&path).map_err(write_error(&path))?;
     let columns = [
         ("time_s", cycle.time_s()),
         ("speed_kmh", &kmh[..]),
         ("grade_pct", &pct[..]),
     ];
-    super::csv_writer::write_columns_csv(&columns, BufWriter::new(file))
-        .map_err(write_error(&path))?;
+    let path = write_csv(dir.join(format!("{}.csv", cycle.name())), &columns)?;
     let s = cycle.stats();
     let figure = super::plot::Figure {
         name: cycle.name().to_string(),
@@ -186,11 +187,7 @@ pub fn save_forward_run(
     let mut written = save_vehicle_files(&run.run, &summary, vehicle, dir, options)?;
     if let Some(h) = run.dc_history.as_ref().filter(|h| !h.is_empty()) {
         if options.timeseries {
-            let path = dir.join("dc_drive.csv");
-            let file = fs::File::create(&path).map_err(write_error(&path))?;
-            super::csv_writer::write_columns_csv(&h.columns(), BufWriter::new(file))
-                .map_err(write_error(&path))?;
-            written.push(path);
+            written.push(write_csv(dir.join("dc_drive.csv"), &h.columns())?);
         }
         if options.plots {
             written.extend(write_chart(dir, &dc_drive_figure(h, &vehicle.name))?);

@@ -163,7 +163,7 @@ impl<'a> Runner<'a> {
         total: usize,
     ) -> Result<(usize, bool)> {
         const BLOCK: usize = 32;
-        if self.dc.is_some() || matches!(self.veh.motor, crate::vehicle::Motor::Dc(_)) {
+        if matches!(self.veh.motor, crate::vehicle::Motor::Dc(_)) {
             // The DC machine's magnetic energy links each step to the last one's current.
             return Ok((0, true));
         }

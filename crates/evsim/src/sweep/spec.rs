@@ -115,10 +115,7 @@ pub struct Case {
 impl Sweep {
     /// Reads a sweep file and everything it names.
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::error::read_text(path)?;
         Self::from_toml_str(&path.display().to_string(), &text, path.parent())
     }
 
