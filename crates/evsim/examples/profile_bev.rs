@@ -1,5 +1,9 @@
 //! Runs the Model 3 on UDDS many times, summary only: a target for `perf record` or
 //! `valgrind --tool=callgrind` when profiling the backward-facing step loop.
+//!
+//! `profile_bev RUNS [BATCHES]` times `BATCHES` batches of `RUNS` runs and prints the median
+//! and the best batch's time per run. On a shared machine the best batch is the steadiest
+//! figure for comparing two builds (other tenants only ever add time).
 
 use evsim::cycle::builtin;
 use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
@@ -7,24 +11,28 @@ use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
 const MODEL3: &str = include_str!("../../../vehicles/tesla-model-3-lr-awd-2022.toml");
 
 fn main() {
-    let runs: usize = std::env::args()
-        .nth(1)
-        .and_then(|a| a.parse().ok())
-        .unwrap_or(2000);
+    let mut args = std::env::args().skip(1).map(|a| a.parse::<usize>().ok());
+    let runs = args.next().flatten().unwrap_or(2000);
+    let batches = args.next().flatten().unwrap_or(1).max(1);
     let v = Vehicle::from_toml_str("model 3", MODEL3, &[]).unwrap();
     let cycle = PreparedCycle::new(&builtin("udds").unwrap());
     let mut total = 0.0;
-    let started = std::time::Instant::now();
-    for _ in 0..runs {
-        total += run_backward(&v, &cycle, VehicleRunOptions { save_interval: 0 })
-            .unwrap()
-            .summary
-            .consumption_wh_per_km;
+    let mut per_run = Vec::with_capacity(batches);
+    for _ in 0..batches {
+        let started = std::time::Instant::now();
+        for _ in 0..runs {
+            total += run_backward(&v, &cycle, VehicleRunOptions { save_interval: 0 })
+                .unwrap()
+                .summary
+                .consumption_wh_per_km;
+        }
+        per_run.push(started.elapsed().as_secs_f64() / runs as f64 * 1e6);
     }
-    let per_run = started.elapsed().as_secs_f64() / runs as f64;
+    per_run.sort_by(f64::total_cmp);
     println!(
-        "{runs} runs, {:.1} µs per run, mean {:.3} Wh/km",
-        per_run * 1e6,
-        total / runs as f64
+        "{runs} runs × {batches}: median {:.1} µs, best {:.1} µs per run, mean {:.3} Wh/km",
+        per_run[batches / 2],
+        per_run[0],
+        total / (runs * batches) as f64
     );
 }

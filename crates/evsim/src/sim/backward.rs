@@ -77,11 +77,11 @@ pub(super) struct Ctx<'a> {
     /// DC machine current at the end of the previous step, A.
     pub(super) dc_current_prev: f64,
     /// Efficiency-map look-up hint.
-    map_hint: std::cell::Cell<[usize; 2]>,
+    pub(super) map_hint: std::cell::Cell<[usize; 2]>,
     /// Motor torque per newton at the wheels while driving, r/(G·η), m.
-    traction_arm: f64,
+    pub(super) traction_arm: f64,
     /// Motor torque per newton at the wheels while regenerating, r·η/G, m.
-    regen_arm: f64,
+    pub(super) regen_arm: f64,
     /// The inverter's efficiency and its inverse when it is one value (no map to look up).
     inverter_constant: Option<(f64, f64)>,
 }
@@ -127,7 +127,7 @@ impl Ctx<'_> {
     }
 
     #[inline(always)]
-    fn dc_side(&self, electrical: f64) -> f64 {
+    pub(super) fn dc_side(&self, electrical: f64) -> f64 {
         let (eta, inv) = self.inverter_constant.unwrap_or_else(|| {
             let eta = self.veh.inverter.eval(electrical.abs());
             (eta, 1.0 / eta)
@@ -308,7 +308,7 @@ pub fn run_backward(
     let mut k = 0;
     while k < n {
         // In blocks while the trace is followed; a step at which a limit binds, one at a time.
-        let (taken, stopped) = runner.follow(&cycle.steps[k..], k, n)?;
+        let (taken, stopped) = runner.follow(&cycle.steps[k..], &cycle.trace[k..], k, n)?;
         k += taken;
         if stopped {
             let s = &cycle.steps[k];

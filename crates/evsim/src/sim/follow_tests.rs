@@ -5,6 +5,7 @@ use super::prepared::PreparedCycle;
 use super::runner::Runner;
 use super::{run_backward, VehicleRun, VehicleRunOptions};
 use crate::cycle::builtin;
+use crate::error::Result;
 use crate::vehicle::Vehicle;
 
 const MODEL3: &str = include_str!("../../../../vehicles/tesla-model-3-lr-awd-2022.toml");
@@ -12,12 +13,7 @@ const BOLT: &str = include_str!("../../../../vehicles/chevrolet-bolt-ev-2017.tom
 
 /// The backward run with every step taken by `Runner::step`.
 fn one_at_a_time(veh: &Vehicle, cycle: &PreparedCycle, save: usize) -> VehicleRun {
-    let n = cycle.steps.len();
-    let mut r = Runner::new(veh, cycle.t0, cycle.v0, save, n);
-    for (k, s) in cycle.steps.iter().enumerate() {
-        r.step(s, Some(s.v), k + 1, k + 1 == n).unwrap();
-    }
-    r.finish(cycle).unwrap()
+    one_at_a_time_or_error(veh, cycle, save).unwrap()
 }
 
 #[test]
@@ -74,4 +70,64 @@ fn following_in_blocks_is_stepping_one_at_a_time_to_the_bit() {
             assert_eq!(fast, slow, "{set:?} on {cycle}, save {save}");
         }
     }
+}
+
+/// The run with every step taken by `Runner::step`, or its error.
+fn one_at_a_time_or_error(veh: &Vehicle, cycle: &PreparedCycle, save: usize) -> Result<VehicleRun> {
+    let n = cycle.steps.len();
+    let mut r = Runner::new(veh, cycle.t0, cycle.v0, save, n);
+    for (k, s) in cycle.steps.iter().enumerate() {
+        r.step(s, Some(s.v), k + 1, k + 1 == n)?;
+    }
+    r.finish(cycle)
+}
+
+#[test]
+fn extreme_inputs_end_the_same_way_in_blocks_and_one_at_a_time() {
+    // Values at the edge of what validation lets through, where figures overflow: both paths
+    // give the same run or the same error, naming the same step and signal.
+    let udds = PreparedCycle::new(&builtin("udds").unwrap());
+    // One step of 1e308 s while cruising: its energies overflow, so a block holding it comes
+    // out non-finite and is dropped, and its steps go one at a time.
+    let mut long = udds.clone();
+    let k = (100..long.steps.len())
+        .find(|&k| long.steps[k].v > 10.0 && long.steps[k].v_start > 10.0)
+        .unwrap();
+    long.steps[k].h = 1e308;
+    long.trace[k].accel = (long.steps[k].v - long.steps[k].v_start) / 1e308;
+    let cases: [(&[&str], &PreparedCycle); 5] = [
+        (&[], &long),
+        (&["road_load.c_n_per_mps2=1e306"], &udds),
+        (&["body.mass_kg=1e307"], &udds),
+        (&["aux.power_w=1e308"], &udds),
+        (&["inverter.efficiency=1e-300"], &udds),
+    ];
+    let mut errors = 0;
+    for (set, c) in cases {
+        let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+        let v = Vehicle::from_toml_str("t", MODEL3, &set).unwrap();
+        for save in [0, 1] {
+            let fast = run_backward(
+                &v,
+                c,
+                VehicleRunOptions {
+                    save_interval: save,
+                },
+            );
+            let slow = one_at_a_time_or_error(&v, c, save);
+            match (&fast, &slow) {
+                (Ok(a), Ok(b)) => assert_eq!(a, b, "{set:?}"),
+                (Err(a), Err(b)) => {
+                    assert_eq!(a.to_string(), b.to_string(), "{set:?}");
+                    errors += 1;
+                }
+                _ => panic!("{set:?}: {fast:?} against {slow:?}"),
+            }
+        }
+    }
+    // The long step and the auxiliaries, each with and without a history.
+    assert_eq!(
+        errors, 4,
+        "an extreme case no longer overflows: the test shows less"
+    );
 }

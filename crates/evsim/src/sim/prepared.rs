@@ -21,6 +21,16 @@ pub struct CycleStep {
     pub cos: f64,
 }
 
+/// A step's kinematics when the vehicle follows the trace over it (starts at the trace's own
+/// speed): the same for every vehicle, so worked out once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TraceKinematics {
+    /// Mean speed, `(v_start + v)/2`, m/s.
+    pub v_mean: f64,
+    /// Acceleration, `(v − v_start)/h`, m/s².
+    pub accel: f64,
+}
+
 /// A cycle as steps, with its target distance.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PreparedCycle {
@@ -32,6 +42,8 @@ pub struct PreparedCycle {
     pub v0: f64,
     /// The steps.
     pub steps: Vec<CycleStep>,
+    /// Each step's kinematics along the trace, beside `steps`.
+    pub trace: Vec<TraceKinematics>,
     /// Distance of the trace (trapezoid rule), m.
     pub distance_m: f64,
 }
@@ -41,6 +53,7 @@ impl PreparedCycle {
     pub fn new(cycle: &SpeedCycle) -> Self {
         let (t, v, g) = (cycle.time_s(), cycle.speed_mps(), cycle.grade());
         let mut steps = Vec::with_capacity(t.len().saturating_sub(1));
+        let mut trace = Vec::with_capacity(t.len().saturating_sub(1));
         let mut distance_m = 0.0;
         for i in 1..t.len() {
             let h = t[i] - t[i - 1];
@@ -56,12 +69,19 @@ impl PreparedCycle {
                 sin: grade / norm,
                 cos: 1.0 / norm,
             });
+            // The very expressions of `Ctx::kinematics`, so that a run taking them from here
+            // is the run that works them out, to the bit.
+            trace.push(TraceKinematics {
+                v_mean: 0.5 * (v[i - 1] + v[i]),
+                accel: (v[i] - v[i - 1]) / h,
+            });
         }
         Self {
             name: cycle.name().to_string(),
             t0: t[0],
             v0: v[0],
             steps,
+            trace,
             distance_m,
         }
     }

@@ -3,6 +3,8 @@
 //! time with the end speed it asks for; it finds what the drive train can deliver, steps the
 //! battery once and records.
 
+mod block;
+
 use super::backward::{coast, highest_reachable, Ctx, Limit, Step, MI_KM, WH_PER_GALLON};
 use super::dc_drive::DcDrive;
 use super::prepared::{CycleStep, PreparedCycle};
@@ -145,70 +147,6 @@ impl<'a> Runner<'a> {
         }
         self.book(s, &step, &circuit, index, last)?;
         Ok(delivered)
-    }
-
-    /// Follows the trace over `steps` (numbered from `first + 1` of `total`) in two passes, for
-    /// as long as the drive train delivers it: first every step's chain from the wheels to the
-    /// inverter, as if the battery took whatever it is asked (no step of it depends on the
-    /// battery, as each starts from the trace's own speed), then the battery's recurrence, which
-    /// checks each step's demand against its limits. The two short loops overlap in the
-    /// processor where one long one cannot. Returns how many steps it took (at most a block), and
-    /// whether it stopped before a step at which a limit binds (the motor's, the tyres', the
-    /// battery's or the auxiliaries'), which [`Runner::step`] must then take. The steps it takes are the ones
-    /// [`Runner::step`] would have taken, to the bit.
-    pub(super) fn follow(
-        &mut self,
-        steps: &[CycleStep],
-        first: usize,
-        total: usize,
-    ) -> Result<(usize, bool)> {
-        const BLOCK: usize = 32;
-        if matches!(self.veh.motor, crate::vehicle::Motor::Dc(_)) {
-            // The DC machine's magnetic energy links each step to the last one's current.
-            return Ok((0, true));
-        }
-        let veh = self.veh;
-        let pack = &veh.battery;
-        let n = steps.len().min(BLOCK);
-        let mut plan = [Step::default(); BLOCK];
-        // Pass 1, with the battery's limits open.
-        self.ctx.available_traction = f64::INFINITY;
-        self.ctx.available_charge = f64::NEG_INFINITY;
-        self.ctx.discharge_total = f64::INFINITY;
-        let (mut m, mut v0) = (0, self.v);
-        while m < n {
-            let s = &steps[m];
-            let p = self.ctx.evaluate(s, v0, s.v);
-            if p.limit != Limit::None {
-                break;
-            }
-            plan[m] = p;
-            v0 = s.v;
-            m += 1;
-        }
-        // Pass 2: the battery, step by step.
-        for (j, (s, p)) in steps.iter().zip(&plan).take(m).enumerate() {
-            if self.constants.h() != s.h {
-                self.constants = pack.constants(s.h);
-            }
-            let circuit = pack.circuit(&mut self.state, &self.constants);
-            let dis = pack.available_discharge(self.state.soc, &circuit);
-            // What Ctx::evaluate checks with the limits in place: the auxiliaries served in
-            // full, traction within the discharge limit, regeneration within the charge limit.
-            let within = dis - p.dc >= veh.aux_power_w
-                && if p.force >= 0.0 {
-                    p.dc <= (dis - veh.aux_power_w).max(0.0)
-                } else {
-                    p.terminal >= pack.available_charge(self.state.soc, &circuit)
-                };
-            if !within {
-                return Ok((j, true));
-            }
-            self.ctx.dc_current_prev = p.dc_current;
-            let index = first + j + 1;
-            self.book(s, p, &circuit, index, index == total)?;
-        }
-        Ok((m, m < n))
     }
 
     /// Steps the battery under the chosen step (its circuit `circuit` was computed for it) and

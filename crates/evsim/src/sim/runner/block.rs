@@ -1,0 +1,344 @@
+//! The backward run's fast path while the vehicle follows the trace: blocks of steps in two
+//! passes, the same run as [`Runner::step`] would give, to the bit.
+//!
+//! - Pass 1 runs each step's chain from the wheels to the inverter with the battery's limits
+//!   open. Along the trace each step starts at the trace's own speed, so no step of it depends
+//!   on another, and its kinematics come ready from the prepared cycle. It stops at the first
+//!   step at which the motor's envelope or the tyres' grip binds.
+//! - Pass 2 runs the battery's recurrence, checks each step's demand against the battery's
+//!   limits, and books the step. Its chain from one state of charge to the next is a string of
+//!   dependent operations (a look-up, a square root); the booking of each step is independent
+//!   work that fills the gaps.
+//!
+//! Everything the passes add up is held in locals and written back once per block, and so is
+//! the battery's state. A block whose sums come out non-finite is dropped whole, and its steps go
+//! one at a time through [`Runner::step`], whose check names the step and the signal.
+
+use super::Runner;
+use crate::components::battery::{PackFlows, PackState};
+use crate::ledger::VehicleAccumulator;
+use crate::output::vehicle::VehicleSample;
+use crate::quadrant::quadrant;
+use crate::sim::prepared::{CycleStep, TraceKinematics};
+use crate::vehicle::{Motor, G};
+
+/// Steps per block: enough to amortise the block's set-up, few enough that the plan stays in the
+/// first-level cache.
+const BLOCK: usize = 32;
+
+/// What pass 1 works out for one step.
+#[derive(Debug, Clone, Copy, Default)]
+struct Planned {
+    /// Power asked of the battery's terminals (auxiliaries included), W.
+    terminal: f64,
+    /// Inverter DC-side power, W.
+    dc: f64,
+    /// Whether the step drives (tractive force ≥ 0) rather than brakes.
+    driving: bool,
+    /// Whether the motor's regeneration envelope bound.
+    regen_limited: bool,
+    // The step's terms of the ledger, J (distance in m), as `Runner::book` forms them.
+    aero_j: f64,
+    rolling_j: f64,
+    grade_j: f64,
+    kinetic_j: f64,
+    driveline_j: f64,
+    motor_j: f64,
+    inverter_j: f64,
+    aux_j: f64,
+    friction_j: f64,
+    wheel_j: f64,
+    distance_m: f64,
+    // For the history only.
+    force: f64,
+    wheel: f64,
+    motor_speed: f64,
+    torque: f64,
+    eta: f64,
+    electrical: f64,
+    friction: f64,
+}
+
+impl Runner<'_> {
+    /// Follows the trace over `steps` (numbered from `first + 1` of `total`) for as long as the
+    /// drive train delivers it, in one block of at most [`BLOCK`] steps. Returns how many steps
+    /// it took, and whether it stopped before a step that [`Runner::step`] must take: one at
+    /// which a limit binds (the motor's, the tyres', the battery's or the auxiliaries'), the
+    /// first after a step that fell short of the trace, or one of a block whose figures came out
+    /// non-finite.
+    pub(in crate::sim) fn follow(
+        &mut self,
+        steps: &[CycleStep],
+        trace: &[TraceKinematics],
+        first: usize,
+        total: usize,
+    ) -> crate::Result<(usize, bool)> {
+        let veh = self.veh;
+        // The DC machine's magnetic energy links each step to the last one's current; and a step
+        // that does not start at the trace's speed has kinematics of its own.
+        let Motor::Map(motor) = &veh.motor else {
+            return Ok((0, true));
+        };
+        // Totals already non-finite would make every block fall back.
+        if steps.first().is_some_and(|s| s.v_start != self.v)
+            || !finite_totals(
+                &self.acc,
+                [
+                    self.wheel_pos,
+                    self.wheel_neg,
+                    self.terminal_out,
+                    self.regen,
+                    self.distance,
+                    self.state.soc,
+                ],
+            )
+        {
+            return Ok((0, true));
+        }
+        let n = steps.len().min(trace.len()).min(BLOCK);
+        let mut plan = [Planned::default(); BLOCK];
+
+        // Pass 1: the drive chain, as `Ctx::evaluate` runs it with the battery's limits open.
+        let ctx = &self.ctx;
+        let d = &veh.driveline;
+        let mut hint = ctx.map_hint.get();
+        let mut m = 0;
+        for ((s, k), p) in steps.iter().zip(trace).zip(plan.iter_mut()).take(n) {
+            let (h, vm) = (s.h, k.v_mean);
+            let f = if vm > 0.0 {
+                veh.road_load.forces(veh.mass_kg, vm, s.sin, s.cos)
+            } else {
+                crate::vehicle::Forces {
+                    aero: 0.0,
+                    rolling: 0.0,
+                    grade: 0.0,
+                }
+            };
+            let inertia = veh.inertial_mass_kg * k.accel;
+            let force = inertia + f.aero + f.rolling + f.grade;
+            let wheel = force * vm;
+            let w = d.motor_speed(vm);
+            let (torque, friction) = if force >= 0.0 {
+                let torque = force * ctx.traction_arm;
+                if w > motor.max_speed_rad_s
+                    || torque > motor.max_torque(w) * (1.0 + 1e-12)
+                    || force > veh.grip * veh.mass_kg * G * s.cos
+                {
+                    break;
+                }
+                (torque, 0.0)
+            } else {
+                let ask = veh.regen.fraction(vm) * force * ctx.regen_arm;
+                let cap = motor.max_regen_torque(w);
+                p.regen_limited = ask < -cap;
+                let torque = ask.max(-cap);
+                (torque, wheel - torque * w / d.regen_efficiency)
+            };
+            let shaft = torque * w;
+            let (electrical, eta) = motor.electrical_power_hinted(w, torque, &mut hint);
+            let dc = ctx.dc_side(electrical);
+            // With the limits open the auxiliaries are served in full.
+            let aux = veh.aux_power_w;
+            let vh = vm * h;
+            p.terminal = dc + aux;
+            p.dc = dc;
+            p.driving = force >= 0.0;
+            p.aero_j = f.aero * vh;
+            p.rolling_j = f.rolling * vh;
+            p.grade_j = f.grade * vh;
+            p.kinetic_j = inertia * vh;
+            p.driveline_j = (shaft - (wheel - friction)) * h;
+            p.motor_j = (electrical - shaft) * h;
+            p.inverter_j = (dc - electrical) * h;
+            p.aux_j = aux * h;
+            p.friction_j = friction * h;
+            p.wheel_j = wheel * h;
+            p.distance_m = vh;
+            p.force = force;
+            p.wheel = wheel;
+            p.motor_speed = w;
+            p.torque = torque;
+            p.eta = eta;
+            p.electrical = electrical;
+            p.friction = friction;
+            m += 1;
+        }
+        ctx.map_hint.set(hint);
+
+        // Pass 2: the battery, and the books, in locals.
+        let pack = &veh.battery;
+        let aux_power = veh.aux_power_w;
+        let mut state: PackState = self.state;
+        let mut acc: VehicleAccumulator = self.acc;
+        let (mut wheel_pos, mut wheel_neg) = (self.wheel_pos, self.wheel_neg);
+        let (mut terminal_out, mut regen) = (self.terminal_out, self.regen);
+        let mut distance = self.distance;
+        let (mut i_range, mut v_range) = (self.i_range, self.v_range);
+        let mut regen_limited = 0;
+        let (rows, until_save) = (
+            self.history.as_ref().map_or(0, |h| h.len()),
+            self.until_save,
+        );
+        let mut taken = m;
+        let mut flows = [(PackFlows::default(), 0.0); BLOCK];
+        for (j, ((s, p), out)) in steps
+            .iter()
+            .zip(&plan)
+            .zip(flows.iter_mut())
+            .take(m)
+            .enumerate()
+        {
+            if self.constants.h() != s.h {
+                self.constants = pack.constants(s.h);
+            }
+            let kc = &self.constants;
+            let circuit = pack.circuit(&mut state, kc);
+            let dis = pack.available_discharge(state.soc, &circuit);
+            // What `Ctx::evaluate` checks with the limits in place: the auxiliaries served in
+            // full, traction within the discharge limit, regeneration within the charge limit.
+            let within = dis - p.dc >= aux_power
+                && if p.driving {
+                    p.dc <= (dis - aux_power).max(0.0)
+                } else {
+                    p.terminal >= pack.available_charge(state.soc, &circuit)
+                };
+            if !within {
+                taken = j;
+                break;
+            }
+            let f = pack.step(&mut state, kc, &circuit, p.terminal);
+            *out = (f, state.soc);
+        }
+
+        // Pass 3: the books of the steps taken.
+        for (j, ((s, p), (flows, soc))) in
+            steps.iter().zip(&plan).zip(&flows).take(taken).enumerate()
+        {
+            regen_limited += usize::from(p.regen_limited);
+            acc.aero_j += p.aero_j;
+            acc.rolling_j += p.rolling_j;
+            acc.grade_j += p.grade_j;
+            acc.kinetic_j += p.kinetic_j;
+            acc.driveline_j += p.driveline_j;
+            acc.motor_j += p.motor_j;
+            acc.inverter_j += p.inverter_j;
+            acc.aux_j += p.aux_j;
+            acc.friction_brake_j -= p.friction_j;
+            acc.battery_r0_j += flows.r0_loss_j;
+            acc.battery_rc_j += flows.rc_loss_j;
+            acc.battery_rc_stored_j += flows.rc_stored_j;
+            if flows.chemical_j >= 0.0 {
+                acc.battery_chemical_out_j += flows.chemical_j
+            } else {
+                acc.battery_chemical_in_j += flows.chemical_j
+            }
+            if p.wheel_j >= 0.0 {
+                wheel_pos += p.wheel_j
+            } else {
+                wheel_neg += p.wheel_j
+            }
+            if flows.power_w >= 0.0 {
+                terminal_out += flows.power_w * s.h
+            } else {
+                regen += flows.power_w * s.h
+            }
+            distance += p.distance_m;
+            if flows.current_a > i_range[0] {
+                i_range[0] = flows.current_a;
+            }
+            if flows.current_a < i_range[1] {
+                i_range[1] = flows.current_a;
+            }
+            if flows.terminal_v > v_range[0] {
+                v_range[0] = flows.terminal_v;
+            }
+            if flows.terminal_v < v_range[1] {
+                v_range[1] = flows.terminal_v;
+            }
+            if let Some(hist) = &mut self.history {
+                let index = first + j + 1;
+                self.until_save -= 1;
+                if self.until_save == 0 || index == total {
+                    self.until_save = self.save;
+                    hist.push(&VehicleSample {
+                        time_s: s.t,
+                        target_speed_kmh: s.v * 3.6,
+                        speed_kmh: s.v * 3.6,
+                        trace_shortfall_kmh: 0.0,
+                        grade_pct: s.grade * 100.0,
+                        tractive_force_n: p.force,
+                        wheel_power_w: p.wheel,
+                        motor_speed_rpm: p.motor_speed * 30.0 / std::f64::consts::PI,
+                        motor_torque_nm: p.torque,
+                        motor_efficiency: p.eta,
+                        quadrant: f64::from(quadrant(p.motor_speed, p.torque)),
+                        motor_power_w: p.electrical,
+                        inverter_power_w: p.dc,
+                        battery_power_w: flows.power_w,
+                        battery_current_a: flows.current_a,
+                        battery_voltage_v: flows.terminal_v,
+                        soc: *soc,
+                        friction_brake_power_w: -p.friction,
+                    });
+                }
+            }
+        }
+
+        if !finite_totals(
+            &acc,
+            [
+                wheel_pos,
+                wheel_neg,
+                terminal_out,
+                regen,
+                distance,
+                state.soc,
+            ],
+        ) {
+            // `Runner::step` finds and names the first step at fault, one step at a time. A
+            // history recorded in this block is cut back to where it stood.
+            if let Some(h) = &mut self.history {
+                h.truncate(rows);
+            }
+            self.until_save = until_save;
+            return Ok((0, true));
+        }
+        self.state = state;
+        self.acc = acc;
+        self.wheel_pos = wheel_pos;
+        self.wheel_neg = wheel_neg;
+        self.terminal_out = terminal_out;
+        self.regen = regen;
+        self.distance = distance;
+        self.i_range = i_range;
+        self.v_range = v_range;
+        self.limits.regen_motor += regen_limited;
+        self.steps += taken;
+        if taken > 0 {
+            self.v = steps[taken - 1].v;
+            self.ctx.dc_current_prev = 0.0;
+        }
+        Ok((taken, taken < n))
+    }
+}
+
+/// Whether the ledger's sums and the run's other totals are all finite. Every figure of a step
+/// feeds one of them (the tractive force its parts, the current the chemical energy), so a NaN
+/// or infinity anywhere shows in their plain sum.
+fn finite_totals(acc: &VehicleAccumulator, others: [f64; 6]) -> bool {
+    let sum = acc.aero_j
+        + acc.rolling_j
+        + acc.grade_j
+        + acc.kinetic_j
+        + acc.driveline_j
+        + acc.motor_j
+        + acc.inverter_j
+        + acc.aux_j
+        + acc.friction_brake_j
+        + acc.battery_r0_j
+        + acc.battery_rc_j
+        + acc.battery_chemical_out_j
+        + acc.battery_chemical_in_j
+        + others.iter().sum::<f64>();
+    sum.is_finite()
+}
