@@ -1,8 +1,9 @@
 //! Runs the Model 3 on UDDS many times, summary only: a target for `perf record` or
 //! `valgrind --tool=callgrind` when profiling the backward-facing step loop.
 //!
-//! `profile_bev RUNS [BATCHES]` times `BATCHES` batches of `RUNS` runs and prints the median
-//! and the best batch's time per run. On a shared machine the best batch is the steadiest
+//! `profile_bev RUNS [BATCHES [SAVE]]` times `BATCHES` batches of `RUNS` runs (recording every
+//! `SAVE`-th step; 0, the default, records nothing) and prints the median and the best batch's
+//! time per run. On a shared machine the best batch is the steadiest
 //! figure for comparing two builds (other tenants only ever add time).
 
 use evsim::cycle::builtin;
@@ -14,6 +15,7 @@ fn main() {
     let mut args = std::env::args().skip(1).map(|a| a.parse::<usize>().ok());
     let runs = args.next().flatten().unwrap_or(2000);
     let batches = args.next().flatten().unwrap_or(1).max(1);
+    let save_interval = args.next().flatten().unwrap_or(0);
     let v = Vehicle::from_toml_str("model 3", MODEL3, &[]).unwrap();
     let cycle = PreparedCycle::new(&builtin("udds").unwrap());
     let mut total = 0.0;
@@ -21,7 +23,7 @@ fn main() {
     for _ in 0..batches {
         let started = std::time::Instant::now();
         for _ in 0..runs {
-            total += run_backward(&v, &cycle, VehicleRunOptions { save_interval: 0 })
+            total += run_backward(&v, &cycle, VehicleRunOptions { save_interval })
                 .unwrap()
                 .summary
                 .consumption_wh_per_km;

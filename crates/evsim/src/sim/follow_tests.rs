@@ -56,7 +56,7 @@ fn following_in_blocks_is_stepping_one_at_a_time_to_the_bit() {
         let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
         let v = Vehicle::from_toml_str("t", text, &set).unwrap();
         let c = PreparedCycle::new(&builtin(cycle).unwrap());
-        for save in [0, 1] {
+        for save in [0, 1, 7] {
             let fast = run_backward(
                 &v,
                 &c,
@@ -106,7 +106,7 @@ fn extreme_inputs_end_the_same_way_in_blocks_and_one_at_a_time() {
     for (set, c) in cases {
         let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
         let v = Vehicle::from_toml_str("t", MODEL3, &set).unwrap();
-        for save in [0, 1] {
+        for save in [0, 1, 7] {
             let fast = run_backward(
                 &v,
                 c,
@@ -125,9 +125,9 @@ fn extreme_inputs_end_the_same_way_in_blocks_and_one_at_a_time() {
             }
         }
     }
-    // The long step and the auxiliaries, each with and without a history.
+    // The long step and the auxiliaries, each with no history and two kinds of one.
     assert_eq!(
-        errors, 4,
+        errors, 6,
         "an extreme case no longer overflows: the test shows less"
     );
 }

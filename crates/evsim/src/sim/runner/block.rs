@@ -17,7 +17,6 @@
 use super::Runner;
 use crate::components::battery::{PackFlows, PackState};
 use crate::ledger::VehicleAccumulator;
-use crate::output::vehicle::VehicleSample;
 use crate::quadrant::quadrant;
 use crate::sim::prepared::{CycleStep, TraceKinematics};
 use crate::vehicle::{Motor, G};
@@ -210,10 +209,9 @@ impl Runner<'_> {
             *out = (f, state.soc);
         }
 
-        // Pass 3: the books of the steps taken.
-        for (j, ((s, p), (flows, soc))) in
-            steps.iter().zip(&plan).zip(&flows).take(taken).enumerate()
-        {
+        // Pass 3: the books of the steps taken, the drive train's and the battery's apart (each
+        // loop's sums then fit in registers).
+        for p in plan.iter().take(taken) {
             regen_limited += usize::from(p.regen_limited);
             acc.aero_j += p.aero_j;
             acc.rolling_j += p.rolling_j;
@@ -224,6 +222,14 @@ impl Runner<'_> {
             acc.inverter_j += p.inverter_j;
             acc.aux_j += p.aux_j;
             acc.friction_brake_j -= p.friction_j;
+            if p.wheel_j >= 0.0 {
+                wheel_pos += p.wheel_j
+            } else {
+                wheel_neg += p.wheel_j
+            }
+            distance += p.distance_m;
+        }
+        for (s, (flows, _)) in steps.iter().zip(&flows).take(taken) {
             acc.battery_r0_j += flows.r0_loss_j;
             acc.battery_rc_j += flows.rc_loss_j;
             acc.battery_rc_stored_j += flows.rc_stored_j;
@@ -232,17 +238,11 @@ impl Runner<'_> {
             } else {
                 acc.battery_chemical_in_j += flows.chemical_j
             }
-            if p.wheel_j >= 0.0 {
-                wheel_pos += p.wheel_j
-            } else {
-                wheel_neg += p.wheel_j
-            }
             if flows.power_w >= 0.0 {
                 terminal_out += flows.power_w * s.h
             } else {
                 regen += flows.power_w * s.h
             }
-            distance += p.distance_m;
             if flows.current_a > i_range[0] {
                 i_range[0] = flows.current_a;
             }
@@ -255,32 +255,52 @@ impl Runner<'_> {
             if flows.terminal_v < v_range[1] {
                 v_range[1] = flows.terminal_v;
             }
-            if let Some(hist) = &mut self.history {
-                let index = first + j + 1;
+        }
+        if let Some(hist) = &mut self.history {
+            // The steps recorded: every `save`-th, counting on from the last block, and the
+            // cycle's last. Then each column at once (one reservation, one tight loop each).
+            let mut pick = [0usize; BLOCK];
+            let mut picked = 0;
+            for j in 0..taken {
                 self.until_save -= 1;
-                if self.until_save == 0 || index == total {
+                if self.until_save == 0 || first + j + 1 == total {
                     self.until_save = self.save;
-                    hist.push(&VehicleSample {
-                        time_s: s.t,
-                        target_speed_kmh: s.v * 3.6,
-                        speed_kmh: s.v * 3.6,
-                        trace_shortfall_kmh: 0.0,
-                        grade_pct: s.grade * 100.0,
-                        tractive_force_n: p.force,
-                        wheel_power_w: p.wheel,
-                        motor_speed_rpm: p.motor_speed * 30.0 / std::f64::consts::PI,
-                        motor_torque_nm: p.torque,
-                        motor_efficiency: p.eta,
-                        quadrant: f64::from(quadrant(p.motor_speed, p.torque)),
-                        motor_power_w: p.electrical,
-                        inverter_power_w: p.dc,
-                        battery_power_w: flows.power_w,
-                        battery_current_a: flows.current_a,
-                        battery_voltage_v: flows.terminal_v,
-                        soc: *soc,
-                        friction_brake_power_w: -p.friction,
-                    });
+                    pick[picked] = j;
+                    picked += 1;
                 }
+            }
+            let pick = &pick[..picked];
+            // Cut to the steps taken, so that indexing them needs no check.
+            let (steps, plan, flows) = (&steps[..taken], &plan[..taken], &flows[..taken]);
+            // Every step, or the ones picked; each column in one loop.
+            macro_rules! record {
+                ($($column:ident: |$j:ident| $value:expr;)*) => {
+                    if picked == taken {
+                        $(hist.$column.extend((0..taken).map(|$j| $value));)*
+                    } else {
+                        $(hist.$column.extend(pick.iter().map(|&$j| $value));)*
+                    }
+                };
+            }
+            record! {
+                time_s: |j| steps[j].t;
+                target_speed_kmh: |j| steps[j].v * 3.6;
+                speed_kmh: |j| steps[j].v * 3.6;
+                trace_shortfall_kmh: |_j| 0.0;
+                grade_pct: |j| steps[j].grade * 100.0;
+                tractive_force_n: |j| plan[j].force;
+                wheel_power_w: |j| plan[j].wheel;
+                motor_speed_rpm: |j| plan[j].motor_speed * 30.0 / std::f64::consts::PI;
+                motor_torque_nm: |j| plan[j].torque;
+                motor_efficiency: |j| plan[j].eta;
+                quadrant: |j| f64::from(quadrant(plan[j].motor_speed, plan[j].torque));
+                motor_power_w: |j| plan[j].electrical;
+                inverter_power_w: |j| plan[j].dc;
+                battery_power_w: |j| flows[j].0.power_w;
+                battery_current_a: |j| flows[j].0.current_a;
+                battery_voltage_v: |j| flows[j].0.terminal_v;
+                soc: |j| flows[j].1;
+                friction_brake_power_w: |j| -plan[j].friction;
             }
         }
 
