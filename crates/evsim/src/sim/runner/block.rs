@@ -1,14 +1,18 @@
-//! The backward run's fast path while the vehicle follows the trace: blocks of steps in two
+//! The backward run's fast path while the vehicle follows the trace: blocks of steps in three
 //! passes, the same run as [`Runner::step`] would give, to the bit.
 //!
 //! - Pass 1 runs each step's chain from the wheels to the inverter with the battery's limits
 //!   open. Along the trace each step starts at the trace's own speed, so no step of it depends
 //!   on another, and its kinematics come ready from the prepared cycle. It stops at the first
 //!   step at which the motor's envelope or the tyres' grip binds.
-//! - Pass 2 runs the battery's recurrence, checks each step's demand against the battery's
-//!   limits, and books the step. Its chain from one state of charge to the next is a string of
-//!   dependent operations (a look-up, a square root); the booking of each step is independent
-//!   work that fills the gaps.
+//! - Pass 2 runs the battery's recurrence and checks each step's demand against the battery's
+//!   limits, up to the first step at which one binds.
+//! - Pass 3 books the steps taken (the ledger, the summary's sums and statistics), then records
+//!   the history a column at a time.
+//!
+//! The chain and the books repeat what `Ctx::evaluate` and `Runner::book` do, specialised to a
+//! step along the trace: sharing them cost 7.5 % more instructions (15 % with a history; see
+//! `docs/performance.md`). `sim::follow_tests` holds the two paths to the same run, to the bit.
 //!
 //! Everything the passes add up is held in locals and written back once per block, and so is
 //! the battery's state. A block whose sums come out non-finite is dropped whole, and its steps go
@@ -164,7 +168,7 @@ impl Runner<'_> {
         }
         ctx.map_hint.set(hint);
 
-        // Pass 2: the battery, and the books, in locals.
+        // Pass 2: the battery, in a local state.
         let pack = &veh.battery;
         let aux_power = veh.aux_power_w;
         let mut state: PackState = self.state;
