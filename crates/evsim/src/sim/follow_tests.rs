@@ -131,3 +131,65 @@ fn extreme_inputs_end_the_same_way_in_blocks_and_one_at_a_time() {
         "an extreme case no longer overflows: the test shows less"
     );
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+
+    /// Random cars on random traces, with the motor's, the battery's, regeneration's and the
+    /// auxiliaries' limits anywhere from slack to binding most of the time: the blocks give the
+    /// run that stepping one at a time gives, to the bit, or the same error.
+    #[test]
+    fn random_cars_and_traces_run_the_same_in_blocks(
+        bolt in proptest::bool::ANY,
+        mass in 800.0f64..3000.0,
+        drag in 0.1f64..1.0,
+        power_kw in 20.0f64..400.0,
+        torque in 100.0f64..800.0,
+        regen_kw in 5.0f64..150.0,
+        discharge_kw in 10.0f64..400.0,
+        charge_a in 5.0f64..300.0,
+        soc in 0.04f64..0.97,
+        aux_w in 0.0f64..5000.0,
+        trace in proptest::collection::vec((1u32..4, -12.0f64..12.0), 2..120),
+        save in 0usize..4,
+    ) {
+        let mut set = vec![
+            format!("body.mass_kg={mass}"),
+            format!("motor.peak_power_kw={power_kw}"),
+            format!("motor.peak_torque_nm={torque}"),
+            format!("motor.regen_peak_power_kw={regen_kw}"),
+            format!("battery.max_discharge_power_kw={discharge_kw}"),
+            format!("battery.max_charge_current_a={charge_a}"),
+            format!("battery.soc_initial={soc}"),
+            format!("aux.power_w={aux_w}"),
+        ];
+        if !bolt {
+            set.push(format!("road_load.c_n_per_mps2={drag}"));
+        }
+        let text = if bolt { BOLT } else { MODEL3 };
+        let Ok(v) = Vehicle::from_toml_str("t", text, &set) else {
+            // A combination the file's own checks refuse (say, regeneration above the motor's
+            // rating) is no case here.
+            return Ok(());
+        };
+        // A walk in speed, km/h per step: mostly followable, with steps hard enough to meet the
+        // limits.
+        let mut csv = String::from("time_s,speed_kmh\n0,0\n");
+        let (mut t, mut speed) = (0, 0.0f64);
+        for (dt, dv) in &trace {
+            t += dt;
+            speed = (speed + dv * f64::from(*dt)).clamp(0.0, 130.0);
+            csv.push_str(&format!("{t},{speed}\n"));
+        }
+        let cycle = crate::cycle::SpeedCycle::from_csv_bytes("random", "random.csv", csv.as_bytes())
+            .unwrap();
+        let c = PreparedCycle::new(&cycle);
+        let fast = run_backward(&v, &c, VehicleRunOptions { save_interval: save });
+        let slow = one_at_a_time_or_error(&v, &c, save);
+        match (&fast, &slow) {
+            (Ok(a), Ok(b)) => proptest::prop_assert_eq!(a, b),
+            (Err(a), Err(b)) => proptest::prop_assert_eq!(a.to_string(), b.to_string()),
+            _ => proptest::prop_assert!(false, "{fast:?} against {slow:?}"),
+        }
+    }
+}
