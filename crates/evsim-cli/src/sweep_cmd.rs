@@ -171,10 +171,9 @@ fn write_csv(
     bar.set_position((start - range.start) as u64);
     let mut failed = 0usize;
     sweep.run_range(start..range.end, args.chunk, |rows| {
-        for row in rows {
-            failed += usize::from(row.outcome.is_err());
-            writeln!(w, "{}", sweep.csv_line(row)).map_err(write_error)?;
-        }
+        failed += rows.iter().filter(|row| row.outcome.is_err()).count();
+        w.write_all(sweep.csv_lines(rows).as_bytes())
+            .map_err(write_error)?;
         w.flush().map_err(write_error)?;
         bar.inc(rows.len() as u64);
         Ok(())

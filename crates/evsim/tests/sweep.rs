@@ -80,7 +80,13 @@ fn results_do_not_depend_on_the_thread_count() {
         pool.install(|| {
             let mut rows = Vec::new();
             s.run_range(0..40, chunk, |r| {
-                rows.extend(r.iter().map(|row| s.csv_line(row)));
+                // The parallel formatting keeps the rows' order, one line each.
+                let lines: Vec<String> = r.iter().map(|row| s.csv_line(row)).collect();
+                assert_eq!(
+                    s.csv_lines(r),
+                    lines.iter().map(|l| format!("{l}\n")).collect::<String>()
+                );
+                rows.extend(lines);
                 Ok(())
             })
             .unwrap();

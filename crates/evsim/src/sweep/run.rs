@@ -109,6 +109,18 @@ impl Sweep {
         line
     }
 
+    /// The CSV lines of `rows`, each with its line end, formatted in parallel (so that the pool
+    /// does not wait while one thread formats a chunk).
+    pub fn csv_lines(&self, rows: &[Row]) -> String {
+        let lines: Vec<String> = rows.par_iter().map(|r| self.csv_line(r)).collect();
+        let mut out = String::with_capacity(lines.iter().map(|l| l.len() + 1).sum());
+        for line in &lines {
+            out.push_str(line);
+            out.push('\n');
+        }
+        out
+    }
+
     /// Runs the cases in `range`, `chunk` at a time in parallel, handing each chunk's rows (in
     /// case order) to `sink`. The rows and their order do not depend on the number of threads.
     pub fn run_range(
