@@ -34,7 +34,7 @@ use super::design::{normal_quantile, permutation, unit, Axis, Method};
 use crate::cycle::resolve_cycle;
 use crate::error::{Error, Result};
 use crate::sim::PreparedCycle;
-use crate::vehicle::Vehicle;
+use crate::vehicle::{Vehicle, VehicleTemplate};
 
 /// The most cases one sweep may define.
 pub const MAX_CASES: usize = 1_000_000_000;
@@ -87,7 +87,8 @@ pub struct Sweep {
     pub origin: String,
     /// The base vehicle file, for messages.
     pub vehicle_origin: String,
-    base: toml::Table,
+    /// The base vehicle, read once; each case reads anew only the sections it changes.
+    base: VehicleTemplate,
     /// The cycles, prepared once and shared by every case.
     pub cycles: Vec<Arc<PreparedCycle>>,
     /// The varied parameters, in file order.
@@ -141,6 +142,7 @@ impl Sweep {
         .map_err(|e| Error::toml(&vehicle_origin, &e))?;
         // The base must be a valid vehicle on its own.
         Vehicle::from_table(&vehicle_origin, base.clone())?;
+        let base = VehicleTemplate::new(&vehicle_origin, base)?;
         if file.cycles.is_empty() {
             return Err(Error::invalid(
                 origin,
@@ -297,14 +299,15 @@ impl Sweep {
 
     /// The vehicle of a case: the base file with the case's values set.
     pub fn vehicle(&self, case: &Case) -> Result<Vehicle> {
-        let mut table = self.base.clone();
-        for (p, v) in self.parameters.iter().zip(&case.values) {
-            crate::scenario::set_value(&mut table, &p.key, toml::Value::Float(*v))
-                .map_err(|m| Error::invalid(&self.origin, &p.key, m))?;
-        }
-        Vehicle::from_table(
+        let values: Vec<(&str, f64)> = self
+            .parameters
+            .iter()
+            .zip(&case.values)
+            .map(|(p, &v)| (p.key.as_str(), v))
+            .collect();
+        self.base.build(
             &format!("{} (case {})", self.vehicle_origin, case.index),
-            table,
+            &values,
         )
     }
 }

@@ -9,7 +9,7 @@ use crate::components::Pack;
 use crate::error::{require_non_negative, require_positive, Error, Result};
 use crate::table::Table1;
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct BatteryFile {
     capacity_kwh: Option<f64>,

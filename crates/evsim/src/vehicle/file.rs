@@ -12,9 +12,9 @@ use crate::scenario::apply_override;
 
 pub(super) const RPM: f64 = std::f64::consts::PI / 30.0;
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct VehicleFile {
+pub(super) struct VehicleFile {
     name: String,
     #[serde(default)]
     description: Option<String>,
@@ -33,7 +33,7 @@ struct VehicleFile {
     charger: ChargerFile,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct BodyFile {
     mass_kg: f64,
@@ -49,7 +49,7 @@ fn default_friction() -> f64 {
     0.9
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RoadLoadFile {
     a_n: Option<f64>,
@@ -61,7 +61,7 @@ struct RoadLoadFile {
     air_density_kg_m3: Option<f64>,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct DrivelineFile {
     gear_ratio: f64,
@@ -70,7 +70,7 @@ struct DrivelineFile {
     regen_efficiency: Option<f64>,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct InverterFile {
     #[serde(default = "one")]
@@ -122,7 +122,7 @@ impl InverterFile {
     }
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct BrakesFile {
     #[serde(default = "one")]
@@ -143,14 +143,14 @@ impl Default for BrakesFile {
     }
 }
 
-#[derive(Debug, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct AuxFile {
     #[serde(default)]
     power_w: f64,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ChargerFile {
     #[serde(default = "one")]
@@ -234,15 +234,41 @@ impl Vehicle {
     /// Builds a vehicle from an already parsed vehicle-file table (a sweep parses its base file
     /// once and changes values in a copy of the table for each case).
     pub fn from_table(origin: &str, table: toml::Table) -> Result<Self> {
-        let file: VehicleFile = toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| Error::toml(origin, &e))?;
-        file.build(origin)
+        VehicleFile::from_table(origin, table)?.build(origin)
     }
 }
 
 impl VehicleFile {
-    fn build(self, o: &str) -> Result<Vehicle> {
+    /// Reads a whole vehicle-file table.
+    pub(super) fn from_table(origin: &str, table: toml::Table) -> Result<Self> {
+        toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| Error::toml(origin, &e))
+    }
+
+    /// Reads section `name` anew from `table`, as reading the whole file would.
+    pub(super) fn set_section(
+        &mut self,
+        name: &str,
+        table: toml::Table,
+    ) -> std::result::Result<(), toml::de::Error> {
+        let v = toml::Value::Table(table);
+        match name {
+            "body" => self.body = v.try_into()?,
+            "road_load" => self.road_load = v.try_into()?,
+            "driveline" => self.driveline = v.try_into()?,
+            "motor" => self.motor = v.try_into()?,
+            "inverter" => self.inverter = v.try_into()?,
+            "battery" => self.battery = v.try_into()?,
+            "brakes" => self.brakes = v.try_into()?,
+            "aux" => self.aux = v.try_into()?,
+            "charger" => self.charger = v.try_into()?,
+            _ => return Err(serde::de::Error::custom(format!("no section `{name}`"))),
+        }
+        Ok(())
+    }
+
+    pub(super) fn build(self, o: &str) -> Result<Vehicle> {
         let _ = &self.description;
         require_positive(o, "body.mass_kg", self.body.mass_kg)?;
         require_non_negative(

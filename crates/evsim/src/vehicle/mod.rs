@@ -5,9 +5,11 @@ mod battery_file;
 pub mod file;
 mod motor_file;
 pub mod road;
+mod template;
 
 use crate::components::{DcMotor, MapMotor, Pack};
 pub use road::{Driveline, Forces, RegenBlend, RoadLoad, G};
+pub use template::VehicleTemplate;
 
 /// The paper's DC machine as a traction motor, with its envelope.
 #[derive(Debug, Clone, PartialEq)]

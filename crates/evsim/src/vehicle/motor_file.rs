@@ -10,7 +10,7 @@ use crate::control::PiGain;
 use crate::error::{require_non_negative, require_positive, Error, Result};
 use crate::table::Table2;
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct MotorFile {
     #[serde(rename = "type")]
