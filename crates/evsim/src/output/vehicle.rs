@@ -31,11 +31,6 @@ macro_rules! signals {
                 $(self.$field.push(s.$field);)*
             }
 
-            /// Keeps the first `n` samples.
-            pub fn truncate(&mut self, n: usize) {
-                $(self.$field.truncate(n);)*
-            }
-
             /// The columns with their CSV header names (unit in each name), in file order.
             pub fn columns(&self) -> Vec<(&'static str, &[f64])> {
                 vec![$(($column, &self.$field[..]),)*]

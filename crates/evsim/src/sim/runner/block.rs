@@ -178,10 +178,6 @@ impl Runner<'_> {
         let mut distance = self.distance;
         let (mut i_range, mut v_range) = (self.i_range, self.v_range);
         let mut regen_limited = 0;
-        let (rows, until_save) = (
-            self.history.as_ref().map_or(0, |h| h.len()),
-            self.until_save,
-        );
         let mut taken = m;
         let mut flows = [(PackFlows::default(), 0.0); BLOCK];
         for (j, ((s, p), out)) in steps
@@ -260,6 +256,20 @@ impl Runner<'_> {
                 v_range[1] = flows.terminal_v;
             }
         }
+        if !finite_totals(
+            &acc,
+            [
+                wheel_pos,
+                wheel_neg,
+                terminal_out,
+                regen,
+                distance,
+                state.soc,
+            ],
+        ) {
+            // `Runner::step` finds and names the first step at fault, one step at a time.
+            return Ok((0, true));
+        }
         if let Some(hist) = &mut self.history {
             // The steps recorded: every `save`-th, counting on from the last block, and the
             // cycle's last. Then each column at once (one reservation, one tight loop each).
@@ -308,25 +318,6 @@ impl Runner<'_> {
             }
         }
 
-        if !finite_totals(
-            &acc,
-            [
-                wheel_pos,
-                wheel_neg,
-                terminal_out,
-                regen,
-                distance,
-                state.soc,
-            ],
-        ) {
-            // `Runner::step` finds and names the first step at fault, one step at a time. A
-            // history recorded in this block is cut back to where it stood.
-            if let Some(h) = &mut self.history {
-                h.truncate(rows);
-            }
-            self.until_save = until_save;
-            return Ok((0, true));
-        }
         self.state = state;
         self.acc = acc;
         self.wheel_pos = wheel_pos;
