@@ -4,6 +4,7 @@
 //! battery once and records.
 
 mod block;
+mod totals;
 
 use super::backward::{coast, highest_reachable, Ctx, Limit, Step, MI_KM, WH_PER_GALLON};
 use super::dc_drive::DcDrive;
@@ -11,10 +12,11 @@ use super::prepared::{CycleStep, PreparedCycle};
 use super::VehicleRun;
 use crate::components::battery::{Circuit, PackState, StepConstants};
 use crate::error::{check_finite as check, Result};
-use crate::ledger::{VehicleAccumulator, VehicleLedger, J_PER_WH};
-use crate::output::vehicle::{LimitCounts, VehicleHistory, VehicleSample, VehicleSummary};
+use crate::ledger::{VehicleLedger, J_PER_WH};
+use crate::output::vehicle::{VehicleHistory, VehicleSample, VehicleSummary};
 use crate::quadrant::quadrant;
 use crate::vehicle::Vehicle;
+use totals::Totals;
 
 /// A vehicle run in progress.
 pub(super) struct Runner<'a> {
@@ -23,8 +25,8 @@ pub(super) struct Runner<'a> {
     state: PackState,
     /// The battery's constants for the current step length (recomputed when it changes).
     constants: StepConstants,
-    acc: VehicleAccumulator,
-    limits: LimitCounts,
+    /// The run's sums and statistics.
+    totals: Totals,
     history: Option<VehicleHistory>,
     /// The DC machine's armature current and the gain loop, when they are stepped as states of
     /// their own (forward runs; see [`DcDrive`]).
@@ -33,17 +35,6 @@ pub(super) struct Runner<'a> {
     until_save: usize,
     /// Achieved speed at the end of the last step, m/s.
     pub v: f64,
-    wheel_pos: f64,
-    wheel_neg: f64,
-    terminal_out: f64,
-    regen: f64,
-    miss_max: f64,
-    miss_time: f64,
-    distance: f64,
-    aux_unserved: f64,
-    i_range: [f64; 2],
-    v_range: [f64; 2],
-    steps: usize,
 }
 
 impl<'a> Runner<'a> {
@@ -70,24 +61,12 @@ impl<'a> Runner<'a> {
             ctx: Ctx::new(veh),
             state,
             constants: pack.constants(f64::NAN),
-            acc: VehicleAccumulator::default(),
-            limits: LimitCounts::default(),
+            totals: Totals::new(),
             history,
             dc: None,
             save,
             until_save: save,
             v: v0,
-            wheel_pos: 0.0,
-            wheel_neg: 0.0,
-            terminal_out: 0.0,
-            regen: 0.0,
-            miss_max: 0.0,
-            miss_time: 0.0,
-            distance: 0.0,
-            aux_unserved: 0.0,
-            i_range: [f64::NEG_INFINITY, f64::INFINITY],
-            v_range: [f64::NEG_INFINITY, f64::INFINITY],
-            steps: 0,
         }
     }
 
@@ -135,9 +114,9 @@ impl<'a> Runner<'a> {
             (ask, step.limit)
         {
             match limit {
-                Limit::Motor => self.limits.motor += 1,
-                Limit::Grip => self.limits.grip += 1,
-                _ => self.limits.battery += 1,
+                Limit::Motor => self.totals.limits.motor += 1,
+                Limit::Grip => self.totals.limits.grip += 1,
+                _ => self.totals.limits.battery += 1,
             }
             step = highest_reachable(&self.ctx, &CycleStep { v: ask, ..*s }, self.v);
             delivered = false;
@@ -164,8 +143,8 @@ impl<'a> Runner<'a> {
         let pack = &veh.battery;
         let kc = &self.constants;
         match step.regen_limit {
-            Limit::Motor => self.limits.regen_motor += 1,
-            Limit::Battery => self.limits.regen_battery += 1,
+            Limit::Motor => self.totals.limits.regen_motor += 1,
+            Limit::Battery => self.totals.limits.regen_battery += 1,
             Limit::None | Limit::Grip => {}
         }
         let flows = pack.step(&mut self.state, kc, circuit, step.terminal);
@@ -201,7 +180,8 @@ impl<'a> Runner<'a> {
 
         let h = s.h;
         let vh = step.v_mean * h;
-        let acc = &mut self.acc;
+        let t = &mut self.totals;
+        let acc = &mut t.acc;
         acc.aero_j += step.aero * vh;
         acc.rolling_j += step.rolling * vh;
         acc.grade_j += step.grade * vh;
@@ -212,7 +192,7 @@ impl<'a> Runner<'a> {
         acc.motor_magnetic_j += step.magnetic * h;
         acc.inverter_j += (step.dc - step.electrical) * h;
         acc.aux_j += step.aux * h;
-        self.aux_unserved += (veh.aux_power_w - step.aux) * h;
+        t.aux_unserved += (veh.aux_power_w - step.aux) * h;
         acc.friction_brake_j -= step.friction * h;
         acc.battery_r0_j += flows.r0_loss_j;
         acc.battery_rc_j += flows.rc_loss_j;
@@ -223,37 +203,37 @@ impl<'a> Runner<'a> {
             acc.battery_chemical_in_j += flows.chemical_j
         }
         if step.wheel >= 0.0 {
-            self.wheel_pos += step.wheel * h
+            t.wheel_pos += step.wheel * h
         } else {
-            self.wheel_neg += step.wheel * h
+            t.wheel_neg += step.wheel * h
         }
         if flows.power_w >= 0.0 {
-            self.terminal_out += flows.power_w * h
+            t.terminal_out += flows.power_w * h
         } else {
-            self.regen += flows.power_w * h
+            t.regen += flows.power_w * h
         }
-        self.distance += vh;
+        t.distance += vh;
         let shortfall = s.v - step.v;
-        if shortfall > self.miss_max {
-            self.miss_max = shortfall;
+        if shortfall > t.miss_max {
+            t.miss_max = shortfall;
         }
         if shortfall > 0.1 / 3.6 {
-            self.miss_time += h;
+            t.miss_time += h;
         }
-        if flows.current_a > self.i_range[0] {
-            self.i_range[0] = flows.current_a;
+        if flows.current_a > t.i_range[0] {
+            t.i_range[0] = flows.current_a;
         }
-        if flows.current_a < self.i_range[1] {
-            self.i_range[1] = flows.current_a;
+        if flows.current_a < t.i_range[1] {
+            t.i_range[1] = flows.current_a;
         }
-        if flows.terminal_v > self.v_range[0] {
-            self.v_range[0] = flows.terminal_v;
+        if flows.terminal_v > t.v_range[0] {
+            t.v_range[0] = flows.terminal_v;
         }
-        if flows.terminal_v < self.v_range[1] {
-            self.v_range[1] = flows.terminal_v;
+        if flows.terminal_v < t.v_range[1] {
+            t.v_range[1] = flows.terminal_v;
         }
         self.v = step.v;
-        self.steps += 1;
+        t.steps += 1;
 
         if let Some(hist) = &mut self.history {
             self.until_save -= 1;
@@ -287,15 +267,16 @@ impl<'a> Runner<'a> {
     /// The run's summary and history.
     pub(super) fn finish(self, cycle: &PreparedCycle) -> Result<VehicleRun> {
         let veh = self.veh;
-        let acc = &self.acc;
+        let t = &self.totals;
+        let acc = &t.acc;
         let ledger = VehicleLedger::from_accumulator(acc);
         let net_chem_wh = (acc.battery_chemical_out_j + acc.battery_chemical_in_j) / J_PER_WH;
-        let km = self.distance / 1000.0;
+        let km = t.distance / 1000.0;
         let per_km = if km > 0.0 { net_chem_wh / km } else { 0.0 };
         let per_mi = per_km * MI_KM;
         let wall = per_mi / veh.charger_efficiency;
         let usable_kwh = veh.battery.usable_energy_j() / 3.6e6;
-        let any = self.steps > 0;
+        let any = t.steps > 0;
         let summary = VehicleSummary {
             vehicle: veh.name.clone(),
             cycle: cycle.name.clone(),
@@ -310,10 +291,10 @@ impl<'a> Runner<'a> {
             } else {
                 0.0
             },
-            wheel_energy_positive_wh: self.wheel_pos / J_PER_WH,
-            wheel_energy_negative_wh: self.wheel_neg / J_PER_WH,
-            battery_terminal_out_wh: self.terminal_out / J_PER_WH,
-            regen_energy_wh: self.regen / J_PER_WH,
+            wheel_energy_positive_wh: t.wheel_pos / J_PER_WH,
+            wheel_energy_negative_wh: t.wheel_neg / J_PER_WH,
+            battery_terminal_out_wh: t.terminal_out / J_PER_WH,
+            regen_energy_wh: t.regen / J_PER_WH,
             friction_brake_energy_wh: ledger.friction_brake_wh,
             soc_initial: veh.soc_initial,
             soc_final: self.state.soc,
@@ -323,18 +304,18 @@ impl<'a> Runner<'a> {
             } else {
                 0.0
             },
-            trace_miss_max_kmh: self.miss_max * 3.6,
-            trace_miss_seconds: self.miss_time,
-            aux_unserved_wh: self.aux_unserved / J_PER_WH,
-            limited_steps: self.limits,
-            battery_current_range_a: if any { self.i_range } else { [0.0; 2] },
-            battery_voltage_range_v: if any { self.v_range } else { [0.0; 2] },
+            trace_miss_max_kmh: t.miss_max * 3.6,
+            trace_miss_seconds: t.miss_time,
+            aux_unserved_wh: t.aux_unserved / J_PER_WH,
+            limited_steps: t.limits,
+            battery_current_range_a: if any { t.i_range } else { [0.0; 2] },
+            battery_voltage_range_v: if any { t.v_range } else { [0.0; 2] },
             ledger,
         };
         // Every ledger term feeds the closure, so one test covers them all.
         let last = cycle.steps.last().map_or(cycle.t0, |s| s.t);
         check(
-            self.steps,
+            t.steps,
             last,
             &[
                 ("ledger", summary.ledger.closure_relative_error),

@@ -20,7 +20,6 @@
 
 use super::Runner;
 use crate::components::battery::{PackFlows, PackState};
-use crate::ledger::VehicleAccumulator;
 use crate::quadrant::quadrant;
 use crate::sim::prepared::{CycleStep, TraceKinematics};
 use crate::vehicle::{Motor, G};
@@ -84,17 +83,8 @@ impl Runner<'_> {
         };
         // Totals already non-finite would make every block fall back.
         if steps.first().is_some_and(|s| s.v_start != self.v)
-            || !finite_totals(
-                &self.acc,
-                [
-                    self.wheel_pos,
-                    self.wheel_neg,
-                    self.terminal_out,
-                    self.regen,
-                    self.distance,
-                    self.state.soc,
-                ],
-            )
+            || !self.totals.is_finite()
+            || !self.state.soc.is_finite()
         {
             return Ok((0, true));
         }
@@ -172,12 +162,7 @@ impl Runner<'_> {
         let pack = &veh.battery;
         let aux_power = veh.aux_power_w;
         let mut state: PackState = self.state;
-        let mut acc: VehicleAccumulator = self.acc;
-        let (mut wheel_pos, mut wheel_neg) = (self.wheel_pos, self.wheel_neg);
-        let (mut terminal_out, mut regen) = (self.terminal_out, self.regen);
-        let mut distance = self.distance;
-        let (mut i_range, mut v_range) = (self.i_range, self.v_range);
-        let mut regen_limited = 0;
+        let mut t = self.totals;
         let mut taken = m;
         let mut flows = [(PackFlows::default(), 0.0); BLOCK];
         for (j, ((s, p), out)) in steps
@@ -212,61 +197,51 @@ impl Runner<'_> {
         // Pass 3: the books of the steps taken, the drive train's and the battery's apart (each
         // loop's sums then fit in registers).
         for p in plan.iter().take(taken) {
-            regen_limited += usize::from(p.regen_limited);
-            acc.aero_j += p.aero_j;
-            acc.rolling_j += p.rolling_j;
-            acc.grade_j += p.grade_j;
-            acc.kinetic_j += p.kinetic_j;
-            acc.driveline_j += p.driveline_j;
-            acc.motor_j += p.motor_j;
-            acc.inverter_j += p.inverter_j;
-            acc.aux_j += p.aux_j;
-            acc.friction_brake_j -= p.friction_j;
+            t.limits.regen_motor += usize::from(p.regen_limited);
+            t.acc.aero_j += p.aero_j;
+            t.acc.rolling_j += p.rolling_j;
+            t.acc.grade_j += p.grade_j;
+            t.acc.kinetic_j += p.kinetic_j;
+            t.acc.driveline_j += p.driveline_j;
+            t.acc.motor_j += p.motor_j;
+            t.acc.inverter_j += p.inverter_j;
+            t.acc.aux_j += p.aux_j;
+            t.acc.friction_brake_j -= p.friction_j;
             if p.wheel_j >= 0.0 {
-                wheel_pos += p.wheel_j
+                t.wheel_pos += p.wheel_j
             } else {
-                wheel_neg += p.wheel_j
+                t.wheel_neg += p.wheel_j
             }
-            distance += p.distance_m;
+            t.distance += p.distance_m;
         }
         for (s, (flows, _)) in steps.iter().zip(&flows).take(taken) {
-            acc.battery_r0_j += flows.r0_loss_j;
-            acc.battery_rc_j += flows.rc_loss_j;
-            acc.battery_rc_stored_j += flows.rc_stored_j;
+            t.acc.battery_r0_j += flows.r0_loss_j;
+            t.acc.battery_rc_j += flows.rc_loss_j;
+            t.acc.battery_rc_stored_j += flows.rc_stored_j;
             if flows.chemical_j >= 0.0 {
-                acc.battery_chemical_out_j += flows.chemical_j
+                t.acc.battery_chemical_out_j += flows.chemical_j
             } else {
-                acc.battery_chemical_in_j += flows.chemical_j
+                t.acc.battery_chemical_in_j += flows.chemical_j
             }
             if flows.power_w >= 0.0 {
-                terminal_out += flows.power_w * s.h
+                t.terminal_out += flows.power_w * s.h
             } else {
-                regen += flows.power_w * s.h
+                t.regen += flows.power_w * s.h
             }
-            if flows.current_a > i_range[0] {
-                i_range[0] = flows.current_a;
+            if flows.current_a > t.i_range[0] {
+                t.i_range[0] = flows.current_a;
             }
-            if flows.current_a < i_range[1] {
-                i_range[1] = flows.current_a;
+            if flows.current_a < t.i_range[1] {
+                t.i_range[1] = flows.current_a;
             }
-            if flows.terminal_v > v_range[0] {
-                v_range[0] = flows.terminal_v;
+            if flows.terminal_v > t.v_range[0] {
+                t.v_range[0] = flows.terminal_v;
             }
-            if flows.terminal_v < v_range[1] {
-                v_range[1] = flows.terminal_v;
+            if flows.terminal_v < t.v_range[1] {
+                t.v_range[1] = flows.terminal_v;
             }
         }
-        if !finite_totals(
-            &acc,
-            [
-                wheel_pos,
-                wheel_neg,
-                terminal_out,
-                regen,
-                distance,
-                state.soc,
-            ],
-        ) {
+        if !t.is_finite() || !state.soc.is_finite() {
             // `Runner::step` finds and names the first step at fault, one step at a time.
             return Ok((0, true));
         }
@@ -318,42 +293,13 @@ impl Runner<'_> {
             }
         }
 
+        t.steps += taken;
         self.state = state;
-        self.acc = acc;
-        self.wheel_pos = wheel_pos;
-        self.wheel_neg = wheel_neg;
-        self.terminal_out = terminal_out;
-        self.regen = regen;
-        self.distance = distance;
-        self.i_range = i_range;
-        self.v_range = v_range;
-        self.limits.regen_motor += regen_limited;
-        self.steps += taken;
+        self.totals = t;
         if taken > 0 {
             self.v = steps[taken - 1].v;
             self.ctx.dc_current_prev = 0.0;
         }
         Ok((taken, taken < n))
     }
-}
-
-/// Whether the ledger's sums and the run's other totals are all finite. Every figure of a step
-/// feeds one of them (the tractive force its parts, the current the chemical energy), so a NaN
-/// or infinity anywhere shows in their plain sum.
-fn finite_totals(acc: &VehicleAccumulator, others: [f64; 6]) -> bool {
-    let sum = acc.aero_j
-        + acc.rolling_j
-        + acc.grade_j
-        + acc.kinetic_j
-        + acc.driveline_j
-        + acc.motor_j
-        + acc.inverter_j
-        + acc.aux_j
-        + acc.friction_brake_j
-        + acc.battery_r0_j
-        + acc.battery_rc_j
-        + acc.battery_chemical_out_j
-        + acc.battery_chemical_in_j
-        + others.iter().sum::<f64>();
-    sum.is_finite()
 }
