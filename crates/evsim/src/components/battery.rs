@@ -13,6 +13,9 @@
 
 use crate::table::Table1;
 
+mod columns;
+pub use columns::{PackColumns, BLOCK};
+
 // Plain comparisons rather than f64::min/max in the limits: the step loop checks every result
 // for NaN itself, and these run every step.
 #[inline(always)]
@@ -185,10 +188,17 @@ impl Pack {
     /// The circuit seen over the next step from `state`.
     #[inline(always)]
     pub fn circuit(&self, state: &mut PackState, k: &StepConstants) -> Circuit {
+        self.circuit_of(state, k, k.active)
+    }
+
+    /// [`Pack::circuit`] with the first `active` RC pairs (`k.active`, passed apart so that a
+    /// caller can fix it at compile time).
+    #[inline(always)]
+    fn circuit_of(&self, state: &mut PackState, k: &StepConstants, active: usize) -> Circuit {
         let ocv = self.ocv.eval_hinted(state.soc, &mut state.hint[0]);
         let r0 = self.r0.eval_hinted(state.soc, &mut state.hint[1]);
         let mut e = ocv;
-        for (v, phi) in state.v_rc.iter().zip(&k.phi).take(k.active) {
+        for (v, phi) in state.v_rc.iter().zip(&k.phi).take(active) {
             e -= v * phi;
         }
         Circuit {
@@ -212,11 +222,11 @@ impl Pack {
     }
 
     /// The discharge half of [`Pack::available`] at state of charge `soc`, W (≥ 0).
+    ///
+    /// Written as selects rather than early returns, so that a loop over a block's steps runs
+    /// several to an instruction.
     #[inline(always)]
     pub fn available_discharge(&self, soc: f64, c: &Circuit) -> f64 {
-        if soc <= self.soc_min || c.e <= self.min_voltage_v {
-            return 0.0;
-        }
         let inv_r = 1.0 / c.r;
         let mut i = lesser(
             self.max_discharge_current_a,
@@ -224,23 +234,33 @@ impl Pack {
         );
         i = lesser(i, 0.5 * c.e * inv_r);
         i = lesser(i, (soc - self.soc_min) * c.q_over_h);
-        greater(lesser((c.e - i * c.r) * i, self.max_discharge_power_w), 0.0)
+        let p = greater(lesser((c.e - i * c.r) * i, self.max_discharge_power_w), 0.0);
+        let empty = (soc <= self.soc_min) | (c.e <= self.min_voltage_v);
+        if empty {
+            0.0
+        } else {
+            p
+        }
     }
 
     /// The charge half of [`Pack::available`] at state of charge `soc`, W (≤ 0).
-    #[inline]
+    #[inline(always)]
     pub fn available_charge(&self, soc: f64, c: &Circuit) -> f64 {
-        if soc >= self.soc_max || c.e >= self.max_voltage_v {
-            return 0.0;
-        }
         let mut i = greater(
             -self.max_charge_current_a,
             -(self.soc_max - soc) * c.q_over_h,
         );
+        let by_voltage = (c.e - self.max_voltage_v) / c.r;
         if self.max_voltage_v.is_finite() {
-            i = greater(i, (c.e - self.max_voltage_v) / c.r);
+            i = greater(i, by_voltage);
         }
-        lesser(greater((c.e - i * c.r) * i, -self.max_charge_power_w), 0.0)
+        let p = lesser(greater((c.e - i * c.r) * i, -self.max_charge_power_w), 0.0);
+        let full = (soc >= self.soc_max) | (c.e >= self.max_voltage_v);
+        if full {
+            0.0
+        } else {
+            p
+        }
     }
 
     /// Current for a terminal power `p` (W), the stable root; `None` beyond the circuit's maximum.
@@ -265,21 +285,54 @@ impl Pack {
     /// beyond the circuit's maximum the current is held at the maximum-power point.
     #[inline(always)]
     pub fn step(&self, state: &mut PackState, k: &StepConstants, c: &Circuit, p: f64) -> PackFlows {
+        let v0 = state.v_rc;
+        let i = self.advance(state, k, c, p, k.active);
+        self.flows(k, c, i, &v0, &state.v_rc, k.active)
+    }
+
+    /// The state half of [`Pack::step`]: takes the current for terminal power `p`, moves the
+    /// first `active` RC voltages and the SOC to the step's end, and returns the current.
+    /// (`active` is `k.active`, passed apart so that a caller can fix it at compile time.)
+    #[inline(always)]
+    fn advance(
+        &self,
+        state: &mut PackState,
+        k: &StepConstants,
+        c: &Circuit,
+        p: f64,
+        active: usize,
+    ) -> f64 {
         let i = Self::current_for_power(c, p).unwrap_or(0.5 * c.e / c.r);
+        for (j, pair) in self.rc.iter().enumerate().take(active) {
+            let ir = i * pair.resistance_ohm;
+            state.v_rc[j] = ir + (state.v_rc[j] - ir) * k.decay[j];
+        }
+        state.soc -= i * k.h_over_q;
+        i
+    }
+
+    /// The flows half of [`Pack::step`]: what current `i` through circuit `c` gives over the
+    /// step, the RC voltages going from `v0` to `v1`.
+    #[inline(always)]
+    fn flows(
+        &self,
+        k: &StepConstants,
+        c: &Circuit,
+        i: f64,
+        v0: &[f64; 2],
+        v1: &[f64; 2],
+        active: usize,
+    ) -> PackFlows {
         let h = k.h;
         let mut rc_total = 0.0;
         let mut stored = 0.0;
-        for (j, pair) in self.rc.iter().enumerate().take(k.active) {
-            let v0 = state.v_rc[j];
+        for (j, pair) in self.rc.iter().enumerate().take(active) {
             let ir = i * pair.resistance_ohm;
-            let mean = ir * (1.0 - k.phi[j]) + v0 * k.phi[j];
-            let v1 = ir + (v0 - ir) * k.decay[j];
+            let mean = ir * (1.0 - k.phi[j]) + v0[j] * k.phi[j];
             rc_total += i * mean * h;
-            stored += 0.5 * pair.capacitance_f * (v1 * v1 - v0 * v0);
-            state.v_rc[j] = v1;
+            stored += 0.5 * pair.capacitance_f * (v1[j] * v1[j] - v0[j] * v0[j]);
         }
         let terminal_v = c.e - i * c.r;
-        state.soc -= i * k.h_over_q;
         PackFlows {
             current_a: i,
             terminal_v,

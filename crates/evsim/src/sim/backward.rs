@@ -9,6 +9,7 @@
 //! the energies of each step add up with no residual.
 
 use super::prepared::{CycleStep, PreparedCycle};
+use super::runner::block::Kernel;
 use super::runner::Runner;
 use crate::error::Result;
 use crate::output::vehicle::{VehicleHistory, VehicleSummary};
@@ -64,6 +65,29 @@ pub(super) struct Step {
     pub(super) dc_current: f64,
     pub(super) limit: Limit,
     pub(super) regen_limit: Limit,
+}
+
+/// The inverter's efficiency: one value (with its inverse), or a map over power.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Inverter<'a> {
+    constant: Option<(f64, f64)>,
+    map: &'a crate::table::Table1,
+}
+
+impl Inverter<'_> {
+    /// DC-side power for the motor's electrical power, W.
+    #[inline(always)]
+    pub(super) fn dc_side(&self, electrical: f64) -> f64 {
+        let (eta, inv) = self.constant.unwrap_or_else(|| {
+            let eta = self.map.eval(electrical.abs());
+            (eta, 1.0 / eta)
+        });
+        if electrical >= 0.0 {
+            electrical * inv
+        } else {
+            electrical * eta
+        }
+    }
 }
 
 pub(super) struct Ctx<'a> {
@@ -128,14 +152,15 @@ impl Ctx<'_> {
 
     #[inline(always)]
     pub(super) fn dc_side(&self, electrical: f64) -> f64 {
-        let (eta, inv) = self.inverter_constant.unwrap_or_else(|| {
-            let eta = self.veh.inverter.eval(electrical.abs());
-            (eta, 1.0 / eta)
-        });
-        if electrical >= 0.0 {
-            electrical * inv
-        } else {
-            electrical * eta
+        self.inverter().dc_side(electrical)
+    }
+
+    /// The inverter, by value: a loop over steps then loads nothing through `self`.
+    #[inline(always)]
+    pub(super) fn inverter(&self) -> Inverter<'_> {
+        Inverter {
+            constant: self.inverter_constant,
+            map: &self.veh.inverter,
         }
     }
 
@@ -291,6 +316,16 @@ pub fn run_backward(
     cycle: &PreparedCycle,
     options: VehicleRunOptions,
 ) -> Result<VehicleRun> {
+    run_backward_on(veh, cycle, options, Kernel::detect())
+}
+
+/// [`run_backward`] with the blocks' loops compiled as `kernel` says.
+pub(super) fn run_backward_on(
+    veh: &Vehicle,
+    cycle: &PreparedCycle,
+    options: VehicleRunOptions,
+    kernel: Kernel,
+) -> Result<VehicleRun> {
     super::check_history(
         &cycle.name,
         "save_interval",
@@ -304,11 +339,12 @@ pub fn run_backward(
         options.save_interval,
         cycle.steps.len(),
     );
+    runner.kernel = kernel;
     let n = cycle.steps.len();
     let mut k = 0;
     while k < n {
         // In blocks while the trace is followed; a step at which a limit binds, one at a time.
-        let (taken, stopped) = runner.follow(&cycle.steps[k..], &cycle.trace[k..], k, n)?;
+        let (taken, stopped) = runner.follow(cycle, k)?;
         k += taken;
         if stopped {
             let s = &cycle.steps[k];

@@ -1,7 +1,9 @@
 //! The two-pass path of the backward run (`Runner::follow`) against stepping every step one at a
 //! time: the same runs to the bit, on cycles where limits bind and where they do not.
 
+use super::backward::run_backward_on;
 use super::prepared::PreparedCycle;
+use super::runner::block::Kernel;
 use super::runner::Runner;
 use super::{run_backward, VehicleRun, VehicleRunOptions};
 use crate::cycle::builtin;
@@ -68,8 +70,18 @@ fn following_in_blocks_is_stepping_one_at_a_time_to_the_bit() {
             let slow = one_at_a_time(&v, &c, save);
             assert!(binds(&slow), "{set:?} on {cycle}: the limit does not bind");
             assert_eq!(fast, slow, "{set:?} on {cycle}, save {save}");
+            let portable = portable(&v, &c, save).unwrap();
+            assert_eq!(portable, slow, "{set:?} on {cycle}, save {save}, portable");
         }
     }
+}
+
+/// The run in blocks compiled for the build's own target, whatever this CPU has.
+fn portable(veh: &Vehicle, cycle: &PreparedCycle, save: usize) -> Result<VehicleRun> {
+    let options = VehicleRunOptions {
+        save_interval: save,
+    };
+    run_backward_on(veh, cycle, options, Kernel::Portable)
 }
 
 /// The run with every step taken by `Runner::step`, or its error.
@@ -94,7 +106,8 @@ fn extreme_inputs_end_the_same_way_in_blocks_and_one_at_a_time() {
         .find(|&k| long.steps[k].v > 10.0 && long.steps[k].v_start > 10.0)
         .unwrap();
     long.steps[k].h = 1e308;
-    long.trace[k].accel = (long.steps[k].v - long.steps[k].v_start) / 1e308;
+    long.trace.h[k] = 1e308;
+    long.trace.accel[k] = (long.steps[k].v - long.steps[k].v_start) / 1e308;
     let cases: [(&[&str], &PreparedCycle); 5] = [
         (&[], &long),
         (&["road_load.c_n_per_mps2=1e306"], &udds),
@@ -115,6 +128,12 @@ fn extreme_inputs_end_the_same_way_in_blocks_and_one_at_a_time() {
                 },
             );
             let slow = one_at_a_time_or_error(&v, c, save);
+            let portable = portable(&v, c, save);
+            assert_eq!(
+                format!("{portable:?}"),
+                format!("{fast:?}"),
+                "{set:?}: portable"
+            );
             match (&fast, &slow) {
                 (Ok(a), Ok(b)) => assert_eq!(a, b, "{set:?}"),
                 (Err(a), Err(b)) => {
@@ -186,10 +205,12 @@ proptest::proptest! {
         let c = PreparedCycle::new(&cycle);
         let fast = run_backward(&v, &c, VehicleRunOptions { save_interval: save });
         let slow = one_at_a_time_or_error(&v, &c, save);
-        match (&fast, &slow) {
-            (Ok(a), Ok(b)) => proptest::prop_assert_eq!(a, b),
-            (Err(a), Err(b)) => proptest::prop_assert_eq!(a.to_string(), b.to_string()),
-            _ => proptest::prop_assert!(false, "{fast:?} against {slow:?}"),
+        for fast in [fast, portable(&v, &c, save)] {
+            match (&fast, &slow) {
+                (Ok(a), Ok(b)) => proptest::prop_assert_eq!(a, b),
+                (Err(a), Err(b)) => proptest::prop_assert_eq!(a.to_string(), b.to_string()),
+                _ => proptest::prop_assert!(false, "{fast:?} against {slow:?}"),
+            }
         }
     }
 }

@@ -21,14 +21,33 @@ pub struct CycleStep {
     pub cos: f64,
 }
 
-/// A step's kinematics when the vehicle follows the trace over it (starts at the trace's own
-/// speed): the same for every vehicle, so worked out once.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TraceKinematics {
+/// The cycle's steps as columns, for a vehicle that follows the trace over them (starts each
+/// step at the trace's own speed): the same for every vehicle, so worked out once, and laid out
+/// a column per figure so that a loop over steps reads each in order.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Trace {
+    /// Step length, s.
+    pub h: Vec<f64>,
     /// Mean speed, `(v_start + v)/2`, m/s.
-    pub v_mean: f64,
+    pub v_mean: Vec<f64>,
     /// Acceleration, `(v − v_start)/h`, m/s².
-    pub accel: f64,
+    pub accel: Vec<f64>,
+    /// sin θ of the step's grade.
+    pub sin: Vec<f64>,
+    /// cos θ of the step's grade.
+    pub cos: Vec<f64>,
+}
+
+impl Trace {
+    /// Steps.
+    pub fn len(&self) -> usize {
+        self.h.len()
+    }
+
+    /// Whether there is no step.
+    pub fn is_empty(&self) -> bool {
+        self.h.is_empty()
+    }
 }
 
 /// A cycle as steps, with its target distance.
@@ -42,8 +61,8 @@ pub struct PreparedCycle {
     pub v0: f64,
     /// The steps.
     pub steps: Vec<CycleStep>,
-    /// Each step's kinematics along the trace, beside `steps`.
-    pub trace: Vec<TraceKinematics>,
+    /// The steps along the trace, as columns.
+    pub trace: Trace,
     /// Distance of the trace (trapezoid rule), m.
     pub distance_m: f64,
 }
@@ -53,7 +72,7 @@ impl PreparedCycle {
     pub fn new(cycle: &SpeedCycle) -> Self {
         let (t, v, g) = (cycle.time_s(), cycle.speed_mps(), cycle.grade());
         let mut steps = Vec::with_capacity(t.len().saturating_sub(1));
-        let mut trace = Vec::with_capacity(t.len().saturating_sub(1));
+        let mut trace = Trace::default();
         let mut distance_m = 0.0;
         for i in 1..t.len() {
             let h = t[i] - t[i - 1];
@@ -71,10 +90,11 @@ impl PreparedCycle {
             });
             // The very expressions of `Ctx::kinematics`, so that a run taking them from here
             // is the run that works them out, to the bit.
-            trace.push(TraceKinematics {
-                v_mean: 0.5 * (v[i - 1] + v[i]),
-                accel: (v[i] - v[i - 1]) / h,
-            });
+            trace.h.push(h);
+            trace.v_mean.push(0.5 * (v[i - 1] + v[i]));
+            trace.accel.push((v[i] - v[i - 1]) / h);
+            trace.sin.push(grade / norm);
+            trace.cos.push(1.0 / norm);
         }
         Self {
             name: cycle.name().to_string(),

@@ -3,7 +3,7 @@
 //! time with the end speed it asks for; it finds what the drive train can deliver, steps the
 //! battery once and records.
 
-mod block;
+pub(super) mod block;
 mod totals;
 
 use super::backward::{coast, highest_reachable, Ctx, Limit, Step, MI_KM, WH_PER_GALLON};
@@ -35,6 +35,10 @@ pub(super) struct Runner<'a> {
     until_save: usize,
     /// Achieved speed at the end of the last step, m/s.
     pub v: f64,
+    /// The fast path's columns, made on its first block.
+    columns: Option<Box<block::Columns>>,
+    /// How the fast path's loops are compiled.
+    pub(super) kernel: block::Kernel,
 }
 
 impl<'a> Runner<'a> {
@@ -67,6 +71,8 @@ impl<'a> Runner<'a> {
             save,
             until_save: save,
             v: v0,
+            columns: None,
+            kernel: block::Kernel::detect(),
         }
     }
 

@@ -8,7 +8,7 @@ pub mod road;
 mod template;
 
 use crate::components::{DcMotor, MapMotor, Pack};
-pub use road::{Driveline, Forces, RegenBlend, RoadLoad, G};
+pub use road::{Driveline, Forces, RegenBlend, RoadCoefficients, RoadLoad, G};
 pub use template::VehicleTemplate;
 
 /// The paper's DC machine as a traction motor, with its envelope.

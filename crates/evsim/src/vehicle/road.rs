@@ -43,26 +43,71 @@ impl RoadLoad {
     /// Forces at speed `v` (m/s, ≥ 0) on a slope with `sin θ`, `cos θ`, for mass `m` (kg).
     #[inline]
     pub fn forces(&self, m: f64, v: f64, sin: f64, cos: f64) -> Forces {
-        let grade = m * G * sin;
+        self.coefficients(m).forces(v, sin, cos)
+    }
+
+    /// The coefficients for mass `m` (kg): the forces at any speed and slope, with no branch
+    /// on the kind of road load.
+    #[inline(always)]
+    pub fn coefficients(&self, m: f64) -> RoadCoefficients {
+        let weight = m * G;
         match *self {
             RoadLoad::Coastdown {
                 a_n,
                 b_n_per_mps,
                 c_n_per_mps2,
-            } => Forces {
-                aero: c_n_per_mps2 * v * v,
-                rolling: a_n + b_n_per_mps * v,
-                grade,
+            } => RoadCoefficients {
+                aero: c_n_per_mps2,
+                a_n,
+                b_n_per_mps,
+                per_cos: 0.0,
+                physical: false,
+                weight,
             },
             RoadLoad::Physical {
                 drag_area_m2,
                 rolling_resistance_coefficient,
                 air_density_kg_m3,
-            } => Forces {
-                aero: 0.5 * air_density_kg_m3 * drag_area_m2 * v * v,
-                rolling: m * G * rolling_resistance_coefficient * cos,
-                grade,
+            } => RoadCoefficients {
+                aero: 0.5 * air_density_kg_m3 * drag_area_m2,
+                a_n: 0.0,
+                b_n_per_mps: 0.0,
+                per_cos: weight * rolling_resistance_coefficient,
+                physical: true,
+                weight,
             },
+        }
+    }
+}
+
+/// A road load's coefficients for one mass (see [`RoadLoad::coefficients`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RoadCoefficients {
+    /// Drag per speed squared, N/(m/s)².
+    aero: f64,
+    /// The coastdown's rolling force `A + B·v`, N.
+    a_n: f64,
+    b_n_per_mps: f64,
+    /// The physical rolling force per cos θ, `m·g·C_rr`, N.
+    per_cos: f64,
+    /// Whether the rolling force is the physical one.
+    physical: bool,
+    /// `m·g`, N.
+    weight: f64,
+}
+
+impl RoadCoefficients {
+    /// Forces at speed `v` (m/s, ≥ 0) on a slope with `sin θ`, `cos θ`.
+    #[inline(always)]
+    pub fn forces(&self, v: f64, sin: f64, cos: f64) -> Forces {
+        // Both rolling forces, one kept: a select rather than a branch, so that a loop over
+        // steps runs several to an instruction.
+        let coastdown = self.a_n + self.b_n_per_mps * v;
+        let physical = self.per_cos * cos;
+        Forces {
+            aero: self.aero * v * v,
+            rolling: if self.physical { physical } else { coastdown },
+            grade: self.weight * sin,
         }
     }
 }

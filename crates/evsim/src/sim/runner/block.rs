@@ -1,244 +1,214 @@
-//! The backward run's fast path while the vehicle follows the trace: blocks of steps in three
-//! passes, the same run as [`Runner::step`] would give, to the bit.
+//! The backward run's fast path while the vehicle follows the trace: blocks of steps, a column
+//! per figure, the same run as [`Runner::step`] would give, to the bit.
 //!
-//! - Pass 1 runs each step's chain from the wheels to the inverter with the battery's limits
-//!   open. Along the trace each step starts at the trace's own speed, so no step of it depends
-//!   on another, and its kinematics come ready from the prepared cycle. It stops at the first
-//!   step at which the motor's envelope or the tyres' grip binds.
-//! - Pass 2 runs the battery's recurrence and checks each step's demand against the battery's
-//!   limits, up to the first step at which one binds.
+//! - Pass 1 ([`chain`]) runs each step's chain from the wheels to the inverter with the
+//!   battery's limits open, up to the first step at which the motor's envelope or the tyres'
+//!   grip binds.
+//! - Pass 2 runs the battery's recurrence over those steps ([`Pack::run_columns`]), then checks
+//!   each step's demand against the limits of its circuit and rewinds the pack to the first step
+//!   at which one binds; then the flows of the steps taken.
 //! - Pass 3 books the steps taken (the ledger, the summary's sums and statistics), then records
 //!   the history a column at a time.
 //!
-//! The chain and the books repeat what `Ctx::evaluate` and `Runner::book` do, specialised to a
-//! step along the trace: sharing them cost 7.5 % more instructions (15 % with a history; see
-//! `docs/performance.md`). `sim::follow_tests` holds the two paths to the same run, to the bit.
+//! Every pass but the battery's recurrence has no dependence between steps, so the compiler
+//! runs those loops several steps to an instruction. The chain and the books repeat what
+//! `Ctx::evaluate` and `Runner::book` do, specialised to a step along the trace (see
+//! `docs/performance.md` for what sharing them cost); the battery's loops call the functions
+//! `Pack::step` is made of. `sim::follow_tests` holds the two paths to the same run, to the bit.
 //!
-//! Everything the passes add up is held in locals and written back once per block, and so is
-//! the battery's state. A block whose sums come out non-finite is dropped whole, and its steps go
-//! one at a time through [`Runner::step`], whose check names the step and the signal.
+//! The sums and the battery's state are held in locals and written back once per block. A block
+//! whose sums come out non-finite is dropped whole, and its steps go one at a time through
+//! [`Runner::step`], whose check names the step and the signal.
+
+mod chain;
 
 use super::Runner;
-use crate::components::battery::{PackFlows, PackState};
+use crate::components::battery::{Pack, PackColumns, BLOCK};
 use crate::quadrant::quadrant;
-use crate::sim::prepared::{CycleStep, TraceKinematics};
-use crate::vehicle::{Motor, G};
+use crate::sim::prepared::PreparedCycle;
+use crate::vehicle::Motor;
+use chain::ChainColumns;
 
-/// Steps per block: enough to amortise the block's set-up, few enough that the plan stays in the
-/// first-level cache.
-const BLOCK: usize = 32;
+/// A block's columns, kept by the runner from block to block.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Columns {
+    chain: ChainColumns,
+    pack: PackColumns,
+    /// Whether the step's demand lies within the battery's limits.
+    within: [bool; BLOCK],
+}
 
-/// What pass 1 works out for one step.
-#[derive(Debug, Clone, Copy, Default)]
-struct Planned {
-    /// Power asked of the battery's terminals (auxiliaries included), W.
-    terminal: f64,
-    /// Inverter DC-side power, W.
-    dc: f64,
-    /// Whether the step drives (tractive force ≥ 0) rather than brakes.
-    driving: bool,
-    /// Whether the motor's regeneration envelope bound.
-    regen_limited: bool,
-    // The step's terms of the ledger, J (distance in m), as `Runner::book` forms them.
-    aero_j: f64,
-    rolling_j: f64,
-    grade_j: f64,
-    kinetic_j: f64,
-    driveline_j: f64,
-    motor_j: f64,
-    inverter_j: f64,
-    aux_j: f64,
-    friction_j: f64,
-    wheel_j: f64,
-    distance_m: f64,
-    // For the history only.
-    force: f64,
-    wheel: f64,
-    motor_speed: f64,
-    torque: f64,
-    eta: f64,
-    electrical: f64,
-    friction: f64,
+/// How a block's loops are compiled: for the CPU the build targets, or for AVX2, which runs
+/// four steps to an instruction where the baseline's two do not pay. The same figures either
+/// way, to the bit: no fused multiply-adds, the same operations in the same order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(in crate::sim) enum Kernel {
+    /// The build's own target.
+    Portable,
+    /// AVX2, chosen only where the CPU has it.
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+}
+
+impl Kernel {
+    /// The fastest this CPU runs.
+    pub(in crate::sim) fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return Kernel::Avx2;
+        }
+        Kernel::Portable
+    }
 }
 
 impl Runner<'_> {
-    /// Follows the trace over `steps` (numbered from `first + 1` of `total`) for as long as the
-    /// drive train delivers it, in one block of at most [`BLOCK`] steps. Returns how many steps
-    /// it took, and whether it stopped before a step that [`Runner::step`] must take: one at
-    /// which a limit binds (the motor's, the tyres', the battery's or the auxiliaries'), the
-    /// first after a step that fell short of the trace, or one of a block whose figures came out
-    /// non-finite.
+    /// Follows the trace from step `first` (numbered from 1) for as long as the drive train
+    /// delivers it, in one block: see [`Runner::follow_in`].
     pub(in crate::sim) fn follow(
         &mut self,
-        steps: &[CycleStep],
-        trace: &[TraceKinematics],
+        cycle: &PreparedCycle,
         first: usize,
-        total: usize,
     ) -> crate::Result<(usize, bool)> {
+        match self.kernel {
+            Kernel::Portable => self.follow_in(cycle, first),
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `Kernel::Avx2` is chosen only where the CPU has AVX2 (`Kernel::detect`).
+            Kernel::Avx2 => unsafe { self.follow_avx2(cycle, first) },
+        }
+    }
+
+    /// [`Runner::follow_in`] compiled for AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn follow_avx2(&mut self, cycle: &PreparedCycle, first: usize) -> crate::Result<(usize, bool)> {
+        self.follow_in(cycle, first)
+    }
+
+    /// Follows the trace over `steps` (numbered from `first + 1` of `total`) for as long as the
+    /// drive train delivers it, in one block of at most [`BLOCK`] steps of one length. Returns
+    /// how many steps it took, and whether it stopped before a step that [`Runner::step`] must
+    /// take: one at which a limit binds (the motor's, the tyres', the battery's or the
+    /// auxiliaries'), the first after a step that fell short of the trace, or one of a block
+    /// whose figures came out non-finite.
+    #[inline(always)]
+    fn follow_in(&mut self, cycle: &PreparedCycle, first: usize) -> crate::Result<(usize, bool)> {
         let veh = self.veh;
         // The DC machine's magnetic energy links each step to the last one's current; and a step
         // that does not start at the trace's speed has kinematics of its own.
         let Motor::Map(motor) = &veh.motor else {
             return Ok((0, true));
         };
+        let (total, trace) = (cycle.steps.len(), &cycle.trace);
+        let steps = cycle.steps.get(first..).unwrap_or_default();
+        let Some(h) = trace.h.get(first).copied() else {
+            return Ok((0, false));
+        };
         // Totals already non-finite would make every block fall back.
-        if steps.first().is_some_and(|s| s.v_start != self.v)
+        if steps.first().is_none_or(|s| s.v_start != self.v)
             || !self.totals.is_finite()
             || !self.state.soc.is_finite()
         {
             return Ok((0, true));
         }
-        let n = steps.len().min(trace.len()).min(BLOCK);
-        let mut plan = [Planned::default(); BLOCK];
-
-        // Pass 1: the drive chain, as `Ctx::evaluate` runs it with the battery's limits open.
-        let ctx = &self.ctx;
-        let d = &veh.driveline;
-        let mut hint = ctx.map_hint.get();
-        let mut m = 0;
-        for ((s, k), p) in steps.iter().zip(trace).zip(plan.iter_mut()).take(n) {
-            let (h, vm) = (s.h, k.v_mean);
-            let f = if vm > 0.0 {
-                veh.road_load.forces(veh.mass_kg, vm, s.sin, s.cos)
-            } else {
-                crate::vehicle::Forces {
-                    aero: 0.0,
-                    rolling: 0.0,
-                    grade: 0.0,
-                }
-            };
-            let inertia = veh.inertial_mass_kg * k.accel;
-            let force = inertia + f.aero + f.rolling + f.grade;
-            let wheel = force * vm;
-            let w = d.motor_speed(vm);
-            let (torque, friction) = if force >= 0.0 {
-                let torque = force * ctx.traction_arm;
-                if w > motor.max_speed_rad_s
-                    || torque > motor.max_torque(w) * (1.0 + 1e-12)
-                    || force > veh.grip * veh.mass_kg * G * s.cos
-                {
-                    break;
-                }
-                (torque, 0.0)
-            } else {
-                let ask = veh.regen.fraction(vm) * force * ctx.regen_arm;
-                let cap = motor.max_regen_torque(w);
-                p.regen_limited = ask < -cap;
-                let torque = ask.max(-cap);
-                (torque, wheel - torque * w / d.regen_efficiency)
-            };
-            let shaft = torque * w;
-            let (electrical, eta) = motor.electrical_power_hinted(w, torque, &mut hint);
-            let dc = ctx.dc_side(electrical);
-            // With the limits open the auxiliaries are served in full.
-            let aux = veh.aux_power_w;
-            let vh = vm * h;
-            p.terminal = dc + aux;
-            p.dc = dc;
-            p.driving = force >= 0.0;
-            p.aero_j = f.aero * vh;
-            p.rolling_j = f.rolling * vh;
-            p.grade_j = f.grade * vh;
-            p.kinetic_j = inertia * vh;
-            p.driveline_j = (shaft - (wheel - friction)) * h;
-            p.motor_j = (electrical - shaft) * h;
-            p.inverter_j = (dc - electrical) * h;
-            p.aux_j = aux * h;
-            p.friction_j = friction * h;
-            p.wheel_j = wheel * h;
-            p.distance_m = vh;
-            p.force = force;
-            p.wheel = wheel;
-            p.motor_speed = w;
-            p.torque = torque;
-            p.eta = eta;
-            p.electrical = electrical;
-            p.friction = friction;
-            m += 1;
+        // A block keeps to one step length, that of the battery's constants. (A NaN length
+        // matches nothing, not even itself: its step goes one at a time.)
+        let n = steps.len().min(trace.len() - first).min(BLOCK);
+        let n = trace.h[first..first + n]
+            .iter()
+            .position(|&x| x != h)
+            .unwrap_or(n);
+        if n == 0 {
+            return Ok((0, true));
         }
-        ctx.map_hint.set(hint);
+        let cols = &mut **self.columns.get_or_insert_with(Box::default);
+
+        // Pass 1: the drive chain.
+        let c = &mut cols.chain;
+        // (At most `BLOCK`, which lets the compiler drop the columns' bounds checks.)
+        let m = c.run(veh, &self.ctx, motor, trace, first, n).min(BLOCK);
 
         // Pass 2: the battery, in a local state.
-        let pack = &veh.battery;
-        let aux_power = veh.aux_power_w;
-        let mut state: PackState = self.state;
-        let mut t = self.totals;
-        let mut taken = m;
-        let mut flows = [(PackFlows::default(), 0.0); BLOCK];
-        for (j, ((s, p), out)) in steps
-            .iter()
-            .zip(&plan)
-            .zip(flows.iter_mut())
-            .take(m)
-            .enumerate()
-        {
-            if self.constants.h() != s.h {
-                self.constants = pack.constants(s.h);
-            }
-            let kc = &self.constants;
-            let circuit = pack.circuit(&mut state, kc);
-            let dis = pack.available_discharge(state.soc, &circuit);
-            // What `Ctx::evaluate` checks with the limits in place: the auxiliaries served in
-            // full, traction within the discharge limit, regeneration within the charge limit.
-            let within = dis - p.dc >= aux_power
-                && if p.driving {
-                    p.dc <= (dis - aux_power).max(0.0)
-                } else {
-                    p.terminal >= pack.available_charge(state.soc, &circuit)
-                };
-            if !within {
-                taken = j;
-                break;
-            }
-            let f = pack.step(&mut state, kc, &circuit, p.terminal);
-            *out = (f, state.soc);
+        let pack: &Pack = &veh.battery;
+        let aux = veh.aux_power_w;
+        if self.constants.h() != h {
+            self.constants = pack.constants(h);
         }
+        let kc = &self.constants;
+        let mut state = self.state;
+        let p = &mut cols.pack;
+        pack.run_columns(&mut state, kc, &c.terminal[..m], p);
+        pack.limits_columns(p);
+        // What `Ctx::evaluate` checks with the limits in place: the auxiliaries served in full,
+        // traction within the discharge limit, regeneration within the charge limit.
+        for j in 0..m {
+            let (dis, dc) = (p.discharge_w[j], c.dc[j]);
+            let traction = dc <= (dis - aux).max(0.0);
+            let charge = c.terminal[j] >= p.charge_w[j];
+            cols.within[j] = (dis - dc >= aux) & if c.driving[j] { traction } else { charge };
+        }
+        let taken = cols.within[..m]
+            .iter()
+            .position(|&w| !w)
+            .unwrap_or(m)
+            .min(BLOCK);
+        if taken < m {
+            pack.rewind(&mut state, p, taken);
+        }
+        pack.flows_columns(kc, p, taken);
 
         // Pass 3: the books of the steps taken, the drive train's and the battery's apart (each
         // loop's sums then fit in registers).
-        for p in plan.iter().take(taken) {
-            t.limits.regen_motor += usize::from(p.regen_limited);
-            t.acc.aero_j += p.aero_j;
-            t.acc.rolling_j += p.rolling_j;
-            t.acc.grade_j += p.grade_j;
-            t.acc.kinetic_j += p.kinetic_j;
-            t.acc.driveline_j += p.driveline_j;
-            t.acc.motor_j += p.motor_j;
-            t.acc.inverter_j += p.inverter_j;
-            t.acc.aux_j += p.aux_j;
-            t.acc.friction_brake_j -= p.friction_j;
-            if p.wheel_j >= 0.0 {
-                t.wheel_pos += p.wheel_j
+        let mut t = self.totals;
+        for j in 0..taken {
+            let (h, vh) = (c.h[j], c.v_mean[j] * c.h[j]);
+            let shaft = c.torque[j] * c.motor_speed[j];
+            let a = &mut t.acc;
+            t.limits.regen_motor += usize::from(c.regen_limited[j]);
+            a.aero_j += c.aero[j] * vh;
+            a.rolling_j += c.rolling[j] * vh;
+            a.grade_j += c.grade[j] * vh;
+            a.kinetic_j += c.inertia[j] * vh;
+            a.driveline_j += (shaft - (c.wheel[j] - c.friction[j])) * h;
+            a.motor_j += (c.electrical[j] - shaft) * h;
+            a.inverter_j += (c.dc[j] - c.electrical[j]) * h;
+            a.aux_j += aux * h;
+            a.friction_brake_j -= c.friction[j] * h;
+            let wheel = c.wheel[j] * h;
+            if wheel >= 0.0 {
+                t.wheel_pos += wheel
             } else {
-                t.wheel_neg += p.wheel_j
+                t.wheel_neg += wheel
             }
-            t.distance += p.distance_m;
+            t.distance += vh;
         }
-        for (s, (flows, _)) in steps.iter().zip(&flows).take(taken) {
-            t.acc.battery_r0_j += flows.r0_loss_j;
-            t.acc.battery_rc_j += flows.rc_loss_j;
-            t.acc.battery_rc_stored_j += flows.rc_stored_j;
-            if flows.chemical_j >= 0.0 {
-                t.acc.battery_chemical_out_j += flows.chemical_j
+        for j in 0..taken {
+            let a = &mut t.acc;
+            a.battery_r0_j += p.r0_loss_j[j];
+            a.battery_rc_j += p.rc_loss_j[j];
+            a.battery_rc_stored_j += p.rc_stored_j[j];
+            let chemical = p.chemical_j[j];
+            if chemical >= 0.0 {
+                a.battery_chemical_out_j += chemical
             } else {
-                t.acc.battery_chemical_in_j += flows.chemical_j
+                a.battery_chemical_in_j += chemical
             }
-            if flows.power_w >= 0.0 {
-                t.terminal_out += flows.power_w * s.h
+            let (power, current, voltage) = (p.power_w[j], p.current_a[j], p.terminal_v[j]);
+            if power >= 0.0 {
+                t.terminal_out += power * c.h[j]
             } else {
-                t.regen += flows.power_w * s.h
+                t.regen += power * c.h[j]
             }
-            if flows.current_a > t.i_range[0] {
-                t.i_range[0] = flows.current_a;
+            if current > t.i_range[0] {
+                t.i_range[0] = current;
             }
-            if flows.current_a < t.i_range[1] {
-                t.i_range[1] = flows.current_a;
+            if current < t.i_range[1] {
+                t.i_range[1] = current;
             }
-            if flows.terminal_v > t.v_range[0] {
-                t.v_range[0] = flows.terminal_v;
+            if voltage > t.v_range[0] {
+                t.v_range[0] = voltage;
             }
-            if flows.terminal_v < t.v_range[1] {
-                t.v_range[1] = flows.terminal_v;
+            if voltage < t.v_range[1] {
+                t.v_range[1] = voltage;
             }
         }
         if !t.is_finite() || !state.soc.is_finite() {
@@ -259,8 +229,7 @@ impl Runner<'_> {
                 }
             }
             let pick = &pick[..picked];
-            // Cut to the steps taken, so that indexing them needs no check.
-            let (steps, plan, flows) = (&steps[..taken], &plan[..taken], &flows[..taken]);
+            let steps = &steps[..taken];
             // Every step, or the ones picked; each column in one loop.
             macro_rules! record {
                 ($($column:ident: |$j:ident| $value:expr;)*) => {
@@ -277,19 +246,19 @@ impl Runner<'_> {
                 speed_kmh: |j| steps[j].v * 3.6;
                 trace_shortfall_kmh: |_j| 0.0;
                 grade_pct: |j| steps[j].grade * 100.0;
-                tractive_force_n: |j| plan[j].force;
-                wheel_power_w: |j| plan[j].wheel;
-                motor_speed_rpm: |j| plan[j].motor_speed * 30.0 / std::f64::consts::PI;
-                motor_torque_nm: |j| plan[j].torque;
-                motor_efficiency: |j| plan[j].eta;
-                quadrant: |j| f64::from(quadrant(plan[j].motor_speed, plan[j].torque));
-                motor_power_w: |j| plan[j].electrical;
-                inverter_power_w: |j| plan[j].dc;
-                battery_power_w: |j| flows[j].0.power_w;
-                battery_current_a: |j| flows[j].0.current_a;
-                battery_voltage_v: |j| flows[j].0.terminal_v;
-                soc: |j| flows[j].1;
-                friction_brake_power_w: |j| -plan[j].friction;
+                tractive_force_n: |j| c.force[j];
+                wheel_power_w: |j| c.wheel[j];
+                motor_speed_rpm: |j| c.motor_speed[j] * 30.0 / std::f64::consts::PI;
+                motor_torque_nm: |j| c.torque[j];
+                motor_efficiency: |j| c.eta[j];
+                quadrant: |j| f64::from(quadrant(c.motor_speed[j], c.torque[j]));
+                motor_power_w: |j| c.electrical[j];
+                inverter_power_w: |j| c.dc[j];
+                battery_power_w: |j| p.power_w[j];
+                battery_current_a: |j| p.current_a[j];
+                battery_voltage_v: |j| p.terminal_v[j];
+                soc: |j| p.soc[j + 1];
+                friction_brake_power_w: |j| -c.friction[j];
             }
         }
 

@@ -1,0 +1,226 @@
+//! Pass 1 of a block: each step's drive chain from the wheels to the inverter with the battery's
+//! limits open, a column per figure, as `Ctx::evaluate` works it out for a step along the trace.
+//!
+//! Along the trace each step starts at the trace's own speed, so no step depends on another.
+//! The forces, speeds, torques and limits of every step come first, in one loop free of
+//! branches (both the driving and the braking torque are worked out and one is kept), which the
+//! compiler runs several steps to an instruction; then the motor map and the inverter, a step at
+//! a time, up to the first step at which the motor's envelope or the tyres' grip binds.
+
+use super::BLOCK;
+use crate::components::map_motor::{envelope_torque, MapMotor};
+use crate::sim::backward::{Ctx, Inverter};
+use crate::sim::prepared::Trace;
+use crate::vehicle::{Driveline, RegenBlend, RoadCoefficients, Vehicle, G};
+
+/// The drive chain over a block of steps.
+#[derive(Debug, Clone)]
+pub(super) struct ChainColumns {
+    /// Step length, s, and mean speed, m/s.
+    pub h: [f64; BLOCK],
+    pub v_mean: [f64; BLOCK],
+    /// Road-load forces and the inertial force, N.
+    pub aero: [f64; BLOCK],
+    pub rolling: [f64; BLOCK],
+    pub grade: [f64; BLOCK],
+    pub inertia: [f64; BLOCK],
+    /// Tractive force, N, and wheel power, W.
+    pub force: [f64; BLOCK],
+    pub wheel: [f64; BLOCK],
+    /// Motor speed, rad/s, and torque, N·m.
+    pub motor_speed: [f64; BLOCK],
+    pub torque: [f64; BLOCK],
+    /// Friction-brake power at the wheels, W (≤ 0).
+    pub friction: [f64; BLOCK],
+    /// Motor efficiency, its electrical power and the inverter's DC-side power, W.
+    pub eta: [f64; BLOCK],
+    pub electrical: [f64; BLOCK],
+    pub dc: [f64; BLOCK],
+    /// Power asked of the battery's terminals, auxiliaries included, W.
+    pub terminal: [f64; BLOCK],
+    /// Whether the step drives (tractive force ≥ 0) rather than brakes.
+    pub driving: [bool; BLOCK],
+    /// Whether the motor's regeneration envelope bound.
+    pub regen_limited: [bool; BLOCK],
+    /// Whether the motor's envelope or the tyres' grip binds while driving.
+    bound: [bool; BLOCK],
+}
+
+impl Default for ChainColumns {
+    fn default() -> Self {
+        let zero = [0.0; BLOCK];
+        Self {
+            h: zero,
+            v_mean: zero,
+            aero: zero,
+            rolling: zero,
+            grade: zero,
+            inertia: zero,
+            force: zero,
+            wheel: zero,
+            motor_speed: zero,
+            torque: zero,
+            friction: zero,
+            eta: zero,
+            electrical: zero,
+            dc: zero,
+            terminal: zero,
+            driving: [false; BLOCK],
+            regen_limited: [false; BLOCK],
+            bound: [false; BLOCK],
+        }
+    }
+}
+
+/// What the chain's first loop needs of the vehicle, held by value so that the loop loads
+/// nothing through a reference that might alias a column.
+#[derive(Debug, Clone, Copy)]
+struct Constants {
+    road: RoadCoefficients,
+    inertial_mass_kg: f64,
+    driveline: Driveline,
+    regen: RegenBlend,
+    traction_arm: f64,
+    regen_arm: f64,
+    /// The grip force on the level, N.
+    grip_n: f64,
+    /// The motor's envelopes: peak torque and power, motoring and regenerating, and top speed.
+    peak_torque_nm: f64,
+    peak_power_w: f64,
+    regen_torque_nm: f64,
+    regen_power_w: f64,
+    max_speed_rad_s: f64,
+}
+
+impl ChainColumns {
+    /// Works out steps `first..first + n` of `trace` (`n` at most [`BLOCK`]). Returns how many of
+    /// them the drive train delivers before the first at which the motor's envelope or the
+    /// tyres' grip binds; the columns hold those.
+    #[inline(always)]
+    pub(super) fn run(
+        &mut self,
+        veh: &Vehicle,
+        ctx: &Ctx<'_>,
+        motor: &MapMotor,
+        trace: &Trace,
+        first: usize,
+        n: usize,
+    ) -> usize {
+        let k = Constants {
+            road: veh.road_load.coefficients(veh.mass_kg),
+            inertial_mass_kg: veh.inertial_mass_kg,
+            driveline: veh.driveline,
+            regen: veh.regen,
+            traction_arm: ctx.traction_arm,
+            regen_arm: ctx.regen_arm,
+            grip_n: veh.grip * veh.mass_kg * G,
+            peak_torque_nm: motor.peak_torque_nm,
+            peak_power_w: motor.peak_power_w,
+            regen_torque_nm: motor.regen_torque_nm,
+            regen_power_w: motor.regen_power_w,
+            max_speed_rad_s: motor.max_speed_rad_s,
+        };
+        let aux_w = veh.aux_power_w;
+        let end = (first + n.min(BLOCK)).min(trace.len());
+        let r = first.min(end)..end;
+        let n = self.forces(
+            k,
+            &trace.h[r.clone()],
+            &trace.v_mean[r.clone()],
+            &trace.accel[r.clone()],
+            &trace.sin[r.clone()],
+            &trace.cos[r],
+        );
+        let n = n.min(BLOCK);
+        let mut hint = ctx.map_hint.get();
+        self.electrical_in(motor, ctx.inverter(), aux_w, n, &mut hint);
+        ctx.map_hint.set(hint);
+        n
+    }
+
+    /// The motor map and the inverter over the first `n` steps, and the power asked of the
+    /// battery's terminals with the auxiliaries served in full. (`motor` and `inverter` come as
+    /// arguments apart from `self`, so that the loop keeps their fields in registers.)
+    #[inline(always)]
+    fn electrical_in(
+        &mut self,
+        motor: &MapMotor,
+        inverter: Inverter<'_>,
+        aux_w: f64,
+        n: usize,
+        hint: &mut [usize; 2],
+    ) {
+        for j in 0..n.min(BLOCK) {
+            let (electrical, eta) =
+                motor.electrical_power_hinted(self.motor_speed[j], self.torque[j], hint);
+            let dc = inverter.dc_side(electrical);
+            self.eta[j] = eta;
+            self.electrical[j] = electrical;
+            self.dc[j] = dc;
+            self.terminal[j] = dc + aux_w;
+        }
+    }
+
+    /// The forces, speeds, torques and limits of the steps given by their columns (of one
+    /// length, at most [`BLOCK`]); returns the number before the first at which a limit binds.
+    /// The columns come as arguments of their own, which tells the compiler that they overlap
+    /// none of `self`'s.
+    #[inline(always)]
+    fn forces(
+        &mut self,
+        k: Constants,
+        h: &[f64],
+        v_mean: &[f64],
+        accel: &[f64],
+        sin: &[f64],
+        cos: &[f64],
+    ) -> usize {
+        let n = h.len().min(BLOCK);
+        let (v_mean, accel, sin, cos) = (&v_mean[..n], &accel[..n], &sin[..n], &cos[..n]);
+        self.h[..n].copy_from_slice(&h[..n]);
+        self.v_mean[..n].copy_from_slice(v_mean);
+        for j in 0..n {
+            let vm = v_mean[j];
+            // Standing still over the whole step, the brakes hold the vehicle: no force.
+            let f = k.road.forces(vm, sin[j], cos[j]);
+            let (aero, rolling, grade) = if vm > 0.0 {
+                (f.aero, f.rolling, f.grade)
+            } else {
+                (0.0, 0.0, 0.0)
+            };
+            let inertia = k.inertial_mass_kg * accel[j];
+            let force = inertia + aero + rolling + grade;
+            let wheel = force * vm;
+            let w = k.driveline.motor_speed(vm);
+            let driving = force >= 0.0;
+            // Driving: the torque the force needs, and whether the motor or the tyres can give it.
+            let traction = force * k.traction_arm;
+            let max_torque =
+                envelope_torque(k.peak_torque_nm, k.peak_power_w, k.max_speed_rad_s, w);
+            let binds = (w > k.max_speed_rad_s)
+                | (traction > max_torque * (1.0 + 1e-12))
+                | (force > k.grip_n * cos[j]);
+            // Braking: the motor's share of the force, within its regeneration envelope.
+            let ask = k.regen.fraction(vm) * force * k.regen_arm;
+            let cap = envelope_torque(k.regen_torque_nm, k.regen_power_w, k.max_speed_rad_s, w);
+            let regen = ask.max(-cap);
+            self.aero[j] = aero;
+            self.rolling[j] = rolling;
+            self.grade[j] = grade;
+            self.inertia[j] = inertia;
+            self.force[j] = force;
+            self.wheel[j] = wheel;
+            self.motor_speed[j] = w;
+            self.torque[j] = if driving { traction } else { regen };
+            self.friction[j] = if driving {
+                0.0
+            } else {
+                wheel - regen * w / k.driveline.regen_efficiency
+            };
+            self.driving[j] = driving;
+            self.regen_limited[j] = !driving & (ask < -cap);
+            self.bound[j] = driving & binds;
+        }
+        self.bound[..n].iter().position(|&b| b).unwrap_or(n)
+    }
+}
