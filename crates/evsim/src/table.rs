@@ -119,6 +119,38 @@ impl Axis {
 pub struct Table1 {
     x: Axis,
     y: Vec<f64>,
+    /// Each interval with what interpolating in it takes, side by side, for an axis that is not
+    /// evenly spaced (empty otherwise): the hinted look-up's common case in one place.
+    segments: Vec<Segment>,
+}
+
+/// One interval of a [`Table1`]: its ends, `1/(x₁ − x₀)`, and `y₀` and `y₁ − y₀`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Segment {
+    x0: f64,
+    x1: f64,
+    inv_width: f64,
+    y0: f64,
+    dy: f64,
+}
+
+impl Table1 {
+    fn with_axis(x: Axis, y: Vec<f64>) -> Self {
+        let segments = if x.inv_step.is_some() {
+            Vec::new()
+        } else {
+            (0..y.len().saturating_sub(1))
+                .map(|i| Segment {
+                    x0: x.x[i],
+                    x1: x.x[i + 1],
+                    inv_width: x.inv_width[i],
+                    y0: y[i],
+                    dy: y[i + 1] - y[i],
+                })
+                .collect()
+        };
+        Self { x, y, segments }
+    }
 }
 
 impl Table1 {
@@ -139,15 +171,12 @@ impl Table1 {
                 format!("holds {v}; expected finite numbers"),
             ));
         }
-        Ok(Self { x: Axis::new(x), y })
+        Ok(Self::with_axis(Axis::new(x), y))
     }
 
     /// A table holding one value everywhere.
     pub fn constant(y: f64) -> Self {
-        Self {
-            x: Axis::new(vec![0.0]),
-            y: vec![y],
-        }
+        Self::with_axis(Axis::new(vec![0.0]), vec![y])
     }
 
     /// The value at `v`.
@@ -161,6 +190,12 @@ impl Table1 {
     pub fn eval_hinted(&self, v: f64, hint: &mut usize) -> f64 {
         if self.y.len() == 1 {
             return self.y[0];
+        }
+        // The interval of last time, with the very arithmetic of the search's path below.
+        if let Some(s) = self.segments.get(*hint) {
+            if s.x0 <= v && v < s.x1 {
+                return s.y0 + (v - s.x0) * s.inv_width * s.dy;
+            }
         }
         let (i, f) = self.x.locate(v, hint);
         self.y[i] + f * (self.y[i + 1] - self.y[i])
@@ -339,6 +374,26 @@ mod tests {
         )
         .unwrap();
         assert!((p.eval(1.0, 0.5) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_last_interval_gives_the_searchs_value_to_the_bit() {
+        // The common case of a hinted look-up on an uneven axis reads the interval it tried
+        // from one place; the search (a hint that names no interval) reads it from the axis
+        // and the values. Both must give the same bits.
+        let xs = vec![0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 0.9, 1.0];
+        let ys = vec![3.0, 3.3, 3.42, 3.52, 3.6, 3.72, 3.88, 4.06, 4.18];
+        let t = Table1::new("t", "x", "y", xs, ys).unwrap();
+        let mut hint = 0;
+        for k in 0..=10_000 {
+            let v = k as f64 / 9_999.0 - 1e-4;
+            let hinted = t.eval_hinted(v, &mut hint);
+            // Tried where the hint says, and found there.
+            let again = t.eval_hinted(v, &mut hint.clone());
+            let searched = t.eval_hinted(v, &mut usize::MAX);
+            assert_eq!(hinted.to_bits(), searched.to_bits(), "{v}");
+            assert_eq!(again.to_bits(), searched.to_bits(), "{v}");
+        }
     }
 
     #[test]

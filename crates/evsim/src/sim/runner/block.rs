@@ -34,8 +34,8 @@ use chain::ChainColumns;
 pub(super) struct Columns {
     chain: ChainColumns,
     pack: PackColumns,
-    /// Whether the step's demand lies within the battery's limits.
-    within: [bool; BLOCK],
+    /// Whether the step's demand lies beyond the battery's limits.
+    beyond: [bool; BLOCK],
 }
 
 /// How a block's loops are compiled: for the CPU the build targets, or for AVX2, which runs
@@ -58,6 +58,18 @@ impl Kernel {
             return Kernel::Avx2;
         }
         Kernel::Portable
+    }
+}
+
+/// The index of the first item of `items` for which `test` holds, or their number. A test of
+/// them all without an early exit comes first, which the compiler runs several items to an
+/// instruction; the search only when one passes.
+#[inline(always)]
+pub(super) fn first_where<T: Copy>(items: &[T], test: impl Fn(T) -> bool) -> usize {
+    if items.iter().fold(false, |any, &x| any | test(x)) {
+        items.iter().position(|&x| test(x)).unwrap_or(items.len())
+    } else {
+        items.len()
     }
 }
 
@@ -113,10 +125,8 @@ impl Runner<'_> {
         // A block keeps to one step length, that of the battery's constants. (A NaN length
         // matches nothing, not even itself: its step goes one at a time.)
         let n = steps.len().min(trace.len() - first).min(BLOCK);
-        let n = trace.h[first..first + n]
-            .iter()
-            .position(|&x| x != h)
-            .unwrap_or(n);
+        let hs = &trace.h[first..first + n];
+        let n = first_where(hs, |x| x != h);
         if n == 0 {
             return Ok((0, true));
         }
@@ -144,13 +154,10 @@ impl Runner<'_> {
             let (dis, dc) = (p.discharge_w[j], c.dc[j]);
             let traction = dc <= (dis - aux).max(0.0);
             let charge = c.terminal[j] >= p.charge_w[j];
-            cols.within[j] = (dis - dc >= aux) & if c.driving[j] { traction } else { charge };
+            let within = (dis - dc >= aux) & if c.driving[j] { traction } else { charge };
+            cols.beyond[j] = !within;
         }
-        let taken = cols.within[..m]
-            .iter()
-            .position(|&w| !w)
-            .unwrap_or(m)
-            .min(BLOCK);
+        let taken = first_where(&cols.beyond[..m], |b| b).min(BLOCK);
         if taken < m {
             pack.rewind(&mut state, p, taken);
         }

@@ -7,7 +7,7 @@
 //! compiler runs several steps to an instruction; then the motor map and the inverter, a step at
 //! a time, up to the first step at which the motor's envelope or the tyres' grip binds.
 
-use super::BLOCK;
+use super::{first_where, BLOCK};
 use crate::components::map_motor::{envelope_torque, MapMotor};
 use crate::sim::backward::{Ctx, Inverter};
 use crate::sim::prepared::Trace;
@@ -221,6 +221,6 @@ impl ChainColumns {
             self.regen_limited[j] = !driving & (ask < -cap);
             self.bound[j] = driving & binds;
         }
-        self.bound[..n].iter().position(|&b| b).unwrap_or(n)
+        first_where(&self.bound[..n], |b| b)
     }
 }
