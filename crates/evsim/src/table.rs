@@ -390,7 +390,8 @@ mod tests {
             let hinted = t.eval_hinted(v, &mut hint);
             // Tried where the hint says, and found there.
             let again = t.eval_hinted(v, &mut hint.clone());
-            let searched = t.eval_hinted(v, &mut usize::MAX);
+            let mut nowhere = usize::MAX;
+            let searched = t.eval_hinted(v, &mut nowhere);
             assert_eq!(hinted.to_bits(), searched.to_bits(), "{v}");
             assert_eq!(again.to_bits(), searched.to_bits(), "{v}");
         }
