@@ -237,7 +237,8 @@ impl Runner<'_> {
             }
             let pick = &pick[..picked];
             let steps = &steps[..taken];
-            // Every step, or the ones picked; each column in one loop.
+            // Every step, or the ones picked; each column in one loop, and a column the block
+            // holds as it is recorded in one copy when every step is.
             macro_rules! record {
                 ($($column:ident: |$j:ident| $value:expr;)*) => {
                     if picked == taken {
@@ -247,25 +248,36 @@ impl Runner<'_> {
                     }
                 };
             }
+            macro_rules! copy {
+                ($($column:ident: $from:expr;)*) => {
+                    if picked == taken {
+                        $(hist.$column.extend_from_slice(&$from[..taken]);)*
+                    } else {
+                        $(hist.$column.extend(pick.iter().map(|&j| $from[j]));)*
+                    }
+                };
+            }
             record! {
                 time_s: |j| steps[j].t;
                 target_speed_kmh: |j| steps[j].v * 3.6;
                 speed_kmh: |j| steps[j].v * 3.6;
                 trace_shortfall_kmh: |_j| 0.0;
                 grade_pct: |j| steps[j].grade * 100.0;
-                tractive_force_n: |j| c.force[j];
-                wheel_power_w: |j| c.wheel[j];
                 motor_speed_rpm: |j| c.motor_speed[j] * 30.0 / std::f64::consts::PI;
-                motor_torque_nm: |j| c.torque[j];
-                motor_efficiency: |j| c.eta[j];
                 quadrant: |j| f64::from(quadrant(c.motor_speed[j], c.torque[j]));
-                motor_power_w: |j| c.electrical[j];
-                inverter_power_w: |j| c.dc[j];
-                battery_power_w: |j| p.power_w[j];
-                battery_current_a: |j| p.current_a[j];
-                battery_voltage_v: |j| p.terminal_v[j];
-                soc: |j| p.soc[j + 1];
                 friction_brake_power_w: |j| -c.friction[j];
+            }
+            copy! {
+                tractive_force_n: c.force;
+                wheel_power_w: c.wheel;
+                motor_torque_nm: c.torque;
+                motor_efficiency: c.eta;
+                motor_power_w: c.electrical;
+                inverter_power_w: c.dc;
+                battery_power_w: p.power_w;
+                battery_current_a: p.current_a;
+                battery_voltage_v: p.terminal_v;
+                soc: p.soc[1..];
             }
         }
 
