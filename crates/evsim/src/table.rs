@@ -124,14 +124,15 @@ pub struct Table1 {
     segments: Vec<Segment>,
 }
 
-/// One interval of a [`Table1`]: its ends, `1/(x₁ − x₀)`, and `y₀` and `y₁ − y₀`.
+/// One interval of a [`Table1`]: its ends, `y₀`, and the slope `(y₁ − y₀)/(x₁ − x₀)`. (One
+/// multiplication fewer than through the fraction along the interval, which shortens the battery
+/// recurrence's critical path: its OCV look-up waits on the last step's SOC.)
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Segment {
     x0: f64,
     x1: f64,
-    inv_width: f64,
     y0: f64,
-    dy: f64,
+    slope: f64,
 }
 
 impl Table1 {
@@ -143,9 +144,8 @@ impl Table1 {
                 .map(|i| Segment {
                     x0: x.x[i],
                     x1: x.x[i + 1],
-                    inv_width: x.inv_width[i],
                     y0: y[i],
-                    dy: y[i + 1] - y[i],
+                    slope: (y[i + 1] - y[i]) * x.inv_width[i],
                 })
                 .collect()
         };
@@ -191,14 +191,19 @@ impl Table1 {
         if self.y.len() == 1 {
             return self.y[0];
         }
-        // The interval of last time, with the very arithmetic of the search's path below.
+        // The interval of last time, most often the right one; inside an interval of an uneven
+        // axis the value is `y₀ + (v − x₀)·slope`, whichever way the interval was found.
         if let Some(s) = self.segments.get(*hint) {
             if s.x0 <= v && v < s.x1 {
-                return s.y0 + (v - s.x0) * s.inv_width * s.dy;
+                return s.y0 + (v - s.x0) * s.slope;
             }
         }
         let (i, f) = self.x.locate(v, hint);
-        self.y[i] + f * (self.y[i + 1] - self.y[i])
+        match self.segments.get(i) {
+            Some(s) if s.x0 <= v && v < s.x1 => s.y0 + (v - s.x0) * s.slope,
+            // At or beyond the edges (or on an evenly spaced axis).
+            _ => self.y[i] + f * (self.y[i + 1] - self.y[i]),
+        }
     }
 
     /// Breakpoints.
@@ -378,9 +383,9 @@ mod tests {
 
     #[test]
     fn the_last_interval_gives_the_searchs_value_to_the_bit() {
-        // The common case of a hinted look-up on an uneven axis reads the interval it tried
-        // from one place; the search (a hint that names no interval) reads it from the axis
-        // and the values. Both must give the same bits.
+        // A hinted look-up on an uneven axis tries the interval of last time; the search (a
+        // hint that names no interval) finds it on the axis. Both must give the same bits, at
+        // the breakpoints and the edges too.
         let xs = vec![0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 0.9, 1.0];
         let ys = vec![3.0, 3.3, 3.42, 3.52, 3.6, 3.72, 3.88, 4.06, 4.18];
         let t = Table1::new("t", "x", "y", xs, ys).unwrap();

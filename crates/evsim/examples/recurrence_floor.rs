@@ -1,0 +1,70 @@
+//! How long the battery's recurrence alone takes per step, against the whole backward run: the
+//! Model 3 pack under the terminal powers of its own UDDS run, in blocks of 32 steps
+//! (`Pack::run_columns`, the path a run takes) and one step at a time (`Pack::step`).
+//!
+//! `recurrence_floor RUNS BATCHES` prints the best batch's time per step of each. The
+//! recurrence is latency-bound (each step's SOC waits on the last one's current), so its time
+//! per step is a floor under the whole run's.
+
+use evsim::components::battery::{PackColumns, BLOCK};
+use evsim::cycle::builtin;
+use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
+use std::hint::black_box;
+use std::time::Instant;
+
+const MODEL3: &str = include_str!("../../../vehicles/tesla-model-3-lr-awd-2022.toml");
+
+fn best<F: FnMut() -> f64>(batches: usize, runs: usize, steps: usize, mut f: F) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..batches {
+        let t = Instant::now();
+        let mut sink = 0.0;
+        for _ in 0..runs {
+            sink += f();
+        }
+        black_box(sink);
+        best = best.min(t.elapsed().as_secs_f64() / (runs * steps) as f64 * 1e9);
+    }
+    best
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1).map(|a| a.parse::<usize>().ok());
+    let runs = args.next().flatten().unwrap_or(200);
+    let batches = args.next().flatten().unwrap_or(20).max(1);
+    let v = Vehicle::from_toml_str("model 3", MODEL3, &[]).unwrap();
+    let cycle = PreparedCycle::new(&builtin("udds").unwrap());
+    let run = run_backward(&v, &cycle, VehicleRunOptions { save_interval: 1 }).unwrap();
+    // The history's first row is the start; each later row is a step's terminal power.
+    let power: Vec<f64> = run.history.unwrap().battery_power_w[1..].to_vec();
+    let n = power.len();
+    let pack = &v.battery;
+    let k = pack.constants(1.0);
+    let mut cols = PackColumns::default();
+    let blocks = best(batches, runs, n, || {
+        let mut s = pack.initial_state(v.soc_initial);
+        for chunk in power.chunks(BLOCK) {
+            pack.run_columns(&mut s, &k, black_box(chunk), &mut cols);
+        }
+        s.soc
+    });
+    let steps = best(batches, runs, n, || {
+        let mut s = pack.initial_state(v.soc_initial);
+        for &p in &power {
+            let c = pack.circuit(&mut s, &k);
+            pack.step(&mut s, &k, &c, black_box(p));
+        }
+        s.soc
+    });
+    let whole = best(batches, runs.div_ceil(10), n, || {
+        run_backward(&v, &cycle, VehicleRunOptions { save_interval: 0 })
+            .unwrap()
+            .summary
+            .soc_final
+    });
+    println!(
+        "ns per step, best of {batches} batches: recurrence in blocks {blocks:.1}, \
+         one step at a time {steps:.1}, whole run {whole:.1} ({:.0} % of it the recurrence)",
+        100.0 * blocks / whole
+    );
+}
