@@ -56,6 +56,19 @@ fn main() {
         }
         s.soc
     });
+    // Two cases' recurrences in one loop (the second under 90 % of the power): independent
+    // chains, which the core overlaps. Per step of each case.
+    let pair = best(batches, runs, 2 * n, || {
+        let mut s = pack.initial_state(v.soc_initial);
+        let mut t = pack.initial_state(v.soc_initial);
+        for &p in &power {
+            let c = pack.circuit(&mut s, &k);
+            pack.step(&mut s, &k, &c, black_box(p));
+            let d = pack.circuit(&mut t, &k);
+            pack.step(&mut t, &k, &d, black_box(0.9 * p));
+        }
+        s.soc + t.soc
+    });
     let whole = best(batches, runs.div_ceil(10), n, || {
         run_backward(&v, &cycle, VehicleRunOptions { save_interval: 0 })
             .unwrap()
@@ -64,7 +77,8 @@ fn main() {
     });
     println!(
         "ns per step, best of {batches} batches: recurrence in blocks {blocks:.1}, \
-         one step at a time {steps:.1}, whole run {whole:.1} ({:.0} % of it the recurrence)",
+         one step at a time {steps:.1}, two cases in one loop {pair:.1} per case, \
+         whole run {whole:.1} ({:.0} % of it the recurrence)",
         100.0 * blocks / whole
     );
 }
