@@ -74,8 +74,8 @@ pub(super) fn first_where<T: Copy>(items: &[T], test: impl Fn(T) -> bool) -> usi
 }
 
 impl Runner<'_> {
-    /// Follows the trace from step `first` (numbered from 1) for as long as the drive train
-    /// delivers it, in one block: see [`Runner::follow_in`].
+    /// Follows the trace from `cycle.steps[first]` on for as long as the drive train delivers
+    /// it, in one block: see [`Runner::follow_in`].
     pub(in crate::sim) fn follow(
         &mut self,
         cycle: &PreparedCycle,
@@ -96,8 +96,8 @@ impl Runner<'_> {
         self.follow_in(cycle, first)
     }
 
-    /// Follows the trace over `steps` (numbered from `first + 1` of `total`) for as long as the
-    /// drive train delivers it, in one block of at most [`BLOCK`] steps of one length. Returns
+    /// Follows the trace from `cycle.steps[first]` on (step `first + 1` in messages) for as long
+    /// as the drive train delivers it, in one block of at most [`BLOCK`] steps of one length. Returns
     /// how many steps it took, and whether it stopped before a step that [`Runner::step`] must
     /// take: one at which a limit binds (the motor's, the tyres', the battery's or the
     /// auxiliaries'), the first after a step that fell short of the trace, or one of a block
