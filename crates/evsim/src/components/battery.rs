@@ -354,7 +354,8 @@ impl Pack {
 mod tests {
     use super::*;
 
-    fn pack(rc: [RcPair; 2]) -> Pack {
+    /// A 100 Ah pack with a linear OCV (300 to 400 V), 0.1 Ω and the given RC pairs.
+    pub(super) fn pack(rc: [RcPair; 2]) -> Pack {
         Pack {
             capacity_c: 100.0 * 3600.0,
             ocv: Table1::new("t", "s", "v", vec![0.0, 1.0], vec![300.0, 400.0]).unwrap(),

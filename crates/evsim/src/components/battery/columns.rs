@@ -206,35 +206,22 @@ mod tests {
     use crate::components::battery::{PackFlows, RcPair};
     use crate::table::Table1;
 
+    /// The battery tests' pack with `pairs` RC pairs, an uneven OCV and an R0 over SOC, so
+    /// that every look-up of the recurrence is exercised.
     fn pack(pairs: usize) -> Pack {
-        let pair = |r: f64, c: f64| RcPair {
-            resistance_ohm: r,
-            capacitance_f: c,
-        };
         let mut rc = [RcPair::default(); 2];
         for (k, p) in rc.iter_mut().enumerate().take(pairs) {
-            *p = pair(0.01 * (k + 1) as f64, 2000.0 * (k + 1) as f64);
+            *p = RcPair {
+                resistance_ohm: 0.01 * (k + 1) as f64,
+                capacitance_f: 2000.0 * (k + 1) as f64,
+            };
         }
+        let ocv = (vec![0.0, 0.3, 1.0], vec![300.0, 350.0, 400.0]);
         Pack {
             capacity_c: 50.0 * 3600.0,
-            ocv: Table1::new(
-                "t",
-                "s",
-                "v",
-                vec![0.0, 0.5, 1.0],
-                vec![300.0, 360.0, 400.0],
-            )
-            .unwrap(),
+            ocv: Table1::new("t", "s", "v", ocv.0, ocv.1).unwrap(),
             r0: Table1::new("t", "s", "r", vec![0.0, 1.0], vec![0.12, 0.08]).unwrap(),
-            rc,
-            soc_min: 0.05,
-            soc_max: 0.95,
-            max_discharge_current_a: 500.0,
-            max_charge_current_a: 200.0,
-            max_discharge_power_w: f64::INFINITY,
-            max_charge_power_w: f64::INFINITY,
-            min_voltage_v: 0.0,
-            max_voltage_v: f64::INFINITY,
+            ..super::super::tests::pack(rc)
         }
     }
 
