@@ -200,23 +200,10 @@ impl<'a> Runner<'a> {
         acc.aux_j += step.aux * h;
         t.aux_unserved += (veh.aux_power_w - step.aux) * h;
         acc.friction_brake_j -= step.friction * h;
-        acc.battery_r0_j += flows.r0_loss_j;
-        acc.battery_rc_j += flows.rc_loss_j;
-        acc.battery_rc_stored_j += flows.rc_stored_j;
-        if flows.chemical_j >= 0.0 {
-            acc.battery_chemical_out_j += flows.chemical_j
-        } else {
-            acc.battery_chemical_in_j += flows.chemical_j
-        }
         if step.wheel >= 0.0 {
             t.wheel_pos += step.wheel * h
         } else {
             t.wheel_neg += step.wheel * h
-        }
-        if flows.power_w >= 0.0 {
-            t.terminal_out += flows.power_w * h
-        } else {
-            t.regen += flows.power_w * h
         }
         t.distance += vh;
         let shortfall = s.v - step.v;
@@ -226,18 +213,8 @@ impl<'a> Runner<'a> {
         if shortfall > 0.1 / 3.6 {
             t.miss_time += h;
         }
-        if flows.current_a > t.i_range[0] {
-            t.i_range[0] = flows.current_a;
-        }
-        if flows.current_a < t.i_range[1] {
-            t.i_range[1] = flows.current_a;
-        }
-        if flows.terminal_v > t.v_range[0] {
-            t.v_range[0] = flows.terminal_v;
-        }
-        if flows.terminal_v < t.v_range[1] {
-            t.v_range[1] = flows.terminal_v;
-        }
+        // The battery's part, as the fast path books it.
+        t.book_pack(h, &flows);
         self.v = step.v;
         t.steps += 1;
 

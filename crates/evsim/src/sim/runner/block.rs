@@ -22,8 +22,9 @@
 
 mod chain;
 
+use super::totals::DriveFigures;
 use super::Runner;
-use crate::components::battery::{Pack, PackColumns, BLOCK};
+use crate::components::battery::{Pack, PackColumns, PackFlows, BLOCK};
 use crate::quadrant::quadrant;
 use crate::sim::prepared::PreparedCycle;
 use crate::vehicle::Motor;
@@ -167,56 +168,34 @@ impl Runner<'_> {
         // loop's sums then fit in registers).
         let mut t = self.totals;
         for j in 0..taken {
-            let (h, vh) = (c.h[j], c.v_mean[j] * c.h[j]);
-            let shaft = c.torque[j] * c.motor_speed[j];
-            let a = &mut t.acc;
-            t.limits.regen_motor += usize::from(c.regen_limited[j]);
-            a.aero_j += c.aero[j] * vh;
-            a.rolling_j += c.rolling[j] * vh;
-            a.grade_j += c.grade[j] * vh;
-            a.kinetic_j += c.inertia[j] * vh;
-            a.driveline_j += (shaft - (c.wheel[j] - c.friction[j])) * h;
-            a.motor_j += (c.electrical[j] - shaft) * h;
-            a.inverter_j += (c.dc[j] - c.electrical[j]) * h;
-            a.aux_j += aux * h;
-            a.friction_brake_j -= c.friction[j] * h;
-            let wheel = c.wheel[j] * h;
-            if wheel >= 0.0 {
-                t.wheel_pos += wheel
-            } else {
-                t.wheel_neg += wheel
-            }
-            t.distance += vh;
+            let d = DriveFigures {
+                h: c.h[j],
+                v_mean: c.v_mean[j],
+                aero: c.aero[j],
+                rolling: c.rolling[j],
+                grade: c.grade[j],
+                inertia: c.inertia[j],
+                wheel: c.wheel[j],
+                friction: c.friction[j],
+                torque: c.torque[j],
+                motor_speed: c.motor_speed[j],
+                electrical: c.electrical[j],
+                dc: c.dc[j],
+                regen_limited: c.regen_limited[j],
+            };
+            t.book_drive(&d, aux);
         }
         for j in 0..taken {
-            let a = &mut t.acc;
-            a.battery_r0_j += p.r0_loss_j[j];
-            a.battery_rc_j += p.rc_loss_j[j];
-            a.battery_rc_stored_j += p.rc_stored_j[j];
-            let chemical = p.chemical_j[j];
-            if chemical >= 0.0 {
-                a.battery_chemical_out_j += chemical
-            } else {
-                a.battery_chemical_in_j += chemical
-            }
-            let (power, current, voltage) = (p.power_w[j], p.current_a[j], p.terminal_v[j]);
-            if power >= 0.0 {
-                t.terminal_out += power * c.h[j]
-            } else {
-                t.regen += power * c.h[j]
-            }
-            if current > t.i_range[0] {
-                t.i_range[0] = current;
-            }
-            if current < t.i_range[1] {
-                t.i_range[1] = current;
-            }
-            if voltage > t.v_range[0] {
-                t.v_range[0] = voltage;
-            }
-            if voltage < t.v_range[1] {
-                t.v_range[1] = voltage;
-            }
+            let f = PackFlows {
+                current_a: p.current_a[j],
+                terminal_v: p.terminal_v[j],
+                power_w: p.power_w[j],
+                chemical_j: p.chemical_j[j],
+                r0_loss_j: p.r0_loss_j[j],
+                rc_loss_j: p.rc_loss_j[j],
+                rc_stored_j: p.rc_stored_j[j],
+            };
+            t.book_pack(c.h[j], &f);
         }
         if !t.is_finite() || !state.soc.is_finite() {
             // `Runner::step` finds and names the first step at fault, one step at a time.

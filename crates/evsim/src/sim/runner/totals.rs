@@ -2,6 +2,7 @@
 //! and how often each limit bound. `Runner::book` adds to it one step at a time, the block path
 //! a block at a time in a local copy.
 
+use crate::components::battery::PackFlows;
 use crate::ledger::VehicleAccumulator;
 use crate::output::vehicle::LimitCounts;
 
@@ -73,5 +74,89 @@ impl Totals {
             + self.regen
             + self.distance;
         sum.is_finite()
+    }
+}
+
+/// What the books take of a step along the trace, up to the inverter (see `Runner::book`).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct DriveFigures {
+    /// Step length, s, and mean speed, m/s.
+    pub h: f64,
+    pub v_mean: f64,
+    /// Road-load forces and the inertial force, N.
+    pub aero: f64,
+    pub rolling: f64,
+    pub grade: f64,
+    pub inertia: f64,
+    /// Wheel power and friction-brake power at the wheels (≤ 0), W.
+    pub wheel: f64,
+    pub friction: f64,
+    /// Motor torque, N·m, and speed, rad/s.
+    pub torque: f64,
+    pub motor_speed: f64,
+    /// The motor's electrical power and the inverter's DC-side power, W.
+    pub electrical: f64,
+    pub dc: f64,
+    /// Whether the motor's regeneration envelope bound.
+    pub regen_limited: bool,
+}
+
+impl Totals {
+    /// Books the drive train's part of a step along the trace with the auxiliaries (`aux`, W)
+    /// served in full, as `Runner::book` does: the same sums in the same order.
+    #[inline(always)]
+    pub(super) fn book_drive(&mut self, d: &DriveFigures, aux: f64) {
+        let (h, vh) = (d.h, d.v_mean * d.h);
+        let shaft = d.torque * d.motor_speed;
+        let a = &mut self.acc;
+        self.limits.regen_motor += usize::from(d.regen_limited);
+        a.aero_j += d.aero * vh;
+        a.rolling_j += d.rolling * vh;
+        a.grade_j += d.grade * vh;
+        a.kinetic_j += d.inertia * vh;
+        a.driveline_j += (shaft - (d.wheel - d.friction)) * h;
+        a.motor_j += (d.electrical - shaft) * h;
+        a.inverter_j += (d.dc - d.electrical) * h;
+        a.aux_j += aux * h;
+        a.friction_brake_j -= d.friction * h;
+        let wheel = d.wheel * h;
+        if wheel >= 0.0 {
+            self.wheel_pos += wheel
+        } else {
+            self.wheel_neg += wheel
+        }
+        self.distance += vh;
+    }
+
+    /// Books the battery's part of a step of length `h`: `Runner::book` and the block path both
+    /// call it.
+    #[inline(always)]
+    pub(super) fn book_pack(&mut self, h: f64, f: &PackFlows) {
+        let a = &mut self.acc;
+        a.battery_r0_j += f.r0_loss_j;
+        a.battery_rc_j += f.rc_loss_j;
+        a.battery_rc_stored_j += f.rc_stored_j;
+        if f.chemical_j >= 0.0 {
+            a.battery_chemical_out_j += f.chemical_j
+        } else {
+            a.battery_chemical_in_j += f.chemical_j
+        }
+        if f.power_w >= 0.0 {
+            self.terminal_out += f.power_w * h
+        } else {
+            self.regen += f.power_w * h
+        }
+        if f.current_a > self.i_range[0] {
+            self.i_range[0] = f.current_a;
+        }
+        if f.current_a < self.i_range[1] {
+            self.i_range[1] = f.current_a;
+        }
+        if f.terminal_v > self.v_range[0] {
+            self.v_range[0] = f.terminal_v;
+        }
+        if f.terminal_v < self.v_range[1] {
+            self.v_range[1] = f.terminal_v;
+        }
     }
 }

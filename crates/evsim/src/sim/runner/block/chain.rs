@@ -72,8 +72,8 @@ impl Default for ChainColumns {
     }
 }
 
-/// What the chain's first loop needs of the vehicle, held by value so that the loop loads
-/// nothing through a reference that might alias a column.
+/// What a step's chain along the trace needs of the vehicle, held by value so that a loop over
+/// steps loads nothing through a reference that might alias a column.
 #[derive(Debug, Clone, Copy)]
 struct Constants {
     road: RoadCoefficients,
@@ -92,6 +92,92 @@ struct Constants {
     max_speed_rad_s: f64,
 }
 
+/// A step's chain along the trace with the battery's limits open, up to the motor's shaft.
+#[derive(Debug, Clone, Copy)]
+struct ChainStep {
+    aero: f64,
+    rolling: f64,
+    grade: f64,
+    inertia: f64,
+    force: f64,
+    wheel: f64,
+    motor_speed: f64,
+    torque: f64,
+    friction: f64,
+    driving: bool,
+    regen_limited: bool,
+    /// Whether the motor's envelope or the tyres' grip binds while driving.
+    bound: bool,
+}
+
+impl Constants {
+    #[inline(always)]
+    fn new(veh: &Vehicle, ctx: &Ctx<'_>, motor: &MapMotor) -> Self {
+        Constants {
+            road: veh.road_load.coefficients(veh.mass_kg),
+            inertial_mass_kg: veh.inertial_mass_kg,
+            driveline: veh.driveline,
+            regen: veh.regen,
+            traction_arm: ctx.traction_arm,
+            regen_arm: ctx.regen_arm,
+            grip_n: veh.grip * veh.mass_kg * G,
+            peak_torque_nm: motor.peak_torque_nm,
+            peak_power_w: motor.peak_power_w,
+            regen_torque_nm: motor.regen_torque_nm,
+            regen_power_w: motor.regen_power_w,
+            max_speed_rad_s: motor.max_speed_rad_s,
+        }
+    }
+
+    /// The step at mean speed `vm` and acceleration `accel` on a slope with `sin θ`, `cos θ`, as
+    /// `Ctx::evaluate` works it out along the trace. Free of branches: both the driving and the
+    /// braking torque are worked out and one is kept.
+    #[inline(always)]
+    fn step(&self, vm: f64, accel: f64, sin: f64, cos: f64) -> ChainStep {
+        let k = self;
+        // Standing still over the whole step, the brakes hold the vehicle: no force.
+        let f = k.road.forces(vm, sin, cos);
+        let (aero, rolling, grade) = if vm > 0.0 {
+            (f.aero, f.rolling, f.grade)
+        } else {
+            (0.0, 0.0, 0.0)
+        };
+        let inertia = k.inertial_mass_kg * accel;
+        let force = inertia + aero + rolling + grade;
+        let wheel = force * vm;
+        let w = k.driveline.motor_speed(vm);
+        let driving = force >= 0.0;
+        // Driving: the torque the force needs, and whether the motor or the tyres can give it.
+        let traction = force * k.traction_arm;
+        let max_torque = envelope_torque(k.peak_torque_nm, k.peak_power_w, k.max_speed_rad_s, w);
+        let binds = (w > k.max_speed_rad_s)
+            | (traction > max_torque * (1.0 + 1e-12))
+            | (force > k.grip_n * cos);
+        // Braking: the motor's share of the force, within its regeneration envelope.
+        let ask = k.regen.fraction(vm) * force * k.regen_arm;
+        let cap = envelope_torque(k.regen_torque_nm, k.regen_power_w, k.max_speed_rad_s, w);
+        let regen = ask.max(-cap);
+        ChainStep {
+            aero,
+            rolling,
+            grade,
+            inertia,
+            force,
+            wheel,
+            motor_speed: w,
+            torque: if driving { traction } else { regen },
+            friction: if driving {
+                0.0
+            } else {
+                wheel - regen * w / k.driveline.regen_efficiency
+            },
+            driving,
+            regen_limited: !driving & (ask < -cap),
+            bound: driving & binds,
+        }
+    }
+}
+
 impl ChainColumns {
     /// Works out steps `first..first + n` of `trace` (`n` at most [`BLOCK`]). Returns how many of
     /// them the drive train delivers before the first at which the motor's envelope or the
@@ -106,20 +192,7 @@ impl ChainColumns {
         first: usize,
         n: usize,
     ) -> usize {
-        let k = Constants {
-            road: veh.road_load.coefficients(veh.mass_kg),
-            inertial_mass_kg: veh.inertial_mass_kg,
-            driveline: veh.driveline,
-            regen: veh.regen,
-            traction_arm: ctx.traction_arm,
-            regen_arm: ctx.regen_arm,
-            grip_n: veh.grip * veh.mass_kg * G,
-            peak_torque_nm: motor.peak_torque_nm,
-            peak_power_w: motor.peak_power_w,
-            regen_torque_nm: motor.regen_torque_nm,
-            regen_power_w: motor.regen_power_w,
-            max_speed_rad_s: motor.max_speed_rad_s,
-        };
+        let k = Constants::new(veh, ctx, motor);
         let aux_w = veh.aux_power_w;
         let end = (first + n.min(BLOCK)).min(trace.len());
         let r = first.min(end)..end;
@@ -180,46 +253,19 @@ impl ChainColumns {
         self.h[..n].copy_from_slice(&h[..n]);
         self.v_mean[..n].copy_from_slice(v_mean);
         for j in 0..n {
-            let vm = v_mean[j];
-            // Standing still over the whole step, the brakes hold the vehicle: no force.
-            let f = k.road.forces(vm, sin[j], cos[j]);
-            let (aero, rolling, grade) = if vm > 0.0 {
-                (f.aero, f.rolling, f.grade)
-            } else {
-                (0.0, 0.0, 0.0)
-            };
-            let inertia = k.inertial_mass_kg * accel[j];
-            let force = inertia + aero + rolling + grade;
-            let wheel = force * vm;
-            let w = k.driveline.motor_speed(vm);
-            let driving = force >= 0.0;
-            // Driving: the torque the force needs, and whether the motor or the tyres can give it.
-            let traction = force * k.traction_arm;
-            let max_torque =
-                envelope_torque(k.peak_torque_nm, k.peak_power_w, k.max_speed_rad_s, w);
-            let binds = (w > k.max_speed_rad_s)
-                | (traction > max_torque * (1.0 + 1e-12))
-                | (force > k.grip_n * cos[j]);
-            // Braking: the motor's share of the force, within its regeneration envelope.
-            let ask = k.regen.fraction(vm) * force * k.regen_arm;
-            let cap = envelope_torque(k.regen_torque_nm, k.regen_power_w, k.max_speed_rad_s, w);
-            let regen = ask.max(-cap);
-            self.aero[j] = aero;
-            self.rolling[j] = rolling;
-            self.grade[j] = grade;
-            self.inertia[j] = inertia;
-            self.force[j] = force;
-            self.wheel[j] = wheel;
-            self.motor_speed[j] = w;
-            self.torque[j] = if driving { traction } else { regen };
-            self.friction[j] = if driving {
-                0.0
-            } else {
-                wheel - regen * w / k.driveline.regen_efficiency
-            };
-            self.driving[j] = driving;
-            self.regen_limited[j] = !driving & (ask < -cap);
-            self.bound[j] = driving & binds;
+            let s = k.step(v_mean[j], accel[j], sin[j], cos[j]);
+            self.aero[j] = s.aero;
+            self.rolling[j] = s.rolling;
+            self.grade[j] = s.grade;
+            self.inertia[j] = s.inertia;
+            self.force[j] = s.force;
+            self.wheel[j] = s.wheel;
+            self.motor_speed[j] = s.motor_speed;
+            self.torque[j] = s.torque;
+            self.friction[j] = s.friction;
+            self.driving[j] = s.driving;
+            self.regen_limited[j] = s.regen_limited;
+            self.bound[j] = s.bound;
         }
         first_where(&self.bound[..n], |b| b)
     }
