@@ -211,6 +211,11 @@ impl Table1 {
         &self.x.x
     }
 
+    /// The one value of a table that holds one value everywhere.
+    pub(crate) fn constant_value(&self) -> Option<f64> {
+        (self.y.len() == 1).then(|| self.y[0])
+    }
+
     /// Values at the breakpoints.
     pub fn y(&self) -> &[f64] {
         &self.y
@@ -229,6 +234,39 @@ impl Table1 {
             .map(|w| 0.5 * (self.eval(w[0]) + self.eval(w[1])) * (w[1] - w[0]))
             .sum();
         area / (b - a)
+    }
+}
+
+/// An evenly spaced axis of at least two points, for a look-up written out elsewhere (the
+/// sweep's lanes): `locate` on it is `(0, 0)` at or below `lo`, `(last, 1)` at or above `hi`, and
+/// otherwise, with `u = (v − lo)·inv_step`, the interval `min(⌊u⌋, last)` and `u` less it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct EvenAxis {
+    pub lo: f64,
+    pub hi: f64,
+    pub inv_step: f64,
+    pub last: usize,
+}
+
+/// A [`Table2`] whose axes are both [`EvenAxis`]: its value at `(u, v)` is the bilinear
+/// interpolation of `z` around `z[i·ny + j]`, as [`Table2::eval_hinted`] works it out.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct EvenGrid<'a> {
+    pub x: EvenAxis,
+    pub y: EvenAxis,
+    pub ny: usize,
+    pub z: &'a [f64],
+}
+
+impl Axis {
+    fn even(&self) -> Option<EvenAxis> {
+        let inv_step = self.inv_step.filter(|_| self.x.len() >= 2)?;
+        Some(EvenAxis {
+            lo: self.lo,
+            hi: self.hi,
+            inv_step,
+            last: self.last,
+        })
     }
 }
 
@@ -311,6 +349,16 @@ impl Table2 {
         let a = z00 + fy * (z01 - z00);
         let b = z10 + fy * (z11 - z10);
         a + fx * (b - a)
+    }
+
+    /// The grid as an [`EvenGrid`], where both axes are evenly spaced with two points or more.
+    pub(crate) fn even_grid(&self) -> Option<EvenGrid<'_>> {
+        Some(EvenGrid {
+            x: self.x.even()?,
+            y: self.y.even()?,
+            ny: self.y.x.len(),
+            z: &self.z,
+        })
     }
 
     /// First axis.

@@ -135,3 +135,29 @@ fn bad_sweep_files_name_the_key() {
     assert!(bad("cycles = [\"udds\"]\n[[parameter]]\nkey = \"body.mass_kg\"\nstart = 2\nstop = 1\nstep = 1\n").contains("stop ≥ start"));
     assert!(bad("cycles = [\"udds\"]\ncolour = 1\n").contains("unknown field `colour`"));
 }
+
+#[test]
+fn cases_run_side_by_side_give_the_rows_of_each_case_alone() {
+    // Two cycles, cases whose vehicle cannot be built among them (a negative mass), and groups
+    // of every length from one case to all of them, across the change of cycle.
+    let s = sweep(
+        "cycles = [\"udds\", \"us06\"]\n\
+         [[parameter]]\nkey = \"body.mass_kg\"\nvalues = [1500, -1, 2600]\n\
+         [[parameter]]\nkey = \"battery.max_discharge_power_kw\"\nvalues = [20, 400, 60]\n",
+    );
+    let alone: Vec<String> = (0..s.total_cases())
+        .map(|i| format!("{:?}", s.run_case(i)))
+        .collect();
+    assert!(alone.iter().filter(|r| r.contains("body.mass_kg")).count() == 6);
+    for len in 1..=s.total_cases() {
+        for start in (0..s.total_cases()).step_by(len) {
+            let end = (start + len).min(s.total_cases());
+            let rows: Vec<String> = s
+                .run_cases(start..end)
+                .iter()
+                .map(|r| format!("{r:?}"))
+                .collect();
+            assert_eq!(rows, alone[start..end], "cases {start}..{end}");
+        }
+    }
+}

@@ -90,18 +90,18 @@ pub struct PackState {
 /// Constants of one step length, computed once per distinct step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepConstants {
-    h: f64,
+    pub(crate) h: f64,
     /// h / capacity: the SOC change per ampere, computed once.
-    h_over_q: f64,
+    pub(crate) h_over_q: f64,
     /// capacity / h, its inverse.
-    q_over_h: f64,
-    decay: [f64; 2],
-    phi: [f64; 2],
+    pub(crate) q_over_h: f64,
+    pub(crate) decay: [f64; 2],
+    pub(crate) phi: [f64; 2],
     /// The RC pairs' share of the effective resistance, Σ R·(1 − φ), Ω.
-    r_rc: f64,
+    pub(crate) r_rc: f64,
     /// Pairs that carry voltage: all from the first up to the last with a time constant (an
     /// unused pair would only add zeros).
-    active: usize,
+    pub(crate) active: usize,
 }
 
 /// The circuit over one step: `V = e − i·r`.
@@ -113,7 +113,7 @@ pub struct Circuit {
     pub e: f64,
     /// Effective resistance, Ω.
     pub r: f64,
-    r0: f64,
+    pub(crate) r0: f64,
     /// Capacity over step length: the current that moves the SOC by 1 in one step, A.
     q_over_h: f64,
 }
@@ -141,6 +141,11 @@ impl StepConstants {
     /// The step length these constants are for, s.
     pub fn h(&self) -> f64 {
         self.h
+    }
+
+    /// The RC pairs that carry voltage (see [`Pack::circuit_of`]).
+    pub(crate) fn active(&self) -> usize {
+        self.active
     }
 }
 
@@ -194,7 +199,12 @@ impl Pack {
     /// [`Pack::circuit`] with the first `active` RC pairs (`k.active`, passed apart so that a
     /// caller can fix it at compile time).
     #[inline(always)]
-    fn circuit_of(&self, state: &mut PackState, k: &StepConstants, active: usize) -> Circuit {
+    pub(crate) fn circuit_of(
+        &self,
+        state: &mut PackState,
+        k: &StepConstants,
+        active: usize,
+    ) -> Circuit {
         let ocv = self.ocv.eval_hinted(state.soc, &mut state.hint[0]);
         let r0 = self.r0.eval_hinted(state.soc, &mut state.hint[1]);
         let mut e = ocv;
@@ -294,7 +304,7 @@ impl Pack {
     /// first `active` RC voltages and the SOC to the step's end, and returns the current.
     /// (`active` is `k.active`, passed apart so that a caller can fix it at compile time.)
     #[inline(always)]
-    fn advance(
+    pub(crate) fn advance(
         &self,
         state: &mut PackState,
         k: &StepConstants,
@@ -314,7 +324,7 @@ impl Pack {
     /// The flows half of [`Pack::step`]: what current `i` through circuit `c` gives over the
     /// step, the RC voltages going from `v0` to `v1`.
     #[inline(always)]
-    fn flows(
+    pub(crate) fn flows(
         &self,
         k: &StepConstants,
         c: &Circuit,

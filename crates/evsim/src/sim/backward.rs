@@ -75,6 +75,11 @@ pub(super) struct Inverter<'a> {
 }
 
 impl Inverter<'_> {
+    /// The efficiency and its inverse, when they are one value (no map to look up).
+    pub(super) fn constant(&self) -> Option<(f64, f64)> {
+        self.constant
+    }
+
     /// DC-side power for the motor's electrical power, W.
     #[inline(always)]
     pub(super) fn dc_side(&self, electrical: f64) -> f64 {
@@ -340,8 +345,18 @@ pub(super) fn run_backward_on(
         cycle.steps.len(),
     );
     runner.kernel = kernel;
+    drive_from(&mut runner, cycle, 0)?;
+    runner.finish(cycle)
+}
+
+/// Takes `runner` over the steps of `cycle` from `cycle.steps[first]` to the end.
+pub(super) fn drive_from(
+    runner: &mut Runner<'_>,
+    cycle: &PreparedCycle,
+    first: usize,
+) -> Result<()> {
     let n = cycle.steps.len();
-    let mut k = 0;
+    let mut k = first;
     while k < n {
         // In blocks while the trace is followed; a step at which a limit binds, one at a time.
         let (taken, stopped) = runner.follow(cycle, k)?;
@@ -352,7 +367,7 @@ pub(super) fn run_backward_on(
             k += 1;
         }
     }
-    runner.finish(cycle)
+    Ok(())
 }
 
 /// Kilometres per mile.

@@ -5,6 +5,8 @@ mod dc_drive;
 #[cfg(test)]
 mod follow_tests;
 pub mod forward;
+#[cfg(test)]
+mod lanes_tests;
 pub mod paper;
 mod paper_stats;
 pub mod perf;
@@ -18,6 +20,7 @@ pub use forward::{coast_down, run_forward, ForwardOptions, ForwardRun};
 pub use paper::{run_paper, PaperModel, RunOptions};
 pub use prepared::PreparedCycle;
 pub use quadrature::split_quadratic;
+pub use runner::lanes::{run_backward_lanes, LANES};
 
 /// The most rows a recorded history may hold (about 150 to 300 MB); beyond it a run asks for a
 /// larger `save_interval` instead of exhausting memory.

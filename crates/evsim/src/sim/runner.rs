@@ -4,6 +4,7 @@
 //! battery once and records.
 
 pub(super) mod block;
+pub(super) mod lanes;
 mod totals;
 
 use super::backward::{coast, highest_reachable, Ctx, Limit, Step, MI_KM, WH_PER_GALLON};

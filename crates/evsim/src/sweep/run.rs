@@ -8,7 +8,8 @@ use rayon::prelude::*;
 use super::spec::{Case, Sweep};
 use crate::error::Result;
 use crate::output::VehicleSummary;
-use crate::sim::{run_backward, VehicleRunOptions};
+use crate::sim::{run_backward, run_backward_lanes, VehicleRunOptions, LANES};
+use crate::vehicle::Vehicle;
 
 /// What a case produced.
 #[derive(Debug, Clone, PartialEq)]
@@ -75,6 +76,45 @@ impl Sweep {
         Row { case, outcome }
     }
 
+    /// Runs the cases in `range`, those on one cycle side by side
+    /// ([`run_backward_lanes`]): the rows [`Sweep::run_case`] gives, in order.
+    pub fn run_cases(&self, range: Range<usize>) -> Vec<Row> {
+        let cases: Vec<Case> = range.map(|i| self.case(i)).collect();
+        let vehicles: Vec<Result<Vehicle>> = cases.iter().map(|c| self.vehicle(c)).collect();
+        let mut outcomes: Vec<std::result::Result<VehicleSummary, String>> = vehicles
+            .iter()
+            .map(|v| match v {
+                Ok(_) => Err(String::new()),
+                Err(e) => Err(e.to_string()),
+            })
+            .collect();
+        // The cases whose vehicle was built, cycle by cycle (cases run through the cycles in
+        // order, so a range spans one cycle or two).
+        let mut first = 0;
+        while first < cases.len() {
+            let cycle = cases[first].cycle;
+            let end = first
+                + cases[first..]
+                    .iter()
+                    .take_while(|c| c.cycle == cycle)
+                    .count();
+            let built: Vec<(usize, &Vehicle)> = (first..end)
+                .filter_map(|i| vehicles[i].as_ref().ok().map(|v| (i, v)))
+                .collect();
+            let refs: Vec<&Vehicle> = built.iter().map(|&(_, v)| v).collect();
+            let runs = run_backward_lanes(&refs, &self.cycles[cycle]);
+            for (&(i, _), run) in built.iter().zip(runs) {
+                outcomes[i] = run.map(|r| r.summary).map_err(|e| e.to_string());
+            }
+            first = end;
+        }
+        cases
+            .into_iter()
+            .zip(outcomes)
+            .map(|(case, outcome)| Row { case, outcome })
+            .collect()
+    }
+
     /// The CSV header: case, cycle, the parameters, the figures, error.
     pub fn csv_header(&self) -> String {
         let mut cols = vec!["case".to_string(), "cycle".to_string()];
@@ -133,9 +173,17 @@ impl Sweep {
         let mut start = range.start;
         while start < range.end {
             let end = (start + chunk).min(range.end);
-            let rows: Vec<Row> = (start..end)
+            // Groups of consecutive cases, each run side by side where it can be.
+            let groups: Vec<Range<usize>> = (start..end)
+                .step_by(LANES)
+                .map(|g| g..(g + LANES).min(end))
+                .collect();
+            let rows: Vec<Row> = groups
                 .into_par_iter()
-                .map(|i| self.run_case(i))
+                .map(|g| self.run_cases(g))
+                .collect::<Vec<_>>()
+                .into_iter()
+                .flatten()
                 .collect();
             sink(&rows)?;
             start = end;

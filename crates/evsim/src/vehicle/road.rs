@@ -84,16 +84,16 @@ impl RoadLoad {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RoadCoefficients {
     /// Drag per speed squared, N/(m/s)².
-    aero: f64,
+    pub(crate) aero: f64,
     /// The coastdown's rolling force `A + B·v`, N.
-    a_n: f64,
-    b_n_per_mps: f64,
+    pub(crate) a_n: f64,
+    pub(crate) b_n_per_mps: f64,
     /// The physical rolling force per cos θ, `m·g·C_rr`, N.
-    per_cos: f64,
+    pub(crate) per_cos: f64,
     /// Whether the rolling force is the physical one.
-    physical: bool,
+    pub(crate) physical: bool,
     /// `m·g`, N.
-    weight: f64,
+    pub(crate) weight: f64,
 }
 
 impl RoadCoefficients {

@@ -20,7 +20,7 @@
 //! whose sums come out non-finite is dropped whole, and its steps go one at a time through
 //! [`Runner::step`], whose check names the step and the signal.
 
-mod chain;
+pub(super) mod chain;
 
 use super::totals::DriveFigures;
 use super::Runner;

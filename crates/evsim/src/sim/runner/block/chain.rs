@@ -75,21 +75,21 @@ impl Default for ChainColumns {
 /// What a step's chain along the trace needs of the vehicle, held by value so that a loop over
 /// steps loads nothing through a reference that might alias a column.
 #[derive(Debug, Clone, Copy)]
-struct Constants {
-    road: RoadCoefficients,
-    inertial_mass_kg: f64,
-    driveline: Driveline,
-    regen: RegenBlend,
-    traction_arm: f64,
-    regen_arm: f64,
+pub(in crate::sim::runner) struct Constants {
+    pub(in crate::sim::runner) road: RoadCoefficients,
+    pub(in crate::sim::runner) inertial_mass_kg: f64,
+    pub(in crate::sim::runner) driveline: Driveline,
+    pub(in crate::sim::runner) regen: RegenBlend,
+    pub(in crate::sim::runner) traction_arm: f64,
+    pub(in crate::sim::runner) regen_arm: f64,
     /// The grip force on the level, N.
-    grip_n: f64,
+    pub(in crate::sim::runner) grip_n: f64,
     /// The motor's envelopes: peak torque and power, motoring and regenerating, and top speed.
-    peak_torque_nm: f64,
-    peak_power_w: f64,
-    regen_torque_nm: f64,
-    regen_power_w: f64,
-    max_speed_rad_s: f64,
+    pub(in crate::sim::runner) peak_torque_nm: f64,
+    pub(in crate::sim::runner) peak_power_w: f64,
+    pub(in crate::sim::runner) regen_torque_nm: f64,
+    pub(in crate::sim::runner) regen_power_w: f64,
+    pub(in crate::sim::runner) max_speed_rad_s: f64,
 }
 
 /// A step's chain along the trace with the battery's limits open, up to the motor's shaft.
@@ -112,7 +112,7 @@ struct ChainStep {
 
 impl Constants {
     #[inline(always)]
-    fn new(veh: &Vehicle, ctx: &Ctx<'_>, motor: &MapMotor) -> Self {
+    pub(in crate::sim::runner) fn new(veh: &Vehicle, ctx: &Ctx<'_>, motor: &MapMotor) -> Self {
         Constants {
             road: veh.road_load.coefficients(veh.mass_kg),
             inertial_mass_kg: veh.inertial_mass_kg,

@@ -1,0 +1,240 @@
+//! Runs side by side (`runner::lanes`) against each run alone: the same runs to the bit, or the
+//! same errors, in groups where limits bind in some lanes and not in others.
+
+use super::backward::run_backward_on;
+use super::prepared::PreparedCycle;
+use super::runner::block::Kernel;
+use super::runner::lanes::{run_lanes_on, LANES};
+use super::{VehicleRun, VehicleRunOptions};
+use crate::cycle::builtin;
+use crate::error::Result;
+use crate::vehicle::Vehicle;
+
+const MODEL3: &str = include_str!("../../../../vehicles/tesla-model-3-lr-awd-2022.toml");
+const BOLT: &str = include_str!("../../../../vehicles/chevrolet-bolt-ev-2017.toml");
+const BOLT_2020: &str = include_str!("../../../../vehicles/chevrolet-bolt-ev-2020.toml");
+const PAPER: &str = include_str!("../../../../vehicles/paper-dc-ev.toml");
+
+fn vehicle(text: &str, set: &[&str]) -> Vehicle {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    Vehicle::from_toml_str("t", text, &set).unwrap()
+}
+
+/// Each of `vehicles` on `cycle` side by side (in groups of [`LANES`] and alone for the rest)
+/// and alone, with the kernel this CPU takes and with the portable one: the same results, to
+/// the bit (compared through `Debug`, which tells −0.0 from 0.0 and shows NaN).
+fn same_side_by_side_and_alone(vehicles: &[Vehicle], cycle: &PreparedCycle, what: &str) {
+    let refs: Vec<&Vehicle> = vehicles.iter().collect();
+    let alone: Vec<Result<VehicleRun>> = vehicles
+        .iter()
+        .map(|v| {
+            run_backward_on(
+                v,
+                cycle,
+                VehicleRunOptions { save_interval: 0 },
+                Kernel::detect(),
+            )
+        })
+        .collect();
+    for kernel in [Kernel::detect(), Kernel::Portable] {
+        let lanes = run_lanes_on(&refs, cycle, kernel);
+        assert_eq!(lanes.len(), vehicles.len());
+        for (i, (a, b)) in lanes.iter().zip(&alone).enumerate() {
+            assert_eq!(
+                format!("{a:?}"),
+                format!("{b:?}"),
+                "{what}: vehicle {i}, {kernel:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn groups_where_limits_bind_in_some_lanes_run_as_each_alone() {
+    let base = vehicle(MODEL3, &[]);
+    // The motor's envelope binds (and the lane falls behind the trace), and regeneration its own.
+    let weak = vehicle(
+        MODEL3,
+        &[
+            "motor.peak_power_kw=40",
+            "motor.peak_torque_nm=150",
+            "motor.regen_peak_power_kw=20",
+        ],
+    );
+    // Regeneration's charge limit binds, the trace still followed.
+    let charge = vehicle(MODEL3, &["battery.max_charge_current_a=20"]);
+    // Near the bottom of the window: the auxiliaries go unserved at the end.
+    let low = vehicle(MODEL3, &["battery.soc_initial=0.052", "aux.power_w=3000"]);
+    let heavy = vehicle(MODEL3, &["body.mass_kg=2600", "road_load.c_n_per_mps2=0.5"]);
+    // The battery's discharge power limit, and its voltage limit while charging near full.
+    let discharge = vehicle(BOLT, &["battery.max_discharge_power_kw=30"]);
+    let full = vehicle(
+        MODEL3,
+        &["battery.soc_initial=0.965", "battery.max_voltage_v=4.16"],
+    );
+    let limits = |c: &PreparedCycle| {
+        let summary = |v: &Vehicle| {
+            let options = VehicleRunOptions { save_interval: 0 };
+            run_backward_on(v, c, options, Kernel::detect())
+                .unwrap()
+                .summary
+        };
+        let (d, f) = (summary(&discharge), summary(&full));
+        assert!(
+            d.limited_steps.battery > 0,
+            "{}: the discharge limit does not bind",
+            c.name
+        );
+        assert!(
+            f.limited_steps.regen_battery > 0,
+            "{}: the voltage limit does not bind",
+            c.name
+        );
+    };
+    for cycle in ["udds", "us06", "hwfet"] {
+        let c = PreparedCycle::new(&builtin(cycle).unwrap());
+        if cycle == "us06" {
+            limits(&c);
+        }
+        let groups: [(&str, Vec<Vehicle>); 5] = [
+            (
+                "battery limits",
+                vec![discharge.clone(), base.clone(), full.clone(), heavy.clone()],
+            ),
+            (
+                "alike",
+                vec![base.clone(), heavy.clone(), base.clone(), heavy.clone()],
+            ),
+            (
+                "charge limit in one lane",
+                vec![base.clone(), charge.clone(), heavy.clone(), base.clone()],
+            ),
+            (
+                "behind the trace in one lane",
+                vec![base.clone(), heavy.clone(), weak.clone(), base.clone()],
+            ),
+            // Two groups and one alone; the second group's lanes run out of charge.
+            (
+                "nine",
+                vec![
+                    base.clone(),
+                    low.clone(),
+                    heavy.clone(),
+                    charge.clone(),
+                    low.clone(),
+                    low.clone(),
+                    base.clone(),
+                    low.clone(),
+                    heavy.clone(),
+                ],
+            ),
+        ];
+        for (what, vehicles) in groups {
+            same_side_by_side_and_alone(&vehicles, &c, &format!("{what} on {cycle}"));
+        }
+    }
+}
+
+#[test]
+fn groups_that_cannot_share_lanes_run_alone() {
+    // Packs with different numbers of RC pairs (the 2020 Bolt has none), and a DC machine.
+    let c = PreparedCycle::new(&builtin("udds").unwrap());
+    let m3 = vehicle(MODEL3, &[]);
+    let mixed = [
+        m3.clone(),
+        vehicle(BOLT_2020, &[]),
+        m3.clone(),
+        vehicle(BOLT, &[]),
+    ];
+    same_side_by_side_and_alone(&mixed, &c, "RC pairs");
+    let dc = [m3.clone(), m3.clone(), vehicle(PAPER, &[]), m3];
+    same_side_by_side_and_alone(&dc, &c, "DC machine");
+}
+
+#[test]
+fn extreme_inputs_end_the_same_way_side_by_side() {
+    // As `follow_tests`' extreme inputs: figures that overflow, in some lanes of a group.
+    let udds = PreparedCycle::new(&builtin("udds").unwrap());
+    let mut long = udds.clone();
+    let k = (100..long.steps.len())
+        .find(|&k| long.steps[k].v > 10.0 && long.steps[k].v_start > 10.0)
+        .unwrap();
+    long.steps[k].h = 1e308;
+    long.trace.h[k] = 1e308;
+    long.trace.accel[k] = (long.steps[k].v - long.steps[k].v_start) / 1e308;
+    let base = vehicle(MODEL3, &[]);
+    let extreme: Vec<Vehicle> = [
+        "road_load.c_n_per_mps2=1e306",
+        "body.mass_kg=1e307",
+        "aux.power_w=1e308",
+        "inverter.efficiency=1e-300",
+    ]
+    .iter()
+    .map(|s| vehicle(MODEL3, &[s]))
+    .collect();
+    same_side_by_side_and_alone(
+        &[base.clone(), base.clone(), base.clone(), base.clone()],
+        &long,
+        "long step",
+    );
+    same_side_by_side_and_alone(&extreme, &udds, "extreme vehicles");
+    for e in &extreme {
+        let group = [base.clone(), e.clone(), base.clone(), base.clone()];
+        same_side_by_side_and_alone(&group, &udds, "one extreme lane");
+    }
+}
+
+#[test]
+fn a_group_of_cars_alike_follows_the_whole_trace_side_by_side() {
+    // Where no limit binds the lanes take every step together: the run of `follow` at the start
+    // covers UDDS up to its first change of step length, or its end.
+    use super::runner::lanes::probe_side_by_side;
+    let c = PreparedCycle::new(&builtin("udds").unwrap());
+    let v = vehicle(MODEL3, &[]);
+    let group = [&v; LANES];
+    if let Some(taken) = probe_side_by_side(group, &c) {
+        assert_eq!(taken, c.steps.len());
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(32))]
+
+    /// Four random cars on one random trace, with the limits anywhere from slack to binding
+    /// most of the time: side by side, each gives the run it gives alone, or the same error.
+    #[test]
+    fn random_groups_run_as_each_alone(
+        cars in proptest::collection::vec(
+            (800.0f64..3000.0, 20.0f64..400.0, 5.0f64..150.0, 10.0f64..400.0, 5.0f64..300.0,
+             0.04f64..0.97, 0.0f64..5000.0),
+            LANES..=LANES + 1,
+        ),
+        trace in proptest::collection::vec((1u32..4, -12.0f64..12.0), 2..120),
+    ) {
+        let vehicles: Vec<Vehicle> = cars
+            .iter()
+            .filter_map(|&(mass, power_kw, regen_kw, discharge_kw, charge_a, soc, aux_w)| {
+                let set = [
+                    format!("body.mass_kg={mass}"),
+                    format!("motor.peak_power_kw={power_kw}"),
+                    format!("motor.regen_peak_power_kw={regen_kw}"),
+                    format!("battery.max_discharge_power_kw={discharge_kw}"),
+                    format!("battery.max_charge_current_a={charge_a}"),
+                    format!("battery.soc_initial={soc}"),
+                    format!("aux.power_w={aux_w}"),
+                ];
+                Vehicle::from_toml_str("t", MODEL3, &set).ok()
+            })
+            .collect();
+        let mut csv = String::from("time_s,speed_kmh\n0,0\n");
+        let (mut t, mut speed) = (0, 0.0f64);
+        for (dt, dv) in &trace {
+            t += dt;
+            speed = (speed + dv * f64::from(*dt)).clamp(0.0, 130.0);
+            csv.push_str(&format!("{t},{speed}\n"));
+        }
+        let cycle = crate::cycle::SpeedCycle::from_csv_bytes("random", "random.csv", csv.as_bytes())
+            .unwrap();
+        same_side_by_side_and_alone(&vehicles, &PreparedCycle::new(&cycle), "random");
+    }
+}

@@ -1,0 +1,464 @@
+//! A step along the trace in every lane at once, one value per lane per figure.
+//!
+//! Each formula is the one of the single run's step, in the same order of operations: the chain
+//! of `block::chain::Constants::step`, the limits of `Pack::available_discharge` and
+//! `Pack::available_charge`, the current of `Pack::current_for_power` (both roots worked out and
+//! one kept), `Pack::advance`, `Pack::flows`, and the books of `Totals::book_drive` and
+//! `Totals::book_pack`. The look-ups (motor map, inverter, OCV and R0) branch, and run lane by
+//! lane through the single run's own functions.
+
+use super::v::{Avx, M, V};
+use super::{Lane, LANES};
+use crate::components::battery::StepConstants;
+use crate::sim::runner::totals::Totals;
+
+/// The lanes' vehicles, one value per lane per figure.
+pub(super) struct Constants {
+    avx: Avx,
+    // The chain.
+    aero: V,
+    a_n: V,
+    b_n_per_mps: V,
+    per_cos: V,
+    physical: M,
+    weight: V,
+    inertial_mass_kg: V,
+    wheel_radius_m: V,
+    gear_ratio: V,
+    regen_efficiency: V,
+    regen_max: V,
+    regen_zero_mps: V,
+    regen_full_mps: V,
+    traction_arm: V,
+    regen_arm: V,
+    grip_n: V,
+    peak_torque_nm: V,
+    peak_power_w: V,
+    regen_torque_nm: V,
+    regen_power_w: V,
+    max_speed_rad_s: V,
+    pub aux_w: V,
+    // The pack's limits.
+    soc_min: V,
+    soc_max: V,
+    max_discharge_current_a: V,
+    max_charge_current_a: V,
+    max_discharge_power_w: V,
+    max_charge_power_w: V,
+    min_voltage_v: V,
+    max_voltage_v: V,
+    voltage_capped: M,
+    // The pack over one step length.
+    h: V,
+    h_over_q: V,
+    q_over_h: V,
+    decay: [V; 2],
+    phi: [V; 2],
+    r_rc: V,
+    rc_resistance_ohm: [V; 2],
+    rc_capacitance_f: [V; 2],
+}
+
+impl Constants {
+    #[inline(always)]
+    pub(super) fn new(avx: Avx, lanes: &[Lane<'_>; LANES], kc: &[StepConstants; LANES]) -> Self {
+        let v = |f: &dyn Fn(&Lane<'_>) -> f64| avx.each(|l| f(&lanes[l]));
+        let k = |f: &dyn Fn(&StepConstants) -> f64| avx.each(|l| f(&kc[l]));
+        Constants {
+            avx,
+            aero: v(&|x| x.chain.road.aero),
+            a_n: v(&|x| x.chain.road.a_n),
+            b_n_per_mps: v(&|x| x.chain.road.b_n_per_mps),
+            per_cos: v(&|x| x.chain.road.per_cos),
+            physical: avx.mask(|l| lanes[l].chain.road.physical),
+            weight: v(&|x| x.chain.road.weight),
+            inertial_mass_kg: v(&|x| x.chain.inertial_mass_kg),
+            wheel_radius_m: v(&|x| x.chain.driveline.wheel_radius_m),
+            gear_ratio: v(&|x| x.chain.driveline.gear_ratio),
+            regen_efficiency: v(&|x| x.chain.driveline.regen_efficiency),
+            regen_max: v(&|x| x.chain.regen.max_fraction),
+            regen_zero_mps: v(&|x| x.chain.regen.zero_speed_mps),
+            regen_full_mps: v(&|x| x.chain.regen.full_speed_mps),
+            traction_arm: v(&|x| x.chain.traction_arm),
+            regen_arm: v(&|x| x.chain.regen_arm),
+            grip_n: v(&|x| x.chain.grip_n),
+            peak_torque_nm: v(&|x| x.chain.peak_torque_nm),
+            peak_power_w: v(&|x| x.chain.peak_power_w),
+            regen_torque_nm: v(&|x| x.chain.regen_torque_nm),
+            regen_power_w: v(&|x| x.chain.regen_power_w),
+            max_speed_rad_s: v(&|x| x.chain.max_speed_rad_s),
+            aux_w: v(&|x| x.aux_w),
+            soc_min: v(&|x| x.pack.soc_min),
+            soc_max: v(&|x| x.pack.soc_max),
+            max_discharge_current_a: v(&|x| x.pack.max_discharge_current_a),
+            max_charge_current_a: v(&|x| x.pack.max_charge_current_a),
+            max_discharge_power_w: v(&|x| x.pack.max_discharge_power_w),
+            max_charge_power_w: v(&|x| x.pack.max_charge_power_w),
+            min_voltage_v: v(&|x| x.pack.min_voltage_v),
+            max_voltage_v: v(&|x| x.pack.max_voltage_v),
+            voltage_capped: avx.mask(|l| lanes[l].pack.max_voltage_v.is_finite()),
+            h: k(&|c| c.h),
+            h_over_q: k(&|c| c.h_over_q),
+            q_over_h: k(&|c| c.q_over_h),
+            decay: [k(&|c| c.decay[0]), k(&|c| c.decay[1])],
+            phi: [k(&|c| c.phi[0]), k(&|c| c.phi[1])],
+            r_rc: k(&|c| c.r_rc),
+            rc_resistance_ohm: [
+                v(&|x| x.pack.rc[0].resistance_ohm),
+                v(&|x| x.pack.rc[1].resistance_ohm),
+            ],
+            rc_capacitance_f: [
+                v(&|x| x.pack.rc[0].capacitance_f),
+                v(&|x| x.pack.rc[1].capacitance_f),
+            ],
+        }
+    }
+}
+
+/// The torque envelope `min(T_peak, P_peak/|ω|)` up to top speed, nothing beyond (as
+/// `map_motor::envelope_torque`).
+#[inline(always)]
+fn envelope(avx: Avx, peak_torque: V, peak_power: V, max_speed: V, speed: V) -> V {
+    let by_power = peak_power / speed.abs().max(avx.splat(1e-9));
+    let within = by_power.lt(peak_torque).select(by_power, peak_torque);
+    speed.gt(max_speed).select(avx.splat(0.0), within)
+}
+
+/// A step's chain in every lane (as `block::chain::Constants::step`).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Chain {
+    pub aero: V,
+    pub rolling: V,
+    pub grade: V,
+    pub inertia: V,
+    pub wheel: V,
+    pub motor_speed: V,
+    pub torque: V,
+    pub friction: V,
+    pub driving: M,
+    pub regen_limited: M,
+    pub bound: M,
+}
+
+impl Constants {
+    /// The chain of a step at mean speed `vm` and acceleration `accel` on a slope with `sin θ`,
+    /// `cos θ`, in every lane.
+    #[inline(always)]
+    pub(super) fn chain(&self, vm: f64, accel: f64, sin: f64, cos: f64) -> Chain {
+        let zero = self.avx.splat(0.0);
+        let v = self.avx.splat(vm);
+        let moving = v.gt(zero);
+        let coastdown = self.a_n + self.b_n_per_mps * vm;
+        let physical = self.per_cos * cos;
+        let aero = moving.select(self.aero * vm * vm, zero);
+        let rolling = moving.select(self.physical.select(physical, coastdown), zero);
+        let grade = moving.select(self.weight * sin, zero);
+        let inertia = self.inertial_mass_kg * accel;
+        let force = inertia + aero + rolling + grade;
+        let wheel = force * vm;
+        let w = vm / self.wheel_radius_m * self.gear_ratio;
+        let driving = force.ge(zero);
+        let traction = force * self.traction_arm;
+        let max_torque = envelope(
+            self.avx,
+            self.peak_torque_nm,
+            self.peak_power_w,
+            self.max_speed_rad_s,
+            w,
+        );
+        let binds = w.gt(self.max_speed_rad_s)
+            | traction.gt(max_torque * (1.0 + 1e-12))
+            | force.gt(self.grip_n * cos);
+        // The regeneration fraction of `RegenBlend::fraction`.
+        let ramp = self.regen_max * (v - self.regen_zero_mps)
+            / (self.regen_full_mps - self.regen_zero_mps);
+        let fraction = v
+            .le(self.regen_zero_mps)
+            .select(zero, v.ge(self.regen_full_mps).select(self.regen_max, ramp));
+        let ask = fraction * force * self.regen_arm;
+        let cap = envelope(
+            self.avx,
+            self.regen_torque_nm,
+            self.regen_power_w,
+            self.max_speed_rad_s,
+            w,
+        );
+        let regen = ask.max(-cap);
+        Chain {
+            aero,
+            rolling,
+            grade,
+            inertia,
+            wheel,
+            motor_speed: w,
+            torque: driving.select(traction, regen),
+            friction: driving.select(zero, wheel - regen * w / self.regen_efficiency),
+            driving,
+            regen_limited: !driving & ask.lt(-cap),
+            bound: driving & binds,
+        }
+    }
+
+    /// Whether each lane's demand lies beyond its battery's limits over the step (as the block
+    /// checks it): `ocv`, `e`, `r` are the circuit's, `dc` the inverter's DC-side power.
+    #[inline(always)]
+    pub(super) fn beyond(&self, soc: V, e: V, r: V, dc: V, driving: M) -> M {
+        let zero = self.avx.splat(0.0);
+        // `Pack::available_discharge`.
+        let inv_r = 1.0 / r;
+        let i = self
+            .max_discharge_current_a
+            .lesser((e - self.min_voltage_v) * inv_r);
+        let i = i.lesser(0.5 * e * inv_r);
+        let i = i.lesser((soc - self.soc_min) * self.q_over_h);
+        let p = ((e - i * r) * i)
+            .lesser(self.max_discharge_power_w)
+            .greater(zero);
+        let empty = soc.le(self.soc_min) | e.le(self.min_voltage_v);
+        let dis = empty.select(zero, p);
+        // `Pack::available_charge`.
+        let i = (-self.max_charge_current_a).greater(-(self.soc_max - soc) * self.q_over_h);
+        let by_voltage = (e - self.max_voltage_v) / r;
+        let i = self.voltage_capped.select(i.greater(by_voltage), i);
+        let p = ((e - i * r) * i)
+            .greater(-self.max_charge_power_w)
+            .lesser(zero);
+        let full = soc.ge(self.soc_max) | e.ge(self.max_voltage_v);
+        let charge_w = full.select(zero, p);
+        let aux = self.aux_w;
+        let traction = dc.le((dis - aux).max(zero));
+        let charge = (dc + aux).ge(charge_w);
+        let within = (dis - dc).ge(aux) & ((driving & traction) | (!driving & charge));
+        !within
+    }
+
+    /// The current for terminal power `p` through `V = e − i·r` (as `Pack::advance` takes it from
+    /// `Pack::current_for_power`).
+    #[inline(always)]
+    pub(super) fn current(&self, e: V, r: V, p: V) -> V {
+        let four_rp = 4.0 * r * p;
+        let d = e * e - four_rp;
+        let zero = self.avx.splat(0.0);
+        let none = d.lt(zero) | e.le(zero);
+        let root = d.sqrt();
+        let big = four_rp.abs().ge(1e-3 * e * e);
+        let i = big.select((e - root) * (0.5 / r), 2.0 * p / (e + root));
+        none.select(0.5 * e / r, i)
+    }
+
+    /// The circuit's effective source voltage and resistance from the OCV, R0 and the first `A`
+    /// RC voltages (as `Pack::circuit_of`).
+    #[inline(always)]
+    pub(super) fn circuit<const A: usize>(&self, ocv: V, r0: V, v_rc: &[V; 2]) -> (V, V) {
+        let mut e = ocv;
+        for (v, phi) in v_rc.iter().zip(&self.phi).take(A) {
+            e = e - *v * *phi;
+        }
+        (e, r0 + self.r_rc)
+    }
+
+    /// Moves the first `A` RC voltages and the SOC over the step under current `i` (as
+    /// `Pack::advance`).
+    #[inline(always)]
+    pub(super) fn advance<const A: usize>(&self, soc: &mut V, v_rc: &mut [V; 2], i: V) {
+        for (j, v) in v_rc.iter_mut().enumerate().take(A) {
+            let ir = i * self.rc_resistance_ohm[j];
+            *v = ir + (*v - ir) * self.decay[j];
+        }
+        *soc = *soc - i * self.h_over_q;
+    }
+}
+
+/// The flows of a step in every lane (as `Pack::flows`).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Flows {
+    pub terminal_v: V,
+    pub power_w: V,
+    pub chemical_j: V,
+    pub r0_loss_j: V,
+    pub rc_loss_j: V,
+    pub rc_stored_j: V,
+}
+
+impl Constants {
+    /// What current `i` through the circuit (`ocv`, `e`, `r`, `r0`) gives over the step, the
+    /// first `A` RC voltages going from `v0` to `v1`.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn flows<const A: usize>(
+        &self,
+        ocv: V,
+        e: V,
+        r: V,
+        r0: V,
+        i: V,
+        v0: &[V; 2],
+        v1: &[V; 2],
+    ) -> Flows {
+        let h = self.h;
+        let mut rc_total = self.avx.splat(0.0);
+        let mut stored = self.avx.splat(0.0);
+        for j in 0..A.min(2) {
+            let ir = i * self.rc_resistance_ohm[j];
+            let mean = ir * (1.0 - self.phi[j]) + v0[j] * self.phi[j];
+            rc_total = rc_total + i * mean * h;
+            stored = stored + 0.5 * self.rc_capacitance_f[j] * (v1[j] * v1[j] - v0[j] * v0[j]);
+        }
+        let terminal_v = e - i * r;
+        Flows {
+            terminal_v,
+            power_w: terminal_v * i,
+            chemical_j: ocv * i * h,
+            r0_loss_j: i * i * r0 * h,
+            rc_loss_j: rc_total - stored,
+            rc_stored_j: stored,
+        }
+    }
+}
+
+/// The lanes' sums (those a step along the trace adds to; see `Totals`).
+pub(super) struct Sums {
+    sum: [V; 21],
+    regen_motor: [usize; LANES],
+}
+
+// Where each sum sits in `Sums::sum`.
+const AERO: usize = 0;
+const ROLLING: usize = 1;
+const GRADE: usize = 2;
+const KINETIC: usize = 3;
+const DRIVELINE: usize = 4;
+const MOTOR: usize = 5;
+const INVERTER: usize = 6;
+const AUX: usize = 7;
+const FRICTION: usize = 8;
+const WHEEL_POS: usize = 9;
+const WHEEL_NEG: usize = 10;
+const DISTANCE: usize = 11;
+const R0: usize = 12;
+const RC: usize = 13;
+const RC_STORED: usize = 14;
+const CHEM_OUT: usize = 15;
+const CHEM_IN: usize = 16;
+const TERMINAL_OUT: usize = 17;
+const REGEN: usize = 18;
+const I_MAX: usize = 19;
+const I_MIN: usize = 20;
+
+/// A sum's field in `Totals`, by its place in `Sums::sum`, and the voltage range apart.
+macro_rules! fields {
+    ($t:ident, $f:ident) => {
+        $f!(AERO, $t.acc.aero_j);
+        $f!(ROLLING, $t.acc.rolling_j);
+        $f!(GRADE, $t.acc.grade_j);
+        $f!(KINETIC, $t.acc.kinetic_j);
+        $f!(DRIVELINE, $t.acc.driveline_j);
+        $f!(MOTOR, $t.acc.motor_j);
+        $f!(INVERTER, $t.acc.inverter_j);
+        $f!(AUX, $t.acc.aux_j);
+        $f!(FRICTION, $t.acc.friction_brake_j);
+        $f!(WHEEL_POS, $t.wheel_pos);
+        $f!(WHEEL_NEG, $t.wheel_neg);
+        $f!(DISTANCE, $t.distance);
+        $f!(R0, $t.acc.battery_r0_j);
+        $f!(RC, $t.acc.battery_rc_j);
+        $f!(RC_STORED, $t.acc.battery_rc_stored_j);
+        $f!(CHEM_OUT, $t.acc.battery_chemical_out_j);
+        $f!(CHEM_IN, $t.acc.battery_chemical_in_j);
+        $f!(TERMINAL_OUT, $t.terminal_out);
+        $f!(REGEN, $t.regen);
+        $f!(I_MAX, $t.i_range[0]);
+        $f!(I_MIN, $t.i_range[1]);
+    };
+}
+
+impl Sums {
+    /// The lanes' totals, one value per lane per sum; the voltage ranges in `v_range`.
+    pub(super) fn of(avx: Avx, totals: &[Totals; LANES], v_range: &mut [V; 2]) -> Self {
+        let mut sum = [[0.0; LANES]; 21];
+        let mut range = [[0.0; LANES]; 2];
+        for (l, t) in totals.iter().enumerate() {
+            macro_rules! get {
+                ($i:expr, $field:expr) => {
+                    sum[$i][l] = $field
+                };
+            }
+            fields!(t, get);
+            range[0][l] = t.v_range[0];
+            range[1][l] = t.v_range[1];
+        }
+        *v_range = range.map(|x| avx.lanes(x));
+        Sums {
+            sum: sum.map(|x| avx.lanes(x)),
+            regen_motor: [0; LANES],
+        }
+    }
+
+    /// Writes the sums back into the lanes' totals.
+    pub(super) fn put(&self, totals: &mut [Totals; LANES], v_range: &[V; 2]) {
+        for (l, t) in totals.iter_mut().enumerate() {
+            macro_rules! put {
+                ($i:expr, $field:expr) => {
+                    $field = self.sum[$i].get(l)
+                };
+            }
+            fields!(t, put);
+            t.v_range = [v_range[0].get(l), v_range[1].get(l)];
+            t.limits.regen_motor += self.regen_motor[l];
+        }
+    }
+
+    /// Books a step of length `h` at mean speed `vm` (as `Totals::book_drive` and
+    /// `Totals::book_pack`): `electrical` is the motor's electrical power, `dc` the inverter's.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn book(
+        &mut self,
+        k: &Constants,
+        vm: f64,
+        c: &Chain,
+        electrical: V,
+        dc: V,
+        current: V,
+        f: &Flows,
+        v_range: &mut [V; 2],
+    ) {
+        let s = &mut self.sum;
+        let h = k.h;
+        let vh = vm * h;
+        let zero = k.avx.splat(0.0);
+        let shaft = c.torque * c.motor_speed;
+        for l in 0..LANES {
+            self.regen_motor[l] += usize::from(c.regen_limited.get(l));
+        }
+        s[AERO] = s[AERO] + c.aero * vh;
+        s[ROLLING] = s[ROLLING] + c.rolling * vh;
+        s[GRADE] = s[GRADE] + c.grade * vh;
+        s[KINETIC] = s[KINETIC] + c.inertia * vh;
+        s[DRIVELINE] = s[DRIVELINE] + (shaft - (c.wheel - c.friction)) * h;
+        s[MOTOR] = s[MOTOR] + (electrical - shaft) * h;
+        s[INVERTER] = s[INVERTER] + (dc - electrical) * h;
+        s[AUX] = s[AUX] + k.aux_w * h;
+        s[FRICTION] = s[FRICTION] - c.friction * h;
+        let wheel = c.wheel * h;
+        let pos = wheel.ge(zero);
+        s[WHEEL_POS] = pos.select(s[WHEEL_POS] + wheel, s[WHEEL_POS]);
+        s[WHEEL_NEG] = pos.select(s[WHEEL_NEG], s[WHEEL_NEG] + wheel);
+        s[DISTANCE] = s[DISTANCE] + vh;
+        s[R0] = s[R0] + f.r0_loss_j;
+        s[RC] = s[RC] + f.rc_loss_j;
+        s[RC_STORED] = s[RC_STORED] + f.rc_stored_j;
+        let out = f.chemical_j.ge(zero);
+        s[CHEM_OUT] = out.select(s[CHEM_OUT] + f.chemical_j, s[CHEM_OUT]);
+        s[CHEM_IN] = out.select(s[CHEM_IN], s[CHEM_IN] + f.chemical_j);
+        let out = f.power_w.ge(zero);
+        let energy = f.power_w * h;
+        s[TERMINAL_OUT] = out.select(s[TERMINAL_OUT] + energy, s[TERMINAL_OUT]);
+        s[REGEN] = out.select(s[REGEN], s[REGEN] + energy);
+        s[I_MAX] = current.gt(s[I_MAX]).select(current, s[I_MAX]);
+        s[I_MIN] = current.lt(s[I_MIN]).select(current, s[I_MIN]);
+        let v = f.terminal_v;
+        v_range[0] = v.gt(v_range[0]).select(v, v_range[0]);
+        v_range[1] = v.lt(v_range[1]).select(v, v_range[1]);
+    }
+}

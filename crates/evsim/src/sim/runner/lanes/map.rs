@@ -1,0 +1,117 @@
+//! The motor map and the inverter in every lane at once, where each lane's efficiency map has
+//! evenly spaced axes (the generic map's, and most files') and each lane's inverter one
+//! efficiency: the cell and the fractions along it are worked out for all lanes in one go, then
+//! each lane's four corners are read from its own map. The figures are those of
+//! `MapMotor::electrical_power_hinted` and `Inverter::dc_side`, to the bit.
+
+use super::v::{Avx, V};
+use super::{Lane, LANES};
+use crate::sim::backward::Inverter;
+use crate::table::{EvenAxis, EvenGrid};
+
+/// An evenly spaced axis in every lane.
+struct Axis {
+    lo: V,
+    hi: V,
+    inv_step: V,
+    last: V,
+}
+
+impl Axis {
+    fn new(avx: Avx, axes: [EvenAxis; LANES]) -> Self {
+        Axis {
+            lo: avx.each(|l| axes[l].lo),
+            hi: avx.each(|l| axes[l].hi),
+            inv_step: avx.each(|l| axes[l].inv_step),
+            last: avx.each(|l| axes[l].last as f64),
+        }
+    }
+
+    /// The interval (as a number) and the fraction along it of `v`, as `table::Axis::locate`
+    /// finds them on an even axis.
+    #[inline(always)]
+    fn locate(&self, v: V) -> (V, V) {
+        let (zero, one) = (self.lo.splat_as(0.0), self.lo.splat_as(1.0));
+        let u = (v - self.lo) * self.inv_step;
+        // `(u as i64).min(last)`: truncation, with NaN (which converts to 0) as 0.
+        let i = u.is_nan().select(zero, u.trunc()).lesser(self.last);
+        let (below, above) = (v.le(self.lo), v.ge(self.hi));
+        let index = below.select(zero, above.select(self.last, i));
+        let fraction = below.select(zero, above.select(one, u - i));
+        (index, fraction)
+    }
+}
+
+/// The lanes' efficiency maps and inverters.
+pub(super) struct Maps<'a> {
+    speed: Axis,
+    torque: Axis,
+    ny: [usize; LANES],
+    ny_f: V,
+    z: [&'a [f64]; LANES],
+    inverter_eta: V,
+    inverter_inv: V,
+}
+
+impl<'a> Maps<'a> {
+    /// The lanes' maps and inverters, where every map's axes are even and every inverter has
+    /// one efficiency.
+    pub(super) fn new(
+        avx: Avx,
+        lanes: &[Lane<'a>; LANES],
+        inverters: &[Inverter<'_>; LANES],
+    ) -> Option<Self> {
+        let mut grids = Vec::with_capacity(LANES);
+        let mut inverter = [(0.0, 0.0); LANES];
+        for l in 0..LANES {
+            grids.push(lanes[l].motor.efficiency.even_grid()?);
+            inverter[l] = inverters[l].constant()?;
+        }
+        let grids: [EvenGrid<'a>; LANES] = grids.try_into().ok()?;
+        Some(Maps {
+            speed: Axis::new(avx, grids.map(|g| g.x)),
+            torque: Axis::new(avx, grids.map(|g| g.y)),
+            ny: grids.map(|g| g.ny),
+            ny_f: avx.each(|l| grids[l].ny as f64),
+            z: grids.map(|g| g.z),
+            inverter_eta: avx.each(|l| inverter[l].0),
+            inverter_inv: avx.each(|l| inverter[l].1),
+        })
+    }
+
+    /// The motor's electrical power and the inverter's DC-side power at `speed` (rad/s) and
+    /// `torque` (N·m), W.
+    #[inline(always)]
+    pub(super) fn electrical(&self, speed: V, torque: V) -> (V, V) {
+        let (i, fx) = self.speed.locate(speed.abs());
+        let (j, fy) = self.torque.locate(torque.abs());
+        // The cells' first corners, `i·ny + j`: whole numbers well within an `f64`'s.
+        let at = (i * self.ny_f + j).to_indices();
+        let mut corners = [[f64::NAN; LANES]; 4];
+        for l in 0..LANES {
+            let (ny, at) = (self.ny[l], at[l]);
+            // The cell's four corners: (i, j), (i, j + 1), (i + 1, j), (i + 1, j + 1). A cell
+            // outside the map (which an even axis never gives) leaves NaN, which the run's
+            // finiteness check finds.
+            if let Some(cell) = self.z[l].get(at..at + ny + 2) {
+                corners[0][l] = cell[0];
+                corners[1][l] = cell[1];
+                corners[2][l] = cell[ny];
+                corners[3][l] = cell[ny + 1];
+            }
+        }
+        let (z00, z01) = (speed.lanes_as(corners[0]), speed.lanes_as(corners[1]));
+        let (z10, z11) = (speed.lanes_as(corners[2]), speed.lanes_as(corners[3]));
+        let a = z00 + fy * (z01 - z00);
+        let b = z10 + fy * (z11 - z10);
+        let eta = a + fx * (b - a);
+        let zero = speed.splat_as(0.0);
+        let mech = torque * speed;
+        let electrical = mech.ge(zero).select(mech / eta, mech * eta);
+        let dc = electrical.ge(zero).select(
+            electrical * self.inverter_inv,
+            electrical * self.inverter_eta,
+        );
+        (electrical, dc)
+    }
+}

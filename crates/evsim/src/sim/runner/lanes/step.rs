@@ -1,0 +1,145 @@
+//! A run of steps along the trace in every lane of a group.
+
+use super::kernel::{self, Sums};
+use super::map::Maps;
+use super::v::Avx;
+use super::{Lane, Runner, LANES};
+use crate::components::battery::StepConstants;
+use crate::sim::prepared::PreparedCycle;
+
+/// Follows the trace from step `first` in every lane; see [`follow_in`].
+pub(super) fn follow(
+    avx: Avx,
+    runners: &mut [Runner<'_>; LANES],
+    lanes: &[Lane<'_>; LANES],
+    cycle: &PreparedCycle,
+    first: usize,
+) -> Option<usize> {
+    // SAFETY: `avx` proves that the CPU has AVX2.
+    unsafe { follow_avx2(avx, runners, lanes, cycle, first) }
+}
+
+/// [`follow_in`] compiled for AVX2, with the number of RC pairs fixed at compile time.
+#[target_feature(enable = "avx2")]
+fn follow_avx2(
+    avx: Avx,
+    runners: &mut [Runner<'_>; LANES],
+    lanes: &[Lane<'_>; LANES],
+    cycle: &PreparedCycle,
+    first: usize,
+) -> Option<usize> {
+    match lanes[0].active {
+        0 => follow_in::<0>(avx, runners, lanes, cycle, first),
+        1 => follow_in::<1>(avx, runners, lanes, cycle, first),
+        _ => follow_in::<2>(avx, runners, lanes, cycle, first),
+    }
+}
+
+/// Follows the trace from `cycle.steps[first]` on in every lane, for as long as each lane's drive
+/// train delivers it with no limit binding (the motor's, the tyres', the battery's or the
+/// auxiliaries') and the steps keep the length of the first. Returns the number of steps taken,
+/// or `None` where the lanes must part: a lane behind the trace, or figures that came out
+/// non-finite (the lanes are then left as they were).
+#[inline(always)]
+fn follow_in<const A: usize>(
+    avx: Avx,
+    runners: &mut [Runner<'_>; LANES],
+    lanes: &[Lane<'_>; LANES],
+    cycle: &PreparedCycle,
+    first: usize,
+) -> Option<usize> {
+    let trace = &cycle.trace;
+    let steps = cycle.steps.get(first..)?;
+    let v_start = steps.first()?.v_start;
+    let h = *trace.h.get(first)?;
+    if runners
+        .iter()
+        .any(|r| r.v != v_start || !r.totals.is_finite() || !r.state.soc.is_finite())
+    {
+        return None;
+    }
+    for (r, lane) in runners.iter_mut().zip(lanes) {
+        if r.constants.h() != h {
+            r.constants = lane.pack.constants(h);
+        }
+    }
+    let kc: [StepConstants; LANES] = std::array::from_fn(|l| runners[l].constants);
+    let k = kernel::Constants::new(avx, lanes, &kc);
+    let inverter = runners.each_ref().map(|r| r.ctx.inverter());
+    let mut state = runners.each_ref().map(|r| r.state);
+    let mut hint = runners.each_ref().map(|r| r.ctx.map_hint.get());
+    let mut totals = runners.each_ref().map(|r| r.totals);
+    let mut v_range = [avx.splat(0.0); 2];
+    let mut sums = Sums::of(avx, &totals, &mut v_range);
+    let mut soc = avx.each(|l| state[l].soc);
+    let mut v_rc = [0, 1].map(|j| avx.each(|l| state[l].v_rc[j]));
+    let maps = Maps::new(avx, lanes, &inverter);
+    let r0_constant = lanes
+        .iter()
+        .map(|lane| lane.pack.r0.constant_value())
+        .collect::<Option<Vec<f64>>>()
+        .map(|r0| avx.each(|l| r0[l]));
+    let end = trace.len().min(cycle.steps.len());
+    let mut j = first;
+    while j < end && trace.h[j] == h {
+        let vm = trace.v_mean[j];
+        let c = k.chain(vm, trace.accel[j], trace.sin[j], trace.cos[j]);
+        // The motor map and the inverter: all lanes at once where their maps' axes are even and
+        // their inverters have one efficiency, else lane by lane.
+        let (electrical, dc) = match &maps {
+            Some(maps) => maps.electrical(c.motor_speed, c.torque),
+            None => {
+                let (mut electrical, mut dc) = ([0.0; LANES], [0.0; LANES]);
+                for l in 0..LANES {
+                    let (w, torque) = (c.motor_speed.get(l), c.torque.get(l));
+                    let motor = lanes[l].motor;
+                    let (p, _eta) = motor.electrical_power_hinted(w, torque, &mut hint[l]);
+                    electrical[l] = p;
+                    dc[l] = inverter[l].dc_side(p);
+                }
+                (avx.lanes(electrical), avx.lanes(dc))
+            }
+        };
+        // The OCV (and R0, where it varies) lane by lane.
+        let (mut ocv, mut r0_lanes) = ([0.0; LANES], [0.0; LANES]);
+        for l in 0..LANES {
+            let (pack, hint) = (lanes[l].pack, &mut state[l].hint);
+            ocv[l] = pack.ocv.eval_hinted(soc.get(l), &mut hint[0]);
+            if r0_constant.is_none() {
+                r0_lanes[l] = pack.r0.eval_hinted(soc.get(l), &mut hint[1]);
+            }
+        }
+        let ocv = avx.lanes(ocv);
+        let r0 = r0_constant.unwrap_or_else(|| avx.lanes(r0_lanes));
+        let (e, r) = k.circuit::<A>(ocv, r0, &v_rc);
+        if (c.bound | k.beyond(soc, e, r, dc, c.driving)).any() {
+            break;
+        }
+        let v0 = v_rc;
+        let i = k.current(e, r, dc + k.aux_w);
+        k.advance::<A>(&mut soc, &mut v_rc, i);
+        let f = k.flows::<A>(ocv, e, r, r0, i, &v0, &v_rc);
+        sums.book(&k, vm, &c, electrical, dc, i, &f, &mut v_range);
+        j += 1;
+    }
+    let taken = j - first;
+    sums.put(&mut totals, &v_range);
+    for (l, s) in state.iter_mut().enumerate() {
+        s.soc = soc.get(l);
+        s.v_rc = [v_rc[0].get(l), v_rc[1].get(l)];
+    }
+    if totals.iter().any(|t| !t.is_finite()) || state.iter().any(|s| !s.soc.is_finite()) {
+        return None;
+    }
+    if taken > 0 {
+        for (l, r) in runners.iter_mut().enumerate() {
+            r.state = state[l];
+            r.totals = totals[l];
+            r.totals.steps += taken;
+            r.ctx.map_hint.set(hint[l]);
+            r.ctx.dc_current_prev = 0.0;
+            r.v = steps[taken - 1].v;
+        }
+    }
+    Some(taken)
+}

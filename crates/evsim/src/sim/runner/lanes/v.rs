@@ -1,0 +1,356 @@
+//! A number per lane in one AVX register, with the arithmetic of `f64` lane by lane.
+//!
+//! Every operation is the `f64` one in each lane (IEEE, correctly rounded, no fused
+//! multiply-adds), so a formula written with [`V`] gives in each lane the bits the same formula
+//! gives in `f64`; the tests below hold each operation to that, signed zeros, NaN and
+//! infinities included.
+//!
+//! Why intrinsics: written as `[f64; 4]` with loops over the lanes, the compiler keeps each lane
+//! in a scalar register. A run of steps keeps everything in registers and stores nothing until
+//! it ends, so the SLP vectoriser, which starts from stores, finds nothing to start from (see
+//! `docs/performance.md`).
+//!
+//! Soundness: the AVX intrinsics may run only on a CPU that has AVX. Every [`V`] and [`M`] is
+//! made through an [`Avx`], which only [`Avx::detect`] makes, after asking the CPU; so where a
+//! value of either type exists, the CPU has AVX, and the operations on it are safe.
+
+use std::arch::x86_64 as arch;
+use std::arch::x86_64::{__m256d, __m256i};
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+
+use super::LANES;
+
+const _: () = assert!(LANES == 4);
+
+/// Proof that this CPU has AVX2 (and so AVX).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Avx(());
+
+impl Avx {
+    /// The proof, where the CPU has AVX2.
+    pub fn detect() -> Option<Avx> {
+        std::arch::is_x86_feature_detected!("avx2").then_some(Avx(()))
+    }
+
+    /// The same value in every lane.
+    #[inline(always)]
+    pub fn splat(self, x: f64) -> V {
+        V(_mm256_set1_pd(x))
+    }
+
+    /// The lanes' values.
+    #[inline(always)]
+    pub fn lanes(self, x: [f64; LANES]) -> V {
+        V(_mm256_set_pd(x[3], x[2], x[1], x[0]))
+    }
+
+    /// Each lane's value, from a function of the lane.
+    #[inline(always)]
+    pub fn each(self, f: impl Fn(usize) -> f64) -> V {
+        self.lanes(std::array::from_fn(f))
+    }
+
+    /// True in the lanes where `f` holds.
+    #[inline(always)]
+    pub fn mask(self, f: impl Fn(usize) -> bool) -> M {
+        let m = |l: usize| -i64::from(f(l));
+        M(_mm256_castsi256_pd(_mm256_set_epi64x(
+            m(3),
+            m(2),
+            m(1),
+            m(0),
+        )))
+    }
+}
+
+/// The AVX intrinsics used here, as safe functions for this module.
+macro_rules! safe {
+    ($($name:ident($($a:ident: $t:ty),*) -> $r:ty;)*) => {$(
+        #[inline(always)]
+        fn $name($($a: $t),*) -> $r {
+            // SAFETY: each is called only by the methods of `Avx`, `V` and `M`, and a value of
+            // one of those exists only where `Avx::detect` found AVX2 (see the module's notes).
+            // None of them takes a pointer.
+            unsafe { arch::$name($($a),*) }
+        }
+    )*};
+}
+safe! {
+    _mm256_add_pd(a: __m256d, b: __m256d) -> __m256d;
+    _mm256_sub_pd(a: __m256d, b: __m256d) -> __m256d;
+    _mm256_mul_pd(a: __m256d, b: __m256d) -> __m256d;
+    _mm256_div_pd(a: __m256d, b: __m256d) -> __m256d;
+    _mm256_max_pd(a: __m256d, b: __m256d) -> __m256d;
+    _mm256_sqrt_pd(a: __m256d) -> __m256d;
+    _mm256_and_pd(a: __m256d, b: __m256d) -> __m256d;
+    _mm256_or_pd(a: __m256d, b: __m256d) -> __m256d;
+    _mm256_xor_pd(a: __m256d, b: __m256d) -> __m256d;
+    _mm256_blendv_pd(a: __m256d, b: __m256d, m: __m256d) -> __m256d;
+    _mm256_movemask_pd(a: __m256d) -> i32;
+    _mm256_set_pd(a: f64, b: f64, c: f64, d: f64) -> __m256d;
+    _mm256_set1_pd(a: f64) -> __m256d;
+    _mm256_set1_epi64x(a: i64) -> __m256i;
+    _mm256_set_epi64x(a: i64, b: i64, c: i64, d: i64) -> __m256i;
+    _mm256_castsi256_pd(a: __m256i) -> __m256d;
+}
+
+/// The comparison `P` (an `_CMP_*` predicate) of each lane.
+#[inline(always)]
+fn cmp<const P: i32>(a: __m256d, b: __m256d) -> __m256d {
+    // SAFETY: as for `safe!`.
+    unsafe { arch::_mm256_cmp_pd::<P>(a, b) }
+}
+
+/// One `f64` per lane.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct V(__m256d);
+
+/// One truth value per lane, as the bits of a comparison's result.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct M(__m256d);
+
+impl V {
+    /// The same value in every lane (from any lanes, which prove AVX).
+    #[inline(always)]
+    pub fn splat_as(self, x: f64) -> V {
+        Avx(()).splat(x)
+    }
+
+    /// The lanes' values (from any lanes, which prove AVX).
+    #[inline(always)]
+    pub fn lanes_as(self, x: [f64; LANES]) -> V {
+        Avx(()).lanes(x)
+    }
+
+    /// [`f64::trunc`] in each lane.
+    #[inline(always)]
+    pub fn trunc(self) -> V {
+        // SAFETY: as for `safe!`.
+        V(unsafe {
+            arch::_mm256_round_pd::<{ arch::_MM_FROUND_TO_ZERO | arch::_MM_FROUND_NO_EXC }>(self.0)
+        })
+    }
+
+    /// Each lane truncated to an `i32` (lanes beyond its range or NaN give `i32::MIN`), as
+    /// indices: for lanes that hold small whole numbers, one instruction for all four.
+    #[inline(always)]
+    pub fn to_indices(self) -> [usize; LANES] {
+        // SAFETY: as for `safe!`; and `__m128i` is four `i32`s, of the same size.
+        let i = unsafe {
+            std::mem::transmute::<arch::__m128i, [i32; LANES]>(arch::_mm256_cvttpd_epi32(self.0))
+        };
+        i.map(|i| i as usize)
+    }
+
+    /// Whether each lane is NaN.
+    #[inline(always)]
+    pub fn is_nan(self) -> M {
+        M(cmp::<{ arch::_CMP_UNORD_Q }>(self.0, self.0))
+    }
+
+    /// Lane `l`'s value.
+    #[inline(always)]
+    pub fn get(self, l: usize) -> f64 {
+        self.to_array()[l]
+    }
+
+    /// The lanes' values.
+    #[inline(always)]
+    pub fn to_array(self) -> [f64; LANES] {
+        // SAFETY: `__m256d` is four `f64`s, of the same size, and any bits are a valid `f64`.
+        unsafe { std::mem::transmute::<__m256d, [f64; LANES]>(self.0) }
+    }
+
+    #[inline(always)]
+    pub fn abs(self) -> V {
+        let bits = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
+        V(_mm256_and_pd(self.0, bits))
+    }
+
+    #[inline(always)]
+    pub fn sqrt(self) -> V {
+        V(_mm256_sqrt_pd(self.0))
+    }
+
+    /// [`f64::max`] in each lane: the other value where one is NaN.
+    #[inline(always)]
+    pub fn max(self, o: V) -> V {
+        // `maxpd(a, b)` is `if a > b { a } else { b }`. With `a` the other value, that is the
+        // scalar `f64::max` (`self` where they are equal, as for −0.0 and 0.0, or where the
+        // other is NaN) except where `self` is NaN, which gives the other value.
+        let m = _mm256_max_pd(o.0, self.0);
+        let nan = cmp::<{ arch::_CMP_UNORD_Q }>(self.0, self.0);
+        V(_mm256_blendv_pd(m, o.0, nan))
+    }
+
+    #[inline(always)]
+    pub fn lt(self, o: V) -> M {
+        M(cmp::<{ arch::_CMP_LT_OQ }>(self.0, o.0))
+    }
+
+    #[inline(always)]
+    pub fn le(self, o: V) -> M {
+        M(cmp::<{ arch::_CMP_LE_OQ }>(self.0, o.0))
+    }
+
+    #[inline(always)]
+    pub fn gt(self, o: V) -> M {
+        M(cmp::<{ arch::_CMP_GT_OQ }>(self.0, o.0))
+    }
+
+    #[inline(always)]
+    pub fn ge(self, o: V) -> M {
+        M(cmp::<{ arch::_CMP_GE_OQ }>(self.0, o.0))
+    }
+
+    /// `if b < self { b } else { self }` in each lane (the battery's `lesser`).
+    #[inline(always)]
+    pub fn lesser(self, b: V) -> V {
+        b.lt(self).select(b, self)
+    }
+
+    /// `if b > self { b } else { self }` in each lane (the battery's `greater`).
+    #[inline(always)]
+    pub fn greater(self, b: V) -> V {
+        b.gt(self).select(b, self)
+    }
+}
+
+impl M {
+    /// Whether lane `l` holds.
+    #[inline(always)]
+    pub fn get(self, l: usize) -> bool {
+        _mm256_movemask_pd(self.0) & (1 << l) != 0
+    }
+
+    /// `if m { a } else { b }` in each lane.
+    #[inline(always)]
+    pub fn select(self, a: V, b: V) -> V {
+        V(_mm256_blendv_pd(b.0, a.0, self.0))
+    }
+
+    /// Whether any lane holds.
+    #[inline(always)]
+    pub fn any(self) -> bool {
+        _mm256_movemask_pd(self.0) != 0
+    }
+}
+
+macro_rules! binary {
+    ($($op:ident $f:ident $intrinsic:ident),*) => {$(
+        impl $op for V {
+            type Output = V;
+            #[inline(always)]
+            fn $f(self, o: V) -> V {
+                V($intrinsic(self.0, o.0))
+            }
+        }
+        impl $op<f64> for V {
+            type Output = V;
+            #[inline(always)]
+            fn $f(self, o: f64) -> V {
+                self.$f(self.splat_as(o))
+            }
+        }
+        impl $op<V> for f64 {
+            type Output = V;
+            #[inline(always)]
+            fn $f(self, o: V) -> V {
+                o.splat_as(self).$f(o)
+            }
+        }
+    )*};
+}
+binary!(Add add _mm256_add_pd, Sub sub _mm256_sub_pd, Mul mul _mm256_mul_pd, Div div _mm256_div_pd);
+
+impl Neg for V {
+    type Output = V;
+    #[inline(always)]
+    fn neg(self) -> V {
+        V(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)))
+    }
+}
+
+impl BitAnd for M {
+    type Output = M;
+    #[inline(always)]
+    fn bitand(self, o: M) -> M {
+        M(_mm256_and_pd(self.0, o.0))
+    }
+}
+
+impl BitOr for M {
+    type Output = M;
+    #[inline(always)]
+    fn bitor(self, o: M) -> M {
+        M(_mm256_or_pd(self.0, o.0))
+    }
+}
+
+impl Not for M {
+    type Output = M;
+    #[inline(always)]
+    fn not(self) -> M {
+        let ones = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+        M(_mm256_xor_pd(self.0, ones))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lanes_are_f64_lane_by_lane_to_the_bit() {
+        let Some(t) = Avx::detect() else {
+            return;
+        };
+        let values = [1.5, -0.0, 0.0, f64::NAN, 3.0, f64::INFINITY, -2.0, 1e-300];
+        for x0 in values {
+            for y0 in values {
+                let xs = [x0, y0, -x0, 0.5];
+                let ys = [y0, x0, 0.0, -y0];
+                let (a, b) = (t.lanes(xs), t.lanes(ys));
+                for l in 0..LANES {
+                    let (x, y) = (xs[l], ys[l]);
+                    let bits = |v: V| v.get(l).to_bits();
+                    assert_eq!(bits(a + b), (x + y).to_bits());
+                    assert_eq!(bits(a - b), (x - y).to_bits());
+                    assert_eq!(bits(a * b), (x * y).to_bits());
+                    assert_eq!(bits(a / b), (x / y).to_bits());
+                    assert_eq!(bits(2.0 * a - 1.0), (2.0 * x - 1.0).to_bits());
+                    assert_eq!(bits(-a), (-x).to_bits());
+                    assert_eq!(bits(a.abs()), x.abs().to_bits());
+                    assert_eq!(bits(a.sqrt()), x.sqrt().to_bits());
+                    assert_eq!(bits(a.trunc()), x.trunc().to_bits());
+                    assert_eq!(bits((a * 3.7).trunc()), (x * 3.7).trunc().to_bits());
+                    assert_eq!(a.is_nan().get(l), x.is_nan());
+                    let small = (a.abs() * 7.0).trunc();
+                    let want = (x.abs() * 7.0).trunc();
+                    if want < 1e9 {
+                        assert_eq!(small.to_indices()[l], want as usize);
+                    }
+                    assert_eq!(bits(a.max(b)), x.max(y).to_bits(), "max({x}, {y})");
+                    assert_eq!(bits(a.lesser(b)), if y < x { y } else { x }.to_bits());
+                    assert_eq!(bits(a.greater(b)), if y > x { y } else { x }.to_bits());
+                    assert_eq!(a.lt(b).get(l), x < y);
+                    assert_eq!(a.le(b).get(l), x <= y);
+                    assert_eq!(a.gt(b).get(l), x > y);
+                    assert_eq!(a.ge(b).get(l), x >= y);
+                    assert_eq!(
+                        (!a.lt(b)).get(l),
+                        x.partial_cmp(&y) != Some(std::cmp::Ordering::Less)
+                    );
+                    assert_eq!((a.lt(b) | a.gt(b)).get(l), (x < y) | (x > y));
+                    assert_eq!((a.le(b) & a.ge(b)).get(l), (x <= y) & (x >= y));
+                    let chosen = if x < y { x } else { y };
+                    assert_eq!(bits(a.lt(b).select(a, b)), chosen.to_bits());
+                }
+            }
+        }
+        let m = t.mask(|l| l == 2);
+        assert!(m.any() && m.get(2) && !m.get(1) && !m.get(3));
+        assert!(!t.mask(|_| false).any());
+        assert_eq!(t.each(|l| l as f64).get(3), 3.0);
+    }
+}
