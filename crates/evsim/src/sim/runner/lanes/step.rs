@@ -3,9 +3,12 @@
 use super::kernel::{self, Sums};
 use super::map::Maps;
 use super::v::Avx;
+use super::v::V;
 use super::{Lane, Runner, LANES};
 use crate::components::battery::StepConstants;
+use crate::sim::backward::Inverter;
 use crate::sim::prepared::PreparedCycle;
+use crate::sim::prepared::Trace;
 
 /// Follows the trace from step `first` in every lane; see [`follow_in`].
 pub(super) fn follow(
@@ -81,25 +84,17 @@ fn follow_in<const A: usize>(
         .map(|r0| avx.each(|l| r0[l]));
     let end = trace.len().min(cycle.steps.len());
     let mut j = first;
+    let drive = Drive {
+        k: &k,
+        maps: maps.as_ref(),
+        lanes,
+        inverter: &inverter,
+        trace,
+    };
+    let mut next = drive.step(first, &mut hint);
     while j < end && trace.h[j] == h {
         let vm = trace.v_mean[j];
-        let c = k.chain(vm, trace.accel[j], trace.sin[j], trace.cos[j]);
-        // The motor map and the inverter: all lanes at once where their maps' axes are even and
-        // their inverters have one efficiency, else lane by lane.
-        let (electrical, dc) = match &maps {
-            Some(maps) => maps.electrical(c.motor_speed, c.torque),
-            None => {
-                let (mut electrical, mut dc) = ([0.0; LANES], [0.0; LANES]);
-                for l in 0..LANES {
-                    let (w, torque) = (c.motor_speed.get(l), c.torque.get(l));
-                    let motor = lanes[l].motor;
-                    let (p, _eta) = motor.electrical_power_hinted(w, torque, &mut hint[l]);
-                    electrical[l] = p;
-                    dc[l] = inverter[l].dc_side(p);
-                }
-                (avx.lanes(electrical), avx.lanes(dc))
-            }
-        };
+        let (c, electrical, dc) = next;
         // The OCV (and R0, where it varies) lane by lane.
         let (mut ocv, mut r0_lanes) = ([0.0; LANES], [0.0; LANES]);
         for l in 0..LANES {
@@ -118,6 +113,11 @@ fn follow_in<const A: usize>(
         let v0 = v_rc;
         let i = k.current(e, r, dc + k.aux_w);
         k.advance::<A>(&mut soc, &mut v_rc, i);
+        // The next step's drive train, here so that it runs while this step's battery waits on
+        // its square root (a step's instructions outnumber what the CPU looks ahead over).
+        if j + 1 < end {
+            next = drive.step(j + 1, &mut hint);
+        }
         let f = k.flows::<A>(ocv, e, r, r0, i, &v0, &v_rc);
         sums.book(&k, vm, &c, electrical, dc, i, &f, &mut v_range);
         j += 1;
@@ -142,4 +142,41 @@ fn follow_in<const A: usize>(
         }
     }
     Some(taken)
+}
+
+/// What a step's drive train needs, up to the inverter: it waits on nothing the battery does.
+struct Drive<'a, 'v> {
+    k: &'a kernel::Constants,
+    maps: Option<&'a Maps<'v>>,
+    lanes: &'a [Lane<'v>; LANES],
+    inverter: &'a [Inverter<'v>; LANES],
+    trace: &'a Trace,
+}
+
+impl Drive<'_, '_> {
+    /// Step `j`'s chain, the motor's electrical power and the inverter's DC-side power in every
+    /// lane.
+    #[inline(always)]
+    fn step(&self, j: usize, hint: &mut [[usize; 2]; LANES]) -> (kernel::Chain, V, V) {
+        let t = self.trace;
+        let c = self.k.chain(t.v_mean[j], t.accel[j], t.sin[j], t.cos[j]);
+        // The motor map and the inverter: all lanes at once where their maps' axes are even and
+        // their inverters have one efficiency, else lane by lane.
+        let (electrical, dc) = match self.maps {
+            Some(maps) => maps.electrical(c.motor_speed, c.torque),
+            None => {
+                let (mut electrical, mut dc) = ([0.0; LANES], [0.0; LANES]);
+                for l in 0..LANES {
+                    let (w, torque) = (c.motor_speed.get(l), c.torque.get(l));
+                    let motor = self.lanes[l].motor;
+                    let (p, _eta) = motor.electrical_power_hinted(w, torque, &mut hint[l]);
+                    electrical[l] = p;
+                    dc[l] = self.inverter[l].dc_side(p);
+                }
+                let avx = c.motor_speed;
+                (avx.lanes_as(electrical), avx.lanes_as(dc))
+            }
+        };
+        (c, electrical, dc)
+    }
 }
