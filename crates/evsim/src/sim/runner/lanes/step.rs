@@ -2,13 +2,11 @@
 
 use super::kernel::{self, Sums};
 use super::map::Maps;
-use super::v::Avx;
-use super::v::V;
+use super::v::{Avx, V};
 use super::{Lane, Runner, LANES};
 use crate::components::battery::StepConstants;
 use crate::sim::backward::Inverter;
-use crate::sim::prepared::PreparedCycle;
-use crate::sim::prepared::Trace;
+use crate::sim::prepared::{PreparedCycle, Trace};
 
 /// Follows the trace from step `first` in every lane; see [`follow_in`].
 pub(super) fn follow(
