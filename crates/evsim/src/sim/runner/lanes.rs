@@ -27,15 +27,17 @@ mod step;
 #[cfg(target_arch = "x86_64")]
 mod v;
 
-use super::block::chain::Constants;
 use super::block::Kernel;
 use super::Runner;
-use crate::components::battery::Pack;
-use crate::components::map_motor::MapMotor;
 use crate::error::Result;
 use crate::sim::backward::{drive_from, VehicleRun};
 use crate::sim::prepared::PreparedCycle;
-use crate::vehicle::{Motor, Vehicle};
+use crate::vehicle::Vehicle;
+#[cfg(target_arch = "x86_64")]
+use {
+    super::block::chain::Constants, crate::components::battery::Pack,
+    crate::components::map_motor::MapMotor, crate::vehicle::Motor,
+};
 
 /// Runs stepped side by side.
 pub const LANES: usize = 4;
@@ -79,6 +81,7 @@ fn alone(mut runner: Runner<'_>, cycle: &PreparedCycle, first: usize) -> Result<
 }
 
 /// What a lane needs of its vehicle, found once per run.
+#[cfg(target_arch = "x86_64")]
 #[derive(Clone, Copy)]
 struct Lane<'a> {
     motor: &'a MapMotor,
@@ -95,34 +98,8 @@ fn run_group(
     cycle: &PreparedCycle,
     kernel: Kernel,
 ) -> Vec<Result<VehicleRun>> {
-    let n = cycle.steps.len();
     let mut runners = vehicles.map(|v| runner(v, cycle, kernel));
-    let mut failed: [Option<crate::Error>; LANES] = Default::default();
-    let mut k = 0;
-    #[cfg(target_arch = "x86_64")]
-    if let (Kernel::Avx2, Some(avx), Some(lanes)) = (kernel, v::Avx::detect(), lanes(&runners)) {
-        while k < n {
-            let Some(taken) = step::follow(avx, &mut runners, &lanes, cycle, k) else {
-                break;
-            };
-            k += taken;
-            if k >= n {
-                break;
-            }
-            // A limit binds in some lane at step `k`, or the step length changes: each lane
-            // takes the step alone.
-            let s = &cycle.steps[k];
-            for (r, f) in runners.iter_mut().zip(&mut failed) {
-                if let Err(e) = r.step(s, Some(s.v), k + 1, k + 1 == n) {
-                    *f = Some(e);
-                }
-            }
-            k += 1;
-            if failed.iter().any(Option::is_some) {
-                break;
-            }
-        }
-    }
+    let (k, failed) = side_by_side(&mut runners, cycle, kernel);
     runners
         .into_iter()
         .zip(failed)
@@ -133,8 +110,57 @@ fn run_group(
         .collect()
 }
 
+/// Takes `runners` side by side from the cycle's start for as long as they can be. Returns the
+/// step they reached and the lanes that failed there.
+#[cfg(target_arch = "x86_64")]
+fn side_by_side(
+    runners: &mut [Runner<'_>; LANES],
+    cycle: &PreparedCycle,
+    kernel: Kernel,
+) -> (usize, [Option<crate::Error>; LANES]) {
+    let n = cycle.steps.len();
+    let mut failed: [Option<crate::Error>; LANES] = Default::default();
+    let mut k = 0;
+    let (Kernel::Avx2, Some(avx), Some(lanes)) = (kernel, v::Avx::detect(), lanes(runners)) else {
+        return (k, failed);
+    };
+    while k < n {
+        let Some(taken) = step::follow(avx, runners, &lanes, cycle, k) else {
+            break;
+        };
+        k += taken;
+        if k >= n {
+            break;
+        }
+        // A limit binds in some lane at step `k`, or the step length changes: each lane takes
+        // the step alone.
+        let s = &cycle.steps[k];
+        for (r, f) in runners.iter_mut().zip(&mut failed) {
+            if let Err(e) = r.step(s, Some(s.v), k + 1, k + 1 == n) {
+                *f = Some(e);
+            }
+        }
+        k += 1;
+        if failed.iter().any(Option::is_some) {
+            break;
+        }
+    }
+    (k, failed)
+}
+
+/// Without AVX lanes (other architectures), every run goes alone.
+#[cfg(not(target_arch = "x86_64"))]
+fn side_by_side(
+    _runners: &mut [Runner<'_>; LANES],
+    _cycle: &PreparedCycle,
+    _kernel: Kernel,
+) -> (usize, [Option<crate::Error>; LANES]) {
+    (0, Default::default())
+}
+
 /// The lanes of a group: only map motors step side by side, and only packs with as many RC
 /// pairs in use.
+#[cfg(target_arch = "x86_64")]
 fn lanes<'a>(runners: &[Runner<'a>; LANES]) -> Option<[Lane<'a>; LANES]> {
     let active = |r: &Runner<'_>| r.veh.battery.constants(1.0).active();
     let first = active(&runners[0]);
