@@ -81,10 +81,12 @@ impl Sweep {
     pub fn run_cases(&self, range: Range<usize>) -> Vec<Row> {
         let cases: Vec<Case> = range.map(|i| self.case(i)).collect();
         let vehicles: Vec<Result<Vehicle>> = cases.iter().map(|c| self.vehicle(c)).collect();
+        // Each case's reason it could not be built; a built case's outcome replaces its
+        // placeholder below (`run_backward_lanes` gives one result per vehicle).
         let mut outcomes: Vec<std::result::Result<VehicleSummary, String>> = vehicles
             .iter()
             .map(|v| match v {
-                Ok(_) => Err(String::new()),
+                Ok(_) => Err("not run".to_string()),
                 Err(e) => Err(e.to_string()),
             })
             .collect();
