@@ -94,20 +94,40 @@ fn one_at_a_time_or_error(veh: &Vehicle, cycle: &PreparedCycle, save: usize) -> 
     r.finish(cycle)
 }
 
-#[test]
-fn extreme_inputs_end_the_same_way_in_blocks_and_one_at_a_time() {
-    // Values at the edge of what validation lets through, where figures overflow: both paths
-    // give the same run or the same error, naming the same step and signal.
-    let udds = PreparedCycle::new(&builtin("udds").unwrap());
-    // One step of 1e308 s while cruising: its energies overflow, so a block holding it comes
-    // out non-finite and is dropped, and its steps go one at a time.
-    let mut long = udds.clone();
+/// `cycle` with one step of 1e308 s while cruising: its energies overflow, so a block holding
+/// it comes out non-finite and is dropped, and its steps go one at a time.
+pub(super) fn long_step(cycle: &PreparedCycle) -> PreparedCycle {
+    let mut long = cycle.clone();
     let k = (100..long.steps.len())
         .find(|&k| long.steps[k].v > 10.0 && long.steps[k].v_start > 10.0)
         .unwrap();
     long.steps[k].h = 1e308;
     long.trace.h[k] = 1e308;
     long.trace.accel[k] = (long.steps[k].v - long.steps[k].v_start) / 1e308;
+    long
+}
+
+/// A walk in speed from rest, a (seconds, km/h per second) pair a step, kept within 0 to
+/// 130 km/h: mostly followable, with steps hard enough to meet the limits.
+pub(super) fn random_walk(trace: &[(u32, f64)]) -> PreparedCycle {
+    let mut csv = String::from("time_s,speed_kmh\n0,0\n");
+    let (mut t, mut speed) = (0, 0.0f64);
+    for (dt, dv) in trace {
+        t += dt;
+        speed = (speed + dv * f64::from(*dt)).clamp(0.0, 130.0);
+        csv.push_str(&format!("{t},{speed}\n"));
+    }
+    let cycle =
+        crate::cycle::SpeedCycle::from_csv_bytes("random", "random.csv", csv.as_bytes()).unwrap();
+    PreparedCycle::new(&cycle)
+}
+
+#[test]
+fn extreme_inputs_end_the_same_way_in_blocks_and_one_at_a_time() {
+    // Values at the edge of what validation lets through, where figures overflow: both paths
+    // give the same run or the same error, naming the same step and signal.
+    let udds = PreparedCycle::new(&builtin("udds").unwrap());
+    let long = long_step(&udds);
     let cases: [(&[&str], &PreparedCycle); 5] = [
         (&[], &long),
         (&["road_load.c_n_per_mps2=1e306"], &udds),
@@ -191,18 +211,7 @@ proptest::proptest! {
             // rating) is no case here.
             return Ok(());
         };
-        // A walk in speed, km/h per step: mostly followable, with steps hard enough to meet the
-        // limits.
-        let mut csv = String::from("time_s,speed_kmh\n0,0\n");
-        let (mut t, mut speed) = (0, 0.0f64);
-        for (dt, dv) in &trace {
-            t += dt;
-            speed = (speed + dv * f64::from(*dt)).clamp(0.0, 130.0);
-            csv.push_str(&format!("{t},{speed}\n"));
-        }
-        let cycle = crate::cycle::SpeedCycle::from_csv_bytes("random", "random.csv", csv.as_bytes())
-            .unwrap();
-        let c = PreparedCycle::new(&cycle);
+        let c = random_walk(&trace);
         let fast = run_backward(&v, &c, VehicleRunOptions { save_interval: save });
         let slow = one_at_a_time_or_error(&v, &c, save);
         for fast in [fast, portable(&v, &c, save)] {

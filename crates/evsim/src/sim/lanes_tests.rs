@@ -2,6 +2,7 @@
 //! same errors, in groups where limits bind in some lanes and not in others.
 
 use super::backward::run_backward_on;
+use super::follow_tests::{long_step, random_walk};
 use super::prepared::PreparedCycle;
 use super::runner::block::Kernel;
 use super::runner::lanes::{run_lanes_on, LANES};
@@ -155,13 +156,7 @@ fn groups_that_cannot_share_lanes_run_alone() {
 fn extreme_inputs_end_the_same_way_side_by_side() {
     // As `follow_tests`' extreme inputs: figures that overflow, in some lanes of a group.
     let udds = PreparedCycle::new(&builtin("udds").unwrap());
-    let mut long = udds.clone();
-    let k = (100..long.steps.len())
-        .find(|&k| long.steps[k].v > 10.0 && long.steps[k].v_start > 10.0)
-        .unwrap();
-    long.steps[k].h = 1e308;
-    long.trace.h[k] = 1e308;
-    long.trace.accel[k] = (long.steps[k].v - long.steps[k].v_start) / 1e308;
+    let long = long_step(&udds);
     let base = vehicle(MODEL3, &[]);
     let extreme: Vec<Vehicle> = [
         "road_load.c_n_per_mps2=1e306",
@@ -226,15 +221,6 @@ proptest::proptest! {
                 Vehicle::from_toml_str("t", MODEL3, &set).ok()
             })
             .collect();
-        let mut csv = String::from("time_s,speed_kmh\n0,0\n");
-        let (mut t, mut speed) = (0, 0.0f64);
-        for (dt, dv) in &trace {
-            t += dt;
-            speed = (speed + dv * f64::from(*dt)).clamp(0.0, 130.0);
-            csv.push_str(&format!("{t},{speed}\n"));
-        }
-        let cycle = crate::cycle::SpeedCycle::from_csv_bytes("random", "random.csv", csv.as_bytes())
-            .unwrap();
-        same_side_by_side_and_alone(&vehicles, &PreparedCycle::new(&cycle), "random");
+        same_side_by_side_and_alone(&vehicles, &random_walk(&trace), "random");
     }
 }
