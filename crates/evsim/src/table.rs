@@ -211,6 +211,16 @@ impl Table1 {
         &self.x.x
     }
 
+    /// Interval `i`'s ends, `y₀` and slope, `(x₀, x₁, y₀, slope)`, on an axis that is not evenly
+    /// spaced (`None` on one that is, or beyond the last interval): for a look-up written out
+    /// elsewhere (the sweep's lanes). For `x₀ ≤ v < x₁`, with `i` in `hint`, [`eval_hinted`]
+    /// gives `y₀ + (v − x₀)·slope`.
+    ///
+    /// [`eval_hinted`]: Table1::eval_hinted
+    pub(crate) fn segment(&self, i: usize) -> Option<[f64; 4]> {
+        self.segments.get(i).map(|s| [s.x0, s.x1, s.y0, s.slope])
+    }
+
     /// The one value of a table that holds one value everywhere.
     pub(crate) fn constant_value(&self) -> Option<f64> {
         (self.y.len() == 1).then(|| self.y[0])

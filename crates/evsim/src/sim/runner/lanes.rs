@@ -21,6 +21,8 @@
 #[cfg(target_arch = "x86_64")]
 mod kernel;
 #[cfg(target_arch = "x86_64")]
+mod lookup;
+#[cfg(target_arch = "x86_64")]
 mod map;
 #[cfg(target_arch = "x86_64")]
 mod step;

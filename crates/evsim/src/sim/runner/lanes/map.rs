@@ -31,7 +31,7 @@ impl Axis {
     /// finds them on an even axis.
     #[inline(always)]
     fn locate(&self, v: V) -> (V, V) {
-        let (zero, one) = (self.lo.splat_as(0.0), self.lo.splat_as(1.0));
+        let (zero, one) = (self.lo.avx().splat(0.0), self.lo.avx().splat(1.0));
         let u = (v - self.lo) * self.inv_step;
         // `(u as i64).min(last)`: truncation, with NaN (which converts to 0) as 0.
         let i = u.is_nan().select(zero, u.trunc()).lesser(self.last);
@@ -100,12 +100,12 @@ impl<'a> Maps<'a> {
                 corners[3][l] = cell[ny + 1];
             }
         }
-        let (z00, z01) = (speed.lanes_as(corners[0]), speed.lanes_as(corners[1]));
-        let (z10, z11) = (speed.lanes_as(corners[2]), speed.lanes_as(corners[3]));
+        let (z00, z01) = (speed.avx().lanes(corners[0]), speed.avx().lanes(corners[1]));
+        let (z10, z11) = (speed.avx().lanes(corners[2]), speed.avx().lanes(corners[3]));
         let a = z00 + fy * (z01 - z00);
         let b = z10 + fy * (z11 - z10);
         let eta = a + fx * (b - a);
-        let zero = speed.splat_as(0.0);
+        let zero = speed.avx().splat(0.0);
         let mech = torque * speed;
         let electrical = mech.ge(zero).select(mech / eta, mech * eta);
         let dc = electrical.ge(zero).select(

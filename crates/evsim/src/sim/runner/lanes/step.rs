@@ -1,6 +1,7 @@
 //! A run of steps along the trace in every lane of a group.
 
 use super::kernel::{self, Sums};
+use super::lookup::Lookup;
 use super::map::Maps;
 use super::v::{Avx, V};
 use super::{Lane, Runner, LANES};
@@ -75,11 +76,10 @@ fn follow_in<const A: usize>(
     let mut soc = avx.each(|l| state[l].soc);
     let mut v_rc = [0, 1].map(|j| avx.each(|l| state[l].v_rc[j]));
     let maps = Maps::new(avx, lanes, &inverter);
-    let r0_constant = lanes
-        .iter()
-        .map(|lane| lane.pack.r0.constant_value())
-        .collect::<Option<Vec<f64>>>()
-        .map(|r0| avx.each(|l| r0[l]));
+    let mut ocv_hint = state.map(|s| s.hint[0]);
+    let mut r0_hint = state.map(|s| s.hint[1]);
+    let mut ocv_table = Lookup::new(avx, lanes.map(|lane| &lane.pack.ocv), &ocv_hint);
+    let mut r0_table = Lookup::new(avx, lanes.map(|lane| &lane.pack.r0), &r0_hint);
     let end = trace.len().min(cycle.steps.len());
     let mut j = first;
     let drive = Drive {
@@ -93,17 +93,8 @@ fn follow_in<const A: usize>(
     while j < end && trace.h[j] == h {
         let vm = trace.v_mean[j];
         let (c, electrical, dc) = next;
-        // The OCV (and R0, where it varies) lane by lane.
-        let (mut ocv, mut r0_lanes) = ([0.0; LANES], [0.0; LANES]);
-        for l in 0..LANES {
-            let (pack, hint) = (lanes[l].pack, &mut state[l].hint);
-            ocv[l] = pack.ocv.eval_hinted(soc.get(l), &mut hint[0]);
-            if r0_constant.is_none() {
-                r0_lanes[l] = pack.r0.eval_hinted(soc.get(l), &mut hint[1]);
-            }
-        }
-        let ocv = avx.lanes(ocv);
-        let r0 = r0_constant.unwrap_or_else(|| avx.lanes(r0_lanes));
+        let ocv = ocv_table.eval(soc, &mut ocv_hint);
+        let r0 = r0_table.eval(soc, &mut r0_hint);
         let (e, r) = k.circuit::<A>(ocv, r0, &v_rc);
         if (c.bound | k.beyond(soc, e, r, dc, c.driving)).any() {
             break;
@@ -123,6 +114,7 @@ fn follow_in<const A: usize>(
     let taken = j - first;
     sums.put(&mut totals, &v_range);
     for (l, s) in state.iter_mut().enumerate() {
+        s.hint = [ocv_hint[l], r0_hint[l]];
         s.soc = soc.get(l);
         s.v_rc = [v_rc[0].get(l), v_rc[1].get(l)];
     }
@@ -171,8 +163,8 @@ impl Drive<'_, '_> {
                     electrical[l] = p;
                     dc[l] = self.inverter[l].dc_side(p);
                 }
-                let avx = c.motor_speed;
-                (avx.lanes_as(electrical), avx.lanes_as(dc))
+                let avx = c.motor_speed.avx();
+                (avx.lanes(electrical), avx.lanes(dc))
             }
         };
         (c, electrical, dc)

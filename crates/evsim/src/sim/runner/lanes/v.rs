@@ -110,16 +110,10 @@ pub(super) struct V(__m256d);
 pub(super) struct M(__m256d);
 
 impl V {
-    /// The same value in every lane (from any lanes, which prove AVX).
+    /// The proof of AVX2 that any lanes are.
     #[inline(always)]
-    pub fn splat_as(self, x: f64) -> V {
-        Avx(()).splat(x)
-    }
-
-    /// The lanes' values (from any lanes, which prove AVX).
-    #[inline(always)]
-    pub fn lanes_as(self, x: [f64; LANES]) -> V {
-        Avx(()).lanes(x)
+    pub fn avx(self) -> Avx {
+        Avx(())
     }
 
     /// [`f64::trunc`] in each lane.
@@ -234,6 +228,12 @@ impl M {
     pub fn any(self) -> bool {
         _mm256_movemask_pd(self.0) != 0
     }
+
+    /// Whether every lane holds.
+    #[inline(always)]
+    pub fn all(self) -> bool {
+        _mm256_movemask_pd(self.0) == (1 << LANES) - 1
+    }
 }
 
 macro_rules! binary {
@@ -249,14 +249,14 @@ macro_rules! binary {
             type Output = V;
             #[inline(always)]
             fn $f(self, o: f64) -> V {
-                self.$f(self.splat_as(o))
+                self.$f(self.avx().splat(o))
             }
         }
         impl $op<V> for f64 {
             type Output = V;
             #[inline(always)]
             fn $f(self, o: V) -> V {
-                o.splat_as(self).$f(o)
+                o.avx().splat(self).$f(o)
             }
         }
     )*};
@@ -350,7 +350,7 @@ mod tests {
         }
         let m = t.mask(|l| l == 2);
         assert!(m.any() && m.get(2) && !m.get(1) && !m.get(3));
-        assert!(!t.mask(|_| false).any());
+        assert!(!t.mask(|_| false).any() && !m.all() && t.mask(|_| true).all());
         assert_eq!(t.each(|l| l as f64).get(3), 3.0);
     }
 }

@@ -1,0 +1,179 @@
+//! A [`Table1`] (the OCV, R0) looked up in every lane at once.
+//!
+//! On an uneven axis (the OCV's, most often) each lane keeps the interval its last look-up used,
+//! and while every lane's value stays in its interval, the value is `y₀ + (v − x₀)·slope` for
+//! all lanes in one go; a lane that leaves its interval sends every lane through
+//! [`Table1::eval_hinted`] for that look-up. Tables of one value are that value; others go
+//! lane by lane. The figures and the hints are those of `eval_hinted` alone, to the bit.
+
+use super::v::{Avx, V};
+use super::LANES;
+use crate::table::Table1;
+
+/// A table in every lane.
+pub(super) enum Lookup<'a> {
+    /// One value everywhere, in every lane.
+    Constant(V),
+    /// Uneven axes in every lane.
+    Segments(Segments<'a>),
+    /// Lane by lane.
+    Alone([&'a Table1; LANES]),
+}
+
+impl<'a> Lookup<'a> {
+    pub(super) fn new(avx: Avx, tables: [&'a Table1; LANES], hints: &[usize; LANES]) -> Self {
+        if let Some(y) = tables
+            .iter()
+            .map(|t| t.constant_value())
+            .collect::<Option<Vec<_>>>()
+        {
+            return Lookup::Constant(avx.each(|l| y[l]));
+        }
+        match Segments::new(avx, tables, hints) {
+            Some(s) => Lookup::Segments(s),
+            None => Lookup::Alone(tables),
+        }
+    }
+
+    /// Each lane's value at `v`, as `eval_hinted(v, hint)` gives it (and leaves the hint).
+    #[inline(always)]
+    pub(super) fn eval(&mut self, v: V, hints: &mut [usize; LANES]) -> V {
+        match self {
+            Lookup::Constant(y) => *y,
+            Lookup::Segments(s) => s.eval(v, hints),
+            Lookup::Alone(tables) => {
+                let (avx, v) = (v.avx(), v.to_array());
+                avx.lanes(std::array::from_fn(|l| {
+                    tables[l].eval_hinted(v[l], &mut hints[l])
+                }))
+            }
+        }
+    }
+}
+
+/// Each lane's table and the interval its hint names.
+pub(super) struct Segments<'a> {
+    tables: [&'a Table1; LANES],
+    x0: V,
+    x1: V,
+    y0: V,
+    slope: V,
+}
+
+impl<'a> Segments<'a> {
+    /// The look-up of `tables` from `hints`; `None` where a table has no intervals of its own
+    /// (one value, or an evenly spaced axis), which the caller looks up lane by lane.
+    pub(super) fn new(
+        avx: Avx,
+        tables: [&'a Table1; LANES],
+        hints: &[usize; LANES],
+    ) -> Option<Self> {
+        if tables.iter().any(|t| t.segment(0).is_none()) {
+            return None;
+        }
+        let mut segments = Segments {
+            tables,
+            x0: avx.splat(0.0),
+            x1: avx.splat(0.0),
+            y0: avx.splat(0.0),
+            slope: avx.splat(0.0),
+        };
+        segments.refill(avx, hints);
+        Some(segments)
+    }
+
+    /// Each lane's value at `v`, as `eval_hinted(v, hint)` gives it (and leaves the hint).
+    #[inline(always)]
+    pub(super) fn eval(&mut self, v: V, hints: &mut [usize; LANES]) -> V {
+        let inside = self.x0.le(v) & v.lt(self.x1);
+        if inside.all() {
+            return self.y0 + (v - self.x0) * self.slope;
+        }
+        let avx = v.avx();
+        let value = avx.lanes(self.eval_alone(v.to_array(), hints));
+        self.refill(avx, hints);
+        value
+    }
+
+    /// Each lane's value through `eval_hinted`.
+    #[cold]
+    #[inline(never)]
+    fn eval_alone(&self, v: [f64; LANES], hints: &mut [usize; LANES]) -> [f64; LANES] {
+        std::array::from_fn(|l| self.tables[l].eval_hinted(v[l], &mut hints[l]))
+    }
+
+    /// Takes up the intervals that `hints` name. Where a hint names none, the lane's interval
+    /// is empty (its ends NaN), so its next look-up goes through `eval_hinted`.
+    fn refill(&mut self, avx: Avx, hints: &[usize; LANES]) {
+        let s = std::array::from_fn::<_, LANES, _>(|l| {
+            self.tables[l].segment(hints[l]).unwrap_or([f64::NAN; 4])
+        });
+        self.x0 = avx.each(|l| s[l][0]);
+        self.x1 = avx.each(|l| s[l][1]);
+        self.y0 = avx.each(|l| s[l][2]);
+        self.slope = avx.each(|l| s[l][3]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each lane's look-ups, walked through values that stay in an interval, cross breakpoints
+    /// both ways, jump, leave the table at both ends and are NaN, give the bits and the hints of
+    /// `eval_hinted` in that lane alone.
+    #[test]
+    fn lookups_in_every_lane_are_each_lanes_alone() {
+        let Some(avx) = Avx::detect() else {
+            return;
+        };
+        let table = |x: &[f64], y: &[f64]| Table1::new("t", "x", "y", x.to_vec(), y.to_vec());
+        let uneven = table(
+            &[0.0, 0.1, 0.25, 0.6, 0.9, 1.0],
+            &[3.0, 3.4, 3.6, 3.75, 4.0, 4.2],
+        );
+        let other = table(&[0.0, 0.5, 0.55, 1.0], &[300.0, 350.0, 351.0, 400.0]);
+        let even = table(&[0.0, 0.5, 1.0], &[1.0, 2.0, 4.0]);
+        let constant = Table1::constant(0.05);
+        let (uneven, other, even) = (uneven.unwrap(), other.unwrap(), even.unwrap());
+        let walk: Vec<f64> = (0..400)
+            .map(|k| 1.05 - 0.0031 * k as f64)
+            .chain([
+                0.3,
+                0.3,
+                0.95,
+                -0.2,
+                0.05,
+                0.05,
+                f64::NAN,
+                0.5,
+                0.55,
+                0.5499,
+                2.0,
+            ])
+            // Up to breakpoints exactly, from the interval below.
+            .chain([0.2, 0.25, 0.5, 0.6, 0.52, 0.55, 0.05, 0.1, 0.95, 1.0])
+            .collect();
+        let groups: [[&Table1; LANES]; 4] = [
+            [&uneven, &other, &uneven, &other],
+            [&uneven, &uneven, &even, &other],
+            [&constant; LANES],
+            [&constant, &uneven, &constant, &other],
+        ];
+        for tables in groups {
+            let mut hints = [0; LANES];
+            let mut alone = [0; LANES];
+            let mut lookup = Lookup::new(avx, tables, &hints);
+            for k in 0..walk.len() {
+                // The lanes go through the walk at different places.
+                let v = std::array::from_fn(|l| walk[(k + 37 * l) % walk.len()]);
+                let got = lookup.eval(avx.lanes(v), &mut hints).to_array();
+                for l in 0..LANES {
+                    let want = tables[l].eval_hinted(v[l], &mut alone[l]);
+                    assert_eq!(got[l].to_bits(), want.to_bits(), "lane {l} at {}", v[l]);
+                }
+                assert_eq!(hints, alone);
+            }
+        }
+    }
+}
