@@ -19,6 +19,8 @@
 //! each run goes alone through [`Runner::follow`].
 
 #[cfg(target_arch = "x86_64")]
+mod books;
+#[cfg(target_arch = "x86_64")]
 mod kernel;
 #[cfg(target_arch = "x86_64")]
 mod lookup;

@@ -1,6 +1,7 @@
 //! A run of steps along the trace in every lane of a group.
 
-use super::kernel::{self, Sums};
+use super::books::Sums;
+use super::kernel;
 use super::lookup::Lookup;
 use super::map::Maps;
 use super::v::{Avx, V};
