@@ -192,6 +192,43 @@ fn a_group_of_cars_alike_follows_the_whole_trace_side_by_side() {
     }
 }
 
+#[test]
+fn motor_power_limits_a_hair_either_side_of_the_demand_give_each_run_alone() {
+    // The lanes test the motor's power limit without dividing, with a slack of 10⁻⁹ that also
+    // flags the steps within it of the limit (these then go through `Runner::step`). Around the
+    // least peak power at which the run alone never meets the limit, found to 10⁻¹³ by
+    // bisection: just below, the lanes must flag the step where it binds; just above, they
+    // flag it too, and either way each run keeps its bits.
+    use super::runner::lanes::probe_side_by_side;
+    let c = PreparedCycle::new(&builtin("us06").unwrap());
+    let with_power = |kw: f64| {
+        let power = format!("motor.peak_power_kw={kw:?}");
+        vehicle(MODEL3, &[&power, "motor.peak_torque_nm=5000"])
+    };
+    let binds = |kw: f64| {
+        let options = VehicleRunOptions { save_interval: 0 };
+        let run = run_backward_on(&with_power(kw), &c, options, Kernel::detect()).unwrap();
+        run.summary.limited_steps.motor > 0
+    };
+    let (mut lo, mut hi) = (10.0, 1000.0);
+    assert!(binds(lo) && !binds(hi));
+    while (hi - lo) / hi > 1e-13 {
+        let mid = 0.5 * (lo + hi);
+        if binds(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let (below, above) = (with_power(lo), with_power(hi));
+    if let Some(taken) = probe_side_by_side([&above; LANES], &c) {
+        assert!(taken < c.steps.len(), "the lanes flag no step");
+    }
+    let base = vehicle(MODEL3, &[]);
+    let group = [below.clone(), base, above.clone(), below, above];
+    same_side_by_side_and_alone(&group, &c, "a hair either side");
+}
+
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig::with_cases(32))]
 

@@ -31,9 +31,13 @@ pub(super) struct Constants {
     regen_arm: V,
     grip_n: V,
     peak_torque_nm: V,
-    peak_power_w: V,
+    /// `P − |P|·10⁻⁹` of the motor's peak and regeneration power: see [`Constants::chain`].
+    peak_power_slack_w: V,
     regen_torque_nm: V,
     regen_power_w: V,
+    regen_power_slack_w: V,
+    /// Whether the regeneration envelope is at least 0 everywhere (its torque and power are).
+    regen_envelope_positive: M,
     max_speed_rad_s: V,
     pub aux_w: V,
     // The pack's limits.
@@ -81,9 +85,14 @@ impl Constants {
             regen_arm: v(&|x| x.chain.regen_arm),
             grip_n: v(&|x| x.chain.grip_n),
             peak_torque_nm: v(&|x| x.chain.peak_torque_nm),
-            peak_power_w: v(&|x| x.chain.peak_power_w),
+            peak_power_slack_w: v(&|x| slack(x.chain.peak_power_w)),
             regen_torque_nm: v(&|x| x.chain.regen_torque_nm),
             regen_power_w: v(&|x| x.chain.regen_power_w),
+            regen_power_slack_w: v(&|x| slack(x.chain.regen_power_w)),
+            regen_envelope_positive: avx.mask(|l| {
+                let c = &lanes[l].chain;
+                c.regen_torque_nm >= 0.0 && c.regen_power_w >= 0.0
+            }),
             max_speed_rad_s: v(&|x| x.chain.max_speed_rad_s),
             aux_w: v(&|x| x.aux_w),
             soc_min: v(&|x| x.pack.soc_min),
@@ -111,6 +120,11 @@ impl Constants {
             ],
         }
     }
+}
+
+/// A power limit less a margin far beyond the roundings of `P/ω` against `T`: `P − |P|·10⁻⁹`.
+fn slack(power_w: f64) -> f64 {
+    power_w - power_w.abs() * 1e-9
 }
 
 /// The torque envelope `min(T_peak, P_peak/|ω|)` up to top speed, nothing beyond (as
@@ -141,6 +155,20 @@ pub(super) struct Chain {
 impl Constants {
     /// The chain of a step at mean speed `vm` and acceleration `accel` on a slope with `sin θ`,
     /// `cos θ`, in every lane.
+    ///
+    /// Two of the block's figures are found without its divisions, which cost as much as the
+    /// rest of the chain (a division takes eight times a multiplication's turn of the divider):
+    /// - Whether the motor's envelope binds, as a superset: `traction > (P/ω)·(1 + 10⁻¹²)` is
+    ///   tested as `traction·ω > P − |P|·10⁻⁹`, which holds wherever the block's test does
+    ///   (the slack is far beyond the roundings), and within 10⁻⁹ of the limit besides. A
+    ///   step flagged is taken through `Runner::step`, which gives the bits of a step alone
+    ///   whether or not a limit binds; the slack costs a handful of steps in a million.
+    /// - The regeneration torque where it is the motor's share of the force, as
+    ///   `max(ask, −cap) = ask` wherever `−ask ≤ cap` can be shown without dividing; the
+    ///   envelope's cap is worked out only where it may bind.
+    ///
+    /// What only braking lanes use (the regeneration fraction's ramp, the friction brake's
+    /// share) is worked out only where a lane brakes.
     #[inline(always)]
     pub(super) fn chain(&self, vm: f64, accel: f64, sin: f64, cos: f64) -> Chain {
         let zero = self.avx.splat(0.0);
@@ -157,53 +185,71 @@ impl Constants {
         let w = vm / self.wheel_radius_m * self.gear_ratio;
         let driving = force.ge(zero);
         let traction = force * self.traction_arm;
-        let max_torque = envelope(
-            self.avx,
-            self.peak_torque_nm,
-            self.peak_power_w,
-            self.max_speed_rad_s,
-            w,
-        );
+        // `envelope_torque`'s speed floor.
+        let floor = w.abs().max(self.avx.splat(1e-9));
         let binds = w.gt(self.max_speed_rad_s)
-            | traction.gt(max_torque * (1.0 + 1e-12))
+            | traction.gt(self.peak_torque_nm * (1.0 + 1e-12))
+            | (traction * floor).gt(self.peak_power_slack_w)
             | force.gt(self.grip_n * cos);
-        // The regeneration fraction of `RegenBlend::fraction`.
-        let ramp = self.regen_max * (v - self.regen_zero_mps)
-            / (self.regen_full_mps - self.regen_zero_mps);
-        let fraction = v
-            .le(self.regen_zero_mps)
-            .select(zero, v.ge(self.regen_full_mps).select(self.regen_max, ramp));
-        let ask = fraction * force * self.regen_arm;
-        let cap = envelope(
-            self.avx,
-            self.regen_torque_nm,
-            self.regen_power_w,
-            self.max_speed_rad_s,
-            w,
-        );
-        let regen = ask.max(-cap);
-        Chain {
+        let mut chain = Chain {
             aero,
             rolling,
             grade,
             inertia,
             wheel,
             motor_speed: w,
-            torque: driving.select(traction, regen),
-            friction: driving.select(zero, wheel - regen * w / self.regen_efficiency),
+            torque: traction,
+            friction: zero,
             driving,
-            regen_limited: !driving & ask.lt(-cap),
+            regen_limited: self.avx.mask(|_| false),
             bound: driving & binds,
+        };
+        if driving.all() {
+            return chain;
         }
+        // The regeneration fraction of `RegenBlend::fraction`: nothing at or below its zero
+        // speed, all of it at or above its full speed, a ramp between.
+        let (low, high) = (v.le(self.regen_zero_mps), v.ge(self.regen_full_mps));
+        let ramp = if (!(low | high) & !driving).any() {
+            self.regen_max * (v - self.regen_zero_mps) / (self.regen_full_mps - self.regen_zero_mps)
+        } else {
+            // No braking lane is on the ramp.
+            zero
+        };
+        let fraction = low.select(zero, high.select(self.regen_max, ramp));
+        let ask = fraction * force * self.regen_arm;
+        // `max(ask, −cap)` is `ask` where `ask ≥ 0` (the cap being at least 0), or where `−ask`
+        // lies within the envelope's torque and, with slack as above, its power.
+        let less = -ask;
+        let within = (ask.ge(zero) & self.regen_envelope_positive)
+            | (w.le(self.max_speed_rad_s)
+                & less.le(self.regen_torque_nm)
+                & (less * floor).le(self.regen_power_slack_w));
+        let regen = if (within | driving).all() {
+            ask
+        } else {
+            let cap = envelope(
+                self.avx,
+                self.regen_torque_nm,
+                self.regen_power_w,
+                self.max_speed_rad_s,
+                w,
+            );
+            chain.regen_limited = !driving & ask.lt(-cap);
+            ask.max(-cap)
+        };
+        chain.torque = driving.select(traction, regen);
+        chain.friction = driving.select(zero, wheel - regen * w / self.regen_efficiency);
+        chain
     }
 
     /// Whether each lane's demand lies beyond its battery's limits over the step (as the block
-    /// checks it): `ocv`, `e`, `r` are the circuit's, `dc` the inverter's DC-side power.
+    /// checks it): `e`, `r` are the circuit's (`inv_r` is `1/r`), `dc` the inverter's DC-side
+    /// power. The charge limit is worked out only where some lane brakes.
     #[inline(always)]
-    pub(super) fn beyond(&self, soc: V, e: V, r: V, dc: V, driving: M) -> M {
+    pub(super) fn beyond(&self, soc: V, e: V, r: V, inv_r: V, dc: V, driving: M) -> M {
         let zero = self.avx.splat(0.0);
         // `Pack::available_discharge`.
-        let inv_r = 1.0 / r;
         let i = self
             .max_discharge_current_a
             .lesser((e - self.min_voltage_v) * inv_r);
@@ -214,6 +260,12 @@ impl Constants {
             .greater(zero);
         let empty = soc.le(self.soc_min) | e.le(self.min_voltage_v);
         let dis = empty.select(zero, p);
+        let aux = self.aux_w;
+        let served = (dis - dc).ge(aux);
+        let traction = dc.le((dis - aux).max(zero));
+        if driving.all() {
+            return !(served & traction);
+        }
         // `Pack::available_charge`.
         let i = (-self.max_charge_current_a).greater(-(self.soc_max - soc) * self.q_over_h);
         let by_voltage = (e - self.max_voltage_v) / r;
@@ -223,25 +275,33 @@ impl Constants {
             .lesser(zero);
         let full = soc.ge(self.soc_max) | e.ge(self.max_voltage_v);
         let charge_w = full.select(zero, p);
-        let aux = self.aux_w;
-        let traction = dc.le((dis - aux).max(zero));
         let charge = (dc + aux).ge(charge_w);
-        let within = (dis - dc).ge(aux) & ((driving & traction) | (!driving & charge));
+        let within = served & ((driving & traction) | (!driving & charge));
         !within
     }
 
     /// The current for terminal power `p` through `V = e − i·r` (as `Pack::advance` takes it from
-    /// `Pack::current_for_power`).
+    /// `Pack::current_for_power`); `half_inv_r` is `0.5/r`. Each root is worked out only where
+    /// some lane takes it.
     #[inline(always)]
-    pub(super) fn current(&self, e: V, r: V, p: V) -> V {
+    pub(super) fn current(&self, e: V, r: V, half_inv_r: V, p: V) -> V {
         let four_rp = 4.0 * r * p;
         let d = e * e - four_rp;
         let zero = self.avx.splat(0.0);
         let none = d.lt(zero) | e.le(zero);
         let root = d.sqrt();
         let big = four_rp.abs().ge(1e-3 * e * e);
-        let i = big.select((e - root) * (0.5 / r), 2.0 * p / (e + root));
-        none.select(0.5 * e / r, i)
+        let large = (e - root) * half_inv_r;
+        let i = if big.all() {
+            large
+        } else {
+            big.select(large, 2.0 * p / (e + root))
+        };
+        if none.any() {
+            none.select(0.5 * e / r, i)
+        } else {
+            i
+        }
     }
 
     /// The circuit's effective source voltage and resistance from the OCV, R0 and the first `A`
@@ -252,7 +312,13 @@ impl Constants {
         for (v, phi) in v_rc.iter().zip(&self.phi).take(A) {
             e = e - *v * *phi;
         }
-        (e, r0 + self.r_rc)
+        (e, self.resistance(r0))
+    }
+
+    /// The circuit's effective resistance with R0 `r0`.
+    #[inline(always)]
+    pub(super) fn resistance(&self, r0: V) -> V {
+        r0 + self.r_rc
     }
 
     /// Moves the first `A` RC voltages and the SOC over the step under current `i` (as

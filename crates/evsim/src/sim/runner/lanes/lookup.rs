@@ -35,6 +35,14 @@ impl<'a> Lookup<'a> {
         }
     }
 
+    /// The lanes' values where each lane's table holds one value everywhere.
+    pub(super) fn constant(&self) -> Option<V> {
+        match self {
+            Lookup::Constant(y) => Some(*y),
+            _ => None,
+        }
+    }
+
     /// Each lane's value at `v`, as `eval_hinted(v, hint)` gives it (and leaves the hint).
     #[inline(always)]
     pub(super) fn eval(&mut self, v: V, hints: &mut [usize; LANES]) -> V {

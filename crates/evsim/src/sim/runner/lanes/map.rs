@@ -107,7 +107,13 @@ impl<'a> Maps<'a> {
         let eta = a + fx * (b - a);
         let zero = speed.avx().splat(0.0);
         let mech = torque * speed;
-        let electrical = mech.ge(zero).select(mech / eta, mech * eta);
+        // The division only where some lane motors (it costs eight multiplications).
+        let motoring = mech.ge(zero);
+        let electrical = if motoring.any() {
+            motoring.select(mech / eta, mech * eta)
+        } else {
+            mech * eta
+        };
         let dc = electrical.ge(zero).select(
             electrical * self.inverter_inv,
             electrical * self.inverter_eta,

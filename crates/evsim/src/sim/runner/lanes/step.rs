@@ -81,6 +81,9 @@ fn follow_in<const A: usize>(
     let mut r0_hint = state.map(|s| s.hint[1]);
     let mut ocv_table = Lookup::new(avx, lanes.map(|lane| &lane.pack.ocv), &ocv_hint);
     let mut r0_table = Lookup::new(avx, lanes.map(|lane| &lane.pack.r0), &r0_hint);
+    // `1/r` and `0.5/r` once, where R0 (and so `r`) is constant.
+    let inverses = |r: V| (1.0 / r, 0.5 / r);
+    let constant_inverses = r0_table.constant().map(|r0| inverses(k.resistance(r0)));
     let end = trace.len().min(cycle.steps.len());
     let mut j = first;
     let drive = Drive {
@@ -97,11 +100,12 @@ fn follow_in<const A: usize>(
         let ocv = ocv_table.eval(soc, &mut ocv_hint);
         let r0 = r0_table.eval(soc, &mut r0_hint);
         let (e, r) = k.circuit::<A>(ocv, r0, &v_rc);
-        if (c.bound | k.beyond(soc, e, r, dc, c.driving)).any() {
+        let (inv_r, half_inv_r) = constant_inverses.unwrap_or_else(|| inverses(r));
+        if (c.bound | k.beyond(soc, e, r, inv_r, dc, c.driving)).any() {
             break;
         }
         let v0 = v_rc;
-        let i = k.current(e, r, dc + k.aux_w);
+        let i = k.current(e, r, half_inv_r, dc + k.aux_w);
         k.advance::<A>(&mut soc, &mut v_rc, i);
         // The next step's drive train, here so that it runs while this step's battery waits on
         // its square root (a step's instructions outnumber what the CPU looks ahead over).
