@@ -5,10 +5,9 @@ use super::backward::run_backward_on;
 use super::follow_tests::{long_step, random_walk};
 use super::prepared::PreparedCycle;
 use super::runner::block::Kernel;
-use super::runner::lanes::{run_lanes_on, LANES};
-use super::{VehicleRun, VehicleRunOptions};
+use super::runner::lanes::{run_lanes_on, Width, LANES};
+use super::VehicleRunOptions;
 use crate::cycle::builtin;
-use crate::error::Result;
 use crate::vehicle::Vehicle;
 
 const MODEL3: &str = include_str!("../../../../vehicles/tesla-model-3-lr-awd-2022.toml");
@@ -21,31 +20,32 @@ fn vehicle(text: &str, set: &[&str]) -> Vehicle {
     Vehicle::from_toml_str("t", text, &set).unwrap()
 }
 
-/// Each of `vehicles` on `cycle` side by side (in groups of [`LANES`] and alone for the rest)
-/// and alone, with the kernel this CPU takes and with the portable one: the same results, to
-/// the bit (compared through `Debug`, which tells −0.0 from 0.0 and shows NaN).
+/// Each of `vehicles` on `cycle` side by side, eight and four at a time (and alone for the
+/// rest), and alone, with the kernel this CPU takes and with the portable one: the same
+/// results, to the bit (compared through `Debug`, which tells −0.0 from 0.0 and shows NaN).
+/// Fewer than eight vehicles are taken again, shifted by one, to fill eight lanes.
 fn same_side_by_side_and_alone(vehicles: &[Vehicle], cycle: &PreparedCycle, what: &str) {
-    let refs: Vec<&Vehicle> = vehicles.iter().collect();
-    let alone: Vec<Result<VehicleRun>> = vehicles
+    let alone: Vec<String> = vehicles
         .iter()
         .map(|v| {
-            run_backward_on(
-                v,
-                cycle,
-                VehicleRunOptions { save_interval: 0 },
-                Kernel::detect(),
-            )
+            let options = VehicleRunOptions { save_interval: 0 };
+            format!("{:?}", run_backward_on(v, cycle, options, Kernel::detect()))
         })
         .collect();
-    for kernel in [Kernel::detect(), Kernel::Portable] {
-        let lanes = run_lanes_on(&refs, cycle, kernel);
-        assert_eq!(lanes.len(), vehicles.len());
-        for (i, (a, b)) in lanes.iter().zip(&alone).enumerate() {
-            assert_eq!(
-                format!("{a:?}"),
-                format!("{b:?}"),
-                "{what}: vehicle {i}, {kernel:?}"
-            );
+    let n = vehicles.len();
+    let order: Vec<usize> = match n {
+        0 => Vec::new(),
+        n => (0..n.max(LANES)).map(|i| (i + i / n) % n).collect(),
+    };
+    let refs: Vec<&Vehicle> = order.iter().map(|&i| &vehicles[i]).collect();
+    for width in [Width::Eight, Width::Four] {
+        for kernel in [Kernel::detect(), Kernel::Portable] {
+            let lanes = run_lanes_on(&refs, cycle, kernel, width);
+            assert_eq!(lanes.len(), refs.len());
+            for (run, &i) in lanes.iter().zip(&order) {
+                let how = format!("{what}: vehicle {i}, {width:?}, {kernel:?}");
+                assert_eq!(format!("{run:?}"), alone[i], "{how}");
+            }
         }
     }
 }
@@ -186,9 +186,10 @@ fn a_group_of_cars_alike_follows_the_whole_trace_side_by_side() {
     use super::runner::lanes::probe_side_by_side;
     let c = PreparedCycle::new(&builtin("udds").unwrap());
     let v = vehicle(MODEL3, &[]);
-    let group = [&v; LANES];
-    if let Some(taken) = probe_side_by_side(group, &c) {
-        assert_eq!(taken, c.steps.len());
+    for width in [Width::Eight, Width::Four] {
+        if let Some(taken) = probe_side_by_side(&[&v; LANES][..width.lanes()], &c, width) {
+            assert_eq!(taken, c.steps.len(), "{width:?}");
+        }
     }
 }
 
@@ -221,8 +222,11 @@ fn motor_power_limits_a_hair_either_side_of_the_demand_give_each_run_alone() {
         }
     }
     let (below, above) = (with_power(lo), with_power(hi));
-    if let Some(taken) = probe_side_by_side([&above; LANES], &c) {
-        assert!(taken < c.steps.len(), "the lanes flag no step");
+    for width in [Width::Eight, Width::Four] {
+        let group = &[&above; LANES][..width.lanes()];
+        if let Some(taken) = probe_side_by_side(group, &c, width) {
+            assert!(taken < c.steps.len(), "{width:?}: the lanes flag no step");
+        }
     }
     let base = vehicle(MODEL3, &[]);
     let group = [below.clone(), base, above.clone(), below, above];
@@ -232,7 +236,7 @@ fn motor_power_limits_a_hair_either_side_of_the_demand_give_each_run_alone() {
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig::with_cases(32))]
 
-    /// Four random cars on one random trace, with the limits anywhere from slack to binding
+    /// Eight or nine random cars on one random trace, with the limits anywhere from slack to binding
     /// most of the time: side by side, each gives the run it gives alone, or the same error.
     #[test]
     fn random_groups_run_as_each_alone(

@@ -2,34 +2,27 @@
 //!
 //! One run's steps wait on each other through the battery (each step's SOC on the last one's
 //! current), and its sums must be added in step order. Runs of different vehicles on the same
-//! cycle depend on nothing of each other's, so [`LANES`] of them step together: each step's
-//! chain, battery limits, flows and books for every lane at once, which the compiler runs as
-//! one instruction for all lanes where the lanes' figures are worked out alike, and the lanes'
-//! battery recurrences overlap.
+//! cycle depend on nothing of each other's, so several of them step together: each step's
+//! chain, battery limits, flows and books for every lane at once, as one vector instruction for
+//! all lanes, and the lanes' battery recurrences overlap.
 //!
 //! Each lane does what [`Runner::follow`] and [`Runner::step`] do for its vehicle, with the same
 //! operations in the same order: the same figures, to the bit, as the vehicle run alone
-//! (`sim::follow_tests` holds them to it). The lanes follow the trace together for as long as no
+//! (`sim::lanes_tests` holds them to it). The lanes follow the trace together for as long as no
 //! lane meets a limit; at a step where one does, every lane takes that step through
 //! [`Runner::step`]. A lane that falls behind the trace, or whose figures come out non-finite
 //! or fail, ends the lanes: every run then finishes alone from where it stands.
 //!
-//! The lanes are AVX registers (`v`), so they run where the CPU has AVX2; elsewhere, and for
-//! vehicles that cannot share a group (a DC machine, packs with different numbers of RC pairs),
-//! each run goes alone through [`Runner::follow`].
+//! The lanes are vector registers: eight lanes of AVX-512 (`x8`) where the CPU has AVX-512F and
+//! DQ, else four of AVX2 (`x4`). Both compile the same code (`group`, `step`, `kernel`,
+//! `books`, `map`, `lookup`), each with its own lane types (`v8`, `v4`) and lane count. A CPU
+//! without AVX2, other architectures, and vehicles that cannot share a group (a DC machine,
+//! packs with different numbers of RC pairs) run each run alone through [`Runner::follow`].
 
 #[cfg(target_arch = "x86_64")]
-mod books;
+mod x4;
 #[cfg(target_arch = "x86_64")]
-mod kernel;
-#[cfg(target_arch = "x86_64")]
-mod lookup;
-#[cfg(target_arch = "x86_64")]
-mod map;
-#[cfg(target_arch = "x86_64")]
-mod step;
-#[cfg(target_arch = "x86_64")]
-mod v;
+mod x8;
 
 use super::block::Kernel;
 use super::Runner;
@@ -43,29 +36,79 @@ use {
     crate::components::map_motor::MapMotor, crate::vehicle::Motor,
 };
 
-/// Runs stepped side by side.
-pub const LANES: usize = 4;
+/// The most runs stepped side by side: groups of this many consecutive runs use every lane
+/// whatever the CPU has.
+pub const LANES: usize = 8;
 
-/// Runs each of `vehicles` over `cycle`, backward-facing and summary only, [`LANES`] at a time
-/// side by side where the CPU allows: the runs [`run_backward`](crate::sim::run_backward) gives
-/// with no history, to the bit, in order.
-pub fn run_backward_lanes(vehicles: &[&Vehicle], cycle: &PreparedCycle) -> Vec<Result<VehicleRun>> {
-    run_lanes_on(vehicles, cycle, Kernel::detect())
+/// How many runs step side by side.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(in crate::sim) enum Width {
+    /// None: each run alone.
+    Alone,
+    /// Four, in AVX2 registers.
+    #[cfg(target_arch = "x86_64")]
+    Four,
+    /// Eight, in AVX-512 registers (and what is left over four at a time).
+    #[cfg(target_arch = "x86_64")]
+    Eight,
 }
 
-/// [`run_backward_lanes`] with the loops compiled as `kernel` says.
+impl Width {
+    /// Runs a group of this width holds.
+    #[cfg(test)]
+    pub(in crate::sim) const fn lanes(self) -> usize {
+        match self {
+            Width::Alone => 1,
+            #[cfg(target_arch = "x86_64")]
+            Width::Four => 4,
+            #[cfg(target_arch = "x86_64")]
+            Width::Eight => 8,
+        }
+    }
+
+    /// The most this CPU takes.
+    pub(in crate::sim) fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if x8::detect() {
+                return Width::Eight;
+            }
+            if x4::detect() {
+                return Width::Four;
+            }
+        }
+        Width::Alone
+    }
+}
+
+/// Runs each of `vehicles` over `cycle`, backward-facing and summary only, side by side where
+/// the CPU allows: the runs [`run_backward`](crate::sim::run_backward) gives with no history,
+/// to the bit, in order.
+pub fn run_backward_lanes(vehicles: &[&Vehicle], cycle: &PreparedCycle) -> Vec<Result<VehicleRun>> {
+    run_lanes_on(vehicles, cycle, Kernel::detect(), Width::detect())
+}
+
+/// [`run_backward_lanes`] with the loops compiled as `kernel` says, `width` at a time (lanes
+/// run only with a vector kernel).
 pub(in crate::sim) fn run_lanes_on(
     vehicles: &[&Vehicle],
     cycle: &PreparedCycle,
     kernel: Kernel,
+    width: Width,
 ) -> Vec<Result<VehicleRun>> {
     let mut out = Vec::with_capacity(vehicles.len());
-    let mut groups = vehicles.chunks_exact(LANES);
-    for group in groups.by_ref() {
-        let group: [&Vehicle; LANES] = std::array::from_fn(|l| group[l]);
-        out.extend(run_group(group, cycle, kernel));
+    #[allow(unused_mut)]
+    let mut rest = vehicles;
+    #[cfg(target_arch = "x86_64")]
+    if kernel != Kernel::Portable {
+        if width == Width::Eight {
+            rest = x8::run_groups(rest, cycle, kernel, &mut out);
+        }
+        if width != Width::Alone {
+            rest = x4::run_groups(rest, cycle, kernel, &mut out);
+        }
     }
-    for veh in groups.remainder() {
+    for veh in rest {
         out.push(alone(runner(veh, cycle, kernel), cycle, 0));
     }
     out
@@ -96,79 +139,13 @@ struct Lane<'a> {
     active: usize,
 }
 
-/// One group of runs, side by side while they can be.
-fn run_group(
-    vehicles: [&Vehicle; LANES],
-    cycle: &PreparedCycle,
-    kernel: Kernel,
-) -> Vec<Result<VehicleRun>> {
-    let mut runners = vehicles.map(|v| runner(v, cycle, kernel));
-    let (k, failed) = side_by_side(&mut runners, cycle, kernel);
-    runners
-        .into_iter()
-        .zip(failed)
-        .map(|(r, failed)| match failed {
-            Some(e) => Err(e),
-            None => alone(r, cycle, k),
-        })
-        .collect()
-}
-
-/// Takes `runners` side by side from the cycle's start for as long as they can be. Returns the
-/// step they reached and the lanes that failed there.
-#[cfg(target_arch = "x86_64")]
-fn side_by_side(
-    runners: &mut [Runner<'_>; LANES],
-    cycle: &PreparedCycle,
-    kernel: Kernel,
-) -> (usize, [Option<crate::Error>; LANES]) {
-    let n = cycle.steps.len();
-    let mut failed: [Option<crate::Error>; LANES] = Default::default();
-    let mut k = 0;
-    let (Kernel::Avx2, Some(avx), Some(lanes)) = (kernel, v::Avx::detect(), lanes(runners)) else {
-        return (k, failed);
-    };
-    while k < n {
-        let Some(taken) = step::follow(avx, runners, &lanes, cycle, k) else {
-            break;
-        };
-        k += taken;
-        if k >= n {
-            break;
-        }
-        // A limit binds in some lane at step `k`, or the step length changes: each lane takes
-        // the step alone.
-        let s = &cycle.steps[k];
-        for (r, f) in runners.iter_mut().zip(&mut failed) {
-            if let Err(e) = r.step(s, Some(s.v), k + 1, k + 1 == n) {
-                *f = Some(e);
-            }
-        }
-        k += 1;
-        if failed.iter().any(Option::is_some) {
-            break;
-        }
-    }
-    (k, failed)
-}
-
-/// Without AVX lanes (other architectures), every run goes alone.
-#[cfg(not(target_arch = "x86_64"))]
-fn side_by_side(
-    _runners: &mut [Runner<'_>; LANES],
-    _cycle: &PreparedCycle,
-    _kernel: Kernel,
-) -> (usize, [Option<crate::Error>; LANES]) {
-    (0, Default::default())
-}
-
 /// The lanes of a group: only map motors step side by side, and only packs with as many RC
 /// pairs in use.
 #[cfg(target_arch = "x86_64")]
-fn lanes<'a>(runners: &[Runner<'a>; LANES]) -> Option<[Lane<'a>; LANES]> {
+fn lanes<'a, const N: usize>(runners: &[Runner<'a>; N]) -> Option<[Lane<'a>; N]> {
     let active = |r: &Runner<'_>| r.veh.battery.constants(1.0).active();
-    let first = active(&runners[0]);
-    let mut lanes = Vec::with_capacity(LANES);
+    let first = active(runners.first()?);
+    let mut lanes = Vec::with_capacity(N);
     for r in runners {
         let (veh, Motor::Map(motor)) = (r.veh, &r.veh.motor) else {
             return None;
@@ -187,19 +164,19 @@ fn lanes<'a>(runners: &[Runner<'a>; LANES]) -> Option<[Lane<'a>; LANES]> {
     lanes.try_into().ok()
 }
 
-/// How many steps a group of `vehicles` takes side by side from the start of `cycle`, where this
-/// CPU has the lanes.
+/// How many steps `vehicles` take side by side from the start of `cycle` (four or eight of them,
+/// as `width` says), where this CPU has the lanes.
 #[cfg(test)]
 pub(in crate::sim) fn probe_side_by_side(
-    vehicles: [&Vehicle; LANES],
+    vehicles: &[&Vehicle],
     cycle: &PreparedCycle,
+    width: Width,
 ) -> Option<usize> {
-    #[cfg(target_arch = "x86_64")]
-    {
-        let mut runners = vehicles.map(|v| runner(v, cycle, Kernel::detect()));
-        let lanes = lanes(&runners)?;
-        step::follow(v::Avx::detect()?, &mut runners, &lanes, cycle, 0)
+    match width {
+        #[cfg(target_arch = "x86_64")]
+        Width::Four => x4::probe(vehicles.try_into().ok()?, cycle),
+        #[cfg(target_arch = "x86_64")]
+        Width::Eight => x8::probe(vehicles.try_into().ok()?, cycle),
+        Width::Alone => None,
     }
-    #[cfg(not(target_arch = "x86_64"))]
-    None
 }

@@ -10,7 +10,9 @@ use super::v::{Avx, V};
 use super::LANES;
 use crate::table::Table1;
 
-/// A table in every lane.
+/// A table in every lane. (One lives on the stack for each run of steps: its size is no
+/// matter.)
+#[allow(clippy::large_enum_variant)]
 pub(super) enum Lookup<'a> {
     /// One value everywhere, in every lane.
     Constant(V),
@@ -162,13 +164,15 @@ mod tests {
             // Up to breakpoints exactly, from the interval below.
             .chain([0.2, 0.25, 0.5, 0.6, 0.52, 0.55, 0.05, 0.1, 0.95, 1.0])
             .collect();
-        let groups: [[&Table1; LANES]; 4] = [
+        // Four lanes' tables, repeated across wider lanes.
+        let groups: [[&Table1; 4]; 4] = [
             [&uneven, &other, &uneven, &other],
             [&uneven, &uneven, &even, &other],
-            [&constant; LANES],
+            [&constant; 4],
             [&constant, &uneven, &constant, &other],
         ];
-        for tables in groups {
+        for group in groups {
+            let tables: [&Table1; LANES] = std::array::from_fn(|l| group[l % 4]);
             let mut hints = [0; LANES];
             let mut alone = [0; LANES];
             let mut lookup = Lookup::new(avx, tables, &hints);

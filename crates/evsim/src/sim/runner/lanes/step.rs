@@ -1,4 +1,7 @@
 //! A run of steps along the trace in every lane of a group.
+//!
+//! `x4` and `x8` call [`follow_in`] from a function compiled for their instruction set, with the
+//! number of RC pairs fixed at compile time.
 
 use super::books::Sums;
 use super::kernel;
@@ -10,41 +13,13 @@ use crate::components::battery::StepConstants;
 use crate::sim::backward::Inverter;
 use crate::sim::prepared::{PreparedCycle, Trace};
 
-/// Follows the trace from step `first` in every lane; see [`follow_in`].
-pub(super) fn follow(
-    avx: Avx,
-    runners: &mut [Runner<'_>; LANES],
-    lanes: &[Lane<'_>; LANES],
-    cycle: &PreparedCycle,
-    first: usize,
-) -> Option<usize> {
-    // SAFETY: `avx` proves that the CPU has AVX2.
-    unsafe { follow_avx2(avx, runners, lanes, cycle, first) }
-}
-
-/// [`follow_in`] compiled for AVX2, with the number of RC pairs fixed at compile time.
-#[target_feature(enable = "avx2")]
-fn follow_avx2(
-    avx: Avx,
-    runners: &mut [Runner<'_>; LANES],
-    lanes: &[Lane<'_>; LANES],
-    cycle: &PreparedCycle,
-    first: usize,
-) -> Option<usize> {
-    match lanes[0].active {
-        0 => follow_in::<0>(avx, runners, lanes, cycle, first),
-        1 => follow_in::<1>(avx, runners, lanes, cycle, first),
-        _ => follow_in::<2>(avx, runners, lanes, cycle, first),
-    }
-}
-
 /// Follows the trace from `cycle.steps[first]` on in every lane, for as long as each lane's drive
 /// train delivers it with no limit binding (the motor's, the tyres', the battery's or the
 /// auxiliaries') and the steps keep the length of the first. Returns the number of steps taken,
 /// or `None` where the lanes must part: a lane behind the trace, or figures that came out
 /// non-finite (the lanes are then left as they were).
 #[inline(always)]
-fn follow_in<const A: usize>(
+pub(super) fn follow_in<const A: usize>(
     avx: Avx,
     runners: &mut [Runner<'_>; LANES],
     lanes: &[Lane<'_>; LANES],

@@ -297,60 +297,6 @@ impl Not for M {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn lanes_are_f64_lane_by_lane_to_the_bit() {
-        let Some(t) = Avx::detect() else {
-            return;
-        };
-        let values = [1.5, -0.0, 0.0, f64::NAN, 3.0, f64::INFINITY, -2.0, 1e-300];
-        for x0 in values {
-            for y0 in values {
-                let xs = [x0, y0, -x0, 0.5];
-                let ys = [y0, x0, 0.0, -y0];
-                let (a, b) = (t.lanes(xs), t.lanes(ys));
-                for l in 0..LANES {
-                    let (x, y) = (xs[l], ys[l]);
-                    let bits = |v: V| v.get(l).to_bits();
-                    assert_eq!(bits(a + b), (x + y).to_bits());
-                    assert_eq!(bits(a - b), (x - y).to_bits());
-                    assert_eq!(bits(a * b), (x * y).to_bits());
-                    assert_eq!(bits(a / b), (x / y).to_bits());
-                    assert_eq!(bits(2.0 * a - 1.0), (2.0 * x - 1.0).to_bits());
-                    assert_eq!(bits(-a), (-x).to_bits());
-                    assert_eq!(bits(a.abs()), x.abs().to_bits());
-                    assert_eq!(bits(a.sqrt()), x.sqrt().to_bits());
-                    assert_eq!(bits(a.trunc()), x.trunc().to_bits());
-                    assert_eq!(bits((a * 3.7).trunc()), (x * 3.7).trunc().to_bits());
-                    assert_eq!(a.is_nan().get(l), x.is_nan());
-                    let small = (a.abs() * 7.0).trunc();
-                    let want = (x.abs() * 7.0).trunc();
-                    if want < 1e9 {
-                        assert_eq!(small.to_indices()[l], want as usize);
-                    }
-                    assert_eq!(bits(a.max(b)), x.max(y).to_bits(), "max({x}, {y})");
-                    assert_eq!(bits(a.lesser(b)), if y < x { y } else { x }.to_bits());
-                    assert_eq!(bits(a.greater(b)), if y > x { y } else { x }.to_bits());
-                    assert_eq!(a.lt(b).get(l), x < y);
-                    assert_eq!(a.le(b).get(l), x <= y);
-                    assert_eq!(a.gt(b).get(l), x > y);
-                    assert_eq!(a.ge(b).get(l), x >= y);
-                    assert_eq!(
-                        (!a.lt(b)).get(l),
-                        x.partial_cmp(&y) != Some(std::cmp::Ordering::Less)
-                    );
-                    assert_eq!((a.lt(b) | a.gt(b)).get(l), (x < y) | (x > y));
-                    assert_eq!((a.le(b) & a.ge(b)).get(l), (x <= y) & (x >= y));
-                    let chosen = if x < y { x } else { y };
-                    assert_eq!(bits(a.lt(b).select(a, b)), chosen.to_bits());
-                }
-            }
-        }
-        let m = t.mask(|l| l == 2);
-        assert!(m.any() && m.get(2) && !m.get(1) && !m.get(3));
-        assert!(!t.mask(|_| false).any() && !m.all() && t.mask(|_| true).all());
-        assert_eq!(t.each(|l| l as f64).get(3), 3.0);
-    }
-}
+#[path = "v_tests.rs"]
+#[allow(clippy::duplicate_mod)]
+mod tests;

@@ -1,0 +1,289 @@
+//! A number per lane in one AVX-512 register, eight lanes, with the arithmetic of `f64` lane by
+//! lane: the same types and operations as `v4` (whose notes say why intrinsics), for the same
+//! code compiled a second time, eight lanes wide.
+//!
+//! Every operation is the `f64` one in each lane (IEEE, correctly rounded, no fused
+//! multiply-adds), so a formula written with [`V`] gives in each lane the bits the same formula
+//! gives in `f64`; the tests (shared with `v4`) hold each operation to that, signed zeros, NaN and
+//! infinities included. A truth value per lane is a bit of a mask register.
+//!
+//! Soundness: the AVX-512 intrinsics may run only on a CPU that has AVX-512F and AVX-512DQ.
+//! Every [`V`] and [`M`] is made through an [`Avx`], which only [`Avx::detect`] makes, after
+//! asking the CPU; so where a value of either type exists, the CPU has them, and the operations
+//! on it are safe.
+
+use std::arch::x86_64 as arch;
+use std::arch::x86_64::{__m256i, __m512d, __mmask8};
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+
+use super::LANES;
+
+const _: () = assert!(LANES == 8);
+
+/// Proof that this CPU has AVX-512F and AVX-512DQ (the name is `v4`'s, so that the same code
+/// builds with either).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Avx(());
+
+impl Avx {
+    /// The proof, where the CPU has AVX-512F and AVX-512DQ.
+    pub fn detect() -> Option<Avx> {
+        let has = std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512dq");
+        has.then_some(Avx(()))
+    }
+
+    /// The same value in every lane.
+    #[inline(always)]
+    pub fn splat(self, x: f64) -> V {
+        V(_mm512_set1_pd(x))
+    }
+
+    /// The lanes' values.
+    #[inline(always)]
+    pub fn lanes(self, x: [f64; LANES]) -> V {
+        // SAFETY: `__m512d` is eight `f64`s, of the same size, lane `l` the `l`-th.
+        V(unsafe { std::mem::transmute::<[f64; LANES], __m512d>(x) })
+    }
+
+    /// Each lane's value, from a function of the lane.
+    #[inline(always)]
+    pub fn each(self, f: impl Fn(usize) -> f64) -> V {
+        self.lanes(std::array::from_fn(f))
+    }
+
+    /// True in the lanes where `f` holds.
+    #[inline(always)]
+    pub fn mask(self, f: impl Fn(usize) -> bool) -> M {
+        M((0..LANES).fold(0, |m, l| m | (u8::from(f(l)) << l)))
+    }
+}
+
+/// The AVX-512 intrinsics used here, as safe functions for this module.
+macro_rules! safe {
+    ($($name:ident($($a:ident: $t:ty),*) -> $r:ty;)*) => {$(
+        #[inline(always)]
+        fn $name($($a: $t),*) -> $r {
+            // SAFETY: each is called only by the methods of `Avx`, `V` and `M`, and a value of
+            // one of those exists only where `Avx::detect` found AVX-512F and AVX-512DQ (see
+            // the module's notes). None of them takes a pointer.
+            unsafe { arch::$name($($a),*) }
+        }
+    )*};
+}
+safe! {
+    _mm512_add_pd(a: __m512d, b: __m512d) -> __m512d;
+    _mm512_sub_pd(a: __m512d, b: __m512d) -> __m512d;
+    _mm512_mul_pd(a: __m512d, b: __m512d) -> __m512d;
+    _mm512_div_pd(a: __m512d, b: __m512d) -> __m512d;
+    _mm512_max_pd(a: __m512d, b: __m512d) -> __m512d;
+    _mm512_sqrt_pd(a: __m512d) -> __m512d;
+    _mm512_abs_pd(a: __m512d) -> __m512d;
+    _mm512_xor_pd(a: __m512d, b: __m512d) -> __m512d;
+    _mm512_mask_blend_pd(k: __mmask8, a: __m512d, b: __m512d) -> __m512d;
+    _mm512_set1_pd(a: f64) -> __m512d;
+    _mm512_cvttpd_epi32(a: __m512d) -> __m256i;
+}
+
+/// The comparison `P` (an `_CMP_*` predicate) of each lane.
+#[inline(always)]
+fn cmp<const P: i32>(a: __m512d, b: __m512d) -> __mmask8 {
+    // SAFETY: as for `safe!`.
+    unsafe { arch::_mm512_cmp_pd_mask::<P>(a, b) }
+}
+
+/// One `f64` per lane.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct V(__m512d);
+
+/// One truth value per lane, a bit each.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct M(__mmask8);
+
+impl V {
+    /// The proof of AVX-512 that any lanes are.
+    #[inline(always)]
+    pub fn avx(self) -> Avx {
+        Avx(())
+    }
+
+    /// [`f64::trunc`] in each lane.
+    #[inline(always)]
+    pub fn trunc(self) -> V {
+        // SAFETY: as for `safe!`.
+        V(unsafe {
+            arch::_mm512_roundscale_pd::<{ arch::_MM_FROUND_TO_ZERO | arch::_MM_FROUND_NO_EXC }>(
+                self.0,
+            )
+        })
+    }
+
+    /// Each lane truncated to an `i32` (lanes beyond its range or NaN give `i32::MIN`), as
+    /// indices: for lanes that hold small whole numbers, one instruction for all eight.
+    #[inline(always)]
+    pub fn to_indices(self) -> [usize; LANES] {
+        // SAFETY: `__m256i` is eight `i32`s, of the same size, and any bits are a valid `i32`.
+        let i =
+            unsafe { std::mem::transmute::<__m256i, [i32; LANES]>(_mm512_cvttpd_epi32(self.0)) };
+        i.map(|i| i as usize)
+    }
+
+    /// Whether each lane is NaN.
+    #[inline(always)]
+    pub fn is_nan(self) -> M {
+        M(cmp::<{ arch::_CMP_UNORD_Q }>(self.0, self.0))
+    }
+
+    /// Lane `l`'s value.
+    #[inline(always)]
+    pub fn get(self, l: usize) -> f64 {
+        self.to_array()[l]
+    }
+
+    /// The lanes' values.
+    #[inline(always)]
+    pub fn to_array(self) -> [f64; LANES] {
+        // SAFETY: `__m512d` is eight `f64`s, of the same size, and any bits are a valid `f64`.
+        unsafe { std::mem::transmute::<__m512d, [f64; LANES]>(self.0) }
+    }
+
+    #[inline(always)]
+    pub fn abs(self) -> V {
+        V(_mm512_abs_pd(self.0))
+    }
+
+    #[inline(always)]
+    pub fn sqrt(self) -> V {
+        V(_mm512_sqrt_pd(self.0))
+    }
+
+    /// [`f64::max`] in each lane: the other value where one is NaN (as `v4`'s).
+    #[inline(always)]
+    pub fn max(self, o: V) -> V {
+        let m = _mm512_max_pd(o.0, self.0);
+        let nan = cmp::<{ arch::_CMP_UNORD_Q }>(self.0, self.0);
+        V(_mm512_mask_blend_pd(nan, m, o.0))
+    }
+
+    #[inline(always)]
+    pub fn lt(self, o: V) -> M {
+        M(cmp::<{ arch::_CMP_LT_OQ }>(self.0, o.0))
+    }
+
+    #[inline(always)]
+    pub fn le(self, o: V) -> M {
+        M(cmp::<{ arch::_CMP_LE_OQ }>(self.0, o.0))
+    }
+
+    #[inline(always)]
+    pub fn gt(self, o: V) -> M {
+        M(cmp::<{ arch::_CMP_GT_OQ }>(self.0, o.0))
+    }
+
+    #[inline(always)]
+    pub fn ge(self, o: V) -> M {
+        M(cmp::<{ arch::_CMP_GE_OQ }>(self.0, o.0))
+    }
+
+    /// `if b < self { b } else { self }` in each lane (the battery's `lesser`).
+    #[inline(always)]
+    pub fn lesser(self, b: V) -> V {
+        b.lt(self).select(b, self)
+    }
+
+    /// `if b > self { b } else { self }` in each lane (the battery's `greater`).
+    #[inline(always)]
+    pub fn greater(self, b: V) -> V {
+        b.gt(self).select(b, self)
+    }
+}
+
+impl M {
+    /// Whether lane `l` holds.
+    #[inline(always)]
+    pub fn get(self, l: usize) -> bool {
+        self.0 & (1 << l) != 0
+    }
+
+    /// `if m { a } else { b }` in each lane.
+    #[inline(always)]
+    pub fn select(self, a: V, b: V) -> V {
+        V(_mm512_mask_blend_pd(self.0, b.0, a.0))
+    }
+
+    /// Whether any lane holds.
+    #[inline(always)]
+    pub fn any(self) -> bool {
+        self.0 != 0
+    }
+
+    /// Whether every lane holds.
+    #[inline(always)]
+    pub fn all(self) -> bool {
+        self.0 == u8::MAX
+    }
+}
+
+macro_rules! binary {
+    ($($op:ident $f:ident $intrinsic:ident),*) => {$(
+        impl $op for V {
+            type Output = V;
+            #[inline(always)]
+            fn $f(self, o: V) -> V {
+                V($intrinsic(self.0, o.0))
+            }
+        }
+        impl $op<f64> for V {
+            type Output = V;
+            #[inline(always)]
+            fn $f(self, o: f64) -> V {
+                self.$f(self.avx().splat(o))
+            }
+        }
+        impl $op<V> for f64 {
+            type Output = V;
+            #[inline(always)]
+            fn $f(self, o: V) -> V {
+                o.avx().splat(self).$f(o)
+            }
+        }
+    )*};
+}
+binary!(Add add _mm512_add_pd, Sub sub _mm512_sub_pd, Mul mul _mm512_mul_pd, Div div _mm512_div_pd);
+
+impl Neg for V {
+    type Output = V;
+    #[inline(always)]
+    fn neg(self) -> V {
+        V(_mm512_xor_pd(self.0, _mm512_set1_pd(-0.0)))
+    }
+}
+
+impl BitAnd for M {
+    type Output = M;
+    #[inline(always)]
+    fn bitand(self, o: M) -> M {
+        M(self.0 & o.0)
+    }
+}
+
+impl BitOr for M {
+    type Output = M;
+    #[inline(always)]
+    fn bitor(self, o: M) -> M {
+        M(self.0 | o.0)
+    }
+}
+
+impl Not for M {
+    type Output = M;
+    #[inline(always)]
+    fn not(self) -> M {
+        M(!self.0)
+    }
+}
+
+#[cfg(test)]
+#[path = "v_tests.rs"]
+#[allow(clippy::duplicate_mod)]
+mod tests;
