@@ -236,13 +236,17 @@ impl Table1 {
         if b <= a {
             return self.eval(a);
         }
-        let mut pts = vec![a];
-        pts.extend(self.x.x.iter().copied().filter(|&p| p > a && p < b));
-        pts.push(b);
-        let area: f64 = pts
-            .windows(2)
-            .map(|w| 0.5 * (self.eval(w[0]) + self.eval(w[1])) * (w[1] - w[0]))
-            .sum();
+        // Trapezoids from `a` through the breakpoints inside `(a, b)` to `b`, added in that order
+        // (the value at a point does not depend on the hint, which only saves the searches).
+        let mut hint = 0;
+        let mut at = |v: f64| self.eval_hinted(v, &mut hint);
+        let (mut x0, mut y0) = (a, at(a));
+        let mut area = -0.0;
+        for &p in self.x.x.iter().filter(|&&p| p > a && p < b).chain([&b]) {
+            let y = at(p);
+            area += 0.5 * (y0 + y) * (p - x0);
+            (x0, y0) = (p, y);
+        }
         area / (b - a)
     }
 }

@@ -22,6 +22,55 @@ fn one_dimensional_by_hand() {
 }
 
 #[test]
+fn mean_of_a_kinked_table_by_hand_and_as_trapezoids() {
+    // y = 0 to 1 over [0, 1], then flat at 1 up to 3: the mean over [0.5, 2.5] is
+    // (0.5·(0.5 + 1)/2 + 1.5·1) / 2 = 0.9375.
+    let t = Table1::new("t", "x", "y", vec![0.0, 1.0, 3.0], vec![0.0, 1.0, 1.0]).unwrap();
+    assert!((t.mean(0.5, 2.5) - 0.9375).abs() < 1e-15);
+    // Beyond the ends the table is flat: over [-1, 0] it is 0, over [3, 5] it is 1.
+    assert_eq!(t.mean(-1.0, 0.0), 0.0);
+    assert_eq!(t.mean(3.0, 5.0), 1.0);
+    // To the bit, the trapezoids through every breakpoint inside the interval, summed in order,
+    // on even and uneven axes.
+    let even = Table1::new(
+        "t",
+        "x",
+        "y",
+        vec![0.0, 0.1, 0.2, 0.3],
+        vec![3.0, 3.3, 3.35, 4.1],
+    );
+    let uneven = Table1::new(
+        "t",
+        "x",
+        "y",
+        vec![0.0, 0.07, 0.5, 0.9, 1.0],
+        vec![2.9, 3.4, 3.7, 4.0, 4.2],
+    );
+    for t in [even.unwrap(), uneven.unwrap()] {
+        for (a, b) in [
+            (0.0, 1.0),
+            (0.05, 0.95),
+            (0.1, 0.2),
+            (0.13, 0.14),
+            (-0.5, 0.61),
+        ] {
+            let mut pts = vec![a];
+            pts.extend(t.x().iter().copied().filter(|&p| p > a && p < b));
+            pts.push(b);
+            let area: f64 = pts
+                .windows(2)
+                .map(|w| 0.5 * (t.eval(w[0]) + t.eval(w[1])) * (w[1] - w[0]))
+                .sum();
+            assert_eq!(
+                t.mean(a, b).to_bits(),
+                (area / (b - a)).to_bits(),
+                "[{a}, {b}]"
+            );
+        }
+    }
+}
+
+#[test]
 fn bilinear_by_hand() {
     // z = x + 10·y on a 2×2 grid is reproduced exactly by bilinear interpolation.
     let t = Table2::new(
