@@ -44,9 +44,58 @@ pub fn write_columns_csv<W: Write>(columns: &[(&str, &[f64])], mut out: W) -> st
     out.flush()
 }
 
+/// Appends `v` as `{v:?}` writes it: the shortest digits that read back exactly, with an
+/// exponent below 10⁻⁴ and from 10¹⁶ on. Between those (and for zero) `ryu` writes the same
+/// text in a fraction of the time; elsewhere `{:?}` writes it.
+pub(crate) fn push_f64(line: &mut String, v: f64) {
+    let a = v.abs();
+    if a == 0.0 || (1e-4..1e16).contains(&a) {
+        line.push_str(ryu::Buffer::new().format_finite(v));
+    } else {
+        use std::fmt::Write as _;
+        let _ = write!(line, "{v:?}");
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn pushed(v: f64) -> String {
+        let mut s = String::new();
+        push_f64(&mut s, v);
+        s
+    }
+
+    #[test]
+    fn floats_are_written_as_debug_writes_them() {
+        let by_hand = [
+            (0.0, "0.0"),
+            (-0.0, "-0.0"),
+            (1500.0, "1500.0"),
+            (0.1, "0.1"),
+            (1e-4, "0.0001"),
+            (9.99e-5, "9.99e-5"),
+            (1e15, "1000000000000000.0"),
+            (1e16, "1e16"),
+            (-2.5e-7, "-2.5e-7"),
+            (f64::NAN, "NaN"),
+            (f64::NEG_INFINITY, "-inf"),
+        ];
+        for (v, text) in by_hand {
+            assert_eq!(pushed(v), text);
+        }
+    }
+
+    proptest::proptest! {
+        /// Any bits, and numbers near the switch to an exponent.
+        #[test]
+        fn any_float_is_written_as_debug_writes_it(bits in proptest::num::u64::ANY, k in -6i32..18, m in 1.0f64..10.0) {
+            for v in [f64::from_bits(bits), m * 10f64.powi(k), -m * 10f64.powi(k)] {
+                proptest::prop_assert_eq!(pushed(v), format!("{v:?}"));
+            }
+        }
+    }
     use crate::output::paper::PaperSample;
 
     #[test]

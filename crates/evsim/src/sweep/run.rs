@@ -7,6 +7,7 @@ use rayon::prelude::*;
 
 use super::spec::{Case, Sweep};
 use crate::error::Result;
+use crate::output::csv_writer::push_f64;
 use crate::output::VehicleSummary;
 use crate::sim::{run_backward, run_backward_lanes, VehicleRunOptions, LANES};
 use crate::vehicle::Vehicle;
@@ -130,15 +131,17 @@ impl Sweep {
     pub fn csv_line(&self, row: &Row) -> String {
         use std::fmt::Write as _;
         let mut line = format!("{},{}", row.case.index, self.cycles[row.case.cycle].name);
-        // `{:?}` is the shortest representation that reads back exactly, with an exponent
-        // for very small and very large values.
-        for v in &row.case.values {
-            let _ = write!(line, ",{v:?}");
+        // The shortest representation that reads back exactly (as `{:?}` writes it), with an
+        // exponent for very small and very large values.
+        for &v in &row.case.values {
+            line.push(',');
+            push_f64(&mut line, v);
         }
         match &row.outcome {
             Ok(s) => {
                 for v in figures(s) {
-                    let _ = write!(line, ",{v:?}");
+                    line.push(',');
+                    push_f64(&mut line, v);
                 }
                 line.push(',');
             }
