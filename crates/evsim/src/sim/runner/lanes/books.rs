@@ -118,8 +118,10 @@ impl Sums {
         let vh = vm * h;
         let zero = k.avx.splat(0.0);
         let shaft = c.torque * c.motor_speed;
-        for l in 0..LANES {
-            self.regen_motor[l] += usize::from(c.regen_limited.get(l));
+        if c.regen_limited.any() {
+            for l in 0..LANES {
+                self.regen_motor[l] += usize::from(c.regen_limited.get(l));
+            }
         }
         s[AERO] = s[AERO] + c.aero * vh;
         s[ROLLING] = s[ROLLING] + c.rolling * vh;
