@@ -6,9 +6,11 @@ use serde::Deserialize;
 
 use super::battery_file::BatteryFile;
 use super::motor_file::MotorFile;
-use super::{Driveline, RegenBlend, RoadLoad, Vehicle};
+use super::{Driveline, Motor, RegenBlend, RoadLoad, Vehicle};
+use crate::components::battery::Pack;
 use crate::error::{require_non_negative, require_positive, Error, Result};
 use crate::scenario::apply_override;
+use crate::table::Table1;
 
 pub(super) const RPM: f64 = std::f64::consts::PI / 30.0;
 
@@ -31,6 +33,15 @@ pub(super) struct VehicleFile {
     aux: AuxFile,
     #[serde(default)]
     charger: ChargerFile,
+}
+
+/// The costly components of a vehicle file (the motor's map, the inverter's, the battery's
+/// tables), built once for a template.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Reuse {
+    motor: Option<(Motor, f64)>,
+    inverter: Option<Table1>,
+    battery: Option<(Pack, f64)>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -269,6 +280,24 @@ impl VehicleFile {
     }
 
     pub(super) fn build(self, o: &str) -> Result<Vehicle> {
+        self.build_reusing(o, &Reuse::default(), &[])
+    }
+
+    /// The components of the motor, inverter and battery sections as built from this file, for
+    /// a template to reuse (`None` for a section that does not build).
+    pub(super) fn reusable(&self) -> Reuse {
+        Reuse {
+            motor: self.motor.build("").ok(),
+            inverter: self.inverter.build("").ok(),
+            battery: self.battery.build("").ok(),
+        }
+    }
+
+    /// [`VehicleFile::build`], with the components in `reuse` standing for those the sections
+    /// not named in `fresh` would build (they were built from the same sections, so they are
+    /// what building them again gives, and they built without error).
+    pub(super) fn build_reusing(self, o: &str, reuse: &Reuse, fresh: &[&str]) -> Result<Vehicle> {
+        let kept = |section: &str| !fresh.contains(&section);
         let _ = &self.description;
         require_positive(o, "body.mass_kg", self.body.mass_kg)?;
         require_non_negative(
@@ -300,12 +329,21 @@ impl VehicleFile {
             regen_efficiency: regen_eff,
         };
         let road_load = self.road_load.build(o)?;
-        let (motor, rotor) = self.motor.build(o)?;
+        let (motor, rotor) = match &reuse.motor {
+            Some(built) if kept("motor") => built.clone(),
+            _ => self.motor.build(o)?,
+        };
         let r = d.wheel_radius_m;
         let inertial_mass_kg = self.body.mass_kg
             + (self.body.rotating_inertia_kg_m2 + rotor * d.gear_ratio * d.gear_ratio) / (r * r);
-        let inverter = self.inverter.build(o)?;
-        let (battery, soc_initial) = self.battery.build(o)?;
+        let inverter = match &reuse.inverter {
+            Some(built) if kept("inverter") => built.clone(),
+            _ => self.inverter.build(o)?,
+        };
+        let (battery, soc_initial) = match &reuse.battery {
+            Some(built) if kept("battery") => built.clone(),
+            _ => self.battery.build(o)?,
+        };
         let b = &self.brakes;
         fraction(o, "brakes.regen_max_fraction", b.regen_max_fraction, true)?;
         require_non_negative(o, "brakes.regen_zero_speed_kmh", b.regen_zero_speed_kmh)?;

@@ -3,7 +3,7 @@
 //! A sweep builds each case's vehicle this way; reading the whole table again for every case
 //! was about two thirds of the cost of building it.
 
-use super::file::VehicleFile;
+use super::file::{Reuse, VehicleFile};
 use super::Vehicle;
 use crate::error::Result;
 use crate::scenario::set_value;
@@ -13,20 +13,24 @@ use crate::scenario::set_value;
 pub struct VehicleTemplate {
     table: toml::Table,
     file: VehicleFile,
+    /// The file's motor, inverter and battery, built once: a case that leaves their sections
+    /// as they are takes a copy instead of building them again.
+    reuse: Reuse,
 }
 
 impl VehicleTemplate {
     /// Reads the table once (`origin` names it in errors).
     pub fn new(origin: &str, table: toml::Table) -> Result<Self> {
         let file = VehicleFile::from_table(origin, table.clone())?;
-        Ok(Self { table, file })
+        let reuse = file.reusable();
+        Ok(Self { table, file, reuse })
     }
 
     /// The vehicle with each `(key, value)` of `values` set: the vehicle, or the error, that
     /// [`Vehicle::from_table`] gives for the table with those values set.
     pub fn build(&self, origin: &str, values: &[(&str, f64)]) -> Result<Vehicle> {
         match self.with_sections(values) {
-            Some(file) => file.build(origin),
+            Some((file, fresh)) => file.build_reusing(origin, &self.reuse, &fresh),
             // A key outside the sections, or a value a section refuses: the whole table again,
             // whose error names the key in full.
             None => {
@@ -40,9 +44,9 @@ impl VehicleTemplate {
         }
     }
 
-    /// The file with the sections that `values` change read anew, or `None` where that cannot
-    /// stand for reading the whole table.
-    fn with_sections(&self, values: &[(&str, f64)]) -> Option<VehicleFile> {
+    /// The file with the sections that `values` change read anew, and their names, or `None`
+    /// where that cannot stand for reading the whole table.
+    fn with_sections<'k>(&self, values: &[(&'k str, f64)]) -> Option<(VehicleFile, Vec<&'k str>)> {
         let mut file = self.file.clone();
         let mut done: Vec<&str> = Vec::with_capacity(values.len());
         for &(key, _) in values {
@@ -62,7 +66,7 @@ impl VehicleTemplate {
             }
             file.set_section(section, table).ok()?;
         }
-        Some(file)
+        Some((file, done))
     }
 }
 
