@@ -1,6 +1,6 @@
-//! Runs Model 3s of 50 masses (1,500 to 2,480 kg) on UDDS, summary only, alone or four side by
-//! side: a target for `valgrind --tool=callgrind` and for timing the sweep's lanes against the
-//! single run.
+//! Runs Model 3s of 50 masses (1,500 to 2,480 kg) on UDDS, summary only, alone or side by
+//! side (eight lanes with AVX-512, four with AVX2; valgrind runs the four): a target for
+//! `valgrind --tool=callgrind` and for timing the sweep's lanes against the single run.
 //!
 //! `profile_lanes RUNS [BATCHES [MODE]]`: MODE 0 runs each alone (`run_backward`), 1 side by
 //! side (`run_backward_lanes`, the default), 2 checks that both give the same summaries. Prints
