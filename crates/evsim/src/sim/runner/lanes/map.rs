@@ -49,6 +49,9 @@ pub(super) struct Maps<'a> {
     ny: [usize; LANES],
     ny_f: V,
     z: [&'a [f64]; LANES],
+    /// Whether every lane's map is lane 0's (a sweep over body or road-load keys): lanes in
+    /// one cell then read its corners once.
+    one_map: bool,
     inverter_eta: V,
     inverter_inv: V,
 }
@@ -68,15 +71,32 @@ impl<'a> Maps<'a> {
             inverter[l] = inverters[l].constant()?;
         }
         let grids: [EvenGrid<'a>; LANES] = grids.try_into().ok()?;
+        let g = &grids[0];
+        let one_map = grids
+            .iter()
+            .all(|h| (h.x, h.y, h.ny) == (g.x, g.y, g.ny) && h.z == g.z);
         Some(Maps {
             speed: Axis::new(avx, grids.map(|g| g.x)),
             torque: Axis::new(avx, grids.map(|g| g.y)),
             ny: grids.map(|g| g.ny),
             ny_f: avx.each(|l| grids[l].ny as f64),
             z: grids.map(|g| g.z),
+            one_map,
             inverter_eta: avx.each(|l| inverter[l].0),
             inverter_inv: avx.each(|l| inverter[l].1),
         })
+    }
+
+    /// Lane `l`'s cell at `at`: its corners (i, j), (i, j + 1), (i + 1, j), (i + 1, j + 1). A
+    /// cell outside the map (which an even axis never gives) reads NaN, which the run's
+    /// finiteness check finds.
+    #[inline(always)]
+    fn corners(&self, l: usize, at: usize) -> [f64; 4] {
+        let ny = self.ny[l];
+        match self.z[l].get(at..at + ny + 2) {
+            Some(cell) => [cell[0], cell[1], cell[ny], cell[ny + 1]],
+            None => [f64::NAN; 4],
+        }
     }
 
     /// The motor's electrical power and the inverter's DC-side power at `speed` (rad/s) and
@@ -86,22 +106,29 @@ impl<'a> Maps<'a> {
         let (i, fx) = self.speed.locate(speed.abs());
         let (j, fy) = self.torque.locate(torque.abs());
         // The cells' first corners, `i·ny + j`: whole numbers well within an `f64`'s.
-        let at = (i * self.ny_f + j).to_indices();
-        let mut corners = [[f64::NAN; LANES]; 4];
-        for l in 0..LANES {
-            let (ny, at) = (self.ny[l], at[l]);
-            // The cell's four corners: (i, j), (i, j + 1), (i + 1, j), (i + 1, j + 1). A cell
-            // outside the map (which an even axis never gives) leaves NaN, which the run's
-            // finiteness check finds.
-            if let Some(cell) = self.z[l].get(at..at + ny + 2) {
-                corners[0][l] = cell[0];
-                corners[1][l] = cell[1];
-                corners[2][l] = cell[ny];
-                corners[3][l] = cell[ny + 1];
+        let cell = i * self.ny_f + j;
+        let avx = speed.avx();
+        let (z00, z01, z10, z11) = if self.one_map && cell.eq(avx.splat(cell.get(0))).all() {
+            // One map and every lane in one cell: its four corners once, in every lane.
+            let c = self.corners(0, cell.get(0) as usize);
+            (
+                avx.splat(c[0]),
+                avx.splat(c[1]),
+                avx.splat(c[2]),
+                avx.splat(c[3]),
+            )
+        } else {
+            let at = cell.to_indices();
+            let mut corners = [[f64::NAN; LANES]; 4];
+            for l in 0..LANES {
+                let c = self.corners(l, at[l]);
+                for k in 0..4 {
+                    corners[k][l] = c[k];
+                }
             }
-        }
-        let (z00, z01) = (speed.avx().lanes(corners[0]), speed.avx().lanes(corners[1]));
-        let (z10, z11) = (speed.avx().lanes(corners[2]), speed.avx().lanes(corners[3]));
+            let [a, b, c, d] = corners.map(|c| avx.lanes(c));
+            (a, b, c, d)
+        };
         let a = z00 + fy * (z01 - z00);
         let b = z10 + fy * (z11 - z10);
         let eta = a + fx * (b - a);

@@ -166,6 +166,11 @@ impl V {
     }
 
     #[inline(always)]
+    pub fn eq(self, o: V) -> M {
+        M(cmp::<{ arch::_CMP_EQ_OQ }>(self.0, o.0))
+    }
+
+    #[inline(always)]
     pub fn lt(self, o: V) -> M {
         M(cmp::<{ arch::_CMP_LT_OQ }>(self.0, o.0))
     }

@@ -38,6 +38,7 @@ fn lanes_are_f64_lane_by_lane_to_the_bit() {
                 assert_eq!(bits(a.max(b)), x.max(y).to_bits(), "max({x}, {y})");
                 assert_eq!(bits(a.lesser(b)), if y < x { y } else { x }.to_bits());
                 assert_eq!(bits(a.greater(b)), if y > x { y } else { x }.to_bits());
+                assert_eq!(a.eq(b).get(l), x == y);
                 assert_eq!(a.lt(b).get(l), x < y);
                 assert_eq!(a.le(b).get(l), x <= y);
                 assert_eq!(a.gt(b).get(l), x > y);
