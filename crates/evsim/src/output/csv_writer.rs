@@ -44,9 +44,12 @@ pub fn write_columns_csv<W: Write>(columns: &[(&str, &[f64])], mut out: W) -> st
     out.flush()
 }
 
-/// Appends `v` as `{v:?}` writes it: the shortest digits that read back exactly, with an
-/// exponent below 10⁻⁴ and from 10¹⁶ on. Between those (and for zero) `ryu` writes the same
-/// text in a fraction of the time; elsewhere `{:?}` writes it.
+/// Appends the shortest digits that read back as `v` exactly, in the notation of `{v:?}`: no
+/// exponent from 10⁻⁴ to 10¹⁶, where `ryu` writes them in a fraction of the time `{:?}` takes;
+/// `{:?}` elsewhere. The digits are `{:?}`'s but where `v` lies exactly halfway between two
+/// shortest forms (it takes a double with a short exact expansion, such as
+/// 98451309963899.125): `ryu` takes the even one (`…899.12`), `{:?}` the other (`…899.13`).
+/// Both read back as `v`.
 pub(crate) fn push_f64(line: &mut String, v: f64) {
     let a = v.abs();
     if a == 0.0 || (1e-4..1e16).contains(&a) {
@@ -60,6 +63,7 @@ pub(crate) fn push_f64(line: &mut String, v: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::output::paper::PaperSample;
 
     fn pushed(v: f64) -> String {
         let mut s = String::new();
@@ -77,6 +81,9 @@ mod tests {
             (1e-4, "0.0001"),
             (9.99e-5, "9.99e-5"),
             (1e15, "1000000000000000.0"),
+            (2203336375726147.0 + 0.25, "2203336375726147.2"),
+            (98451309963899.0 + 0.125, "98451309963899.12"),
+            (123456789012.125, "123456789012.125"),
             (1e16, "1e16"),
             (-2.5e-7, "-2.5e-7"),
             (f64::NAN, "NaN"),
@@ -88,15 +95,28 @@ mod tests {
     }
 
     proptest::proptest! {
-        /// Any bits, and numbers near the switch to an exponent.
+        /// Any bits, and numbers near the switches to an exponent: the shortest digits that
+        /// read back exactly, in `{:?}`'s notation; `{:?}`'s own text but in a tie.
         #[test]
-        fn any_float_is_written_as_debug_writes_it(bits in proptest::num::u64::ANY, k in -6i32..18, m in 1.0f64..10.0) {
+        fn any_float_is_written_in_shortest_digits_that_read_back(bits in proptest::num::u64::ANY, k in -6i32..18, m in 1.0f64..10.0) {
             for v in [f64::from_bits(bits), m * 10f64.powi(k), -m * 10f64.powi(k)] {
-                proptest::prop_assert_eq!(pushed(v), format!("{v:?}"));
+                let (ours, debug) = (pushed(v), format!("{v:?}"));
+                if v.is_nan() {
+                    proptest::prop_assert_eq!(ours, debug);
+                    continue;
+                }
+                let back: f64 = ours.parse().unwrap();
+                proptest::prop_assert_eq!(back.to_bits(), v.to_bits(), "{}", ours);
+                proptest::prop_assert_eq!(ours.len(), debug.len(), "{} against {}", ours, debug);
+                if ours != debug {
+                    // A tie: the same digits but the last, one apart.
+                    let (a, b) = (ours.as_bytes(), debug.as_bytes());
+                    let n = a.len() - 1;
+                    proptest::prop_assert!(a[..n] == b[..n] && a[n].abs_diff(b[n]) == 1, "{} against {}", ours, debug);
+                }
             }
         }
     }
-    use crate::output::paper::PaperSample;
 
     #[test]
     fn header_and_rows() {

@@ -131,7 +131,7 @@ impl Sweep {
     pub fn csv_line(&self, row: &Row) -> String {
         use std::fmt::Write as _;
         let mut line = format!("{},{}", row.case.index, self.cycles[row.case.cycle].name);
-        // The shortest representation that reads back exactly (as `{:?}` writes it), with an
+        // The shortest representation that reads back exactly (in `{:?}`'s notation), with an
         // exponent for very small and very large values.
         for &v in &row.case.values {
             line.push(',');
