@@ -4,6 +4,11 @@
 //! Look-ups are cheap in a step loop: an evenly spaced axis is located by one multiplication,
 //! any other by first trying the interval found last time and its neighbours (`*_hinted`), since
 //! the arguments move little from one step to the next.
+//!
+//! A table's numbers never change once built, and sit behind `Arc`s: a copy of a table (a sweep
+//! copies its template's motor and battery for every case) shares them instead of copying them.
+
+use std::sync::Arc;
 
 use crate::error::{Error, Result};
 
@@ -40,10 +45,10 @@ fn check_axis(origin: &str, key: &str, x: &[f64]) -> Result<()> {
 /// An axis: its breakpoints and, when they are evenly spaced, the spacing's inverse.
 #[derive(Debug, Clone, PartialEq)]
 struct Axis {
-    x: Vec<f64>,
+    x: Arc<[f64]>,
     inv_step: Option<f64>,
     /// 1 / (x[i+1] − x[i]) for each interval: fractions without a division.
-    inv_width: Vec<f64>,
+    inv_width: Arc<[f64]>,
     /// First and last breakpoint, and the last interval's index (0 for a single point), kept
     /// beside the vector so that the edge tests need no bounds checks.
     lo: f64,
@@ -66,6 +71,7 @@ impl Axis {
             None
         };
         let inv_width = x.windows(2).map(|w| 1.0 / (w[1] - w[0])).collect();
+        let x: Arc<[f64]> = x.into();
         Self {
             lo: x[0],
             hi: x[n - 1],
@@ -118,10 +124,10 @@ impl Axis {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table1 {
     x: Axis,
-    y: Vec<f64>,
+    y: Arc<[f64]>,
     /// Each interval with what interpolating in it takes, side by side, for an axis that is not
     /// evenly spaced (empty otherwise): the hinted look-up's common case in one place.
-    segments: Vec<Segment>,
+    segments: Arc<[Segment]>,
 }
 
 /// One interval of a [`Table1`]: its ends, `y₀`, and the slope `(y₁ − y₀)/(x₁ − x₀)`. (One
@@ -138,7 +144,7 @@ struct Segment {
 impl Table1 {
     fn with_axis(x: Axis, y: Vec<f64>) -> Self {
         let segments = if x.inv_step.is_some() {
-            Vec::new()
+            Arc::from([])
         } else {
             (0..y.len().saturating_sub(1))
                 .map(|i| Segment {
@@ -149,7 +155,11 @@ impl Table1 {
                 })
                 .collect()
         };
-        Self { x, y, segments }
+        Self {
+            x,
+            y: y.into(),
+            segments,
+        }
     }
 }
 
@@ -290,7 +300,7 @@ pub struct Table2 {
     x: Axis,
     y: Axis,
     /// Row-major: `z[i * ny + j]` is the value at `(x[i], y[j])`.
-    z: Vec<f64>,
+    z: Arc<[f64]>,
 }
 
 impl Table2 {
@@ -338,7 +348,7 @@ impl Table2 {
         Ok(Self {
             x: Axis::new(x),
             y: Axis::new(y),
-            z,
+            z: z.into(),
         })
     }
 

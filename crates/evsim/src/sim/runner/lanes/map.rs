@@ -72,9 +72,11 @@ impl<'a> Maps<'a> {
         }
         let grids: [EvenGrid<'a>; LANES] = grids.try_into().ok()?;
         let g = &grids[0];
+        // The same numbers (shared, as a sweep's copies of one template's motor are), or equal.
+        let same = |z: &[f64]| std::ptr::eq(z, g.z) || z == g.z;
         let one_map = grids
             .iter()
-            .all(|h| (h.x, h.y, h.ny) == (g.x, g.y, g.ny) && h.z == g.z);
+            .all(|h| (h.x, h.y, h.ny) == (g.x, g.y, g.ny) && same(h.z));
         Some(Maps {
             speed: Axis::new(avx, grids.map(|g| g.x)),
             torque: Axis::new(avx, grids.map(|g| g.y)),
