@@ -130,7 +130,13 @@ impl Sweep {
     /// One CSV line for a row (no line end).
     pub fn csv_line(&self, row: &Row) -> String {
         use std::fmt::Write as _;
-        let mut line = format!("{},{}", row.case.index, self.cycles[row.case.cycle].name);
+        // Room for a row of figures, so that the line is not grown (and copied) five times.
+        let mut line = String::with_capacity(384);
+        let _ = write!(
+            line,
+            "{},{}",
+            row.case.index, self.cycles[row.case.cycle].name
+        );
         // The shortest representation that reads back exactly (in `{:?}`'s notation), with an
         // exponent for very small and very large values.
         for &v in &row.case.values {
