@@ -19,6 +19,41 @@
 //! without AVX2, other architectures, and vehicles that cannot share a group (a DC machine,
 //! packs with different numbers of RC pairs) run each run alone through [`Runner::follow`].
 
+/// A lane width's `follow`: `step::follow_in` compiled for the instruction set that `$feature`
+/// names (which the width's `v::Avx` proves the CPU has), with the number of RC pairs fixed at
+/// compile time. For `x4` and `x8`, which differ in nothing else here.
+#[cfg(target_arch = "x86_64")]
+macro_rules! follow_compiled_for {
+    ($feature:literal) => {
+        /// Follows the trace from step `first` in every lane; see [`step::follow_in`].
+        fn follow(
+            avx: v::Avx,
+            runners: &mut [Runner<'_>; LANES],
+            lanes: &[Lane<'_>; LANES],
+            cycle: &PreparedCycle,
+            first: usize,
+        ) -> Option<usize> {
+            // SAFETY: `avx` proves that the CPU has the instruction set `$feature` names.
+            unsafe { follow_compiled(avx, runners, lanes, cycle, first) }
+        }
+
+        #[target_feature(enable = $feature)]
+        fn follow_compiled(
+            avx: v::Avx,
+            runners: &mut [Runner<'_>; LANES],
+            lanes: &[Lane<'_>; LANES],
+            cycle: &PreparedCycle,
+            first: usize,
+        ) -> Option<usize> {
+            match lanes[0].active {
+                0 => step::follow_in::<0>(avx, runners, lanes, cycle, first),
+                1 => step::follow_in::<1>(avx, runners, lanes, cycle, first),
+                _ => step::follow_in::<2>(avx, runners, lanes, cycle, first),
+            }
+        }
+    };
+}
+
 #[cfg(target_arch = "x86_64")]
 mod x4;
 #[cfg(target_arch = "x86_64")]

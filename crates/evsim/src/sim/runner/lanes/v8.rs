@@ -46,12 +46,6 @@ impl Avx {
         V(unsafe { std::mem::transmute::<[f64; LANES], __m512d>(x) })
     }
 
-    /// Each lane's value, from a function of the lane.
-    #[inline(always)]
-    pub fn each(self, f: impl Fn(usize) -> f64) -> V {
-        self.lanes(std::array::from_fn(f))
-    }
-
     /// True in the lanes where `f` holds.
     #[inline(always)]
     pub fn mask(self, f: impl Fn(usize) -> bool) -> M {
@@ -128,18 +122,6 @@ impl V {
         i.map(|i| i as usize)
     }
 
-    /// Whether each lane is NaN.
-    #[inline(always)]
-    pub fn is_nan(self) -> M {
-        M(cmp::<{ arch::_CMP_UNORD_Q }>(self.0, self.0))
-    }
-
-    /// Lane `l`'s value.
-    #[inline(always)]
-    pub fn get(self, l: usize) -> f64 {
-        self.to_array()[l]
-    }
-
     /// The lanes' values.
     #[inline(always)]
     pub fn to_array(self) -> [f64; LANES] {
@@ -163,43 +145,6 @@ impl V {
         let m = _mm512_max_pd(o.0, self.0);
         let nan = cmp::<{ arch::_CMP_UNORD_Q }>(self.0, self.0);
         V(_mm512_mask_blend_pd(nan, m, o.0))
-    }
-
-    #[inline(always)]
-    pub fn eq(self, o: V) -> M {
-        M(cmp::<{ arch::_CMP_EQ_OQ }>(self.0, o.0))
-    }
-
-    #[inline(always)]
-    pub fn lt(self, o: V) -> M {
-        M(cmp::<{ arch::_CMP_LT_OQ }>(self.0, o.0))
-    }
-
-    #[inline(always)]
-    pub fn le(self, o: V) -> M {
-        M(cmp::<{ arch::_CMP_LE_OQ }>(self.0, o.0))
-    }
-
-    #[inline(always)]
-    pub fn gt(self, o: V) -> M {
-        M(cmp::<{ arch::_CMP_GT_OQ }>(self.0, o.0))
-    }
-
-    #[inline(always)]
-    pub fn ge(self, o: V) -> M {
-        M(cmp::<{ arch::_CMP_GE_OQ }>(self.0, o.0))
-    }
-
-    /// `if b < self { b } else { self }` in each lane (the battery's `lesser`).
-    #[inline(always)]
-    pub fn lesser(self, b: V) -> V {
-        b.lt(self).select(b, self)
-    }
-
-    /// `if b > self { b } else { self }` in each lane (the battery's `greater`).
-    #[inline(always)]
-    pub fn greater(self, b: V) -> V {
-        b.gt(self).select(b, self)
     }
 }
 
@@ -238,20 +183,6 @@ macro_rules! binary {
                 V($intrinsic(self.0, o.0))
             }
         }
-        impl $op<f64> for V {
-            type Output = V;
-            #[inline(always)]
-            fn $f(self, o: f64) -> V {
-                self.$f(self.avx().splat(o))
-            }
-        }
-        impl $op<V> for f64 {
-            type Output = V;
-            #[inline(always)]
-            fn $f(self, o: V) -> V {
-                o.avx().splat(self).$f(o)
-            }
-        }
     )*};
 }
 binary!(Add add _mm512_add_pd, Sub sub _mm512_sub_pd, Mul mul _mm512_mul_pd, Div div _mm512_div_pd);
@@ -287,6 +218,10 @@ impl Not for M {
         M(!self.0)
     }
 }
+
+#[path = "v_common.rs"]
+#[allow(clippy::duplicate_mod)]
+mod common;
 
 #[cfg(test)]
 #[path = "v_tests.rs"]

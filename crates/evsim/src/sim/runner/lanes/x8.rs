@@ -33,30 +33,4 @@ use crate::sim::prepared::PreparedCycle;
 /// Runs stepped side by side.
 const LANES: usize = 8;
 
-/// Follows the trace from step `first` in every lane; see [`step::follow_in`].
-fn follow(
-    avx: v::Avx,
-    runners: &mut [Runner<'_>; LANES],
-    lanes: &[Lane<'_>; LANES],
-    cycle: &PreparedCycle,
-    first: usize,
-) -> Option<usize> {
-    // SAFETY: `avx` proves that the CPU has AVX-512 (F and DQ).
-    unsafe { follow_avx512(avx, runners, lanes, cycle, first) }
-}
-
-/// [`step::follow_in`] compiled for AVX-512 (F and DQ), with the number of RC pairs fixed at compile time.
-#[target_feature(enable = "avx512f,avx512dq")]
-fn follow_avx512(
-    avx: v::Avx,
-    runners: &mut [Runner<'_>; LANES],
-    lanes: &[Lane<'_>; LANES],
-    cycle: &PreparedCycle,
-    first: usize,
-) -> Option<usize> {
-    match lanes[0].active {
-        0 => step::follow_in::<0>(avx, runners, lanes, cycle, first),
-        1 => step::follow_in::<1>(avx, runners, lanes, cycle, first),
-        _ => step::follow_in::<2>(avx, runners, lanes, cycle, first),
-    }
-}
+follow_compiled_for!("avx512f,avx512dq");
