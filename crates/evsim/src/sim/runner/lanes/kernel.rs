@@ -1,10 +1,12 @@
 //! A step along the trace in every lane at once, one value per lane per figure.
 //!
-//! Each formula is the one of the single run's step, in the same order of operations: the chain
+//! Each figure is the one of the single run's step, in the same order of operations: the chain
 //! of `block::chain::Constants::step`, the limits of `Pack::available_discharge` and
-//! `Pack::available_charge`, the current of `Pack::current_for_power` (both roots worked out and
-//! one kept), `Pack::advance` and `Pack::flows`. The books are in `books`, the look-ups in `map`
-//! (the motor map and the inverter) and `lookup` (the OCV and R0).
+//! `Pack::available_charge`, the current of `Pack::current_for_power`, `Pack::advance` and
+//! `Pack::flows`. Where lanes would take different branches, each branch is worked out (only
+//! where some lane takes it) and each lane keeps its own. The test of the motor's power limit is
+//! a superset of the block's (see [`Constants::chain`]). The books are in `books`, the look-ups
+//! in `map` (the motor map and the inverter) and `lookup` (the OCV and R0).
 
 use super::v::{Avx, M, V};
 use super::{Lane, LANES};
