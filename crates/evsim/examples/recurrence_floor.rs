@@ -1,12 +1,11 @@
 //! How long the battery's recurrence alone takes per step, against the whole backward run: the
-//! Model 3 pack under the terminal powers of its own UDDS run, in blocks of 32 steps
-//! (`Pack::run_columns`, the path a run takes) and one step at a time (`Pack::step`).
+//! Model 3 pack under the terminal powers of its own UDDS run, one step at a time (`Pack::step`,
+//! the functions a run's blocks call).
 //!
 //! `recurrence_floor RUNS BATCHES` prints the best batch's time per step of each. The
 //! recurrence is latency-bound (each step's SOC waits on the last one's current), so its time
 //! per step is a floor under the whole run's.
 
-use evsim::components::battery::{PackColumns, BLOCK};
 use evsim::cycle::builtin;
 use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
 use std::hint::black_box;
@@ -40,14 +39,6 @@ fn main() {
     let n = power.len();
     let pack = &v.battery;
     let k = pack.constants(1.0);
-    let mut cols = PackColumns::default();
-    let blocks = best(batches, runs, n, || {
-        let mut s = pack.initial_state(v.soc_initial);
-        for chunk in power.chunks(BLOCK) {
-            pack.run_columns(&mut s, &k, black_box(chunk), &mut cols);
-        }
-        s.soc
-    });
     let steps = best(batches, runs, n, || {
         let mut s = pack.initial_state(v.soc_initial);
         for &p in &power {
@@ -76,9 +67,9 @@ fn main() {
             .soc_final
     });
     println!(
-        "ns per step, best of {batches} batches: recurrence in blocks {blocks:.1}, \
-         one step at a time {steps:.1}, two cases in one loop {pair:.1} per case, \
-         whole run {whole:.1} ({:.0} % of it the recurrence)",
-        100.0 * blocks / whole
+        "ns per step, best of {batches} batches: recurrence {steps:.1}, \
+         two cases in one loop {pair:.1} per case, whole run {whole:.1} \
+         ({:.0} % of it the recurrence)",
+        100.0 * steps / whole
     );
 }

@@ -13,9 +13,6 @@
 
 use crate::table::Table1;
 
-mod columns;
-pub use columns::{PackColumns, BLOCK};
-
 // Plain comparisons rather than f64::min/max in the limits: the step loop checks every result
 // for NaN itself, and these run every step.
 #[inline(always)]

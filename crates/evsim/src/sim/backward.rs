@@ -10,6 +10,7 @@
 
 use super::prepared::{CycleStep, PreparedCycle};
 use super::runner::block::Kernel;
+use super::runner::lanes::Width;
 use super::runner::Runner;
 use crate::error::Result;
 use crate::output::vehicle::{VehicleHistory, VehicleSummary};
@@ -321,15 +322,17 @@ pub fn run_backward(
     cycle: &PreparedCycle,
     options: VehicleRunOptions,
 ) -> Result<VehicleRun> {
-    run_backward_on(veh, cycle, options, Kernel::detect())
+    run_backward_on(veh, cycle, options, Kernel::detect(), Width::detect())
 }
 
-/// [`run_backward`] with the blocks' loops compiled as `kernel` says.
+/// [`run_backward`] with the blocks' loops compiled as `kernel` says, and their first pass's
+/// motor map `width`'s lanes at a time.
 pub(super) fn run_backward_on(
     veh: &Vehicle,
     cycle: &PreparedCycle,
     options: VehicleRunOptions,
     kernel: Kernel,
+    width: Width,
 ) -> Result<VehicleRun> {
     super::check_history(
         &cycle.name,
@@ -345,6 +348,7 @@ pub(super) fn run_backward_on(
         cycle.steps.len(),
     );
     runner.kernel = kernel;
+    runner.width = width;
     drive_from(&mut runner, cycle, 0)?;
     runner.finish(cycle)
 }

@@ -4,6 +4,7 @@
 use super::backward::run_backward_on;
 use super::prepared::PreparedCycle;
 use super::runner::block::Kernel;
+use super::runner::lanes::Width;
 use super::runner::Runner;
 use super::{run_backward, VehicleRun, VehicleRunOptions};
 use crate::cycle::builtin;
@@ -70,18 +71,36 @@ fn following_in_blocks_is_stepping_one_at_a_time_to_the_bit() {
             let slow = one_at_a_time(&v, &c, save);
             assert!(binds(&slow), "{set:?} on {cycle}: the limit does not bind");
             assert_eq!(fast, slow, "{set:?} on {cycle}, save {save}");
-            let portable = portable(&v, &c, save).unwrap();
-            assert_eq!(portable, slow, "{set:?} on {cycle}, save {save}, portable");
+            for (how, run) in every_kernel(&v, &c, save) {
+                assert_eq!(run.unwrap(), slow, "{set:?} on {cycle}, save {save}, {how}");
+            }
         }
     }
 }
 
-/// The run in blocks compiled for the build's own target, whatever this CPU has.
-fn portable(veh: &Vehicle, cycle: &PreparedCycle, save: usize) -> Result<VehicleRun> {
+/// The run in blocks compiled for the build's own target with the motor map a step at a time,
+/// and compiled for this CPU with the map a step at a time, four and eight steps at a time (each
+/// where the CPU has the lanes; the map goes a step at a time where it has not).
+fn every_kernel(
+    veh: &Vehicle,
+    cycle: &PreparedCycle,
+    save: usize,
+) -> Vec<(String, Result<VehicleRun>)> {
     let options = VehicleRunOptions {
         save_interval: save,
     };
-    run_backward_on(veh, cycle, options, Kernel::Portable)
+    let ways = [
+        (Kernel::Portable, Width::Alone),
+        (Kernel::detect(), Width::Alone),
+        (Kernel::detect(), Width::Four),
+        (Kernel::detect(), Width::Eight),
+    ];
+    ways.into_iter()
+        .map(|(kernel, width)| {
+            let run = run_backward_on(veh, cycle, options, kernel, width);
+            (format!("{kernel:?}, map {width:?}"), run)
+        })
+        .collect()
 }
 
 /// The run with every step taken by `Runner::step`, or its error.
@@ -148,12 +167,9 @@ fn extreme_inputs_end_the_same_way_in_blocks_and_one_at_a_time() {
                 },
             );
             let slow = one_at_a_time_or_error(&v, c, save);
-            let portable = portable(&v, c, save);
-            assert_eq!(
-                format!("{portable:?}"),
-                format!("{fast:?}"),
-                "{set:?}: portable"
-            );
+            for (how, run) in every_kernel(&v, c, save) {
+                assert_eq!(format!("{run:?}"), format!("{fast:?}"), "{set:?}: {how}");
+            }
             match (&fast, &slow) {
                 (Ok(a), Ok(b)) => assert_eq!(a, b, "{set:?}"),
                 (Err(a), Err(b)) => {
@@ -214,7 +230,8 @@ proptest::proptest! {
         let c = random_walk(&trace);
         let fast = run_backward(&v, &c, VehicleRunOptions { save_interval: save });
         let slow = one_at_a_time_or_error(&v, &c, save);
-        for fast in [fast, portable(&v, &c, save)] {
+        let others = every_kernel(&v, &c, save).into_iter().map(|(_, run)| run);
+        for fast in std::iter::once(fast).chain(others) {
             match (&fast, &slow) {
                 (Ok(a), Ok(b)) => proptest::prop_assert_eq!(a, b),
                 (Err(a), Err(b)) => proptest::prop_assert_eq!(a.to_string(), b.to_string()),

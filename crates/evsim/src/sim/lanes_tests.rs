@@ -29,7 +29,10 @@ fn same_side_by_side_and_alone(vehicles: &[Vehicle], cycle: &PreparedCycle, what
         .iter()
         .map(|v| {
             let options = VehicleRunOptions { save_interval: 0 };
-            format!("{:?}", run_backward_on(v, cycle, options, Kernel::detect()))
+            format!(
+                "{:?}",
+                run_backward_on(v, cycle, options, Kernel::detect(), Width::detect())
+            )
         })
         .collect();
     let n = vehicles.len();
@@ -76,7 +79,7 @@ fn groups_where_limits_bind_in_some_lanes_run_as_each_alone() {
     let limits = |c: &PreparedCycle| {
         let summary = |v: &Vehicle| {
             let options = VehicleRunOptions { save_interval: 0 };
-            run_backward_on(v, c, options, Kernel::detect())
+            run_backward_on(v, c, options, Kernel::detect(), Width::detect())
                 .unwrap()
                 .summary
         };
@@ -208,7 +211,14 @@ fn motor_power_limits_a_hair_either_side_of_the_demand_give_each_run_alone() {
     };
     let binds = |kw: f64| {
         let options = VehicleRunOptions { save_interval: 0 };
-        let run = run_backward_on(&with_power(kw), &c, options, Kernel::detect()).unwrap();
+        let run = run_backward_on(
+            &with_power(kw),
+            &c,
+            options,
+            Kernel::detect(),
+            Width::detect(),
+        )
+        .unwrap();
         run.summary.limited_steps.motor > 0
     };
     let (mut lo, mut hi) = (10.0, 1000.0);

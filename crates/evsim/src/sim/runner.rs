@@ -40,6 +40,8 @@ pub(super) struct Runner<'a> {
     columns: Option<Box<block::Columns>>,
     /// How the fast path's loops are compiled.
     pub(super) kernel: block::Kernel,
+    /// How many of a block's steps the fast path's first pass takes at once.
+    pub(super) width: lanes::Width,
 }
 
 impl<'a> Runner<'a> {
@@ -74,6 +76,7 @@ impl<'a> Runner<'a> {
             v: v0,
             columns: None,
             kernel: block::Kernel::detect(),
+            width: lanes::Width::detect(),
         }
     }
 

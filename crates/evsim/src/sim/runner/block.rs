@@ -1,42 +1,46 @@
-//! The backward run's fast path while the vehicle follows the trace: blocks of steps, a column
-//! per figure, the same run as [`Runner::step`] would give, to the bit.
+//! The backward run's fast path while the vehicle follows the trace: blocks of steps, the same
+//! run as [`Runner::step`] would give, to the bit.
 //!
-//! - Pass 1 ([`chain`]) runs each step's chain from the wheels to the inverter with the
-//!   battery's limits open, up to the first step at which the motor's envelope or the tyres'
-//!   grip binds.
-//! - Pass 2 runs the battery's recurrence over those steps ([`Pack::run_columns`]), then checks
-//!   each step's demand against the limits of its circuit and rewinds the pack to the first step
-//!   at which one binds; then the flows of the steps taken.
-//! - Pass 3 books the steps taken (the ledger, the summary's sums and statistics), then records
-//!   the history a column at a time.
+//! - Pass 1 ([`chain`]) works out each step's chain from the wheels to the inverter, with the
+//!   battery's limits open, a column per figure, up to the first step at which the motor's
+//!   envelope or the tyres' grip binds. No step depends on another here: the forces run several
+//!   steps to an instruction, and the motor map and the inverter run in vector lanes, a step a
+//!   lane, where the CPU has them (`lanes::map_columns`).
+//! - Pass 2 ([`battery`]) takes those steps one after the other: each step's battery limits,
+//!   current and state, flows and books, up to the first step whose demand lies beyond the
+//!   limits. Only the battery's recurrence links a step to the last; the rest of each step runs
+//!   while it waits.
+//! - Then the history, if the run keeps one, a column at a time.
 //!
-//! Every pass but the battery's recurrence has no dependence between steps, so the compiler
-//! runs those loops several steps to an instruction. The chain and the books repeat what
-//! `Ctx::evaluate` and `Runner::book` do, specialised to a step along the trace (see
-//! `docs/performance.md` for what sharing them cost); the battery's loops call the functions
-//! `Pack::step` is made of. `sim::follow_tests` holds the two paths to the same run, to the bit.
+//! The chain and the books repeat what `Ctx::evaluate` and `Runner::book` do, specialised to a
+//! step along the trace (see `docs/performance.md` for what sharing them cost); pass 2 calls the
+//! functions `Pack::step` is made of. `sim::follow_tests` holds the two paths to the same run, to
+//! the bit.
 //!
 //! The sums and the battery's state are held in locals and written back once per block. A block
 //! whose sums come out non-finite is dropped whole, and its steps go one at a time through
 //! [`Runner::step`], whose check names the step and the signal.
 
+mod battery;
 pub(super) mod chain;
 
-use super::totals::DriveFigures;
 use super::Runner;
-use crate::components::battery::{Pack, PackColumns, PackFlows, BLOCK};
+use crate::components::battery::Pack;
 use crate::quadrant::quadrant;
 use crate::sim::prepared::PreparedCycle;
 use crate::vehicle::Motor;
+use battery::{Battery, Recorded};
 use chain::ChainColumns;
+
+/// Steps per block (at most): enough that what a block costs apart from its steps is small, few
+/// enough that its columns stay in the CPU's first cache.
+pub(in crate::sim) const BLOCK: usize = 64;
 
 /// A block's columns, kept by the runner from block to block.
 #[derive(Debug, Clone, Default)]
 pub(super) struct Columns {
     chain: ChainColumns,
-    pack: PackColumns,
-    /// Whether the step's demand lies beyond the battery's limits.
-    beyond: [bool; BLOCK],
+    pack: Recorded,
 }
 
 /// How a block's loops are compiled: for the CPU the build targets, or for AVX2, which runs
@@ -133,70 +137,28 @@ impl Runner<'_> {
         }
         let cols = &mut **self.columns.get_or_insert_with(Box::default);
 
-        // Pass 1: the drive chain.
+        // Pass 1: the drive chain. (At most `BLOCK` steps, which lets the compiler drop the
+        // columns' bounds checks.)
         let c = &mut cols.chain;
-        // (At most `BLOCK`, which lets the compiler drop the columns' bounds checks.)
-        let m = c.run(veh, &self.ctx, motor, trace, first, n).min(BLOCK);
+        let m = c
+            .run(veh, &self.ctx, motor, trace, first, n, self.width)
+            .min(BLOCK);
 
-        // Pass 2: the battery, in a local state.
+        // Pass 2: the battery and the books, one step after the other.
         let pack: &Pack = &veh.battery;
-        let aux = veh.aux_power_w;
         if self.constants.h() != h {
             self.constants = pack.constants(h);
         }
-        let kc = &self.constants;
         let mut state = self.state;
-        let p = &mut cols.pack;
-        pack.run_columns(&mut state, kc, &c.terminal[..m], p);
-        pack.limits_columns(p);
-        // What `Ctx::evaluate` checks with the limits in place: the auxiliaries served in full,
-        // traction within the discharge limit, regeneration within the charge limit.
-        for j in 0..m {
-            let (dis, dc) = (p.discharge_w[j], c.dc[j]);
-            let traction = dc <= (dis - aux).max(0.0);
-            let charge = c.terminal[j] >= p.charge_w[j];
-            let within = (dis - dc >= aux) & if c.driving[j] { traction } else { charge };
-            cols.beyond[j] = !within;
-        }
-        let taken = first_where(&cols.beyond[..m], |b| b).min(BLOCK);
-        if taken < m {
-            pack.rewind(&mut state, p, taken);
-        }
-        pack.flows_columns(kc, p, taken);
-
-        // Pass 3: the books of the steps taken, the drive train's and the battery's apart (each
-        // loop's sums then fit in registers).
         let mut t = self.totals;
-        for j in 0..taken {
-            let d = DriveFigures {
-                h: c.h[j],
-                v_mean: c.v_mean[j],
-                aero: c.aero[j],
-                rolling: c.rolling[j],
-                grade: c.grade[j],
-                inertia: c.inertia[j],
-                wheel: c.wheel[j],
-                friction: c.friction[j],
-                torque: c.torque[j],
-                motor_speed: c.motor_speed[j],
-                electrical: c.electrical[j],
-                dc: c.dc[j],
-                regen_limited: c.regen_limited[j],
-            };
-            t.book_drive(&d, aux);
-        }
-        for j in 0..taken {
-            let f = PackFlows {
-                current_a: p.current_a[j],
-                terminal_v: p.terminal_v[j],
-                power_w: p.power_w[j],
-                chemical_j: p.chemical_j[j],
-                r0_loss_j: p.r0_loss_j[j],
-                rc_loss_j: p.rc_loss_j[j],
-                rc_stored_j: p.rc_stored_j[j],
-            };
-            t.book_pack(c.h[j], &f);
-        }
+        let battery = Battery {
+            pack,
+            k: &self.constants,
+            aux_w: veh.aux_power_w,
+        };
+        let record = self.history.is_some().then_some(&mut cols.pack);
+        let taken = battery.follow(c, m, &mut state, &mut t, record).min(BLOCK);
+        let p = &cols.pack;
         if !t.is_finite() || !state.soc.is_finite() {
             // `Runner::step` finds and names the first step at fault, one step at a time.
             return Ok((0, true));
@@ -256,7 +218,7 @@ impl Runner<'_> {
                 battery_power_w: p.power_w;
                 battery_current_a: p.current_a;
                 battery_voltage_v: p.terminal_v;
-                soc: p.soc[1..];
+                soc: p.soc_end;
             }
         }
 

@@ -51,6 +51,41 @@ macro_rules! follow_compiled_for {
                 _ => step::follow_in::<2>(avx, runners, lanes, cycle, first),
             }
         }
+
+        /// [`map::columns`] where the CPU has this width, the motor's map is on even axes and
+        /// the inverter has one efficiency; otherwise false, with the columns as they were.
+        pub(super) fn map_columns(
+            motor: &MapMotor,
+            inverter: Inverter<'_>,
+            speed: &[f64; BLOCK],
+            torque: &[f64; BLOCK],
+            n: usize,
+            out: MapColumns<'_>,
+        ) -> bool {
+            let (Some(avx), Some(grid), Some(inverter)) = (
+                v::Avx::detect(),
+                motor.efficiency.even_grid(),
+                inverter.constant(),
+            ) else {
+                return false;
+            };
+            // SAFETY: `avx` proves that the CPU has the instruction set `$feature` names.
+            unsafe { map_columns_compiled(avx, grid, inverter, speed, torque, n, out) };
+            true
+        }
+
+        #[target_feature(enable = $feature)]
+        fn map_columns_compiled(
+            avx: v::Avx,
+            grid: EvenGrid<'_>,
+            inverter: (f64, f64),
+            speed: &[f64; BLOCK],
+            torque: &[f64; BLOCK],
+            n: usize,
+            out: MapColumns<'_>,
+        ) {
+            map::columns(avx, grid, inverter, speed, torque, n, out)
+        }
     };
 }
 
@@ -60,15 +95,17 @@ mod x4;
 mod x8;
 
 use super::block::Kernel;
+use super::block::BLOCK;
 use super::Runner;
+use crate::components::map_motor::MapMotor;
 use crate::error::Result;
-use crate::sim::backward::{drive_from, VehicleRun};
+use crate::sim::backward::{drive_from, Inverter, VehicleRun};
 use crate::sim::prepared::PreparedCycle;
 use crate::vehicle::Vehicle;
 #[cfg(target_arch = "x86_64")]
 use {
-    super::block::chain::Constants, crate::components::battery::Pack,
-    crate::components::map_motor::MapMotor, crate::vehicle::Motor,
+    super::block::chain::Constants, crate::components::battery::Pack, crate::table::EvenGrid,
+    crate::vehicle::Motor,
 };
 
 /// The most runs stepped side by side: groups of this many consecutive runs use every lane
@@ -147,6 +184,37 @@ pub(in crate::sim) fn run_lanes_on(
         out.push(alone(runner(veh, cycle, kernel), cycle, 0));
     }
     out
+}
+
+/// Where [`map_columns`] writes a block's motor efficiencies, electrical powers and inverter
+/// DC-side powers.
+pub(in crate::sim::runner) struct MapColumns<'a> {
+    pub eta: &'a mut [f64; BLOCK],
+    pub electrical: &'a mut [f64; BLOCK],
+    pub dc: &'a mut [f64; BLOCK],
+}
+
+/// The motor map and the inverter over the first `n` steps of one run's block, `width`'s lanes a
+/// step each: the figures the block works out a step at a time, to the bit. False, with the
+/// columns as they were, where the width is [`Width::Alone`], the CPU lacks it, the motor's map
+/// is not on even axes or the inverter's efficiency is not one number.
+#[allow(unused_variables)]
+pub(in crate::sim::runner) fn map_columns(
+    width: Width,
+    motor: &MapMotor,
+    inverter: Inverter<'_>,
+    speed: &[f64; BLOCK],
+    torque: &[f64; BLOCK],
+    n: usize,
+    out: MapColumns<'_>,
+) -> bool {
+    match width {
+        Width::Alone => false,
+        #[cfg(target_arch = "x86_64")]
+        Width::Four => x4::map_columns(motor, inverter, speed, torque, n, out),
+        #[cfg(target_arch = "x86_64")]
+        Width::Eight => x8::map_columns(motor, inverter, speed, torque, n, out),
+    }
 }
 
 /// A summary-only runner for `veh` on `cycle`.

@@ -4,9 +4,12 @@
 //! Along the trace each step starts at the trace's own speed, so no step depends on another.
 //! The forces, speeds, torques and limits of every step come first, in one loop free of
 //! branches (both the driving and the braking torque are worked out and one is kept), which the
-//! compiler runs several steps to an instruction; then the motor map and the inverter, a step at
-//! a time, up to the first step at which the motor's envelope or the tyres' grip binds.
+//! compiler runs several steps to an instruction; then the motor map and the inverter, up to the
+//! first step at which the motor's envelope or the tyres' grip binds: in vector lanes, a step a
+//! lane (`lanes::map_columns`), where the CPU has them, the map's axes are even and the inverter
+//! has one efficiency, else a step at a time.
 
+use super::super::lanes::{map_columns, MapColumns, Width};
 use super::{first_where, BLOCK};
 use crate::components::map_motor::{envelope_torque, MapMotor};
 use crate::sim::backward::{Ctx, Inverter};
@@ -36,8 +39,6 @@ pub(super) struct ChainColumns {
     pub eta: [f64; BLOCK],
     pub electrical: [f64; BLOCK],
     pub dc: [f64; BLOCK],
-    /// Power asked of the battery's terminals, auxiliaries included, W.
-    pub terminal: [f64; BLOCK],
     /// Whether the step drives (tractive force ≥ 0) rather than brakes.
     pub driving: [bool; BLOCK],
     /// Whether the motor's regeneration envelope bound.
@@ -64,7 +65,6 @@ impl Default for ChainColumns {
             eta: zero,
             electrical: zero,
             dc: zero,
-            terminal: zero,
             driving: [false; BLOCK],
             regen_limited: [false; BLOCK],
             bound: [false; BLOCK],
@@ -179,10 +179,12 @@ impl Constants {
 }
 
 impl ChainColumns {
-    /// Works out steps `first..first + n` of `trace` (`n` at most [`BLOCK`]). Returns how many of
-    /// them the drive train delivers before the first at which the motor's envelope or the
-    /// tyres' grip binds; the columns hold those.
+    /// Works out steps `first..first + n` of `trace` (`n` at most [`BLOCK`]), the motor map and
+    /// the inverter `width`'s lanes at a time where they can be. Returns how many of them the
+    /// drive train delivers before the first at which the motor's envelope or the tyres' grip
+    /// binds; the columns hold those.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn run(
         &mut self,
         veh: &Vehicle,
@@ -191,9 +193,9 @@ impl ChainColumns {
         trace: &Trace,
         first: usize,
         n: usize,
+        width: Width,
     ) -> usize {
         let k = Constants::new(veh, ctx, motor);
-        let aux_w = veh.aux_power_w;
         let end = (first + n.min(BLOCK)).min(trace.len());
         let r = first.min(end)..end;
         let n = self.forces(
@@ -205,21 +207,28 @@ impl ChainColumns {
             &trace.cos[r],
         );
         let n = n.min(BLOCK);
-        let mut hint = ctx.map_hint.get();
-        self.electrical_in(motor, ctx.inverter(), aux_w, n, &mut hint);
-        ctx.map_hint.set(hint);
+        let out = MapColumns {
+            eta: &mut self.eta,
+            electrical: &mut self.electrical,
+            dc: &mut self.dc,
+        };
+        let (speed, torque) = (&self.motor_speed, &self.torque);
+        if !map_columns(width, motor, ctx.inverter(), speed, torque, n, out) {
+            let mut hint = ctx.map_hint.get();
+            self.electrical_in(motor, ctx.inverter(), n, &mut hint);
+            ctx.map_hint.set(hint);
+        }
         n
     }
 
-    /// The motor map and the inverter over the first `n` steps, and the power asked of the
-    /// battery's terminals with the auxiliaries served in full. (`motor` and `inverter` come as
-    /// arguments apart from `self`, so that the loop keeps their fields in registers.)
+    /// The motor map and the inverter over the first `n` steps, a step at a time. (`motor` and
+    /// `inverter` come as arguments apart from `self`, so that the loop keeps their fields in
+    /// registers.)
     #[inline(always)]
     fn electrical_in(
         &mut self,
         motor: &MapMotor,
         inverter: Inverter<'_>,
-        aux_w: f64,
         n: usize,
         hint: &mut [usize; 2],
     ) {
@@ -230,7 +239,6 @@ impl ChainColumns {
             self.eta[j] = eta;
             self.electrical[j] = electrical;
             self.dc[j] = dc;
-            self.terminal[j] = dc + aux_w;
         }
     }
 

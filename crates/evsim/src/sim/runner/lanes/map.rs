@@ -5,9 +5,44 @@
 //! `MapMotor::electrical_power_hinted` and `Inverter::dc_side`, to the bit.
 
 use super::v::{Avx, V};
-use super::{Lane, LANES};
+use super::{Lane, MapColumns, LANES};
 use crate::sim::backward::Inverter;
+use crate::sim::runner::block::BLOCK;
 use crate::table::{EvenAxis, EvenGrid};
+
+const _: () = assert!(BLOCK.is_multiple_of(LANES));
+
+/// The motor map and the inverter over the first `n` steps of one run's block, `LANES` steps at
+/// a time, a step a lane: the figures the block works out a step at a time, to the bit. The
+/// steps from `n` up to the next whole `LANES` are worked out too, from whatever their columns
+/// hold, and written; the block reads none of them.
+#[inline(always)]
+pub(super) fn columns(
+    avx: Avx,
+    grid: EvenGrid<'_>,
+    inverter: (f64, f64),
+    speed: &[f64; BLOCK],
+    torque: &[f64; BLOCK],
+    n: usize,
+    out: MapColumns<'_>,
+) {
+    let maps = Maps::single(avx, grid, inverter);
+    let groups = n.min(BLOCK).div_ceil(LANES);
+    let (speed, torque) = (speed.as_chunks::<LANES>().0, torque.as_chunks::<LANES>().0);
+    let eta = out.eta.as_chunks_mut::<LANES>().0;
+    let electrical = out.electrical.as_chunks_mut::<LANES>().0;
+    let dc = out.dc.as_chunks_mut::<LANES>().0;
+    let steps = speed
+        .iter()
+        .zip(torque)
+        .zip(eta.iter_mut().zip(electrical).zip(dc));
+    for ((s, t), ((eta, electrical), dc)) in steps.take(groups) {
+        let f = maps.figures(avx.lanes(*s), avx.lanes(*t));
+        *eta = f.0.to_array();
+        *electrical = f.1.to_array();
+        *dc = f.2.to_array();
+    }
+}
 
 /// An evenly spaced axis in every lane.
 struct Axis {
@@ -89,6 +124,21 @@ impl<'a> Maps<'a> {
         })
     }
 
+    /// One map and inverter in every lane: one run's steps, a lane each.
+    #[inline(always)]
+    fn single(avx: Avx, grid: EvenGrid<'a>, inverter: (f64, f64)) -> Self {
+        Maps {
+            speed: Axis::new(avx, [grid.x; LANES]),
+            torque: Axis::new(avx, [grid.y; LANES]),
+            ny: [grid.ny; LANES],
+            ny_f: avx.splat(grid.ny as f64),
+            z: [grid.z; LANES],
+            one_map: true,
+            inverter_eta: avx.splat(inverter.0),
+            inverter_inv: avx.splat(inverter.1),
+        }
+    }
+
     /// Lane `l`'s cell at `at`: its corners (i, j), (i, j + 1), (i + 1, j), (i + 1, j + 1). A
     /// cell outside the map (which an even axis never gives) reads NaN, which the run's
     /// finiteness check finds.
@@ -105,6 +155,14 @@ impl<'a> Maps<'a> {
     /// `torque` (N·m), W.
     #[inline(always)]
     pub(super) fn electrical(&self, speed: V, torque: V) -> (V, V) {
+        let (_, electrical, dc) = self.figures(speed, torque);
+        (electrical, dc)
+    }
+
+    /// The motor's efficiency, its electrical power and the inverter's DC-side power at `speed`
+    /// (rad/s) and `torque` (N·m).
+    #[inline(always)]
+    fn figures(&self, speed: V, torque: V) -> (V, V, V) {
         let (i, fx) = self.speed.locate(speed.abs());
         let (j, fy) = self.torque.locate(torque.abs());
         // The cells' first corners, `i·ny + j`: whole numbers well within an `f64`'s.
@@ -147,6 +205,6 @@ impl<'a> Maps<'a> {
             electrical * self.inverter_inv,
             electrical * self.inverter_eta,
         );
-        (electrical, dc)
+        (eta, electrical, dc)
     }
 }

@@ -27,7 +27,8 @@ mod v;
 pub(super) use group::probe;
 pub(super) use group::{detect, run_groups};
 
-use super::{alone, lanes, runner, Lane, Runner};
+use super::{alone, lanes, runner, Lane, MapColumns, Runner};
+use super::{EvenGrid, Inverter, MapMotor, BLOCK};
 use crate::sim::prepared::PreparedCycle;
 
 /// Runs stepped side by side.

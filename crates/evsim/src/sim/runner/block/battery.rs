@@ -1,0 +1,135 @@
+//! Pass 2 of a block: the battery and the books, one step after the other.
+//!
+//! Each step's circuit and limits; then, where the demand lies within them, the current, the
+//! pack's state at the step's end, the flows and the books. This is what [`Runner::step`] does
+//! for a step along the trace, with the same operations in the same order, so the figures are
+//! its own to the bit.
+//!
+//! Only the battery's recurrence makes a step wait on the last one: each step's SOC waits on the
+//! last one's current, through a square root. Everything else in a step runs while the
+//! recurrence waits. For the same work as one loop per part over the block, this takes a
+//! quarter less time (see `docs/performance.md`).
+//!
+//! [`Runner::step`]: super::super::Runner::step
+
+use super::chain::ChainColumns;
+use super::BLOCK;
+use crate::components::battery::{Pack, PackState, StepConstants};
+use crate::sim::runner::totals::{DriveFigures, Totals};
+
+/// What a history records of the pack over a block, once pass 2 has run with a record.
+#[derive(Debug, Clone)]
+pub(super) struct Recorded {
+    /// State of charge at each step's end.
+    pub soc_end: [f64; BLOCK],
+    /// Current, A; terminal voltage, V; terminal power, W.
+    pub current_a: [f64; BLOCK],
+    pub terminal_v: [f64; BLOCK],
+    pub power_w: [f64; BLOCK],
+}
+
+impl Default for Recorded {
+    fn default() -> Self {
+        let zero = [0.0; BLOCK];
+        Self {
+            soc_end: zero,
+            current_a: zero,
+            terminal_v: zero,
+            power_w: zero,
+        }
+    }
+}
+
+/// The pack over a block, and the auxiliaries' load (W), served in full along the trace.
+pub(super) struct Battery<'a> {
+    pub pack: &'a Pack,
+    pub k: &'a StepConstants,
+    pub aux_w: f64,
+}
+
+impl Battery<'_> {
+    /// Takes the first `m` steps of `c` (at most [`BLOCK`]) from `state`, books them in `t` and,
+    /// with `record`, writes what a history records of them. Returns how many it took: all, or
+    /// those before the first step whose demand lies beyond the battery's limits (the state is
+    /// then at that step's start).
+    #[inline(always)]
+    pub(super) fn follow(
+        &self,
+        c: &ChainColumns,
+        m: usize,
+        state: &mut PackState,
+        t: &mut Totals,
+        record: Option<&mut Recorded>,
+    ) -> usize {
+        // The number of RC pairs and whether to record, fixed at compile time.
+        match (self.k.active, record) {
+            (0, None) => self.steps::<0, false>(c, m, state, t, &mut Recorded::default()),
+            (1, None) => self.steps::<1, false>(c, m, state, t, &mut Recorded::default()),
+            (_, None) => self.steps::<2, false>(c, m, state, t, &mut Recorded::default()),
+            (0, Some(r)) => self.steps::<0, true>(c, m, state, t, r),
+            (1, Some(r)) => self.steps::<1, true>(c, m, state, t, r),
+            (_, Some(r)) => self.steps::<2, true>(c, m, state, t, r),
+        }
+    }
+
+    #[inline(always)]
+    fn steps<const A: usize, const RECORD: bool>(
+        &self,
+        c: &ChainColumns,
+        m: usize,
+        state: &mut PackState,
+        t: &mut Totals,
+        r: &mut Recorded,
+    ) -> usize {
+        let (pack, k, aux) = (self.pack, self.k, self.aux_w);
+        let mut taken = 0;
+        for j in 0..m.min(BLOCK) {
+            let dc = c.dc[j];
+            let terminal = dc + aux;
+            let soc = state.soc;
+            let v0 = state.v_rc;
+            let circuit = pack.circuit_of(state, k, A);
+            // What `Ctx::evaluate` checks with the limits in place: the auxiliaries served in
+            // full, traction within the discharge limit, regeneration within the charge limit
+            // (worked out only for a step that brakes).
+            let discharge = pack.available_discharge(soc, &circuit);
+            let traction = dc <= (discharge - aux).max(0.0);
+            let within = (discharge - dc >= aux)
+                & if c.driving[j] {
+                    traction
+                } else {
+                    terminal >= pack.available_charge(soc, &circuit)
+                };
+            if !within {
+                break;
+            }
+            let i = pack.advance(state, k, &circuit, terminal, A);
+            let f = pack.flows(k, &circuit, i, &v0, &state.v_rc, A);
+            let d = DriveFigures {
+                h: c.h[j],
+                v_mean: c.v_mean[j],
+                aero: c.aero[j],
+                rolling: c.rolling[j],
+                grade: c.grade[j],
+                inertia: c.inertia[j],
+                wheel: c.wheel[j],
+                friction: c.friction[j],
+                torque: c.torque[j],
+                motor_speed: c.motor_speed[j],
+                electrical: c.electrical[j],
+                dc,
+                regen_limited: c.regen_limited[j],
+            };
+            t.book_drive(&d, aux);
+            t.book_pack(d.h, &f);
+            if RECORD {
+                r.soc_end[j] = state.soc;
+                r.current_a[j] = f.current_a;
+                r.terminal_v[j] = f.terminal_v;
+                r.power_w[j] = f.power_w;
+            }
+            taken = j + 1;
+        }
+        taken
+    }
+}
