@@ -78,6 +78,44 @@ fn following_in_blocks_is_stepping_one_at_a_time_to_the_bit() {
     }
 }
 
+#[test]
+fn motor_power_limits_a_hair_either_side_of_the_demand_run_as_one_step_at_a_time() {
+    // Pass 1 tests the motor's power limit without dividing, with a slack of 10⁻⁹ that also
+    // flags the steps within it of the limit (these then go through `Runner::step`). Around the
+    // least peak power at which the run never meets the limit, found to 10⁻¹³ by bisection, the
+    // blocks give the run of the steps one at a time, on either side.
+    let c = PreparedCycle::new(&builtin("us06").unwrap());
+    let with_power = |kw: f64| {
+        let power = format!("motor.peak_power_kw={kw:?}");
+        let set = [power, "motor.peak_torque_nm=5000".to_string()];
+        Vehicle::from_toml_str("t", MODEL3, &set).unwrap()
+    };
+    let binds = |kw: f64| {
+        one_at_a_time(&with_power(kw), &c, 0)
+            .summary
+            .limited_steps
+            .motor
+            > 0
+    };
+    let (mut lo, mut hi) = (10.0, 1000.0);
+    assert!(binds(lo) && !binds(hi));
+    while (hi - lo) / hi > 1e-13 {
+        let mid = 0.5 * (lo + hi);
+        if binds(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    for kw in [lo, hi] {
+        let v = with_power(kw);
+        let slow = one_at_a_time(&v, &c, 0);
+        for (how, run) in every_kernel(&v, &c, 0) {
+            assert_eq!(run.unwrap(), slow, "{kw} kW, {how}");
+        }
+    }
+}
+
 /// The run in blocks compiled for the build's own target with the motor map a step at a time,
 /// and compiled for this CPU with the map a step at a time, four and eight steps at a time (each
 /// where the CPU has the lanes; the map goes a step at a time where it has not).

@@ -86,10 +86,16 @@ pub(in crate::sim::runner) struct Constants {
     pub(in crate::sim::runner) grip_n: f64,
     /// The motor's envelopes: peak torque and power, motoring and regenerating, and top speed.
     pub(in crate::sim::runner) peak_torque_nm: f64,
-    pub(in crate::sim::runner) peak_power_w: f64,
+    /// `P − |P|·10⁻⁹` of the peak power: see [`Constants::step`].
+    pub(in crate::sim::runner) peak_power_slack_w: f64,
     pub(in crate::sim::runner) regen_torque_nm: f64,
     pub(in crate::sim::runner) regen_power_w: f64,
     pub(in crate::sim::runner) max_speed_rad_s: f64,
+}
+
+/// A power limit less a margin far beyond the roundings of `P/ω` against `T`: `P − |P|·10⁻⁹`.
+pub(in crate::sim::runner) fn power_slack(power_w: f64) -> f64 {
+    power_w - power_w.abs() * 1e-9
 }
 
 /// A step's chain along the trace with the battery's limits open, up to the motor's shaft.
@@ -122,7 +128,7 @@ impl Constants {
             regen_arm: ctx.regen_arm,
             grip_n: veh.grip * veh.mass_kg * G,
             peak_torque_nm: motor.peak_torque_nm,
-            peak_power_w: motor.peak_power_w,
+            peak_power_slack_w: power_slack(motor.peak_power_w),
             regen_torque_nm: motor.regen_torque_nm,
             regen_power_w: motor.regen_power_w,
             max_speed_rad_s: motor.max_speed_rad_s,
@@ -132,6 +138,12 @@ impl Constants {
     /// The step at mean speed `vm` and acceleration `accel` on a slope with `sin θ`, `cos θ`, as
     /// `Ctx::evaluate` works it out along the trace. Free of branches: both the driving and the
     /// braking torque are worked out and one is kept.
+    ///
+    /// Whether the motor's envelope binds is tested without its division, as the sweep's lanes
+    /// test it: `traction > (P/ω)·(1 + 10⁻¹²)` as `traction·ω > P − |P|·10⁻⁹`, which holds
+    /// wherever the first does (the slack is far beyond the roundings) and within 10⁻⁹ of the
+    /// limit besides. A step flagged goes through `Runner::step`, which gives it its bits whether
+    /// or not the limit binds.
     #[inline(always)]
     fn step(&self, vm: f64, accel: f64, sin: f64, cos: f64) -> ChainStep {
         let k = self;
@@ -149,9 +161,11 @@ impl Constants {
         let driving = force >= 0.0;
         // Driving: the torque the force needs, and whether the motor or the tyres can give it.
         let traction = force * k.traction_arm;
-        let max_torque = envelope_torque(k.peak_torque_nm, k.peak_power_w, k.max_speed_rad_s, w);
+        // `envelope_torque`'s speed floor.
+        let floor = w.abs().max(1e-9);
         let binds = (w > k.max_speed_rad_s)
-            | (traction > max_torque * (1.0 + 1e-12))
+            | (traction > k.peak_torque_nm * (1.0 + 1e-12))
+            | (traction * floor > k.peak_power_slack_w)
             | (force > k.grip_n * cos);
         // Braking: the motor's share of the force, within its regeneration envelope.
         let ask = k.regen.fraction(vm) * force * k.regen_arm;

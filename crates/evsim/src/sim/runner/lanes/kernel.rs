@@ -11,6 +11,7 @@
 use super::v::{Avx, M, V};
 use super::{Lane, LANES};
 use crate::components::battery::StepConstants;
+use crate::sim::runner::block::chain::power_slack;
 
 /// The lanes' vehicles, one value per lane per figure.
 pub(super) struct Constants {
@@ -87,10 +88,10 @@ impl Constants {
             regen_arm: v(&|x| x.chain.regen_arm),
             grip_n: v(&|x| x.chain.grip_n),
             peak_torque_nm: v(&|x| x.chain.peak_torque_nm),
-            peak_power_slack_w: v(&|x| slack(x.chain.peak_power_w)),
+            peak_power_slack_w: v(&|x| x.chain.peak_power_slack_w),
             regen_torque_nm: v(&|x| x.chain.regen_torque_nm),
             regen_power_w: v(&|x| x.chain.regen_power_w),
-            regen_power_slack_w: v(&|x| slack(x.chain.regen_power_w)),
+            regen_power_slack_w: v(&|x| power_slack(x.chain.regen_power_w)),
             regen_envelope_positive: avx.mask(|l| {
                 let c = &lanes[l].chain;
                 c.regen_torque_nm >= 0.0 && c.regen_power_w >= 0.0
@@ -122,11 +123,6 @@ impl Constants {
             ],
         }
     }
-}
-
-/// A power limit less a margin far beyond the roundings of `P/ω` against `T`: `P − |P|·10⁻⁹`.
-fn slack(power_w: f64) -> f64 {
-    power_w - power_w.abs() * 1e-9
 }
 
 /// The torque envelope `min(T_peak, P_peak/|ω|)` up to top speed, nothing beyond (as
