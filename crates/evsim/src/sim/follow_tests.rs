@@ -85,18 +85,31 @@ fn motor_power_limits_a_hair_either_side_of_the_demand_run_as_one_step_at_a_time
     // least peak power at which the run never meets the limit, found to 10⁻¹³ by bisection, the
     // blocks give the run of the steps one at a time, on either side.
     let c = PreparedCycle::new(&builtin("us06").unwrap());
-    let with_power = |kw: f64| {
-        let power = format!("motor.peak_power_kw={kw:?}");
-        let set = [power, "motor.peak_torque_nm=5000".to_string()];
-        Vehicle::from_toml_str("t", MODEL3, &set).unwrap()
-    };
-    let binds = |kw: f64| {
-        one_at_a_time(&with_power(kw), &c, 0)
-            .summary
-            .limited_steps
-            .motor
-            > 0
-    };
+    let binds = |v: &Vehicle| one_at_a_time(v, &c, 0).summary.limited_steps.motor > 0;
+    let (lo, hi) = power_limit_bracket(binds);
+    for kw in [lo, hi] {
+        let v = model3_with_power(kw);
+        let slow = one_at_a_time(&v, &c, 0);
+        for (how, run) in every_kernel(&v, &c, 0) {
+            assert_eq!(run.unwrap(), slow, "{kw} kW, {how}");
+        }
+    }
+}
+
+/// The Model 3 with a peak power of `kw` and torque enough that its power alone limits it.
+pub(super) fn model3_with_power(kw: f64) -> Vehicle {
+    let set = [
+        format!("motor.peak_power_kw={kw:?}"),
+        "motor.peak_torque_nm=5000".to_string(),
+    ];
+    Vehicle::from_toml_str("t", MODEL3, &set).unwrap()
+}
+
+/// Peak powers (kW) a relative 10⁻¹³ apart either side of the least at which the run of
+/// [`model3_with_power`] no longer meets its motor's limit, as `binds` tells, found by bisection
+/// between 10 and 1000 kW.
+pub(super) fn power_limit_bracket(binds: impl Fn(&Vehicle) -> bool) -> (f64, f64) {
+    let binds = |kw: f64| binds(&model3_with_power(kw));
     let (mut lo, mut hi) = (10.0, 1000.0);
     assert!(binds(lo) && !binds(hi));
     while (hi - lo) / hi > 1e-13 {
@@ -107,13 +120,7 @@ fn motor_power_limits_a_hair_either_side_of_the_demand_run_as_one_step_at_a_time
             hi = mid;
         }
     }
-    for kw in [lo, hi] {
-        let v = with_power(kw);
-        let slow = one_at_a_time(&v, &c, 0);
-        for (how, run) in every_kernel(&v, &c, 0) {
-            assert_eq!(run.unwrap(), slow, "{kw} kW, {how}");
-        }
-    }
+    (lo, hi)
 }
 
 /// The run in blocks compiled for the build's own target with the motor map a step at a time,

@@ -2,7 +2,7 @@
 //! same errors, in groups where limits bind in some lanes and not in others.
 
 use super::backward::run_backward_on;
-use super::follow_tests::{long_step, random_walk};
+use super::follow_tests::{long_step, model3_with_power, power_limit_bracket, random_walk};
 use super::prepared::PreparedCycle;
 use super::runner::block::Kernel;
 use super::runner::lanes::{run_lanes_on, Width, LANES};
@@ -205,33 +205,14 @@ fn motor_power_limits_a_hair_either_side_of_the_demand_give_each_run_alone() {
     // flag it too, and either way each run keeps its bits.
     use super::runner::lanes::probe_side_by_side;
     let c = PreparedCycle::new(&builtin("us06").unwrap());
-    let with_power = |kw: f64| {
-        let power = format!("motor.peak_power_kw={kw:?}");
-        vehicle(MODEL3, &[&power, "motor.peak_torque_nm=5000"])
-    };
-    let binds = |kw: f64| {
+    let binds = |v: &Vehicle| {
         let options = VehicleRunOptions { save_interval: 0 };
-        let run = run_backward_on(
-            &with_power(kw),
-            &c,
-            options,
-            Kernel::detect(),
-            Width::detect(),
-        )
-        .unwrap();
+        let (kernel, width) = (Kernel::detect(), Width::detect());
+        let run = run_backward_on(v, &c, options, kernel, width).unwrap();
         run.summary.limited_steps.motor > 0
     };
-    let (mut lo, mut hi) = (10.0, 1000.0);
-    assert!(binds(lo) && !binds(hi));
-    while (hi - lo) / hi > 1e-13 {
-        let mid = 0.5 * (lo + hi);
-        if binds(mid) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let (below, above) = (with_power(lo), with_power(hi));
+    let (lo, hi) = power_limit_bracket(binds);
+    let (below, above) = (model3_with_power(lo), model3_with_power(hi));
     for width in [Width::Eight, Width::Four] {
         let group = &[&above; LANES][..width.lanes()];
         if let Some(taken) = probe_side_by_side(group, &c, width) {
