@@ -156,8 +156,10 @@ impl Runner<'_> {
             k: &self.constants,
             aux_w: veh.aux_power_w,
         };
-        let record = self.history.is_some().then_some(&mut cols.pack);
-        let taken = battery.follow(c, m, &mut state, &mut t, record).min(BLOCK);
+        let record = self.history.is_some();
+        let taken = battery
+            .follow(c, m, &mut state, &mut t, record, &mut cols.pack)
+            .min(BLOCK);
         let p = &cols.pack;
         if !t.is_finite() || !state.soc.is_finite() {
             // `Runner::step` finds and names the first step at fault, one step at a time.

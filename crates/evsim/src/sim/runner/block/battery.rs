@@ -49,9 +49,9 @@ pub(super) struct Battery<'a> {
 
 impl Battery<'_> {
     /// Takes the first `m` steps of `c` (at most [`BLOCK`]) from `state`, books them in `t` and,
-    /// with `record`, writes what a history records of them. Returns how many it took: all, or
-    /// those before the first step whose demand lies beyond the battery's limits (the state is
-    /// then at that step's start).
+    /// with `record`, writes what a history records of them in `r`. Returns how many it took:
+    /// all, or those before the first step whose demand lies beyond the battery's limits (the
+    /// state is then at that step's start).
     #[inline(always)]
     pub(super) fn follow(
         &self,
@@ -59,16 +59,17 @@ impl Battery<'_> {
         m: usize,
         state: &mut PackState,
         t: &mut Totals,
-        record: Option<&mut Recorded>,
+        record: bool,
+        r: &mut Recorded,
     ) -> usize {
         // The number of RC pairs and whether to record, fixed at compile time.
         match (self.k.active, record) {
-            (0, None) => self.steps::<0, false>(c, m, state, t, &mut Recorded::default()),
-            (1, None) => self.steps::<1, false>(c, m, state, t, &mut Recorded::default()),
-            (_, None) => self.steps::<2, false>(c, m, state, t, &mut Recorded::default()),
-            (0, Some(r)) => self.steps::<0, true>(c, m, state, t, r),
-            (1, Some(r)) => self.steps::<1, true>(c, m, state, t, r),
-            (_, Some(r)) => self.steps::<2, true>(c, m, state, t, r),
+            (0, false) => self.steps::<0, false>(c, m, state, t, r),
+            (1, false) => self.steps::<1, false>(c, m, state, t, r),
+            (_, false) => self.steps::<2, false>(c, m, state, t, r),
+            (0, true) => self.steps::<0, true>(c, m, state, t, r),
+            (1, true) => self.steps::<1, true>(c, m, state, t, r),
+            (_, true) => self.steps::<2, true>(c, m, state, t, r),
         }
     }
 
