@@ -84,10 +84,11 @@ pub(in crate::sim::runner) struct Constants {
     pub(in crate::sim::runner) regen_arm: f64,
     /// The grip force on the level, N.
     pub(in crate::sim::runner) grip_n: f64,
-    /// The motor's envelopes: peak torque and power, motoring and regenerating, and top speed.
+    /// The motor's peak torque, N·m.
     pub(in crate::sim::runner) peak_torque_nm: f64,
-    /// `P − |P|·10⁻⁹` of the peak power: see [`Constants::step`].
+    /// `P − |P|·10⁻⁹` of its peak power, W: see [`Constants::step`].
     pub(in crate::sim::runner) peak_power_slack_w: f64,
+    /// Its regeneration envelope (peak torque and power) and its top speed.
     pub(in crate::sim::runner) regen_torque_nm: f64,
     pub(in crate::sim::runner) regen_power_w: f64,
     pub(in crate::sim::runner) max_speed_rad_s: f64,
