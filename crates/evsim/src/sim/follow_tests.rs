@@ -13,6 +13,7 @@ use crate::vehicle::Vehicle;
 
 const MODEL3: &str = include_str!("../../../../vehicles/tesla-model-3-lr-awd-2022.toml");
 const BOLT: &str = include_str!("../../../../vehicles/chevrolet-bolt-ev-2017.toml");
+const BOLT_2020: &str = include_str!("../../../../vehicles/chevrolet-bolt-ev-2020.toml");
 
 /// The backward run with every step taken by `Runner::step`.
 fn one_at_a_time(veh: &Vehicle, cycle: &PreparedCycle, save: usize) -> VehicleRun {
@@ -73,6 +74,40 @@ fn following_in_blocks_is_stepping_one_at_a_time_to_the_bit() {
             assert_eq!(fast, slow, "{set:?} on {cycle}, save {save}");
             for (how, run) in every_kernel(&v, &c, save) {
                 assert_eq!(run.unwrap(), slow, "{set:?} on {cycle}, save {save}, {how}");
+            }
+        }
+    }
+}
+
+#[test]
+fn packs_with_no_or_two_rc_pairs_and_r0_over_soc_follow_in_blocks_as_one_at_a_time() {
+    // Pass 2 is compiled for each number of RC pairs; the Model 3 has one and a constant R0.
+    // Here the 2020 Bolt's pack (no RC pair), and the Model 3's with two pairs and R0 over SOC.
+    let two_pairs = MODEL3
+        .replace(
+            "\nresistance_ohm = 0.020\n",
+            "\nresistance_soc = [0.0, 0.5, 1.0]\nresistance_table_ohm = [0.026, 0.020, 0.019]\n",
+        )
+        .replace(
+            "rc_resistance_ohm = [0.010]",
+            "rc_resistance_ohm = [0.006, 0.004]",
+        )
+        .replace(
+            "rc_capacitance_f = [3000.0]",
+            "rc_capacitance_f = [3000.0, 40000.0]",
+        );
+    let packs = [(BOLT_2020, 0, true), (two_pairs.as_str(), 2, false)];
+    for (text, pairs, constant_r0) in packs {
+        let v = Vehicle::from_toml_str("t", text, &[]).unwrap();
+        assert_eq!(v.battery.constants(1.0).active(), pairs);
+        assert_eq!(v.battery.r0.constant_value().is_some(), constant_r0);
+        for cycle in ["udds", "us06"] {
+            let c = PreparedCycle::new(&builtin(cycle).unwrap());
+            for save in [0, 1] {
+                let slow = one_at_a_time(&v, &c, save);
+                for (how, run) in every_kernel(&v, &c, save) {
+                    assert_eq!(run.unwrap(), slow, "{pairs} pairs on {cycle}, {how}");
+                }
             }
         }
     }
