@@ -7,8 +7,8 @@
 //!
 //! Only the battery's recurrence makes a step wait on the last one: each step's SOC waits on the
 //! last one's current, through a square root. Everything else in a step runs while the
-//! recurrence waits. For the same work as one loop per part over the block, this takes a
-//! quarter less time (see `docs/performance.md`).
+//! recurrence waits: with the books in loops of their own after this one, as they were, a UDDS
+//! run took 49.2 µs against 44.3 (see `docs/performance.md`).
 //!
 //! [`Runner::step`]: super::super::Runner::step
 
