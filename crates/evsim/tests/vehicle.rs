@@ -301,3 +301,26 @@ fn an_inverter_map_is_read_at_the_power_through_it() {
         .to_string();
     assert!(e.contains("inverter.efficiency_table"), "{e}");
 }
+
+#[test]
+fn a_step_at_a_limit_meets_it_exactly() {
+    // US06 with current limits a step cannot always keep within: where one binds, the search for
+    // the highest end speed (driving) or the most regeneration (braking) lands on the limit, not
+    // merely within it. 10⁻⁹ of the end speed is some 10⁻⁶ A here; 10⁻¹² of the regeneration
+    // torque far less.
+    let v = vehicle(
+        MODEL3,
+        &[
+            "battery.max_discharge_current_a=150",
+            "battery.max_charge_current_a=60",
+        ],
+    );
+    let r = run(&v, &cycle("us06"), 1);
+    let h = r.history.unwrap();
+    let (hi, lo) = h
+        .battery_current_a
+        .iter()
+        .fold((f64::MIN, f64::MAX), |(a, b), &x| (a.max(x), b.min(x)));
+    assert!((hi - 150.0).abs() < 1e-4, "{hi}");
+    assert!((lo + 60.0).abs() < 1e-7, "{lo}");
+}

@@ -8,6 +8,7 @@
 //! v̄ = (v₀ + v₁)/2 with acceleration (v₁ − v₀)/h, so that `m·a·v̄·h = ½·m·(v₁² − v₀²)` exactly and
 //! the energies of each step add up with no residual.
 
+use super::boundary::{search, Probe};
 use super::prepared::{CycleStep, PreparedCycle};
 use super::runner::block::Kernel;
 use super::runner::lanes::Width;
@@ -247,26 +248,54 @@ impl Ctx<'_> {
         self.finish(&mut out, h);
         let charge = self.available_charge;
         if force < 0.0 && out.terminal < charge {
-            // The battery cannot take it all: lower the regeneration torque until it can.
+            // The battery cannot take it all: the most regeneration torque it can take, to 10⁻¹²
+            // of the torque asked (the margin, the power beyond the limit, is smooth in it).
             out.regen_limit = Limit::Battery;
-            let (mut lo, mut hi) = (out.motor_torque, 0.0);
-            for _ in 0..60 {
-                let mid = 0.5 * (lo + hi);
-                out.motor_torque = mid;
-                self.finish(&mut out, h);
-                if out.terminal < charge {
-                    lo = mid
-                } else {
-                    hi = mid
-                }
-            }
-            out.motor_torque = hi;
+            let asked = (out.motor_torque, charge - out.terminal);
+            let mut probe = out;
+            probe.motor_torque = 0.0;
+            self.finish(&mut probe, h);
+            let fits = |t: &Step| Probe {
+                holds: t.terminal >= charge,
+                margin: charge - t.terminal,
+                value: (),
+            };
+            let (torque, ()) = if probe.terminal >= charge {
+                search(
+                    (0.0, charge - probe.terminal, ()),
+                    asked,
+                    1e-12 * asked.0.abs(),
+                    |x| {
+                        probe.motor_torque = x;
+                        self.finish(&mut probe, h);
+                        fits(&probe)
+                    },
+                )
+            } else {
+                // Not even with no regeneration: the motor idles.
+                (0.0, ())
+            };
+            out.motor_torque = torque;
             self.finish(&mut out, h);
         }
         if force >= 0.0 && out.limit == Limit::None && out.dc > self.available_traction {
             out.limit = Limit::Battery;
         }
         out
+    }
+
+    /// How far step `t` (of trace step `s`) lies beyond the drive train's traction limits, each
+    /// as a fraction of the limit, the largest of them: above 0 where one binds, continuous in
+    /// the step's end speed (what [`highest_reachable`] searches on; whether a limit binds is
+    /// `evaluate`'s to say).
+    fn traction_margin(&self, s: &CycleStep, t: &Step) -> f64 {
+        let veh = self.veh;
+        let m = &veh.motor;
+        let speed = t.motor_speed / m.max_speed() - 1.0;
+        let torque = t.motor_torque / m.max_torque(t.motor_speed).max(1e-9) - 1.0;
+        let grip = t.force / (veh.grip * veh.mass_kg * crate::vehicle::G * s.cos).max(1e-9) - 1.0;
+        let battery = (t.dc - self.available_traction) / self.available_traction.max(1e3);
+        speed.max(torque).max(grip).max(battery)
     }
 
     /// Fills in the powers downstream of the motor torque.
@@ -379,29 +408,27 @@ pub const MI_KM: f64 = 1.609_344;
 /// Energy content of a gallon of gasoline for MPGe, Wh.
 pub const WH_PER_GALLON: f64 = 33_705.0;
 
-/// The highest end speed in `[0, s.v]` the drive train can reach from `v0` (bisection).
+/// The highest end speed in `[0, s.v]` the drive train can reach from `v0`, to 10⁻⁹ of the
+/// speed (see [`boundary`](super::boundary)), where `s.v` is beyond its limits.
 pub(super) fn highest_reachable(ctx: &Ctx<'_>, s: &CycleStep, v0: f64) -> Step {
-    let mut best = ctx.evaluate(s, v0, 0.0);
-    if best.limit != Limit::None {
+    let stop = ctx.evaluate(s, v0, 0.0);
+    if stop.limit != Limit::None {
         // Not even slowing to a stop within the step is possible under the limits (the battery
         // is empty, say): no traction at all, the vehicle coasts.
         return coast(ctx, s, v0);
     }
-    let (mut lo, mut hi) = (0.0, s.v);
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        let t = ctx.evaluate(s, v0, mid);
-        if t.limit == Limit::None {
-            lo = mid;
-            best = t;
-        } else {
-            hi = mid;
+    let probe = |v: f64| {
+        let t = ctx.evaluate(s, v0, v);
+        Probe {
+            holds: t.limit == Limit::None,
+            margin: ctx.traction_margin(s, &t),
+            value: t,
         }
-        if hi - lo <= 1e-9 * s.v.max(1.0) {
-            break;
-        }
-    }
-    best
+    };
+    let fails = ctx.evaluate(s, v0, s.v);
+    let holds = (0.0, ctx.traction_margin(s, &stop), stop);
+    let fails = (s.v, ctx.traction_margin(s, &fails));
+    search(holds, fails, 1e-9 * s.v.max(1.0), probe).1
 }
 
 /// The step with no tractive force: the end speed at which road load alone balances the
@@ -424,19 +451,26 @@ pub(super) fn coast(ctx: &Ctx<'_>, s: &CycleStep, v0: f64) -> Step {
         ctx.finish(&mut t, s.h);
         return t;
     }
-    // F(v) rises with v: bisect for F = 0 from below, keeping F ≤ 0 (no traction).
-    let (mut lo, mut hi) = (0.0, v0.max(s.v));
-    let mut best = at_rest;
-    for _ in 0..80 {
-        let mid = 0.5 * (lo + hi);
-        let t = ctx.evaluate(s, v0, mid);
-        if t.force <= 0.0 {
-            lo = mid;
-            best = t;
-        } else {
-            hi = mid;
-        }
+    // F(v) rises with v: the speed at which F = 0, from below (F ≤ 0: no traction), to 10⁻¹⁴
+    // of the speed.
+    let hi = v0.max(s.v);
+    let fast = ctx.evaluate(s, v0, hi);
+    if fast.force <= 0.0 {
+        // Road load and the slope slow the vehicle even at the higher of the two speeds.
+        let mut t = fast;
+        t.limit = Limit::None;
+        return t;
     }
+    let probe = |v: f64| {
+        let t = ctx.evaluate(s, v0, v);
+        Probe {
+            holds: t.force <= 0.0,
+            margin: t.force,
+            value: t,
+        }
+    };
+    let tol = 1e-14 * hi.max(1.0);
+    let (_, mut best) = search((0.0, at_rest.force, at_rest), (hi, fast.force), tol, probe);
     best.limit = Limit::None;
     best
 }

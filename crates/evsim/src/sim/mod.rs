@@ -1,6 +1,7 @@
 //! Simulation loops.
 
 pub mod backward;
+mod boundary;
 mod dc_drive;
 #[cfg(test)]
 mod follow_tests;
