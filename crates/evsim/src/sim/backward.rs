@@ -394,7 +394,8 @@ pub(super) fn drive_from(
         // In blocks while the trace is followed; a step at which a limit binds, one at a time.
         let (taken, stopped) = runner.follow(cycle, k)?;
         k += taken;
-        if stopped {
+        // (A block that took nothing stops, whatever it says: the run always moves on.)
+        if stopped || taken == 0 {
             let s = &cycle.steps[k];
             runner.step(s, Some(s.v), k + 1, k + 1 == n)?;
             k += 1;
@@ -409,8 +410,9 @@ pub const MI_KM: f64 = 1.609_344;
 pub const WH_PER_GALLON: f64 = 33_705.0;
 
 /// The highest end speed in `[0, s.v]` the drive train can reach from `v0`, to 10⁻⁹ of the
-/// speed (see [`boundary`](super::boundary)), where `s.v` is beyond its limits.
-pub(super) fn highest_reachable(ctx: &Ctx<'_>, s: &CycleStep, v0: f64) -> Step {
+/// speed (see [`boundary`](super::boundary)), where `s.v` is beyond its limits (`beyond` is
+/// the step to it).
+pub(super) fn highest_reachable(ctx: &Ctx<'_>, s: &CycleStep, v0: f64, beyond: &Step) -> Step {
     let stop = ctx.evaluate(s, v0, 0.0);
     if stop.limit != Limit::None {
         // Not even slowing to a stop within the step is possible under the limits (the battery
@@ -425,9 +427,8 @@ pub(super) fn highest_reachable(ctx: &Ctx<'_>, s: &CycleStep, v0: f64) -> Step {
             value: t,
         }
     };
-    let fails = ctx.evaluate(s, v0, s.v);
     let holds = (0.0, ctx.traction_margin(s, &stop), stop);
-    let fails = (s.v, ctx.traction_margin(s, &fails));
+    let fails = (s.v, ctx.traction_margin(s, beyond));
     search(holds, fails, 1e-9 * s.v.max(1.0), probe).1
 }
 

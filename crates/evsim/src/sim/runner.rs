@@ -128,7 +128,7 @@ impl<'a> Runner<'a> {
                 Limit::Grip => self.totals.limits.grip += 1,
                 _ => self.totals.limits.battery += 1,
             }
-            step = highest_reachable(&self.ctx, &CycleStep { v: ask, ..*s }, self.v);
+            step = highest_reachable(&self.ctx, &CycleStep { v: ask, ..*s }, self.v, &step);
             delivered = false;
         }
         if let Some(dc) = &mut self.dc {

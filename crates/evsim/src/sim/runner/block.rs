@@ -41,6 +41,23 @@ pub(in crate::sim) const BLOCK: usize = 64;
 pub(super) struct Columns {
     chain: ChainColumns,
     pack: Recorded,
+    /// The steps the chain's columns hold: see [`Span`].
+    span: Option<Span>,
+}
+
+/// Which steps of which cycle a block's chain holds: `rows` of them from `first` on. Each step
+/// along the trace starts at the trace's speed, so a row holds for as long as the run does;
+/// after a step that [`Runner::step`] took on the trace (one at the charge limit, say), the
+/// next block starts at the row after it instead of working the chain out again.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Span {
+    /// The cycle's steps, by address (a runner drives one cycle, but this costs nothing).
+    cycle: usize,
+    first: usize,
+    rows: usize,
+    /// Whether the row after the last is one at which the motor's envelope or the tyres' grip
+    /// binds (else the block ended there).
+    bound: bool,
 }
 
 /// How a block's loops are compiled: for the CPU the build targets, or for AVX2, which runs
@@ -137,12 +154,31 @@ impl Runner<'_> {
         }
         let cols = &mut **self.columns.get_or_insert_with(Box::default);
 
-        // Pass 1: the drive chain. (At most `BLOCK` steps, which lets the compiler drop the
-        // columns' bounds checks.)
+        // Pass 1: the drive chain, unless the last block's holds these steps. (At most `BLOCK`
+        // steps, which lets the compiler drop the columns' bounds checks.)
         let c = &mut cols.chain;
-        let m = c
-            .run(veh, &self.ctx, motor, trace, first, n, self.width)
-            .min(BLOCK);
+        let address = cycle.steps.as_ptr() as usize;
+        // The rows to take, and whether the step after them must go through `Runner::step`.
+        let (from, m, bound) = match cols.span {
+            Some(s) if s.cycle == address && s.first < first && first < s.first + s.rows => {
+                let from = first - s.first;
+                let m = (s.rows - from).min(n);
+                (from, m, s.bound && m == s.rows - from)
+            }
+            _ => {
+                let rows = c.run(veh, &self.ctx, motor, trace, first, n, self.width);
+                let bound = rows < n;
+                cols.span = Some(Span {
+                    cycle: address,
+                    first,
+                    rows,
+                    bound,
+                });
+                (0, rows, bound)
+            }
+        };
+        let from = from.min(BLOCK);
+        let m = m.min(BLOCK - from);
 
         // Pass 2: the battery and the books, one step after the other.
         let pack: &Pack = &veh.battery;
@@ -158,8 +194,8 @@ impl Runner<'_> {
         };
         let record = self.history.is_some();
         let taken = battery
-            .follow(c, m, &mut state, &mut t, record, &mut cols.pack)
-            .min(BLOCK);
+            .follow(c, from, m, &mut state, &mut t, record, &mut cols.pack)
+            .min(m);
         let p = &cols.pack;
         if !t.is_finite() || !state.soc.is_finite() {
             // `Runner::step` finds and names the first step at fault, one step at a time.
@@ -194,9 +230,9 @@ impl Runner<'_> {
             macro_rules! copy {
                 ($($column:ident: $from:expr;)*) => {
                     if picked == taken {
-                        $(hist.$column.extend_from_slice(&$from[..taken]);)*
+                        $(hist.$column.extend_from_slice(&$from[from..from + taken]);)*
                     } else {
-                        $(hist.$column.extend(pick.iter().map(|&j| $from[j]));)*
+                        $(hist.$column.extend(pick.iter().map(|&j| $from[from + j]));)*
                     }
                 };
             }
@@ -206,9 +242,9 @@ impl Runner<'_> {
                 speed_kmh: |j| steps[j].v * 3.6;
                 trace_shortfall_kmh: |_j| 0.0;
                 grade_pct: |j| steps[j].grade * 100.0;
-                motor_speed_rpm: |j| c.motor_speed[j] * 30.0 / std::f64::consts::PI;
-                quadrant: |j| f64::from(quadrant(c.motor_speed[j], c.torque[j]));
-                friction_brake_power_w: |j| -c.friction[j];
+                motor_speed_rpm: |j| c.motor_speed[from + j] * 30.0 / std::f64::consts::PI;
+                quadrant: |j| f64::from(quadrant(c.motor_speed[from + j], c.torque[from + j]));
+                friction_brake_power_w: |j| -c.friction[from + j];
             }
             copy! {
                 tractive_force_n: c.force;
@@ -231,6 +267,6 @@ impl Runner<'_> {
             self.v = steps[taken - 1].v;
             self.ctx.dc_current_prev = 0.0;
         }
-        Ok((taken, taken < n))
+        Ok((taken, taken < m || bound))
     }
 }

@@ -48,14 +48,16 @@ pub(super) struct Battery<'a> {
 }
 
 impl Battery<'_> {
-    /// Takes the first `m` steps of `c` (at most [`BLOCK`]) from `state`, books them in `t` and,
-    /// with `record`, writes what a history records of them in `r`. Returns how many it took:
-    /// all, or those before the first step whose demand lies beyond the battery's limits (the
-    /// state is then at that step's start).
+    /// Takes `m` steps of `c` from row `from` on (within [`BLOCK`]) from `state`, books them in
+    /// `t` and, with `record`, writes what a history records of them in `r`'s same rows. Returns
+    /// how many it took: all, or those before the first step whose demand lies beyond the
+    /// battery's limits (the state is then at that step's start).
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn follow(
         &self,
         c: &ChainColumns,
+        from: usize,
         m: usize,
         state: &mut PackState,
         t: &mut Totals,
@@ -64,12 +66,12 @@ impl Battery<'_> {
     ) -> usize {
         // The number of RC pairs and whether to record, fixed at compile time.
         match (self.k.active, record) {
-            (0, false) => self.steps::<0, false>(c, m, state, t, r),
-            (1, false) => self.steps::<1, false>(c, m, state, t, r),
-            (_, false) => self.steps::<2, false>(c, m, state, t, r),
-            (0, true) => self.steps::<0, true>(c, m, state, t, r),
-            (1, true) => self.steps::<1, true>(c, m, state, t, r),
-            (_, true) => self.steps::<2, true>(c, m, state, t, r),
+            (0, false) => self.steps::<0, false>(c, from, m, state, t, r),
+            (1, false) => self.steps::<1, false>(c, from, m, state, t, r),
+            (_, false) => self.steps::<2, false>(c, from, m, state, t, r),
+            (0, true) => self.steps::<0, true>(c, from, m, state, t, r),
+            (1, true) => self.steps::<1, true>(c, from, m, state, t, r),
+            (_, true) => self.steps::<2, true>(c, from, m, state, t, r),
         }
     }
 
@@ -77,6 +79,7 @@ impl Battery<'_> {
     fn steps<const A: usize, const RECORD: bool>(
         &self,
         c: &ChainColumns,
+        from: usize,
         m: usize,
         state: &mut PackState,
         t: &mut Totals,
@@ -84,7 +87,8 @@ impl Battery<'_> {
     ) -> usize {
         let (pack, k, aux) = (self.pack, self.k, self.aux_w);
         let mut taken = 0;
-        for j in 0..m.min(BLOCK) {
+        let from = from.min(BLOCK);
+        for j in from..(from + m).min(BLOCK) {
             let dc = c.dc[j];
             let terminal = dc + aux;
             let soc = state.soc;
@@ -129,7 +133,7 @@ impl Battery<'_> {
                 r.terminal_v[j] = f.terminal_v;
                 r.power_w[j] = f.power_w;
             }
-            taken = j + 1;
+            taken = j + 1 - from;
         }
         taken
     }
