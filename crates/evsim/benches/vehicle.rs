@@ -1,5 +1,9 @@
 //! A map-motor BEV (the Model 3 file) backward-facing on UDDS and HWFET: summary only and with
 //! the full history. The cycle is prepared once, outside the timing, as a batch would share it.
+//!
+//! Then the same car where its limits bind often, summary only: on UDDS with a 10 kW charge
+//! limit (112 braking steps at it, the trace still followed), and on US06 with a 40 kW motor
+//! (90 steps at its envelope, the car behind the trace after them).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use evsim::cycle::builtin;
@@ -26,6 +30,34 @@ fn vehicle(c: &mut Criterion) {
                 })
             });
         }
+    }
+    g.finish();
+    let mut g = c.benchmark_group("bev_limited");
+    for (name, set, cycle) in [
+        (
+            "udds/charge_10kw",
+            &["battery.max_charge_power_kw=10"][..],
+            "udds",
+        ),
+        (
+            "us06/motor_40kw",
+            &["motor.peak_power_kw=40", "motor.regen_peak_power_kw=20"][..],
+            "us06",
+        ),
+    ] {
+        let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+        let v = Vehicle::from_toml_str("model 3", MODEL3, &set).unwrap();
+        let cycle = PreparedCycle::new(&builtin(cycle).unwrap());
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                run_backward(
+                    black_box(&v),
+                    black_box(&cycle),
+                    VehicleRunOptions { save_interval: 0 },
+                )
+                .unwrap()
+            })
+        });
     }
     g.finish();
 }
