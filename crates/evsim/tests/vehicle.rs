@@ -191,6 +191,11 @@ fn battery_limits_bind_and_hold() {
         .fold((f64::MIN, f64::MAX), |(a, b), &x| (a.max(x), b.min(x)));
     assert!(hi > 149.0 && hi <= 150.0 * (1.0 + 1e-9), "{hi}");
     assert!((-60.0 * (1.0 + 1e-9)..-59.0).contains(&lo), "{lo}");
+    // Where a limit binds, the search for the highest end speed (driving) or the most
+    // regeneration (braking) lands on it, not merely within it: 10⁻⁹ of the end speed is some
+    // 10⁻⁶ A here, 10⁻¹² of the regeneration torque far less.
+    assert!((hi - 150.0).abs() < 1e-4, "{hi}");
+    assert!((lo + 60.0).abs() < 1e-7, "{lo}");
     assert!(r.summary.limited_steps.battery > 0 && r.summary.limited_steps.regen_battery > 0);
     assert!(r.summary.ledger.closure_relative_error < 1e-9);
 }
@@ -302,25 +307,3 @@ fn an_inverter_map_is_read_at_the_power_through_it() {
     assert!(e.contains("inverter.efficiency_table"), "{e}");
 }
 
-#[test]
-fn a_step_at_a_limit_meets_it_exactly() {
-    // US06 with current limits a step cannot always keep within: where one binds, the search for
-    // the highest end speed (driving) or the most regeneration (braking) lands on the limit, not
-    // merely within it. 10⁻⁹ of the end speed is some 10⁻⁶ A here; 10⁻¹² of the regeneration
-    // torque far less.
-    let v = vehicle(
-        MODEL3,
-        &[
-            "battery.max_discharge_current_a=150",
-            "battery.max_charge_current_a=60",
-        ],
-    );
-    let r = run(&v, &cycle("us06"), 1);
-    let h = r.history.unwrap();
-    let (hi, lo) = h
-        .battery_current_a
-        .iter()
-        .fold((f64::MIN, f64::MAX), |(a, b), &x| (a.max(x), b.min(x)));
-    assert!((hi - 150.0).abs() < 1e-4, "{hi}");
-    assert!((lo + 60.0).abs() < 1e-7, "{lo}");
-}
