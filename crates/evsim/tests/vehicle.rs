@@ -306,4 +306,3 @@ fn an_inverter_map_is_read_at_the_power_through_it() {
         .to_string();
     assert!(e.contains("inverter.efficiency_table"), "{e}");
 }
-
