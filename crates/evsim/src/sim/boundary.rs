@@ -6,9 +6,9 @@
 //! where the test holds and above 0 where it fails. The search steps by regula falsi whose
 //! stale end has its margin scaled down (as Anderson and Björck scale it), which needs a handful
 //! of evaluations where the margin is smooth; where the secant gives no step, or has not halved
-//! the bracket in three, it halves the bracket instead, and each step keeps at least half the tolerance from either end of it, so the bracket always
-//! shrinks. Which side a point lies on is the test's own answer, never the margin's: the point
-//! returned passes the test.
+//! the bracket in three, it halves the bracket instead, and each step keeps at least half the
+//! tolerance from either end of it, so the bracket always shrinks. Which side a point lies on is
+//! the test's own answer, never the margin's: the point returned passes the test.
 
 /// A point's side of the boundary and its margin, with what the caller keeps of it.
 pub(super) struct Probe<T> {
@@ -20,9 +20,10 @@ pub(super) struct Probe<T> {
     pub value: T,
 }
 
-/// At most this many evaluations: a margin that gives the secant nothing costs three a halving
-/// at worst, so this narrows any bracket by 2³³ (and a bisection alone by 2¹⁰⁰).
-const MAX_PROBES: usize = 100;
+/// At most this many evaluations. A margin that gives the secant nothing costs about four a
+/// halving of the bracket, so this narrows any bracket by some 2⁵⁰; the drive train's margins,
+/// smooth, take 5 to 9 in all.
+const MAX_PROBES: usize = 200;
 
 /// The last point at which `test` held, and what it gave there, once the bracket from `holds`
 /// (where it holds, with its margin and value) to `fails` (where it fails, with its margin) is
@@ -121,20 +122,21 @@ mod tests {
 
     #[test]
     fn a_margin_that_jumps_or_lies_still_narrows_to_the_tolerance() {
-        // The test fails beyond 0.3; the margin is a step with the wrong sign near the boundary
-        // and flat elsewhere, which gives the secant nothing: the bisections take over.
+        // The test fails beyond 0.3; the margin is a step, all but 0 where the test holds and
+        // huge where it fails (with the wrong sign just below the boundary). Each secant then
+        // lands next to the end that holds, and the bisections take over.
         let mut n = 0;
         let test = |x: f64| {
             n += 1;
             Probe {
                 holds: x <= 0.3,
-                margin: if x < 0.29 { -1.0 } else { 1.0 },
+                margin: if x < 0.29 { -1e-12 } else { 1e12 },
                 value: (),
             }
         };
-        let (x, ()) = search((0.0, -1.0, ()), (1.0, 1.0), 1e-9, test);
+        let (x, ()) = search((0.0, -1e-12, ()), (1.0, 1e12), 1e-9, test);
         assert!(x <= 0.3 && 0.3 - x <= 1e-9, "{x}");
-        // A bisection every third step at worst.
+        // About four evaluations a halving: 113 here.
         assert!(n <= MAX_PROBES, "{n}");
         // The ends in the other order: the test holds above the boundary.
         let test = |x: f64| Probe {
@@ -144,6 +146,49 @@ mod tests {
         };
         let (x, v) = search((0.0, -0.75, 0.0), (-4.0, 3.25), 1e-12, test);
         assert!(x >= -0.75 && x + 0.75 <= 1e-12 && x == v, "{x}");
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(400))]
+
+        /// A boundary anywhere in a bracket of any width, with the test holding on either side
+        /// of it and a margin that rises through it as `(x − root)·(1 + bend·(x − root)²)` (or a
+        /// kinked one where `bend` is negative): the point returned passes the test and lies
+        /// within the tolerance of the boundary, in at most the probes allowed.
+        #[test]
+        fn any_monotone_margin_gives_a_point_that_passes_within_the_tolerance(
+            lo in -1e3f64..1e3,
+            width in 1e-6f64..1e4,
+            at in 0.0f64..1.0,
+            bend in -2.0f64..50.0,
+            holds_below in proptest::bool::ANY,
+        ) {
+            let root = lo + at * width;
+            // (Never below a few units in the last place, which no bracket narrows past.)
+            let tol = 1e-9 * width + 1e-14 * (lo.abs() + width);
+            let shape = |d: f64| if bend >= 0.0 {
+                d * (1.0 + bend * d * d / (width * width))
+            } else if d > 0.0 {
+                // A kink: steeper past the boundary.
+                -bend * 5.0 * d
+            } else {
+                d
+            };
+            // The margin rises away from where the test holds.
+            let margin = |x: f64| if holds_below { shape(x - root) } else { shape(root - x) };
+            let passes = |x: f64| if holds_below { x <= root } else { x >= root };
+            let (a, b) = if holds_below { (lo, lo + width) } else { (lo + width, lo) };
+            proptest::prop_assume!(passes(a) && !passes(b));
+            let mut n = 0;
+            let (x, v) = search((a, margin(a), a), (b, margin(b)), tol, |x| {
+                n += 1;
+                Probe { holds: passes(x), margin: margin(x), value: x }
+            });
+            proptest::prop_assert_eq!(x, v);
+            proptest::prop_assert!(passes(x), "{} does not pass", x);
+            proptest::prop_assert!((x - root).abs() <= tol, "{} against {} ({} probes)", x, root, n);
+            proptest::prop_assert!(n <= MAX_PROBES);
+        }
     }
 
     #[test]
