@@ -19,7 +19,9 @@
 //!
 //! The sums and the battery's state are held in locals and written back once per block. A block
 //! whose sums come out non-finite is dropped whole, and its steps go one at a time through
-//! [`Runner::step`], whose check names the step and the signal.
+//! [`Runner::step`], whose check names the step and the signal. A block that starts inside the
+//! last one's rows (after a step [`Runner::step`] took on the trace) takes them up from there
+//! ([`Span`]).
 
 mod battery;
 pub(super) mod chain;
