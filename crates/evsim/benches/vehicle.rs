@@ -11,24 +11,21 @@ use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
 
 const MODEL3: &str = include_str!("../../../vehicles/tesla-model-3-lr-awd-2022.toml");
 
+/// Times `v`'s run on `cycle`, recording every `save`-th step (0: none).
+fn run(b: &mut criterion::Bencher<'_>, v: &Vehicle, cycle: &PreparedCycle, save: usize) {
+    let options = VehicleRunOptions {
+        save_interval: save,
+    };
+    b.iter(|| run_backward(black_box(v), black_box(cycle), options).unwrap())
+}
+
 fn vehicle(c: &mut Criterion) {
     let v = Vehicle::from_toml_str("model 3", MODEL3, &[]).unwrap();
     let mut g = c.benchmark_group("bev");
     for name in ["udds", "hwfet"] {
         let cycle = PreparedCycle::new(&builtin(name).unwrap());
         for (label, save) in [("summary_only", 0), ("full_history", 1)] {
-            g.bench_function(format!("{name}/{label}"), |b| {
-                b.iter(|| {
-                    run_backward(
-                        black_box(&v),
-                        black_box(&cycle),
-                        VehicleRunOptions {
-                            save_interval: save,
-                        },
-                    )
-                    .unwrap()
-                })
-            });
+            g.bench_function(format!("{name}/{label}"), |b| run(b, &v, &cycle, save));
         }
     }
     g.finish();
@@ -48,16 +45,7 @@ fn vehicle(c: &mut Criterion) {
         let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
         let v = Vehicle::from_toml_str("model 3", MODEL3, &set).unwrap();
         let cycle = PreparedCycle::new(&builtin(cycle).unwrap());
-        g.bench_function(name, |b| {
-            b.iter(|| {
-                run_backward(
-                    black_box(&v),
-                    black_box(&cycle),
-                    VehicleRunOptions { save_interval: 0 },
-                )
-                .unwrap()
-            })
-        });
+        g.bench_function(name, |b| run(b, &v, &cycle, 0));
     }
     g.finish();
 }
