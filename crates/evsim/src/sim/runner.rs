@@ -42,6 +42,8 @@ pub(super) struct Runner<'a> {
     pub(super) kernel: block::Kernel,
     /// How many of a block's steps the fast path's first pass takes at once.
     pub(super) width: lanes::Width,
+    /// The most steps the next block takes (see `Runner::follow`).
+    block_steps: usize,
 }
 
 impl<'a> Runner<'a> {
@@ -77,6 +79,7 @@ impl<'a> Runner<'a> {
             columns: None,
             kernel: block::Kernel::detect(),
             width: lanes::Width::detect(),
+            block_steps: block::BLOCK,
         }
     }
 

@@ -36,7 +36,10 @@ use chain::ChainColumns;
 
 /// Steps per block (at most): enough that what a block costs apart from its steps is small, few
 /// enough that its columns stay in the CPU's first cache.
-pub(in crate::sim) const BLOCK: usize = 64;
+pub(in crate::sim) const BLOCK: usize = 128;
+
+/// The fewest steps a block takes where the last ones ended early (see [`Runner::follow_in`]).
+const SHORT_BLOCK: usize = 16;
 
 /// A block's columns, kept by the runner from block to block.
 #[derive(Debug, Clone, Default)]
@@ -148,7 +151,7 @@ impl Runner<'_> {
         }
         // A block keeps to one step length, that of the battery's constants. (A NaN length
         // matches nothing, not even itself: its step goes one at a time.)
-        let n = steps.len().min(trace.len() - first).min(BLOCK);
+        let n = steps.len().min(trace.len() - first).min(self.block_steps);
         let hs = &trace.h[first..first + n];
         let n = first_where(hs, |x| x != h);
         if n == 0 {
@@ -262,6 +265,13 @@ impl Runner<'_> {
             }
         }
 
+        // Where limits bind often, blocks end early and most of their first pass goes to waste:
+        // after a block that ended early the next takes at most twice as many steps as it did.
+        self.block_steps = if taken < m || bound {
+            (2 * taken).clamp(SHORT_BLOCK, BLOCK)
+        } else {
+            BLOCK
+        };
         t.steps += taken;
         self.state = state;
         self.totals = t;
