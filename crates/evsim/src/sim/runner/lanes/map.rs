@@ -44,6 +44,9 @@ pub(super) fn columns(
     }
 }
 
+/// The corners of a cell outside the map.
+static NAN_PAIR: [f64; 2] = [f64::NAN; 2];
+
 /// An evenly spaced axis in every lane.
 struct Axis {
     lo: V,
@@ -151,6 +154,20 @@ impl<'a> Maps<'a> {
         }
     }
 
+    /// [`Maps::corners`] as two pairs: (i, j), (i, j + 1) and (i + 1, j), (i + 1, j + 1).
+    #[inline(always)]
+    fn corner_pairs(&self, l: usize, at: usize) -> (&'a [f64; 2], &'a [f64; 2]) {
+        let ny = self.ny[l];
+        let z: &'a [f64] = self.z[l];
+        match z.get(at..at + ny + 2) {
+            Some(cell) => (
+                cell.first_chunk().unwrap_or(&NAN_PAIR),
+                cell[ny..].first_chunk().unwrap_or(&NAN_PAIR),
+            ),
+            None => (&NAN_PAIR, &NAN_PAIR),
+        }
+    }
+
     /// The motor's electrical power and the inverter's DC-side power at `speed` (rad/s) and
     /// `torque` (N·m), W.
     #[inline(always)]
@@ -179,15 +196,14 @@ impl<'a> Maps<'a> {
             )
         } else {
             let at = cell.to_indices();
-            let mut corners = [[f64::NAN; LANES]; 4];
+            let mut low = [&NAN_PAIR; LANES];
+            let mut high = [&NAN_PAIR; LANES];
             for l in 0..LANES {
-                let c = self.corners(l, at[l]);
-                for k in 0..4 {
-                    corners[k][l] = c[k];
-                }
+                (low[l], high[l]) = self.corner_pairs(l, at[l]);
             }
-            let [a, b, c, d] = corners.map(|c| avx.lanes(c));
-            (a, b, c, d)
+            let (z00, z01) = avx.pairs(low);
+            let (z10, z11) = avx.pairs(high);
+            (z00, z01, z10, z11)
         };
         let a = z00 + fy * (z01 - z00);
         let b = z10 + fy * (z11 - z10);

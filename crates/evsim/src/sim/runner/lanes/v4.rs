@@ -88,6 +88,34 @@ safe! {
     _mm256_castsi256_pd(a: __m256i) -> __m256d;
 }
 
+impl Avx {
+    /// Each lane's pair `x[l]` as two vectors: the pairs' first numbers, one to a lane, and
+    /// their second numbers. (Four 16-byte loads and four shuffles, where lane by lane it takes
+    /// eight loads and six inserts.)
+    #[inline(always)]
+    pub fn pairs(self, x: [&[f64; 2]; LANES]) -> (V, V) {
+        // SAFETY: as for `safe!`; and each `x[l]` is two `f64`s, readable for the 16-byte load
+        // (which needs no alignment).
+        unsafe {
+            let load = |p: &[f64; 2]| arch::_mm_loadu_pd(p.as_ptr());
+            // Lanes 0 and 2 in one register (a 128-bit half each), 1 and 3 in the other; the
+            // shuffles within halves then put lane l's numbers in place l.
+            let even = arch::_mm256_insertf128_pd::<1>(
+                arch::_mm256_castpd128_pd256(load(x[0])),
+                load(x[2]),
+            );
+            let odd = arch::_mm256_insertf128_pd::<1>(
+                arch::_mm256_castpd128_pd256(load(x[1])),
+                load(x[3]),
+            );
+            (
+                V(arch::_mm256_unpacklo_pd(even, odd)),
+                V(arch::_mm256_unpackhi_pd(even, odd)),
+            )
+        }
+    }
+}
+
 /// The comparison `P` (an `_CMP_*` predicate) of each lane.
 #[inline(always)]
 fn cmp<const P: i32>(a: __m256d, b: __m256d) -> __m256d {

@@ -46,6 +46,13 @@ impl Avx {
         V(unsafe { std::mem::transmute::<[f64; LANES], __m512d>(x) })
     }
 
+    /// Each lane's pair `x[l]` as two vectors: the pairs' first numbers, one to a lane, and
+    /// their second numbers.
+    #[inline(always)]
+    pub fn pairs(self, x: [&[f64; 2]; LANES]) -> (V, V) {
+        (self.each(|l| x[l][0]), self.each(|l| x[l][1]))
+    }
+
     /// True in the lanes where `f` holds.
     #[inline(always)]
     pub fn mask(self, f: impl Fn(usize) -> bool) -> M {

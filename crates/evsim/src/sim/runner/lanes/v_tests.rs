@@ -59,3 +59,19 @@ fn lanes_are_f64_lane_by_lane_to_the_bit() {
     assert!(!t.mask(|_| false).any() && !m.all() && t.mask(|_| true).all());
     assert_eq!(t.each(|l| l as f64).get(LANES - 1), (LANES - 1) as f64);
 }
+
+#[test]
+fn pairs_put_each_lanes_pair_in_its_lane() {
+    let Some(t) = Avx::detect() else {
+        return;
+    };
+    // Pairs from scattered places of one array, as a map's corners are read.
+    let z: Vec<f64> = (0..64).map(|k| k as f64 * 1.5 - 7.0).collect();
+    let at: [usize; LANES] = std::array::from_fn(|l| (l * 13 + 5) % 60);
+    let pairs: [&[f64; 2]; LANES] = std::array::from_fn(|l| z[at[l]..].first_chunk().unwrap());
+    let (first, second) = t.pairs(pairs);
+    for l in 0..LANES {
+        assert_eq!(first.get(l).to_bits(), z[at[l]].to_bits(), "lane {l}");
+        assert_eq!(second.get(l).to_bits(), z[at[l] + 1].to_bits(), "lane {l}");
+    }
+}
