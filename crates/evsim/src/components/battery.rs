@@ -11,7 +11,10 @@
 //!
 //! Currents are positive when discharging; powers positive out of the terminals.
 
+mod window;
+
 use crate::table::Table1;
+pub(crate) use window::Window;
 
 // Plain comparisons rather than f64::min/max in the limits: the step loop checks every result
 // for NaN itself, and these run every step.
@@ -112,7 +115,7 @@ pub struct Circuit {
     pub r: f64,
     pub(crate) r0: f64,
     /// Capacity over step length: the current that moves the SOC by 1 in one step, A.
-    q_over_h: f64,
+    pub(crate) q_over_h: f64,
 }
 
 /// The result of a step.
@@ -358,7 +361,7 @@ impl Pack {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
 
     /// A 100 Ah pack with a linear OCV (300 to 400 V), 0.1 Ω and the given RC pairs.

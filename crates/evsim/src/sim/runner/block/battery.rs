@@ -14,7 +14,7 @@
 
 use super::chain::ChainColumns;
 use super::BLOCK;
-use crate::components::battery::{Pack, PackState, StepConstants};
+use crate::components::battery::{Circuit, Pack, PackState, StepConstants, Window};
 use crate::sim::runner::totals::{DriveFigures, Totals};
 
 /// What a history records of the pack over a block, once pass 2 has run with a record.
@@ -45,6 +45,21 @@ pub(super) struct Battery<'a> {
     pub pack: &'a Pack,
     pub k: &'a StepConstants,
     pub aux_w: f64,
+}
+
+/// Whether a step of DC-side power `dc` with the auxiliaries (`aux`, W) served in full lies
+/// within the pack's limits from `soc` over circuit `c` (the charge limit worked out only for a
+/// step that brakes), as `Ctx::evaluate` checks it.
+#[inline(always)]
+fn within(pack: &Pack, soc: f64, c: &Circuit, dc: f64, aux: f64, driving: bool) -> bool {
+    let discharge = pack.available_discharge(soc, c);
+    let traction = dc <= (discharge - aux).max(0.0);
+    (discharge - dc >= aux)
+        & if driving {
+            traction
+        } else {
+            dc + aux >= pack.available_charge(soc, c)
+        }
 }
 
 impl Battery<'_> {
@@ -88,6 +103,7 @@ impl Battery<'_> {
         let (pack, k, aux) = (self.pack, self.k, self.aux_w);
         let mut taken = 0;
         let from = from.min(BLOCK);
+        let mut window = Window::NONE;
         for j in from..(from + m).min(BLOCK) {
             let dc = c.dc[j];
             let terminal = dc + aux;
@@ -95,18 +111,19 @@ impl Battery<'_> {
             let v0 = state.v_rc;
             let circuit = pack.circuit_of(state, k, A);
             // What `Ctx::evaluate` checks with the limits in place: the auxiliaries served in
-            // full, traction within the discharge limit, regeneration within the charge limit
-            // (worked out only for a step that brakes).
-            let discharge = pack.available_discharge(soc, &circuit);
-            let traction = dc <= (discharge - aux).max(0.0);
-            let within = (discharge - dc >= aux)
-                & if c.driving[j] {
-                    traction
-                } else {
-                    terminal >= pack.available_charge(soc, &circuit)
-                };
-            if !within {
-                break;
+            // full, traction within the discharge limit, regeneration within the charge limit.
+            // Most steps' demands lie well inside them: the window passes those without working
+            // the limits out (and only what the limits pass).
+            let driving = c.driving[j];
+            if !(window.holds(soc, &circuit) && window.passes(terminal, driving)) {
+                if !window.holds(soc, &circuit) {
+                    window = pack.window(soc, &circuit);
+                }
+                if !window.passes(terminal, driving)
+                    && !within(pack, soc, &circuit, dc, aux, driving)
+                {
+                    break;
+                }
             }
             let i = pack.advance(state, k, &circuit, terminal, A);
             let f = pack.flows(k, &circuit, i, &v0, &state.v_rc, A);

@@ -8,6 +8,7 @@ use super::kernel;
 use super::lookup::Lookup;
 use super::map::Maps;
 use super::v::{Avx, V};
+use super::window::Windows;
 use super::{Lane, Runner, LANES};
 use crate::components::battery::StepConstants;
 use crate::sim::backward::Inverter;
@@ -61,6 +62,8 @@ pub(super) fn follow_in<const A: usize>(
     let constant_inverses = r0_table.constant().map(|r0| inverses(k.resistance(r0)));
     let end = trace.len().min(cycle.steps.len());
     let mut j = first;
+    let mut windows = Windows::none(avx);
+    let q_over_h = kc.map(|c| c.q_over_h);
     let drive = Drive {
         k: &k,
         maps: maps.as_ref(),
@@ -76,8 +79,22 @@ pub(super) fn follow_in<const A: usize>(
         let r0 = r0_table.eval(soc, &mut r0_hint);
         let (e, r) = k.circuit::<A>(ocv, r0, &v_rc);
         let (inv_r, half_inv_r) = constant_inverses.unwrap_or_else(|| inverses(r));
-        if (c.bound | k.beyond(soc, e, r, inv_r, dc, c.driving)).any() {
+        if c.bound.any() {
             break;
+        }
+        // The battery's limits, worked out only where some lane's window does not pass its
+        // demand.
+        let terminal = dc + k.aux_w;
+        let held = windows.holds(soc, e, r);
+        if !(held & windows.passes(terminal, c.driving)).all() {
+            if !held.all() {
+                windows.refill(lanes, &q_over_h, soc, e, r, held);
+            }
+            if !windows.passes(terminal, c.driving).all()
+                && k.beyond(soc, e, r, inv_r, dc, c.driving).any()
+            {
+                break;
+            }
         }
         let v0 = v_rc;
         let i = k.current(e, r, half_inv_r, dc + k.aux_w);

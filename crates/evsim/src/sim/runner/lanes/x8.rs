@@ -22,6 +22,9 @@ mod map;
 mod step;
 #[path = "v8.rs"]
 mod v;
+#[path = "window.rs"]
+#[allow(clippy::duplicate_mod)]
+mod window;
 
 #[cfg(test)]
 pub(super) use group::probe;
