@@ -320,3 +320,31 @@ proptest::proptest! {
         }
     }
 }
+
+/// A run's columns go back to its thread for the next run (`block::Columns::take`): a run of
+/// another car that starts where the last run's rows were must not take them up.
+#[test]
+fn a_run_takes_up_none_of_the_last_runs_rows() {
+    use super::backward::drive_from;
+    let cycle = PreparedCycle::new(&builtin("udds").unwrap());
+    let n = cycle.steps.len();
+    // A stop among the cycle's last steps, where the last run's last block holds rows, and
+    // where a run starting from rest follows the trace at once.
+    let first = (n - 40..n - 1)
+        .find(|&k| cycle.steps[k].v_start == 0.0 && k > 0)
+        .unwrap();
+    let heavy =
+        Vehicle::from_toml_str("model 3", MODEL3, &["body.mass_kg=2400".to_string()]).unwrap();
+    let from_rest = |veh: &Vehicle| {
+        let mut r = Runner::new(veh, cycle.t0, 0.0, 1, n);
+        drive_from(&mut r, &cycle, first).unwrap();
+        r.finish(&cycle).unwrap()
+    };
+    // On a thread of its own (no columns to take up), and after the other car's run.
+    let alone = std::thread::scope(|s| s.spawn(|| from_rest(&heavy)).join().unwrap());
+    let model3 = Vehicle::from_toml_str("model 3", MODEL3, &[]).unwrap();
+    let summary_only = VehicleRunOptions { save_interval: 0 };
+    run_backward(&model3, &cycle, summary_only).unwrap();
+    let after = from_rest(&heavy);
+    assert_eq!(format!("{alone:?}"), format!("{after:?}"));
+}

@@ -46,6 +46,14 @@ pub(super) struct Runner<'a> {
     block_steps: usize,
 }
 
+impl Drop for Runner<'_> {
+    fn drop(&mut self) {
+        if let Some(columns) = self.columns.take() {
+            block::Columns::give_back(columns);
+        }
+    }
+}
+
 impl<'a> Runner<'a> {
     /// Starts at time `t0` and speed `v0`, recording every `save`-th step (0: none) of about
     /// `steps` steps.
@@ -255,7 +263,7 @@ impl<'a> Runner<'a> {
     }
 
     /// The run's summary and history.
-    pub(super) fn finish(self, cycle: &PreparedCycle) -> Result<VehicleRun> {
+    pub(super) fn finish(mut self, cycle: &PreparedCycle) -> Result<VehicleRun> {
         let veh = self.veh;
         let t = &self.totals;
         let acc = &t.acc;
@@ -325,7 +333,7 @@ impl<'a> Runner<'a> {
         )?;
         Ok(VehicleRun {
             summary,
-            history: self.history,
+            history: self.history.take(),
         })
     }
 }

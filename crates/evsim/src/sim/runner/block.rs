@@ -50,6 +50,28 @@ pub(super) struct Columns {
     span: Option<Span>,
 }
 
+thread_local! {
+    /// Columns that a finished run gave back, for the next run on this thread: a block's
+    /// columns are about 40 KB, which would otherwise be allocated and zeroed for every run.
+    static SPARE: std::cell::Cell<Option<Box<Columns>>> = const { std::cell::Cell::new(None) };
+}
+
+impl Columns {
+    /// Columns for a run: those a finished run gave back, or new ones. What they hold from
+    /// that run is never read: a block writes each row before it reads it, and the span that
+    /// says which rows hold what goes with the run.
+    fn take() -> Box<Columns> {
+        let mut c = SPARE.with(|s| s.take()).unwrap_or_default();
+        c.span = None;
+        c
+    }
+
+    /// Gives a finished run's columns back for the next run on this thread.
+    pub(super) fn give_back(columns: Box<Columns>) {
+        SPARE.with(|s| s.set(Some(columns)));
+    }
+}
+
 /// Which steps of which cycle a block's chain holds: `rows` of them from `first` on. Each step
 /// along the trace starts at the trace's speed, so a row holds for as long as the run does;
 /// after a step that [`Runner::step`] took on the trace (one at the charge limit, say), the
@@ -157,7 +179,7 @@ impl Runner<'_> {
         if n == 0 {
             return Ok((0, true));
         }
-        let cols = &mut **self.columns.get_or_insert_with(Box::default);
+        let cols = &mut **self.columns.get_or_insert_with(Columns::take);
 
         // Pass 1: the drive chain, unless the last block's holds these steps. (At most `BLOCK`
         // steps, which lets the compiler drop the columns' bounds checks.)
