@@ -11,7 +11,7 @@ use super::backward::{coast, highest_reachable, Ctx, Limit, Step, MI_KM, WH_PER_
 use super::dc_drive::DcDrive;
 use super::prepared::{CycleStep, PreparedCycle};
 use super::VehicleRun;
-use crate::components::battery::{Circuit, PackState, StepConstants};
+use crate::components::battery::{Circuit, PackState, StepConstants, Window};
 use crate::error::{check_finite as check, Result};
 use crate::ledger::{VehicleLedger, J_PER_WH};
 use crate::output::vehicle::{VehicleHistory, VehicleSample, VehicleSummary};
@@ -44,6 +44,8 @@ pub(super) struct Runner<'a> {
     pub(super) width: lanes::Width,
     /// The most steps the next block takes (see `Runner::follow`).
     block_steps: usize,
+    /// The battery's last window (see `Pack::window`), for the next block.
+    window: Window,
 }
 
 impl Drop for Runner<'_> {
@@ -88,6 +90,7 @@ impl<'a> Runner<'a> {
             kernel: block::Kernel::detect(),
             width: lanes::Width::detect(),
             block_steps: block::BLOCK,
+            window: Window::NONE,
         }
     }
 

@@ -27,7 +27,7 @@ mod battery;
 pub(super) mod chain;
 
 use super::Runner;
-use crate::components::battery::Pack;
+use crate::components::battery::{Pack, Window};
 use crate::quadrant::quadrant;
 use crate::sim::prepared::PreparedCycle;
 use crate::vehicle::Motor;
@@ -211,18 +211,21 @@ impl Runner<'_> {
         let pack: &Pack = &veh.battery;
         if self.constants.h() != h {
             self.constants = pack.constants(h);
+            self.window = Window::NONE;
         }
         let mut state = self.state;
         let mut t = self.totals;
-        let battery = Battery {
+        let mut battery = Battery {
             pack,
             k: &self.constants,
             aux_w: veh.aux_power_w,
+            window: self.window,
         };
         let record = self.history.is_some();
         let taken = battery
             .follow(c, from, m, &mut state, &mut t, record, &mut cols.pack)
             .min(m);
+        self.window = battery.window;
         let p = &cols.pack;
         if !t.is_finite() || !state.soc.is_finite() {
             // `Runner::step` finds and names the first step at fault, one step at a time.

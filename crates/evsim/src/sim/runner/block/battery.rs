@@ -45,6 +45,9 @@ pub(super) struct Battery<'a> {
     pub pack: &'a Pack,
     pub k: &'a StepConstants,
     pub aux_w: f64,
+    /// The last window (see [`Pack::window`]): kept from block to block, as it holds for any
+    /// state in its box (and is dropped with the constants where the step length changes).
+    pub window: Window,
 }
 
 /// Whether a step of DC-side power `dc` with the auxiliaries (`aux`, W) served in full lies
@@ -70,7 +73,7 @@ impl Battery<'_> {
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub(super) fn follow(
-        &self,
+        &mut self,
         c: &ChainColumns,
         from: usize,
         m: usize,
@@ -92,7 +95,7 @@ impl Battery<'_> {
 
     #[inline(always)]
     fn steps<const A: usize, const RECORD: bool>(
-        &self,
+        &mut self,
         c: &ChainColumns,
         from: usize,
         m: usize,
@@ -103,7 +106,7 @@ impl Battery<'_> {
         let (pack, k, aux) = (self.pack, self.k, self.aux_w);
         let mut taken = 0;
         let from = from.min(BLOCK);
-        let mut window = Window::NONE;
+        let mut window = self.window;
         for j in from..(from + m).min(BLOCK) {
             let dc = c.dc[j];
             let terminal = dc + aux;
@@ -152,6 +155,7 @@ impl Battery<'_> {
             }
             taken = j + 1 - from;
         }
+        self.window = window;
         taken
     }
 }
