@@ -65,6 +65,29 @@ impl Window {
 }
 
 impl Pack {
+    /// Whether a step of DC-side power `dc`, with the auxiliaries (`aux`, W) served in full,
+    /// lies within the pack's limits from `soc` over circuit `c`, as `Ctx::evaluate` checks it
+    /// along the trace: the auxiliaries served, traction within the discharge limit,
+    /// regeneration within the charge limit (worked out only for a step that brakes).
+    #[inline(always)]
+    pub(crate) fn within_limits(
+        &self,
+        soc: f64,
+        c: &Circuit,
+        dc: f64,
+        aux: f64,
+        driving: bool,
+    ) -> bool {
+        let discharge = self.available_discharge(soc, c);
+        let traction = dc <= (discharge - aux).max(0.0);
+        (discharge - dc >= aux)
+            & if driving {
+                traction
+            } else {
+                dc + aux >= self.available_charge(soc, c)
+            }
+    }
+
     /// A window around the state of charge `soc` and circuit `c` (see [`Window`]).
     #[cold]
     #[inline(never)]
@@ -133,21 +156,6 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    /// What the block checks with the limits in place (`block::battery`): the auxiliaries
-    /// served in full, traction within the discharge limit, regeneration within the charge
-    /// limit.
-    fn within(p: &Pack, soc: f64, c: &Circuit, dc: f64, aux: f64, driving: bool) -> bool {
-        let terminal = dc + aux;
-        let discharge = p.available_discharge(soc, c);
-        let traction = dc <= (discharge - aux).max(0.0);
-        (discharge - dc >= aux)
-            & if driving {
-                traction
-            } else {
-                terminal >= p.available_charge(soc, c)
-            }
-    }
-
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(2000))]
         /// Any power the window passes, from any state in its box, the limits pass: packs with
@@ -197,7 +205,7 @@ mod tests {
                 let terminal = dc + aux;
                 if w.passes(terminal, driving) {
                     prop_assert!(
-                        within(&pk, soc2, &c2, dc, aux, driving),
+                        pk.within_limits(soc2, &c2, dc, aux, driving),
                         "p {terminal}, window {w:?}, soc {soc2}, e {e2}"
                     );
                 }

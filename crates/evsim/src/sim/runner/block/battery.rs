@@ -14,7 +14,7 @@
 
 use super::chain::ChainColumns;
 use super::BLOCK;
-use crate::components::battery::{Circuit, Pack, PackState, StepConstants, Window};
+use crate::components::battery::{Pack, PackState, StepConstants, Window};
 use crate::sim::runner::totals::{DriveFigures, Totals};
 
 /// What a history records of the pack over a block, once pass 2 has run with a record.
@@ -48,21 +48,6 @@ pub(super) struct Battery<'a> {
     /// The last window (see [`Pack::window`]): kept from block to block, as it holds for any
     /// state in its box (and is dropped with the constants where the step length changes).
     pub window: Window,
-}
-
-/// Whether a step of DC-side power `dc` with the auxiliaries (`aux`, W) served in full lies
-/// within the pack's limits from `soc` over circuit `c` (the charge limit worked out only for a
-/// step that brakes), as `Ctx::evaluate` checks it.
-#[inline(always)]
-fn within(pack: &Pack, soc: f64, c: &Circuit, dc: f64, aux: f64, driving: bool) -> bool {
-    let discharge = pack.available_discharge(soc, c);
-    let traction = dc <= (discharge - aux).max(0.0);
-    (discharge - dc >= aux)
-        & if driving {
-            traction
-        } else {
-            dc + aux >= pack.available_charge(soc, c)
-        }
 }
 
 impl Battery<'_> {
@@ -123,7 +108,7 @@ impl Battery<'_> {
                     window = pack.window(soc, &circuit);
                 }
                 if !window.passes(terminal, driving)
-                    && !within(pack, soc, &circuit, dc, aux, driving)
+                    && !pack.within_limits(soc, &circuit, dc, aux, driving)
                 {
                     break;
                 }
