@@ -52,7 +52,7 @@ pub(super) struct Columns {
 
 thread_local! {
     /// Columns that a finished run gave back, for the next run on this thread: a block's
-    /// columns are about 40 KB, which would otherwise be allocated and zeroed for every run.
+    /// columns are about 19 KB, which would otherwise be allocated and zeroed for every run.
     static SPARE: std::cell::Cell<Option<Box<Columns>>> = const { std::cell::Cell::new(None) };
 }
 
