@@ -92,6 +92,11 @@ impl Pack {
     #[cold]
     #[inline(never)]
     pub(crate) fn window(&self, soc: f64, c: &Circuit) -> Window {
+        // A window holds for one resistance: where R0 changes with the SOC it would hold for
+        // one step, and the limits are worked out instead.
+        if self.r0.constant_value().is_none() {
+            return Window::NONE;
+        }
         let r = c.r;
         let de = E_HALF_WIDTH * c.e.abs() + E_HALF_WIDTH_V;
         // At most half the way to the edge of the pack's window, where the state lies inside.
@@ -237,6 +242,14 @@ mod tests {
         // (297.949 − 9)·90 = 26.0 kW.
         let near = at(0.0505);
         assert!((near.discharge_w - 26_005.41).abs() < 0.1, "{near:?}");
+        // Where R0 changes with the SOC there is no window: it would hold for one step.
+        let mut over_soc = pack([RcPair::default(); 2]);
+        over_soc.r0 =
+            crate::table::Table1::new("t", "s", "r", vec![0.0, 1.0], vec![0.2, 0.1]).unwrap();
+        let mut s = over_soc.initial_state(0.5);
+        let c = over_soc.circuit(&mut s, &over_soc.constants(1.0));
+        let none = over_soc.window(0.5, &c);
+        assert!(!none.holds(0.5, &c) && !none.passes(0.0, true) && !none.passes(0.0, false));
         // At the window's edges nothing drawn passes, or nothing put in.
         assert!(!at(0.05).passes(1.0, true));
         assert!(!at(0.95).passes(-1.0, false) && at(0.95).passes(0.0, false));
