@@ -115,7 +115,7 @@ pub struct Circuit {
     pub r: f64,
     pub(crate) r0: f64,
     /// Capacity over step length: the current that moves the SOC by 1 in one step, A.
-    pub(crate) q_over_h: f64,
+    q_over_h: f64,
 }
 
 /// The result of a step.

@@ -88,17 +88,17 @@ impl Pack {
             }
     }
 
-    /// A window around the state of charge `soc` and circuit `c` (see [`Window`]).
+    /// A window around the state of charge `soc`, source voltage `e` (V) and resistance `r`
+    /// (Ω), for steps of capacity over length `q_over_h` (A; see [`Window`]).
     #[cold]
     #[inline(never)]
-    pub(crate) fn window(&self, soc: f64, c: &Circuit) -> Window {
+    pub(crate) fn window(&self, soc: f64, e: f64, r: f64, q_over_h: f64) -> Window {
         // A window holds for one resistance: where R0 changes with the SOC it would hold for
         // one step, and the limits are worked out instead.
         if self.r0.constant_value().is_none() {
             return Window::NONE;
         }
-        let r = c.r;
-        let de = E_HALF_WIDTH * c.e.abs() + E_HALF_WIDTH_V;
+        let de = E_HALF_WIDTH * e.abs() + E_HALF_WIDTH_V;
         // At most half the way to the edge of the pack's window, where the state lies inside.
         let below = |x: f64, edge: f64, half: f64| {
             if x > edge {
@@ -116,15 +116,15 @@ impl Pack {
         };
         let s0 = soc - below(soc, self.soc_min, SOC_HALF_WIDTH);
         let s1 = soc + above(soc, self.soc_max, SOC_HALF_WIDTH);
-        let e0 = c.e - below(c.e, self.min_voltage_v, de);
-        let e1 = c.e + above(c.e, self.max_voltage_v, de);
+        let e0 = e - below(e, self.min_voltage_v, de);
+        let e1 = e + above(e, self.max_voltage_v, de);
         let shrink = |x: f64| x - x.abs() * MARGIN - MARGIN_W;
         let usable = r > 0.0 && r.is_finite() && e0 > 0.0;
         // `available_discharge` at (s₀, e₀); nothing where the box reaches an empty pack.
         let discharge_w = if usable && s0 > self.soc_min && e0 > self.min_voltage_v {
             let mut i = lesser(self.max_discharge_current_a, (e0 - self.min_voltage_v) / r);
             i = lesser(i, 0.5 * e0 / r);
-            i = lesser(i, (s0 - self.soc_min) * c.q_over_h);
+            i = lesser(i, (s0 - self.soc_min) * q_over_h);
             shrink(greater(
                 lesser((e0 - i * r) * i, self.max_discharge_power_w),
                 0.0,
@@ -135,7 +135,7 @@ impl Pack {
         // The charge limit's least magnitude over the box; where the box reaches a full pack,
         // only powers out of the pack (at least 0) are certainly within it.
         let charge_w = if usable && s1 < self.soc_max && e1 < self.max_voltage_v {
-            let mut a = lesser(self.max_charge_current_a, (self.soc_max - s1) * c.q_over_h);
+            let mut a = lesser(self.max_charge_current_a, (self.soc_max - s1) * q_over_h);
             if self.max_voltage_v.is_finite() {
                 a = lesser(a, (self.max_voltage_v - e1) / r);
             }
@@ -190,7 +190,7 @@ mod tests {
             }
             let e = 250.0 + 170.0 * e_frac;
             let c = Circuit { ocv_v: e, e, r, r0: r, q_over_h: pk.capacity_c };
-            let w = pk.window(soc, &c);
+            let w = pk.window(soc, e, r, c.q_over_h);
             prop_assert!(w.holds(soc, &c) || !e.is_finite());
             // A state anywhere in the box, its edges included.
             let within_box = |[lo, hi]: [f64; 2], x: f64, f: f64| {
@@ -226,7 +226,7 @@ mod tests {
         let p = pack([RcPair::default(); 2]);
         let mut s = p.initial_state(0.5);
         let c = p.circuit(&mut s, &p.constants(1.0));
-        let w = p.window(0.5, &c);
+        let w = p.window(0.5, c.e, c.r, c.q_over_h);
         assert!((w.discharge_w - 146_000.0).abs() < 1.0, "{w:?}");
         assert!((w.charge_w + 72_400.0).abs() < 1.0, "{w:?}");
         assert!(w.passes(100_000.0, true) && w.passes(-50_000.0, false));
@@ -235,7 +235,8 @@ mod tests {
         assert!(w.passes(-80_000.0, true));
         let at = |soc: f64| {
             let mut s = p.initial_state(soc);
-            p.window(soc, &p.circuit(&mut s, &p.constants(1.0)))
+            let c = p.circuit(&mut s, &p.constants(1.0));
+            p.window(soc, c.e, c.r, c.q_over_h)
         };
         // Near empty the box reaches half way to SOC 0.05, 0.05025, where the SOC's room bounds
         // the current: 0.00025 of 100 Ah in a second is 90 A, and at 305.05 V less 7.101 V,
@@ -248,7 +249,7 @@ mod tests {
             crate::table::Table1::new("t", "s", "r", vec![0.0, 1.0], vec![0.2, 0.1]).unwrap();
         let mut s = over_soc.initial_state(0.5);
         let c = over_soc.circuit(&mut s, &over_soc.constants(1.0));
-        let none = over_soc.window(0.5, &c);
+        let none = over_soc.window(0.5, c.e, c.r, c.q_over_h);
         assert!(!none.holds(0.5, &c) && !none.passes(0.0, true) && !none.passes(0.0, false));
         // At the window's edges nothing drawn passes, or nothing put in.
         assert!(!at(0.05).passes(1.0, true));

@@ -105,7 +105,7 @@ impl Battery<'_> {
             let driving = c.driving[j];
             if !(window.holds(soc, &circuit) && window.passes(terminal, driving)) {
                 if !window.holds(soc, &circuit) {
-                    window = pack.window(soc, &circuit);
+                    window = pack.window(soc, circuit.e, circuit.r, k.q_over_h);
                 }
                 if !window.passes(terminal, driving)
                     && !pack.within_limits(soc, &circuit, dc, aux, driving)

@@ -142,19 +142,9 @@ impl<'a> Maps<'a> {
         }
     }
 
-    /// Lane `l`'s cell at `at`: its corners (i, j), (i, j + 1), (i + 1, j), (i + 1, j + 1). A
-    /// cell outside the map (which an even axis never gives) reads NaN, which the run's
-    /// finiteness check finds.
-    #[inline(always)]
-    fn corners(&self, l: usize, at: usize) -> [f64; 4] {
-        let ny = self.ny[l];
-        match self.z[l].get(at..at + ny + 2) {
-            Some(cell) => [cell[0], cell[1], cell[ny], cell[ny + 1]],
-            None => [f64::NAN; 4],
-        }
-    }
-
-    /// [`Maps::corners`] as two pairs: (i, j), (i, j + 1) and (i + 1, j), (i + 1, j + 1).
+    /// Lane `l`'s cell at `at`: its corners as two pairs, (i, j), (i, j + 1) and (i + 1, j),
+    /// (i + 1, j + 1), which lie side by side in the map. A cell outside the map (which an even
+    /// axis never gives) reads NaN, which the run's finiteness check finds.
     #[inline(always)]
     fn corner_pairs(&self, l: usize, at: usize) -> (&'a [f64; 2], &'a [f64; 2]) {
         let ny = self.ny[l];
@@ -187,12 +177,12 @@ impl<'a> Maps<'a> {
         let avx = speed.avx();
         let (z00, z01, z10, z11) = if self.one_map && cell.eq(avx.splat(cell.get(0))).all() {
             // One map and every lane in one cell: its four corners once, in every lane.
-            let c = self.corners(0, cell.get(0) as usize);
+            let (low, high) = self.corner_pairs(0, cell.get(0) as usize);
             (
-                avx.splat(c[0]),
-                avx.splat(c[1]),
-                avx.splat(c[2]),
-                avx.splat(c[3]),
+                avx.splat(low[0]),
+                avx.splat(low[1]),
+                avx.splat(high[0]),
+                avx.splat(high[1]),
             )
         } else {
             let at = cell.to_indices();

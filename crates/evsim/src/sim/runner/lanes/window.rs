@@ -3,7 +3,7 @@
 
 use super::v::{Avx, M, V};
 use super::{Lane, LANES};
-use crate::components::battery::{Circuit, Window};
+use crate::components::battery::Window;
 
 /// The lanes' windows, one number per lane per figure.
 pub(super) struct Windows {
@@ -15,16 +15,31 @@ pub(super) struct Windows {
 }
 
 impl Windows {
+    /// The lanes' windows, lane `l`'s from `w[l]`.
+    fn of(avx: Avx, w: &[Window; LANES]) -> Self {
+        Windows {
+            soc: [avx.each(|l| w[l].soc[0]), avx.each(|l| w[l].soc[1])],
+            e: [avx.each(|l| w[l].e[0]), avx.each(|l| w[l].e[1])],
+            r: avx.each(|l| w[l].r),
+            discharge_w: avx.each(|l| w[l].discharge_w),
+            charge_w: avx.each(|l| w[l].charge_w),
+        }
+    }
+
+    /// Lane `l`'s window.
+    fn lane(&self, l: usize) -> Window {
+        Window {
+            soc: self.soc.map(|x| x.get(l)),
+            e: self.e.map(|x| x.get(l)),
+            r: self.r.get(l),
+            discharge_w: self.discharge_w.get(l),
+            charge_w: self.charge_w.get(l),
+        }
+    }
+
     /// Windows that hold for no state.
     pub(super) fn none(avx: Avx) -> Self {
-        let w = Window::NONE;
-        Windows {
-            soc: w.soc.map(|x| avx.splat(x)),
-            e: w.e.map(|x| avx.splat(x)),
-            r: avx.splat(w.r),
-            discharge_w: avx.splat(w.discharge_w),
-            charge_w: avx.splat(w.charge_w),
-        }
+        Self::of(avx, &[Window::NONE; LANES])
     }
 
     /// Whether each lane's state (SOC `soc`, source voltage `e`, resistance `r`) lies in its box.
@@ -52,36 +67,15 @@ impl Windows {
         r: V,
         held: M,
     ) {
-        let avx = soc.avx();
-        let old = [self.soc[0], self.soc[1], self.e[0], self.e[1], self.r];
-        let old = old.map(|x| x.to_array());
-        let (old_d, old_c) = (self.discharge_w.to_array(), self.charge_w.to_array());
-        let w: [Window; LANES] = std::array::from_fn(|l| {
+        let w = std::array::from_fn(|l| {
             if held.get(l) {
-                Window {
-                    soc: [old[0][l], old[1][l]],
-                    e: [old[2][l], old[3][l]],
-                    r: old[4][l],
-                    discharge_w: old_d[l],
-                    charge_w: old_c[l],
-                }
+                self.lane(l)
             } else {
-                let c = Circuit {
-                    ocv_v: e.get(l),
-                    e: e.get(l),
-                    r: r.get(l),
-                    r0: r.get(l),
-                    q_over_h: q_over_h[l],
-                };
-                lanes[l].pack.window(soc.get(l), &c)
+                lanes[l]
+                    .pack
+                    .window(soc.get(l), e.get(l), r.get(l), q_over_h[l])
             }
         });
-        *self = Windows {
-            soc: [avx.each(|l| w[l].soc[0]), avx.each(|l| w[l].soc[1])],
-            e: [avx.each(|l| w[l].e[0]), avx.each(|l| w[l].e[1])],
-            r: avx.each(|l| w[l].r),
-            discharge_w: avx.each(|l| w[l].discharge_w),
-            charge_w: avx.each(|l| w[l].charge_w),
-        };
+        *self = Self::of(soc.avx(), &w);
     }
 }
