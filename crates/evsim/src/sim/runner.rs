@@ -17,7 +17,7 @@ use crate::ledger::{VehicleLedger, J_PER_WH};
 use crate::output::vehicle::{VehicleHistory, VehicleSample, VehicleSummary};
 use crate::quadrant::quadrant;
 use crate::vehicle::Vehicle;
-use totals::Totals;
+use totals::{at, Totals};
 
 /// A vehicle run in progress.
 pub(super) struct Runner<'a> {
@@ -205,25 +205,21 @@ impl<'a> Runner<'a> {
         let h = s.h;
         let vh = step.v_mean * h;
         let t = &mut self.totals;
-        let acc = &mut t.acc;
-        acc.aero_j += step.aero * vh;
-        acc.rolling_j += step.rolling * vh;
-        acc.grade_j += step.grade * vh;
-        acc.kinetic_j += step.inertia * vh;
+        let q = t.part();
+        let p = &mut t.parts;
+        p[at::AERO][q] += step.aero * vh;
+        p[at::ROLLING][q] += step.rolling * vh;
+        p[at::GRADE][q] += step.grade * vh;
+        p[at::KINETIC][q] += step.inertia * vh;
         let drive_wheel = step.wheel - step.friction;
-        acc.driveline_j += (step.shaft - drive_wheel) * h;
-        acc.motor_j += (step.electrical - step.shaft - step.magnetic) * h;
-        acc.motor_magnetic_j += step.magnetic * h;
-        acc.inverter_j += (step.dc - step.electrical) * h;
-        acc.aux_j += step.aux * h;
+        p[at::DRIVELINE][q] += (step.shaft - drive_wheel) * h;
+        p[at::MOTOR][q] += (step.electrical - step.shaft - step.magnetic) * h;
+        t.motor_magnetic += step.magnetic * h;
+        p[at::INVERTER][q] += (step.dc - step.electrical) * h;
+        p[at::AUX][q] += step.aux * h;
         t.aux_unserved += (veh.aux_power_w - step.aux) * h;
-        acc.friction_brake_j -= step.friction * h;
-        if step.wheel >= 0.0 {
-            t.wheel_pos += step.wheel * h
-        } else {
-            t.wheel_neg += step.wheel * h
-        }
-        t.distance += vh;
+        p[at::FRICTION][q] -= step.friction * h;
+        t.book_wheel(q, step.wheel * h, vh);
         let shortfall = s.v - step.v;
         if shortfall > t.miss_max {
             t.miss_max = shortfall;
@@ -232,7 +228,7 @@ impl<'a> Runner<'a> {
             t.miss_time += h;
         }
         // The battery's part, as the fast path books it.
-        t.book_pack(h, &flows);
+        t.book_pack(q, h, &flows);
         self.v = step.v;
         t.steps += 1;
 
@@ -269,15 +265,16 @@ impl<'a> Runner<'a> {
     pub(super) fn finish(mut self, cycle: &PreparedCycle) -> Result<VehicleRun> {
         let veh = self.veh;
         let t = &self.totals;
-        let acc = &t.acc;
+        let acc = &t.accumulator();
         let ledger = VehicleLedger::from_accumulator(acc);
         let net_chem_wh = (acc.battery_chemical_out_j + acc.battery_chemical_in_j) / J_PER_WH;
-        let km = t.distance / 1000.0;
+        let km = t.sum(at::DISTANCE) / 1000.0;
         let per_km = if km > 0.0 { net_chem_wh / km } else { 0.0 };
         let per_mi = per_km * MI_KM;
         let wall = per_mi / veh.charger_efficiency;
         let usable_kwh = veh.battery.usable_energy_j() / 3.6e6;
         let any = t.steps > 0;
+        let ranges = t.ranges();
         let summary = VehicleSummary {
             vehicle: veh.name.clone(),
             cycle: cycle.name.clone(),
@@ -292,10 +289,10 @@ impl<'a> Runner<'a> {
             } else {
                 0.0
             },
-            wheel_energy_positive_wh: t.wheel_pos / J_PER_WH,
-            wheel_energy_negative_wh: t.wheel_neg / J_PER_WH,
-            battery_terminal_out_wh: t.terminal_out / J_PER_WH,
-            regen_energy_wh: t.regen / J_PER_WH,
+            wheel_energy_positive_wh: t.sum(at::WHEEL_POS) / J_PER_WH,
+            wheel_energy_negative_wh: t.sum(at::WHEEL_NEG) / J_PER_WH,
+            battery_terminal_out_wh: t.sum(at::TERMINAL_OUT) / J_PER_WH,
+            regen_energy_wh: t.sum(at::REGEN) / J_PER_WH,
             friction_brake_energy_wh: ledger.friction_brake_wh,
             soc_initial: veh.soc_initial,
             soc_final: self.state.soc,
@@ -309,8 +306,8 @@ impl<'a> Runner<'a> {
             trace_miss_seconds: t.miss_time,
             aux_unserved_wh: t.aux_unserved / J_PER_WH,
             limited_steps: t.limits,
-            battery_current_range_a: if any { t.i_range } else { [0.0; 2] },
-            battery_voltage_range_v: if any { t.v_range } else { [0.0; 2] },
+            battery_current_range_a: if any { ranges[0] } else { [0.0; 2] },
+            battery_voltage_range_v: if any { ranges[1] } else { [0.0; 2] },
             ledger,
         };
         // Every ledger term feeds the closure, so one test covers them all.

@@ -128,10 +128,11 @@ impl Battery<'_> {
                 motor_speed: c.motor_speed[j],
                 electrical: c.electrical[j],
                 dc,
-                regen_limited: c.regen_limited[j],
             };
-            t.book_drive(&d, aux);
-            t.book_pack(d.h, &f);
+            let q = t.steps + (j - from);
+            t.limits.regen_motor += usize::from(c.regen_limited[j]);
+            t.book_drive(q, &d, aux);
+            t.book_pack(q, d.h, &f);
             if RECORD {
                 r.soc_end[j] = state.soc;
                 r.current_a[j] = f.current_a;

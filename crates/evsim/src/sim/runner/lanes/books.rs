@@ -1,99 +1,42 @@
 //! The books of a step along the trace in every lane at once: the sums of `Totals::book_drive`
-//! and `Totals::book_pack`, one value per lane per sum, in the same order of operations.
+//! and `Totals::book_pack`, one value per lane per sum and part, in the same order of
+//! operations.
 
 use super::kernel::{Chain, Constants, Flows};
 use super::v::{Avx, V};
 use super::LANES;
-use crate::sim::runner::totals::Totals;
+use crate::sim::runner::totals::at::*;
+use crate::sim::runner::totals::{at, Totals, PARTS};
 
-/// The lanes' sums (those a step along the trace adds to; see `Totals`).
+/// The lanes' sums (those a step along the trace adds to; see `Totals`), in their parts.
 pub(super) struct Sums {
-    sum: [V; 21],
+    parts: [[V; at::SUMS]; PARTS],
     regen_motor: [usize; LANES],
-}
-
-// Where each sum sits in `Sums::sum`.
-const AERO: usize = 0;
-const ROLLING: usize = 1;
-const GRADE: usize = 2;
-const KINETIC: usize = 3;
-const DRIVELINE: usize = 4;
-const MOTOR: usize = 5;
-const INVERTER: usize = 6;
-const AUX: usize = 7;
-const FRICTION: usize = 8;
-const WHEEL_POS: usize = 9;
-const WHEEL_NEG: usize = 10;
-const DISTANCE: usize = 11;
-const R0: usize = 12;
-const RC: usize = 13;
-const RC_STORED: usize = 14;
-const CHEM_OUT: usize = 15;
-const CHEM_IN: usize = 16;
-const TERMINAL_OUT: usize = 17;
-const REGEN: usize = 18;
-const I_MAX: usize = 19;
-const I_MIN: usize = 20;
-
-/// A sum's field in `Totals`, by its place in `Sums::sum`, and the voltage range apart.
-macro_rules! fields {
-    ($t:ident, $f:ident) => {
-        $f!(AERO, $t.acc.aero_j);
-        $f!(ROLLING, $t.acc.rolling_j);
-        $f!(GRADE, $t.acc.grade_j);
-        $f!(KINETIC, $t.acc.kinetic_j);
-        $f!(DRIVELINE, $t.acc.driveline_j);
-        $f!(MOTOR, $t.acc.motor_j);
-        $f!(INVERTER, $t.acc.inverter_j);
-        $f!(AUX, $t.acc.aux_j);
-        $f!(FRICTION, $t.acc.friction_brake_j);
-        $f!(WHEEL_POS, $t.wheel_pos);
-        $f!(WHEEL_NEG, $t.wheel_neg);
-        $f!(DISTANCE, $t.distance);
-        $f!(R0, $t.acc.battery_r0_j);
-        $f!(RC, $t.acc.battery_rc_j);
-        $f!(RC_STORED, $t.acc.battery_rc_stored_j);
-        $f!(CHEM_OUT, $t.acc.battery_chemical_out_j);
-        $f!(CHEM_IN, $t.acc.battery_chemical_in_j);
-        $f!(TERMINAL_OUT, $t.terminal_out);
-        $f!(REGEN, $t.regen);
-        $f!(I_MAX, $t.i_range[0]);
-        $f!(I_MIN, $t.i_range[1]);
-    };
+    /// The part the next step adds to: the same in every lane, whose runs have all taken the
+    /// steps before the group's first.
+    q: usize,
 }
 
 impl Sums {
-    /// The lanes' totals, one value per lane per sum; the voltage ranges in `v_range`.
-    pub(super) fn of(avx: Avx, totals: &[Totals; LANES], v_range: &mut [V; 2]) -> Self {
-        let mut sum = [[0.0; LANES]; 21];
-        let mut range = [[0.0; LANES]; 2];
-        for (l, t) in totals.iter().enumerate() {
-            macro_rules! get {
-                ($i:expr, $field:expr) => {
-                    sum[$i][l] = $field
-                };
-            }
-            fields!(t, get);
-            range[0][l] = t.v_range[0];
-            range[1][l] = t.v_range[1];
-        }
-        *v_range = range.map(|x| avx.lanes(x));
+    /// The lanes' totals, one value per lane per sum and part.
+    pub(super) fn of(avx: Avx, totals: &[Totals; LANES]) -> Self {
         Sums {
-            sum: sum.map(|x| avx.lanes(x)),
+            parts: std::array::from_fn(|q| {
+                std::array::from_fn(|at| avx.each(|l| totals[l].parts[at][q]))
+            }),
             regen_motor: [0; LANES],
+            q: totals[0].part(),
         }
     }
 
     /// Writes the sums back into the lanes' totals.
-    pub(super) fn put(&self, totals: &mut [Totals; LANES], v_range: &[V; 2]) {
+    pub(super) fn put(&self, totals: &mut [Totals; LANES]) {
         for (l, t) in totals.iter_mut().enumerate() {
-            macro_rules! put {
-                ($i:expr, $field:expr) => {
-                    $field = self.sum[$i].get(l)
-                };
+            for (q, part) in self.parts.iter().enumerate() {
+                for (at, sum) in part.iter().enumerate() {
+                    t.parts[at][q] = sum.get(l);
+                }
             }
-            fields!(t, put);
-            t.v_range = [v_range[0].get(l), v_range[1].get(l)];
             t.limits.regen_motor += self.regen_motor[l];
         }
     }
@@ -111,9 +54,10 @@ impl Sums {
         dc: V,
         current: V,
         f: &Flows,
-        v_range: &mut [V; 2],
     ) {
-        let s = &mut self.sum;
+        let q = self.q % PARTS;
+        self.q = (q + 1) % PARTS;
+        let s = &mut self.parts[q];
         let h = k.h;
         let vh = vm * h;
         let zero = k.avx.splat(0.0);
@@ -150,7 +94,7 @@ impl Sums {
         s[I_MAX] = current.gt(s[I_MAX]).select(current, s[I_MAX]);
         s[I_MIN] = current.lt(s[I_MIN]).select(current, s[I_MIN]);
         let v = f.terminal_v;
-        v_range[0] = v.gt(v_range[0]).select(v, v_range[0]);
-        v_range[1] = v.lt(v_range[1]).select(v, v_range[1]);
+        s[V_MAX] = v.gt(s[V_MAX]).select(v, s[V_MAX]);
+        s[V_MIN] = v.lt(s[V_MIN]).select(v, s[V_MIN]);
     }
 }

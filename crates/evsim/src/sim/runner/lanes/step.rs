@@ -31,10 +31,12 @@ pub(super) fn follow_in<const A: usize>(
     let steps = cycle.steps.get(first..)?;
     let v_start = steps.first()?.v_start;
     let h = *trace.h.get(first)?;
-    if runners
-        .iter()
-        .any(|r| r.v != v_start || !r.totals.is_finite() || !r.state.soc.is_finite())
-    {
+    if runners.iter().any(|r| {
+        r.v != v_start
+            || r.totals.steps != runners[0].totals.steps
+            || !r.totals.is_finite()
+            || !r.state.soc.is_finite()
+    }) {
         return None;
     }
     for (r, lane) in runners.iter_mut().zip(lanes) {
@@ -48,8 +50,7 @@ pub(super) fn follow_in<const A: usize>(
     let mut state = runners.each_ref().map(|r| r.state);
     let mut hint = runners.each_ref().map(|r| r.ctx.map_hint.get());
     let mut totals = runners.each_ref().map(|r| r.totals);
-    let mut v_range = [avx.splat(0.0); 2];
-    let mut sums = Sums::of(avx, &totals, &mut v_range);
+    let mut sums = Sums::of(avx, &totals);
     let mut soc = avx.each(|l| state[l].soc);
     let mut v_rc = [0, 1].map(|j| avx.each(|l| state[l].v_rc[j]));
     let maps = Maps::new(avx, lanes, &inverter);
@@ -105,11 +106,11 @@ pub(super) fn follow_in<const A: usize>(
             next = drive.step(j + 1, &mut hint);
         }
         let f = k.flows::<A>(ocv, e, r, r0, i, &v0, &v_rc);
-        sums.book(&k, vm, &c, electrical, dc, i, &f, &mut v_range);
+        sums.book(&k, vm, &c, electrical, dc, i, &f);
         j += 1;
     }
     let taken = j - first;
-    sums.put(&mut totals, &v_range);
+    sums.put(&mut totals);
     for (l, s) in state.iter_mut().enumerate() {
         s.hint = [ocv_hint[l], r0_hint[l]];
         s.soc = soc.get(l);
