@@ -118,6 +118,21 @@ pub struct Circuit {
     q_over_h: f64,
 }
 
+impl Circuit {
+    /// The circuit of a step with OCV `ocv_v`, source voltage `e` and R0 `r0` (V, V, Ω), as
+    /// [`Pack::circuit_of`] makes it.
+    #[inline(always)]
+    pub(crate) fn of(ocv_v: f64, e: f64, r0: f64, k: &StepConstants) -> Self {
+        Circuit {
+            ocv_v,
+            e,
+            r: r0 + k.r_rc,
+            r0,
+            q_over_h: k.q_over_h,
+        }
+    }
+}
+
 /// The result of a step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PackFlows {
@@ -211,13 +226,7 @@ impl Pack {
         for (v, phi) in state.v_rc.iter().zip(&k.phi).take(active) {
             e -= v * phi;
         }
-        Circuit {
-            ocv_v: ocv,
-            e,
-            r: r0 + k.r_rc,
-            r0,
-            q_over_h: k.q_over_h,
-        }
+        Circuit::of(ocv, e, r0, k)
     }
 
     /// Largest terminal power the pack can deliver over the step (W, ≥ 0) and largest it can

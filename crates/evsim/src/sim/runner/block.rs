@@ -31,7 +31,8 @@ use crate::components::battery::{Pack, Window};
 use crate::quadrant::quadrant;
 use crate::sim::prepared::PreparedCycle;
 use crate::vehicle::Motor;
-use battery::{Battery, Recorded};
+use battery::{Battery, PackColumns};
+pub(in crate::sim::runner) use battery::{BookColumns, FlowColumns};
 use chain::ChainColumns;
 
 /// Steps per block (at most): enough that what a block costs apart from its steps is small, few
@@ -45,14 +46,15 @@ const SHORT_BLOCK: usize = 16;
 #[derive(Debug, Clone, Default)]
 pub(super) struct Columns {
     chain: ChainColumns,
-    pack: Recorded,
+    pack: PackColumns,
+    flows: FlowColumns,
     /// The steps the chain's columns hold: see [`Span`].
     span: Option<Span>,
 }
 
 thread_local! {
     /// Columns that a finished run gave back, for the next run on this thread: a block's
-    /// columns are about 19 KB, which would otherwise be allocated and zeroed for every run.
+    /// columns are about 24 KB, which would otherwise be allocated and zeroed for every run.
     static SPARE: std::cell::Cell<Option<Box<Columns>>> = const { std::cell::Cell::new(None) };
 }
 
@@ -220,13 +222,15 @@ impl Runner<'_> {
             k: &self.constants,
             aux_w: veh.aux_power_w,
             window: self.window,
+            width: self.width,
         };
         let record = self.history.is_some();
+        let (p, out) = (&mut cols.pack, &mut cols.flows);
         let taken = battery
-            .follow(c, from, m, &mut state, &mut t, record, &mut cols.pack)
+            .follow(c, from, m, &mut state, &mut t, record, p, out)
             .min(m);
         self.window = battery.window;
-        let p = &cols.pack;
+        let (p, out) = (&cols.pack, &cols.flows);
         if !t.is_finite() || !state.soc.is_finite() {
             // `Runner::step` finds and names the first step at fault, one step at a time.
             return Ok((0, true));
@@ -283,9 +287,9 @@ impl Runner<'_> {
                 motor_efficiency: c.eta;
                 motor_power_w: c.electrical;
                 inverter_power_w: c.dc;
-                battery_power_w: p.power_w;
+                battery_power_w: out.power_w;
                 battery_current_a: p.current_a;
-                battery_voltage_v: p.terminal_v;
+                battery_voltage_v: out.terminal_v;
                 soc: p.soc_end;
             }
         }

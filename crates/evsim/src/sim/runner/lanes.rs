@@ -95,7 +95,8 @@ mod x4;
 mod x8;
 
 use super::block::Kernel;
-use super::block::BLOCK;
+use super::block::{BookColumns, FlowColumns, BLOCK};
+use super::totals::{at::SUMS, PARTS};
 use super::Runner;
 use crate::components::map_motor::MapMotor;
 use crate::error::Result;
@@ -215,6 +216,24 @@ pub(in crate::sim::runner) fn map_columns(
         #[cfg(target_arch = "x86_64")]
         Width::Eight => x8::map_columns(motor, inverter, speed, torque, n, out),
     }
+}
+
+/// Books `groups` groups of four rows of a block from row `first` on, whose first step adds to
+/// part 0 of the sums, four steps to a vector instruction: what the block books a row at a
+/// time, to the bit. False, with nothing booked, where the CPU lacks AVX2 (or this is not
+/// x86-64).
+#[allow(unused_variables)]
+pub(in crate::sim::runner) fn book_rows(
+    cols: &BookColumns<'_>,
+    first: usize,
+    groups: usize,
+    parts: &mut [[f64; PARTS]; SUMS],
+    out: Option<&mut FlowColumns>,
+) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return x4::book_rows(cols, first, groups, parts, out);
+    #[cfg(not(target_arch = "x86_64"))]
+    false
 }
 
 /// A summary-only runner for `veh` on `cycle`.

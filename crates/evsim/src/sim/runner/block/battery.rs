@@ -1,43 +1,81 @@
-//! Pass 2 of a block: the battery and the books, one step after the other.
+//! Pass 2 of a block: the battery and the books.
 //!
-//! Each step's circuit and limits; then, where the demand lies within them, the current, the
-//! pack's state at the step's end, the flows and the books. This is what [`Runner::step`] does
-//! for a step along the trace, with the same operations in the same order, so the figures are
-//! its own to the bit.
+//! First the steps one after the other: each step's circuit and limits, then, where the demand
+//! lies within them, the current and the pack's state at the step's end, each kept in a column.
+//! This is what [`Runner::step`] does for a step along the trace, with the same operations in the
+//! same order, so the figures are its own to the bit. Only the battery's recurrence makes a step
+//! wait on the last one: each step's SOC waits on the last one's current, through a square root,
+//! and this loop holds little else.
 //!
-//! Only the battery's recurrence makes a step wait on the last one: each step's SOC waits on the
-//! last one's current, through a square root. Everything else in a step runs while the
-//! recurrence waits: with the books in loops of their own after this one, as they were, a UDDS
-//! run took 49.2 µs against 44.3 (see `docs/performance.md`).
+//! Then the flows and books of the steps taken, from those columns and pass 1's: four steps to
+//! a vector instruction where the CPU has AVX2 (`lanes::book_rows`), a step and a part of each
+//! sum a lane (see `totals`), else one step at a time ([`Battery::book_row`]), the same sums
+//! with the same operations either way.
 //!
 //! [`Runner::step`]: super::super::Runner::step
 
 use super::chain::ChainColumns;
 use super::BLOCK;
-use crate::components::battery::{Pack, PackState, StepConstants, Window};
-use crate::sim::runner::totals::{DriveFigures, Totals};
+use crate::components::battery::{Circuit, Pack, PackState, StepConstants, Window};
+use crate::sim::runner::lanes::{self, Width};
+use crate::sim::runner::totals::{DriveFigures, Totals, PARTS};
+use std::ops::Range;
 
-/// What a history records of the pack over a block, once pass 2 has run with a record.
+/// What pass 2 keeps of each step it takes: the current and the circuit, for the books, and
+/// what a history records of the pack.
 #[derive(Debug, Clone)]
-pub(super) struct Recorded {
-    /// State of charge at each step's end.
-    pub soc_end: [f64; BLOCK],
-    /// Current, A; terminal voltage, V; terminal power, W.
+pub(in crate::sim::runner) struct PackColumns {
+    /// Current, A.
     pub current_a: [f64; BLOCK],
+    /// Open-circuit voltage, effective source voltage, V, and R0, Ω.
+    pub ocv: [f64; BLOCK],
+    pub e: [f64; BLOCK],
+    pub r0: [f64; BLOCK],
+    /// Each RC pair's voltage at each step's start, V, and, in the row after the last step
+    /// taken, at its end.
+    pub v_rc: [[f64; BLOCK + 1]; 2],
+    /// State of charge at each step's end (kept for a history only).
+    pub soc_end: [f64; BLOCK],
+}
+
+/// What a history records of the pack's flows over a block: terminal voltage, V, and power, W.
+#[derive(Debug, Clone)]
+pub(in crate::sim::runner) struct FlowColumns {
     pub terminal_v: [f64; BLOCK],
     pub power_w: [f64; BLOCK],
 }
 
-impl Default for Recorded {
+impl Default for PackColumns {
     fn default() -> Self {
         let zero = [0.0; BLOCK];
         Self {
-            soc_end: zero,
             current_a: zero,
-            terminal_v: zero,
-            power_w: zero,
+            ocv: zero,
+            e: zero,
+            r0: zero,
+            v_rc: [[0.0; BLOCK + 1]; 2],
+            soc_end: zero,
         }
     }
+}
+
+impl Default for FlowColumns {
+    fn default() -> Self {
+        Self {
+            terminal_v: [0.0; BLOCK],
+            power_w: [0.0; BLOCK],
+        }
+    }
+}
+
+/// What a block's books read: pass 1's columns and pass 2's, the pack, its constants over the
+/// step length and the auxiliaries' load (W, served in full along the trace).
+pub(in crate::sim::runner) struct BookColumns<'a> {
+    pub chain: &'a ChainColumns,
+    pub pack: &'a PackColumns,
+    pub battery: &'a Pack,
+    pub k: &'a StepConstants,
+    pub aux_w: f64,
 }
 
 /// The pack over a block, and the auxiliaries' load (W), served in full along the trace.
@@ -48,13 +86,15 @@ pub(super) struct Battery<'a> {
     /// The last window (see [`Pack::window`]): kept from block to block, as it holds for any
     /// state in its box (and is dropped with the constants where the step length changes).
     pub window: Window,
+    /// Whether the books may run in vector lanes ([`Width::Alone`]: one step at a time).
+    pub width: Width,
 }
 
 impl Battery<'_> {
-    /// Takes `m` steps of `c` from row `from` on (within [`BLOCK`]) from `state`, books them in
-    /// `t` and, with `record`, writes what a history records of them in `r`'s same rows. Returns
-    /// how many it took: all, or those before the first step whose demand lies beyond the
-    /// battery's limits (the state is then at that step's start).
+    /// Takes `m` steps of `c` from row `from` on (within [`BLOCK`]) from `state`, keeps them in
+    /// `p`'s same rows and books them in `t`; with `record`, writes their terminal voltages
+    /// and powers in `out`. Returns how many it took: all, or those before the first step whose
+    /// demand lies beyond the battery's limits (the state is then at that step's start).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub(super) fn follow(
@@ -65,19 +105,28 @@ impl Battery<'_> {
         state: &mut PackState,
         t: &mut Totals,
         record: bool,
-        r: &mut Recorded,
+        p: &mut PackColumns,
+        out: &mut FlowColumns,
     ) -> usize {
         // The number of RC pairs and whether to record, fixed at compile time.
-        match (self.k.active, record) {
-            (0, false) => self.steps::<0, false>(c, from, m, state, t, r),
-            (1, false) => self.steps::<1, false>(c, from, m, state, t, r),
-            (_, false) => self.steps::<2, false>(c, from, m, state, t, r),
-            (0, true) => self.steps::<0, true>(c, from, m, state, t, r),
-            (1, true) => self.steps::<1, true>(c, from, m, state, t, r),
-            (_, true) => self.steps::<2, true>(c, from, m, state, t, r),
+        let taken = match (self.k.active, record) {
+            (0, false) => self.steps::<0, false>(c, from, m, state, p),
+            (1, false) => self.steps::<1, false>(c, from, m, state, p),
+            (_, false) => self.steps::<2, false>(c, from, m, state, p),
+            (0, true) => self.steps::<0, true>(c, from, m, state, p),
+            (1, true) => self.steps::<1, true>(c, from, m, state, p),
+            (_, true) => self.steps::<2, true>(c, from, m, state, p),
+        };
+        let out = record.then_some(out);
+        match self.k.active {
+            0 => self.book::<0>(c, p, from, taken, t, out),
+            1 => self.book::<1>(c, p, from, taken, t, out),
+            _ => self.book::<2>(c, p, from, taken, t, out),
         }
+        taken
     }
 
+    /// The steps themselves: see [`Battery::follow`].
     #[inline(always)]
     fn steps<const A: usize, const RECORD: bool>(
         &mut self,
@@ -85,8 +134,7 @@ impl Battery<'_> {
         from: usize,
         m: usize,
         state: &mut PackState,
-        t: &mut Totals,
-        r: &mut Recorded,
+        p: &mut PackColumns,
     ) -> usize {
         let (pack, k, aux) = (self.pack, self.k, self.aux_w);
         let mut taken = 0;
@@ -96,7 +144,6 @@ impl Battery<'_> {
             let dc = c.dc[j];
             let terminal = dc + aux;
             let soc = state.soc;
-            let v0 = state.v_rc;
             let circuit = pack.circuit_of(state, k, A);
             // What `Ctx::evaluate` checks with the limits in place: the auxiliaries served in
             // full, traction within the discharge limit, regeneration within the charge limit.
@@ -113,35 +160,108 @@ impl Battery<'_> {
                     break;
                 }
             }
+            for (v, column) in state.v_rc.iter().zip(&mut p.v_rc).take(A) {
+                column[j] = *v;
+            }
             let i = pack.advance(state, k, &circuit, terminal, A);
-            let f = pack.flows(k, &circuit, i, &v0, &state.v_rc, A);
-            let d = DriveFigures {
-                h: c.h[j],
-                v_mean: c.v_mean[j],
-                aero: c.aero[j],
-                rolling: c.rolling[j],
-                grade: c.grade[j],
-                inertia: c.inertia[j],
-                wheel: c.wheel[j],
-                friction: c.friction[j],
-                torque: c.torque[j],
-                motor_speed: c.motor_speed[j],
-                electrical: c.electrical[j],
-                dc,
-            };
-            let q = t.steps + (j - from);
-            t.limits.regen_motor += usize::from(c.regen_limited[j]);
-            t.book_drive(q, &d, aux);
-            t.book_pack(q, d.h, &f);
+            p.current_a[j] = i;
+            p.ocv[j] = circuit.ocv_v;
+            p.e[j] = circuit.e;
+            p.r0[j] = circuit.r0;
             if RECORD {
-                r.soc_end[j] = state.soc;
-                r.current_a[j] = f.current_a;
-                r.terminal_v[j] = f.terminal_v;
-                r.power_w[j] = f.power_w;
+                p.soc_end[j] = state.soc;
             }
             taken = j + 1 - from;
         }
         self.window = window;
+        // The RC voltages at the last step's end, for its flows.
+        for (v, column) in state.v_rc.iter().zip(&mut p.v_rc).take(A) {
+            column[(from + taken).min(BLOCK)] = *v;
+        }
         taken
+    }
+
+    /// Books the `taken` steps of rows `from` on in `t`, the first in part `t.steps mod 4`:
+    /// the rows up to the first whose step adds to part 0 one at a time, then four to an
+    /// instruction where the CPU and `self.width` allow, and those left over one at a time.
+    #[inline(always)]
+    fn book<const A: usize>(
+        &self,
+        c: &ChainColumns,
+        p: &PackColumns,
+        from: usize,
+        taken: usize,
+        t: &mut Totals,
+        mut out: Option<&mut FlowColumns>,
+    ) {
+        let end = (from + taken).min(BLOCK);
+        let from = from.min(end);
+        t.limits.regen_motor += c.regen_limited[from..end].iter().filter(|&&b| b).count();
+        let steps = t.steps;
+        let first = (from + (PARTS - steps % PARTS) % PARTS).min(end);
+        let groups = (end - first) / PARTS;
+        let scalar = |t: &mut Totals, mut out: Option<&mut FlowColumns>, rows: Range<usize>| {
+            for j in rows {
+                self.book_row::<A>(c, p, j, steps + (j - from), t, out.as_deref_mut());
+            }
+        };
+        scalar(t, out.as_deref_mut(), from..first);
+        let cols = BookColumns {
+            chain: c,
+            pack: p,
+            battery: self.pack,
+            k: self.k,
+            aux_w: self.aux_w,
+        };
+        let vector = groups > 0
+            && self.width != Width::Alone
+            && lanes::book_rows(&cols, first, groups, &mut t.parts, out.as_deref_mut());
+        let rest = if vector {
+            first + PARTS * groups
+        } else {
+            first
+        };
+        scalar(t, out, rest..end);
+    }
+
+    /// Books row `j`'s step in part `q` of `t`'s sums (and writes what a history records of its
+    /// flows in `out`), as `Runner::book` does.
+    #[inline(always)]
+    fn book_row<const A: usize>(
+        &self,
+        c: &ChainColumns,
+        p: &PackColumns,
+        j: usize,
+        q: usize,
+        t: &mut Totals,
+        out: Option<&mut FlowColumns>,
+    ) {
+        let j = j.min(BLOCK - 1);
+        let circuit = Circuit::of(p.ocv[j], p.e[j], p.r0[j], self.k);
+        let v0 = [p.v_rc[0][j], p.v_rc[1][j]];
+        let v1 = [p.v_rc[0][j + 1], p.v_rc[1][j + 1]];
+        let f = self
+            .pack
+            .flows(self.k, &circuit, p.current_a[j], &v0, &v1, A);
+        let d = DriveFigures {
+            h: c.h[j],
+            v_mean: c.v_mean[j],
+            aero: c.aero[j],
+            rolling: c.rolling[j],
+            grade: c.grade[j],
+            inertia: c.inertia[j],
+            wheel: c.wheel[j],
+            friction: c.friction[j],
+            torque: c.torque[j],
+            motor_speed: c.motor_speed[j],
+            electrical: c.electrical[j],
+            dc: c.dc[j],
+        };
+        t.book_drive(q, &d, self.aux_w);
+        t.book_pack(q, d.h, &f);
+        if let Some(o) = out {
+            o.terminal_v[j] = f.terminal_v;
+            o.power_w[j] = f.power_w;
+        }
     }
 }

@@ -18,7 +18,7 @@ use crate::vehicle::{Driveline, RegenBlend, RoadCoefficients, Vehicle, G};
 
 /// The drive chain over a block of steps.
 #[derive(Debug, Clone)]
-pub(super) struct ChainColumns {
+pub(in crate::sim::runner) struct ChainColumns {
     /// Step length, s, and mean speed, m/s.
     pub h: [f64; BLOCK],
     pub v_mean: [f64; BLOCK],

@@ -3,7 +3,7 @@
 //! Each figure is the one of the single run's step, in the same order of operations: the chain
 //! of `block::chain::Constants::step`, the limits of `Pack::available_discharge` and
 //! `Pack::available_charge`, the current of `Pack::current_for_power`, `Pack::advance` and
-//! `Pack::flows`. Where lanes would take different branches, each branch is worked out (only
+//! `Pack::flows` (`RcConstants::flows`). Where lanes would take different branches, each branch is worked out (only
 //! where some lane takes it) and each lane keeps its own. The test of the motor's power limit is
 //! a superset of the block's (see [`Constants::chain`]). The books are in `books`, the look-ups
 //! in `map` (the motor map and the inverter) and `lookup` (the OCV and R0).
@@ -343,8 +343,31 @@ pub(super) struct Flows {
 }
 
 impl Constants {
+    /// What the lanes' flows take of these constants.
+    #[inline(always)]
+    pub(super) fn rc(&self) -> RcConstants {
+        RcConstants {
+            h: self.h,
+            phi: self.phi,
+            resistance_ohm: self.rc_resistance_ohm,
+            capacitance_f: self.rc_capacitance_f,
+        }
+    }
+}
+
+/// What `Pack::flows` takes of the pack and the step length, one value per lane: the step
+/// length, s, and each RC pair's `φ`, resistance, Ω, and capacitance, F.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct RcConstants {
+    pub h: V,
+    pub phi: [V; 2],
+    pub resistance_ohm: [V; 2],
+    pub capacitance_f: [V; 2],
+}
+
+impl RcConstants {
     /// What current `i` through the circuit (`ocv`, `e`, `r`, `r0`) gives over the step, the
-    /// first `A` RC voltages going from `v0` to `v1`.
+    /// first `A` RC voltages going from `v0` to `v1` (as `Pack::flows`).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub(super) fn flows<const A: usize>(
@@ -358,13 +381,13 @@ impl Constants {
         v1: &[V; 2],
     ) -> Flows {
         let h = self.h;
-        let mut rc_total = self.avx.splat(0.0);
-        let mut stored = self.avx.splat(0.0);
+        let mut rc_total = i.avx().splat(0.0);
+        let mut stored = rc_total;
         for j in 0..A.min(2) {
-            let ir = i * self.rc_resistance_ohm[j];
+            let ir = i * self.resistance_ohm[j];
             let mean = ir * (1.0 - self.phi[j]) + v0[j] * self.phi[j];
             rc_total = rc_total + i * mean * h;
-            stored = stored + 0.5 * self.rc_capacitance_f[j] * (v1[j] * v1[j] - v0[j] * v0[j]);
+            stored = stored + 0.5 * self.capacitance_f[j] * (v1[j] * v1[j] - v0[j] * v0[j]);
         }
         let terminal_v = e - i * r;
         Flows {

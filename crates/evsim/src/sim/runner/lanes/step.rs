@@ -105,7 +105,7 @@ pub(super) fn follow_in<const A: usize>(
         if j + 1 < end {
             next = drive.step(j + 1, &mut hint);
         }
-        let f = k.flows::<A>(ocv, e, r, r0, i, &v0, &v_rc);
+        let f = k.rc().flows::<A>(ocv, e, r, r0, i, &v0, &v_rc);
         sums.book(&k, vm, &c, electrical, dc, i, &f);
         j += 1;
     }

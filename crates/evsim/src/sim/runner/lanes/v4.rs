@@ -89,6 +89,14 @@ safe! {
 }
 
 impl Avx {
+    /// The four numbers of `x`, lane by lane (one load).
+    #[inline(always)]
+    pub fn load(self, x: &[f64; LANES]) -> V {
+        // SAFETY: as for `safe!`; and `x` is four `f64`s, readable for the 32-byte load (which
+        // needs no alignment).
+        V(unsafe { arch::_mm256_loadu_pd(x.as_ptr()) })
+    }
+
     /// Each lane's pair `x[l]` as two vectors: the pairs' first numbers, one to a lane, and
     /// their second numbers. (Four 16-byte loads and four shuffles, where lane by lane it takes
     /// eight loads and six inserts.)
@@ -156,6 +164,14 @@ impl V {
             std::mem::transmute::<arch::__m128i, [i32; LANES]>(arch::_mm256_cvttpd_epi32(self.0))
         };
         i.map(|i| i as usize)
+    }
+
+    /// Writes the lanes' values into `x` (one store).
+    #[inline(always)]
+    pub fn store(self, x: &mut [f64; LANES]) {
+        // SAFETY: as for `safe!`; and `x` is four `f64`s, writable for the 32-byte store (which
+        // needs no alignment).
+        unsafe { arch::_mm256_storeu_pd(x.as_mut_ptr(), self.0) }
     }
 
     /// The lanes' values.

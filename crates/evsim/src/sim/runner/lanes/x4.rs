@@ -17,6 +17,7 @@ mod lookup;
 #[path = "map.rs"]
 #[allow(clippy::duplicate_mod)]
 mod map;
+mod rows;
 #[path = "step.rs"]
 #[allow(clippy::duplicate_mod)]
 mod step;
@@ -29,6 +30,7 @@ mod window;
 #[cfg(test)]
 pub(super) use group::probe;
 pub(super) use group::{detect, run_groups};
+pub(super) use rows::book_rows;
 
 use super::{alone, lanes, runner, Lane, MapColumns, Runner};
 use super::{EvenGrid, Inverter, MapMotor, BLOCK};

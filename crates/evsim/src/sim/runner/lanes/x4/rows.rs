@@ -1,0 +1,148 @@
+//! A block's books four steps at a time, a step a lane (AVX2 only): the flows of
+//! `Pack::flows` and the sums of `Totals::book_drive` and `Totals::book_pack` for four
+//! consecutive steps of one run, with the same operations, each step adding to its own part of
+//! the sums (see `totals`): the lanes' `kernel` and `books` with a step in each lane instead of
+//! a case.
+
+use super::books::{book_drive, book_pack};
+use super::kernel::{Chain, RcConstants};
+use super::v::{Avx, V};
+use super::LANES;
+use crate::components::battery::Pack;
+use crate::sim::runner::block::{BookColumns, FlowColumns, BLOCK};
+use crate::sim::runner::totals::{at, PARTS};
+
+const _: () = assert!(LANES == PARTS);
+
+/// Books `groups` groups of four rows of `cols` from row `first` on, whose first step adds to
+/// part 0, into `parts` (and their terminal voltages and powers into `out`). False, with
+/// nothing booked, where the CPU lacks AVX2.
+pub(in crate::sim::runner) fn book_rows(
+    cols: &BookColumns<'_>,
+    first: usize,
+    groups: usize,
+    parts: &mut [[f64; PARTS]; at::SUMS],
+    out: Option<&mut FlowColumns>,
+) -> bool {
+    let Some(avx) = Avx::detect() else {
+        return false;
+    };
+    // SAFETY: `avx` proves that the CPU has AVX2.
+    unsafe { compiled(avx, cols, first, groups, parts, out) };
+    true
+}
+
+#[target_feature(enable = "avx2")]
+fn compiled(
+    avx: Avx,
+    cols: &BookColumns<'_>,
+    first: usize,
+    groups: usize,
+    parts: &mut [[f64; PARTS]; at::SUMS],
+    out: Option<&mut FlowColumns>,
+) {
+    match cols.k.active() {
+        0 => rows::<0>(avx, cols, first, groups, parts, out),
+        1 => rows::<1>(avx, cols, first, groups, parts, out),
+        _ => rows::<2>(avx, cols, first, groups, parts, out),
+    }
+}
+
+/// Four numbers of `x` from row `j` on.
+///
+/// # Safety
+/// `j + LANES <= x.len()`.
+#[inline(always)]
+unsafe fn at(x: &[f64], j: usize) -> &[f64; LANES] {
+    debug_assert!(j + LANES <= x.len());
+    // SAFETY: the caller's rows lie within `x`.
+    unsafe { &*x.as_ptr().add(j).cast::<[f64; LANES]>() }
+}
+
+/// [`at`] to write.
+///
+/// # Safety
+/// `j + LANES <= x.len()`.
+#[inline(always)]
+unsafe fn at_mut(x: &mut [f64], j: usize) -> &mut [f64; LANES] {
+    debug_assert!(j + LANES <= x.len());
+    // SAFETY: the caller's rows lie within `x`.
+    unsafe { &mut *x.as_mut_ptr().add(j).cast::<[f64; LANES]>() }
+}
+
+#[inline(always)]
+fn rows<const A: usize>(
+    avx: Avx,
+    cols: &BookColumns<'_>,
+    first: usize,
+    groups: usize,
+    parts: &mut [[f64; PARTS]; at::SUMS],
+    mut out: Option<&mut FlowColumns>,
+) {
+    let (c, p, k) = (cols.chain, cols.pack, cols.k);
+    let pack: &Pack = cols.battery;
+    // Every row read or written below lies within the block's columns (the RC voltages' one
+    // row more), and the loads and stores take no bounds checks.
+    let end = first + LANES * groups;
+    if end > BLOCK {
+        return;
+    }
+    let rows = (0..groups).map(|g| first + LANES * g);
+    let mut sums: [V; at::SUMS] = std::array::from_fn(|at| avx.load(&parts[at]));
+    // The drive train's books, then the battery's: each loop's sums stay in registers.
+    let aux_w = avx.splat(cols.aux_w);
+    for j in rows.clone() {
+        // SAFETY: `j + LANES <= end <= BLOCK`, each column's length.
+        let ld = |x: &[f64; BLOCK]| avx.load(unsafe { at(x, j) });
+        let none = avx.mask(|_| false);
+        let chain = Chain {
+            aero: ld(&c.aero),
+            rolling: ld(&c.rolling),
+            grade: ld(&c.grade),
+            inertia: ld(&c.inertia),
+            wheel: ld(&c.wheel),
+            motor_speed: ld(&c.motor_speed),
+            torque: ld(&c.torque),
+            friction: ld(&c.friction),
+            driving: none,
+            regen_limited: none,
+            bound: none,
+        };
+        let h = ld(&c.h);
+        let vh = ld(&c.v_mean) * h;
+        book_drive(
+            &mut sums,
+            h,
+            vh,
+            aux_w,
+            &chain,
+            ld(&c.electrical),
+            ld(&c.dc),
+        );
+    }
+    let rc = RcConstants {
+        h: avx.splat(k.h),
+        phi: k.phi.map(|x| avx.splat(x)),
+        resistance_ohm: pack.rc.map(|x| avx.splat(x.resistance_ohm)),
+        capacitance_f: pack.rc.map(|x| avx.splat(x.capacitance_f)),
+    };
+    let r_rc = avx.splat(k.r_rc);
+    for j in rows {
+        // SAFETY: `j + LANES <= end <= BLOCK`, and the RC voltages' columns are one row longer.
+        let ld = |x: &[f64], row: usize| avx.load(unsafe { at(x, row) });
+        let i = ld(&p.current_a, j);
+        let r0 = ld(&p.r0, j);
+        let v0 = [ld(&p.v_rc[0], j), ld(&p.v_rc[1], j)];
+        let v1 = [ld(&p.v_rc[0], j + 1), ld(&p.v_rc[1], j + 1)];
+        let f = rc.flows::<A>(ld(&p.ocv, j), ld(&p.e, j), r0 + r_rc, r0, i, &v0, &v1);
+        book_pack(&mut sums, ld(&c.h, j), i, &f);
+        if let Some(o) = out.as_deref_mut() {
+            // SAFETY: as above.
+            f.terminal_v.store(unsafe { at_mut(&mut o.terminal_v, j) });
+            f.power_w.store(unsafe { at_mut(&mut o.power_w, j) });
+        }
+    }
+    for (part, sum) in parts.iter_mut().zip(&sums) {
+        sum.store(part);
+    }
+}
