@@ -231,6 +231,29 @@ impl Table1 {
         self.segments.get(i).map(|s| [s.x0, s.x1, s.y0, s.slope])
     }
 
+    /// The straight piece of the table that `v` lies in, `(x₀, x₁, slope)`, with `hint` as
+    /// [`eval_hinted`](Table1::eval_hinted) at `v` left it: over `[x₀, x₁)` the table is
+    /// `value(v) + slope·(u − v)`, in exact arithmetic. `None` at or beyond the first and last
+    /// points, and for NaN. A table of one value is one piece everywhere.
+    #[inline(always)]
+    pub(crate) fn piece(&self, v: f64, hint: usize) -> Option<(f64, f64, f64)> {
+        if self.y.len() == 1 {
+            return Some((f64::NEG_INFINITY, f64::INFINITY, 0.0));
+        }
+        let inside = |x0: f64, x1: f64| x0 <= v && v < x1;
+        if let Some(s) = self.segments.get(hint) {
+            return inside(s.x0, s.x1).then_some((s.x0, s.x1, s.slope));
+        }
+        let inv = self.x.inv_step?;
+        if !(self.x.lo < v && v < self.x.hi) {
+            return None;
+        }
+        let (i, _) = self.x.locate(v, &mut 0);
+        let (x0, x1) = (*self.x.x.get(i)?, *self.x.x.get(i + 1)?);
+        let slope = (self.y.get(i + 1)? - self.y.get(i)?) * inv;
+        inside(x0, x1).then_some((x0, x1, slope))
+    }
+
     /// The one value of a table that holds one value everywhere.
     pub(crate) fn constant_value(&self) -> Option<f64> {
         (self.y.len() == 1).then(|| self.y[0])

@@ -11,9 +11,11 @@
 //!
 //! Currents are positive when discharging; powers positive out of the terminals.
 
+mod carry;
 mod window;
 
 use crate::table::Table1;
+pub use carry::{Carry, Piece};
 pub(crate) use window::Window;
 
 // Plain comparisons rather than f64::min/max in the limits: the step loop checks every result
@@ -34,6 +36,18 @@ fn greater(a: f64, b: f64) -> f64 {
     } else {
         a
     }
+}
+
+/// The source voltage `OCV − Σ v·φ` over the first `active` RC pairs, looked up afresh (out of
+/// line, so that taking the carried one stays a branch).
+#[cold]
+#[inline(never)]
+fn source_voltage(ocv: f64, v_rc: &[f64; 2], k: &StepConstants, active: usize) -> f64 {
+    let mut e = ocv;
+    for (v, phi) in v_rc.iter().zip(&k.phi).take(active) {
+        e -= v * phi;
+    }
+    e
 }
 
 /// One RC pair.
@@ -85,6 +99,9 @@ pub struct PackState {
     /// Where the OCV and R0 look-ups found SOC last time (a search hint; never changes a
     /// result).
     pub hint: [usize; 2],
+    /// The next step's source voltage, where the last step worked it out (see `carry`): it
+    /// holds only for the SOC it names, so a state whose SOC was set by hand looks it up.
+    pub carry: Carry,
 }
 
 /// Constants of one step length, computed once per distinct step.
@@ -99,6 +116,10 @@ pub struct StepConstants {
     pub(crate) phi: [f64; 2],
     /// The RC pairs' share of the effective resistance, Σ R·(1 − φ), Ω.
     pub(crate) r_rc: f64,
+    /// Each pair's `φ·e^{−h/τ}`, and `Σ φ·R·(1 − e^{−h/τ})`, Ω: the carried source voltage's
+    /// terms (see `carry`).
+    pub(crate) phi_decay: [f64; 2],
+    pub(crate) g_rc: f64,
     /// Pairs that carry voltage: all from the first up to the last with a time constant (an
     /// unused pair would only add zeros).
     pub(crate) active: usize,
@@ -171,6 +192,7 @@ impl Pack {
             soc,
             v_rc: [0.0; 2],
             hint: [0; 2],
+            carry: Carry::NONE,
         }
     }
 
@@ -183,6 +205,8 @@ impl Pack {
             decay: [0.0; 2],
             phi: [0.0; 2],
             r_rc: 0.0,
+            phi_decay: [0.0; 2],
+            g_rc: 0.0,
             active: self
                 .rc
                 .iter()
@@ -201,6 +225,8 @@ impl Pack {
                 -(-x).exp_m1() / x
             };
             c.r_rc += p.resistance_ohm * (1.0 - c.phi[k]);
+            c.phi_decay[k] = c.phi[k] * decay;
+            c.g_rc += c.phi[k] * p.resistance_ohm * (1.0 - decay);
         }
         c
     }
@@ -222,10 +248,13 @@ impl Pack {
     ) -> Circuit {
         let ocv = self.ocv.eval_hinted(state.soc, &mut state.hint[0]);
         let r0 = self.r0.eval_hinted(state.soc, &mut state.hint[1]);
-        let mut e = ocv;
-        for (v, phi) in state.v_rc.iter().zip(&k.phi).take(active) {
-            e -= v * phi;
-        }
+        // The carried source voltage, where the last step left one for this SOC: a branch, so
+        // that the next step waits on the carry alone and not on the look-up as well.
+        let e = if state.carry.holds(state.soc, k) {
+            state.carry.e
+        } else {
+            source_voltage(ocv, &state.v_rc, k, active)
+        };
         Circuit::of(ocv, e, r0, k)
     }
 
@@ -285,18 +314,28 @@ impl Pack {
     /// Current for a terminal power `p` (W), the stable root; `None` beyond the circuit's maximum.
     #[inline]
     pub fn current_for_power(c: &Circuit, p: f64) -> Option<f64> {
+        let (i, root) = Self::current_and_root(c, p);
+        root.map(|_| i)
+    }
+
+    /// [`Pack::current_for_power`], with the square root of the discriminant it took; beyond the
+    /// circuit's maximum, the maximum-power current `E/(2R)` and no root.
+    #[inline(always)]
+    fn current_and_root(c: &Circuit, p: f64) -> (f64, Option<f64>) {
         let four_rp = 4.0 * c.r * p;
         let d = c.e * c.e - four_rp;
         if d < 0.0 || c.e <= 0.0 {
-            return None;
+            return (0.5 * c.e / c.r, None);
         }
+        let root = d.sqrt();
         // (E − √D)/(2R) keeps the division off the critical path (1/(2R) does not wait for the
         // square root); where 4RP ≪ E² it would cancel, and 2P/(E + √D) is used instead.
-        if four_rp.abs() >= 1e-3 * c.e * c.e {
-            Some((c.e - d.sqrt()) * (0.5 / c.r))
+        let i = if four_rp.abs() >= 1e-3 * c.e * c.e {
+            (c.e - root) * (0.5 / c.r)
         } else {
-            Some(2.0 * p / (c.e + d.sqrt()))
-        }
+            2.0 * p / (c.e + root)
+        };
+        (i, Some(root))
     }
 
     /// Draws terminal power `p` for one step and updates the state. `p` must lie within
@@ -310,7 +349,8 @@ impl Pack {
     }
 
     /// The state half of [`Pack::step`]: takes the current for terminal power `p`, moves the
-    /// first `active` RC voltages and the SOC to the step's end, and returns the current.
+    /// first `active` RC voltages and the SOC to the step's end, works out the next step's
+    /// source voltage where it can (`carry`), and returns the current.
     /// (`active` is `k.active`, passed apart so that a caller can fix it at compile time.)
     #[inline(always)]
     pub(crate) fn advance(
@@ -321,12 +361,24 @@ impl Pack {
         p: f64,
         active: usize,
     ) -> f64 {
-        let i = Self::current_for_power(c, p).unwrap_or(0.5 * c.e / c.r);
+        let (i, root) = Self::current_and_root(c, p);
+        let mut q = c.ocv_v;
+        for (v, phi_decay) in state.v_rc.iter().zip(&k.phi_decay).take(active) {
+            q -= v * phi_decay;
+        }
         for (j, pair) in self.rc.iter().enumerate().take(active) {
             let ir = i * pair.resistance_ohm;
             state.v_rc[j] = ir + (state.v_rc[j] - ir) * k.decay[j];
         }
+        // The piece of the OCV this step starts on: the carry's, where it holds, else the
+        // table's.
+        let piece = if state.carry.holds(state.soc, k) {
+            state.carry.piece
+        } else {
+            self.piece(state.soc, state.hint[0], k)
+        };
         state.soc -= i * k.h_over_q;
+        state.carry = Self::carry(k, c, q, root.unwrap_or(0.0), piece, state.soc);
         i
     }
 
@@ -370,100 +422,4 @@ impl Pack {
 }
 
 #[cfg(test)]
-pub(super) mod tests {
-    use super::*;
-
-    /// A 100 Ah pack with a linear OCV (300 to 400 V), 0.1 Ω and the given RC pairs.
-    pub(super) fn pack(rc: [RcPair; 2]) -> Pack {
-        Pack {
-            capacity_c: 100.0 * 3600.0,
-            ocv: Table1::new("t", "s", "v", vec![0.0, 1.0], vec![300.0, 400.0]).unwrap(),
-            r0: Table1::constant(0.1),
-            rc,
-            soc_min: 0.05,
-            soc_max: 0.95,
-            max_discharge_current_a: 500.0,
-            max_charge_current_a: 200.0,
-            max_discharge_power_w: f64::INFINITY,
-            max_charge_power_w: f64::INFINITY,
-            min_voltage_v: 0.0,
-            max_voltage_v: f64::INFINITY,
-        }
-    }
-
-    #[test]
-    fn resistive_pack_by_hand() {
-        // SOC 0.5: OCV 350 V, R 0.1 Ω. P = 35 kW: 0.1·I² − 350·I + 35000 = 0 → I = 101.6 A.
-        let p = pack([RcPair::default(); 2]);
-        let mut s = p.initial_state(0.5);
-        let k = p.constants(1.0);
-        let c = p.circuit(&mut s, &k);
-        let f = p.step(&mut s, &k, &c, 35_000.0);
-        let i = (350.0 - (350.0f64.powi(2) - 4.0 * 0.1 * 35_000.0).sqrt()) / 0.2;
-        assert!((f.current_a - i).abs() < 1e-9);
-        assert!((f.power_w - 35_000.0).abs() < 1e-6);
-        assert!((f.chemical_j - (f.power_w + f.r0_loss_j)).abs() < 1e-6);
-        // SOC falls by I·h/Q.
-        assert!((s.soc - (0.5 - i / 360_000.0)).abs() < 1e-15);
-    }
-
-    #[test]
-    fn rc_pair_follows_its_exponential_and_the_ledger_closes() {
-        // Constant 100 A into one RC pair (R = 0.05 Ω, C = 1000 F, τ = 50 s) for 50 steps of 1 s:
-        // v(50 s) = I·R·(1 − e^{−1}) = 5·0.63212 = 3.1606 V.
-        let p = pack([
-            RcPair {
-                resistance_ohm: 0.05,
-                capacitance_f: 1000.0,
-            },
-            RcPair::default(),
-        ]);
-        let mut s = p.initial_state(0.9);
-        let k = p.constants(1.0);
-        let (mut chem, mut out, mut loss) = (0.0, 0.0, 0.0);
-        for _ in 0..50 {
-            // Choose the power that gives 100 A on this step: P = (E − 100·R)·100.
-            let c = p.circuit(&mut s, &k);
-            let f = p.step(&mut s, &k, &c, (c.e - 100.0 * c.r) * 100.0);
-            assert!((f.current_a - 100.0).abs() < 1e-9);
-            chem += f.chemical_j;
-            out += f.power_w;
-            loss += f.r0_loss_j + f.rc_loss_j + f.rc_stored_j;
-        }
-        assert!((s.v_rc[0] - 5.0 * (1.0 - (-1.0f64).exp())).abs() < 1e-9);
-        assert!((chem - out - loss).abs() < 1e-6 * chem);
-        // Stored energy ½CV² at the end.
-        let stored = 0.5 * 1000.0 * s.v_rc[0].powi(2);
-        assert!(stored > 0.0);
-    }
-
-    #[test]
-    fn limits_by_hand() {
-        let p = pack([RcPair::default(); 2]);
-        let s = p.initial_state(0.5);
-        let c = p.circuit(&mut s.clone(), &p.constants(1.0));
-        let (dis, chg) = p.available(&s, &c);
-        // Current limit 500 A: (350 − 50)·500 = 150 kW; charge 200 A: (350 + 20)·(−200) = −74 kW.
-        assert!(
-            (dis - 150_000.0).abs() < 1e-6 && (chg + 74_000.0).abs() < 1e-6,
-            "{dis} {chg}"
-        );
-        // Outside the window nothing is allowed in that direction.
-        let mut low = p.initial_state(0.05);
-        let c_low = p.circuit(&mut low, &p.constants(1.0));
-        assert_eq!(p.available(&low, &c_low).0, 0.0);
-        let mut high = p.initial_state(0.95);
-        let c_high = p.circuit(&mut high, &p.constants(1.0));
-        assert_eq!(p.available(&high, &c_high).1, 0.0);
-        // Near the window's ends the SOC room bounds the current: 0.0001 of 100 Ah is 36 A for a
-        // 1 s step, so at most about (E − 36·R)·36 W.
-        let mut near = p.initial_state(0.0501);
-        let c_near = p.circuit(&mut near, &p.constants(1.0));
-        let i = 0.0001 * 360_000.0;
-        assert!((p.available(&near, &c_near).0 - (c_near.e - i * c_near.r) * i).abs() < 1e-6);
-        // Beyond the circuit's maximum (E²/4R = 306 kW at SOC 0.5) there is no current.
-        assert!(Pack::current_for_power(&c, 400_000.0).is_none());
-        // Usable energy: 100 Ah · mean OCV over [0.05, 0.95] (350 V) · 0.9 = 31.5 kWh.
-        assert!((p.usable_energy_j() / 3.6e6 - 31.5).abs() < 1e-9);
-    }
-}
+pub(super) mod tests;

@@ -139,11 +139,14 @@ impl Totals {
     }
 
     /// Whether every sum is finite. Every figure of a step feeds one of them (the tractive force
-    /// its parts, the current the chemical energy), so a NaN or infinity anywhere shows in their
-    /// plain sum.
+    /// its parts, the current the chemical energy), so a NaN or infinity anywhere shows in one.
+    /// (Each tested on its own, which runs several to an instruction, where their plain sum
+    /// would wait on each addition in turn: the block path asks twice a block.)
     pub(super) fn is_finite(&self) -> bool {
         let energies = self.parts[..at::ENERGIES].iter().flatten();
-        (energies.sum::<f64>() + self.motor_magnetic).is_finite()
+        energies.fold(self.motor_magnetic.is_finite(), |all, x| {
+            all & x.is_finite()
+        })
     }
 }
 

@@ -16,10 +16,14 @@
 
 use super::chain::ChainColumns;
 use super::BLOCK;
-use crate::components::battery::{Circuit, Pack, PackState, StepConstants, Window};
+use crate::components::battery::{Carry, Circuit, Pack, PackState, StepConstants, Window};
 use crate::sim::runner::lanes::{self, Width};
 use crate::sim::runner::totals::{DriveFigures, Totals, PARTS};
-use std::ops::Range;
+
+/// The fewest groups of four steps the books take in vector lanes: they load and store every
+/// sum's four parts, and their loads wait on the stores of the books before them (one step at
+/// a time, or `Runner::step`'s), which cost more than a few steps' books.
+const VECTOR_GROUPS: usize = 8;
 
 /// What pass 2 keeps of each step it takes: the current and the circuit, for the books, and
 /// what a history records of the pack.
@@ -140,7 +144,15 @@ impl Battery<'_> {
         let mut taken = 0;
         let from = from.min(BLOCK);
         let mut window = self.window;
-        for j in from..(from + m).min(BLOCK) {
+        let end = (from + m).min(BLOCK);
+        let mut j = from;
+        while j < end {
+            // As many steps as the fast stretch takes, then one here (if any are left).
+            j += self.stretch::<A, RECORD>(c, j, end, state, p, &window);
+            taken = j - from;
+            if j >= end {
+                break;
+            }
             let dc = c.dc[j];
             let terminal = dc + aux;
             let soc = state.soc;
@@ -171,7 +183,8 @@ impl Battery<'_> {
             if RECORD {
                 p.soc_end[j] = state.soc;
             }
-            taken = j + 1 - from;
+            j += 1;
+            taken = j - from;
         }
         self.window = window;
         // The RC voltages at the last step's end, for its flows.
@@ -179,6 +192,104 @@ impl Battery<'_> {
             column[(from + taken).min(BLOCK)] = *v;
         }
         taken
+    }
+
+    /// Takes steps `j..end` of `c` for as long as they need nothing but the carried source
+    /// voltage (see `battery::carry`), the window `w` and the OCV's present interval, with
+    /// everything they carry from step to step in registers: the steps [`Battery::steps`] takes
+    /// with [`Pack::circuit_of`] and [`Pack::advance`], with the same operations. Returns how
+    /// many it took; it stops before a step whose state leaves the window or whose demand it
+    /// does not pass, or one whose discriminant is negative, and after one that leaves the
+    /// OCV's interval. Packs whose R0 changes with the SOC, or whose OCV is on an even axis,
+    /// take none.
+    #[inline(always)]
+    fn stretch<const A: usize, const RECORD: bool>(
+        &self,
+        c: &ChainColumns,
+        from: usize,
+        end: usize,
+        state: &mut PackState,
+        p: &mut PackColumns,
+        w: &Window,
+    ) -> usize {
+        let (pack, k, aux) = (self.pack, self.k, self.aux_w);
+        let carry = state.carry;
+        let (Some(r0), Some([x0, x1, y0, slope])) =
+            (pack.r0.constant_value(), pack.ocv.segment(state.hint[0]))
+        else {
+            return 0;
+        };
+        let r = r0 + k.r_rc;
+        // The carry's piece is the OCV's interval the hint names (both hold for the SOC).
+        let piece = carry.piece;
+        if !(carry.holds(state.soc, k) && w.r == r && piece.x0 == x0 && piece.x1 == x1) {
+            return 0;
+        }
+        let (four_r, half_inv_r) = (4.0 * r, 0.5 / r);
+        let g = piece.g * half_inv_r;
+        let (mut soc, mut e, mut v) = (state.soc, carry.e, state.v_rc);
+        let mut j = from;
+        let mut carried = true;
+        while j < end.min(BLOCK) {
+            let dc = c.dc[j];
+            let terminal = dc + aux;
+            let within = (w.soc[0] <= soc) & (soc <= w.soc[1]) & (w.e[0] <= e) & (e <= w.e[1]);
+            if !(within && w.passes(terminal, c.driving[j])) {
+                break;
+            }
+            // `Pack::current_and_root`, where the discriminant is not negative.
+            let four_rp = four_r * terminal;
+            let d = e * e - four_rp;
+            if d < 0.0 || e <= 0.0 {
+                break;
+            }
+            let root = d.sqrt();
+            let i = if four_rp.abs() >= 1e-3 * e * e {
+                (e - root) * half_inv_r
+            } else {
+                2.0 * terminal / (e + root)
+            };
+            // `Pack::advance`: q, the RC voltages, the SOC and the carry.
+            let ocv = y0 + (soc - x0) * slope;
+            let mut q = ocv;
+            for (x, phi_decay) in v.iter().zip(&k.phi_decay).take(A) {
+                q -= x * phi_decay;
+            }
+            for (n, column) in p.v_rc.iter_mut().enumerate().take(A) {
+                column[j] = v[n];
+                let ir = i * pack.rc[n].resistance_ohm;
+                v[n] = ir + (v[n] - ir) * k.decay[n];
+            }
+            soc -= i * k.h_over_q;
+            p.current_a[j] = i;
+            p.ocv[j] = ocv;
+            p.e[j] = e;
+            p.r0[j] = r0;
+            if RECORD {
+                p.soc_end[j] = soc;
+            }
+            j += 1;
+            if !piece.holds(soc) {
+                carried = false;
+                break;
+            }
+            e = (q - g * e) + g * root;
+        }
+        if j > from {
+            state.soc = soc;
+            state.v_rc = v;
+            state.carry = if carried {
+                Carry {
+                    e,
+                    soc,
+                    h: k.h,
+                    piece,
+                }
+            } else {
+                Carry::NONE
+            };
+        }
+        j - from
     }
 
     /// Books the `taken` steps of rows `from` on in `t`, the first in part `t.steps mod 4`:
@@ -200,12 +311,10 @@ impl Battery<'_> {
         let steps = t.steps;
         let first = (from + (PARTS - steps % PARTS) % PARTS).min(end);
         let groups = (end - first) / PARTS;
-        let scalar = |t: &mut Totals, mut out: Option<&mut FlowColumns>, rows: Range<usize>| {
-            for j in rows {
-                self.book_row::<A>(c, p, j, steps + (j - from), t, out.as_deref_mut());
-            }
-        };
-        scalar(t, out.as_deref_mut(), from..first);
+        let part = |j: usize| steps + (j - from);
+        for j in from..first {
+            self.book_row::<A>(c, p, j, part(j), t, out.as_deref_mut());
+        }
         let cols = BookColumns {
             chain: c,
             pack: p,
@@ -213,7 +322,7 @@ impl Battery<'_> {
             k: self.k,
             aux_w: self.aux_w,
         };
-        let vector = groups > 0
+        let vector = groups >= VECTOR_GROUPS
             && self.width != Width::Alone
             && lanes::book_rows(&cols, first, groups, &mut t.parts, out.as_deref_mut());
         let rest = if vector {
@@ -221,7 +330,9 @@ impl Battery<'_> {
         } else {
             first
         };
-        scalar(t, out, rest..end);
+        for j in rest..end {
+            self.book_row::<A>(c, p, j, part(j), t, out.as_deref_mut());
+        }
     }
 
     /// Books row `j`'s step in part `q` of `t`'s sums (and writes what a history records of its

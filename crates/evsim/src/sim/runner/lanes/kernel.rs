@@ -60,6 +60,8 @@ pub(super) struct Constants {
     decay: [V; 2],
     phi: [V; 2],
     r_rc: V,
+    phi_decay: [V; 2],
+    g_rc: V,
     rc_resistance_ohm: [V; 2],
     rc_capacitance_f: [V; 2],
 }
@@ -113,6 +115,8 @@ impl Constants {
             decay: [k(&|c| c.decay[0]), k(&|c| c.decay[1])],
             phi: [k(&|c| c.phi[0]), k(&|c| c.phi[1])],
             r_rc: k(&|c| c.r_rc),
+            phi_decay: [k(&|c| c.phi_decay[0]), k(&|c| c.phi_decay[1])],
+            g_rc: k(&|c| c.g_rc),
             rc_resistance_ohm: [
                 v(&|x| x.pack.rc[0].resistance_ohm),
                 v(&|x| x.pack.rc[1].resistance_ohm),
@@ -279,10 +283,11 @@ impl Constants {
     }
 
     /// The current for terminal power `p` through `V = e − i·r` (as `Pack::advance` takes it from
-    /// `Pack::current_for_power`); `half_inv_r` is `0.5/r`. Each root is worked out only where
-    /// some lane takes it.
+    /// `Pack::current_and_root`), and the square root of the discriminant (0 where it is
+    /// negative, for the carried source voltage); `half_inv_r` is `0.5/r`. Each root is worked
+    /// out only where some lane takes it.
     #[inline(always)]
-    pub(super) fn current(&self, e: V, r: V, half_inv_r: V, p: V) -> V {
+    pub(super) fn current(&self, e: V, r: V, half_inv_r: V, p: V) -> (V, V) {
         let four_rp = 4.0 * r * p;
         let d = e * e - four_rp;
         let zero = self.avx.splat(0.0);
@@ -296,10 +301,36 @@ impl Constants {
             big.select(large, 2.0 * p / (e + root))
         };
         if none.any() {
-            none.select(0.5 * e / r, i)
+            (none.select(0.5 * e / r, i), none.select(zero, root))
         } else {
-            i
+            (i, root)
         }
+    }
+
+    /// The `G` of a piece of the OCV with slope `slope` (as `Pack::piece`).
+    #[inline(always)]
+    pub(super) fn piece_g(&self, slope: V) -> V {
+        slope * self.h_over_q + self.g_rc
+    }
+
+    /// The next step's source voltage from this step's (as `Pack::carry`): its OCV, RC
+    /// voltages, its piece's `G`, `e`, `0.5/r` and root.
+    #[inline(always)]
+    pub(super) fn carry<const A: usize>(
+        &self,
+        ocv: V,
+        v0: &[V; 2],
+        piece_g: V,
+        e: V,
+        half_inv_r: V,
+        root: V,
+    ) -> V {
+        let mut q = ocv;
+        for (v, phi_decay) in v0.iter().zip(&self.phi_decay).take(A) {
+            q = q - *v * *phi_decay;
+        }
+        let g = piece_g * half_inv_r;
+        (q - g * e) + g * root
     }
 
     /// The circuit's effective source voltage and resistance from the OCV, R0 and the first `A`

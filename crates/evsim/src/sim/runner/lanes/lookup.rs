@@ -61,6 +61,36 @@ impl<'a> Lookup<'a> {
     }
 }
 
+impl Lookup<'_> {
+    /// Each lane's straight piece of its table at `v`, as `Table1::piece(v, hint)` gives it:
+    /// its ends and slope, the ends NaN where there is none.
+    #[inline(always)]
+    pub(super) fn piece(&self, v: V, hints: &[usize; LANES]) -> [V; 3] {
+        let avx = v.avx();
+        match self {
+            Lookup::Constant(_) => [
+                avx.splat(f64::NEG_INFINITY),
+                avx.splat(f64::INFINITY),
+                avx.splat(0.0),
+            ],
+            Lookup::Segments(s) => [s.x0, s.x1, s.slope],
+            Lookup::Alone(tables) => {
+                let v = v.to_array();
+                let p: [_; LANES] = std::array::from_fn(|l| {
+                    tables[l]
+                        .piece(v[l], hints[l])
+                        .unwrap_or((f64::NAN, f64::NAN, f64::NAN))
+                });
+                [
+                    avx.each(|l| p[l].0),
+                    avx.each(|l| p[l].1),
+                    avx.each(|l| p[l].2),
+                ]
+            }
+        }
+    }
+}
+
 /// Each lane's table and the interval its hint names.
 pub(super) struct Segments<'a> {
     tables: [&'a Table1; LANES],

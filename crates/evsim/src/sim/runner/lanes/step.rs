@@ -10,7 +10,7 @@ use super::map::Maps;
 use super::v::{Avx, V};
 use super::window::Windows;
 use super::{Lane, Runner, LANES};
-use crate::components::battery::StepConstants;
+use crate::components::battery::{Carry, Piece, StepConstants};
 use crate::sim::backward::Inverter;
 use crate::sim::prepared::{PreparedCycle, Trace};
 
@@ -72,13 +72,25 @@ pub(super) fn follow_in<const A: usize>(
         inverter: &inverter,
         trace,
     };
+    // Each lane's carried source voltage, where its state holds one (see `battery::carry`).
+    let carried = |l: usize| state[l].carry.holds(state[l].soc, &kc[l]);
+    let of = |f: fn(&Carry) -> f64| avx.each(|l| f(&state[l].carry));
+    let mut carry = of(|c| c.e);
+    let mut piece = [of(|c| c.piece.x0), of(|c| c.piece.x1), of(|c| c.piece.g)];
+    let mut carrying = avx.mask(carried);
     let mut next = drive.step(first, &mut hint);
     while j < end && trace.h[j] == h {
         let vm = trace.v_mean[j];
         let (c, electrical, dc) = next;
         let ocv = ocv_table.eval(soc, &mut ocv_hint);
         let r0 = r0_table.eval(soc, &mut r0_hint);
-        let (e, r) = k.circuit::<A>(ocv, r0, &v_rc);
+        let r = k.resistance(r0);
+        // The carried source voltage where it holds, else the fresh one (as `Pack::circuit_of`).
+        let e = if carrying.all() {
+            carry
+        } else {
+            carrying.select(carry, k.circuit::<A>(ocv, r0, &v_rc).0)
+        };
         let (inv_r, half_inv_r) = constant_inverses.unwrap_or_else(|| inverses(r));
         if c.bound.any() {
             break;
@@ -98,8 +110,21 @@ pub(super) fn follow_in<const A: usize>(
             }
         }
         let v0 = v_rc;
-        let i = k.current(e, r, half_inv_r, dc + k.aux_w);
+        let (i, root) = k.current(e, r, half_inv_r, dc + k.aux_w);
+        let start = soc;
         k.advance::<A>(&mut soc, &mut v_rc, i);
+        // The next step's source voltage, where the SOC stays on its piece of the OCV: the
+        // carry's piece where it held, else the table's.
+        // (A carried piece holds the step's start; the table's, where it does not, is none.)
+        if !carrying.all() {
+            let [x0, x1, slope] = ocv_table.piece(start, &ocv_hint);
+            let on = x0.le(start) & start.lt(x1);
+            let table = [on.select(x0, avx.splat(f64::NAN)), x1, k.piece_g(slope)];
+            piece = std::array::from_fn(|n| carrying.select(piece[n], table[n]));
+        }
+        let [x0, x1, g] = piece;
+        carrying = x0.le(soc) & soc.lt(x1);
+        carry = k.carry::<A>(ocv, &v0, g, e, half_inv_r, root);
         // The next step's drive train, here so that it runs while this step's battery waits on
         // its square root (a step's instructions outnumber what the CPU looks ahead over).
         if j + 1 < end {
@@ -115,6 +140,20 @@ pub(super) fn follow_in<const A: usize>(
         s.hint = [ocv_hint[l], r0_hint[l]];
         s.soc = soc.get(l);
         s.v_rc = [v_rc[0].get(l), v_rc[1].get(l)];
+        s.carry = if carrying.get(l) {
+            Carry {
+                e: carry.get(l),
+                soc: s.soc,
+                h,
+                piece: Piece {
+                    x0: piece[0].get(l),
+                    x1: piece[1].get(l),
+                    g: piece[2].get(l),
+                },
+            }
+        } else {
+            Carry::NONE
+        };
     }
     if totals.iter().any(|t| !t.is_finite()) || state.iter().any(|s| !s.soc.is_finite()) {
         return None;
