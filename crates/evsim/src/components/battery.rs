@@ -100,7 +100,8 @@ pub struct PackState {
     /// result).
     pub hint: [usize; 2],
     /// The next step's source voltage, where the last step worked it out (see `carry`): it
-    /// holds only for the SOC it names, so a state whose SOC was set by hand looks it up.
+    /// holds only for the SOC it names, so a state whose SOC was set by hand looks it up (one
+    /// whose RC voltages alone were set by hand needs `Carry::NONE` here).
     pub carry: Carry,
 }
 
