@@ -256,3 +256,52 @@ proptest::proptest! {
         same_side_by_side_and_alone(&vehicles, &random_walk(&trace), "random");
     }
 }
+
+/// Packs whose OCV is on an evenly spaced axis (looked up lane by lane, with the carried source
+/// voltage's piece from `Table1::piece`), in a group with packs on the file's uneven axis, their
+/// SOC falling fast enough to cross breakpoints: each run as alone, to the bit.
+#[test]
+fn packs_on_an_even_ocv_axis_run_side_by_side_as_alone() {
+    let cycle = PreparedCycle::new(&builtin("udds").unwrap());
+    let even = [
+        "battery.ocv_soc=[0.0, 0.25, 0.5, 0.75, 1.0]",
+        "battery.ocv_v=[3.0, 3.5, 3.7, 3.9, 4.2]",
+    ];
+    let vehicles: Vec<Vehicle> = (0..8)
+        .map(|n| {
+            let mass = format!("body.mass_kg={}", 1600 + 100 * n);
+            // A tenth of the capacity: the SOC falls by some 15 % over the cycle.
+            let mut set = vec![
+                mass.as_str(),
+                "battery.capacity_ah=0.48",
+                "battery.soc_initial=0.8",
+            ];
+            if n % 2 == 0 {
+                set.extend(even);
+            }
+            vehicle(MODEL3, &set)
+        })
+        .collect();
+    let soc = |v: &Vehicle| {
+        let run = run_backward_on(
+            v,
+            &cycle,
+            VehicleRunOptions { save_interval: 0 },
+            Kernel::detect(),
+            Width::Alone,
+        );
+        run.unwrap().summary.soc_final
+    };
+    // Every car crosses a breakpoint of its OCV: 0.75 on the even axis, 0.7 on the file's.
+    assert!(
+        vehicles.iter().all(|v| soc(v) < 0.7),
+        "{:?}",
+        vehicles.iter().map(soc).collect::<Vec<_>>()
+    );
+    // And they follow the whole trace side by side, so the lanes' look-ups are the ones tested.
+    let refs: Vec<&Vehicle> = vehicles.iter().take(4).collect();
+    if let Some(taken) = super::runner::lanes::probe_side_by_side(&refs, &cycle, Width::Four) {
+        assert_eq!(taken, cycle.steps.len());
+    }
+    same_side_by_side_and_alone(&vehicles, &cycle, "even OCV axes");
+}
