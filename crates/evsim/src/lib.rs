@@ -27,6 +27,7 @@ pub mod cycle;
 pub mod drive_scenario;
 mod error;
 pub mod label;
+mod lane;
 pub mod ledger;
 pub mod output;
 pub mod quadrant;

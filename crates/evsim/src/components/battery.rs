@@ -12,42 +12,20 @@
 //! Currents are positive when discharging; powers positive out of the terminals.
 
 mod carry;
+mod formulas;
 mod window;
 
 use crate::table::Table1;
 pub use carry::{Carry, Piece};
+pub(crate) use formulas::{carried_source_voltage, current, Limits};
 pub(crate) use window::Window;
-
-// Plain comparisons rather than f64::min/max in the limits: the step loop checks every result
-// for NaN itself, and these run every step.
-#[inline(always)]
-fn lesser(a: f64, b: f64) -> f64 {
-    if b < a {
-        b
-    } else {
-        a
-    }
-}
-
-#[inline(always)]
-fn greater(a: f64, b: f64) -> f64 {
-    if b > a {
-        b
-    } else {
-        a
-    }
-}
 
 /// The source voltage `OCV − Σ v·φ` over the first `active` RC pairs, looked up afresh (out of
 /// line, so that taking the carried one stays a branch).
 #[cold]
 #[inline(never)]
 fn source_voltage(ocv: f64, v_rc: &[f64; 2], k: &StepConstants, active: usize) -> f64 {
-    let mut e = ocv;
-    for (v, phi) in v_rc.iter().zip(&k.phi).take(active) {
-        e -= v * phi;
-    }
-    e
+    k.source_voltage(ocv, v_rc, active)
 }
 
 /// One RC pair.
@@ -105,24 +83,28 @@ pub struct PackState {
     pub carry: Carry,
 }
 
-/// Constants of one step length, computed once per distinct step.
+/// Constants of one step length, computed once per distinct step: a value per lane (`f64`, one
+/// pack, by default).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StepConstants {
-    pub(crate) h: f64,
+pub struct StepConstants<L = f64> {
+    pub(crate) h: L,
     /// h / capacity: the SOC change per ampere, computed once.
-    pub(crate) h_over_q: f64,
+    pub(crate) h_over_q: L,
     /// capacity / h, its inverse.
-    pub(crate) q_over_h: f64,
-    pub(crate) decay: [f64; 2],
-    pub(crate) phi: [f64; 2],
+    pub(crate) q_over_h: L,
+    pub(crate) decay: [L; 2],
+    pub(crate) phi: [L; 2],
     /// The RC pairs' share of the effective resistance, Σ R·(1 − φ), Ω.
-    pub(crate) r_rc: f64,
+    pub(crate) r_rc: L,
     /// Each pair's `φ·e^{−h/τ}`, and `Σ φ·R·(1 − e^{−h/τ})`, Ω: the carried source voltage's
     /// terms (see `carry`).
-    pub(crate) phi_decay: [f64; 2],
-    pub(crate) g_rc: f64,
+    pub(crate) phi_decay: [L; 2],
+    pub(crate) g_rc: L,
+    /// Each RC pair's resistance, Ω, and capacitance, F (the pack's, kept here for the flows).
+    pub(crate) rc_resistance_ohm: [L; 2],
+    pub(crate) rc_capacitance_f: [L; 2],
     /// Pairs that carry voltage: all from the first up to the last with a time constant (an
-    /// unused pair would only add zeros).
+    /// unused pair would only add zeros). The same in every lane.
     pub(crate) active: usize,
 }
 
@@ -155,23 +137,23 @@ impl Circuit {
     }
 }
 
-/// The result of a step.
+/// The result of a step: a value per lane (`f64`, one pack, by default).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct PackFlows {
+pub struct PackFlows<L = f64> {
     /// Current, A (positive discharging).
-    pub current_a: f64,
+    pub current_a: L,
     /// Mean terminal voltage, V.
-    pub terminal_v: f64,
+    pub terminal_v: L,
     /// Terminal power, W.
-    pub power_w: f64,
+    pub power_w: L,
     /// Chemical energy released (OCV·I·h), J.
-    pub chemical_j: f64,
+    pub chemical_j: L,
     /// Loss in R0, J.
-    pub r0_loss_j: f64,
+    pub r0_loss_j: L,
     /// Loss in the RC resistors, J.
-    pub rc_loss_j: f64,
+    pub rc_loss_j: L,
     /// Change of the energy stored in the RC capacitors, J.
-    pub rc_stored_j: f64,
+    pub rc_stored_j: L,
 }
 
 impl StepConstants {
@@ -208,6 +190,8 @@ impl Pack {
             r_rc: 0.0,
             phi_decay: [0.0; 2],
             g_rc: 0.0,
+            rc_resistance_ohm: self.rc.map(|p| p.resistance_ohm),
+            rc_capacitance_f: self.rc.map(|p| p.capacitance_f),
             active: self
                 .rc
                 .iter()
@@ -270,46 +254,24 @@ impl Pack {
         )
     }
 
-    /// The discharge half of [`Pack::available`] at state of charge `soc`, W (≥ 0).
-    ///
-    /// Written as selects rather than early returns, so that a loop over a block's steps runs
-    /// several to an instruction.
+    /// The pack's limits, as [`Limits`] takes them.
+    #[inline(always)]
+    pub(crate) fn limits(&self) -> Limits<f64> {
+        Limits::of((), [self])
+    }
+
+    /// The discharge half of [`Pack::available`] at state of charge `soc`, W (≥ 0): see
+    /// [`Limits::discharge`].
     #[inline(always)]
     pub fn available_discharge(&self, soc: f64, c: &Circuit) -> f64 {
-        let inv_r = 1.0 / c.r;
-        let mut i = lesser(
-            self.max_discharge_current_a,
-            (c.e - self.min_voltage_v) * inv_r,
-        );
-        i = lesser(i, 0.5 * c.e * inv_r);
-        i = lesser(i, (soc - self.soc_min) * c.q_over_h);
-        let p = greater(lesser((c.e - i * c.r) * i, self.max_discharge_power_w), 0.0);
-        let empty = (soc <= self.soc_min) | (c.e <= self.min_voltage_v);
-        if empty {
-            0.0
-        } else {
-            p
-        }
+        self.limits()
+            .discharge(soc, c.e, c.r, 1.0 / c.r, c.q_over_h)
     }
 
     /// The charge half of [`Pack::available`] at state of charge `soc`, W (≤ 0).
     #[inline(always)]
     pub fn available_charge(&self, soc: f64, c: &Circuit) -> f64 {
-        let mut i = greater(
-            -self.max_charge_current_a,
-            -(self.soc_max - soc) * c.q_over_h,
-        );
-        let by_voltage = (c.e - self.max_voltage_v) / c.r;
-        if self.max_voltage_v.is_finite() {
-            i = greater(i, by_voltage);
-        }
-        let p = lesser(greater((c.e - i * c.r) * i, -self.max_charge_power_w), 0.0);
-        let full = (soc >= self.soc_max) | (c.e >= self.max_voltage_v);
-        if full {
-            0.0
-        } else {
-            p
-        }
+        self.limits().charge(soc, c.e, c.r, c.q_over_h)
     }
 
     /// Current for a terminal power `p` (W), the stable root; `None` beyond the circuit's maximum.
@@ -320,23 +282,11 @@ impl Pack {
     }
 
     /// [`Pack::current_for_power`], with the square root of the discriminant it took; beyond the
-    /// circuit's maximum, the maximum-power current `E/(2R)` and no root.
+    /// circuit's maximum, the maximum-power current `E/(2R)` and no root (see [`current`]).
     #[inline(always)]
     fn current_and_root(c: &Circuit, p: f64) -> (f64, Option<f64>) {
-        let four_rp = 4.0 * c.r * p;
-        let d = c.e * c.e - four_rp;
-        if d < 0.0 || c.e <= 0.0 {
-            return (0.5 * c.e / c.r, None);
-        }
-        let root = d.sqrt();
-        // (E − √D)/(2R) keeps the division off the critical path (1/(2R) does not wait for the
-        // square root); where 4RP ≪ E² it would cancel, and 2P/(E + √D) is used instead.
-        let i = if four_rp.abs() >= 1e-3 * c.e * c.e {
-            (c.e - root) * (0.5 / c.r)
-        } else {
-            2.0 * p / (c.e + root)
-        };
-        (i, Some(root))
+        let (i, root, none) = current(c.e, c.r, 0.5 / c.r, p);
+        (i, (!none).then_some(root))
     }
 
     /// Draws terminal power `p` for one step and updates the state. `p` must lie within
@@ -363,14 +313,9 @@ impl Pack {
         active: usize,
     ) -> f64 {
         let (i, root) = Self::current_and_root(c, p);
-        let mut q = c.ocv_v;
-        for (v, phi_decay) in state.v_rc.iter().zip(&k.phi_decay).take(active) {
-            q -= v * phi_decay;
-        }
-        for (j, pair) in self.rc.iter().enumerate().take(active) {
-            let ir = i * pair.resistance_ohm;
-            state.v_rc[j] = ir + (state.v_rc[j] - ir) * k.decay[j];
-        }
+        let q = k.carry_base(c.ocv_v, &state.v_rc, active);
+        let mut soc = state.soc;
+        k.advance(&mut soc, &mut state.v_rc, i, active);
         // The piece of the OCV this step starts on: the carry's, where it holds, else the
         // table's.
         let piece = if state.carry.holds(state.soc, k) {
@@ -378,7 +323,7 @@ impl Pack {
         } else {
             self.piece(state.soc, state.hint[0], k)
         };
-        state.soc -= i * k.h_over_q;
+        state.soc = soc;
         state.carry = Self::carry(k, c, q, root.unwrap_or(0.0), piece, state.soc);
         i
     }
@@ -395,25 +340,7 @@ impl Pack {
         v1: &[f64; 2],
         active: usize,
     ) -> PackFlows {
-        let h = k.h;
-        let mut rc_total = 0.0;
-        let mut stored = 0.0;
-        for (j, pair) in self.rc.iter().enumerate().take(active) {
-            let ir = i * pair.resistance_ohm;
-            let mean = ir * (1.0 - k.phi[j]) + v0[j] * k.phi[j];
-            rc_total += i * mean * h;
-            stored += 0.5 * pair.capacitance_f * (v1[j] * v1[j] - v0[j] * v0[j]);
-        }
-        let terminal_v = c.e - i * c.r;
-        PackFlows {
-            current_a: i,
-            terminal_v,
-            power_w: terminal_v * i,
-            chemical_j: c.ocv_v * i * h,
-            r0_loss_j: i * i * c.r0 * h,
-            rc_loss_j: rc_total - stored,
-            rc_stored_j: stored,
-        }
+        k.flows(c.ocv_v, c.e, c.r, c.r0, i, v0, v1, active)
     }
 
     /// Usable energy between `soc_min` and `soc_max` at open circuit, J.

@@ -21,7 +21,7 @@
 //! path, the block path and the sweep's lanes) does the same, so they agree to the bit; `E'`
 //! differs from the fresh look-up in its last bits only.
 
-use super::{Circuit, Pack, StepConstants};
+use super::{carried_source_voltage, Circuit, Pack, StepConstants};
 
 /// The next step's source voltage (V), with the SOC and the step length (s) it holds for, and
 /// the straight piece of the OCV that SOC lies on, which the next step's carry takes up in turn
@@ -93,7 +93,7 @@ impl Pack {
             Some((x0, x1, slope)) => Piece {
                 x0,
                 x1,
-                g: slope * k.h_over_q + k.g_rc,
+                g: k.piece_g(slope),
             },
             None => Piece::NONE,
         }
@@ -115,9 +115,8 @@ impl Pack {
         if !piece.holds(soc_end) {
             return Carry::NONE;
         }
-        let g = piece.g * (0.5 / c.r);
         Carry {
-            e: (q - g * c.e) + g * root,
+            e: carried_source_voltage(q, piece.g, 0.5 / c.r, c.e, root),
             soc: soc_end,
             h: k.h,
             piece,

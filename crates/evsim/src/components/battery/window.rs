@@ -11,19 +11,20 @@
 //! either function, so a power the window passes is one that the limits pass, to the bit, and a
 //! step taken through the window is the same step.
 
-use super::{greater, lesser, Circuit, Pack};
+use super::{Circuit, Pack};
+use crate::lane::{Lane, Wide};
 
-/// See the module's notes.
+/// See the module's notes: a value per lane (`f64`, one pack, by default).
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Window {
+pub(crate) struct Window<L = f64> {
     /// The box: its SOC and source voltage (V) from and to, and its resistance, Ω.
-    pub(crate) soc: [f64; 2],
-    pub(crate) e: [f64; 2],
-    pub(crate) r: f64,
+    pub(crate) soc: [L; 2],
+    pub(crate) e: [L; 2],
+    pub(crate) r: L,
     /// Terminal powers up to this are within the discharge limit, W.
-    pub(crate) discharge_w: f64,
+    pub(crate) discharge_w: L,
     /// Terminal powers from this up are within the charge limit, W.
-    pub(crate) charge_w: f64,
+    pub(crate) charge_w: L,
 }
 
 /// Half the box's width in SOC, and in `E` as a fraction of it and in volts; at most half the
@@ -48,19 +49,54 @@ impl Window {
 
     /// Whether the state of charge `soc` and circuit `c` lie in the box.
     #[inline(always)]
-    pub(crate) fn holds(&self, soc: f64, c: &Circuit) -> bool {
-        (self.soc[0] <= soc)
-            & (soc <= self.soc[1])
-            & (self.e[0] <= c.e)
-            & (c.e <= self.e[1])
-            & (c.r == self.r)
+    pub(crate) fn holds_circuit(&self, soc: f64, c: &Circuit) -> bool {
+        self.holds(soc, c.e, c.r)
+    }
+}
+
+impl<L: Lane> Window<L> {
+    /// Lane `l`'s window from `w[l]`.
+    #[inline(always)]
+    pub(crate) fn of<const N: usize>(p: L::Proof, w: &[Window; N]) -> Self
+    where
+        L: Wide<N>,
+    {
+        let v = |f: fn(&Window) -> f64| L::each(p, |l| f(&w[l]));
+        Window {
+            soc: [v(|w| w.soc[0]), v(|w| w.soc[1])],
+            e: [v(|w| w.e[0]), v(|w| w.e[1])],
+            r: v(|w| w.r),
+            discharge_w: v(|w| w.discharge_w),
+            charge_w: v(|w| w.charge_w),
+        }
+    }
+
+    /// Lane `l`'s window.
+    #[inline(always)]
+    pub(crate) fn lane<const N: usize>(&self, l: usize) -> Window
+    where
+        L: Wide<N>,
+    {
+        Window {
+            soc: self.soc.map(|x| x.lane(l)),
+            e: self.e.map(|x| x.lane(l)),
+            r: self.r.lane(l),
+            discharge_w: self.discharge_w.lane(l),
+            charge_w: self.charge_w.lane(l),
+        }
+    }
+
+    /// Whether the state of charge `soc`, source voltage `e` and resistance `r` lie in the box.
+    #[inline(always)]
+    pub(crate) fn holds(&self, soc: L, e: L, r: L) -> L::Mask {
+        self.soc[0].le(soc) & soc.le(self.soc[1]) & self.e[0].le(e) & e.le(self.e[1]) & r.eq(self.r)
     }
 
     /// Whether terminal power `p` is within the limits from any state of the box: the
     /// discharge limit, and for a step that brakes (not `driving`) the charge limit as well.
     #[inline(always)]
-    pub(crate) fn passes(&self, p: f64, driving: bool) -> bool {
-        (p <= self.discharge_w) & (driving | (p >= self.charge_w))
+    pub(crate) fn passes(&self, p: L, driving: L::Mask) -> L::Mask {
+        p.le(self.discharge_w) & (driving | p.ge(self.charge_w))
     }
 }
 
@@ -78,14 +114,8 @@ impl Pack {
         aux: f64,
         driving: bool,
     ) -> bool {
-        let discharge = self.available_discharge(soc, c);
-        let traction = dc <= (discharge - aux).max(0.0);
-        (discharge - dc >= aux)
-            & if driving {
-                traction
-            } else {
-                dc + aux >= self.available_charge(soc, c)
-            }
+        self.limits()
+            .within(soc, c.e, c.r, 1.0 / c.r, c.q_over_h, dc, aux, driving)
     }
 
     /// A window around the state of charge `soc`, source voltage `e` (V) and resistance `r`
@@ -98,6 +128,7 @@ impl Pack {
         if self.r0.constant_value().is_none() {
             return Window::NONE;
         }
+        let (lesser, greater) = (f64::lesser, f64::greater);
         let de = E_HALF_WIDTH * e.abs() + E_HALF_WIDTH_V;
         // At most half the way to the edge of the pack's window, where the state lies inside.
         let below = |x: f64, edge: f64, half: f64| {
@@ -191,7 +222,7 @@ mod tests {
             let e = 250.0 + 170.0 * e_frac;
             let c = Circuit { ocv_v: e, e, r, r0: r, q_over_h: pk.capacity_c };
             let w = pk.window(soc, e, r, c.q_over_h);
-            prop_assert!(w.holds(soc, &c) || !e.is_finite());
+            prop_assert!(w.holds_circuit(soc, &c) || !e.is_finite());
             // A state anywhere in the box, its edges included.
             let within_box = |[lo, hi]: [f64; 2], x: f64, f: f64| {
                 (if f < 0.0 { x + (x - lo) * f } else { x + (hi - x) * f }).clamp(lo, hi)
@@ -199,7 +230,7 @@ mod tests {
             let soc2 = within_box(w.soc, soc, ds);
             let e2 = within_box(w.e, e, de);
             let c2 = Circuit { e: e2, ..c };
-            prop_assert!(w.holds(soc2, &c2));
+            prop_assert!(w.holds_circuit(soc2, &c2));
             // Powers across both limits, and exactly at each of the window's bounds.
             let scale = e2 * e2 / (4.0 * r);
             for p in [p_frac * scale, w.discharge_w, w.charge_w] {
@@ -250,7 +281,9 @@ mod tests {
         let mut s = over_soc.initial_state(0.5);
         let c = over_soc.circuit(&mut s, &over_soc.constants(1.0));
         let none = over_soc.window(0.5, c.e, c.r, c.q_over_h);
-        assert!(!none.holds(0.5, &c) && !none.passes(0.0, true) && !none.passes(0.0, false));
+        assert!(
+            !none.holds_circuit(0.5, &c) && !none.passes(0.0, true) && !none.passes(0.0, false)
+        );
         // At the window's edges nothing drawn passes, or nothing put in.
         assert!(!at(0.05).passes(1.0, true));
         assert!(!at(0.95).passes(-1.0, false) && at(0.95).passes(0.0, false));

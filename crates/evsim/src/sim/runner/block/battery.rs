@@ -162,8 +162,8 @@ impl Battery<'_> {
             // Most steps' demands lie well inside them: the window passes those without working
             // the limits out (and only what the limits pass).
             let driving = c.driving[j];
-            if !(window.holds(soc, &circuit) && window.passes(terminal, driving)) {
-                if !window.holds(soc, &circuit) {
+            if !(window.holds_circuit(soc, &circuit) && window.passes(terminal, driving)) {
+                if !window.holds_circuit(soc, &circuit) {
                     window = pack.window(soc, circuit.e, circuit.r, k.q_over_h);
                 }
                 if !window.passes(terminal, driving)

@@ -5,6 +5,7 @@
 use super::kernel::{Chain, Constants, Flows};
 use super::v::{Avx, V};
 use super::LANES;
+use crate::lane::{Lane as _, Mask as _};
 use crate::sim::runner::totals::at::*;
 use crate::sim::runner::totals::{at, Totals, PARTS};
 

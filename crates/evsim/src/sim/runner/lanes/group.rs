@@ -3,6 +3,7 @@
 use super::v::Avx;
 use super::{alone, follow, lanes, runner, Runner, LANES};
 use crate::error::Result;
+use crate::lane::{Lane as _, Mask as _};
 use crate::sim::backward::VehicleRun;
 use crate::sim::prepared::PreparedCycle;
 use crate::sim::runner::block::Kernel;

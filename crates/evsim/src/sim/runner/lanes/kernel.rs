@@ -11,6 +11,7 @@
 use super::v::{Avx, M, V};
 use super::{Lane, LANES};
 use crate::components::battery::StepConstants;
+use crate::lane::{Lane as _, Mask as _};
 use crate::sim::runner::block::chain::power_slack;
 
 /// The lanes' vehicles, one value per lane per figure.

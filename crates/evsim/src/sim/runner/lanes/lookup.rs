@@ -8,6 +8,7 @@
 
 use super::v::{Avx, V};
 use super::LANES;
+use crate::lane::{Lane as _, Mask as _};
 use crate::table::Table1;
 
 /// A table in every lane. (One lives on the stack for each run of steps: its size is no

@@ -6,6 +6,7 @@
 
 use super::v::{Avx, V};
 use super::{Lane, MapColumns, LANES};
+use crate::lane::{Lane as _, Mask as _};
 use crate::sim::backward::Inverter;
 use crate::sim::runner::block::BLOCK;
 use crate::table::{EvenAxis, EvenGrid};

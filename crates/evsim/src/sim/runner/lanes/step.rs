@@ -11,6 +11,7 @@ use super::v::{Avx, V};
 use super::window::Windows;
 use super::{Lane, Runner, LANES};
 use crate::components::battery::{Carry, Piece, StepConstants};
+use crate::lane::{Lane as _, Mask as _};
 use crate::sim::backward::Inverter;
 use crate::sim::prepared::{PreparedCycle, Trace};
 

@@ -4,6 +4,7 @@
 use super::v::{Avx, M, V};
 use super::{Lane, LANES};
 use crate::components::battery::Window;
+use crate::lane::{Lane as _, Mask as _};
 
 /// The lanes' windows, one number per lane per figure.
 pub(super) struct Windows {

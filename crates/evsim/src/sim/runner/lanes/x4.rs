@@ -21,8 +21,10 @@ mod rows;
 #[path = "step.rs"]
 #[allow(clippy::duplicate_mod)]
 mod step;
-#[path = "v4.rs"]
-mod v;
+/// The lane types.
+mod v {
+    pub(super) use crate::lane::{Avx2 as Avx, F64x4 as V, M4 as M};
+}
 #[path = "window.rs"]
 #[allow(clippy::duplicate_mod)]
 mod window;

@@ -20,8 +20,10 @@ mod map;
 #[path = "step.rs"]
 #[allow(clippy::duplicate_mod)]
 mod step;
-#[path = "v8.rs"]
-mod v;
+/// The lane types.
+mod v {
+    pub(super) use crate::lane::{Avx512 as Avx, F64x8 as V, M8 as M};
+}
 #[path = "window.rs"]
 #[allow(clippy::duplicate_mod)]
 mod window;

@@ -9,6 +9,7 @@ use super::kernel::{Chain, RcConstants};
 use super::v::{Avx, V};
 use super::LANES;
 use crate::components::battery::Pack;
+use crate::lane::{Lane as _, Mask as _};
 use crate::sim::runner::block::{BookColumns, FlowColumns, BLOCK};
 use crate::sim::runner::totals::{at, PARTS};
 

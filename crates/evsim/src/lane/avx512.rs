@@ -3,12 +3,12 @@
 //! code compiled a second time, eight lanes wide.
 //!
 //! Every operation is the `f64` one in each lane (IEEE, correctly rounded, no fused
-//! multiply-adds), so a formula written with [`V`] gives in each lane the bits the same formula
+//! multiply-adds), so a formula written with [`F64x8`] gives in each lane the bits the same formula
 //! gives in `f64`; the tests (shared with `v4`) hold each operation to that, signed zeros, NaN and
 //! infinities included. A truth value per lane is a bit of a mask register.
 //!
 //! Soundness: the AVX-512 intrinsics may run only on a CPU that has AVX-512F and AVX-512DQ.
-//! Every [`V`] and [`M`] is made through an [`Avx`], which only [`Avx::detect`] makes, after
+//! Every [`F64x8`] and [`M8`] is made through an [`Avx512`], which only [`Avx512::detect`] makes, after
 //! asking the CPU; so where a value of either type exists, the CPU has them, and the operations
 //! on it are safe.
 
@@ -16,47 +16,45 @@ use std::arch::x86_64 as arch;
 use std::arch::x86_64::{__m256i, __m512d, __mmask8};
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
-use super::LANES;
-
-const _: () = assert!(LANES == 8);
+const LANES: usize = 8;
 
 /// Proof that this CPU has AVX-512F and AVX-512DQ (the name is `v4`'s, so that the same code
 /// builds with either).
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Avx(());
+pub(crate) struct Avx512(());
 
-impl Avx {
+impl Avx512 {
     /// The proof, where the CPU has AVX-512F and AVX-512DQ.
-    pub fn detect() -> Option<Avx> {
+    pub fn detect() -> Option<Avx512> {
         let has = std::arch::is_x86_feature_detected!("avx512f")
             && std::arch::is_x86_feature_detected!("avx512dq");
-        has.then_some(Avx(()))
+        has.then_some(Avx512(()))
     }
 
     /// The same value in every lane.
     #[inline(always)]
-    pub fn splat(self, x: f64) -> V {
-        V(_mm512_set1_pd(x))
+    pub fn splat(self, x: f64) -> F64x8 {
+        F64x8(_mm512_set1_pd(x))
     }
 
     /// The lanes' values.
     #[inline(always)]
-    pub fn lanes(self, x: [f64; LANES]) -> V {
+    pub fn lanes(self, x: [f64; LANES]) -> F64x8 {
         // SAFETY: `__m512d` is eight `f64`s, of the same size, lane `l` the `l`-th.
-        V(unsafe { std::mem::transmute::<[f64; LANES], __m512d>(x) })
+        F64x8(unsafe { std::mem::transmute::<[f64; LANES], __m512d>(x) })
     }
 
     /// Each lane's pair `x[l]` as two vectors: the pairs' first numbers, one to a lane, and
     /// their second numbers.
     #[inline(always)]
-    pub fn pairs(self, x: [&[f64; 2]; LANES]) -> (V, V) {
+    pub fn pairs(self, x: [&[f64; 2]; LANES]) -> (F64x8, F64x8) {
         (self.each(|l| x[l][0]), self.each(|l| x[l][1]))
     }
 
     /// True in the lanes where `f` holds.
     #[inline(always)]
-    pub fn mask(self, f: impl Fn(usize) -> bool) -> M {
-        M((0..LANES).fold(0, |m, l| m | (u8::from(f(l)) << l)))
+    pub fn mask(self, f: impl Fn(usize) -> bool) -> M8 {
+        M8((0..LANES).fold(0, |m, l| m | (u8::from(f(l)) << l)))
     }
 }
 
@@ -65,8 +63,8 @@ macro_rules! safe {
     ($($name:ident($($a:ident: $t:ty),*) -> $r:ty;)*) => {$(
         #[inline(always)]
         fn $name($($a: $t),*) -> $r {
-            // SAFETY: each is called only by the methods of `Avx`, `V` and `M`, and a value of
-            // one of those exists only where `Avx::detect` found AVX-512F and AVX-512DQ (see
+            // SAFETY: each is called only by the methods of `Avx512`, `F64x8` and `M8`, and a value of
+            // one of those exists only where `Avx512::detect` found AVX-512F and AVX-512DQ (see
             // the module's notes). None of them takes a pointer.
             unsafe { arch::$name($($a),*) }
         }
@@ -95,24 +93,24 @@ fn cmp<const P: i32>(a: __m512d, b: __m512d) -> __mmask8 {
 
 /// One `f64` per lane.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct V(__m512d);
+pub(crate) struct F64x8(__m512d);
 
 /// One truth value per lane, a bit each.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct M(__mmask8);
+pub(crate) struct M8(__mmask8);
 
-impl V {
+impl F64x8 {
     /// The proof of AVX-512 that any lanes are.
     #[inline(always)]
-    pub fn avx(self) -> Avx {
-        Avx(())
+    pub fn avx(self) -> Avx512 {
+        Avx512(())
     }
 
     /// [`f64::trunc`] in each lane.
     #[inline(always)]
-    pub fn trunc(self) -> V {
+    pub fn trunc(self) -> F64x8 {
         // SAFETY: as for `safe!`.
-        V(unsafe {
+        F64x8(unsafe {
             arch::_mm512_roundscale_pd::<{ arch::_MM_FROUND_TO_ZERO | arch::_MM_FROUND_NO_EXC }>(
                 self.0,
             )
@@ -137,25 +135,25 @@ impl V {
     }
 
     #[inline(always)]
-    pub fn abs(self) -> V {
-        V(_mm512_abs_pd(self.0))
+    pub fn abs(self) -> F64x8 {
+        F64x8(_mm512_abs_pd(self.0))
     }
 
     #[inline(always)]
-    pub fn sqrt(self) -> V {
-        V(_mm512_sqrt_pd(self.0))
+    pub fn sqrt(self) -> F64x8 {
+        F64x8(_mm512_sqrt_pd(self.0))
     }
 
     /// [`f64::max`] in each lane: the other value where one is NaN (as `v4`'s).
     #[inline(always)]
-    pub fn max(self, o: V) -> V {
+    pub fn max(self, o: F64x8) -> F64x8 {
         let m = _mm512_max_pd(o.0, self.0);
         let nan = cmp::<{ arch::_CMP_UNORD_Q }>(self.0, self.0);
-        V(_mm512_mask_blend_pd(nan, m, o.0))
+        F64x8(_mm512_mask_blend_pd(nan, m, o.0))
     }
 }
 
-impl M {
+impl M8 {
     /// Whether lane `l` holds.
     #[inline(always)]
     pub fn get(self, l: usize) -> bool {
@@ -164,8 +162,8 @@ impl M {
 
     /// `if m { a } else { b }` in each lane.
     #[inline(always)]
-    pub fn select(self, a: V, b: V) -> V {
-        V(_mm512_mask_blend_pd(self.0, b.0, a.0))
+    pub fn select(self, a: F64x8, b: F64x8) -> F64x8 {
+        F64x8(_mm512_mask_blend_pd(self.0, b.0, a.0))
     }
 
     /// Whether any lane holds.
@@ -183,54 +181,47 @@ impl M {
 
 macro_rules! binary {
     ($($op:ident $f:ident $intrinsic:ident),*) => {$(
-        impl $op for V {
-            type Output = V;
+        impl $op for F64x8 {
+            type Output = F64x8;
             #[inline(always)]
-            fn $f(self, o: V) -> V {
-                V($intrinsic(self.0, o.0))
+            fn $f(self, o: F64x8) -> F64x8 {
+                F64x8($intrinsic(self.0, o.0))
             }
         }
     )*};
 }
 binary!(Add add _mm512_add_pd, Sub sub _mm512_sub_pd, Mul mul _mm512_mul_pd, Div div _mm512_div_pd);
 
-impl Neg for V {
-    type Output = V;
+impl Neg for F64x8 {
+    type Output = F64x8;
     #[inline(always)]
-    fn neg(self) -> V {
-        V(_mm512_xor_pd(self.0, _mm512_set1_pd(-0.0)))
+    fn neg(self) -> F64x8 {
+        F64x8(_mm512_xor_pd(self.0, _mm512_set1_pd(-0.0)))
     }
 }
 
-impl BitAnd for M {
-    type Output = M;
+impl BitAnd for M8 {
+    type Output = M8;
     #[inline(always)]
-    fn bitand(self, o: M) -> M {
-        M(self.0 & o.0)
+    fn bitand(self, o: M8) -> M8 {
+        M8(self.0 & o.0)
     }
 }
 
-impl BitOr for M {
-    type Output = M;
+impl BitOr for M8 {
+    type Output = M8;
     #[inline(always)]
-    fn bitor(self, o: M) -> M {
-        M(self.0 | o.0)
+    fn bitor(self, o: M8) -> M8 {
+        M8(self.0 | o.0)
     }
 }
 
-impl Not for M {
-    type Output = M;
+impl Not for M8 {
+    type Output = M8;
     #[inline(always)]
-    fn not(self) -> M {
-        M(!self.0)
+    fn not(self) -> M8 {
+        M8(!self.0)
     }
 }
 
-#[path = "v_common.rs"]
-#[allow(clippy::duplicate_mod)]
-mod common;
-
-#[cfg(test)]
-#[path = "v_tests.rs"]
-#[allow(clippy::duplicate_mod)]
-mod tests;
+crate::lane::vector_lane!(F64x8, M8, Avx512, 8);

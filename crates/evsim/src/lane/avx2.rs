@@ -1,7 +1,7 @@
 //! A number per lane in one AVX register, with the arithmetic of `f64` lane by lane.
 //!
 //! Every operation is the `f64` one in each lane (IEEE, correctly rounded, no fused
-//! multiply-adds), so a formula written with [`V`] gives in each lane the bits the same formula
+//! multiply-adds), so a formula written with [`F64x4`] gives in each lane the bits the same formula
 //! gives in `f64`; the tests below hold each operation to that, signed zeros, NaN and
 //! infinities included.
 //!
@@ -10,45 +10,43 @@
 //! it ends, so the SLP vectoriser, which starts from stores, finds nothing to start from (see
 //! `docs/performance.md`).
 //!
-//! Soundness: the AVX intrinsics may run only on a CPU that has AVX. Every [`V`] and [`M`] is
-//! made through an [`Avx`], which only [`Avx::detect`] makes, after asking the CPU; so where a
+//! Soundness: the AVX intrinsics may run only on a CPU that has AVX. Every [`F64x4`] and [`M4`] is
+//! made through an [`Avx2`], which only [`Avx2::detect`] makes, after asking the CPU; so where a
 //! value of either type exists, the CPU has AVX, and the operations on it are safe.
 
 use std::arch::x86_64 as arch;
 use std::arch::x86_64::{__m256d, __m256i};
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
-use super::LANES;
-
-const _: () = assert!(LANES == 4);
+const LANES: usize = 4;
 
 /// Proof that this CPU has AVX2 (and so AVX).
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Avx(());
+pub(crate) struct Avx2(());
 
-impl Avx {
+impl Avx2 {
     /// The proof, where the CPU has AVX2.
-    pub fn detect() -> Option<Avx> {
-        std::arch::is_x86_feature_detected!("avx2").then_some(Avx(()))
+    pub fn detect() -> Option<Avx2> {
+        std::arch::is_x86_feature_detected!("avx2").then_some(Avx2(()))
     }
 
     /// The same value in every lane.
     #[inline(always)]
-    pub fn splat(self, x: f64) -> V {
-        V(_mm256_set1_pd(x))
+    pub fn splat(self, x: f64) -> F64x4 {
+        F64x4(_mm256_set1_pd(x))
     }
 
     /// The lanes' values.
     #[inline(always)]
-    pub fn lanes(self, x: [f64; LANES]) -> V {
-        V(_mm256_set_pd(x[3], x[2], x[1], x[0]))
+    pub fn lanes(self, x: [f64; LANES]) -> F64x4 {
+        F64x4(_mm256_set_pd(x[3], x[2], x[1], x[0]))
     }
 
     /// True in the lanes where `f` holds.
     #[inline(always)]
-    pub fn mask(self, f: impl Fn(usize) -> bool) -> M {
+    pub fn mask(self, f: impl Fn(usize) -> bool) -> M4 {
         let m = |l: usize| -i64::from(f(l));
-        M(_mm256_castsi256_pd(_mm256_set_epi64x(
+        M4(_mm256_castsi256_pd(_mm256_set_epi64x(
             m(3),
             m(2),
             m(1),
@@ -62,8 +60,8 @@ macro_rules! safe {
     ($($name:ident($($a:ident: $t:ty),*) -> $r:ty;)*) => {$(
         #[inline(always)]
         fn $name($($a: $t),*) -> $r {
-            // SAFETY: each is called only by the methods of `Avx`, `V` and `M`, and a value of
-            // one of those exists only where `Avx::detect` found AVX2 (see the module's notes).
+            // SAFETY: each is called only by the methods of `Avx2`, `F64x4` and `M4`, and a value of
+            // one of those exists only where `Avx2::detect` found AVX2 (see the module's notes).
             // None of them takes a pointer.
             unsafe { arch::$name($($a),*) }
         }
@@ -88,20 +86,20 @@ safe! {
     _mm256_castsi256_pd(a: __m256i) -> __m256d;
 }
 
-impl Avx {
+impl Avx2 {
     /// The four numbers of `x`, lane by lane (one load).
     #[inline(always)]
-    pub fn load(self, x: &[f64; LANES]) -> V {
+    pub fn load(self, x: &[f64; LANES]) -> F64x4 {
         // SAFETY: as for `safe!`; and `x` is four `f64`s, readable for the 32-byte load (which
         // needs no alignment).
-        V(unsafe { arch::_mm256_loadu_pd(x.as_ptr()) })
+        F64x4(unsafe { arch::_mm256_loadu_pd(x.as_ptr()) })
     }
 
     /// Each lane's pair `x[l]` as two vectors: the pairs' first numbers, one to a lane, and
     /// their second numbers. (Four 16-byte loads and four shuffles, where lane by lane it takes
     /// eight loads and six inserts.)
     #[inline(always)]
-    pub fn pairs(self, x: [&[f64; 2]; LANES]) -> (V, V) {
+    pub fn pairs(self, x: [&[f64; 2]; LANES]) -> (F64x4, F64x4) {
         // SAFETY: as for `safe!`; and each `x[l]` is two `f64`s, readable for the 16-byte load
         // (which needs no alignment).
         unsafe {
@@ -117,8 +115,8 @@ impl Avx {
                 load(x[3]),
             );
             (
-                V(arch::_mm256_unpacklo_pd(even, odd)),
-                V(arch::_mm256_unpackhi_pd(even, odd)),
+                F64x4(arch::_mm256_unpacklo_pd(even, odd)),
+                F64x4(arch::_mm256_unpackhi_pd(even, odd)),
             )
         }
     }
@@ -133,24 +131,24 @@ fn cmp<const P: i32>(a: __m256d, b: __m256d) -> __m256d {
 
 /// One `f64` per lane.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct V(__m256d);
+pub(crate) struct F64x4(__m256d);
 
 /// One truth value per lane, as the bits of a comparison's result.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct M(__m256d);
+pub(crate) struct M4(__m256d);
 
-impl V {
+impl F64x4 {
     /// The proof of AVX2 that any lanes are.
     #[inline(always)]
-    pub fn avx(self) -> Avx {
-        Avx(())
+    pub fn avx(self) -> Avx2 {
+        Avx2(())
     }
 
     /// [`f64::trunc`] in each lane.
     #[inline(always)]
-    pub fn trunc(self) -> V {
+    pub fn trunc(self) -> F64x4 {
         // SAFETY: as for `safe!`.
-        V(unsafe {
+        F64x4(unsafe {
             arch::_mm256_round_pd::<{ arch::_MM_FROUND_TO_ZERO | arch::_MM_FROUND_NO_EXC }>(self.0)
         })
     }
@@ -182,29 +180,29 @@ impl V {
     }
 
     #[inline(always)]
-    pub fn abs(self) -> V {
+    pub fn abs(self) -> F64x4 {
         let bits = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
-        V(_mm256_and_pd(self.0, bits))
+        F64x4(_mm256_and_pd(self.0, bits))
     }
 
     #[inline(always)]
-    pub fn sqrt(self) -> V {
-        V(_mm256_sqrt_pd(self.0))
+    pub fn sqrt(self) -> F64x4 {
+        F64x4(_mm256_sqrt_pd(self.0))
     }
 
     /// [`f64::max`] in each lane: the other value where one is NaN.
     #[inline(always)]
-    pub fn max(self, o: V) -> V {
+    pub fn max(self, o: F64x4) -> F64x4 {
         // `maxpd(a, b)` is `if a > b { a } else { b }`. With `a` the other value, that is the
         // scalar `f64::max` (`self` where they are equal, as for −0.0 and 0.0, or where the
         // other is NaN) except where `self` is NaN, which gives the other value.
         let m = _mm256_max_pd(o.0, self.0);
         let nan = cmp::<{ arch::_CMP_UNORD_Q }>(self.0, self.0);
-        V(_mm256_blendv_pd(m, o.0, nan))
+        F64x4(_mm256_blendv_pd(m, o.0, nan))
     }
 }
 
-impl M {
+impl M4 {
     /// Whether lane `l` holds.
     #[inline(always)]
     pub fn get(self, l: usize) -> bool {
@@ -213,8 +211,8 @@ impl M {
 
     /// `if m { a } else { b }` in each lane.
     #[inline(always)]
-    pub fn select(self, a: V, b: V) -> V {
-        V(_mm256_blendv_pd(b.0, a.0, self.0))
+    pub fn select(self, a: F64x4, b: F64x4) -> F64x4 {
+        F64x4(_mm256_blendv_pd(b.0, a.0, self.0))
     }
 
     /// Whether any lane holds.
@@ -232,55 +230,48 @@ impl M {
 
 macro_rules! binary {
     ($($op:ident $f:ident $intrinsic:ident),*) => {$(
-        impl $op for V {
-            type Output = V;
+        impl $op for F64x4 {
+            type Output = F64x4;
             #[inline(always)]
-            fn $f(self, o: V) -> V {
-                V($intrinsic(self.0, o.0))
+            fn $f(self, o: F64x4) -> F64x4 {
+                F64x4($intrinsic(self.0, o.0))
             }
         }
     )*};
 }
 binary!(Add add _mm256_add_pd, Sub sub _mm256_sub_pd, Mul mul _mm256_mul_pd, Div div _mm256_div_pd);
 
-impl Neg for V {
-    type Output = V;
+impl Neg for F64x4 {
+    type Output = F64x4;
     #[inline(always)]
-    fn neg(self) -> V {
-        V(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)))
+    fn neg(self) -> F64x4 {
+        F64x4(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)))
     }
 }
 
-impl BitAnd for M {
-    type Output = M;
+impl BitAnd for M4 {
+    type Output = M4;
     #[inline(always)]
-    fn bitand(self, o: M) -> M {
-        M(_mm256_and_pd(self.0, o.0))
+    fn bitand(self, o: M4) -> M4 {
+        M4(_mm256_and_pd(self.0, o.0))
     }
 }
 
-impl BitOr for M {
-    type Output = M;
+impl BitOr for M4 {
+    type Output = M4;
     #[inline(always)]
-    fn bitor(self, o: M) -> M {
-        M(_mm256_or_pd(self.0, o.0))
+    fn bitor(self, o: M4) -> M4 {
+        M4(_mm256_or_pd(self.0, o.0))
     }
 }
 
-impl Not for M {
-    type Output = M;
+impl Not for M4 {
+    type Output = M4;
     #[inline(always)]
-    fn not(self) -> M {
+    fn not(self) -> M4 {
         let ones = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
-        M(_mm256_xor_pd(self.0, ones))
+        M4(_mm256_xor_pd(self.0, ones))
     }
 }
 
-#[path = "v_common.rs"]
-#[allow(clippy::duplicate_mod)]
-mod common;
-
-#[cfg(test)]
-#[path = "v_tests.rs"]
-#[allow(clippy::duplicate_mod)]
-mod tests;
+crate::lane::vector_lane!(F64x4, M4, Avx2, 4);

@@ -1,0 +1,89 @@
+//! The vector lane types' operations against `f64`, lane by lane and to the bit.
+
+macro_rules! lane_tests {
+    ($name:ident, $proof:ident, $v:ident, $lanes:literal) => {
+        mod $name {
+            use crate::lane::{$proof, $v, Lane, Mask, Wide};
+            const LANES: usize = $lanes;
+
+            #[test]
+            fn lanes_are_f64_lane_by_lane_to_the_bit() {
+                let Some(t) = $proof::detect() else {
+                    return;
+                };
+                let values = [1.5, -0.0, 0.0, f64::NAN, 3.0, f64::INFINITY, -2.0, 1e-300];
+                for x0 in values {
+                    for y0 in values {
+                        // Lanes beyond the fourth repeat the first four, negated.
+                        let sign = |l: usize| if l < 4 { 1.0 } else { -1.0 };
+                        let xs: [f64; LANES] =
+                            std::array::from_fn(|l| [x0, y0, -x0, 0.5][l % 4] * sign(l));
+                        let ys: [f64; LANES] =
+                            std::array::from_fn(|l| [y0, x0, 0.0, -y0][l % 4] * sign(l));
+                        let (a, b) = (t.lanes(xs), t.lanes(ys));
+                        for l in 0..LANES {
+                            let (x, y) = (xs[l], ys[l]);
+                            let bits = |v: $v| v.get(l).to_bits();
+                            assert_eq!(bits(a + b), (x + y).to_bits());
+                            assert_eq!(bits(a - b), (x - y).to_bits());
+                            assert_eq!(bits(a * b), (x * y).to_bits());
+                            assert_eq!(bits(a / b), (x / y).to_bits());
+                            assert_eq!(bits(2.0 * a - 1.0), (2.0 * x - 1.0).to_bits());
+                            assert_eq!(bits(-a), (-x).to_bits());
+                            assert_eq!(bits(a.abs()), x.abs().to_bits());
+                            assert_eq!(bits(a.sqrt()), x.sqrt().to_bits());
+                            assert_eq!(bits(a.trunc()), x.trunc().to_bits());
+                            assert_eq!(bits((a * 3.7).trunc()), (x * 3.7).trunc().to_bits());
+                            assert_eq!(a.is_nan().get(l), x.is_nan());
+                            let small = (a.abs() * 7.0).trunc();
+                            let want = (x.abs() * 7.0).trunc();
+                            if want < 1e9 {
+                                assert_eq!(small.to_indices()[l], want as usize);
+                            }
+                            assert_eq!(bits(a.max(b)), x.max(y).to_bits(), "max({x}, {y})");
+                            assert_eq!(bits(a.lesser(b)), if y < x { y } else { x }.to_bits());
+                            assert_eq!(bits(a.greater(b)), if y > x { y } else { x }.to_bits());
+                            assert_eq!(a.eq(b).get(l), x == y);
+                            assert_eq!(a.lt(b).get(l), x < y);
+                            assert_eq!(a.le(b).get(l), x <= y);
+                            assert_eq!(a.gt(b).get(l), x > y);
+                            assert_eq!(a.ge(b).get(l), x >= y);
+                            assert_eq!(
+                                (!a.lt(b)).get(l),
+                                x.partial_cmp(&y) != Some(std::cmp::Ordering::Less)
+                            );
+                            assert_eq!((a.lt(b) | a.gt(b)).get(l), (x < y) | (x > y));
+                            assert_eq!((a.le(b) & a.ge(b)).get(l), (x <= y) & (x >= y));
+                            let chosen = if x < y { x } else { y };
+                            assert_eq!(bits(a.lt(b).select(a, b)), chosen.to_bits());
+                        }
+                    }
+                }
+                let m = t.mask(|l| l == 2);
+                assert!(m.any() && m.get(2) && !m.get(1) && !m.get(3));
+                assert!(!t.mask(|_| false).any() && !m.all() && t.mask(|_| true).all());
+                assert_eq!(t.each(|l| l as f64).get(LANES - 1), (LANES - 1) as f64);
+            }
+
+            #[test]
+            fn pairs_put_each_lanes_pair_in_its_lane() {
+                let Some(t) = $proof::detect() else {
+                    return;
+                };
+                // Pairs from scattered places of one array, as a map's corners are read.
+                let z: Vec<f64> = (0..64).map(|k| k as f64 * 1.5 - 7.0).collect();
+                let at: [usize; LANES] = std::array::from_fn(|l| (l * 13 + 5) % 60);
+                let pairs: [&[f64; 2]; LANES] =
+                    std::array::from_fn(|l| z[at[l]..].first_chunk().unwrap());
+                let (first, second) = t.pairs(pairs);
+                for l in 0..LANES {
+                    assert_eq!(first.get(l).to_bits(), z[at[l]].to_bits(), "lane {l}");
+                    assert_eq!(second.get(l).to_bits(), z[at[l] + 1].to_bits(), "lane {l}");
+                }
+            }
+        }
+    };
+}
+
+lane_tests!(avx2, Avx2, F64x4, 4);
+lane_tests!(avx512, Avx512, F64x8, 8);
