@@ -17,7 +17,7 @@ use crate::ledger::{VehicleLedger, J_PER_WH};
 use crate::output::vehicle::{VehicleHistory, VehicleSample, VehicleSummary};
 use crate::quadrant::quadrant;
 use crate::vehicle::Vehicle;
-use totals::{at, Totals};
+use totals::{at, book_drive, book_pack, DriveFigures, Totals, PARTS};
 
 /// A vehicle run in progress.
 pub(super) struct Runner<'a> {
@@ -203,23 +203,27 @@ impl<'a> Runner<'a> {
         }
 
         let h = s.h;
-        let vh = step.v_mean * h;
         let t = &mut self.totals;
-        let q = t.part();
-        let p = &mut t.parts;
-        p[at::AERO][q] += step.aero * vh;
-        p[at::ROLLING][q] += step.rolling * vh;
-        p[at::GRADE][q] += step.grade * vh;
-        p[at::KINETIC][q] += step.inertia * vh;
-        let drive_wheel = step.wheel - step.friction;
-        p[at::DRIVELINE][q] += (step.shaft - drive_wheel) * h;
-        p[at::MOTOR][q] += (step.electrical - step.shaft - step.magnetic) * h;
+        let part = &mut t.parts[t.steps % PARTS];
+        let drive = DriveFigures {
+            h,
+            v_mean: step.v_mean,
+            aero: step.aero,
+            rolling: step.rolling,
+            grade: step.grade,
+            inertia: step.inertia,
+            wheel: step.wheel,
+            friction: step.friction,
+            shaft: step.shaft,
+            electrical: step.electrical,
+            magnetic: step.magnetic,
+            dc: step.dc,
+            aux: step.aux,
+        };
+        book_drive(part, &drive);
+        book_pack(part, h, &flows);
         t.motor_magnetic += step.magnetic * h;
-        p[at::INVERTER][q] += (step.dc - step.electrical) * h;
-        p[at::AUX][q] += step.aux * h;
         t.aux_unserved += (veh.aux_power_w - step.aux) * h;
-        p[at::FRICTION][q] -= step.friction * h;
-        t.book_wheel(q, step.wheel * h, vh);
         let shortfall = s.v - step.v;
         if shortfall > t.miss_max {
             t.miss_max = shortfall;
@@ -227,8 +231,6 @@ impl<'a> Runner<'a> {
         if shortfall > 0.1 / 3.6 {
             t.miss_time += h;
         }
-        // The battery's part, as the fast path books it.
-        t.book_pack(q, h, &flows);
         self.v = step.v;
         t.steps += 1;
 

@@ -28,18 +28,24 @@ impl<L: Lane> Limits<L> {
     where
         L: Wide<N>,
     {
-        let v = |f: fn(&Pack) -> f64| L::each(p, |l| f(packs[l]));
-        Limits {
-            soc_min: v(|k| k.soc_min),
-            soc_max: v(|k| k.soc_max),
-            max_discharge_current_a: v(|k| k.max_discharge_current_a),
-            max_charge_current_a: v(|k| k.max_charge_current_a),
-            max_discharge_power_w: v(|k| k.max_discharge_power_w),
-            max_charge_power_w: v(|k| k.max_charge_power_w),
-            min_voltage_v: v(|k| k.min_voltage_v),
-            max_voltage_v: v(|k| k.max_voltage_v),
-            voltage_capped: L::mask_each(p, |l| packs[l].max_voltage_v.is_finite()),
+        macro_rules! each {
+            ($($field:ident),*) => {
+                Limits {
+                    $($field: L::each(p, |l| packs[l].$field),)*
+                    voltage_capped: L::mask_each(p, |l| packs[l].max_voltage_v.is_finite()),
+                }
+            };
         }
+        each!(
+            soc_min,
+            soc_max,
+            max_discharge_current_a,
+            max_charge_current_a,
+            max_discharge_power_w,
+            max_charge_power_w,
+            min_voltage_v,
+            max_voltage_v
+        )
     }
 
     /// The largest terminal power the pack can deliver over the step (W, ≥ 0) from state of
@@ -114,21 +120,16 @@ impl<L: Lane> StepConstants<L> {
     where
         L: Wide<N>,
     {
-        let v = |f: &dyn Fn(&StepConstants) -> f64| L::each(p, |l| f(k[l]));
-        let pair = |f: fn(&StepConstants) -> [f64; 2]| [v(&|c| f(c)[0]), v(&|c| f(c)[1])];
-        StepConstants {
-            h: v(&|c| c.h),
-            h_over_q: v(&|c| c.h_over_q),
-            q_over_h: v(&|c| c.q_over_h),
-            decay: pair(|c| c.decay),
-            phi: pair(|c| c.phi),
-            r_rc: v(&|c| c.r_rc),
-            phi_decay: pair(|c| c.phi_decay),
-            g_rc: v(&|c| c.g_rc),
-            rc_resistance_ohm: pair(|c| c.rc_resistance_ohm),
-            rc_capacitance_f: pair(|c| c.rc_capacitance_f),
-            active: k[0].active,
+        macro_rules! each {
+            ($($one:ident),*; $($pair:ident),*) => {
+                StepConstants {
+                    $($one: L::each(p, |l| k[l].$one),)*
+                    $($pair: [L::each(p, |l| k[l].$pair[0]), L::each(p, |l| k[l].$pair[1])],)*
+                    active: k[0].active,
+                }
+            };
         }
+        each!(h, h_over_q, q_over_h, r_rc, g_rc; decay, phi, phi_decay, rc_resistance_ohm, rc_capacitance_f)
     }
 
     /// The effective source voltage `OCV − Σ v·φ` over the first `active` RC pairs, from the

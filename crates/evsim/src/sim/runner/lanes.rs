@@ -227,7 +227,7 @@ pub(in crate::sim::runner) fn book_rows(
     cols: &BookColumns<'_>,
     first: usize,
     groups: usize,
-    parts: &mut [[f64; PARTS]; SUMS],
+    parts: &mut [[f64; SUMS]; PARTS],
     out: Option<&mut FlowColumns>,
 ) -> bool {
     #[cfg(target_arch = "x86_64")]

@@ -10,6 +10,7 @@
 //! on one another from step to step.
 
 use crate::components::battery::PackFlows;
+use crate::lane::Lane;
 use crate::ledger::VehicleAccumulator;
 use crate::output::vehicle::LimitCounts;
 
@@ -53,8 +54,9 @@ pub(super) mod at {
 /// The running sums of a vehicle run.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Totals {
-    /// The sums along the trace, each in its parts (see the module's notes), by [`at`].
-    pub(super) parts: [[f64; PARTS]; at::SUMS],
+    /// The sums along the trace in their parts (see the module's notes): part `q`'s sums,
+    /// by [`at`].
+    pub(super) parts: [[f64; at::SUMS]; PARTS],
     /// What only `Runner::book` adds to, one step at a time: the DC machine's magnetic
     /// energy, J; the auxiliary energy the pack could not serve, J; the largest shortfall behind
     /// the trace, m/s, and the time more than 0.1 km/h behind, s.
@@ -69,11 +71,12 @@ pub(super) struct Totals {
 
 impl Totals {
     pub(super) fn new() -> Self {
-        let mut parts = [[0.0; PARTS]; at::SUMS];
-        parts[at::I_MAX] = [f64::NEG_INFINITY; PARTS];
-        parts[at::V_MAX] = [f64::NEG_INFINITY; PARTS];
-        parts[at::I_MIN] = [f64::INFINITY; PARTS];
-        parts[at::V_MIN] = [f64::INFINITY; PARTS];
+        let mut part = [0.0; at::SUMS];
+        part[at::I_MAX] = f64::NEG_INFINITY;
+        part[at::V_MAX] = f64::NEG_INFINITY;
+        part[at::I_MIN] = f64::INFINITY;
+        part[at::V_MIN] = f64::INFINITY;
+        let parts = [part; PARTS];
         Self {
             parts,
             motor_magnetic: 0.0,
@@ -93,8 +96,13 @@ impl Totals {
 
     /// A sum's figure for the run: `(p₀ + p₁) + (p₂ + p₃)`.
     pub(super) fn sum(&self, at: usize) -> f64 {
-        let p = &self.parts[at];
+        let p = self.sum_parts(at);
         (p[0] + p[1]) + (p[2] + p[3])
+    }
+
+    /// A sum's parts.
+    fn sum_parts(&self, at: usize) -> [f64; PARTS] {
+        self.parts.map(|p| p[at])
     }
 
     /// The highest current and voltage, and the lowest, over the run's steps:
@@ -103,11 +111,11 @@ impl Totals {
         // The first part's, then each later part's where it lies beyond (as a step's own
         // figure replaces the part's only where it lies beyond).
         let greatest = |at: usize| {
-            let p = &self.parts[at];
+            let p = &self.sum_parts(at);
             p[1..].iter().fold(p[0], |m, &x| if x > m { x } else { m })
         };
         let least = |at: usize| {
-            let p = &self.parts[at];
+            let p = &self.sum_parts(at);
             p[1..].iter().fold(p[0], |m, &x| if x < m { x } else { m })
         };
         [
@@ -142,101 +150,91 @@ impl Totals {
     /// its parts, the current the chemical energy), so a NaN or infinity anywhere shows in one.
     /// (Each tested on its own, which runs several to an instruction, where their plain sum
     /// would wait on each addition in turn: the block path asks twice a block.)
+    #[inline]
     pub(super) fn is_finite(&self) -> bool {
-        let energies = self.parts[..at::ENERGIES].iter().flatten();
-        energies.fold(self.motor_magnetic.is_finite(), |all, x| {
-            all & x.is_finite()
+        /// Which of the parts' numbers, one after the other, are energies.
+        const ENERGY: [bool; PARTS * at::SUMS] = {
+            let mut energy = [false; PARTS * at::SUMS];
+            let mut i = 0;
+            while i < energy.len() {
+                energy[i] = i % at::SUMS < at::ENERGIES;
+                i += 1;
+            }
+            energy
+        };
+        let parts = self.parts.as_flattened().iter().zip(&ENERGY);
+        parts.fold(self.motor_magnetic.is_finite(), |all, (x, &energy)| {
+            all & (x.is_finite() | !energy)
         })
     }
 }
 
-/// What the books take of a step along the trace, up to the inverter (see `Runner::book`).
+/// What the books take of a step, up to the inverter, a value per lane (see `Runner::book`).
 #[derive(Debug, Clone, Copy)]
-pub(super) struct DriveFigures {
+pub(super) struct DriveFigures<L> {
     /// Step length, s, and mean speed, m/s.
-    pub h: f64,
-    pub v_mean: f64,
+    pub h: L,
+    pub v_mean: L,
     /// Road-load forces and the inertial force, N.
-    pub aero: f64,
-    pub rolling: f64,
-    pub grade: f64,
-    pub inertia: f64,
+    pub aero: L,
+    pub rolling: L,
+    pub grade: L,
+    pub inertia: L,
     /// Wheel power and friction-brake power at the wheels (≤ 0), W.
-    pub wheel: f64,
-    pub friction: f64,
-    /// Motor torque, N·m, and speed, rad/s.
-    pub torque: f64,
-    pub motor_speed: f64,
-    /// The motor's electrical power and the inverter's DC-side power, W.
-    pub electrical: f64,
-    pub dc: f64,
+    pub wheel: L,
+    pub friction: L,
+    /// The motor's shaft power, its electrical power, the rate its magnetic energy changes
+    /// (the DC machine's; 0 for a map motor) and the inverter's DC-side power, W.
+    pub shaft: L,
+    pub electrical: L,
+    pub magnetic: L,
+    pub dc: L,
+    /// The auxiliaries' power served, W.
+    pub aux: L,
 }
 
-impl Totals {
-    /// Books the drive train's part of a step along the trace in part `q`, with the
-    /// auxiliaries (`aux`, W) served in full, as `Runner::book` does: the same sums with the
-    /// same operations.
-    #[inline(always)]
-    pub(super) fn book_drive(&mut self, q: usize, d: &DriveFigures, aux: f64) {
-        let (h, vh) = (d.h, d.v_mean * d.h);
-        let shaft = d.torque * d.motor_speed;
-        let q = q % PARTS;
-        let p = &mut self.parts;
-        p[at::AERO][q] += d.aero * vh;
-        p[at::ROLLING][q] += d.rolling * vh;
-        p[at::GRADE][q] += d.grade * vh;
-        p[at::KINETIC][q] += d.inertia * vh;
-        p[at::DRIVELINE][q] += (shaft - (d.wheel - d.friction)) * h;
-        p[at::MOTOR][q] += (d.electrical - shaft) * h;
-        p[at::INVERTER][q] += (d.dc - d.electrical) * h;
-        p[at::AUX][q] += aux * h;
-        p[at::FRICTION][q] -= d.friction * h;
-        self.book_wheel(q, d.wheel * h, vh);
-    }
+/// Adds the drive train's part of a step to one part of the sums (`s`, by [`at`]), a value per
+/// lane: every path's books (`Runner::book` one step at a time, a block's four steps a lane and
+/// a part each, the sweep's lanes a run a lane).
+#[inline(always)]
+pub(super) fn book_drive<L: Lane>(s: &mut [L; at::SUMS], d: &DriveFigures<L>) {
+    use at::*;
+    let (h, vh) = (d.h, d.v_mean * d.h);
+    s[AERO] = s[AERO] + d.aero * vh;
+    s[ROLLING] = s[ROLLING] + d.rolling * vh;
+    s[GRADE] = s[GRADE] + d.grade * vh;
+    s[KINETIC] = s[KINETIC] + d.inertia * vh;
+    s[DRIVELINE] = s[DRIVELINE] + (d.shaft - (d.wheel - d.friction)) * h;
+    s[MOTOR] = s[MOTOR] + (d.electrical - d.shaft - d.magnetic) * h;
+    s[INVERTER] = s[INVERTER] + (d.dc - d.electrical) * h;
+    s[AUX] = s[AUX] + d.aux * h;
+    s[FRICTION] = s[FRICTION] - d.friction * h;
+    let wheel = d.wheel * h;
+    let pos = wheel.ge(h.like(0.0));
+    s[WHEEL_POS] = L::select(pos, s[WHEEL_POS] + wheel, s[WHEEL_POS]);
+    s[WHEEL_NEG] = L::select(pos, s[WHEEL_NEG], s[WHEEL_NEG] + wheel);
+    s[DISTANCE] = s[DISTANCE] + vh;
+}
 
-    /// Books a step's wheel energy (`wheel`, J) and distance (`vh`, m) in part `q`.
-    #[inline(always)]
-    pub(super) fn book_wheel(&mut self, q: usize, wheel: f64, vh: f64) {
-        let q = q % PARTS;
-        let p = &mut self.parts;
-        if wheel >= 0.0 {
-            p[at::WHEEL_POS][q] += wheel
-        } else {
-            p[at::WHEEL_NEG][q] += wheel
-        }
-        p[at::DISTANCE][q] += vh;
-    }
-
-    /// Books the battery's part of a step of length `h` in part `q`: `Runner::book` and the
-    /// block path both call it.
-    #[inline(always)]
-    pub(super) fn book_pack(&mut self, q: usize, h: f64, f: &PackFlows) {
-        let q = q % PARTS;
-        let p = &mut self.parts;
-        p[at::R0][q] += f.r0_loss_j;
-        p[at::RC][q] += f.rc_loss_j;
-        p[at::RC_STORED][q] += f.rc_stored_j;
-        if f.chemical_j >= 0.0 {
-            p[at::CHEM_OUT][q] += f.chemical_j
-        } else {
-            p[at::CHEM_IN][q] += f.chemical_j
-        }
-        if f.power_w >= 0.0 {
-            p[at::TERMINAL_OUT][q] += f.power_w * h
-        } else {
-            p[at::REGEN][q] += f.power_w * h
-        }
-        if f.current_a > p[at::I_MAX][q] {
-            p[at::I_MAX][q] = f.current_a;
-        }
-        if f.current_a < p[at::I_MIN][q] {
-            p[at::I_MIN][q] = f.current_a;
-        }
-        if f.terminal_v > p[at::V_MAX][q] {
-            p[at::V_MAX][q] = f.terminal_v;
-        }
-        if f.terminal_v < p[at::V_MIN][q] {
-            p[at::V_MIN][q] = f.terminal_v;
-        }
-    }
+/// Adds the battery's part of a step of length `h` (its flows `f`) to one part of the sums, a
+/// value per lane, as [`book_drive`] adds the drive train's.
+#[inline(always)]
+pub(super) fn book_pack<L: Lane>(s: &mut [L; at::SUMS], h: L, f: &PackFlows<L>) {
+    use at::*;
+    let zero = h.like(0.0);
+    s[R0] = s[R0] + f.r0_loss_j;
+    s[RC] = s[RC] + f.rc_loss_j;
+    s[RC_STORED] = s[RC_STORED] + f.rc_stored_j;
+    let out = f.chemical_j.ge(zero);
+    s[CHEM_OUT] = L::select(out, s[CHEM_OUT] + f.chemical_j, s[CHEM_OUT]);
+    s[CHEM_IN] = L::select(out, s[CHEM_IN], s[CHEM_IN] + f.chemical_j);
+    let out = f.power_w.ge(zero);
+    let energy = f.power_w * h;
+    s[TERMINAL_OUT] = L::select(out, s[TERMINAL_OUT] + energy, s[TERMINAL_OUT]);
+    s[REGEN] = L::select(out, s[REGEN], s[REGEN] + energy);
+    let (i, v) = (f.current_a, f.terminal_v);
+    s[I_MAX] = L::select(i.gt(s[I_MAX]), i, s[I_MAX]);
+    s[I_MIN] = L::select(i.lt(s[I_MIN]), i, s[I_MIN]);
+    s[V_MAX] = L::select(v.gt(s[V_MAX]), v, s[V_MAX]);
+    s[V_MIN] = L::select(v.lt(s[V_MIN]), v, s[V_MIN]);
 }

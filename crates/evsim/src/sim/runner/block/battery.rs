@@ -18,7 +18,7 @@ use super::chain::ChainColumns;
 use super::BLOCK;
 use crate::components::battery::{Carry, Circuit, Pack, PackState, StepConstants, Window};
 use crate::sim::runner::lanes::{self, Width};
-use crate::sim::runner::totals::{DriveFigures, Totals, PARTS};
+use crate::sim::runner::totals::{book_drive, book_pack, DriveFigures, Totals, PARTS};
 
 /// The fewest groups of four steps the books take in vector lanes: they load and store every
 /// sum's four parts, and their loads wait on the stores of the books before them (one step at
@@ -363,13 +363,15 @@ impl Battery<'_> {
             inertia: c.inertia[j],
             wheel: c.wheel[j],
             friction: c.friction[j],
-            torque: c.torque[j],
-            motor_speed: c.motor_speed[j],
+            shaft: c.torque[j] * c.motor_speed[j],
             electrical: c.electrical[j],
+            magnetic: 0.0,
             dc: c.dc[j],
+            aux: self.aux_w,
         };
-        t.book_drive(q, &d, self.aux_w);
-        t.book_pack(q, d.h, &f);
+        let part = &mut t.parts[q % PARTS];
+        book_drive(part, &d);
+        book_pack(part, d.h, &f);
         if let Some(o) = out {
             o.terminal_v[j] = f.terminal_v;
             o.power_w[j] = f.power_w;

@@ -10,7 +10,7 @@ use super::map::Maps;
 use super::v::{Avx, V};
 use super::window::Windows;
 use super::{Lane, Runner, LANES};
-use crate::components::battery::{Carry, Piece, StepConstants};
+use crate::components::battery::{carried_source_voltage, current, Carry, Piece, StepConstants};
 use crate::lane::{Lane as _, Mask as _};
 use crate::sim::backward::Inverter;
 use crate::sim::prepared::{PreparedCycle, Trace};
@@ -61,7 +61,9 @@ pub(super) fn follow_in<const A: usize>(
     let mut r0_table = Lookup::new(avx, lanes.map(|lane| &lane.pack.r0), &r0_hint);
     // `1/r` and `0.5/r` once, where R0 (and so `r`) is constant.
     let inverses = |r: V| (1.0 / r, 0.5 / r);
-    let constant_inverses = r0_table.constant().map(|r0| inverses(k.resistance(r0)));
+    let constant_inverses = r0_table
+        .constant()
+        .map(|r0| inverses(k.pack.resistance(r0)));
     let end = trace.len().min(cycle.steps.len());
     let mut j = first;
     let mut windows = Windows::none(avx);
@@ -85,12 +87,12 @@ pub(super) fn follow_in<const A: usize>(
         let (c, electrical, dc) = next;
         let ocv = ocv_table.eval(soc, &mut ocv_hint);
         let r0 = r0_table.eval(soc, &mut r0_hint);
-        let r = k.resistance(r0);
+        let r = k.pack.resistance(r0);
         // The carried source voltage where it holds, else the fresh one (as `Pack::circuit_of`).
         let e = if carrying.all() {
             carry
         } else {
-            carrying.select(carry, k.circuit::<A>(ocv, r0, &v_rc).0)
+            carrying.select(carry, k.pack.source_voltage(ocv, &v_rc, A))
         };
         let (inv_r, half_inv_r) = constant_inverses.unwrap_or_else(|| inverses(r));
         if c.bound.any() {
@@ -105,34 +107,41 @@ pub(super) fn follow_in<const A: usize>(
                 windows.refill(lanes, &q_over_h, soc, e, r, held);
             }
             if !windows.passes(terminal, c.driving).all()
-                && k.beyond(soc, e, r, inv_r, dc, c.driving).any()
+                && (!k
+                    .limits
+                    .within(soc, e, r, inv_r, k.pack.q_over_h, dc, k.aux_w, c.driving))
+                .any()
             {
                 break;
             }
         }
         let v0 = v_rc;
-        let (i, root) = k.current(e, r, half_inv_r, dc + k.aux_w);
+        let (i, root, _) = current(e, r, half_inv_r, dc + k.aux_w);
         let start = soc;
-        k.advance::<A>(&mut soc, &mut v_rc, i);
+        k.pack.advance(&mut soc, &mut v_rc, i, A);
         // The next step's source voltage, where the SOC stays on its piece of the OCV: the
         // carry's piece where it held, else the table's.
         // (A carried piece holds the step's start; the table's, where it does not, is none.)
         if !carrying.all() {
             let [x0, x1, slope] = ocv_table.piece(start, &ocv_hint);
             let on = x0.le(start) & start.lt(x1);
-            let table = [on.select(x0, avx.splat(f64::NAN)), x1, k.piece_g(slope)];
+            let table = [
+                on.select(x0, avx.splat(f64::NAN)),
+                x1,
+                k.pack.piece_g(slope),
+            ];
             piece = std::array::from_fn(|n| carrying.select(piece[n], table[n]));
         }
         let [x0, x1, g] = piece;
         carrying = x0.le(soc) & soc.lt(x1);
-        carry = k.carry::<A>(ocv, &v0, g, e, half_inv_r, root);
+        carry = carried_source_voltage(k.pack.carry_base(ocv, &v0, A), g, half_inv_r, e, root);
         // The next step's drive train, here so that it runs while this step's battery waits on
         // its square root (a step's instructions outnumber what the CPU looks ahead over).
         if j + 1 < end {
             next = drive.step(j + 1, &mut hint);
         }
-        let f = k.rc().flows::<A>(ocv, e, r, r0, i, &v0, &v_rc);
-        sums.book(&k, vm, &c, electrical, dc, i, &f);
+        let f = k.pack.flows(ocv, e, r, r0, i, &v0, &v_rc, A);
+        sums.book(&k, vm, &c, electrical, dc, &f);
         j += 1;
     }
     let taken = j - first;

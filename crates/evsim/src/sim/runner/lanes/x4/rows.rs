@@ -4,14 +4,13 @@
 //! the sums (see `totals`): the lanes' `kernel` and `books` with a step in each lane instead of
 //! a case.
 
-use super::books::{book_drive, book_pack};
-use super::kernel::{Chain, RcConstants};
 use super::v::{Avx, V};
 use super::LANES;
-use crate::components::battery::Pack;
+use crate::components::battery::StepConstants;
 use crate::lane::{Lane as _, Mask as _};
 use crate::sim::runner::block::{BookColumns, FlowColumns, BLOCK};
 use crate::sim::runner::totals::{at, PARTS};
+use crate::sim::runner::totals::{book_drive, book_pack, DriveFigures};
 
 const _: () = assert!(LANES == PARTS);
 
@@ -22,7 +21,7 @@ pub(in crate::sim::runner) fn book_rows(
     cols: &BookColumns<'_>,
     first: usize,
     groups: usize,
-    parts: &mut [[f64; PARTS]; at::SUMS],
+    parts: &mut [[f64; at::SUMS]; PARTS],
     out: Option<&mut FlowColumns>,
 ) -> bool {
     let Some(avx) = Avx::detect() else {
@@ -39,7 +38,7 @@ fn compiled(
     cols: &BookColumns<'_>,
     first: usize,
     groups: usize,
-    parts: &mut [[f64; PARTS]; at::SUMS],
+    parts: &mut [[f64; at::SUMS]; PARTS],
     out: Option<&mut FlowColumns>,
 ) {
     match cols.k.active() {
@@ -77,11 +76,10 @@ fn rows<const A: usize>(
     cols: &BookColumns<'_>,
     first: usize,
     groups: usize,
-    parts: &mut [[f64; PARTS]; at::SUMS],
+    parts: &mut [[f64; at::SUMS]; PARTS],
     mut out: Option<&mut FlowColumns>,
 ) {
     let (c, p, k) = (cols.chain, cols.pack, cols.k);
-    let pack: &Pack = cols.battery;
     // Every row read or written below lies within the block's columns (the RC voltages' one
     // row more), and the loads and stores take no bounds checks.
     let end = first + LANES * groups;
@@ -89,45 +87,31 @@ fn rows<const A: usize>(
         return;
     }
     let rows = (0..groups).map(|g| first + LANES * g);
-    let mut sums: [V; at::SUMS] = std::array::from_fn(|at| avx.load(&parts[at]));
+    // Each sum's four parts, a part a lane.
+    let mut sums: [V; at::SUMS] = std::array::from_fn(|at| avx.each(|q| parts[q][at]));
     // The drive train's books, then the battery's: each loop's sums stay in registers.
-    let aux_w = avx.splat(cols.aux_w);
+    let (aux, zero) = (avx.splat(cols.aux_w), avx.splat(0.0));
     for j in rows.clone() {
         // SAFETY: `j + LANES <= end <= BLOCK`, each column's length.
         let ld = |x: &[f64; BLOCK]| avx.load(unsafe { at(x, j) });
-        let none = avx.mask(|_| false);
-        let chain = Chain {
+        let d = DriveFigures {
+            h: ld(&c.h),
+            v_mean: ld(&c.v_mean),
             aero: ld(&c.aero),
             rolling: ld(&c.rolling),
             grade: ld(&c.grade),
             inertia: ld(&c.inertia),
             wheel: ld(&c.wheel),
-            motor_speed: ld(&c.motor_speed),
-            torque: ld(&c.torque),
             friction: ld(&c.friction),
-            driving: none,
-            regen_limited: none,
-            bound: none,
+            shaft: ld(&c.torque) * ld(&c.motor_speed),
+            electrical: ld(&c.electrical),
+            magnetic: zero,
+            dc: ld(&c.dc),
+            aux,
         };
-        let h = ld(&c.h);
-        let vh = ld(&c.v_mean) * h;
-        book_drive(
-            &mut sums,
-            h,
-            vh,
-            aux_w,
-            &chain,
-            ld(&c.electrical),
-            ld(&c.dc),
-        );
+        book_drive(&mut sums, &d);
     }
-    let rc = RcConstants {
-        h: avx.splat(k.h),
-        phi: k.phi.map(|x| avx.splat(x)),
-        resistance_ohm: pack.rc.map(|x| avx.splat(x.resistance_ohm)),
-        capacitance_f: pack.rc.map(|x| avx.splat(x.capacitance_f)),
-    };
-    let r_rc = avx.splat(k.r_rc);
+    let k = StepConstants::<V>::of(avx, [k; LANES]);
     for j in rows {
         // SAFETY: `j + LANES <= end <= BLOCK`, and the RC voltages' columns are one row longer.
         let ld = |x: &[f64], row: usize| avx.load(unsafe { at(x, row) });
@@ -135,15 +119,18 @@ fn rows<const A: usize>(
         let r0 = ld(&p.r0, j);
         let v0 = [ld(&p.v_rc[0], j), ld(&p.v_rc[1], j)];
         let v1 = [ld(&p.v_rc[0], j + 1), ld(&p.v_rc[1], j + 1)];
-        let f = rc.flows::<A>(ld(&p.ocv, j), ld(&p.e, j), r0 + r_rc, r0, i, &v0, &v1);
-        book_pack(&mut sums, ld(&c.h, j), i, &f);
+        let (ocv, e, r) = (ld(&p.ocv, j), ld(&p.e, j), k.resistance(r0));
+        let f = k.flows(ocv, e, r, r0, i, &v0, &v1, A);
+        book_pack(&mut sums, ld(&c.h, j), &f);
         if let Some(o) = out.as_deref_mut() {
             // SAFETY: as above.
             f.terminal_v.store(unsafe { at_mut(&mut o.terminal_v, j) });
             f.power_w.store(unsafe { at_mut(&mut o.power_w, j) });
         }
     }
-    for (part, sum) in parts.iter_mut().zip(&sums) {
-        sum.store(part);
+    for (q, part) in parts.iter_mut().enumerate() {
+        for (at, sum) in sums.iter().enumerate() {
+            part[at] = sum.get(q);
+        }
     }
 }
