@@ -34,7 +34,7 @@ pub(crate) use avx512::{Avx512, F64x8, M8};
 
 /// One truth value per lane: `bool` for `f64`.
 pub(crate) trait Mask:
-    Copy + BitAnd<Output = Self> + BitOr<Output = Self> + Not<Output = Self>
+    Copy + std::fmt::Debug + BitAnd<Output = Self> + BitOr<Output = Self> + Not<Output = Self>
 {
     /// Whether any lane holds.
     fn any(self) -> bool;
@@ -45,6 +45,7 @@ pub(crate) trait Mask:
 /// One `f64` per lane, with `f64`'s arithmetic lane by lane.
 pub(crate) trait Lane:
     Copy
+    + std::fmt::Debug
     + Add<Output = Self>
     + Sub<Output = Self>
     + Mul<Output = Self>
@@ -106,6 +107,18 @@ pub(crate) trait Wide<const N: usize>: Lane {
     fn to_array(self) -> [f64; N];
     fn mask_from(p: Self::Proof, x: [bool; N]) -> Self::Mask;
     fn mask_to_array(m: Self::Mask) -> [bool; N];
+
+    /// The `N` numbers of `x`, lane by lane.
+    #[inline(always)]
+    fn load(p: Self::Proof, x: &[f64; N]) -> Self {
+        Self::from_array(p, *x)
+    }
+
+    /// Writes the lanes' values into `x`.
+    #[inline(always)]
+    fn store(self, x: &mut [f64; N]) {
+        *x = self.to_array();
+    }
 
     /// Each lane's value, from a function of the lane.
     #[inline(always)]
@@ -310,7 +323,16 @@ macro_rules! vector_lane {
             }
             #[inline(always)]
             fn mask_to_array(m: $m) -> [bool; $n] {
-                std::array::from_fn(|l| m.get(l))
+                let bits = m.bits();
+                std::array::from_fn(|l| bits & (1 << l) != 0)
+            }
+            #[inline(always)]
+            fn load(p: $p, x: &[f64; $n]) -> $v {
+                p.load(x)
+            }
+            #[inline(always)]
+            fn store(self, x: &mut [f64; $n]) {
+                $v::store(self, x)
             }
         }
 

@@ -15,6 +15,7 @@
 //! tenth of peak torque at mid speed, and a fall towards zero torque, the shape of published maps
 //! of PM traction motors.
 
+use crate::lane::{Lane, Wide};
 use crate::table::Table2;
 
 /// Loss-model coefficients of the generic map (fractions of peak power).
@@ -46,14 +47,122 @@ pub fn envelope_torque(
     max_speed_rad_s: f64,
     speed: f64,
 ) -> f64 {
-    if speed > max_speed_rad_s {
-        return 0.0;
+    envelope(peak_torque_nm, peak_power_w, max_speed_rad_s, speed)
+}
+
+/// [`envelope_torque`] over a lane type.
+#[inline(always)]
+pub(crate) fn envelope<L: Lane>(peak_torque: L, peak_power: L, max_speed: L, speed: L) -> L {
+    let by_power = peak_power / speed.abs().max(speed.like(1e-9));
+    let within = L::select(by_power.lt(peak_torque), by_power, peak_torque);
+    L::select(speed.gt(max_speed), speed.like(0.0), within)
+}
+
+/// Whether motoring torque `torque` at speed `w` lies beyond the envelope of peak torque
+/// `peak_torque`, power `peak_power` and top speed `max_speed`, exactly: beyond top speed, or
+/// above `envelope·(1 + 10⁻¹²)` (what `Ctx::evaluate` tests; [`Envelope::may_be_beyond`] is the
+/// division-free superset the fast paths test).
+#[inline(always)]
+pub(crate) fn beyond_envelope<L: Lane>(
+    peak_torque: L,
+    peak_power: L,
+    max_speed: L,
+    w: L,
+    torque: L,
+) -> L::Mask {
+    let cap = envelope(peak_torque, peak_power, max_speed, w);
+    w.gt(max_speed) | torque.gt(cap * (1.0 + 1e-12))
+}
+
+/// A power limit less a margin far beyond the roundings of `P/ω` against `T`: `P − |P|·10⁻⁹`.
+pub(crate) fn power_slack(power_w: f64) -> f64 {
+    power_w - power_w.abs() * 1e-9
+}
+
+/// A map motor's envelope, a value per lane, with the tests of a torque against it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Envelope<L: Lane> {
+    pub peak_torque_nm: L,
+    pub peak_power_w: L,
+    /// [`power_slack`] of the peak and regeneration powers, W.
+    pub peak_power_slack_w: L,
+    pub regen_torque_nm: L,
+    pub regen_power_w: L,
+    pub regen_power_slack_w: L,
+    pub max_speed_rad_s: L,
+    /// Whether the regeneration envelope is at least 0 everywhere (its torque and power are).
+    pub regen_envelope_positive: L::Mask,
+}
+
+impl Envelope<f64> {
+    /// `motor`'s envelope.
+    pub(crate) fn new(motor: &MapMotor) -> Self {
+        Envelope {
+            peak_torque_nm: motor.peak_torque_nm,
+            peak_power_w: motor.peak_power_w,
+            peak_power_slack_w: power_slack(motor.peak_power_w),
+            regen_torque_nm: motor.regen_torque_nm,
+            regen_power_w: motor.regen_power_w,
+            regen_power_slack_w: power_slack(motor.regen_power_w),
+            max_speed_rad_s: motor.max_speed_rad_s,
+            regen_envelope_positive: motor.regen_torque_nm >= 0.0 && motor.regen_power_w >= 0.0,
+        }
     }
-    let by_power = peak_power_w / speed.abs().max(1e-9);
-    if by_power < peak_torque_nm {
-        by_power
-    } else {
-        peak_torque_nm
+}
+
+impl<L: Lane> Envelope<L> {
+    /// Lane `l`'s from `e[l]`.
+    #[inline(always)]
+    pub(crate) fn of<const N: usize>(p: L::Proof, e: [&Envelope<f64>; N]) -> Self
+    where
+        L: Wide<N>,
+    {
+        Envelope {
+            peak_torque_nm: L::each(p, |l| e[l].peak_torque_nm),
+            peak_power_w: L::each(p, |l| e[l].peak_power_w),
+            peak_power_slack_w: L::each(p, |l| e[l].peak_power_slack_w),
+            regen_torque_nm: L::each(p, |l| e[l].regen_torque_nm),
+            regen_power_w: L::each(p, |l| e[l].regen_power_w),
+            regen_power_slack_w: L::each(p, |l| e[l].regen_power_slack_w),
+            max_speed_rad_s: L::each(p, |l| e[l].max_speed_rad_s),
+            regen_envelope_positive: L::mask_each(p, |l| e[l].regen_envelope_positive),
+        }
+    }
+
+    /// A superset of [`beyond_envelope`] without its division (which costs as much as the rest
+    /// of a step's chain): `torque > (P/ω)·(1 + 10⁻¹²)` as `torque·ω > P − |P|·10⁻⁹`, which
+    /// holds wherever the exact test does (the slack is far beyond the roundings) and within
+    /// 10⁻⁹ of the limit besides; `floor` is `max(|w|, 10⁻⁹)`, the envelope's speed floor. A
+    /// step it flags goes to the exact test.
+    #[inline(always)]
+    pub(crate) fn may_be_beyond(&self, w: L, floor: L, torque: L) -> L::Mask {
+        w.gt(self.max_speed_rad_s)
+            | torque.gt(self.peak_torque_nm * (1.0 + 1e-12))
+            | (torque * floor).gt(self.peak_power_slack_w)
+    }
+
+    /// The most regeneration torque at speed `w` (a magnitude), N·m.
+    #[inline(always)]
+    pub(crate) fn regen_cap(&self, w: L) -> L {
+        envelope(
+            self.regen_torque_nm,
+            self.regen_power_w,
+            self.max_speed_rad_s,
+            w,
+        )
+    }
+
+    /// Where `max(ask, −regen_cap(w)) = ask` can be shown without the envelope's division:
+    /// `ask ≥ 0` (the cap being at least 0), or `−ask` within the envelope's torque and, with
+    /// slack as in [`Envelope::may_be_beyond`], its power (`floor` as there). Elsewhere the cap
+    /// is worked out.
+    #[inline(always)]
+    pub(crate) fn regen_within(&self, w: L, floor: L, ask: L) -> L::Mask {
+        let less = -ask;
+        (ask.ge(w.like(0.0)) & self.regen_envelope_positive)
+            | (w.le(self.max_speed_rad_s)
+                & less.le(self.regen_torque_nm)
+                & (less * floor).le(self.regen_power_slack_w))
     }
 }
 

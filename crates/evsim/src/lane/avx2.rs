@@ -21,7 +21,7 @@ use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 const LANES: usize = 4;
 
 /// Proof that this CPU has AVX2 (and so AVX).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Avx2(());
 
 impl Avx2 {
@@ -213,6 +213,12 @@ impl M4 {
     #[inline(always)]
     pub fn select(self, a: F64x4, b: F64x4) -> F64x4 {
         F64x4(_mm256_blendv_pd(b.0, a.0, self.0))
+    }
+
+    /// Lane `l`'s truth value in bit `l`.
+    #[inline(always)]
+    pub fn bits(self) -> u32 {
+        _mm256_movemask_pd(self.0) as u32
     }
 
     /// Whether any lane holds.

@@ -20,7 +20,7 @@ const LANES: usize = 8;
 
 /// Proof that this CPU has AVX-512F and AVX-512DQ (the name is `v4`'s, so that the same code
 /// builds with either).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Avx512(());
 
 impl Avx512 {
@@ -42,6 +42,12 @@ impl Avx512 {
     pub fn lanes(self, x: [f64; LANES]) -> F64x8 {
         // SAFETY: `__m512d` is eight `f64`s, of the same size, lane `l` the `l`-th.
         F64x8(unsafe { std::mem::transmute::<[f64; LANES], __m512d>(x) })
+    }
+
+    /// The eight numbers of `x`, lane by lane (one load).
+    #[inline(always)]
+    pub fn load(self, x: &[f64; LANES]) -> F64x8 {
+        self.lanes(*x)
     }
 
     /// Each lane's pair `x[l]` as two vectors: the pairs' first numbers, one to a lane, and
@@ -127,6 +133,12 @@ impl F64x8 {
         i.map(|i| i as usize)
     }
 
+    /// Writes the lanes' values into `x`.
+    #[inline(always)]
+    pub fn store(self, x: &mut [f64; LANES]) {
+        *x = self.to_array();
+    }
+
     /// The lanes' values.
     #[inline(always)]
     pub fn to_array(self) -> [f64; LANES] {
@@ -164,6 +176,12 @@ impl M8 {
     #[inline(always)]
     pub fn select(self, a: F64x8, b: F64x8) -> F64x8 {
         F64x8(_mm512_mask_blend_pd(self.0, b.0, a.0))
+    }
+
+    /// Lane `l`'s truth value in bit `l`.
+    #[inline(always)]
+    pub fn bits(self) -> u32 {
+        u32::from(self.0)
     }
 
     /// Whether any lane holds.

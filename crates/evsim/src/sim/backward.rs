@@ -15,6 +15,7 @@ use super::runner::lanes::Width;
 use super::runner::Runner;
 use crate::error::Result;
 use crate::output::vehicle::{VehicleHistory, VehicleSummary};
+use crate::vehicle::chain::{Body, ChainConstants};
 use crate::vehicle::{Motor, Vehicle};
 
 /// What to record.
@@ -99,6 +100,10 @@ impl Inverter<'_> {
 
 pub(super) struct Ctx<'a> {
     veh: &'a Vehicle,
+    /// What the step's kinematics need of the vehicle, and, for a map motor, its chain along
+    /// the trace.
+    body: Body<f64>,
+    pub(super) chain: Option<ChainConstants<f64>>,
     /// Largest terminal discharge power for traction over this step, W.
     pub(super) available_traction: f64,
     /// Largest terminal charge power over this step (≤ 0), W.
@@ -126,9 +131,14 @@ impl<'a> Ctx<'a> {
             available_charge: 0.0,
             discharge_total: 0.0,
             dc_current_prev: 0.0,
+            body: Body::new(veh),
+            chain: match &veh.motor {
+                Motor::Map(m) => Some(ChainConstants::new(veh, m)),
+                Motor::Dc(_) => None,
+            },
             map_hint: std::cell::Cell::new([0, 0]),
-            traction_arm: d.wheel_radius_m / (d.gear_ratio * d.efficiency),
-            regen_arm: d.wheel_radius_m * d.regen_efficiency / d.gear_ratio,
+            traction_arm: d.traction_arm(),
+            regen_arm: d.regen_arm(),
             inverter_constant: (veh.inverter.x().len() == 1)
                 .then(|| (veh.inverter.y()[0], 1.0 / veh.inverter.y()[0])),
         }
@@ -174,34 +184,18 @@ impl Ctx<'_> {
     /// The forces of the step from `v0` to `v` under `s`, and the motor's speed; no torque yet.
     #[inline(always)]
     pub(super) fn kinematics(&self, s: &CycleStep, v0: f64, v: f64) -> Step {
-        let veh = self.veh;
-        let d = &veh.driveline;
-        let h = s.h;
         let v_mean = 0.5 * (v0 + v);
-        let accel = (v - v0) / h;
-        // Standing still over the whole step, the brakes hold the vehicle: no force, no power.
-        let f = if v_mean > 0.0 {
-            veh.road_load.forces(veh.mass_kg, v_mean, s.sin, s.cos)
-        } else {
-            crate::vehicle::Forces {
-                aero: 0.0,
-                rolling: 0.0,
-                grade: 0.0,
-            }
-        };
-        let inertia = veh.inertial_mass_kg * accel;
-        let force = inertia + f.aero + f.rolling + f.grade;
-        let wheel = force * v_mean;
+        let k = self.body.kinematics(v_mean, (v - v0) / s.h, s.sin, s.cos);
         Step {
             v,
             v_mean,
-            aero: f.aero,
-            rolling: f.rolling,
-            grade: f.grade,
-            inertia,
-            force,
-            wheel,
-            motor_speed: d.motor_speed(v_mean),
+            aero: k.aero,
+            rolling: k.rolling,
+            grade: k.grade,
+            inertia: k.inertia,
+            force: k.force,
+            wheel: k.wheel,
+            motor_speed: k.motor_speed,
             ..Step::default()
         }
     }
@@ -228,9 +222,7 @@ impl Ctx<'_> {
             let torque = force * self.traction_arm;
             out.motor_torque = torque;
             out.shaft = torque * motor_speed;
-            if motor_speed > veh.motor.max_speed()
-                || torque > veh.motor.max_torque(motor_speed) * (1.0 + 1e-12)
-            {
+            if veh.motor.beyond_envelope(motor_speed, torque) {
                 out.limit = Limit::Motor;
             } else if force > veh.grip * veh.mass_kg * crate::vehicle::G * s.cos {
                 // More than the driven tyres can carry: they would slip.
@@ -238,7 +230,7 @@ impl Ctx<'_> {
             }
         } else {
             // Braking: ask the motor for the regeneration fraction, within its envelope.
-            let ask = veh.regen.fraction(v_mean) * force * self.regen_arm;
+            let ask = self.body.regen_fraction(v_mean, true) * force * self.regen_arm;
             let cap = veh.motor.max_regen_torque(motor_speed);
             if ask < -cap {
                 out.regen_limit = Limit::Motor;

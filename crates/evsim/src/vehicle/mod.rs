@@ -2,13 +2,15 @@
 //! charger, assembled from a TOML vehicle file (see [`file`]).
 
 mod battery_file;
+pub(crate) mod chain;
 pub mod file;
 mod motor_file;
 pub mod road;
 mod template;
 
 use crate::components::{DcMotor, MapMotor, Pack};
-pub use road::{Driveline, Forces, RegenBlend, RoadCoefficients, RoadLoad, G};
+pub(crate) use road::RoadCoefficients;
+pub use road::{Driveline, Forces, RegenBlend, RoadLoad, G};
 pub use template::VehicleTemplate;
 
 /// The paper's DC machine as a traction motor, with its envelope.
@@ -71,6 +73,17 @@ impl Motor {
             Motor::Map(m) => m.max_regen_torque(speed),
             Motor::Dc(d) => d.max_torque(speed),
         }
+    }
+
+    /// Whether motoring torque `torque` (N·m) at speed `w` (rad/s) lies beyond the motor's
+    /// envelope, exactly (see `map_motor::beyond_envelope`).
+    #[inline]
+    pub(crate) fn beyond_envelope(&self, w: f64, torque: f64) -> bool {
+        let (t, p, s) = match self {
+            Motor::Map(m) => (m.peak_torque_nm, m.peak_power_w, m.max_speed_rad_s),
+            Motor::Dc(d) => (d.peak_torque_nm, d.peak_power_w, d.max_speed_rad_s),
+        };
+        crate::components::map_motor::beyond_envelope(t, p, s, w, torque)
     }
 
     /// Top speed, rad/s.

@@ -1,5 +1,7 @@
 //! Road load and driveline.
 
+use crate::lane::Lane;
+
 /// Standard gravity, m/s².
 pub const G: f64 = 9.80665;
 
@@ -43,13 +45,18 @@ impl RoadLoad {
     /// Forces at speed `v` (m/s, ≥ 0) on a slope with `sin θ`, `cos θ`, for mass `m` (kg).
     #[inline]
     pub fn forces(&self, m: f64, v: f64, sin: f64, cos: f64) -> Forces {
-        self.coefficients(m).forces(v, sin, cos)
+        let f = self.coefficients(m).forces(v, sin, cos);
+        Forces {
+            aero: f.aero,
+            rolling: f.rolling,
+            grade: f.grade,
+        }
     }
 
     /// The coefficients for mass `m` (kg): the forces at any speed and slope, with no branch
     /// on the kind of road load.
     #[inline(always)]
-    pub fn coefficients(&self, m: f64) -> RoadCoefficients {
+    pub(crate) fn coefficients(&self, m: f64) -> RoadCoefficients {
         let weight = m * G;
         match *self {
             RoadLoad::Coastdown {
@@ -80,36 +87,21 @@ impl RoadLoad {
     }
 }
 
-/// A road load's coefficients for one mass (see [`RoadLoad::coefficients`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RoadCoefficients {
+/// A road load's coefficients for one mass (see [`RoadLoad::coefficients`]), a value per lane
+/// (`f64`, one vehicle, by default); its forces are `vehicle::chain`'s.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RoadCoefficients<L: Lane = f64> {
     /// Drag per speed squared, N/(m/s)².
-    pub(crate) aero: f64,
+    pub(crate) aero: L,
     /// The coastdown's rolling force `A + B·v`, N.
-    pub(crate) a_n: f64,
-    pub(crate) b_n_per_mps: f64,
+    pub(crate) a_n: L,
+    pub(crate) b_n_per_mps: L,
     /// The physical rolling force per cos θ, `m·g·C_rr`, N.
-    pub(crate) per_cos: f64,
+    pub(crate) per_cos: L,
     /// Whether the rolling force is the physical one.
-    pub(crate) physical: bool,
+    pub(crate) physical: L::Mask,
     /// `m·g`, N.
-    pub(crate) weight: f64,
-}
-
-impl RoadCoefficients {
-    /// Forces at speed `v` (m/s, ≥ 0) on a slope with `sin θ`, `cos θ`.
-    #[inline(always)]
-    pub fn forces(&self, v: f64, sin: f64, cos: f64) -> Forces {
-        // Both rolling forces, one kept: a select rather than a branch, so that a loop over
-        // steps runs several to an instruction.
-        let coastdown = self.a_n + self.b_n_per_mps * v;
-        let physical = self.per_cos * cos;
-        Forces {
-            aero: self.aero * v * v,
-            rolling: if self.physical { physical } else { coastdown },
-            grade: self.weight * sin,
-        }
-    }
+    pub(crate) weight: L,
 }
 
 /// A single-speed reduction between motor and wheels.
@@ -129,7 +121,7 @@ impl Driveline {
     /// Motor speed for a road speed, rad/s.
     #[inline]
     pub fn motor_speed(&self, v: f64) -> f64 {
-        v / self.wheel_radius_m * self.gear_ratio
+        super::chain::motor_speed(v, self.wheel_radius_m, self.gear_ratio)
     }
 
     /// Road speed for a motor speed, m/s.
@@ -148,21 +140,6 @@ pub struct RegenBlend {
     pub zero_speed_mps: f64,
     /// Above this speed the full fraction applies, m/s; linear in between.
     pub full_speed_mps: f64,
-}
-
-impl RegenBlend {
-    /// Fraction of the braking force asked of the motor at speed `v`.
-    #[inline]
-    pub fn fraction(&self, v: f64) -> f64 {
-        if v <= self.zero_speed_mps {
-            0.0
-        } else if v >= self.full_speed_mps {
-            self.max_fraction
-        } else {
-            self.max_fraction * (v - self.zero_speed_mps)
-                / (self.full_speed_mps - self.zero_speed_mps)
-        }
-    }
 }
 
 #[cfg(test)]

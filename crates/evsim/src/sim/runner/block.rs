@@ -28,6 +28,8 @@ pub(super) mod chain;
 
 use super::Runner;
 use crate::components::battery::{Pack, Window};
+#[cfg(target_arch = "x86_64")]
+use crate::lane::Avx2;
 use crate::quadrant::quadrant;
 use crate::sim::prepared::PreparedCycle;
 use crate::vehicle::Motor;
@@ -96,17 +98,17 @@ struct Span {
 pub(in crate::sim) enum Kernel {
     /// The build's own target.
     Portable,
-    /// AVX2, chosen only where the CPU has it.
+    /// AVX2, chosen only where the CPU has it (the proof is its).
     #[cfg(target_arch = "x86_64")]
-    Avx2,
+    Avx2(Avx2),
 }
 
 impl Kernel {
     /// The fastest this CPU runs.
     pub(in crate::sim) fn detect() -> Self {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            return Kernel::Avx2;
+        if let Some(avx) = Avx2::detect() {
+            return Kernel::Avx2(avx);
         }
         Kernel::Portable
     }
@@ -136,7 +138,7 @@ impl Runner<'_> {
             Kernel::Portable => self.follow_in(cycle, first),
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `Kernel::Avx2` is chosen only where the CPU has AVX2 (`Kernel::detect`).
-            Kernel::Avx2 => unsafe { self.follow_avx2(cycle, first) },
+            Kernel::Avx2(_) => unsafe { self.follow_avx2(cycle, first) },
         }
     }
 
@@ -195,7 +197,7 @@ impl Runner<'_> {
                 (from, m, s.bound && m == s.rows - from)
             }
             _ => {
-                let rows = c.run(veh, &self.ctx, motor, trace, first, n, self.width);
+                let rows = c.run(&self.ctx, motor, trace, first, n, (self.kernel, self.width));
                 let bound = rows < n;
                 cols.span = Some(Span {
                     cycle: address,

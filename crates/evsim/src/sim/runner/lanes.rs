@@ -105,8 +105,8 @@ use crate::sim::prepared::PreparedCycle;
 use crate::vehicle::Vehicle;
 #[cfg(target_arch = "x86_64")]
 use {
-    super::block::chain::Constants, crate::components::battery::Pack, crate::table::EvenGrid,
-    crate::vehicle::Motor,
+    crate::components::battery::Pack, crate::table::EvenGrid,
+    crate::vehicle::chain::ChainConstants, crate::vehicle::Motor,
 };
 
 /// The most runs stepped side by side: groups of this many consecutive runs use every lane
@@ -255,7 +255,7 @@ fn alone(mut runner: Runner<'_>, cycle: &PreparedCycle, first: usize) -> Result<
 struct Lane<'a> {
     motor: &'a MapMotor,
     pack: &'a Pack,
-    chain: Constants,
+    chain: ChainConstants<f64>,
     aux_w: f64,
     /// RC pairs in use, the same in every lane of a group.
     active: usize,
@@ -278,7 +278,7 @@ fn lanes<'a, const N: usize>(runners: &[Runner<'a>; N]) -> Option<[Lane<'a>; N]>
         lanes.push(Lane {
             motor,
             pack: &veh.battery,
-            chain: Constants::new(veh, &r.ctx, motor),
+            chain: r.ctx.chain?,
             aux_w: veh.aux_power_w,
             active: first,
         });

@@ -161,7 +161,7 @@ impl Battery<'_> {
             // full, traction within the discharge limit, regeneration within the charge limit.
             // Most steps' demands lie well inside them: the window passes those without working
             // the limits out (and only what the limits pass).
-            let driving = c.driving[j];
+            let driving = c.force[j] >= 0.0;
             if !(window.holds_circuit(soc, &circuit) && window.passes(terminal, driving)) {
                 if !window.holds_circuit(soc, &circuit) {
                     window = pack.window(soc, circuit.e, circuit.r, k.q_over_h);
@@ -234,7 +234,7 @@ impl Battery<'_> {
             let dc = c.dc[j];
             let terminal = dc + aux;
             let within = (w.soc[0] <= soc) & (soc <= w.soc[1]) & (w.e[0] <= e) & (e <= w.e[1]);
-            if !(within && w.passes(terminal, c.driving[j])) {
+            if !(within && w.passes(terminal, c.force[j] >= 0.0)) {
                 break;
             }
             // `Pack::current_and_root`, where the discriminant is not negative.

@@ -10,11 +10,14 @@
 //! has one efficiency, else a step at a time.
 
 use super::super::lanes::{map_columns, MapColumns, Width};
-use super::{first_where, BLOCK};
-use crate::components::map_motor::{envelope_torque, MapMotor};
+use super::{Kernel, BLOCK};
+use crate::components::map_motor::MapMotor;
+#[cfg(target_arch = "x86_64")]
+use crate::lane::F64x4;
+use crate::lane::{Mask, Wide};
 use crate::sim::backward::{Ctx, Inverter};
 use crate::sim::prepared::Trace;
-use crate::vehicle::{Driveline, RegenBlend, RoadCoefficients, Vehicle, G};
+use crate::vehicle::chain::{Chain, ChainConstants};
 
 /// The drive chain over a block of steps.
 #[derive(Debug, Clone)]
@@ -39,12 +42,8 @@ pub(in crate::sim::runner) struct ChainColumns {
     pub eta: [f64; BLOCK],
     pub electrical: [f64; BLOCK],
     pub dc: [f64; BLOCK],
-    /// Whether the step drives (tractive force ≥ 0) rather than brakes.
-    pub driving: [bool; BLOCK],
     /// Whether the motor's regeneration envelope bound.
     pub regen_limited: [bool; BLOCK],
-    /// Whether the motor's envelope or the tyres' grip binds while driving.
-    bound: [bool; BLOCK],
 }
 
 impl Default for ChainColumns {
@@ -65,130 +64,7 @@ impl Default for ChainColumns {
             eta: zero,
             electrical: zero,
             dc: zero,
-            driving: [false; BLOCK],
             regen_limited: [false; BLOCK],
-            bound: [false; BLOCK],
-        }
-    }
-}
-
-/// What a step's chain along the trace needs of the vehicle, held by value so that a loop over
-/// steps loads nothing through a reference that might alias a column.
-#[derive(Debug, Clone, Copy)]
-pub(in crate::sim::runner) struct Constants {
-    pub(in crate::sim::runner) road: RoadCoefficients,
-    pub(in crate::sim::runner) inertial_mass_kg: f64,
-    pub(in crate::sim::runner) driveline: Driveline,
-    pub(in crate::sim::runner) regen: RegenBlend,
-    pub(in crate::sim::runner) traction_arm: f64,
-    pub(in crate::sim::runner) regen_arm: f64,
-    /// The grip force on the level, N.
-    pub(in crate::sim::runner) grip_n: f64,
-    /// The motor's peak torque, N·m.
-    pub(in crate::sim::runner) peak_torque_nm: f64,
-    /// `P − |P|·10⁻⁹` of its peak power, W: see [`Constants::step`].
-    pub(in crate::sim::runner) peak_power_slack_w: f64,
-    /// Its regeneration envelope (peak torque and power) and its top speed.
-    pub(in crate::sim::runner) regen_torque_nm: f64,
-    pub(in crate::sim::runner) regen_power_w: f64,
-    pub(in crate::sim::runner) max_speed_rad_s: f64,
-}
-
-/// A power limit less a margin far beyond the roundings of `P/ω` against `T`: `P − |P|·10⁻⁹`.
-pub(in crate::sim::runner) fn power_slack(power_w: f64) -> f64 {
-    power_w - power_w.abs() * 1e-9
-}
-
-/// A step's chain along the trace with the battery's limits open, up to the motor's shaft.
-#[derive(Debug, Clone, Copy)]
-struct ChainStep {
-    aero: f64,
-    rolling: f64,
-    grade: f64,
-    inertia: f64,
-    force: f64,
-    wheel: f64,
-    motor_speed: f64,
-    torque: f64,
-    friction: f64,
-    driving: bool,
-    regen_limited: bool,
-    /// Whether the motor's envelope or the tyres' grip binds while driving.
-    bound: bool,
-}
-
-impl Constants {
-    #[inline(always)]
-    pub(in crate::sim::runner) fn new(veh: &Vehicle, ctx: &Ctx<'_>, motor: &MapMotor) -> Self {
-        Constants {
-            road: veh.road_load.coefficients(veh.mass_kg),
-            inertial_mass_kg: veh.inertial_mass_kg,
-            driveline: veh.driveline,
-            regen: veh.regen,
-            traction_arm: ctx.traction_arm,
-            regen_arm: ctx.regen_arm,
-            grip_n: veh.grip * veh.mass_kg * G,
-            peak_torque_nm: motor.peak_torque_nm,
-            peak_power_slack_w: power_slack(motor.peak_power_w),
-            regen_torque_nm: motor.regen_torque_nm,
-            regen_power_w: motor.regen_power_w,
-            max_speed_rad_s: motor.max_speed_rad_s,
-        }
-    }
-
-    /// The step at mean speed `vm` and acceleration `accel` on a slope with `sin θ`, `cos θ`, as
-    /// `Ctx::evaluate` works it out along the trace. Free of branches: both the driving and the
-    /// braking torque are worked out and one is kept.
-    ///
-    /// Whether the motor's envelope binds is tested without its division, as the sweep's lanes
-    /// test it: `traction > (P/ω)·(1 + 10⁻¹²)` as `traction·ω > P − |P|·10⁻⁹`, which holds
-    /// wherever the first does (the slack is far beyond the roundings) and within 10⁻⁹ of the
-    /// limit besides. A step flagged goes through `Runner::step`, which gives it its bits whether
-    /// or not the limit binds.
-    #[inline(always)]
-    fn step(&self, vm: f64, accel: f64, sin: f64, cos: f64) -> ChainStep {
-        let k = self;
-        // Standing still over the whole step, the brakes hold the vehicle: no force.
-        let f = k.road.forces(vm, sin, cos);
-        let (aero, rolling, grade) = if vm > 0.0 {
-            (f.aero, f.rolling, f.grade)
-        } else {
-            (0.0, 0.0, 0.0)
-        };
-        let inertia = k.inertial_mass_kg * accel;
-        let force = inertia + aero + rolling + grade;
-        let wheel = force * vm;
-        let w = k.driveline.motor_speed(vm);
-        let driving = force >= 0.0;
-        // Driving: the torque the force needs, and whether the motor or the tyres can give it.
-        let traction = force * k.traction_arm;
-        // `envelope_torque`'s speed floor.
-        let floor = w.abs().max(1e-9);
-        let binds = (w > k.max_speed_rad_s)
-            | (traction > k.peak_torque_nm * (1.0 + 1e-12))
-            | (traction * floor > k.peak_power_slack_w)
-            | (force > k.grip_n * cos);
-        // Braking: the motor's share of the force, within its regeneration envelope.
-        let ask = k.regen.fraction(vm) * force * k.regen_arm;
-        let cap = envelope_torque(k.regen_torque_nm, k.regen_power_w, k.max_speed_rad_s, w);
-        let regen = ask.max(-cap);
-        ChainStep {
-            aero,
-            rolling,
-            grade,
-            inertia,
-            force,
-            wheel,
-            motor_speed: w,
-            torque: if driving { traction } else { regen },
-            friction: if driving {
-                0.0
-            } else {
-                wheel - regen * w / k.driveline.regen_efficiency
-            },
-            driving,
-            regen_limited: !driving & (ask < -cap),
-            bound: driving & binds,
         }
     }
 }
@@ -202,25 +78,30 @@ impl ChainColumns {
     #[allow(clippy::too_many_arguments)]
     pub(super) fn run(
         &mut self,
-        veh: &Vehicle,
         ctx: &Ctx<'_>,
         motor: &MapMotor,
         trace: &Trace,
         first: usize,
         n: usize,
-        width: Width,
+        (kernel, width): (Kernel, Width),
     ) -> usize {
-        let k = Constants::new(veh, ctx, motor);
+        let Some(chain) = &ctx.chain else {
+            return 0;
+        };
         let end = (first + n.min(BLOCK)).min(trace.len());
         let r = first.min(end)..end;
-        let n = self.forces(
-            k,
-            &trace.h[r.clone()],
-            &trace.v_mean[r.clone()],
-            &trace.accel[r.clone()],
-            &trace.sin[r.clone()],
-            &trace.cos[r],
-        );
+        let steps = Steps {
+            h: &trace.h[r.clone()],
+            v_mean: &trace.v_mean[r.clone()],
+            accel: &trace.accel[r.clone()],
+            sin: &trace.sin[r.clone()],
+            cos: &trace.cos[r],
+        };
+        let n = match kernel {
+            Kernel::Portable => self.forces::<f64, 1>((), chain, steps),
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2(avx) => self.forces::<F64x4, 4>(avx, chain, steps),
+        };
         let n = n.min(BLOCK);
         let out = MapColumns {
             eta: &mut self.eta,
@@ -257,39 +138,93 @@ impl ChainColumns {
         }
     }
 
-    /// The forces, speeds, torques and limits of the steps given by their columns (of one
-    /// length, at most [`BLOCK`]); returns the number before the first at which a limit binds.
-    /// The columns come as arguments of their own, which tells the compiler that they overlap
-    /// none of `self`'s.
+    /// The forces, speeds, torques and limits of `steps` (of one length, at most [`BLOCK`]),
+    /// `N` steps to a lane value `L` and those left over one at a time; returns the number
+    /// before the first at which a limit binds.
     #[inline(always)]
-    fn forces(
+    fn forces<L: Wide<N>, const N: usize>(
         &mut self,
-        k: Constants,
-        h: &[f64],
-        v_mean: &[f64],
-        accel: &[f64],
-        sin: &[f64],
-        cos: &[f64],
+        p: L::Proof,
+        k1: &ChainConstants<f64>,
+        steps: Steps<'_>,
     ) -> usize {
-        let n = h.len().min(BLOCK);
-        let (v_mean, accel, sin, cos) = (&v_mean[..n], &accel[..n], &sin[..n], &cos[..n]);
-        self.h[..n].copy_from_slice(&h[..n]);
-        self.v_mean[..n].copy_from_slice(v_mean);
-        for j in 0..n {
-            let s = k.step(v_mean[j], accel[j], sin[j], cos[j]);
-            self.aero[j] = s.aero;
-            self.rolling[j] = s.rolling;
-            self.grade[j] = s.grade;
-            self.inertia[j] = s.inertia;
-            self.force[j] = s.force;
-            self.wheel[j] = s.wheel;
-            self.motor_speed[j] = s.motor_speed;
-            self.torque[j] = s.torque;
-            self.friction[j] = s.friction;
-            self.driving[j] = s.driving;
-            self.regen_limited[j] = s.regen_limited;
-            self.bound[j] = s.bound;
+        let n = steps.h.len().min(BLOCK);
+        let k = ChainConstants::<L>::of(p, [k1; N]);
+        self.h[..n].copy_from_slice(&steps.h[..n]);
+        self.v_mean[..n].copy_from_slice(&steps.v_mean[..n]);
+        // The first step at which the motor's envelope or the tyres' grip binds (or may).
+        let mut bound = n;
+        for g in 0..n / N {
+            let j = g * N;
+            let at = |x: &[f64]| match x.get(j..).and_then(|x| x.first_chunk::<N>()) {
+                Some(x) => L::load(p, x),
+                None => L::splat(p, f64::NAN),
+            };
+            let c = k.chain(
+                at(steps.v_mean),
+                at(steps.accel),
+                at(steps.sin),
+                at(steps.cos),
+            );
+            self.put::<L, N>(j, &c);
+            if c.bound.any() && bound == n {
+                bound = j + L::mask_to_array(c.bound)
+                    .iter()
+                    .position(|&b| b)
+                    .unwrap_or(0);
+            }
         }
-        first_where(&self.bound[..n], |b| b)
+        for j in n - n % N..n {
+            let c = k1.chain(steps.v_mean[j], steps.accel[j], steps.sin[j], steps.cos[j]);
+            self.put::<f64, 1>(j, &c);
+            if c.bound && bound == n {
+                bound = j;
+            }
+        }
+        bound
     }
+
+    /// Writes the chain `c` of the `N` steps from row `j` on.
+    #[inline(always)]
+    fn put<L: Wide<N>, const N: usize>(&mut self, j: usize, c: &Chain<L>) {
+        macro_rules! put {
+            ($($column:ident: $value:expr),*) => {$(
+                if let Some(x) = self.$column.get_mut(j..).and_then(|x| x.first_chunk_mut::<N>()) {
+                    $value.store(x);
+                }
+            )*};
+        }
+        put!(
+            aero: c.k.aero,
+            rolling: c.k.rolling,
+            grade: c.k.grade,
+            inertia: c.k.inertia,
+            force: c.k.force,
+            wheel: c.k.wheel,
+            motor_speed: c.k.motor_speed,
+            torque: c.torque,
+            friction: c.friction
+        );
+        if let Some(x) = self
+            .regen_limited
+            .get_mut(j..)
+            .and_then(|x| x.first_chunk_mut::<N>())
+        {
+            *x = if c.regen_limited.any() {
+                L::mask_to_array(c.regen_limited)
+            } else {
+                [false; N]
+            };
+        }
+    }
+}
+
+/// The trace's columns over a block's steps.
+#[derive(Clone, Copy)]
+struct Steps<'a> {
+    h: &'a [f64],
+    v_mean: &'a [f64],
+    accel: &'a [f64],
+    sin: &'a [f64],
+    cos: &'a [f64],
 }

@@ -1,12 +1,13 @@
 //! The books of a step along the trace in every lane at once: `totals::book_drive` and
 //! `totals::book_pack`, a run a lane.
 
-use super::kernel::{Chain, Constants};
+use super::kernel::Constants;
 use super::v::{Avx, V};
 use super::LANES;
 use crate::components::battery::PackFlows;
 use crate::lane::{Lane as _, Mask as _};
 use crate::sim::runner::totals::{at, book_drive, book_pack, DriveFigures, Totals, PARTS};
+use crate::vehicle::chain::Chain;
 
 /// The lanes' sums (those a step along the trace adds to; see `Totals`), in their parts.
 pub(super) struct Sums {
@@ -48,7 +49,7 @@ impl Sums {
         &mut self,
         k: &Constants,
         vm: f64,
-        c: &Chain,
+        c: &Chain<V>,
         electrical: V,
         dc: V,
         f: &PackFlows<V>,
@@ -65,13 +66,13 @@ impl Sums {
         let d = DriveFigures {
             h,
             v_mean: h.avx().splat(vm),
-            aero: c.aero,
-            rolling: c.rolling,
-            grade: c.grade,
-            inertia: c.inertia,
-            wheel: c.wheel,
+            aero: c.k.aero,
+            rolling: c.k.rolling,
+            grade: c.k.grade,
+            inertia: c.k.inertia,
+            wheel: c.k.wheel,
             friction: c.friction,
-            shaft: c.torque * c.motor_speed,
+            shaft: c.torque * c.k.motor_speed,
             electrical,
             magnetic: zero,
             dc,

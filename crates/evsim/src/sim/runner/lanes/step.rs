@@ -14,6 +14,7 @@ use crate::components::battery::{carried_source_voltage, current, Carry, Piece, 
 use crate::lane::{Lane as _, Mask as _};
 use crate::sim::backward::Inverter;
 use crate::sim::prepared::{PreparedCycle, Trace};
+use crate::vehicle::chain::Chain;
 
 /// Follows the trace from `cycle.steps[first]` on in every lane, for as long as each lane's drive
 /// train delivers it with no limit binding (the motor's, the tyres', the battery's or the
@@ -194,23 +195,27 @@ impl Drive<'_, '_> {
     /// Step `j`'s chain, the motor's electrical power and the inverter's DC-side power in every
     /// lane.
     #[inline(always)]
-    fn step(&self, j: usize, hint: &mut [[usize; 2]; LANES]) -> (kernel::Chain, V, V) {
+    fn step(&self, j: usize, hint: &mut [[usize; 2]; LANES]) -> (Chain<V>, V, V) {
         let t = self.trace;
-        let c = self.k.chain(t.v_mean[j], t.accel[j], t.sin[j], t.cos[j]);
+        let avx = self.k.avx;
+        let at = |x: &[f64]| avx.splat(x[j]);
+        let c = self
+            .k
+            .chain
+            .chain(at(&t.v_mean), at(&t.accel), at(&t.sin), at(&t.cos));
         // The motor map and the inverter: all lanes at once where their maps' axes are even and
         // their inverters have one efficiency, else lane by lane.
         let (electrical, dc) = match self.maps {
-            Some(maps) => maps.electrical(c.motor_speed, c.torque),
+            Some(maps) => maps.electrical(c.k.motor_speed, c.torque),
             None => {
                 let (mut electrical, mut dc) = ([0.0; LANES], [0.0; LANES]);
                 for l in 0..LANES {
-                    let (w, torque) = (c.motor_speed.get(l), c.torque.get(l));
+                    let (w, torque) = (c.k.motor_speed.get(l), c.torque.get(l));
                     let motor = self.lanes[l].motor;
                     let (p, _eta) = motor.electrical_power_hinted(w, torque, &mut hint[l]);
                     electrical[l] = p;
                     dc[l] = self.inverter[l].dc_side(p);
                 }
-                let avx = c.motor_speed.avx();
                 (avx.lanes(electrical), avx.lanes(dc))
             }
         };
