@@ -24,7 +24,7 @@ use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 mod avx2;
 #[cfg(target_arch = "x86_64")]
 mod avx512;
-#[cfg(all(test, target_arch = "x86_64"))]
+#[cfg(test)]
 mod tests;
 
 #[cfg(target_arch = "x86_64")]
@@ -80,6 +80,8 @@ pub(crate) trait Lane:
     fn abs(self) -> Self;
     fn sqrt(self) -> Self;
     fn trunc(self) -> Self;
+    /// `self` truncated towards zero, NaN as 0 (for values within ±2⁶³, as indices).
+    fn whole(self) -> Self;
 
     /// `if b < self { b } else { self }` in each lane: a plain comparison, not `f64::min`'s
     /// NaN rule (the battery's limits, whose callers check the results for NaN themselves).
@@ -210,9 +212,21 @@ impl Lane for f64 {
     fn sqrt(self) -> f64 {
         f64::sqrt(self)
     }
+    /// [`f64::trunc`], to the bit, without the library call that the baseline x86-64 (which
+    /// lacks SSE4.1's `roundsd`) makes for it: through `i64` where the value is not already
+    /// whole (below 2⁵²), the sign of a zero put back.
+    #[inline(always)]
+    fn whole(self) -> f64 {
+        // One instruction each way (an unsigned conversion takes a dozen).
+        (self as i64) as f64
+    }
     #[inline(always)]
     fn trunc(self) -> f64 {
-        f64::trunc(self)
+        if self.abs() < 4_503_599_627_370_496.0 {
+            ((self as i64) as f64).copysign(self)
+        } else {
+            self
+        }
     }
 }
 
@@ -305,6 +319,11 @@ macro_rules! vector_lane {
             #[inline(always)]
             fn trunc(self) -> $v {
                 $v::trunc(self)
+            }
+            #[inline(always)]
+            fn whole(self) -> $v {
+                let zero = self.avx().splat(0.0);
+                $crate::lane::Lane::select($crate::lane::Lane::is_nan(self), zero, $v::trunc(self))
             }
         }
 

@@ -8,6 +8,7 @@
 //! A table's numbers never change once built, and sit behind `Arc`s: a copy of a table (a sweep
 //! copies its template's motor and battery for every case) shares them instead of copying them.
 
+use crate::lane::Lane;
 use std::sync::Arc;
 
 use crate::error::{Error, Result};
@@ -97,9 +98,8 @@ impl Axis {
             // x[0] < v < x[n-1], so 0 < u < n − 1 up to rounding: floor(u) is an interval.
             // Through i64: a signed conversion is one instruction each way, an unsigned one a
             // dozen (this runs twice a step in the motor map).
-            let u = (v - self.lo) * inv;
-            let i = (u as i64).min(self.last as i64);
-            return (i as usize, u - i as f64);
+            let (i, f) = locate_inside(self.lo, inv, self.last as i64 as f64, v);
+            return (i as i64 as usize, f);
         }
         let x = &self.x;
         let n = x.len();
@@ -284,6 +284,38 @@ impl Table1 {
     }
 }
 
+/// The interval (as a number) and the fraction along it of `v` on an evenly spaced axis from
+/// `lo` to `hi` with `1/step` `inv_step` and last interval `last`: `(0, 0)` at or below `lo`,
+/// `(last, 1)` at or above `hi`, and otherwise, with `u = (v − lo)·inv_step`, the interval
+/// `min(⌊u⌋, last)` and `u` less it; NaN gives interval 0 and a NaN fraction.
+#[inline(always)]
+pub(crate) fn locate_even<L: Lane>(lo: L, hi: L, inv_step: L, last: L, v: L) -> (L, L) {
+    let (zero, one) = (v.like(0.0), v.like(1.0));
+    let (i, f) = locate_inside(lo, inv_step, last, v);
+    let (below, above) = (v.le(lo), v.ge(hi));
+    let index = L::select(below, zero, L::select(above, last, i));
+    let fraction = L::select(below, zero, L::select(above, one, f));
+    (index, fraction)
+}
+
+/// [`locate_even`] for `lo < v < hi`.
+#[inline(always)]
+pub(crate) fn locate_inside<L: Lane>(lo: L, inv_step: L, last: L, v: L) -> (L, L) {
+    let u = (v - lo) * inv_step;
+    let i = u.whole().lesser(last);
+    (i, u - i)
+}
+
+/// The bilinear interpolation of a cell's corners `[z₀₀, z₀₁, z₁₀, z₁₁]` at fractions `fx`
+/// along the first axis and `fy` along the second.
+#[inline(always)]
+pub(crate) fn bilinear<L: Lane>(z: [L; 4], fx: L, fy: L) -> L {
+    let [z00, z01, z10, z11] = z;
+    let a = z00 + fy * (z01 - z00);
+    let b = z10 + fy * (z11 - z10);
+    a + fx * (b - a)
+}
+
 /// An evenly spaced axis of at least two points, for a look-up written out elsewhere (the
 /// sweep's lanes): `locate` on it is `(0, 0)` at or below `lo`, `(last, 1)` at or above `hi`, and
 /// otherwise, with `u = (v − lo)·inv_step`, the interval `min(⌊u⌋, last)` and `u` less it.
@@ -393,9 +425,7 @@ impl Table2 {
         let z01 = self.z[i * ny + j1];
         let z10 = self.z[i1 * ny + j];
         let z11 = self.z[i1 * ny + j1];
-        let a = z00 + fy * (z01 - z00);
-        let b = z10 + fy * (z11 - z10);
-        a + fx * (b - a)
+        bilinear([z00, z01, z10, z11], fx, fy)
     }
 
     /// The grid as an [`EvenGrid`], where both axes are evenly spaced with two points or more.

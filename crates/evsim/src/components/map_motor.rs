@@ -15,7 +15,7 @@
 //! tenth of peak torque at mid speed, and a fall towards zero torque, the shape of published maps
 //! of PM traction motors.
 
-use crate::lane::{Lane, Wide};
+use crate::lane::{Lane, Mask, Wide};
 use crate::table::Table2;
 
 /// Loss-model coefficients of the generic map (fractions of peak power).
@@ -72,6 +72,18 @@ pub(crate) fn beyond_envelope<L: Lane>(
 ) -> L::Mask {
     let cap = envelope(peak_torque, peak_power, max_speed, w);
     w.gt(max_speed) | torque.gt(cap * (1.0 + 1e-12))
+}
+
+/// The electrical power for shaft power `mech` at efficiency `eta`: more than it when motoring,
+/// less when regenerating, W. The division only where some lane motors.
+#[inline(always)]
+pub(crate) fn electrical_power<L: Lane>(mech: L, eta: L) -> L {
+    let motoring = mech.ge(mech.like(0.0));
+    if motoring.any() {
+        L::select(motoring, mech / eta, mech * eta)
+    } else {
+        mech * eta
+    }
 }
 
 /// A power limit less a margin far beyond the roundings of `P/ω` against `T`: `P − |P|·10⁻⁹`.
@@ -212,7 +224,7 @@ impl MapMotor {
     ) -> (f64, f64) {
         let mech = torque * speed;
         let eta = self.efficiency.eval_hinted(speed.abs(), torque.abs(), hint);
-        (if mech >= 0.0 { mech / eta } else { mech * eta }, eta)
+        (electrical_power(mech, eta), eta)
     }
 }
 

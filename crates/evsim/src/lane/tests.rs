@@ -85,5 +85,43 @@ macro_rules! lane_tests {
     };
 }
 
+#[cfg(target_arch = "x86_64")]
 lane_tests!(avx2, Avx2, F64x4, 4);
+#[cfg(target_arch = "x86_64")]
 lane_tests!(avx512, Avx512, F64x8, 8);
+
+/// `f64`'s own lane operations that are not the library's: `trunc`.
+#[test]
+fn f64_trunc_is_the_librarys_to_the_bit() {
+    use crate::lane::Lane;
+    let mut x = 1e-3_f64;
+    let specials = [
+        0.0,
+        -0.0,
+        0.5,
+        -0.5,
+        1.0,
+        -1.0,
+        2.5,
+        -2.5,
+        4503599627370495.5,
+        -4503599627370495.5,
+        4503599627370496.0,
+        1e300,
+        -1e300,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+        f64::MIN_POSITIVE,
+        -f64::MIN_POSITIVE,
+    ];
+    for v in specials {
+        assert_eq!(Lane::trunc(v).to_bits(), v.trunc().to_bits(), "{v}");
+    }
+    while x < 1e20 {
+        for v in [x, -x, x + 0.5, -x - 0.5] {
+            assert_eq!(Lane::trunc(v).to_bits(), v.trunc().to_bits(), "{v}");
+        }
+        x *= 1.37;
+    }
+}

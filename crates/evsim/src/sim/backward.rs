@@ -13,6 +13,7 @@ use super::prepared::{CycleStep, PreparedCycle};
 use super::runner::block::Kernel;
 use super::runner::lanes::Width;
 use super::runner::Runner;
+use crate::components::inverter::Inverter;
 use crate::error::Result;
 use crate::output::vehicle::{VehicleHistory, VehicleSummary};
 use crate::vehicle::chain::{Body, ChainConstants};
@@ -70,34 +71,6 @@ pub(super) struct Step {
     pub(super) regen_limit: Limit,
 }
 
-/// The inverter's efficiency: one value (with its inverse), or a map over power.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Inverter<'a> {
-    constant: Option<(f64, f64)>,
-    map: &'a crate::table::Table1,
-}
-
-impl Inverter<'_> {
-    /// The efficiency and its inverse, when they are one value (no map to look up).
-    pub(super) fn constant(&self) -> Option<(f64, f64)> {
-        self.constant
-    }
-
-    /// DC-side power for the motor's electrical power, W.
-    #[inline(always)]
-    pub(super) fn dc_side(&self, electrical: f64) -> f64 {
-        let (eta, inv) = self.constant.unwrap_or_else(|| {
-            let eta = self.map.eval(electrical.abs());
-            (eta, 1.0 / eta)
-        });
-        if electrical >= 0.0 {
-            electrical * inv
-        } else {
-            electrical * eta
-        }
-    }
-}
-
 pub(super) struct Ctx<'a> {
     veh: &'a Vehicle,
     /// What the step's kinematics need of the vehicle, and, for a map motor, its chain along
@@ -118,8 +91,8 @@ pub(super) struct Ctx<'a> {
     pub(super) traction_arm: f64,
     /// Motor torque per newton at the wheels while regenerating, r·η/G, m.
     pub(super) regen_arm: f64,
-    /// The inverter's efficiency and its inverse when it is one value (no map to look up).
-    inverter_constant: Option<(f64, f64)>,
+    /// The inverter.
+    inverter: Inverter<'a>,
 }
 
 impl<'a> Ctx<'a> {
@@ -139,8 +112,7 @@ impl<'a> Ctx<'a> {
             map_hint: std::cell::Cell::new([0, 0]),
             traction_arm: d.traction_arm(),
             regen_arm: d.regen_arm(),
-            inverter_constant: (veh.inverter.x().len() == 1)
-                .then(|| (veh.inverter.y()[0], 1.0 / veh.inverter.y()[0])),
+            inverter: Inverter::new(&veh.inverter),
         }
     }
 }
@@ -175,10 +147,7 @@ impl Ctx<'_> {
     /// The inverter, by value: a loop over steps then loads nothing through `self`.
     #[inline(always)]
     pub(super) fn inverter(&self) -> Inverter<'_> {
-        Inverter {
-            constant: self.inverter_constant,
-            map: &self.veh.inverter,
-        }
+        self.inverter
     }
 
     /// The forces of the step from `v0` to `v` under `s`, and the motor's speed; no torque yet.

@@ -98,9 +98,10 @@ use super::block::Kernel;
 use super::block::{BookColumns, FlowColumns, BLOCK};
 use super::totals::{at::SUMS, PARTS};
 use super::Runner;
+use crate::components::inverter::Inverter;
 use crate::components::map_motor::MapMotor;
 use crate::error::Result;
-use crate::sim::backward::{drive_from, Inverter, VehicleRun};
+use crate::sim::backward::{drive_from, VehicleRun};
 use crate::sim::prepared::PreparedCycle;
 use crate::vehicle::Vehicle;
 #[cfg(target_arch = "x86_64")]

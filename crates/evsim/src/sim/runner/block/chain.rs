@@ -11,11 +11,12 @@
 
 use super::super::lanes::{map_columns, MapColumns, Width};
 use super::{Kernel, BLOCK};
+use crate::components::inverter::Inverter;
 use crate::components::map_motor::MapMotor;
 #[cfg(target_arch = "x86_64")]
 use crate::lane::F64x4;
 use crate::lane::{Mask, Wide};
-use crate::sim::backward::{Ctx, Inverter};
+use crate::sim::backward::Ctx;
 use crate::sim::prepared::Trace;
 use crate::vehicle::chain::{Chain, ChainConstants};
 

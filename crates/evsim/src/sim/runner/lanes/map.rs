@@ -6,10 +6,12 @@
 
 use super::v::{Avx, V};
 use super::{Lane, MapColumns, LANES};
+use crate::components::inverter::dc_side;
+use crate::components::inverter::Inverter;
+use crate::components::map_motor::electrical_power;
 use crate::lane::{Lane as _, Mask as _};
-use crate::sim::backward::Inverter;
 use crate::sim::runner::block::BLOCK;
-use crate::table::{EvenAxis, EvenGrid};
+use crate::table::{bilinear, locate_even, EvenAxis, EvenGrid};
 
 const _: () = assert!(BLOCK.is_multiple_of(LANES));
 
@@ -66,18 +68,10 @@ impl Axis {
         }
     }
 
-    /// The interval (as a number) and the fraction along it of `v`, as `table::Axis::locate`
-    /// finds them on an even axis.
+    /// The interval (as a number) and the fraction along it of `v` (see `table::locate_even`).
     #[inline(always)]
     fn locate(&self, v: V) -> (V, V) {
-        let (zero, one) = (self.lo.avx().splat(0.0), self.lo.avx().splat(1.0));
-        let u = (v - self.lo) * self.inv_step;
-        // `(u as i64).min(last)`: truncation, with NaN (which converts to 0) as 0.
-        let i = u.is_nan().select(zero, u.trunc()).lesser(self.last);
-        let (below, above) = (v.le(self.lo), v.ge(self.hi));
-        let index = below.select(zero, above.select(self.last, i));
-        let fraction = below.select(zero, above.select(one, u - i));
-        (index, fraction)
+        locate_even(self.lo, self.hi, self.inv_step, self.last, v)
     }
 }
 
@@ -196,22 +190,9 @@ impl<'a> Maps<'a> {
             let (z10, z11) = avx.pairs(high);
             (z00, z01, z10, z11)
         };
-        let a = z00 + fy * (z01 - z00);
-        let b = z10 + fy * (z11 - z10);
-        let eta = a + fx * (b - a);
-        let zero = speed.avx().splat(0.0);
-        let mech = torque * speed;
-        // The division only where some lane motors (it costs eight multiplications).
-        let motoring = mech.ge(zero);
-        let electrical = if motoring.any() {
-            motoring.select(mech / eta, mech * eta)
-        } else {
-            mech * eta
-        };
-        let dc = electrical.ge(zero).select(
-            electrical * self.inverter_inv,
-            electrical * self.inverter_eta,
-        );
+        let eta = bilinear([z00, z01, z10, z11], fx, fy);
+        let electrical = electrical_power(torque * speed, eta);
+        let dc = dc_side(electrical, self.inverter_eta, self.inverter_inv);
         (eta, electrical, dc)
     }
 }

@@ -11,8 +11,8 @@ use super::v::{Avx, V};
 use super::window::Windows;
 use super::{Lane, Runner, LANES};
 use crate::components::battery::{carried_source_voltage, current, Carry, Piece, StepConstants};
+use crate::components::inverter::Inverter;
 use crate::lane::{Lane as _, Mask as _};
-use crate::sim::backward::Inverter;
 use crate::sim::prepared::{PreparedCycle, Trace};
 use crate::vehicle::chain::Chain;
 
