@@ -205,12 +205,12 @@ impl Table1 {
         // axis the value is `y₀ + (v − x₀)·slope`, whichever way the interval was found.
         if let Some(s) = self.segments.get(*hint) {
             if s.x0 <= v && v < s.x1 {
-                return s.y0 + (v - s.x0) * s.slope;
+                return segment_value(s.x0, s.y0, s.slope, v);
             }
         }
         let (i, f) = self.x.locate(v, hint);
         match self.segments.get(i) {
-            Some(s) if s.x0 <= v && v < s.x1 => s.y0 + (v - s.x0) * s.slope,
+            Some(s) if s.x0 <= v && v < s.x1 => segment_value(s.x0, s.y0, s.slope, v),
             // At or beyond the edges (or on an evenly spaced axis).
             _ => self.y[i] + f * (self.y[i + 1] - self.y[i]),
         }
@@ -304,6 +304,12 @@ pub(crate) fn locate_inside<L: Lane>(lo: L, inv_step: L, last: L, v: L) -> (L, L
     let u = (v - lo) * inv_step;
     let i = u.whole().lesser(last);
     (i, u - i)
+}
+
+/// The value at `v` of the straight piece through `(x0, y0)` of slope `slope`.
+#[inline(always)]
+pub(crate) fn segment_value<L: Lane>(x0: L, y0: L, slope: L, v: L) -> L {
+    y0 + (v - x0) * slope
 }
 
 /// The bilinear interpolation of a cell's corners `[z₀₀, z₀₁, z₁₀, z₁₁]` at fractions `fx`

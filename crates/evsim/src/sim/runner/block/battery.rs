@@ -16,9 +16,12 @@
 
 use super::chain::ChainColumns;
 use super::BLOCK;
-use crate::components::battery::{Carry, Circuit, Pack, PackState, StepConstants, Window};
+use crate::components::battery::{
+    carried_source_voltage, current, Carry, Circuit, Pack, PackState, StepConstants, Window,
+};
 use crate::sim::runner::lanes::{self, Width};
 use crate::sim::runner::totals::{book_drive, book_pack, DriveFigures, Totals, PARTS};
+use crate::table::segment_value;
 
 /// The fewest groups of four steps the books take in vector lanes: they load and store every
 /// sum's four parts, and their loads wait on the stores of the books before them (one step at
@@ -225,42 +228,26 @@ impl Battery<'_> {
         if !(carry.holds(state.soc, k) && w.r == r && piece.x0 == x0 && piece.x1 == x1) {
             return 0;
         }
-        let (four_r, half_inv_r) = (4.0 * r, 0.5 / r);
-        let g = piece.g * half_inv_r;
+        let half_inv_r = 0.5 / r;
         let (mut soc, mut e, mut v) = (state.soc, carry.e, state.v_rc);
         let mut j = from;
         let mut carried = true;
         while j < end.min(BLOCK) {
-            let dc = c.dc[j];
-            let terminal = dc + aux;
-            let within = (w.soc[0] <= soc) & (soc <= w.soc[1]) & (w.e[0] <= e) & (e <= w.e[1]);
-            if !(within && w.passes(terminal, c.force[j] >= 0.0)) {
+            let terminal = c.dc[j] + aux;
+            if !(w.holds(soc, e, r) && w.passes(terminal, c.force[j] >= 0.0)) {
                 break;
             }
-            // `Pack::current_and_root`, where the discriminant is not negative.
-            let four_rp = four_r * terminal;
-            let d = e * e - four_rp;
-            if d < 0.0 || e <= 0.0 {
+            let (i, root, none) = current(e, r, half_inv_r, terminal);
+            if none {
                 break;
             }
-            let root = d.sqrt();
-            let i = if four_rp.abs() >= 1e-3 * e * e {
-                (e - root) * half_inv_r
-            } else {
-                2.0 * terminal / (e + root)
-            };
             // `Pack::advance`: q, the RC voltages, the SOC and the carry.
-            let ocv = y0 + (soc - x0) * slope;
-            let mut q = ocv;
-            for (x, phi_decay) in v.iter().zip(&k.phi_decay).take(A) {
-                q -= x * phi_decay;
-            }
+            let ocv = segment_value(x0, y0, slope, soc);
+            let q = k.carry_base(ocv, &v, A);
             for (n, column) in p.v_rc.iter_mut().enumerate().take(A) {
                 column[j] = v[n];
-                let ir = i * pack.rc[n].resistance_ohm;
-                v[n] = ir + (v[n] - ir) * k.decay[n];
             }
-            soc -= i * k.h_over_q;
+            k.advance(&mut soc, &mut v, i, A);
             p.current_a[j] = i;
             p.ocv[j] = ocv;
             p.e[j] = e;
@@ -273,7 +260,7 @@ impl Battery<'_> {
                 carried = false;
                 break;
             }
-            e = (q - g * e) + g * root;
+            e = carried_source_voltage(q, piece.g, half_inv_r, e, root);
         }
         if j > from {
             state.soc = soc;

@@ -9,7 +9,7 @@
 use super::v::{Avx, V};
 use super::LANES;
 use crate::lane::{Lane as _, Mask as _};
-use crate::table::Table1;
+use crate::table::{segment_value, Table1};
 
 /// A table in every lane. (One lives on the stack for each run of steps: its size is no
 /// matter.)
@@ -128,7 +128,7 @@ impl<'a> Segments<'a> {
     pub(super) fn eval(&mut self, v: V, hints: &mut [usize; LANES]) -> V {
         let inside = self.x0.le(v) & v.lt(self.x1);
         if inside.all() {
-            return self.y0 + (v - self.x0) * self.slope;
+            return segment_value(self.x0, self.y0, self.slope, v);
         }
         let avx = v.avx();
         let value = avx.lanes(self.eval_alone(v.to_array(), hints));
