@@ -28,9 +28,9 @@ mod avx512;
 mod tests;
 
 #[cfg(target_arch = "x86_64")]
-pub(crate) use avx2::{Avx2, F64x4, M4};
+pub(crate) use avx2::{Avx2, F64x4};
 #[cfg(target_arch = "x86_64")]
-pub(crate) use avx512::{Avx512, F64x8, M8};
+pub(crate) use avx512::{Avx512, F64x8};
 
 /// One truth value per lane: `bool` for `f64`.
 pub(crate) trait Mask:
@@ -79,7 +79,6 @@ pub(crate) trait Lane:
     fn max(self, o: Self) -> Self;
     fn abs(self) -> Self;
     fn sqrt(self) -> Self;
-    fn trunc(self) -> Self;
     /// `self` truncated towards zero, NaN as 0 (for values within ±2⁶³, as indices).
     fn whole(self) -> Self;
 
@@ -120,6 +119,18 @@ pub(crate) trait Wide<const N: usize>: Lane {
     #[inline(always)]
     fn store(self, x: &mut [f64; N]) {
         *x = self.to_array();
+    }
+
+    /// Each lane's pair `x[l]` as two lane values: the pairs' first numbers and their second.
+    #[inline(always)]
+    fn pairs(p: Self::Proof, x: [&[f64; 2]; N]) -> (Self, Self) {
+        (Self::each(p, |l| x[l][0]), Self::each(p, |l| x[l][1]))
+    }
+
+    /// Each lane, a small whole number, as an index.
+    #[inline(always)]
+    fn to_indices(self) -> [usize; N] {
+        self.to_array().map(|x| x as i64 as usize)
     }
 
     /// Each lane's value, from a function of the lane.
@@ -212,21 +223,11 @@ impl Lane for f64 {
     fn sqrt(self) -> f64 {
         f64::sqrt(self)
     }
-    /// [`f64::trunc`], to the bit, without the library call that the baseline x86-64 (which
-    /// lacks SSE4.1's `roundsd`) makes for it: through `i64` where the value is not already
-    /// whole (below 2⁵²), the sign of a zero put back.
     #[inline(always)]
     fn whole(self) -> f64 {
-        // One instruction each way (an unsigned conversion takes a dozen).
+        // One instruction each way (an unsigned conversion takes a dozen, and the baseline
+        // x86-64, without SSE4.1's `roundsd`, calls the library for `f64::trunc`).
         (self as i64) as f64
-    }
-    #[inline(always)]
-    fn trunc(self) -> f64 {
-        if self.abs() < 4_503_599_627_370_496.0 {
-            ((self as i64) as f64).copysign(self)
-        } else {
-            self
-        }
     }
 }
 
@@ -317,10 +318,6 @@ macro_rules! vector_lane {
                 $v::sqrt(self)
             }
             #[inline(always)]
-            fn trunc(self) -> $v {
-                $v::trunc(self)
-            }
-            #[inline(always)]
             fn whole(self) -> $v {
                 let zero = self.avx().splat(0.0);
                 $crate::lane::Lane::select($crate::lane::Lane::is_nan(self), zero, $v::trunc(self))
@@ -350,16 +347,16 @@ macro_rules! vector_lane {
                 p.load(x)
             }
             #[inline(always)]
+            fn pairs(p: $p, x: [&[f64; 2]; $n]) -> ($v, $v) {
+                p.pairs(x)
+            }
+            #[inline(always)]
+            fn to_indices(self) -> [usize; $n] {
+                $v::to_indices(self)
+            }
+            #[inline(always)]
             fn store(self, x: &mut [f64; $n]) {
                 $v::store(self, x)
-            }
-        }
-
-        impl $v {
-            /// Lane `l`'s value.
-            #[inline(always)]
-            pub fn get(self, l: usize) -> f64 {
-                self.to_array()[l]
             }
         }
 

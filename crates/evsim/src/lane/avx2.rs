@@ -203,12 +203,6 @@ impl F64x4 {
 }
 
 impl M4 {
-    /// Whether lane `l` holds.
-    #[inline(always)]
-    pub fn get(self, l: usize) -> bool {
-        _mm256_movemask_pd(self.0) & (1 << l) != 0
-    }
-
     /// `if m { a } else { b }` in each lane.
     #[inline(always)]
     pub fn select(self, a: F64x4, b: F64x4) -> F64x4 {

@@ -166,12 +166,6 @@ impl F64x8 {
 }
 
 impl M8 {
-    /// Whether lane `l` holds.
-    #[inline(always)]
-    pub fn get(self, l: usize) -> bool {
-        self.0 & (1 << l) != 0
-    }
-
     /// `if m { a } else { b }` in each lane.
     #[inline(always)]
     pub fn select(self, a: F64x8, b: F64x8) -> F64x8 {

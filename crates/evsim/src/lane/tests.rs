@@ -3,8 +3,13 @@
 macro_rules! lane_tests {
     ($name:ident, $proof:ident, $v:ident, $lanes:literal) => {
         mod $name {
-            use crate::lane::{$proof, $v, Lane, Mask, Wide};
+            use crate::lane::{$proof, $v, Lane, Wide};
             const LANES: usize = $lanes;
+
+            /// Whether lane `l` of `m` holds.
+            fn holds(m: <$v as Lane>::Mask, l: usize) -> bool {
+                <$v as Wide<LANES>>::mask_lane(m, l)
+            }
 
             #[test]
             fn lanes_are_f64_lane_by_lane_to_the_bit() {
@@ -23,7 +28,7 @@ macro_rules! lane_tests {
                         let (a, b) = (t.lanes(xs), t.lanes(ys));
                         for l in 0..LANES {
                             let (x, y) = (xs[l], ys[l]);
-                            let bits = |v: $v| v.get(l).to_bits();
+                            let bits = |v: $v| v.lane(l).to_bits();
                             assert_eq!(bits(a + b), (x + y).to_bits());
                             assert_eq!(bits(a - b), (x - y).to_bits());
                             assert_eq!(bits(a * b), (x * y).to_bits());
@@ -34,7 +39,7 @@ macro_rules! lane_tests {
                             assert_eq!(bits(a.sqrt()), x.sqrt().to_bits());
                             assert_eq!(bits(a.trunc()), x.trunc().to_bits());
                             assert_eq!(bits((a * 3.7).trunc()), (x * 3.7).trunc().to_bits());
-                            assert_eq!(a.is_nan().get(l), x.is_nan());
+                            assert_eq!(holds(a.is_nan(), l), x.is_nan());
                             let small = (a.abs() * 7.0).trunc();
                             let want = (x.abs() * 7.0).trunc();
                             if want < 1e9 {
@@ -43,26 +48,26 @@ macro_rules! lane_tests {
                             assert_eq!(bits(a.max(b)), x.max(y).to_bits(), "max({x}, {y})");
                             assert_eq!(bits(a.lesser(b)), if y < x { y } else { x }.to_bits());
                             assert_eq!(bits(a.greater(b)), if y > x { y } else { x }.to_bits());
-                            assert_eq!(a.eq(b).get(l), x == y);
-                            assert_eq!(a.lt(b).get(l), x < y);
-                            assert_eq!(a.le(b).get(l), x <= y);
-                            assert_eq!(a.gt(b).get(l), x > y);
-                            assert_eq!(a.ge(b).get(l), x >= y);
+                            assert_eq!(holds(a.eq(b), l), x == y);
+                            assert_eq!(holds(a.lt(b), l), x < y);
+                            assert_eq!(holds(a.le(b), l), x <= y);
+                            assert_eq!(holds(a.gt(b), l), x > y);
+                            assert_eq!(holds(a.ge(b), l), x >= y);
                             assert_eq!(
-                                (!a.lt(b)).get(l),
+                                holds(!a.lt(b), l),
                                 x.partial_cmp(&y) != Some(std::cmp::Ordering::Less)
                             );
-                            assert_eq!((a.lt(b) | a.gt(b)).get(l), (x < y) | (x > y));
-                            assert_eq!((a.le(b) & a.ge(b)).get(l), (x <= y) & (x >= y));
+                            assert_eq!(holds(a.lt(b) | a.gt(b), l), (x < y) | (x > y));
+                            assert_eq!(holds(a.le(b) & a.ge(b), l), (x <= y) & (x >= y));
                             let chosen = if x < y { x } else { y };
                             assert_eq!(bits(a.lt(b).select(a, b)), chosen.to_bits());
                         }
                     }
                 }
                 let m = t.mask(|l| l == 2);
-                assert!(m.any() && m.get(2) && !m.get(1) && !m.get(3));
+                assert!(m.any() && holds(m, 2) && !holds(m, 1) && !holds(m, 3));
                 assert!(!t.mask(|_| false).any() && !m.all() && t.mask(|_| true).all());
-                assert_eq!(t.each(|l| l as f64).get(LANES - 1), (LANES - 1) as f64);
+                assert_eq!(t.each(|l| l as f64).lane(LANES - 1), (LANES - 1) as f64);
             }
 
             #[test]
@@ -77,8 +82,8 @@ macro_rules! lane_tests {
                     std::array::from_fn(|l| z[at[l]..].first_chunk().unwrap());
                 let (first, second) = t.pairs(pairs);
                 for l in 0..LANES {
-                    assert_eq!(first.get(l).to_bits(), z[at[l]].to_bits(), "lane {l}");
-                    assert_eq!(second.get(l).to_bits(), z[at[l] + 1].to_bits(), "lane {l}");
+                    assert_eq!(first.lane(l).to_bits(), z[at[l]].to_bits(), "lane {l}");
+                    assert_eq!(second.lane(l).to_bits(), z[at[l] + 1].to_bits(), "lane {l}");
                 }
             }
         }
@@ -90,38 +95,29 @@ lane_tests!(avx2, Avx2, F64x4, 4);
 #[cfg(target_arch = "x86_64")]
 lane_tests!(avx512, Avx512, F64x8, 8);
 
-/// `f64`'s own lane operations that are not the library's: `trunc`.
+/// `whole` is truncation towards zero with NaN as 0, in `f64` as in the vectors.
 #[test]
-fn f64_trunc_is_the_librarys_to_the_bit() {
+fn whole_is_truncation_with_nan_as_zero() {
     use crate::lane::Lane;
     let mut x = 1e-3_f64;
-    let specials = [
+    let mut values = vec![
         0.0,
         -0.0,
         0.5,
         -0.5,
-        1.0,
-        -1.0,
         2.5,
         -2.5,
         4503599627370495.5,
-        -4503599627370495.5,
-        4503599627370496.0,
-        1e300,
-        -1e300,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
+        1e18,
         f64::NAN,
-        f64::MIN_POSITIVE,
-        -f64::MIN_POSITIVE,
     ];
-    for v in specials {
-        assert_eq!(Lane::trunc(v).to_bits(), v.trunc().to_bits(), "{v}");
-    }
-    while x < 1e20 {
-        for v in [x, -x, x + 0.5, -x - 0.5] {
-            assert_eq!(Lane::trunc(v).to_bits(), v.trunc().to_bits(), "{v}");
-        }
+    while x < 1e18 {
+        values.extend([x, -x, x + 0.5, -x - 0.5]);
         x *= 1.37;
+    }
+    for v in values {
+        let want = if v.is_nan() { 0.0 } else { v.trunc() };
+        // Equal as numbers: a zero's sign may differ (the index it stands for does not).
+        assert_eq!(Lane::whole(v), want, "{v}");
     }
 }

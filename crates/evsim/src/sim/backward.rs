@@ -10,8 +10,7 @@
 
 use super::boundary::{search, Probe};
 use super::prepared::{CycleStep, PreparedCycle};
-use super::runner::block::Kernel;
-use super::runner::lanes::Width;
+use super::runner::paths::{Kernel, PathCounts, Width};
 use super::runner::Runner;
 use crate::components::inverter::Inverter;
 use crate::error::Result;
@@ -315,6 +314,16 @@ pub fn run_backward(
     run_backward_on(veh, cycle, options, Kernel::detect(), Width::detect())
 }
 
+/// [`run_backward`], with how many of the run's steps each path took (the same run: the
+/// counts say only how it was computed).
+pub fn run_backward_counted(
+    veh: &Vehicle,
+    cycle: &PreparedCycle,
+    options: VehicleRunOptions,
+) -> Result<(VehicleRun, PathCounts)> {
+    run_backward_counted_on(veh, cycle, options, Kernel::detect(), Width::detect())
+}
+
 /// [`run_backward`] with the blocks' loops compiled as `kernel` says, and their first pass's
 /// motor map `width`'s lanes at a time.
 pub(super) fn run_backward_on(
@@ -324,6 +333,17 @@ pub(super) fn run_backward_on(
     kernel: Kernel,
     width: Width,
 ) -> Result<VehicleRun> {
+    run_backward_counted_on(veh, cycle, options, kernel, width).map(|(run, _)| run)
+}
+
+/// [`run_backward_counted`] compiled and as wide as `kernel` and `width` say.
+pub(super) fn run_backward_counted_on(
+    veh: &Vehicle,
+    cycle: &PreparedCycle,
+    options: VehicleRunOptions,
+    kernel: Kernel,
+    width: Width,
+) -> Result<(VehicleRun, PathCounts)> {
     super::check_history(
         &cycle.name,
         "save_interval",
@@ -340,7 +360,7 @@ pub(super) fn run_backward_on(
     runner.kernel = kernel;
     runner.width = width;
     drive_from(&mut runner, cycle, 0)?;
-    runner.finish(cycle)
+    runner.finish_counted(cycle)
 }
 
 /// Takes `runner` over the steps of `cycle` from `cycle.steps[first]` to the end.

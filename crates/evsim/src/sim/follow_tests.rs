@@ -3,8 +3,8 @@
 
 use super::backward::run_backward_on;
 use super::prepared::PreparedCycle;
-use super::runner::block::Kernel;
-use super::runner::lanes::Width;
+use super::runner::paths::Kernel;
+use super::runner::paths::Width;
 use super::runner::Runner;
 use super::{run_backward, VehicleRun, VehicleRunOptions};
 use crate::cycle::builtin;

@@ -4,8 +4,9 @@
 use super::backward::run_backward_on;
 use super::follow_tests::{long_step, model3_with_power, power_limit_bracket, random_walk};
 use super::prepared::PreparedCycle;
-use super::runner::block::Kernel;
-use super::runner::lanes::{run_lanes_on, Width, LANES};
+use super::runner::lanes::{run_lanes_on, LANES};
+use super::runner::paths::Kernel;
+use super::runner::paths::Width;
 use super::VehicleRunOptions;
 use crate::cycle::builtin;
 use crate::vehicle::Vehicle;
@@ -45,7 +46,7 @@ fn same_side_by_side_and_alone(vehicles: &[Vehicle], cycle: &PreparedCycle, what
         for kernel in [Kernel::detect(), Kernel::Portable] {
             let lanes = run_lanes_on(&refs, cycle, kernel, width);
             assert_eq!(lanes.len(), refs.len());
-            for (run, &i) in lanes.iter().zip(&order) {
+            for ((run, _), &i) in lanes.iter().zip(&order) {
                 let how = format!("{what}: vehicle {i}, {width:?}, {kernel:?}");
                 assert_eq!(format!("{run:?}"), alone[i], "{how}");
             }

@@ -10,18 +10,21 @@ pub mod forward;
 mod lanes_tests;
 pub mod paper;
 mod paper_stats;
+#[cfg(test)]
+mod paths_tests;
 pub mod perf;
 pub mod prepared;
 mod quadrature;
 mod runner;
 pub mod tolerance;
 
-pub use backward::{run_backward, VehicleRun, VehicleRunOptions};
+pub use backward::{run_backward, run_backward_counted, VehicleRun, VehicleRunOptions};
 pub use forward::{coast_down, run_forward, ForwardOptions, ForwardRun};
 pub use paper::{run_paper, PaperModel, RunOptions};
 pub use prepared::PreparedCycle;
 pub use quadrature::split_quadratic;
 pub use runner::lanes::{run_backward_lanes, LANES};
+pub use runner::paths::PathCounts;
 
 /// The most rows a recorded history may hold (about 150 to 300 MB); beyond it a run asks for a
 /// larger `save_interval` instead of exhausting memory.

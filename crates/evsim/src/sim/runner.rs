@@ -5,6 +5,8 @@
 
 pub(super) mod block;
 pub(super) mod lanes;
+mod maps;
+pub(super) mod paths;
 mod totals;
 
 use super::backward::{coast, highest_reachable, Ctx, Limit, Step, MI_KM, WH_PER_GALLON};
@@ -39,13 +41,15 @@ pub(super) struct Runner<'a> {
     /// The fast path's columns, made on its first block.
     columns: Option<Box<block::Columns>>,
     /// How the fast path's loops are compiled.
-    pub(super) kernel: block::Kernel,
+    pub(super) kernel: paths::Kernel,
     /// How many of a block's steps the fast path's first pass takes at once.
-    pub(super) width: lanes::Width,
+    pub(super) width: paths::Width,
     /// The most steps the next block takes (see `Runner::follow`).
     block_steps: usize,
     /// The battery's last window (see `Pack::window`), for the next block.
     window: Window,
+    /// How many steps each path took.
+    pub(super) paths: paths::PathCounts,
 }
 
 impl Drop for Runner<'_> {
@@ -87,10 +91,11 @@ impl<'a> Runner<'a> {
             until_save: save,
             v: v0,
             columns: None,
-            kernel: block::Kernel::detect(),
-            width: lanes::Width::detect(),
+            kernel: paths::Kernel::detect(),
+            width: paths::Width::detect(),
             block_steps: block::BLOCK,
             window: Window::NONE,
+            paths: paths::PathCounts::default(),
         }
     }
 
@@ -115,6 +120,7 @@ impl<'a> Runner<'a> {
         index: usize,
         last: bool,
     ) -> Result<bool> {
+        self.paths.step += 1;
         let veh = self.veh;
         let pack = &veh.battery;
         // NaN at the start, so the first step always computes them.
@@ -261,6 +267,15 @@ impl<'a> Runner<'a> {
             }
         }
         Ok(())
+    }
+
+    /// The run's summary and history, with how many steps each path took.
+    pub(super) fn finish_counted(
+        self,
+        cycle: &PreparedCycle,
+    ) -> Result<(VehicleRun, paths::PathCounts)> {
+        let paths = self.paths;
+        self.finish(cycle).map(|run| (run, paths))
     }
 
     /// The run's summary and history.

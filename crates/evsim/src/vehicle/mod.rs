@@ -9,7 +9,6 @@ pub mod road;
 mod template;
 
 use crate::components::{DcMotor, MapMotor, Pack};
-pub(crate) use road::RoadCoefficients;
 pub use road::{Driveline, Forces, RegenBlend, RoadLoad, G};
 pub use template::VehicleTemplate;
 

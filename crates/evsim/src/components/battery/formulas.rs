@@ -113,6 +113,8 @@ impl<L: Lane> Limits<L> {
     }
 }
 
+// The lane type is the crate's own; these methods are too (`pub(crate)`).
+#[allow(private_bounds)]
 impl<L: Lane> StepConstants<L> {
     /// Lane `l`'s constants from `k[l]`.
     #[inline(always)]

@@ -5,7 +5,7 @@
 //!   battery's limits open, a column per figure, up to the first step at which the motor's
 //!   envelope or the tyres' grip binds. No step depends on another here: the forces run several
 //!   steps to an instruction, and the motor map and the inverter run in vector lanes, a step a
-//!   lane, where the CPU has them (`lanes::map_columns`).
+//!   lane, where the CPU has them (`chain::map_columns`, over `runner::maps`).
 //! - Pass 2 ([`battery`]) takes those steps one after the other: each step's battery limits,
 //!   current and state, flows and books, up to the first step whose demand lies beyond the
 //!   limits. Only the battery's recurrence links a step to the last; the rest of each step runs
@@ -24,17 +24,17 @@
 //! ([`Span`]).
 
 mod battery;
+#[cfg(target_arch = "x86_64")]
+mod books;
 pub(super) mod chain;
 
+use super::paths::Kernel;
 use super::Runner;
 use crate::components::battery::{Pack, Window};
-#[cfg(target_arch = "x86_64")]
-use crate::lane::Avx2;
 use crate::quadrant::quadrant;
 use crate::sim::prepared::PreparedCycle;
 use crate::vehicle::Motor;
-use battery::{Battery, PackColumns};
-pub(in crate::sim::runner) use battery::{BookColumns, FlowColumns};
+use battery::{Battery, FlowColumns, PackColumns};
 use chain::ChainColumns;
 
 /// Steps per block (at most): enough that what a block costs apart from its steps is small, few
@@ -89,29 +89,6 @@ struct Span {
     /// Whether the row after the last is one at which the motor's envelope or the tyres' grip
     /// binds (else the block ended there).
     bound: bool,
-}
-
-/// How a block's loops are compiled: for the CPU the build targets, or for AVX2, which runs
-/// four steps to an instruction where the baseline's two do not pay. The same figures either
-/// way, to the bit: no fused multiply-adds, the same operations in the same order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(in crate::sim) enum Kernel {
-    /// The build's own target.
-    Portable,
-    /// AVX2, chosen only where the CPU has it (the proof is its).
-    #[cfg(target_arch = "x86_64")]
-    Avx2(Avx2),
-}
-
-impl Kernel {
-    /// The fastest this CPU runs.
-    pub(in crate::sim) fn detect() -> Self {
-        #[cfg(target_arch = "x86_64")]
-        if let Some(avx) = Avx2::detect() {
-            return Kernel::Avx2(avx);
-        }
-        Kernel::Portable
-    }
 }
 
 /// The index of the first item of `items` for which `test` holds, or their number. A test of
@@ -225,6 +202,7 @@ impl Runner<'_> {
             aux_w: veh.aux_power_w,
             window: self.window,
             width: self.width,
+            stretched: 0,
         };
         let record = self.history.is_some();
         let (p, out) = (&mut cols.pack, &mut cols.flows);
@@ -306,6 +284,9 @@ impl Runner<'_> {
         t.steps += taken;
         self.state = state;
         self.totals = t;
+        let stretched = battery.stretched.min(taken);
+        self.paths.stretch += stretched;
+        self.paths.block += taken - stretched;
         if taken > 0 {
             self.v = steps[taken - 1].v;
             self.ctx.dc_current_prev = 0.0;

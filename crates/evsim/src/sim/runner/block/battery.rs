@@ -8,7 +8,7 @@
 //! and this loop holds little else.
 //!
 //! Then the flows and books of the steps taken, from those columns and pass 1's: four steps to
-//! a vector instruction where the CPU has AVX2 (`lanes::book_rows`), a step and a part of each
+//! a vector instruction where the CPU has AVX2 (`books::book_rows`), a step and a part of each
 //! sum a lane (see `totals`), else one step at a time ([`Battery::book_row`]), the same sums
 //! with the same operations either way.
 //!
@@ -19,7 +19,7 @@ use super::BLOCK;
 use crate::components::battery::{
     carried_source_voltage, current, Carry, Circuit, Pack, PackState, StepConstants, Window,
 };
-use crate::sim::runner::lanes::{self, Width};
+use crate::sim::runner::paths::Width;
 use crate::sim::runner::totals::{book_drive, book_pack, DriveFigures, Totals, PARTS};
 use crate::table::segment_value;
 
@@ -77,10 +77,9 @@ impl Default for FlowColumns {
 
 /// What a block's books read: pass 1's columns and pass 2's, the pack, its constants over the
 /// step length and the auxiliaries' load (W, served in full along the trace).
-pub(in crate::sim::runner) struct BookColumns<'a> {
+pub(super) struct BookColumns<'a> {
     pub chain: &'a ChainColumns,
     pub pack: &'a PackColumns,
-    pub battery: &'a Pack,
     pub k: &'a StepConstants,
     pub aux_w: f64,
 }
@@ -95,6 +94,8 @@ pub(super) struct Battery<'a> {
     pub window: Window,
     /// Whether the books may run in vector lanes ([`Width::Alone`]: one step at a time).
     pub width: Width,
+    /// How many of the steps taken the stretch took (see [`Battery::stretch`]).
+    pub stretched: usize,
 }
 
 impl Battery<'_> {
@@ -151,7 +152,9 @@ impl Battery<'_> {
         let mut j = from;
         while j < end {
             // As many steps as the fast stretch takes, then one here (if any are left).
-            j += self.stretch::<A, RECORD>(c, j, end, state, p, &window);
+            let stretched = self.stretch::<A, RECORD>(c, j, end, state, p, &window);
+            self.stretched += stretched;
+            j += stretched;
             taken = j - from;
             if j >= end {
                 break;
@@ -305,13 +308,12 @@ impl Battery<'_> {
         let cols = BookColumns {
             chain: c,
             pack: p,
-            battery: self.pack,
             k: self.k,
             aux_w: self.aux_w,
         };
         let vector = groups >= VECTOR_GROUPS
             && self.width != Width::Alone
-            && lanes::book_rows(&cols, first, groups, &mut t.parts, out.as_deref_mut());
+            && vector_books(&cols, first, groups, &mut t.parts, out.as_deref_mut());
         let rest = if vector {
             first + PARTS * groups
         } else {
@@ -364,4 +366,19 @@ impl Battery<'_> {
             o.power_w[j] = f.power_w;
         }
     }
+}
+
+/// [`super::books::book_rows`] where the CPU has AVX2; false, with nothing booked, elsewhere.
+#[allow(unused_variables)]
+fn vector_books(
+    cols: &BookColumns<'_>,
+    first: usize,
+    groups: usize,
+    parts: &mut [[f64; crate::sim::runner::totals::at::SUMS]; PARTS],
+    out: Option<&mut FlowColumns>,
+) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return super::books::book_rows(cols, first, groups, parts, out);
+    #[cfg(not(target_arch = "x86_64"))]
+    false
 }

@@ -6,18 +6,19 @@
 //! branches (both the driving and the braking torque are worked out and one is kept), which the
 //! compiler runs several steps to an instruction; then the motor map and the inverter, up to the
 //! first step at which the motor's envelope or the tyres' grip binds: in vector lanes, a step a
-//! lane (`lanes::map_columns`), where the CPU has them, the map's axes are even and the inverter
+//! lane ([`map_columns`]), where the CPU has them, the map's axes are even and the inverter
 //! has one efficiency, else a step at a time.
 
-use super::super::lanes::{map_columns, MapColumns, Width};
-use super::{Kernel, BLOCK};
+use super::BLOCK;
 use crate::components::inverter::Inverter;
 use crate::components::map_motor::MapMotor;
 #[cfg(target_arch = "x86_64")]
-use crate::lane::F64x4;
+use crate::lane::{Avx2, Avx512, F64x4, F64x8};
 use crate::lane::{Mask, Wide};
 use crate::sim::backward::Ctx;
 use crate::sim::prepared::Trace;
+use crate::sim::runner::maps::Maps;
+use crate::sim::runner::paths::{Kernel, Width};
 use crate::vehicle::chain::{Chain, ChainConstants};
 
 /// The drive chain over a block of steps.
@@ -228,4 +229,88 @@ struct Steps<'a> {
     accel: &'a [f64],
     sin: &'a [f64],
     cos: &'a [f64],
+}
+
+/// Where [`map_columns`] writes a block's motor efficiencies, electrical powers and inverter
+/// DC-side powers.
+struct MapColumns<'a> {
+    eta: &'a mut [f64; BLOCK],
+    electrical: &'a mut [f64; BLOCK],
+    dc: &'a mut [f64; BLOCK],
+}
+
+/// The motor map and the inverter over the first `n` steps of one run's block, `width`'s lanes a
+/// step each: the figures the block works out a step at a time, to the bit. False, with the
+/// columns as they were, where the width is [`Width::Alone`], the CPU lacks it, the motor's map
+/// is not on even axes or the inverter's efficiency is not one number.
+#[allow(unused_variables)]
+fn map_columns(
+    width: Width,
+    motor: &MapMotor,
+    inverter: Inverter<'_>,
+    speed: &[f64; BLOCK],
+    torque: &[f64; BLOCK],
+    n: usize,
+    out: MapColumns<'_>,
+) -> bool {
+    let Some(inverter) = inverter.constant() else {
+        return false;
+    };
+    let columns = (speed, torque, n, out);
+    match width {
+        Width::Alone => false,
+        #[cfg(target_arch = "x86_64")]
+        Width::Four => Avx2::detect().is_some_and(|p| {
+            #[target_feature(enable = "avx2")]
+            fn compiled(p: Avx2, m: &MapMotor, i: (f64, f64), c: Columns<'_>) -> bool {
+                map_in::<F64x4, 4>(p, m, i, c)
+            }
+            // SAFETY: `p` proves that the CPU has AVX2.
+            unsafe { compiled(p, motor, inverter, columns) }
+        }),
+        #[cfg(target_arch = "x86_64")]
+        Width::Eight => Avx512::detect().is_some_and(|p| {
+            #[target_feature(enable = "avx512f,avx512dq")]
+            fn compiled(p: Avx512, m: &MapMotor, i: (f64, f64), c: Columns<'_>) -> bool {
+                map_in::<F64x8, 8>(p, m, i, c)
+            }
+            // SAFETY: `p` proves that the CPU has AVX-512F and AVX-512DQ.
+            unsafe { compiled(p, motor, inverter, columns) }
+        }),
+    }
+}
+
+/// The motor's speed and torque columns, how many steps they hold, and where the map's figures
+/// go.
+type Columns<'a> = (&'a [f64; BLOCK], &'a [f64; BLOCK], usize, MapColumns<'a>);
+
+/// [`map_columns`] with lane type `L`, `N` steps at a time. The steps from `n` up to the next
+/// whole `N` are worked out too, from whatever their columns hold, and written; the block reads
+/// none of them.
+#[inline(always)]
+fn map_in<L: Wide<N>, const N: usize>(
+    p: L::Proof,
+    motor: &MapMotor,
+    inverter: (f64, f64),
+    (speed, torque, n, out): Columns<'_>,
+) -> bool {
+    let Some(maps) = Maps::<L, N>::single(p, motor, inverter) else {
+        return false;
+    };
+    let groups = n.min(BLOCK).div_ceil(N);
+    let (speed, torque) = (speed.as_chunks::<N>().0, torque.as_chunks::<N>().0);
+    let eta = out.eta.as_chunks_mut::<N>().0;
+    let electrical = out.electrical.as_chunks_mut::<N>().0;
+    let dc = out.dc.as_chunks_mut::<N>().0;
+    let steps = speed
+        .iter()
+        .zip(torque)
+        .zip(eta.iter_mut().zip(electrical).zip(dc));
+    for ((s, t), ((eta, electrical), dc)) in steps.take(groups) {
+        let f = maps.figures(L::load(p, s), L::load(p, t));
+        f.0.store(eta);
+        f.1.store(electrical);
+        f.2.store(dc);
+    }
+    true
 }

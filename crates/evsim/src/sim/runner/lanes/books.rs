@@ -1,41 +1,39 @@
 //! The books of a step along the trace in every lane at once: `totals::book_drive` and
 //! `totals::book_pack`, a run a lane.
 
-use super::kernel::Constants;
-use super::v::{Avx, V};
-use super::LANES;
+use super::step::Constants;
 use crate::components::battery::PackFlows;
-use crate::lane::{Lane as _, Mask as _};
+use crate::lane::{Mask, Wide};
 use crate::sim::runner::totals::{at, book_drive, book_pack, DriveFigures, Totals, PARTS};
 use crate::vehicle::chain::Chain;
 
 /// The lanes' sums (those a step along the trace adds to; see `Totals`), in their parts.
-pub(super) struct Sums {
-    parts: [[V; at::SUMS]; PARTS],
-    regen_motor: [usize; LANES],
+pub(super) struct Sums<L, const N: usize> {
+    parts: [[L; at::SUMS]; PARTS],
+    regen_motor: [usize; N],
     /// The part the next step adds to: the same in every lane, whose runs have all taken the
     /// steps before the group's first.
     q: usize,
 }
 
-impl Sums {
+impl<L: Wide<N>, const N: usize> Sums<L, N> {
     /// The lanes' totals, one value per lane per sum and part.
-    pub(super) fn of(avx: Avx, totals: &[Totals; LANES]) -> Self {
+    pub(super) fn of(p: L::Proof, totals: &[Totals; N]) -> Self {
         Sums {
             parts: std::array::from_fn(|q| {
-                std::array::from_fn(|at| avx.each(|l| totals[l].parts[q][at]))
+                std::array::from_fn(|at| L::each(p, |l| totals[l].parts[q][at]))
             }),
-            regen_motor: [0; LANES],
+            regen_motor: [0; N],
             q: totals[0].part(),
         }
     }
 
     /// Writes the sums back into the lanes' totals.
-    pub(super) fn put(&self, totals: &mut [Totals; LANES]) {
+    pub(super) fn put(&self, totals: &mut [Totals; N]) {
         for (l, t) in totals.iter_mut().enumerate() {
             for (q, part) in self.parts.iter().enumerate() {
                 for (at, sum) in part.iter().enumerate() {
-                    t.parts[q][at] = sum.get(l);
+                    t.parts[q][at] = sum.lane(l);
                 }
             }
             t.limits.regen_motor += self.regen_motor[l];
@@ -47,25 +45,25 @@ impl Sums {
     #[inline(always)]
     pub(super) fn book(
         &mut self,
-        k: &Constants,
+        k: &Constants<L, N>,
         vm: f64,
-        c: &Chain<V>,
-        electrical: V,
-        dc: V,
-        f: &PackFlows<V>,
+        c: &Chain<L>,
+        electrical: L,
+        dc: L,
+        f: &PackFlows<L>,
     ) {
         let q = self.q % PARTS;
         self.q = (q + 1) % PARTS;
         if c.regen_limited.any() {
-            for l in 0..LANES {
-                self.regen_motor[l] += usize::from(c.regen_limited.get(l));
+            for (l, limited) in L::mask_to_array(c.regen_limited).into_iter().enumerate() {
+                self.regen_motor[l] += usize::from(limited);
             }
         }
         let (s, h) = (&mut self.parts[q], k.pack.h);
-        let zero = h.avx().splat(0.0);
+        let zero = h.like(0.0);
         let d = DriveFigures {
             h,
-            v_mean: h.avx().splat(vm),
+            v_mean: h.like(vm),
             aero: c.k.aero,
             rolling: c.k.rolling,
             grade: c.k.grade,

@@ -1,41 +1,32 @@
-//! Groups of [`LANES`] runs side by side (compiled once for each lane width; see `lanes`).
+//! Groups of `N` runs side by side, for a vector lane type `L` of `N` lanes.
 
-use super::v::Avx;
-use super::{alone, follow, lanes, runner, Runner, LANES};
-use crate::error::Result;
-use crate::lane::{Lane as _, Mask as _};
-use crate::sim::backward::VehicleRun;
+use super::{alone, lanes, runner, Counted, Runner, Vector};
 use crate::sim::prepared::PreparedCycle;
-use crate::sim::runner::block::Kernel;
+use crate::sim::runner::paths::Kernel;
 use crate::vehicle::Vehicle;
 
-/// Whether this CPU has these lanes.
-pub(in crate::sim::runner::lanes) fn detect() -> bool {
-    Avx::detect().is_some()
-}
-
-/// Runs `vehicles` [`LANES`] at a time, pushing each run to `out` in order. Returns those
-/// left over.
-pub(in crate::sim::runner::lanes) fn run_groups<'a, 'v>(
+/// Runs `vehicles` `N` at a time, pushing each run to `out` in order. Returns those left over
+/// (all of them where the CPU lacks the lanes).
+pub(super) fn run_groups<'a, 'v, L: Vector<N>, const N: usize>(
     vehicles: &'a [&'v Vehicle],
     cycle: &PreparedCycle,
     kernel: Kernel,
-    out: &mut Vec<Result<VehicleRun>>,
+    out: &mut Vec<Counted>,
 ) -> &'a [&'v Vehicle] {
-    let Some(avx) = Avx::detect() else {
+    let Some(p) = L::detect() else {
         return vehicles;
     };
-    let mut groups = vehicles.chunks_exact(LANES);
+    let mut groups = vehicles.chunks_exact(N);
     for group in groups.by_ref() {
-        let group: [&Vehicle; LANES] = std::array::from_fn(|l| group[l]);
+        let group: [&Vehicle; N] = std::array::from_fn(|l| group[l]);
         let mut runners = group.map(|v| runner(v, cycle, kernel));
-        let (k, failed) = side_by_side(avx, &mut runners, cycle);
+        let (k, failed) = side_by_side::<L, N>(p, &mut runners, cycle);
         out.extend(
             runners
                 .into_iter()
                 .zip(failed)
                 .map(|(r, failed)| match failed {
-                    Some(e) => Err(e),
+                    Some(e) => (Err(e), r.paths),
                     None => alone(r, cycle, k),
                 }),
         );
@@ -45,19 +36,19 @@ pub(in crate::sim::runner::lanes) fn run_groups<'a, 'v>(
 
 /// Takes `runners` side by side from the cycle's start for as long as they can be. Returns the
 /// step they reached and the lanes that failed there.
-fn side_by_side(
-    avx: Avx,
-    runners: &mut [Runner<'_>; LANES],
+fn side_by_side<L: Vector<N>, const N: usize>(
+    p: L::Proof,
+    runners: &mut [Runner<'_>; N],
     cycle: &PreparedCycle,
-) -> (usize, [Option<crate::Error>; LANES]) {
+) -> (usize, [Option<crate::Error>; N]) {
     let n = cycle.steps.len();
-    let mut failed: [Option<crate::Error>; LANES] = Default::default();
+    let mut failed: [Option<crate::Error>; N] = std::array::from_fn(|_| None);
     let mut k = 0;
     let Some(lanes) = lanes(runners) else {
         return (k, failed);
     };
     while k < n {
-        let Some(taken) = follow(avx, runners, &lanes, cycle, k) else {
+        let Some(taken) = L::follow(p, runners, &lanes, cycle, k) else {
             break;
         };
         k += taken;
@@ -82,11 +73,11 @@ fn side_by_side(
 
 /// How many steps a group of `vehicles` takes side by side from the start of `cycle`.
 #[cfg(test)]
-pub(in crate::sim::runner::lanes) fn probe(
-    vehicles: [&Vehicle; LANES],
+pub(super) fn probe<L: Vector<N>, const N: usize>(
+    vehicles: [&Vehicle; N],
     cycle: &PreparedCycle,
 ) -> Option<usize> {
     let mut runners = vehicles.map(|v| runner(v, cycle, Kernel::detect()));
     let lanes = lanes(&runners)?;
-    follow(Avx::detect()?, &mut runners, &lanes, cycle, 0)
+    L::follow(L::detect()?, &mut runners, &lanes, cycle, 0)
 }

@@ -1,20 +1,45 @@
-//! A run of steps along the trace in every lane of a group.
+//! A run of steps along the trace in every lane of a group: the vehicle step's formulas
+//! (`vehicle::chain`, `components::battery::formulas`, `totals`), a run a lane.
 //!
-//! `x4` and `x8` call [`follow_in`] from a function compiled for their instruction set, with the
-//! number of RC pairs fixed at compile time.
+//! Each width's entry point ([`Vector::follow`](super::Vector::follow)) calls [`follow_in`]
+//! from a function compiled for its instruction set, with the number of RC pairs fixed at
+//! compile time.
 
 use super::books::Sums;
-use super::kernel;
 use super::lookup::Lookup;
-use super::map::Maps;
-use super::v::{Avx, V};
-use super::window::Windows;
-use super::{Lane, Runner, LANES};
-use crate::components::battery::{carried_source_voltage, current, Carry, Piece, StepConstants};
+use super::window::refill;
+use super::{Lane, Runner};
+use crate::components::battery::{
+    carried_source_voltage, current, Carry, Limits, Piece, StepConstants, Window,
+};
 use crate::components::inverter::Inverter;
-use crate::lane::{Lane as _, Mask as _};
+use crate::lane::{Mask, Wide};
 use crate::sim::prepared::{PreparedCycle, Trace};
-use crate::vehicle::chain::Chain;
+use crate::sim::runner::maps::Maps;
+use crate::vehicle::chain::{Chain, ChainConstants};
+
+/// The lanes' vehicles, a value per lane: what their drive chains and packs need.
+pub(super) struct Constants<L: Wide<N>, const N: usize> {
+    pub p: L::Proof,
+    pub chain: ChainConstants<L>,
+    pub aux_w: L,
+    /// The packs' limits, and their constants over the step length.
+    pub limits: Limits<L>,
+    pub pack: StepConstants<L>,
+}
+
+impl<L: Wide<N>, const N: usize> Constants<L, N> {
+    #[inline(always)]
+    fn new(p: L::Proof, lanes: &[Lane<'_>; N], kc: &[StepConstants; N]) -> Self {
+        Constants {
+            p,
+            chain: ChainConstants::of(p, lanes.each_ref().map(|l| &l.chain)),
+            aux_w: L::each(p, |l| lanes[l].aux_w),
+            limits: Limits::of(p, lanes.map(|l| l.pack)),
+            pack: StepConstants::of(p, kc.each_ref()),
+        }
+    }
+}
 
 /// Follows the trace from `cycle.steps[first]` on in every lane, for as long as each lane's drive
 /// train delivers it with no limit binding (the motor's, the tyres', the battery's or the
@@ -22,10 +47,10 @@ use crate::vehicle::chain::Chain;
 /// or `None` where the lanes must part: a lane behind the trace, or figures that came out
 /// non-finite (the lanes are then left as they were).
 #[inline(always)]
-pub(super) fn follow_in<const A: usize>(
-    avx: Avx,
-    runners: &mut [Runner<'_>; LANES],
-    lanes: &[Lane<'_>; LANES],
+pub(super) fn follow_in<L: Wide<N>, const N: usize, const A: usize>(
+    p: L::Proof,
+    runners: &mut [Runner<'_>; N],
+    lanes: &[Lane<'_>; N],
     cycle: &PreparedCycle,
     first: usize,
 ) -> Option<usize> {
@@ -46,28 +71,32 @@ pub(super) fn follow_in<const A: usize>(
             r.constants = lane.pack.constants(h);
         }
     }
-    let kc: [StepConstants; LANES] = std::array::from_fn(|l| runners[l].constants);
-    let k = kernel::Constants::new(avx, lanes, &kc);
+    let kc: [StepConstants; N] = std::array::from_fn(|l| runners[l].constants);
+    let k = Constants::<L, N>::new(p, lanes, &kc);
     let inverter = runners.each_ref().map(|r| r.ctx.inverter());
     let mut state = runners.each_ref().map(|r| r.state);
     let mut hint = runners.each_ref().map(|r| r.ctx.map_hint.get());
     let mut totals = runners.each_ref().map(|r| r.totals);
-    let mut sums = Sums::of(avx, &totals);
-    let mut soc = avx.each(|l| state[l].soc);
-    let mut v_rc = [0, 1].map(|j| avx.each(|l| state[l].v_rc[j]));
-    let maps = Maps::new(avx, lanes, &inverter);
+    let mut sums = Sums::<L, N>::of(p, &totals);
+    let mut soc = L::each(p, |l| state[l].soc);
+    let mut v_rc = [0, 1].map(|j| L::each(p, |l| state[l].v_rc[j]));
+    let maps = inverter
+        .iter()
+        .map(Inverter::constant)
+        .collect::<Option<Vec<_>>>()
+        .and_then(|inverters| Maps::new(p, lanes.map(|l| l.motor), inverters.try_into().ok()?));
     let mut ocv_hint = state.map(|s| s.hint[0]);
     let mut r0_hint = state.map(|s| s.hint[1]);
-    let mut ocv_table = Lookup::new(avx, lanes.map(|lane| &lane.pack.ocv), &ocv_hint);
-    let mut r0_table = Lookup::new(avx, lanes.map(|lane| &lane.pack.r0), &r0_hint);
+    let mut ocv_table = Lookup::<L, N>::new(p, lanes.map(|lane| &lane.pack.ocv), &ocv_hint);
+    let mut r0_table = Lookup::<L, N>::new(p, lanes.map(|lane| &lane.pack.r0), &r0_hint);
     // `1/r` and `0.5/r` once, where R0 (and so `r`) is constant.
-    let inverses = |r: V| (1.0 / r, 0.5 / r);
+    let inverses = |r: L| (L::splat(p, 1.0) / r, L::splat(p, 0.5) / r);
     let constant_inverses = r0_table
         .constant()
         .map(|r0| inverses(k.pack.resistance(r0)));
     let end = trace.len().min(cycle.steps.len());
     let mut j = first;
-    let mut windows = Windows::none(avx);
+    let mut windows = Window::<L>::of(p, &[Window::NONE; N]);
     let q_over_h = kc.map(|c| c.q_over_h);
     let drive = Drive {
         k: &k,
@@ -78,10 +107,10 @@ pub(super) fn follow_in<const A: usize>(
     };
     // Each lane's carried source voltage, where its state holds one (see `battery::carry`).
     let carried = |l: usize| state[l].carry.holds(state[l].soc, &kc[l]);
-    let of = |f: fn(&Carry) -> f64| avx.each(|l| f(&state[l].carry));
+    let of = |f: fn(&Carry) -> f64| L::each(p, |l| f(&state[l].carry));
     let mut carry = of(|c| c.e);
     let mut piece = [of(|c| c.piece.x0), of(|c| c.piece.x1), of(|c| c.piece.g)];
-    let mut carrying = avx.mask(carried);
+    let mut carrying = L::mask_each(p, carried);
     let mut next = drive.step(first, &mut hint);
     while j < end && trace.h[j] == h {
         let vm = trace.v_mean[j];
@@ -93,7 +122,7 @@ pub(super) fn follow_in<const A: usize>(
         let e = if carrying.all() {
             carry
         } else {
-            carrying.select(carry, k.pack.source_voltage(ocv, &v_rc, A))
+            L::select(carrying, carry, k.pack.source_voltage(ocv, &v_rc, A))
         };
         let (inv_r, half_inv_r) = constant_inverses.unwrap_or_else(|| inverses(r));
         if c.bound.any() {
@@ -105,7 +134,7 @@ pub(super) fn follow_in<const A: usize>(
         let held = windows.holds(soc, e, r);
         if !(held & windows.passes(terminal, c.driving)).all() {
             if !held.all() {
-                windows.refill(lanes, &q_over_h, soc, e, r, held);
+                refill(&mut windows, lanes, &q_over_h, (soc, e, r), held);
             }
             if !windows.passes(terminal, c.driving).all()
                 && (!k
@@ -127,11 +156,11 @@ pub(super) fn follow_in<const A: usize>(
             let [x0, x1, slope] = ocv_table.piece(start, &ocv_hint);
             let on = x0.le(start) & start.lt(x1);
             let table = [
-                on.select(x0, avx.splat(f64::NAN)),
+                L::select(on, x0, L::splat(p, f64::NAN)),
                 x1,
                 k.pack.piece_g(slope),
             ];
-            piece = std::array::from_fn(|n| carrying.select(piece[n], table[n]));
+            piece = std::array::from_fn(|n| L::select(carrying, piece[n], table[n]));
         }
         let [x0, x1, g] = piece;
         carrying = x0.le(soc) & soc.lt(x1);
@@ -149,17 +178,17 @@ pub(super) fn follow_in<const A: usize>(
     sums.put(&mut totals);
     for (l, s) in state.iter_mut().enumerate() {
         s.hint = [ocv_hint[l], r0_hint[l]];
-        s.soc = soc.get(l);
-        s.v_rc = [v_rc[0].get(l), v_rc[1].get(l)];
-        s.carry = if carrying.get(l) {
+        s.soc = soc.lane(l);
+        s.v_rc = [v_rc[0].lane(l), v_rc[1].lane(l)];
+        s.carry = if L::mask_lane(carrying, l) {
             Carry {
-                e: carry.get(l),
+                e: carry.lane(l),
                 soc: s.soc,
                 h,
                 piece: Piece {
-                    x0: piece[0].get(l),
-                    x1: piece[1].get(l),
-                    g: piece[2].get(l),
+                    x0: piece[0].lane(l),
+                    x1: piece[1].lane(l),
+                    g: piece[2].lane(l),
                 },
             }
         } else {
@@ -174,6 +203,7 @@ pub(super) fn follow_in<const A: usize>(
             r.state = state[l];
             r.totals = totals[l];
             r.totals.steps += taken;
+            r.paths.lanes += taken;
             r.ctx.map_hint.set(hint[l]);
             r.ctx.dc_current_prev = 0.0;
             r.v = steps[taken - 1].v;
@@ -183,22 +213,22 @@ pub(super) fn follow_in<const A: usize>(
 }
 
 /// What a step's drive train needs, up to the inverter: it waits on nothing the battery does.
-struct Drive<'a, 'v> {
-    k: &'a kernel::Constants,
-    maps: Option<&'a Maps<'v>>,
-    lanes: &'a [Lane<'v>; LANES],
-    inverter: &'a [Inverter<'v>; LANES],
+struct Drive<'a, 'v, L: Wide<N>, const N: usize> {
+    k: &'a Constants<L, N>,
+    maps: Option<&'a Maps<'v, L, N>>,
+    lanes: &'a [Lane<'v>; N],
+    inverter: &'a [Inverter<'v>; N],
     trace: &'a Trace,
 }
 
-impl Drive<'_, '_> {
+impl<L: Wide<N>, const N: usize> Drive<'_, '_, L, N> {
     /// Step `j`'s chain, the motor's electrical power and the inverter's DC-side power in every
     /// lane.
     #[inline(always)]
-    fn step(&self, j: usize, hint: &mut [[usize; 2]; LANES]) -> (Chain<V>, V, V) {
+    fn step(&self, j: usize, hint: &mut [[usize; 2]; N]) -> (Chain<L>, L, L) {
         let t = self.trace;
-        let avx = self.k.avx;
-        let at = |x: &[f64]| avx.splat(x[j]);
+        let p = self.k.p;
+        let at = |x: &[f64]| L::splat(p, x[j]);
         let c = self
             .k
             .chain
@@ -206,17 +236,20 @@ impl Drive<'_, '_> {
         // The motor map and the inverter: all lanes at once where their maps' axes are even and
         // their inverters have one efficiency, else lane by lane.
         let (electrical, dc) = match self.maps {
-            Some(maps) => maps.electrical(c.k.motor_speed, c.torque),
+            Some(maps) => {
+                let (_, electrical, dc) = maps.figures(c.k.motor_speed, c.torque);
+                (electrical, dc)
+            }
             None => {
-                let (mut electrical, mut dc) = ([0.0; LANES], [0.0; LANES]);
-                for l in 0..LANES {
-                    let (w, torque) = (c.k.motor_speed.get(l), c.torque.get(l));
+                let (mut electrical, mut dc) = ([0.0; N], [0.0; N]);
+                for l in 0..N {
+                    let (w, torque) = (c.k.motor_speed.lane(l), c.torque.lane(l));
                     let motor = self.lanes[l].motor;
-                    let (p, _eta) = motor.electrical_power_hinted(w, torque, &mut hint[l]);
-                    electrical[l] = p;
-                    dc[l] = self.inverter[l].dc_side(p);
+                    let (e, _eta) = motor.electrical_power_hinted(w, torque, &mut hint[l]);
+                    electrical[l] = e;
+                    dc[l] = self.inverter[l].dc_side(e);
                 }
-                (avx.lanes(electrical), avx.lanes(dc))
+                (L::from_array(p, electrical), L::from_array(p, dc))
             }
         };
         (c, electrical, dc)

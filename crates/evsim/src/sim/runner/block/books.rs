@@ -1,23 +1,21 @@
-//! A block's books four steps at a time, a step a lane (AVX2 only): the flows of
-//! `Pack::flows` and the sums of `Totals::book_drive` and `Totals::book_pack` for four
-//! consecutive steps of one run, with the same operations, each step adding to its own part of
-//! the sums (see `totals`): the lanes' `kernel` and `books` with a step in each lane instead of
-//! a case.
+//! A block's books four steps at a time, a step a lane (AVX2 only): the pack's flows
+//! (`StepConstants::flows`) and the books (`totals::book_drive`, `totals::book_pack`) of four
+//! consecutive steps of one run, each step adding to its own part of the sums (see `totals`).
 
-use super::v::{Avx, V};
-use super::LANES;
+use super::battery::{BookColumns, FlowColumns};
+use super::BLOCK;
 use crate::components::battery::StepConstants;
-use crate::lane::{Lane as _, Mask as _};
-use crate::sim::runner::block::{BookColumns, FlowColumns, BLOCK};
+use crate::lane::{Avx2 as Avx, F64x4 as V, Wide};
 use crate::sim::runner::totals::{at, PARTS};
 use crate::sim::runner::totals::{book_drive, book_pack, DriveFigures};
 
-const _: () = assert!(LANES == PARTS);
+/// Steps booked at once, one to each part of the sums.
+const LANES: usize = PARTS;
 
 /// Books `groups` groups of four rows of `cols` from row `first` on, whose first step adds to
 /// part 0, into `parts` (and their terminal voltages and powers into `out`). False, with
 /// nothing booked, where the CPU lacks AVX2.
-pub(in crate::sim::runner) fn book_rows(
+pub(super) fn book_rows(
     cols: &BookColumns<'_>,
     first: usize,
     groups: usize,
@@ -130,7 +128,7 @@ fn rows<const A: usize>(
     }
     for (q, part) in parts.iter_mut().enumerate() {
         for (at, sum) in sums.iter().enumerate() {
-            part[at] = sum.get(q);
+            part[at] = sum.lane(q);
         }
     }
 }

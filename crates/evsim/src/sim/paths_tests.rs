@@ -1,0 +1,128 @@
+//! Which paths the standard cases' steps take (`PathCounts`): a fast path that stops taking
+//! the steps it took when these figures were written down (a new parameter it does not
+//! handle, a test that no longer holds) fails here instead of only slowing the run.
+//!
+//! The figures are those of the build the fast paths were written for, counted on this
+//! machine's widest lanes (AVX-512 where it has them, else AVX2); a CPU without AVX2 takes
+//! every step in blocks a step at a time, which the last test checks instead.
+
+use super::backward::run_backward_counted_on;
+use super::prepared::PreparedCycle;
+use super::runner::lanes::run_lanes_on;
+use super::runner::paths::{Kernel, PathCounts, Width};
+use super::VehicleRunOptions;
+use crate::cycle::builtin;
+use crate::sweep::Sweep;
+use crate::vehicle::Vehicle;
+
+const MODEL3: &str = include_str!("../../../../vehicles/tesla-model-3-lr-awd-2022.toml");
+const BOLT: &str = include_str!("../../../../vehicles/chevrolet-bolt-ev-2017.toml");
+const BOLT_2020: &str = include_str!("../../../../vehicles/chevrolet-bolt-ev-2020.toml");
+
+/// The counts of `text` with `set` on `cycle`, summary only.
+fn counts(text: &str, set: &[&str], cycle: &str) -> PathCounts {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let v = Vehicle::from_toml_str("t", text, &set).unwrap();
+    let c = PreparedCycle::new(&builtin(cycle).unwrap());
+    let options = VehicleRunOptions { save_interval: 0 };
+    let (_, paths) =
+        run_backward_counted_on(&v, &c, options, Kernel::detect(), Width::detect()).unwrap();
+    assert_eq!(
+        paths.total(),
+        c.steps.len(),
+        "{cycle}: every step counted once"
+    );
+    paths
+}
+
+/// The Model 3 with two RC pairs.
+fn two_pairs() -> String {
+    MODEL3
+        .replace(
+            "rc_resistance_ohm = [0.010]",
+            "rc_resistance_ohm = [0.006, 0.004]",
+        )
+        .replace(
+            "rc_capacitance_f = [3000.0]",
+            "rc_capacitance_f = [3000.0, 40000.0]",
+        )
+}
+
+/// An OCV on an evenly spaced axis (the Model 3's is not).
+const EVEN_OCV: [&str; 2] = [
+    "battery.ocv_soc=[0.0, 0.25, 0.5, 0.75, 1.0]",
+    "battery.ocv_v=[3.0, 3.5, 3.7, 3.9, 4.2]",
+];
+
+/// A case: what it is, its vehicle file and overrides, its cycle and its `(step, stretch,
+/// block)`.
+type Case<'a> = (&'a str, &'a str, &'a [&'a str], &'a str, [usize; 3]);
+
+/// `(step, stretch, block)` of each standard single run, as written down for the fast paths:
+/// along the trace every step goes in blocks, all but a few with the battery's recurrence in
+/// registers (the rest: where the carry starts again after a breakpoint of the OCV or a new
+/// window), except on an even OCV axis, which the stretch does not take; where the charge limit
+/// binds, its steps go one at a time.
+#[test]
+fn the_standard_runs_take_the_fast_paths_they_took() {
+    if Kernel::detect() == Kernel::Portable {
+        return;
+    }
+    let two = two_pairs();
+    let cases: [Case<'_>; 10] = [
+        ("Model 3", MODEL3, &[], "udds", [0, 1366, 3]),
+        ("Model 3", MODEL3, &[], "hwfet", [0, 759, 6]),
+        ("Model 3", MODEL3, &[], "us06", [0, 584, 16]),
+        ("Bolt", BOLT, &[], "udds", [0, 1365, 4]),
+        ("Bolt", BOLT, &[], "hwfet", [0, 758, 7]),
+        ("Bolt", BOLT, &[], "us06", [0, 584, 16]),
+        ("no RC pair", BOLT_2020, &[], "udds", [0, 1325, 44]),
+        ("two RC pairs", &two, &[], "udds", [0, 1366, 3]),
+        ("even OCV axis", MODEL3, &EVEN_OCV, "udds", [0, 0, 1369]),
+        (
+            "10 kW charge limit",
+            MODEL3,
+            &["battery.max_charge_power_kw=10"],
+            "udds",
+            [112, 1253, 4],
+        ),
+    ];
+    let mut wrong = Vec::new();
+    for (what, text, set, cycle, want) in cases {
+        let p = counts(text, set, cycle);
+        let got = [p.step, p.stretch, p.block];
+        if got != want {
+            wrong.push(format!("{what} on {cycle}: {got:?}, written down {want:?}"));
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// The sweep of `examples/sweep-10k.toml`: how many of its steps ran side by side, in blocks
+/// and one at a time.
+#[test]
+fn the_10k_sweep_takes_the_lanes_it_took() {
+    if Width::detect() == Width::Alone {
+        return;
+    }
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let text = std::fs::read_to_string(dir.join("sweep-10k.toml")).unwrap();
+    let sweep = Sweep::from_toml_str("sweep-10k.toml", &text, Some(&dir)).unwrap();
+    let vehicles: Vec<Vehicle> = (0..sweep.total_cases())
+        .map(|i| sweep.vehicle(&sweep.case(i)).unwrap())
+        .collect();
+    let refs: Vec<&Vehicle> = vehicles.iter().collect();
+    let cycle = PreparedCycle::new(&builtin("udds").unwrap());
+    let runs = run_lanes_on(&refs, &cycle, Kernel::detect(), Width::detect());
+    let mut all = PathCounts::default();
+    for (run, p) in runs {
+        run.unwrap();
+        all.step += p.step;
+        all.stretch += p.stretch;
+        all.block += p.block;
+        all.lanes += p.lanes;
+    }
+    assert_eq!(all.total(), refs.len() * cycle.steps.len());
+    let got = [all.step, all.stretch, all.block, all.lanes];
+    assert_eq!(got, [0, 0, 0, 13_690_000], "step, stretch, block, lanes");
+}

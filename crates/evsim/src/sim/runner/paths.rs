@@ -1,0 +1,94 @@
+//! Which paths a run's steps take: how the fast paths are compiled and how wide they run
+//! ([`Kernel`], [`Width`]), and how many steps each path took ([`PathCounts`]), so that a fast
+//! path that stops taking the steps it should shows in a test instead of in a slower run.
+
+#[cfg(target_arch = "x86_64")]
+use crate::lane::Avx2;
+
+/// How a block's loops are compiled: for the CPU the build targets, or for AVX2, which runs
+/// four steps to an instruction where the baseline's two do not pay. The same figures either
+/// way, to the bit: no fused multiply-adds, the same operations in the same order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(in crate::sim) enum Kernel {
+    /// The build's own target.
+    Portable,
+    /// AVX2, chosen only where the CPU has it (the proof is its).
+    #[cfg(target_arch = "x86_64")]
+    Avx2(Avx2),
+}
+
+impl Kernel {
+    /// The fastest this CPU runs.
+    pub(in crate::sim) fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx) = Avx2::detect() {
+            return Kernel::Avx2(avx);
+        }
+        Kernel::Portable
+    }
+}
+
+/// How many lanes the vector paths take at once (a block's motor map, its steps a lane; a
+/// sweep's runs side by side, a run a lane), where the CPU has them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(in crate::sim) enum Width {
+    /// None: a step, or a run, at a time.
+    Alone,
+    /// Four, in AVX2 registers.
+    #[cfg(target_arch = "x86_64")]
+    Four,
+    /// Eight, in AVX-512 registers (and what is left over four at a time).
+    #[cfg(target_arch = "x86_64")]
+    Eight,
+}
+
+impl Width {
+    /// Runs a group of this width holds.
+    #[cfg(test)]
+    pub(in crate::sim) const fn lanes(self) -> usize {
+        match self {
+            Width::Alone => 1,
+            #[cfg(target_arch = "x86_64")]
+            Width::Four => 4,
+            #[cfg(target_arch = "x86_64")]
+            Width::Eight => 8,
+        }
+    }
+
+    /// The most this CPU takes.
+    pub(in crate::sim) fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if crate::lane::Avx512::detect().is_some() {
+                return Width::Eight;
+            }
+            if Avx2::detect().is_some() {
+                return Width::Four;
+            }
+        }
+        Width::Alone
+    }
+}
+
+/// How many of a run's steps each path took.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct PathCounts {
+    /// Steps taken one at a time by `Runner::step` (a limit binding, the first step after one
+    /// that fell short, a step of its own length, a DC machine's, a forward run's).
+    pub step: usize,
+    /// Steps a block took along the trace with the battery's recurrence in registers (the
+    /// carried source voltage, the window and the OCV's interval all holding).
+    pub stretch: usize,
+    /// Steps a block took along the trace otherwise (the pack's own functions a step at a
+    /// time).
+    pub block: usize,
+    /// Steps taken side by side with other runs in a sweep's lanes.
+    pub lanes: usize,
+}
+
+impl PathCounts {
+    /// Every step counted.
+    pub fn total(&self) -> usize {
+        self.step + self.stretch + self.block + self.lanes
+    }
+}
