@@ -184,7 +184,11 @@ fn every_kernel(
 }
 
 /// The run with every step taken by `Runner::step`, or its error.
-fn one_at_a_time_or_error(veh: &Vehicle, cycle: &PreparedCycle, save: usize) -> Result<VehicleRun> {
+pub(super) fn one_at_a_time_or_error(
+    veh: &Vehicle,
+    cycle: &PreparedCycle,
+    save: usize,
+) -> Result<VehicleRun> {
     let n = cycle.steps.len();
     let mut r = Runner::new(veh, cycle.t0, cycle.v0, save, n);
     for (k, s) in cycle.steps.iter().enumerate() {

@@ -7,6 +7,8 @@ mod dc_drive;
 mod follow_tests;
 pub mod forward;
 #[cfg(test)]
+mod keys_tests;
+#[cfg(test)]
 mod lanes_tests;
 pub mod paper;
 mod paper_stats;

@@ -1,0 +1,173 @@
+//! Every numeric key of a vehicle file, drawn at random and differently in each lane: a run
+//! one step at a time (`Runner::step` alone), in blocks (compiled for this CPU and for the
+//! build's target) and side by side with seven other cars (four and eight lanes) comes out the
+//! same, to the bit. A path that ignores a key, or takes another lane's value for it, gives a
+//! different run for some draw.
+//!
+//! The keys are those of [`FULL`], found by walking its TOML table, so a key added to that file
+//! is drawn with no change here; it holds every key of the Model 3's file and the optional
+//! limits the shipped files leave out.
+
+use super::follow_tests::one_at_a_time_or_error;
+use super::prepared::PreparedCycle;
+use super::runner::lanes::{run_lanes_on, LANES};
+use super::runner::paths::{Kernel, Width};
+use super::{backward::run_backward_on, VehicleRunOptions};
+use crate::cycle::builtin;
+use crate::vehicle::Vehicle;
+use proptest::prelude::*;
+
+const MODEL3: &str = include_str!("../../../../vehicles/tesla-model-3-lr-awd-2022.toml");
+
+/// The Model 3's file with the optional keys set too: the pack's current and power limits, a
+/// second RC pair and the driveline's efficiency when regenerating.
+fn full() -> String {
+    MODEL3
+        .replace(
+            "[battery]\n",
+            "[battery]\nmax_discharge_current_a = 900.0\nmax_charge_current_a = 400.0\n\
+             max_discharge_power_kw = 280.0\nmax_charge_power_kw = 150.0\n",
+        )
+        .replace(
+            "rc_resistance_ohm = [0.010]",
+            "rc_resistance_ohm = [0.006, 0.004]",
+        )
+        .replace(
+            "rc_capacitance_f = [3000.0]",
+            "rc_capacitance_f = [3000.0, 40000.0]",
+        )
+        .replace(
+            "efficiency = 0.97\n",
+            "efficiency = 0.97\nregen_efficiency = 0.96\n",
+        )
+}
+
+/// A numeric key of a vehicle file: its path (`battery.capacity_ah`) and value, one number or
+/// an array of them.
+#[derive(Debug, Clone)]
+enum Key {
+    Float(String, f64),
+    Integer(String, i64),
+    Floats(String, Vec<f64>),
+}
+
+/// Every numeric key of `table`, by path.
+fn keys(table: &toml::Table, prefix: &str, out: &mut Vec<Key>) {
+    for (name, value) in table {
+        let path = if prefix.is_empty() {
+            name.clone()
+        } else {
+            format!("{prefix}.{name}")
+        };
+        match value {
+            toml::Value::Float(x) => out.push(Key::Float(path, *x)),
+            toml::Value::Integer(n) => out.push(Key::Integer(path, *n)),
+            toml::Value::Array(a) => {
+                let xs: Option<Vec<f64>> = a
+                    .iter()
+                    .map(|v| v.as_float().or(v.as_integer().map(|n| n as f64)))
+                    .collect();
+                if let Some(xs) = xs.filter(|xs| !xs.is_empty()) {
+                    out.push(Key::Floats(path, xs));
+                }
+            }
+            toml::Value::Table(t) => keys(t, &path, out),
+            _ => {}
+        }
+    }
+}
+
+/// A uniform number in `[0, 1)` from `state` (SplitMix64).
+fn uniform(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// The override that moves `key` by a random factor within ±`spread` (a whole number by ±2;
+/// an array by one factor, which keeps it in order; a SOC axis or a fraction at most 1).
+fn drawn(key: &Key, spread: f64, state: &mut u64) -> String {
+    let factor = 1.0 + spread * (2.0 * uniform(state) - 1.0);
+    match key {
+        // A fraction (an efficiency, a share, a SOC) no more than it was, so that most draws
+        // build.
+        Key::Float(path, x) if *x > 0.0 && *x <= 1.0 => format!("{path}={:?}", x * factor.min(1.0)),
+        Key::Float(path, x) => format!("{path}={:?}", x * factor),
+        Key::Integer(path, n) => {
+            let step = (uniform(state) * 5.0) as i64 - 2;
+            format!("{path}={}", (n + step).max(1))
+        }
+        Key::Floats(path, xs) => {
+            let f = if path.ends_with("_soc") {
+                factor.min(1.0)
+            } else {
+                factor
+            };
+            let xs: Vec<String> = xs.iter().map(|x| format!("{:?}", x * f)).collect();
+            format!("{path}=[{}]", xs.join(", "))
+        }
+    }
+}
+
+/// A vehicle with as many of `keys` drawn as build: each key's draw kept only where the
+/// vehicle still builds with it (an efficiency above 1, say, is refused).
+fn draw_vehicle(text: &str, keys: &[Key], seed: u64) -> Vehicle {
+    let mut state = seed;
+    let draws: Vec<String> = keys
+        .iter()
+        .map(|key| {
+            let spread = [0.05, 0.2, 0.6][(uniform(&mut state) * 3.0) as usize];
+            drawn(key, spread, &mut state)
+        })
+        .collect();
+    if let Ok(v) = Vehicle::from_toml_str("t", text, &draws) {
+        return v;
+    }
+    // Key by key, keeping each draw with which the vehicle still builds.
+    let mut set: Vec<String> = Vec::new();
+    for d in draws {
+        set.push(d);
+        if Vehicle::from_toml_str("t", text, &set).is_err() {
+            set.pop();
+        }
+    }
+    Vehicle::from_toml_str("t", text, &set).unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(16))]
+    /// Eight cars with every key drawn, on UDDS, US06 or HWFET: every path gives each car's run
+    /// as `Runner::step` alone does, to the bit (compared through `Debug`), or the same error.
+    #[test]
+    fn every_key_drawn_gives_the_same_run_on_every_path(seed: u64, cycle in 0usize..3) {
+        let text = full();
+        let table: toml::Table = text.parse().unwrap();
+        let mut all = Vec::new();
+        keys(&table, "", &mut all);
+        prop_assert!(all.len() >= 40, "{} keys", all.len());
+        let vehicles: Vec<Vehicle> = (0..LANES as u64)
+            .map(|l| draw_vehicle(&text, &all, seed ^ (l + 1).wrapping_mul(0x2545_F491_4F6C_DD1D)))
+            .collect();
+        let c = PreparedCycle::new(&builtin(["udds", "us06", "hwfet"][cycle]).unwrap());
+        let options = VehicleRunOptions { save_interval: 0 };
+        let alone: Vec<String> = vehicles
+            .iter()
+            .map(|v| format!("{:?}", one_at_a_time_or_error(v, &c, 0)))
+            .collect();
+        for (v, want) in vehicles.iter().zip(&alone) {
+            for (kernel, width) in [(Kernel::detect(), Width::detect()), (Kernel::Portable, Width::Alone)] {
+                let run = run_backward_on(v, &c, options, kernel, width);
+                prop_assert_eq!(&format!("{run:?}"), want, "blocks, {:?}", kernel);
+            }
+        }
+        let refs: Vec<&Vehicle> = vehicles.iter().collect();
+        for width in [Width::Eight, Width::Four] {
+            let runs = run_lanes_on(&refs, &c, Kernel::detect(), width);
+            for (l, (run, _)) in runs.iter().enumerate() {
+                prop_assert_eq!(&format!("{run:?}"), &alone[l], "lane {} of {:?}", l, width);
+            }
+        }
+    }
+}
