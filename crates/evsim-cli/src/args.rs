@@ -46,6 +46,9 @@ pub struct BenchArgs {
     /// Vehicle file (TOML).
     #[arg(long)]
     pub vehicle: PathBuf,
+    /// Override a key of the vehicle file (repeatable), as `run` does.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
     /// Built-in cycle or CSV file.
     #[arg(long, default_value = "udds")]
     pub cycle: String,

@@ -218,7 +218,7 @@ pub fn label(args: LabelArgs) -> anyhow::Result<()> {
 }
 
 pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
-    let vehicle = Vehicle::from_file(&args.vehicle, &[])?;
+    let vehicle = Vehicle::from_file(&args.vehicle, &args.set)?;
     let cycle = PreparedCycle::new(&resolve_cycle(&args.cycle)?);
     let options = VehicleRunOptions {
         save_interval: usize::from(args.history),
@@ -238,6 +238,8 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
     times.sort_by(f64::total_cmp);
     let q = |f: f64| times[((times.len() - 1) as f64 * f).round() as usize] * 1e6;
     let s = last.expect("at least one run").summary;
+    // Which paths the run's steps took (the same run: see `PathCounts`).
+    let (_, paths) = evsim::sim::run_backward_counted(&vehicle, &cycle, options)?;
     let report = serde_json::json!({
         "vehicle": s.vehicle,
         "cycle": s.cycle,
@@ -248,6 +250,7 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
         "p90_us": q(0.9),
         "consumption_wh_per_km": s.consumption_wh_per_km,
         "consumption_wh_per_mi_wall": s.consumption_wh_per_mi_wall,
+        "paths": paths,
     });
     println!("{}", serde_json::to_string_pretty(&report)?);
     Ok(())

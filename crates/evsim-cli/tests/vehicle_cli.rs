@@ -327,3 +327,37 @@ fn a_drive_scenario_runs_forward_with_the_dc_drive_train() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--mode"), "{}", stderr(&o));
 }
+
+#[test]
+fn bench_takes_set_and_says_which_paths_the_steps_took() {
+    let sb = Sandbox::new();
+    let bench = |set: &[&str]| {
+        let mut args = vec!["bench", "--vehicle", MODEL3_PATH, "--runs", "3"];
+        for s in set {
+            args.extend(["--set", s]);
+        }
+        sb.evsim(&args)
+    };
+    let json = |o: &std::process::Output| -> serde_json::Value {
+        assert!(o.status.success(), "{}", stderr(o));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let plain = json(&bench(&[]));
+    let heavy = json(&bench(&["body.mass_kg=2500"]));
+    // A heavier car uses more: the override took.
+    let per_km = |v: &serde_json::Value| v["consumption_wh_per_km"].as_f64().unwrap();
+    assert!(per_km(&heavy) > per_km(&plain) * 1.05, "{plain} {heavy}");
+    // Every one of UDDS's 1,369 steps on one path or another, nearly all along the trace.
+    let p = &plain["paths"];
+    let n = |k: &str| p[k].as_u64().unwrap();
+    assert_eq!(
+        n("step") + n("stretch") + n("block") + n("lanes"),
+        1369,
+        "{p}"
+    );
+    assert_eq!(n("lanes"), 0, "{p}");
+    // A mistyped key is a usage error naming it, as for `run`.
+    let bad = bench(&["battery.capacity_kw=1"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("capacity_kw"), "{}", stderr(&bad));
+}

@@ -71,7 +71,7 @@ impl Width {
 }
 
 /// How many of a run's steps each path took.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 pub struct PathCounts {
     /// Steps taken one at a time by `Runner::step` (a limit binding, the first step after one
     /// that fell short, a step of its own length, a DC machine's, a forward run's).

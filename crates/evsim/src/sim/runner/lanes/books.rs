@@ -1,7 +1,7 @@
 //! The books of a step along the trace in every lane at once: `totals::book_drive` and
 //! `totals::book_pack`, a run a lane.
 
-use super::step::Constants;
+use super::step::Vehicles;
 use crate::components::battery::PackFlows;
 use crate::lane::{Mask, Wide};
 use crate::sim::runner::totals::{at, book_drive, book_pack, DriveFigures, Totals, PARTS};
@@ -45,7 +45,7 @@ impl<L: Wide<N>, const N: usize> Sums<L, N> {
     #[inline(always)]
     pub(super) fn book(
         &mut self,
-        k: &Constants<L, N>,
+        k: &Vehicles<L, N>,
         vm: f64,
         c: &Chain<L>,
         electrical: L,

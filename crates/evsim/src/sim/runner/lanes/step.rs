@@ -19,7 +19,7 @@ use crate::sim::runner::maps::Maps;
 use crate::vehicle::chain::{Chain, ChainConstants};
 
 /// The lanes' vehicles, a value per lane: what their drive chains and packs need.
-pub(super) struct Constants<L: Wide<N>, const N: usize> {
+pub(super) struct Vehicles<L: Wide<N>, const N: usize> {
     pub p: L::Proof,
     pub chain: ChainConstants<L>,
     pub aux_w: L,
@@ -28,10 +28,10 @@ pub(super) struct Constants<L: Wide<N>, const N: usize> {
     pub pack: StepConstants<L>,
 }
 
-impl<L: Wide<N>, const N: usize> Constants<L, N> {
+impl<L: Wide<N>, const N: usize> Vehicles<L, N> {
     #[inline(always)]
     fn new(p: L::Proof, lanes: &[Lane<'_>; N], kc: &[StepConstants; N]) -> Self {
-        Constants {
+        Vehicles {
             p,
             chain: ChainConstants::of(p, lanes.each_ref().map(|l| &l.chain)),
             aux_w: L::each(p, |l| lanes[l].aux_w),
@@ -72,7 +72,7 @@ pub(super) fn follow_in<L: Wide<N>, const N: usize, const A: usize>(
         }
     }
     let kc: [StepConstants; N] = std::array::from_fn(|l| runners[l].constants);
-    let k = Constants::<L, N>::new(p, lanes, &kc);
+    let k = Vehicles::<L, N>::new(p, lanes, &kc);
     let inverter = runners.each_ref().map(|r| r.ctx.inverter());
     let mut state = runners.each_ref().map(|r| r.state);
     let mut hint = runners.each_ref().map(|r| r.ctx.map_hint.get());
@@ -214,7 +214,7 @@ pub(super) fn follow_in<L: Wide<N>, const N: usize, const A: usize>(
 
 /// What a step's drive train needs, up to the inverter: it waits on nothing the battery does.
 struct Drive<'a, 'v, L: Wide<N>, const N: usize> {
-    k: &'a Constants<L, N>,
+    k: &'a Vehicles<L, N>,
     maps: Option<&'a Maps<'v, L, N>>,
     lanes: &'a [Lane<'v>; N],
     inverter: &'a [Inverter<'v>; N],
