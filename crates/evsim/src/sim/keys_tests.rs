@@ -20,9 +20,13 @@ use proptest::prelude::*;
 const MODEL3: &str = include_str!("../../../../vehicles/tesla-model-3-lr-awd-2022.toml");
 
 /// The Model 3's file with the optional keys set too: the pack's current and power limits, a
-/// second RC pair and the driveline's efficiency when regenerating.
+/// second RC pair, the driveline's efficiency when regenerating and the rotor's inertia.
 fn full() -> String {
     MODEL3
+        .replace(
+            "peak_power_kw = 300.0\n",
+            "peak_power_kw = 300.0\nrotor_inertia_kg_m2 = 0.06\n",
+        )
         .replace(
             "[battery]\n",
             "[battery]\nmax_discharge_current_a = 900.0\nmax_charge_current_a = 400.0\n\
@@ -42,6 +46,123 @@ fn full() -> String {
         )
 }
 
+/// [`full`] with the other forms of its keys: physical road load instead of coastdown
+/// coefficients, and R0 over SOC instead of one value.
+fn full_other_forms() -> String {
+    full()
+        .replace(
+            "a_n = 155.60\nb_n_per_mps = 0.86073\nc_n_per_mps2 = 0.32942\n",
+            "drag_coefficient = 0.23\nfrontal_area_m2 = 2.22\n\
+             rolling_resistance_coefficient = 0.0085\nair_density_kg_m3 = 1.2\n",
+        )
+        .replace(
+            "\nresistance_ohm = 0.020\n",
+            "\nresistance_soc = [0.0, 0.5, 1.0]\nresistance_table_ohm = [0.026, 0.020, 0.019]\n",
+        )
+}
+
+/// Keys of the vehicle file that the draws leave out, and why.
+const NOT_DRAWN: [(&str, &str); 12] = [
+    ("name", "text"),
+    ("description", "text"),
+    ("motor.type", "text"),
+    (
+        "battery.capacity_kwh",
+        "the capacity in another unit, converted when the file is read",
+    ),
+    (
+        "motor.efficiency_speed_rpm",
+        "a map from the file: a table the look-up reads as it reads the generic map",
+    ),
+    ("motor.efficiency_torque_nm", "as above"),
+    ("motor.efficiency", "as above"),
+    (
+        "motor.torque_constant_nm_per_a",
+        "a DC machine, which takes no fast path",
+    ),
+    (
+        "motor.armature_resistance_ohm",
+        "a DC machine, which takes no fast path",
+    ),
+    (
+        "motor.armature_inductance_h",
+        "a DC machine, which takes no fast path",
+    ),
+    (
+        "motor.current_loop_time_constant_s",
+        "a DC machine, which takes no fast path",
+    ),
+    (
+        "motor.gain_controller",
+        "a DC machine, which takes no fast path",
+    ),
+];
+
+/// Keys left out for reasons that hold for more than one of them.
+fn not_drawn(key: &str) -> bool {
+    NOT_DRAWN.iter().any(|(k, _)| *k == key)
+        // A DC machine's voltage limit; an inverter's table over power (a lane of its own).
+        || key == "motor.max_voltage_v"
+        || key.starts_with("inverter.efficiency_")
+}
+
+/// The keys a section of the vehicle file takes, as its error for an unknown key lists them.
+fn section_keys(section: &str) -> Vec<String> {
+    let set = if section.is_empty() {
+        "zzz_unknown=1".to_string()
+    } else {
+        format!("{section}.zzz_unknown=1")
+    };
+    let e = Vehicle::from_toml_str("t", MODEL3, &[set])
+        .unwrap_err()
+        .to_string();
+    // "unknown field `zzz_unknown`, expected one of `a`, `b`, ... in `section`": the names
+    // between "expected" and the line's end.
+    let listed = e.split("expected").nth(1).unwrap_or_default();
+    let listed = listed.lines().next().unwrap_or_default();
+    let names: Vec<String> = listed
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .map(|k| {
+            if section.is_empty() {
+                k.to_string()
+            } else {
+                format!("{section}.{k}")
+            }
+        })
+        .collect();
+    assert!(!names.is_empty(), "{section}: {e}");
+    names
+}
+
+/// Every key the vehicle file takes is drawn (in [`full`] or [`full_other_forms`]) or left out
+/// for a stated reason: a key added to the file fails here until the draws take it.
+#[test]
+fn every_key_of_the_vehicle_file_is_drawn_or_left_out_for_a_reason() {
+    let mut drawn = Vec::new();
+    for text in [full(), full_other_forms()] {
+        let table: toml::Table = text.parse().unwrap();
+        let mut k = Vec::new();
+        keys(&table, "", &mut k);
+        drawn.extend(k.iter().map(|k| k.path().to_string()));
+    }
+    let sections: Vec<String> = section_keys("")
+        .into_iter()
+        .filter(|k| !["name", "description"].contains(&k.as_str()))
+        .collect();
+    let mut missing = Vec::new();
+    for key in sections.iter().flat_map(|s| section_keys(s)) {
+        if !drawn.contains(&key) && !not_drawn(&key) {
+            missing.push(key);
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "keys neither drawn nor left out: {missing:?}"
+    );
+}
+
 /// A numeric key of a vehicle file: its path (`battery.capacity_ah`) and value, one number or
 /// an array of them.
 #[derive(Debug, Clone)]
@@ -49,6 +170,14 @@ enum Key {
     Float(String, f64),
     Integer(String, i64),
     Floats(String, Vec<f64>),
+}
+
+impl Key {
+    fn path(&self) -> &str {
+        match self {
+            Key::Float(p, _) | Key::Integer(p, _) | Key::Floats(p, _) => p,
+        }
+    }
 }
 
 /// Every numeric key of `table`, by path.
@@ -141,8 +270,12 @@ proptest! {
     /// Eight cars with every key drawn, on UDDS, US06 or HWFET: every path gives each car's run
     /// as `Runner::step` alone does, to the bit (compared through `Debug`), or the same error.
     #[test]
-    fn every_key_drawn_gives_the_same_run_on_every_path(seed: u64, cycle in 0usize..3) {
-        let text = full();
+    fn every_key_drawn_gives_the_same_run_on_every_path(
+        seed: u64,
+        cycle in 0usize..3,
+        other_forms: bool,
+    ) {
+        let text = if other_forms { full_other_forms() } else { full() };
         let table: toml::Table = text.parse().unwrap();
         let mut all = Vec::new();
         keys(&table, "", &mut all);
