@@ -98,8 +98,13 @@ impl Axis {
             // x[0] < v < x[n-1], so 0 < u < n − 1 up to rounding: floor(u) is an interval.
             // Through i64: a signed conversion is one instruction each way, an unsigned one a
             // dozen (this runs twice a step in the motor map).
-            let (i, f) = locate_inside(self.lo, inv, self.last as i64 as f64, v);
-            return (i as i64 as usize, f);
+            // `locate_inside` with the interval worked out in integers: the index the corners'
+            // loads wait on is then one conversion away from `u`, not three (the generic form
+            // made steps at the charge limit 7.5 % slower through the searches' chain of
+            // look-ups). `tests::the_scalar_even_look_up_is_locate_even` holds the two equal.
+            let u = (v - self.lo) * inv;
+            let i = (u as i64).min(self.last as i64);
+            return (i as usize, u - i as f64);
         }
         let x = &self.x;
         let n = x.len();

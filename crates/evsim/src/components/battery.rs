@@ -130,7 +130,7 @@ impl Circuit {
         Circuit {
             ocv_v,
             e,
-            r: r0 + k.r_rc,
+            r: k.resistance(r0),
             r0,
             q_over_h: k.q_over_h,
         }

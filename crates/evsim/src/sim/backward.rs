@@ -15,7 +15,7 @@ use super::runner::Runner;
 use crate::components::inverter::Inverter;
 use crate::error::Result;
 use crate::output::vehicle::{VehicleHistory, VehicleSummary};
-use crate::vehicle::chain::{Body, ChainConstants};
+use crate::vehicle::chain::{friction_brake, Body, ChainConstants};
 use crate::vehicle::{Motor, Vehicle};
 
 /// What to record.
@@ -265,8 +265,7 @@ impl Ctx<'_> {
         out.shaft = out.motor_torque * out.motor_speed;
         if out.force < 0.0 {
             // Regenerated share at the wheels; friction takes the rest of the braking power.
-            let regen_wheel = out.shaft / d.regen_efficiency;
-            out.friction = out.wheel - regen_wheel;
+            out.friction = friction_brake(out.wheel, out.shaft, d.regen_efficiency);
         } else {
             out.friction = 0.0;
         }

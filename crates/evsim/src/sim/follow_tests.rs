@@ -83,19 +83,10 @@ fn following_in_blocks_is_stepping_one_at_a_time_to_the_bit() {
 fn packs_with_no_or_two_rc_pairs_and_r0_over_soc_follow_in_blocks_as_one_at_a_time() {
     // Pass 2 is compiled for each number of RC pairs; the Model 3 has one and a constant R0.
     // Here the 2020 Bolt's pack (no RC pair), and the Model 3's with two pairs and R0 over SOC.
-    let two_pairs = MODEL3
-        .replace(
-            "\nresistance_ohm = 0.020\n",
-            "\nresistance_soc = [0.0, 0.5, 1.0]\nresistance_table_ohm = [0.026, 0.020, 0.019]\n",
-        )
-        .replace(
-            "rc_resistance_ohm = [0.010]",
-            "rc_resistance_ohm = [0.006, 0.004]",
-        )
-        .replace(
-            "rc_capacitance_f = [3000.0]",
-            "rc_capacitance_f = [3000.0, 40000.0]",
-        );
+    let two_pairs = two_rc_pairs(MODEL3).replace(
+        "\nresistance_ohm = 0.020\n",
+        "\nresistance_soc = [0.0, 0.5, 1.0]\nresistance_table_ohm = [0.026, 0.020, 0.019]\n",
+    );
     let packs = [(BOLT_2020, 0, true), (two_pairs.as_str(), 2, false)];
     for (text, pairs, constant_r0) in packs {
         let v = Vehicle::from_toml_str("t", text, &[]).unwrap();
@@ -181,6 +172,18 @@ fn every_kernel(
             (format!("{kernel:?}, map {width:?}"), run)
         })
         .collect()
+}
+
+/// The Model 3's file `text` with a second RC pair.
+pub(super) fn two_rc_pairs(text: &str) -> String {
+    text.replace(
+        "rc_resistance_ohm = [0.010]",
+        "rc_resistance_ohm = [0.006, 0.004]",
+    )
+    .replace(
+        "rc_capacitance_f = [3000.0]",
+        "rc_capacitance_f = [3000.0, 40000.0]",
+    )
 }
 
 /// The run with every step taken by `Runner::step`, or its error.

@@ -8,7 +8,7 @@
 //! is drawn with no change here; it holds every key of the Model 3's file and the optional
 //! limits the shipped files leave out.
 
-use super::follow_tests::one_at_a_time_or_error;
+use super::follow_tests::{one_at_a_time_or_error, two_rc_pairs};
 use super::prepared::PreparedCycle;
 use super::runner::lanes::{run_lanes_on, LANES};
 use super::runner::paths::{Kernel, Width};
@@ -22,7 +22,7 @@ const MODEL3: &str = include_str!("../../../../vehicles/tesla-model-3-lr-awd-202
 /// The Model 3's file with the optional keys set too: the pack's current and power limits, a
 /// second RC pair, the driveline's efficiency when regenerating and the rotor's inertia.
 fn full() -> String {
-    MODEL3
+    two_rc_pairs(MODEL3)
         .replace(
             "peak_power_kw = 300.0\n",
             "peak_power_kw = 300.0\nrotor_inertia_kg_m2 = 0.06\n",
@@ -31,14 +31,6 @@ fn full() -> String {
             "[battery]\n",
             "[battery]\nmax_discharge_current_a = 900.0\nmax_charge_current_a = 400.0\n\
              max_discharge_power_kw = 280.0\nmax_charge_power_kw = 150.0\n",
-        )
-        .replace(
-            "rc_resistance_ohm = [0.010]",
-            "rc_resistance_ohm = [0.006, 0.004]",
-        )
-        .replace(
-            "rc_capacitance_f = [3000.0]",
-            "rc_capacitance_f = [3000.0, 40000.0]",
         )
         .replace(
             "efficiency = 0.97\n",

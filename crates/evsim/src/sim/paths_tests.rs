@@ -7,6 +7,7 @@
 //! every step in blocks a step at a time, which the last test checks instead.
 
 use super::backward::run_backward_counted_on;
+use super::follow_tests::two_rc_pairs;
 use super::prepared::PreparedCycle;
 use super::runner::lanes::run_lanes_on;
 use super::runner::paths::{Kernel, PathCounts, Width};
@@ -35,19 +36,6 @@ fn counts(text: &str, set: &[&str], cycle: &str) -> PathCounts {
     paths
 }
 
-/// The Model 3 with two RC pairs.
-fn two_pairs() -> String {
-    MODEL3
-        .replace(
-            "rc_resistance_ohm = [0.010]",
-            "rc_resistance_ohm = [0.006, 0.004]",
-        )
-        .replace(
-            "rc_capacitance_f = [3000.0]",
-            "rc_capacitance_f = [3000.0, 40000.0]",
-        )
-}
-
 /// An OCV on an evenly spaced axis (the Model 3's is not).
 const EVEN_OCV: [&str; 2] = [
     "battery.ocv_soc=[0.0, 0.25, 0.5, 0.75, 1.0]",
@@ -68,7 +56,7 @@ fn the_standard_runs_take_the_fast_paths_they_took() {
     if Kernel::detect() == Kernel::Portable {
         return;
     }
-    let two = two_pairs();
+    let two = two_rc_pairs(MODEL3);
     let cases: [Case<'_>; 10] = [
         ("Model 3", MODEL3, &[], "udds", [0, 1366, 3]),
         ("Model 3", MODEL3, &[], "hwfet", [0, 759, 6]),

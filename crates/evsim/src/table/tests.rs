@@ -176,3 +176,35 @@ fn rejects_bad_tables_naming_the_key() {
     .to_string();
     assert!(e.contains("motor.efficiency") && e.contains("row 2"), "{e}");
 }
+
+/// The scalar look-up's interval on an even axis, worked out in integers, is `locate_even`'s
+/// (which the lanes take), to the bit: inside, at and beyond both ends, and for NaN.
+#[test]
+fn the_scalar_even_look_up_is_locate_even() {
+    for (lo, hi, n) in [
+        (0.0, 100.0, 25),
+        (-3.0, 7.5, 8),
+        (10.0, 10.5, 2),
+        (0.0, 1e4, 101),
+    ] {
+        let x: Vec<f64> = (0..n)
+            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+            .collect();
+        let axis = Axis::new(x);
+        let inv = axis.inv_step.expect("an even axis");
+        let mut values: Vec<f64> = (0..=4000)
+            .map(|k| lo - 0.1 * (hi - lo) + 1.2 * (hi - lo) * k as f64 / 4000.0)
+            .collect();
+        values.extend([lo, hi, f64::NAN, f64::INFINITY, f64::NEG_INFINITY]);
+        values.extend(axis.x.iter().flat_map(|&b| [b, b.next_up(), b.next_down()]));
+        for v in values {
+            let (i, f) = axis.locate(v, &mut 0);
+            let (gi, gf) = locate_even(lo, hi, inv, axis.last as f64, v);
+            assert_eq!(
+                (i as f64, f.to_bits()),
+                (gi, gf.to_bits()),
+                "{v} on {lo}..{hi}"
+            );
+        }
+    }
+}

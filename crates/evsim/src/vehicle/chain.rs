@@ -90,6 +90,14 @@ pub(crate) fn regen_fraction<L: Lane>(
     L::select(low, zero, L::select(high, max, ramp))
 }
 
+/// The friction brakes' share of braking power `wheel` at the wheels (W, ≤ 0) where the motor
+/// takes shaft power `shaft` through a driveline of efficiency `regen_efficiency` when
+/// regenerating.
+#[inline(always)]
+pub(crate) fn friction_brake<L: Lane>(wheel: L, shaft: L, regen_efficiency: L) -> L {
+    wheel - shaft / regen_efficiency
+}
+
 /// What a step's kinematics need of a vehicle (any motor), a value per lane.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Body<L: Lane> {
@@ -284,7 +292,8 @@ impl<L: Lane> ChainConstants<L> {
             ask.max(-cap)
         };
         chain.torque = L::select(driving, traction, regen);
-        chain.friction = L::select(driving, zero, k.wheel - regen * w / self.regen_efficiency);
+        let friction = friction_brake(k.wheel, regen * w, self.regen_efficiency);
+        chain.friction = L::select(driving, zero, friction);
         chain
     }
 }

@@ -76,61 +76,42 @@ fn follow_any<L: Wide<N>, const N: usize>(
     }
 }
 
+/// [`Vector`] for lane type `$v` of `$n` lanes with proof `$p`, compiled for `$feature`.
 #[cfg(target_arch = "x86_64")]
-impl Vector<4> for F64x4 {
-    fn detect() -> Option<Avx2> {
-        Avx2::detect()
-    }
+macro_rules! vector {
+    ($v:ident, $p:ident, $n:literal, $feature:literal) => {
+        impl Vector<$n> for $v {
+            fn detect() -> Option<$p> {
+                $p::detect()
+            }
 
-    fn follow(
-        p: Avx2,
-        runners: &mut [Runner<'_>; 4],
-        lanes: &[Lane<'_>; 4],
-        cycle: &PreparedCycle,
-        first: usize,
-    ) -> Option<usize> {
-        #[target_feature(enable = "avx2")]
-        fn compiled(
-            p: Avx2,
-            runners: &mut [Runner<'_>; 4],
-            lanes: &[Lane<'_>; 4],
-            cycle: &PreparedCycle,
-            first: usize,
-        ) -> Option<usize> {
-            follow_any::<F64x4, 4>(p, runners, lanes, cycle, first)
+            fn follow(
+                p: $p,
+                runners: &mut [Runner<'_>; $n],
+                lanes: &[Lane<'_>; $n],
+                cycle: &PreparedCycle,
+                first: usize,
+            ) -> Option<usize> {
+                #[target_feature(enable = $feature)]
+                fn compiled(
+                    p: $p,
+                    runners: &mut [Runner<'_>; $n],
+                    lanes: &[Lane<'_>; $n],
+                    cycle: &PreparedCycle,
+                    first: usize,
+                ) -> Option<usize> {
+                    follow_any::<$v, $n>(p, runners, lanes, cycle, first)
+                }
+                // SAFETY: `p` proves that the CPU has the instructions `$feature` names.
+                unsafe { compiled(p, runners, lanes, cycle, first) }
+            }
         }
-        // SAFETY: `p` proves that the CPU has AVX2.
-        unsafe { compiled(p, runners, lanes, cycle, first) }
-    }
+    };
 }
-
 #[cfg(target_arch = "x86_64")]
-impl Vector<8> for F64x8 {
-    fn detect() -> Option<Avx512> {
-        Avx512::detect()
-    }
-
-    fn follow(
-        p: Avx512,
-        runners: &mut [Runner<'_>; 8],
-        lanes: &[Lane<'_>; 8],
-        cycle: &PreparedCycle,
-        first: usize,
-    ) -> Option<usize> {
-        #[target_feature(enable = "avx512f,avx512dq")]
-        fn compiled(
-            p: Avx512,
-            runners: &mut [Runner<'_>; 8],
-            lanes: &[Lane<'_>; 8],
-            cycle: &PreparedCycle,
-            first: usize,
-        ) -> Option<usize> {
-            follow_any::<F64x8, 8>(p, runners, lanes, cycle, first)
-        }
-        // SAFETY: `p` proves that the CPU has AVX-512F and AVX-512DQ.
-        unsafe { compiled(p, runners, lanes, cycle, first) }
-    }
-}
+vector!(F64x4, Avx2, 4, "avx2");
+#[cfg(target_arch = "x86_64")]
+vector!(F64x8, Avx512, 8, "avx512f,avx512dq");
 
 /// Runs each of `vehicles` over `cycle`, backward-facing and summary only, side by side where
 /// the CPU allows: the runs [`run_backward`](crate::sim::run_backward) gives with no history,
