@@ -3,19 +3,20 @@
 //!
 //! - Pass 1 ([`chain`]) works out each step's chain from the wheels to the inverter, with the
 //!   battery's limits open, a column per figure, up to the first step at which the motor's
-//!   envelope or the tyres' grip binds. No step depends on another here: the forces run several
-//!   steps to an instruction, and the motor map and the inverter run in vector lanes, a step a
-//!   lane, where the CPU has them (`chain::map_columns`, over `runner::maps`).
+//!   envelope or the tyres' grip binds (or may). No step depends on another here: the chain
+//!   (`vehicle::chain`) runs four consecutive steps to an AVX2 vector, and the motor map and the
+//!   inverter four or eight steps a lane (`chain::map_columns`, over `runner::maps`), where the
+//!   CPU has them.
 //! - Pass 2 ([`battery`]) takes those steps one after the other: each step's battery limits,
 //!   current and state, flows and books, up to the first step whose demand lies beyond the
 //!   limits. Only the battery's recurrence links a step to the last; the rest of each step runs
 //!   while it waits.
 //! - Then the history, if the run keeps one, a column at a time.
 //!
-//! The chain and the books repeat what `Ctx::evaluate` and `Runner::book` do, specialised to a
-//! step along the trace (see `docs/performance.md` for what sharing them cost); pass 2 calls the
-//! functions `Pack::step` is made of. `sim::follow_tests` holds the two paths to the same run, to
-//! the bit.
+//! Both passes call the formulas `Ctx::evaluate`, `Pack::step` and `Runner::book` are made of
+//! (`vehicle::chain`, `components::battery::formulas`, `totals`), with a lane type of their own;
+//! `sim::follow_tests` holds the two paths to the same run, to the bit, and `sim::paths_tests`
+//! to the shares of steps each takes.
 //!
 //! The sums and the battery's state are held in locals and written back once per block. A block
 //! whose sums come out non-finite is dropped whole, and its steps go one at a time through

@@ -2,12 +2,12 @@
 //! limits open, a column per figure, as `Ctx::evaluate` works it out for a step along the trace.
 //!
 //! Along the trace each step starts at the trace's own speed, so no step depends on another.
-//! The forces, speeds, torques and limits of every step come first, in one loop free of
-//! branches (both the driving and the braking torque are worked out and one is kept), which the
-//! compiler runs several steps to an instruction; then the motor map and the inverter, up to the
-//! first step at which the motor's envelope or the tyres' grip binds: in vector lanes, a step a
-//! lane ([`map_columns`]), where the CPU has them, the map's axes are even and the inverter
-//! has one efficiency, else a step at a time.
+//! The forces, speeds, torques and limits of every step come first (`ChainConstants::chain`,
+//! both the driving and the braking torque worked out and one kept), four consecutive steps to
+//! an `F64x4` where the kernel is AVX2, else a step at a time; then the motor map and the
+//! inverter, up to the first step at which the motor's envelope or the tyres' grip binds: in
+//! vector lanes, a step a lane ([`map_columns`]), where the CPU has them, the map's axes are
+//! even and the inverter has one efficiency, else a step at a time.
 
 use super::BLOCK;
 use crate::components::inverter::Inverter;
