@@ -14,21 +14,75 @@ use indicatif::{ProgressBar, ProgressStyle};
 use crate::args::{SweepArgs, SweepCommand, SweepFormat, UsageError};
 
 /// Which slice of which sweep a results file holds, in `NAME.meta` beside it (the CSV itself is
-/// one header row and one row per case).
-pub(crate) fn marker(total: usize, shard: (usize, usize), start: usize, end: usize) -> String {
+/// one header row and one row per case): the design's identity (`Sweep::design_id`), the
+/// number of cases and the slice.
+pub(crate) fn marker(
+    design: &str,
+    total: usize,
+    shard: (usize, usize),
+    start: usize,
+    end: usize,
+) -> String {
     format!(
-        "evsim-sweep total={total} shard={}/{} start={start} end={end}",
+        "evsim-sweep design={design} total={total} shard={}/{} start={start} end={end}",
         shard.0, shard.1
     )
 }
 
-pub(crate) fn parse_marker(line: &str) -> Option<(usize, usize, usize)> {
+/// A results file's marker, read back.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct Marker {
+    /// The design's identity ("" in a file written before the markers carried it).
+    pub design: String,
+    pub total: usize,
+    pub start: usize,
+    pub end: usize,
+}
+
+pub(crate) fn parse_marker(line: &str) -> Option<Marker> {
     let rest = line.trim().strip_prefix("evsim-sweep ")?;
-    let get = |k: &str| {
+    let field = |k: &str| {
         rest.split(' ')
-            .find_map(|kv| kv.strip_prefix(k)?.strip_prefix('=')?.parse::<usize>().ok())
+            .find_map(|kv| kv.strip_prefix(k)?.strip_prefix('='))
     };
-    Some((get("total")?, get("start")?, get("end")?))
+    let get = |k: &str| field(k)?.parse::<usize>().ok();
+    Some(Marker {
+        design: field("design").unwrap_or_default().to_string(),
+        total: get("total")?,
+        start: get("start")?,
+        end: get("end")?,
+    })
+}
+
+/// Checks that a shard's marker `m` (of file `f`) belongs to the same design and sweep as the
+/// first shard's, `first`.
+pub(crate) fn same_design(f: &Path, m: &Marker, first: &Marker) -> anyhow::Result<()> {
+    if m.design != first.design {
+        bail!(
+            "{}: belongs to another sweep design ({}, the first file's is {}): a different sweep \
+             file, base vehicle, cycle or evsim version",
+            f.display(),
+            if m.design.is_empty() {
+                "none"
+            } else {
+                &m.design
+            },
+            if first.design.is_empty() {
+                "none"
+            } else {
+                &first.design
+            },
+        );
+    }
+    if m.total != first.total {
+        bail!(
+            "{}: belongs to a sweep of {} cases, the others to one of {}",
+            f.display(),
+            m.total,
+            first.total
+        );
+    }
+    Ok(())
 }
 
 pub(crate) fn meta_path(csv: &Path) -> PathBuf {
@@ -52,6 +106,8 @@ fn parse_shard(s: &str) -> anyhow::Result<(usize, usize)> {
 pub(crate) struct Ran {
     pub ran: usize,
     pub failed: usize,
+    /// The first failing case's reason.
+    pub first_error: Option<String>,
 }
 
 fn no_parquet() -> UsageError {
@@ -90,7 +146,7 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         format!("results-shard-{}-of-{}", shard.0, shard.1)
     };
     let path = args.out.join(format!("{stem}.{}", args.format.extension()));
-    let meta = marker(total, shard, range.start, range.end);
+    let meta = marker(&sweep.design_id(), total, shard, range.start, range.end);
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
@@ -102,7 +158,11 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
             .progress_chars("=> "),
     );
     let started = std::time::Instant::now();
-    let Ran { ran, failed } = match args.format {
+    let Ran {
+        ran,
+        failed,
+        first_error,
+    } = match args.format {
         SweepFormat::Csv => write_csv(&sweep, &args, &path, &meta, range, &bar)?,
         #[cfg(feature = "parquet")]
         SweepFormat::Parquet => {
@@ -112,6 +172,14 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         SweepFormat::Parquet => return Err(no_parquet().into()),
     };
     bar.finish_and_clear();
+    if ran > 0 && failed == ran {
+        return Err(UsageError(format!(
+            "{}: none of the {ran} cases could run; the first could not because: {}",
+            file.display(),
+            first_error.unwrap_or_default()
+        ))
+        .into());
+    }
     if !args.quiet {
         let secs = started.elapsed().as_secs_f64();
         eprintln!(
@@ -170,8 +238,14 @@ fn write_csv(
     }
     bar.set_position((start - range.start) as u64);
     let mut failed = 0usize;
+    let mut first_error = None;
     sweep.run_range(start..range.end, args.chunk, |rows| {
-        failed += rows.iter().filter(|row| row.outcome.is_err()).count();
+        for row in rows {
+            if let Err(e) = &row.outcome {
+                failed += 1;
+                first_error.get_or_insert_with(|| e.clone());
+            }
+        }
         w.write_all(sweep.csv_lines(rows).as_bytes())
             .map_err(write_error)?;
         w.flush().map_err(write_error)?;
@@ -181,6 +255,7 @@ fn write_csv(
     Ok(Ran {
         ran: range.end - start,
         failed,
+        first_error,
     })
 }
 
@@ -236,7 +311,8 @@ fn merge(files: &[PathBuf], out: Option<&Path>) -> anyhow::Result<()> {
     let kinds = files
         .iter()
         .map(|f| is_parquet(f))
-        .collect::<anyhow::Result<Vec<bool>>>()?;
+        .collect::<anyhow::Result<Vec<bool>>>()
+        .map_err(|e| UsageError(format!("sweep merge: {e:#}")))?;
     let format = match (kinds.iter().all(|&p| p), kinds.iter().any(|&p| p)) {
         (true, _) => SweepFormat::Parquet,
         (false, false) => SweepFormat::Csv,
@@ -263,40 +339,36 @@ fn merge(files: &[PathBuf], out: Option<&Path>) -> anyhow::Result<()> {
         ))
         .into());
     }
-    match format {
+    // Every problem of a merge is the user's: the shards or the output named.
+    let merged = match format {
         SweepFormat::Csv => merge_csv(files, out),
         #[cfg(feature = "parquet")]
         SweepFormat::Parquet => crate::sweep_parquet::merge(files, out),
         #[cfg(not(feature = "parquet"))]
         SweepFormat::Parquet => Err(anyhow!(no_parquet()).context("sweep merge of Parquet files")),
-    }
+    };
+    merged.map_err(|e| UsageError(format!("sweep merge: {e:#}")).into())
 }
 
 fn merge_csv(files: &[PathBuf], out: &Path) -> anyhow::Result<()> {
-    let mut total = None;
+    let mut first: Option<Marker> = None;
     let mut header: Option<String> = None;
     let mut rows: Vec<(usize, String)> = Vec::new();
     for f in files {
         let meta = fs::read_to_string(meta_path(f)).unwrap_or_default();
-        let (t, _, _) = parse_marker(&meta).ok_or_else(|| {
+        let m = parse_marker(&meta).ok_or_else(|| {
             anyhow!(
                 "{}: no {} beside it: not an evsim sweep results file",
                 f.display(),
                 meta_path(f).display()
             )
         })?;
+        same_design(f, &m, first.get_or_insert_with(|| m.clone()))?;
         let reader = BufReader::new(File::open(f).map_err(|source| evsim::Error::Read {
             path: f.clone(),
             source,
         })?);
         let mut lines = reader.lines();
-        if *total.get_or_insert(t) != t {
-            bail!(
-                "{}: belongs to a sweep of {t} cases, the others to one of {}",
-                f.display(),
-                total.unwrap_or(0)
-            );
-        }
         let h = lines.next().transpose()?.unwrap_or_default();
         if *header.get_or_insert_with(|| h.clone()) != h {
             bail!("{}: its columns differ from the other files'", f.display());
@@ -311,7 +383,7 @@ fn merge_csv(files: &[PathBuf], out: &Path) -> anyhow::Result<()> {
             rows.push((index, line));
         }
     }
-    let total = total.unwrap_or(0);
+    let (design, total) = first.map_or((String::new(), 0), |m| (m.design, m.total));
     rows.sort_by_key(|r| r.0);
     let duplicates: Vec<usize> = rows
         .windows(2)
@@ -342,7 +414,7 @@ fn merge_csv(files: &[PathBuf], out: &Path) -> anyhow::Result<()> {
     })?);
     fs::write(
         meta_path(out),
-        format!("{}\n", marker(total, (1, 1), 0, total)),
+        format!("{}\n", marker(&design, total, (1, 1), 0, total)),
     )?;
     writeln!(w, "{}", header.unwrap_or_default())?;
     for (_, line) in rows {

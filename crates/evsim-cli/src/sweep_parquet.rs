@@ -15,7 +15,7 @@ use evsim::sweep::Sweep;
 use indicatif::ProgressBar;
 
 use crate::args::SweepArgs;
-use crate::sweep_cmd::{marker, parse_marker, write_meta, Ran};
+use crate::sweep_cmd::{marker, parse_marker, same_design, write_meta, Marker, Ran};
 
 /// The footer key holding the slice marker.
 const MARKER_KEY: &str = "evsim-sweep";
@@ -60,7 +60,11 @@ pub fn write(
         }
         if reader.num_rows() == range.len() {
             bar.set_position(range.len() as u64);
-            return Ok(Ran { ran: 0, failed: 0 });
+            return Ok(Ran {
+                ran: 0,
+                failed: 0,
+                first_error: None,
+            });
         }
     }
     if args.resume && part.exists() && !args.quiet {
@@ -74,8 +78,14 @@ pub fn write(
     write_meta(path, meta)?;
     let mut w = ParquetWriter::for_sweep(&part, sweep, &[(MARKER_KEY.into(), meta.into())])?;
     let mut failed = 0usize;
+    let mut first_error = None;
     sweep.run_range(range.clone(), args.chunk, |rows| {
-        failed += rows.iter().filter(|r| r.outcome.is_err()).count();
+        for row in rows {
+            if let Err(e) = &row.outcome {
+                failed += 1;
+                first_error.get_or_insert_with(|| e.clone());
+            }
+        }
         w.write_rows(sweep, rows)?;
         bar.inc(rows.len() as u64);
         Ok(())
@@ -85,17 +95,18 @@ pub fn write(
     Ok(Ran {
         ran: range.len(),
         failed,
+        first_error,
     })
 }
 
 /// Joins Parquet shards into `out`, refusing a missing or duplicated case. The shards are read
 /// in the order of their slices, a row group at a time, so memory stays bounded.
 pub fn merge(files: &[PathBuf], out: &Path) -> anyhow::Result<()> {
-    let mut total = None;
+    let mut first: Option<Marker> = None;
     let mut inputs = Vec::new();
     for f in files {
         let reader = ParquetReader::open(f)?;
-        let (t, start, end) = reader
+        let m = reader
             .key_value(MARKER_KEY)
             .and_then(parse_marker)
             .ok_or_else(|| {
@@ -104,13 +115,8 @@ pub fn merge(files: &[PathBuf], out: &Path) -> anyhow::Result<()> {
                     f.display()
                 )
             })?;
-        if *total.get_or_insert(t) != t {
-            bail!(
-                "{}: belongs to a sweep of {t} cases, the others to one of {}",
-                f.display(),
-                total.unwrap_or(0)
-            );
-        }
+        same_design(f, &m, first.get_or_insert_with(|| m.clone()))?;
+        let (start, end) = (m.start, m.end);
         if let Some((_, _, first)) = inputs.first() {
             if ParquetReader::parameters(first) != reader.parameters() {
                 bail!("{}: its columns differ from the other files'", f.display());
@@ -118,13 +124,13 @@ pub fn merge(files: &[PathBuf], out: &Path) -> anyhow::Result<()> {
         }
         inputs.push(((start, end), f, reader));
     }
-    let total = total.unwrap_or(0);
+    let (design, total) = first.map_or((String::new(), 0), |m| (m.design, m.total));
     inputs.sort_by_key(|i| i.0);
     let parameters = inputs
         .first()
         .map(|i| i.2.parameters().to_vec())
         .unwrap_or_default();
-    let meta = marker(total, (1, 1), 0, total);
+    let meta = marker(&design, total, (1, 1), 0, total);
     let part = part_path(out);
     let mut w = ParquetWriter::create(&part, &parameters, &[(MARKER_KEY.into(), meta.clone())])?;
     let copied = copy_cases(&inputs, total, &mut w);

@@ -101,10 +101,12 @@ fn results_do_not_depend_on_the_thread_count() {
 
 #[test]
 fn invalid_combinations_become_rows_with_a_reason() {
-    // A normal distribution reaches negative masses: those cases report why, the others run.
+    // Each parameter's range builds alone, but about half the draws put the SOC window's bottom
+    // above its top: those cases report why, the others run.
     let s = sweep(
         "cycles = [\"udds\"]\n[design]\nsamples = 200\nseed = 1\n\
-         [[parameter]]\nkey = \"body.mass_kg\"\nnormal = [100, 200]\n",
+         [[parameter]]\nkey = \"battery.soc_min\"\nuniform = [0.3, 0.7]\n\
+         [[parameter]]\nkey = \"battery.soc_max\"\nvalues = [0.5]\n",
     );
     let rows: Vec<_> = (0..200).map(|i| s.run_case(i)).collect();
     let bad = rows.iter().filter(|r| r.outcome.is_err()).count();
@@ -112,7 +114,7 @@ fn invalid_combinations_become_rows_with_a_reason() {
     assert!(rows
         .iter()
         .filter_map(|r| r.outcome.as_ref().err())
-        .all(|e| e.contains("body.mass_kg")));
+        .all(|e| e.contains("battery.soc_min")));
 }
 
 #[test]
@@ -138,17 +140,25 @@ fn bad_sweep_files_name_the_key() {
 
 #[test]
 fn cases_run_side_by_side_give_the_rows_of_each_case_alone() {
-    // Two cycles, cases whose vehicle cannot be built among them (a negative mass), and groups
-    // of every length from one case to all of them, across the change of cycle.
+    // Two cycles, cases whose vehicle cannot be built among them (a SOC window's bottom above
+    // its top), and groups of every length from one case to all of them, across the change of
+    // cycle.
     let s = sweep(
         "cycles = [\"udds\", \"us06\"]\n\
-         [[parameter]]\nkey = \"body.mass_kg\"\nvalues = [1500, -1, 2600]\n\
-         [[parameter]]\nkey = \"battery.max_discharge_power_kw\"\nvalues = [20, 400, 60]\n",
+         [[parameter]]\nkey = \"battery.soc_min\"\nvalues = [0.03, 0.6, 0.1]\n\
+         [[parameter]]\nkey = \"battery.max_discharge_power_kw\"\nvalues = [20, 400, 60]\n\
+         [[parameter]]\nkey = \"battery.soc_max\"\nvalues = [0.5]\n",
     );
     let alone: Vec<String> = (0..s.total_cases())
         .map(|i| format!("{:?}", s.run_case(i)))
         .collect();
-    assert!(alone.iter().filter(|r| r.contains("body.mass_kg")).count() == 6);
+    assert_eq!(
+        alone
+            .iter()
+            .filter(|r| r.contains("battery.soc_min"))
+            .count(),
+        6
+    );
     for len in 1..=s.total_cases() {
         for start in (0..s.total_cases()).step_by(len) {
             let end = (start + len).min(s.total_cases());

@@ -17,14 +17,14 @@ const VEHICLE: &str = concat!(
     "/../../vehicles/tesla-model-3-lr-awd-2022.toml"
 );
 
-/// 2 cycles × 2 aux values × 30 masses drawn from a normal that reaches negative masses: about
-/// a fifth of the cases cannot run.
+/// 2 cycles × 2 tops of the SOC window × 30 bottoms drawn from 0.3 to 0.7: about a quarter of
+/// the cases put the bottom above the top and cannot run.
 fn sweep() -> Sweep {
     let text = format!(
         "vehicle = \"{VEHICLE}\"\ncycles = [\"udds\", \"hwfet\"]\n\
          [design]\nsamples = 30\nseed = 5\n\
-         [[parameter]]\nkey = \"body.mass_kg\"\nnormal = [900, 1000]\n\
-         [[parameter]]\nkey = \"aux.power_w\"\nvalues = [0, 700]\n"
+         [[parameter]]\nkey = \"battery.soc_min\"\nuniform = [0.3, 0.7]\n\
+         [[parameter]]\nkey = \"battery.soc_max\"\nvalues = [0.5, 0.97]\n"
     );
     Sweep::from_toml_str("test.toml", &text, None).unwrap()
 }
@@ -154,7 +154,7 @@ fn parquet_holds_the_csv_values_with_nulls_for_failed_cases() {
 
     // The library's reader gives back what was written, a row group at a time.
     let reader = ParquetReader::open(&path).unwrap();
-    assert_eq!(reader.parameters(), ["body.mass_kg", "aux.power_w"]);
+    assert_eq!(reader.parameters(), ["battery.soc_min", "battery.soc_max"]);
     assert_eq!(reader.key_value("evsim-sweep"), Some(marker.as_str()));
     let mut expected = Columns::new(2);
     rows.iter().for_each(|r| expected.push_row(&s, r));

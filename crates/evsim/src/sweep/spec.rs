@@ -100,6 +100,8 @@ pub struct Sweep {
     seed: u64,
     /// Latin hypercube strata order per random parameter.
     strata: Vec<Vec<u32>>,
+    /// The design's identity: see [`Sweep::design_id`].
+    design: u64,
 }
 
 /// One case's inputs.
@@ -230,7 +232,8 @@ impl Sweep {
         } else {
             Vec::new()
         };
-        Ok(Self {
+        let design = design_hash(text, &vehicle_text, &cycles);
+        let sweep = Self {
             origin: origin.to_string(),
             vehicle_origin,
             base,
@@ -242,7 +245,10 @@ impl Sweep {
             method,
             seed,
             strata,
-        })
+            design,
+        };
+        sweep.check_extremes()?;
+        Ok(sweep)
     }
 
     /// Number of cases.
@@ -295,6 +301,58 @@ impl Sweep {
             cycle,
             values,
         }
+    }
+
+    /// The design's identity, 16 hexadecimal digits: a hash of the sweep file, the base
+    /// vehicle's file, every cycle's steps and this version of evsim. Shards of one design carry
+    /// the same, so that `sweep merge` can refuse shards of different designs.
+    pub fn design_id(&self) -> String {
+        format!("{:016x}", self.design)
+    }
+
+    /// Builds the base vehicle with each parameter alone at its lowest and at its highest value
+    /// (over the cases, for a random one): a key that the vehicle file does not take, or a range
+    /// that reaches values it refuses, is an error before the first case runs, naming the
+    /// parameter, the value and why. (Cases that combine values into a vehicle that cannot be
+    /// built still run, with the reason in their error column.)
+    fn check_extremes(&self) -> Result<()> {
+        let mut low = vec![f64::INFINITY; self.parameters.len()];
+        let mut high = vec![f64::NEG_INFINITY; self.parameters.len()];
+        for (k, p) in self.parameters.iter().enumerate() {
+            if let Axis::Grid(v) = &p.axis {
+                low[k] = v.iter().copied().fold(f64::INFINITY, f64::min);
+                high[k] = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            }
+        }
+        // The random parameters' extremes over the samples (the grid varies the rest).
+        if self
+            .parameters
+            .iter()
+            .any(|p| !matches!(p.axis, Axis::Grid(_)))
+        {
+            for sample in 0..self.samples {
+                let case = self.case(sample);
+                for (k, p) in self.parameters.iter().enumerate() {
+                    if !matches!(p.axis, Axis::Grid(_)) {
+                        low[k] = low[k].min(case.values[k]);
+                        high[k] = high[k].max(case.values[k]);
+                    }
+                }
+            }
+        }
+        for (k, p) in self.parameters.iter().enumerate() {
+            for (which, value) in [("lowest", low[k]), ("highest", high[k])] {
+                let origin = format!("{} ({} = {value})", self.vehicle_origin, p.key);
+                if let Err(e) = self.base.build(&origin, &[(p.key.as_str(), value)]) {
+                    return Err(Error::invalid(
+                        &self.origin,
+                        &format!("parameter[{k}] ({})", p.key),
+                        format!("at its {which} value, {value}, the vehicle cannot be built: {e}"),
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// The vehicle of a case: the base file with the case's values set.
@@ -374,4 +432,30 @@ impl ParameterFile {
             axis,
         })
     }
+}
+
+/// FNV-1a over the sweep file's text, the vehicle file's, each cycle's name and steps (time,
+/// speed and grade, bit for bit) and evsim's version (see [`Sweep::design_id`]).
+fn design_hash(sweep: &str, vehicle: &str, cycles: &[Arc<PreparedCycle>]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |bytes: &[u8]| {
+        for &b in bytes {
+            h = (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    eat(env!("CARGO_PKG_VERSION").as_bytes());
+    for text in [sweep, vehicle] {
+        eat(&(text.len() as u64).to_le_bytes());
+        eat(text.as_bytes());
+    }
+    for c in cycles {
+        eat(c.name.as_bytes());
+        eat(&(c.steps.len() as u64).to_le_bytes());
+        for s in &c.steps {
+            for x in [s.t, s.v, s.grade] {
+                eat(&x.to_bits().to_le_bytes());
+            }
+        }
+    }
+    h
 }
