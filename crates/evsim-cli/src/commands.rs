@@ -205,10 +205,7 @@ pub fn label(args: LabelArgs) -> anyhow::Result<()> {
     let vehicle = Vehicle::from_file(&args.vehicle, &args.set)?;
     let label = evsim::label::label(&vehicle)?;
     if let Some(dir) = &args.out {
-        std::fs::create_dir_all(dir).map_err(|source| evsim::Error::Write {
-            path: dir.clone(),
-            source,
-        })?;
+        evsim::output::create_folder(dir)?;
         evsim::output::write_json(&dir.join("label.json"), &label)?;
     }
     let mut out = std::io::stdout().lock();

@@ -184,9 +184,52 @@ pub fn vehicle_table(
 fn print_rows(out: &mut impl Write, rows: &[(&str, String)]) -> io::Result<()> {
     let width = rows.iter().map(|r| r.0.len()).max().unwrap_or(0);
     for (k, v) in rows {
+        let v = no_negative_zero(v);
         writeln!(out, "  {k:<width$}  {v}")?;
     }
     Ok(())
+}
+
+/// `text` with the sign dropped from every number that prints as zero ("-0.0 Wh" is "0.0 Wh":
+/// a figure rounded to nothing has no sign worth showing).
+fn no_negative_zero(text: &str) -> String {
+    let b = text.as_bytes();
+    let mut out = String::with_capacity(text.len());
+    for (i, ch) in text.char_indices() {
+        if ch == '-' && (i == 0 || !b[i - 1].is_ascii_alphanumeric()) {
+            // The number that follows: digits, a point, digits.
+            let end = b[i + 1..]
+                .iter()
+                .position(|c| !(c.is_ascii_digit() || *c == b'.'))
+                .map_or(b.len(), |n| i + 1 + n);
+            let number = &text[i + 1..end];
+            if !number.is_empty()
+                && number.bytes().any(|c| c.is_ascii_digit())
+                && number.bytes().all(|c| c == b'0' || c == b'.')
+            {
+                continue;
+            }
+        }
+        out.push(ch);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::no_negative_zero;
+
+    #[test]
+    fn numbers_that_print_as_zero_lose_their_sign() {
+        assert_eq!(no_negative_zero("-0.0 Wh"), "0.0 Wh");
+        assert_eq!(no_negative_zero("+12.5 / -0.0 Wh"), "+12.5 / 0.0 Wh");
+        assert_eq!(no_negative_zero("-0 km"), "0 km");
+        assert_eq!(no_negative_zero("-0.05 Wh"), "-0.05 Wh");
+        assert_eq!(no_negative_zero("-413.5 Wh"), "-413.5 Wh");
+        assert_eq!(no_negative_zero("0.100 to 2.920"), "0.100 to 2.920");
+        assert_eq!(no_negative_zero("UDDS-0.0"), "UDDS-0.0");
+        assert_eq!(no_negative_zero("a - b"), "a - b");
+    }
 }
 
 fn print_written(

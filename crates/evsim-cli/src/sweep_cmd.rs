@@ -136,10 +136,7 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         None => (1, 1),
     };
     let range = shard_range(total, shard.0 - 1, shard.1);
-    fs::create_dir_all(&args.out).map_err(|source| evsim::Error::Write {
-        path: args.out.clone(),
-        source,
-    })?;
+    evsim::output::create_folder(&args.out)?;
     let stem = if shard.1 == 1 {
         "results".to_string()
     } else {

@@ -264,3 +264,17 @@ fn an_unwritable_output_folder_is_an_error_not_a_crash() {
     assert!(e.contains("taken") && e.contains("cannot write"), "{e}");
     assert!(!e.contains("panicked"));
 }
+
+#[test]
+fn an_output_path_that_is_a_file_says_so_once() {
+    let sb = Sandbox::new();
+    sb.write("taken", "not a folder");
+    let o = sb.evsim(&["run", "--out", "taken", "--no-plots"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("taken: cannot write: it is a file, not a folder"),
+        "{e}"
+    );
+    assert_eq!(e.matches("not a folder").count(), 1, "{e}");
+}

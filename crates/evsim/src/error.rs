@@ -137,6 +137,29 @@ impl Error {
         }
     }
 
+    /// A parse error of a file that is of another kind than the one read (a vehicle file
+    /// given where a scenario is expected, or the reverse) with a hint saying so: `hint` is
+    /// asked of the text's top-level sections where the parse failed.
+    pub(crate) fn with_kind_hint(
+        self,
+        text: &str,
+        hint: impl Fn(&toml::Table) -> Option<&'static str>,
+    ) -> Self {
+        match self {
+            Error::Toml { origin, message } => {
+                let hint = text.parse::<toml::Table>().ok().and_then(|t| hint(&t));
+                Error::Toml {
+                    origin,
+                    message: match hint {
+                        Some(h) => format!("{message}\nhint: {h}"),
+                        None => message,
+                    },
+                }
+            }
+            other => other,
+        }
+    }
+
     pub(crate) fn invalid(origin: &str, key: &str, message: impl Into<String>) -> Self {
         Error::InvalidValue {
             origin: origin.to_string(),

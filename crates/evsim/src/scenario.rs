@@ -108,8 +108,16 @@ impl Scenario {
         overrides: &[String],
     ) -> Result<Self> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        // A vehicle file where a scenario is expected.
+        let hint = |t: &toml::Table| {
+            ["body", "road_load", "driveline"]
+                .iter()
+                .any(|k| t.contains_key(*k))
+                .then_some("this looks like a vehicle file: run it with `evsim run --vehicle FILE`")
+        };
+        let toml = |e: toml::de::Error| Error::toml(origin, &e).with_kind_hint(text, hint);
         let file: ScenarioFile = if overrides.is_empty() {
-            toml::from_str(text).map_err(|e| Error::toml(origin, &e))?
+            toml::from_str(text).map_err(toml)?
         } else {
             let mut table: toml::Table =
                 toml::from_str(text).map_err(|e| Error::toml(origin, &e))?;

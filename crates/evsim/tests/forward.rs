@@ -115,7 +115,7 @@ fn constant_power_acceleration_matches_the_energy_balance() {
         ],
     );
     // A trace no vehicle could follow: full power from the first step to the last.
-    let text = "time_s,speed_mps\n0,5\n1,80\n20,80\n";
+    let text = "time_s,speed_mps\n0,5\n1,60\n20,60\n";
     let cycle =
         evsim::cycle::SpeedCycle::from_csv_bytes("flat out", "test", text.as_bytes()).unwrap();
     let c = PreparedCycle::new(&cycle);

@@ -94,9 +94,38 @@ impl SpeedCycle {
         let grade_column = Column::new("grade_pct", " %", &grade_pct);
         let rows = Rows::Lines(&table.lines);
         validate(origin, rows, &time, &speed_column, &grade_column, 100.0)?;
+        check_speed_unit(origin, &table.lines, speed_name, &speed)?;
         let speed_mps = speed.iter().map(|&v| v * times / per).collect();
         let grade = grade_pct.iter().map(|&g| g / 100.0).collect();
         Ok(Self::from_valid(name, time, speed_mps, grade))
+    }
+}
+
+/// The fastest a road vehicle's drive cycle goes, in each speed column's unit (70 m/s, 252 km/h;
+/// the fastest standard cycle, US06, reaches 129 km/h), and the unit a column over it looks like.
+const FASTEST_CYCLE: [(&str, f64, &str); 2] = [
+    ("speed_mps", 70.0, "km/h (name the column `speed_kmh`)"),
+    ("speed_mph", 160.0, "km/h (name the column `speed_kmh`)"),
+];
+
+/// Rejects a speed column whose numbers are implausible for its unit: over the fastest drive
+/// cycle's speed, they look like numbers of a smaller unit (km/h under `speed_mps`).
+fn check_speed_unit(origin: &str, lines: &[usize], name: &str, speed: &[f64]) -> Result<()> {
+    let Some(&(_, fastest, looks)) = FASTEST_CYCLE.iter().find(|(n, ..)| *n == name) else {
+        return Ok(());
+    };
+    match speed.iter().position(|&v| v > fastest) {
+        Some(i) => Err(csv_error(
+            origin,
+            lines.get(i).copied().unwrap_or(0),
+            Some(name),
+            format!(
+                "{} is faster than any drive cycle (at most {fastest} in this column's unit): \
+                 the numbers look like {looks}",
+                speed[i]
+            ),
+        )),
+        None => Ok(()),
     }
 }
 

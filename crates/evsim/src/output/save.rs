@@ -42,6 +42,18 @@ fn write_error(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
     }
 }
 
+/// Creates the output folder `dir` (and its parents) where it does not exist; a file of that
+/// name is an error saying so, where the system would say only that it exists.
+pub fn create_folder(dir: &Path) -> Result<()> {
+    if dir.is_file() {
+        return Err(Error::Write {
+            path: dir.to_path_buf(),
+            source: std::io::Error::other("it is a file, not a folder"),
+        });
+    }
+    fs::create_dir_all(dir).map_err(write_error(dir))
+}
+
 /// Writes a value as pretty-printed JSON (with a final line end) and returns the path.
 pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<PathBuf> {
     let json = serde_json::to_string_pretty(value).map_err(|e| Error::Write {
@@ -55,7 +67,7 @@ pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<PathBuf>
 /// Writes `summary.json`, `timeseries.csv` and the plots into `dir` (created if missing);
 /// returns the files written.
 pub fn save_paper_run(run: &PaperRun, dir: &Path, options: SaveOptions) -> Result<Vec<PathBuf>> {
-    fs::create_dir_all(dir).map_err(write_error(dir))?;
+    create_folder(dir)?;
     let mut written = Vec::new();
     written.push(write_json(&dir.join("summary.json"), &run.summary)?);
     let Some(history) = &run.history else {
@@ -93,7 +105,7 @@ fn save_vehicle_files(
     dir: &Path,
     options: SaveOptions,
 ) -> Result<Vec<PathBuf>> {
-    fs::create_dir_all(dir).map_err(write_error(dir))?;
+    create_folder(dir)?;
     let mut written = Vec::new();
     written.push(write_json(&dir.join("summary.json"), summary)?);
     let Some(history) = &run.history else {
@@ -126,7 +138,7 @@ fn write_chart(dir: &Path, chart: &impl super::plot::Chart) -> Result<[PathBuf; 
 
 /// Writes a cycle's trace (`NAME.csv`: time, speed in km/h, grade in %) and its plot.
 pub fn save_cycle(cycle: &crate::cycle::SpeedCycle, dir: &Path) -> Result<Vec<PathBuf>> {
-    fs::create_dir_all(dir).map_err(write_error(dir))?;
+    create_folder(dir)?;
     let kmh: Vec<f64> = cycle.speed_mps().iter().map(|v| v * 3.6).collect();
     let pct: Vec<f64> = cycle.grade().iter().map(|g| g * 100.0).collect();
     let columns = [
@@ -235,7 +247,7 @@ fn dc_drive_figure<'a>(h: &'a super::DcDriveHistory, vehicle: &str) -> super::pl
 
 /// Writes `perf.json` and the acceleration run's plot.
 pub fn save_performance(p: &crate::sim::perf::Performance, dir: &Path) -> Result<Vec<PathBuf>> {
-    fs::create_dir_all(dir).map_err(write_error(dir))?;
+    create_folder(dir)?;
     let mut written = vec![write_json(&dir.join("perf.json"), p)?];
     let figure = super::plot::Figure {
         name: "acceleration".into(),

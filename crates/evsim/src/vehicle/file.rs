@@ -220,8 +220,19 @@ impl Vehicle {
     /// Parses and validates a vehicle from TOML text.
     pub fn from_toml_str(origin: &str, text: &str, overrides: &[String]) -> Result<Self> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        // A scenario where a vehicle file is expected.
+        let hint = |t: &toml::Table| {
+            if t.contains_key("vehicle") && t.contains_key("cycle") {
+                Some("this looks like a drive scenario: run it with `evsim run FILE`, without --vehicle")
+            } else if t.contains_key("controller") || t.contains_key("simulation") {
+                Some("this looks like a paper scenario: run it with `evsim run FILE`, without --vehicle")
+            } else {
+                None
+            }
+        };
+        let toml = |e: toml::de::Error| Error::toml(origin, &e).with_kind_hint(text, hint);
         let file: VehicleFile = if overrides.is_empty() {
-            toml::from_str(text).map_err(|e| Error::toml(origin, &e))?
+            toml::from_str(text).map_err(toml)?
         } else {
             let mut table: toml::Table =
                 toml::from_str(text).map_err(|e| Error::toml(origin, &e))?;
