@@ -215,23 +215,6 @@ fn no_negative_zero(text: &str) -> String {
     out
 }
 
-#[cfg(test)]
-mod tests {
-    use super::no_negative_zero;
-
-    #[test]
-    fn numbers_that_print_as_zero_lose_their_sign() {
-        assert_eq!(no_negative_zero("-0.0 Wh"), "0.0 Wh");
-        assert_eq!(no_negative_zero("+12.5 / -0.0 Wh"), "+12.5 / 0.0 Wh");
-        assert_eq!(no_negative_zero("-0 km"), "0 km");
-        assert_eq!(no_negative_zero("-0.05 Wh"), "-0.05 Wh");
-        assert_eq!(no_negative_zero("-413.5 Wh"), "-413.5 Wh");
-        assert_eq!(no_negative_zero("0.100 to 2.920"), "0.100 to 2.920");
-        assert_eq!(no_negative_zero("UDDS-0.0"), "UDDS-0.0");
-        assert_eq!(no_negative_zero("a - b"), "a - b");
-    }
-}
-
 fn print_written(
     out: &mut impl Write,
     dir: &Path,
@@ -380,4 +363,21 @@ pub fn dc_drive_lines(out: &mut impl Write, d: &evsim::output::DcDriveSummary) -
         )?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::no_negative_zero;
+
+    #[test]
+    fn numbers_that_print_as_zero_lose_their_sign() {
+        assert_eq!(no_negative_zero("-0.0 Wh"), "0.0 Wh");
+        assert_eq!(no_negative_zero("+12.5 / -0.0 Wh"), "+12.5 / 0.0 Wh");
+        assert_eq!(no_negative_zero("-0 km"), "0 km");
+        assert_eq!(no_negative_zero("-0.05 Wh"), "-0.05 Wh");
+        assert_eq!(no_negative_zero("-413.5 Wh"), "-413.5 Wh");
+        assert_eq!(no_negative_zero("0.100 to 2.920"), "0.100 to 2.920");
+        assert_eq!(no_negative_zero("UDDS-0.0"), "UDDS-0.0");
+        assert_eq!(no_negative_zero("a - b"), "a - b");
+    }
 }
