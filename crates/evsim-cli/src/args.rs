@@ -39,6 +39,9 @@ pub struct PerfArgs {
     /// Output folder for perf.json and the acceleration plot.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
+    /// Print nothing (the files are still written).
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Args)]
@@ -200,6 +203,9 @@ pub enum CyclesCommand {
         /// Output folder.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Print nothing (the files are still written).
+        #[arg(short, long)]
+        quiet: bool,
     },
 }
 
@@ -214,4 +220,7 @@ pub struct LabelArgs {
     /// Also write label.json into this folder.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Print nothing (the files are still written).
+    #[arg(short, long)]
+    pub quiet: bool,
 }

@@ -189,9 +189,16 @@ pub fn cycles(args: CyclesArgs) -> anyhow::Result<()> {
                 .collect::<Result<_, _>>()?;
             report::cycles_table(&mut out, &cycles)?;
         }
-        Some(CyclesCommand::Show { name, out: dir }) => {
+        Some(CyclesCommand::Show {
+            name,
+            out: dir,
+            quiet,
+        }) => {
             let cycle = resolve_cycle(&name)?;
             let written = evsim::output::save_cycle(&cycle, &dir)?;
+            if quiet {
+                return Ok(());
+            }
             report::cycles_table(&mut out, &[(cycle.name().to_string(), cycle.stats())])?;
             let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
             writeln!(out, "wrote {}", names.join(", "))?;
@@ -207,6 +214,9 @@ pub fn label(args: LabelArgs) -> anyhow::Result<()> {
     if let Some(dir) = &args.out {
         evsim::output::create_folder(dir)?;
         evsim::output::write_json(&dir.join("label.json"), &label)?;
+    }
+    if args.quiet {
+        return Ok(());
     }
     let mut out = std::io::stdout().lock();
     report::label_table(&mut out, &label)?;
@@ -257,6 +267,9 @@ pub fn perf(args: PerfArgs) -> anyhow::Result<()> {
     let vehicle = Vehicle::from_file(&args.vehicle, &args.set)?;
     let p = evsim::sim::perf::performance(&vehicle)?;
     let written = evsim::output::save_performance(&p, &args.out)?;
+    if args.quiet {
+        return Ok(());
+    }
     let mut out = std::io::stdout().lock();
     report::perf_table(&mut out, &p, &args.out, &written)?;
     out.flush()?;

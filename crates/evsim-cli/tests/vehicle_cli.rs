@@ -361,3 +361,31 @@ fn bench_takes_set_and_says_which_paths_the_steps_took() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(stderr(&bad).contains("capacity_kw"), "{}", stderr(&bad));
 }
+
+#[test]
+fn quiet_commands_print_nothing_and_still_write_their_files() {
+    let sb = Sandbox::new();
+    let runs: [(&[&str], &str); 3] = [
+        (
+            &["label", "--vehicle", MODEL3_PATH, "--out", "l", "-q"],
+            "l/label.json",
+        ),
+        (
+            &["perf", "--vehicle", MODEL3_PATH, "--out", "p", "--quiet"],
+            "p/perf.json",
+        ),
+        (
+            &["cycles", "show", "hwfet", "--out", "c", "-q"],
+            "c/hwfet.csv",
+        ),
+    ];
+    for (args, file) in runs {
+        let o = sb.evsim(args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        assert!(
+            o.stdout.is_empty() && o.stderr.is_empty(),
+            "{args:?} printed"
+        );
+        assert!(sb.path(file).exists(), "{args:?}: no {file}");
+    }
+}
