@@ -112,13 +112,16 @@ fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
         timeseries: true,
         plots: !args.no_plots,
     };
-    let started = Instant::now();
+    // "run time" is the simulation's alone, as for the paper scenario: not the files' writing.
+    let elapsed;
     let (summary, forward, written) = match mode {
         Mode::Backward => {
             let options = VehicleRunOptions {
                 save_interval: save_interval(args, default_save, prepared.steps.len()),
             };
+            let started = Instant::now();
             let run = evsim::run_backward(&vehicle, &prepared, options)?;
+            elapsed = started.elapsed();
             let written = evsim::output::save_vehicle_run(&run, &vehicle, &args.out, save)?;
             (run.summary, None, written)
         }
@@ -133,13 +136,14 @@ fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
                 time_step_s,
                 driver,
             };
+            let started = Instant::now();
             let run = evsim::sim::run_forward(&vehicle, &prepared, options)?;
+            elapsed = started.elapsed();
             let written = evsim::output::save_forward_run(&run, &vehicle, &args.out, save)?;
             let extra = (run.trace_error_max_kmh, run.tolerance, run.dc_summary);
             (run.run.summary, Some(extra), written)
         }
     };
-    let elapsed = started.elapsed();
     if !args.quiet {
         let mut out = std::io::stdout().lock();
         report::vehicle_table(&mut out, &summary, elapsed, &args.out, &written)?;
