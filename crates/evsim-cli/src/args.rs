@@ -36,6 +36,9 @@ pub struct PerfArgs {
     /// Override a key of the vehicle file (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// Refuse a vehicle whose parameters lie outside their typical ranges (else a warning).
+    #[arg(long)]
+    pub strict: bool,
     /// Output folder for perf.json and the acceleration plot.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
@@ -52,6 +55,9 @@ pub struct BenchArgs {
     /// Override a key of the vehicle file (repeatable), as `run` does.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// Refuse a vehicle whose parameters lie outside their typical ranges (else a warning).
+    #[arg(long)]
+    pub strict: bool,
     /// Built-in cycle or CSV file.
     #[arg(long, default_value = "udds")]
     pub cycle: String,
@@ -167,6 +173,9 @@ pub struct RunArgs {
     /// Override a key of the scenario or vehicle file, e.g. --set body.mass_kg=1800 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// Refuse a vehicle whose parameters lie outside their typical ranges (else a warning).
+    #[arg(long)]
+    pub strict: bool,
     /// Record nothing per step: write summary.json only.
     #[arg(long, conflicts_with = "save_interval")]
     pub summary_only: bool,
@@ -217,6 +226,9 @@ pub struct LabelArgs {
     /// Override a key of the vehicle file (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// Refuse a vehicle whose parameters lie outside their typical ranges (else a warning).
+    #[arg(long)]
+    pub strict: bool,
     /// Also write label.json into this folder.
     #[arg(long)]
     pub out: Option<PathBuf>,

@@ -1,6 +1,7 @@
 //! One function per subcommand: read the input, call the library, save, print.
 
 use std::io::Write;
+use std::path::Path;
 use std::time::Instant;
 
 use evsim::cycle::{builtin_names, resolve_cycle};
@@ -10,10 +11,43 @@ use evsim::{PreparedCycle, Scenario, Vehicle, VehicleRunOptions};
 use crate::args::{BenchArgs, CyclesArgs, CyclesCommand, LabelArgs, Mode, PerfArgs, RunArgs};
 use crate::report;
 
+/// Says which of `vehicle`'s parameters lie outside their typical ranges: a warning on
+/// standard error each (`--quiet` prints them too, as cargo's does: they are about the input,
+/// not progress), or, with `strict`, an error that lists them.
+fn check_plausible(vehicle: &Vehicle, origin: &Path, strict: bool) -> anyhow::Result<()> {
+    let found = vehicle.implausible();
+    if found.is_empty() {
+        return Ok(());
+    }
+    let lines: Vec<String> = found.iter().map(|i| i.to_string()).collect();
+    if strict {
+        return Err(crate::args::UsageError(format!(
+            "{} (--strict): {}",
+            origin.display(),
+            lines.join("; ")
+        ))
+        .into());
+    }
+    for line in lines {
+        eprintln!(
+            "evsim: warning: {}: {line} (--strict makes this an error)",
+            origin.display()
+        );
+    }
+    Ok(())
+}
+
+/// A vehicle file, loaded with its overrides and checked for plausibility.
+fn load_vehicle(path: &Path, set: &[String], strict: bool) -> anyhow::Result<Vehicle> {
+    let vehicle = Vehicle::from_file(path, set)?;
+    check_plausible(&vehicle, path, strict)?;
+    Ok(vehicle)
+}
+
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
     if let Some(path) = &args.vehicle {
         let job = VehicleJob {
-            vehicle: Vehicle::from_file(path, &args.set)?,
+            vehicle: load_vehicle(path, &args.set, args.strict)?,
             cycle: resolve_cycle(&args.cycle)?,
             mode: args.mode.unwrap_or(Mode::Backward),
             time_step_s: args.time_step.unwrap_or(0.1),
@@ -31,6 +65,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         if evsim::DriveScenario::is_drive_scenario(text) {
             let origin = path.display().to_string();
             let s = evsim::DriveScenario::from_toml_str(&origin, text, path.parent(), &args.set)?;
+            check_plausible(&s.vehicle, path, args.strict)?;
             let job = VehicleJob {
                 vehicle: s.vehicle,
                 cycle: s.cycle,
@@ -213,7 +248,7 @@ pub fn cycles(args: CyclesArgs) -> anyhow::Result<()> {
 }
 
 pub fn label(args: LabelArgs) -> anyhow::Result<()> {
-    let vehicle = Vehicle::from_file(&args.vehicle, &args.set)?;
+    let vehicle = load_vehicle(&args.vehicle, &args.set, args.strict)?;
     let label = evsim::label::label(&vehicle)?;
     if let Some(dir) = &args.out {
         evsim::output::create_folder(dir)?;
@@ -229,7 +264,7 @@ pub fn label(args: LabelArgs) -> anyhow::Result<()> {
 }
 
 pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
-    let vehicle = Vehicle::from_file(&args.vehicle, &args.set)?;
+    let vehicle = load_vehicle(&args.vehicle, &args.set, args.strict)?;
     let cycle = PreparedCycle::new(&resolve_cycle(&args.cycle)?);
     let options = VehicleRunOptions {
         save_interval: usize::from(args.history),
@@ -268,7 +303,7 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
 }
 
 pub fn perf(args: PerfArgs) -> anyhow::Result<()> {
-    let vehicle = Vehicle::from_file(&args.vehicle, &args.set)?;
+    let vehicle = load_vehicle(&args.vehicle, &args.set, args.strict)?;
     let p = evsim::sim::perf::performance(&vehicle)?;
     let written = evsim::output::save_performance(&p, &args.out)?;
     if args.quiet {

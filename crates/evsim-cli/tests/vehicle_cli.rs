@@ -389,3 +389,38 @@ fn quiet_commands_print_nothing_and_still_write_their_files() {
         assert!(sb.path(file).exists(), "{args:?}: no {file}");
     }
 }
+
+#[test]
+fn an_implausible_value_warns_and_strict_refuses_it() {
+    let sb = Sandbox::new();
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "run",
+            "--vehicle",
+            MODEL3_PATH,
+            "--no-plots",
+            "--set",
+            "body.mass_kg=1.2",
+        ];
+        args.extend(extra);
+        sb.evsim(&args)
+    };
+    let o = run(&[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning") && stderr(&o).contains("body.mass_kg = 1.2 kg"),
+        "{}",
+        stderr(&o)
+    );
+    let o = run(&["--strict"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("typical 300 to 40000 kg"),
+        "{}",
+        stderr(&o)
+    );
+    // Quiet still warns (the warning is about the input); the shipped file alone does not.
+    assert!(stderr(&run(&["-q"])).contains("warning"));
+    let o = sb.evsim(&["label", "--vehicle", MODEL3_PATH, "--strict"]);
+    assert!(o.status.success() && o.stderr.is_empty(), "{}", stderr(&o));
+}

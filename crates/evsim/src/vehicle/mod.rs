@@ -5,10 +5,12 @@ mod battery_file;
 pub(crate) mod chain;
 pub mod file;
 mod motor_file;
+mod plausible;
 pub mod road;
 mod template;
 
 use crate::components::{DcMotor, MapMotor, Pack};
+pub use plausible::Implausible;
 pub use road::{Driveline, Forces, RegenBlend, RoadLoad, G};
 pub use template::VehicleTemplate;
 
