@@ -278,3 +278,48 @@ fn an_output_path_that_is_a_file_says_so_once() {
     );
     assert_eq!(e.matches("not a folder").count(), 1, "{e}");
 }
+
+#[test]
+fn summary_keys_come_in_max_min_pairs_and_quadrants_by_name() {
+    let sb = Sandbox::new();
+    let o = sb.evsim(&["run", "--out", "p", "--no-plots", "-q"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&sb.path("p"));
+    let q = &s["quadrant_time_s"];
+    let names = [
+        "rest",
+        "q1_forward_motoring",
+        "q2_reverse_braking",
+        "q3_reverse_motoring",
+        "q4_forward_braking",
+    ];
+    let total: f64 = names.iter().map(|n| q[*n].as_f64().unwrap()).sum();
+    // The 100 s cycle's end points, a millisecond apart, each in one place.
+    assert!((total - 100.0).abs() < 2e-3, "{q}");
+    assert!(s["battery_current_max_a"].as_f64() > s["battery_current_min_a"].as_f64());
+    let vehicle = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../vehicles/tesla-model-3-lr-awd-2022.toml"
+    );
+    let o = sb.evsim(&[
+        "run",
+        "--vehicle",
+        vehicle,
+        "--out",
+        "v",
+        "--no-plots",
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = summary(&sb.path("v"));
+    let f = |k: &str| v[k].as_f64().unwrap_or(f64::NAN);
+    assert!(
+        f("battery_current_max_a") > 0.0 && f("battery_current_min_a") < 0.0,
+        "{v}"
+    );
+    assert!(
+        f("battery_voltage_max_v") > f("battery_voltage_min_v"),
+        "{v}"
+    );
+    assert!(v.get("battery_current_range_a").is_none());
+}

@@ -204,12 +204,15 @@ fn time_in_each_quadrant_follows_the_torque_sign() {
         };
     }
     assert!(
-        (r.quadrant_time_s[4] - negative).abs() <= 2e-3,
+        (r.quadrant_time_s.q4_forward_braking - negative).abs() <= 2e-3,
         "{} vs {negative}",
-        r.quadrant_time_s[4]
+        r.quadrant_time_s.q4_forward_braking
     );
-    assert!((r.quadrant_time_s[1] - (100.0 - negative)).abs() <= 2e-3);
-    assert_eq!(r.quadrant_time_s[2] + r.quadrant_time_s[3], 0.0);
+    assert!((r.quadrant_time_s.q1_forward_motoring - (100.0 - negative)).abs() <= 2e-3);
+    assert_eq!(
+        r.quadrant_time_s.q2_reverse_braking + r.quadrant_time_s.q3_reverse_motoring,
+        0.0
+    );
 }
 
 #[test]

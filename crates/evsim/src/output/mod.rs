@@ -12,7 +12,7 @@ pub mod vehicle;
 pub mod vehicle_plots;
 
 pub use dc_drive::{DcDriveHistory, DcDriveSample, DcDriveSummary};
-pub use paper::{PaperHistory, PaperSummary};
+pub use paper::{PaperHistory, PaperSummary, QuadrantTimes};
 pub use save::{
     create_folder, save_cycle, save_forward_run, save_paper_run, save_performance,
     save_vehicle_run, write_json, SaveOptions,

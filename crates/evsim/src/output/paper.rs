@@ -166,10 +166,39 @@ pub struct PaperSummary {
     pub battery_current_max_a: f64,
     /// Smallest battery current (most negative: charge), A.
     pub battery_current_min_a: f64,
-    /// Time spent in each quadrant 0 (rest), 1, 2, 3, 4, counted over the steps' end points, s.
-    pub quadrant_time_s: [f64; 5],
+    /// Time spent at rest and in each of the paper's four quadrants, counted over the steps'
+    /// end points, s.
+    pub quadrant_time_s: QuadrantTimes,
     /// Energy by mechanism and its closure.
     pub ledger: PaperLedger,
     /// Closure of the ledger, relative to the battery's gross throughput.
     pub ledger_closure_relative_error: f64,
+}
+
+/// Time spent at rest and in each operating quadrant of the paper's Figure 2, s.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct QuadrantTimes {
+    /// Neither turning nor loaded.
+    pub rest: f64,
+    /// Q1: speed > 0, torque > 0.
+    pub q1_forward_motoring: f64,
+    /// Q2: speed < 0, torque > 0.
+    pub q2_reverse_braking: f64,
+    /// Q3: speed < 0, torque < 0.
+    pub q3_reverse_motoring: f64,
+    /// Q4: speed > 0, torque < 0.
+    pub q4_forward_braking: f64,
+}
+
+impl QuadrantTimes {
+    /// From the time in quadrant 0 (rest), 1, 2, 3 and 4, s.
+    pub fn from_array(t: [f64; 5]) -> Self {
+        QuadrantTimes {
+            rest: t[0],
+            q1_forward_motoring: t[1],
+            q2_reverse_braking: t[2],
+            q3_reverse_motoring: t[3],
+            q4_forward_braking: t[4],
+        }
+    }
 }

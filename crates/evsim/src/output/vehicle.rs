@@ -154,10 +154,14 @@ pub struct VehicleSummary {
     pub aux_unserved_wh: f64,
     /// Steps on which each limit bound.
     pub limited_steps: LimitCounts,
-    /// Highest and lowest battery current, A.
-    pub battery_current_range_a: [f64; 2],
-    /// Highest and lowest battery terminal voltage, V.
-    pub battery_voltage_range_v: [f64; 2],
+    /// Highest battery current (discharging), A.
+    pub battery_current_max_a: f64,
+    /// Lowest battery current (most negative: charging), A.
+    pub battery_current_min_a: f64,
+    /// Highest battery terminal voltage, V.
+    pub battery_voltage_max_v: f64,
+    /// Lowest battery terminal voltage, V.
+    pub battery_voltage_min_v: f64,
     /// Energy by mechanism.
     pub ledger: VehicleLedger,
 }

@@ -351,7 +351,9 @@ pub fn run_paper(model: &PaperModel, options: RunOptions, origin: &str) -> Resul
         motor_current_max_abs_a: stats.ih_max_abs,
         battery_current_max_a: stats.il_max,
         battery_current_min_a: stats.il_min,
-        quadrant_time_s: stats.quadrant_steps.map(|c| c as f64 * dt),
+        quadrant_time_s: crate::output::QuadrantTimes::from_array(
+            stats.quadrant_steps.map(|c| c as f64 * dt),
+        ),
         ledger_closure_relative_error: ledger.closure_relative_error,
         ledger,
     };

@@ -323,8 +323,10 @@ impl<'a> Runner<'a> {
             trace_miss_seconds: t.miss_time,
             aux_unserved_wh: t.aux_unserved / J_PER_WH,
             limited_steps: t.limits,
-            battery_current_range_a: if any { ranges[0] } else { [0.0; 2] },
-            battery_voltage_range_v: if any { ranges[1] } else { [0.0; 2] },
+            battery_current_max_a: if any { ranges[0][0] } else { 0.0 },
+            battery_current_min_a: if any { ranges[0][1] } else { 0.0 },
+            battery_voltage_max_v: if any { ranges[1][0] } else { 0.0 },
+            battery_voltage_min_v: if any { ranges[1][1] } else { 0.0 },
             ledger,
         };
         // Every ledger term feeds the closure, so one test covers them all.
