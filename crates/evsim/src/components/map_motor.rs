@@ -95,7 +95,6 @@ pub(crate) fn power_slack(power_w: f64) -> f64 {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Envelope<L: Lane> {
     pub peak_torque_nm: L,
-    pub peak_power_w: L,
     /// [`power_slack`] of the peak and regeneration powers, W.
     pub peak_power_slack_w: L,
     pub regen_torque_nm: L,
@@ -111,7 +110,6 @@ impl Envelope<f64> {
     pub(crate) fn new(motor: &MapMotor) -> Self {
         Envelope {
             peak_torque_nm: motor.peak_torque_nm,
-            peak_power_w: motor.peak_power_w,
             peak_power_slack_w: power_slack(motor.peak_power_w),
             regen_torque_nm: motor.regen_torque_nm,
             regen_power_w: motor.regen_power_w,
@@ -131,7 +129,6 @@ impl<L: Lane> Envelope<L> {
     {
         Envelope {
             peak_torque_nm: L::each(p, |l| e[l].peak_torque_nm),
-            peak_power_w: L::each(p, |l| e[l].peak_power_w),
             peak_power_slack_w: L::each(p, |l| e[l].peak_power_slack_w),
             regen_torque_nm: L::each(p, |l| e[l].regen_torque_nm),
             regen_power_w: L::each(p, |l| e[l].regen_power_w),
