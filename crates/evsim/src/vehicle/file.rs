@@ -344,6 +344,17 @@ impl VehicleFile {
             Some(built) if kept("motor") => built.clone(),
             _ => self.motor.build(o)?,
         };
+        if let Some((key, v)) = road_load.turns_negative(driveline.road_speed(motor.max_speed())) {
+            return Err(Error::invalid(
+                o,
+                key,
+                format!(
+                    "makes the coastdown force A + B·v + C·v² negative at {:.1} km/h, within the vehicle's top speed ({:.1} km/h): a road load must resist motion at every speed a run reaches",
+                    v * 3.6,
+                    driveline.road_speed(motor.max_speed()) * 3.6
+                ),
+            ));
+        }
         let r = d.wheel_radius_m;
         let inertial_mass_kg = self.body.mass_kg
             + (self.body.rotating_inertia_kg_m2 + rotor * d.gear_ratio * d.gear_ratio) / (r * r);
@@ -410,7 +421,9 @@ impl RoadLoadFile {
                 let mut v = [0.0; 3];
                 for (k, (x, name)) in coast.iter().zip(names).enumerate() {
                     let x = x.ok_or_else(|| Error::invalid(o, name, "missing: coastdown road load needs a_n, b_n_per_mps and c_n_per_mps2"))?;
-                    require_non_negative(o, name, x)?;
+                    if !x.is_finite() {
+                        return Err(Error::invalid(o, name, format!("found {x}, expected a finite number")));
+                    }
                     v[k] = x;
                 }
                 Ok(RoadLoad::Coastdown { a_n: v[0], b_n_per_mps: v[1], c_n_per_mps2: v[2] })

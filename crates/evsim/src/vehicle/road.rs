@@ -53,6 +53,57 @@ impl RoadLoad {
         }
     }
 
+    /// Where a coastdown force `A + B·v + C·v²` turns negative between standing still and
+    /// `top_speed` (m/s): the key most to blame (`a_n` below zero at rest, else `b_n_per_mps` or
+    /// `c_n_per_mps2`, whichever is negative) and the lowest such speed, m/s. A negative B is
+    /// common in coastdown fits and harmless while C·v² outweighs it; `None` when the force
+    /// stays at least 0 (a physical road load always does).
+    pub fn turns_negative(&self, top_speed: f64) -> Option<(&'static str, f64)> {
+        let RoadLoad::Coastdown {
+            a_n: a,
+            b_n_per_mps: b,
+            c_n_per_mps2: c,
+        } = *self
+        else {
+            return None;
+        };
+        if a < 0.0 {
+            return Some(("road_load.a_n", 0.0));
+        }
+        let force = |v: f64| a + b * v + c * v * v;
+        let top = if top_speed.is_finite() {
+            top_speed.max(0.0)
+        } else {
+            1e3
+        };
+        // The lowest root of the quadratic within [0, top], if the force dips below 0 there.
+        let lowest = if c != 0.0 {
+            let disc = b * b - 4.0 * a * c;
+            if disc < 0.0 {
+                None
+            } else {
+                let q = -0.5 * (b + b.signum() * disc.sqrt());
+                let mut roots = [q / c, if q != 0.0 { a / q } else { f64::NAN }];
+                roots.sort_by(|x, y| x.total_cmp(y));
+                roots
+                    .into_iter()
+                    .filter(|&v| v.is_finite() && v > 0.0 && v <= top)
+                    .find(|&v| force(v * (1.0 + 1e-9) + 1e-9) < 0.0)
+            }
+        } else if b < 0.0 {
+            Some(-a / b).filter(|&v| v <= top)
+        } else {
+            None
+        };
+        let lowest = lowest.or_else(|| (force(top) < 0.0).then_some(top))?;
+        let key = if c < 0.0 && b >= 0.0 {
+            "road_load.c_n_per_mps2"
+        } else {
+            "road_load.b_n_per_mps"
+        };
+        Some((key, lowest))
+    }
+
     /// The coefficients for mass `m` (kg): the forces at any speed and slope, with no branch
     /// on the kind of road load.
     #[inline(always)]
@@ -166,6 +217,45 @@ mod tests {
         assert!((f.aero - 144.0).abs() < 1e-12);
         assert!((f.grade - 1500.0 * G * sin).abs() < 1e-9);
         assert!((f.rolling - 1500.0 * G * 0.01 * (1.0 - sin * sin).sqrt()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_negative_b_is_a_road_load_while_the_force_stays_positive() {
+        let c = |a_n, b_n_per_mps, c_n_per_mps2| RoadLoad::Coastdown {
+            a_n,
+            b_n_per_mps,
+            c_n_per_mps2,
+        };
+        // Kona Electric's targets: 24.859 lbf, −0.20036 lbf/mph, 0.023656 lbf/mph². The minimum
+        // is at v = 0.20036/(2·0.023656) = 4.23 mph, 24.859 − 0.20036²/(4·0.023656) = 24.44 lbf.
+        let lbf = 4.448_221_615;
+        let kona = c(
+            24.859 * lbf,
+            -0.20036 * lbf / 0.44704,
+            0.023656 * lbf / 0.44704f64.powi(2),
+        );
+        assert_eq!(kona.turns_negative(50.0), None);
+        // A = 10, B = −7, C = 1: negative between the roots 2 and 5 m/s.
+        assert_eq!(c(10.0, -7.0, 1.0).turns_negative(1.5), None);
+        let (key, v) = c(10.0, -7.0, 1.0).turns_negative(40.0).unwrap();
+        assert_eq!(key, "road_load.b_n_per_mps");
+        assert!((v - 2.0).abs() < 1e-12, "{v}");
+        // A negative C: F = 100 − v², negative beyond 10 m/s.
+        let (key, v) = c(100.0, 0.0, -1.0).turns_negative(40.0).unwrap();
+        assert_eq!(key, "road_load.c_n_per_mps2");
+        assert!((v - 10.0).abs() < 1e-12, "{v}");
+        assert_eq!(c(100.0, 0.0, -1.0).turns_negative(9.0), None);
+        // No C: F = 30 − 2v turns at 15 m/s.
+        assert_eq!(
+            c(30.0, -2.0, 0.0).turns_negative(20.0),
+            Some(("road_load.b_n_per_mps", 15.0))
+        );
+        assert_eq!(
+            c(-1.0, 1.0, 1.0).turns_negative(20.0),
+            Some(("road_load.a_n", 0.0))
+        );
+        // The all-zero road load of idealised tests stays allowed.
+        assert_eq!(c(0.0, 0.0, 0.0).turns_negative(20.0), None);
     }
 
     #[test]
