@@ -3,6 +3,7 @@
 
 mod args;
 mod commands;
+mod fleet_cmd;
 mod report;
 mod sweep_cmd;
 #[cfg(feature = "parquet")]
@@ -30,6 +31,9 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep_cmd::sweep(args),
         Command::Bench(args) => commands::bench(args),
         Command::Perf(args) => commands::perf(args),
+        Command::Import(args) => fleet_cmd::import(args),
+        Command::Validate(args) => fleet_cmd::validate(args),
+        Command::Calibrate(args) => fleet_cmd::calibrate(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

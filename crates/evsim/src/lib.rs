@@ -21,10 +21,12 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod calibrate;
 pub mod components;
 pub mod control;
 pub mod cycle;
 pub mod drive_scenario;
+pub mod epa;
 mod error;
 pub mod label;
 mod lane;

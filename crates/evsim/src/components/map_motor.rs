@@ -18,8 +18,8 @@
 use crate::lane::{Lane, Mask, Wide};
 use crate::table::Table2;
 
-/// Loss-model coefficients of the generic map (fractions of peak power).
-pub const GENERIC_LOSS: [f64; 4] = [0.002, 0.03, 0.016, 0.01];
+pub use super::machine::GENERIC_LOSS;
+use super::machine::{best_split, Machine, Unit};
 
 /// A validated map motor.
 #[derive(Debug, Clone, PartialEq)]
@@ -233,9 +233,15 @@ pub fn generic_efficiency(
     speed: f64,
     torque: f64,
 ) -> f64 {
-    let [c0, cu, fe, w] = GENERIC_LOSS;
-    let (tr, sr) = (torque.abs() / peak_torque_nm, speed.abs() / max_speed);
-    let loss = peak_power_w * (c0 + cu * tr * tr + fe * sr * sr.sqrt() + w * sr * sr * sr);
+    let unit = Unit {
+        machine: Machine::PermanentMagnet,
+        peak_power_w,
+        peak_torque_nm,
+    };
+    efficiency_of(unit.loss_w(max_speed, speed, torque, 1.0), speed, torque)
+}
+
+fn efficiency_of(loss: f64, speed: f64, torque: f64) -> f64 {
     let mech = torque.abs() * speed.abs();
     if mech <= 0.0 {
         return 0.5;
@@ -262,17 +268,43 @@ pub fn try_generic_map(
     peak_torque_nm: f64,
     max_speed: f64,
 ) -> crate::Result<Table2> {
+    let unit = Unit {
+        machine: Machine::PermanentMagnet,
+        peak_power_w,
+        peak_torque_nm,
+    };
+    try_drive_map(&[unit], peak_torque_nm, max_speed, 1.0)
+}
+
+/// The efficiency map of the machines `units` driving together (one machine, or the axles of
+/// an all-wheel drive referred to one motor speed), over 25 speeds up to `max_speed` and 21
+/// torques up to `peak_torque_nm`: at each point the torque split with the least loss
+/// ([`best_split`]), each machine's loss from its type's model times `loss_scale`. Built once,
+/// with the vehicle; a run looks it up as any map.
+pub fn try_drive_map(
+    units: &[Unit],
+    peak_torque_nm: f64,
+    max_speed: f64,
+    loss_scale: f64,
+) -> crate::Result<Table2> {
     // A sweep builds thousands of vehicles with the same motor: keep each thread's last map
-    // (its 525 efficiencies cost a power and a square root each).
+    // (its 525 efficiencies cost a power and a square root each, more with two machines).
     thread_local! {
-        static LAST: std::cell::RefCell<Option<([u64; 3], Table2)>> =
+        static LAST: std::cell::RefCell<Option<(Vec<u64>, Table2)>> =
             const { std::cell::RefCell::new(None) };
     }
-    let key = [
-        peak_power_w.to_bits(),
+    let mut key = vec![
         peak_torque_nm.to_bits(),
         max_speed.to_bits(),
+        loss_scale.to_bits(),
     ];
+    for u in units {
+        key.extend([
+            u.machine as u64,
+            u.peak_power_w.to_bits(),
+            u.peak_torque_nm.to_bits(),
+        ]);
+    }
     if let Some(table) = LAST.with_borrow(|last| {
         last.as_ref()
             .filter(|(k, _)| *k == key)
@@ -280,19 +312,23 @@ pub fn try_generic_map(
     }) {
         return Ok(table);
     }
-    let table = build_generic_map(peak_power_w, peak_torque_nm, max_speed)?;
+    let table = build_drive_map(units, peak_torque_nm, max_speed, loss_scale)?;
     LAST.with_borrow_mut(|last| *last = Some((key, table.clone())));
     Ok(table)
 }
 
-fn build_generic_map(
-    peak_power_w: f64,
+fn build_drive_map(
+    units: &[Unit],
     peak_torque_nm: f64,
     max_speed: f64,
+    loss_scale: f64,
 ) -> crate::Result<Table2> {
     let speeds: Vec<f64> = (0..25).map(|i| max_speed * i as f64 / 24.0).collect();
     let torques: Vec<f64> = (0..21).map(|j| peak_torque_nm * j as f64 / 20.0).collect();
-    let eta = |s: f64, t: f64| generic_efficiency(peak_power_w, peak_torque_nm, max_speed, s, t);
+    let eta = |s: f64, t: f64| match units {
+        [one] => efficiency_of(one.loss_w(max_speed, s, t, loss_scale), s, t),
+        _ => efficiency_of(best_split(units, max_speed, s, t, loss_scale).0, s, t),
+    };
     let rows: Vec<Vec<f64>> = speeds
         .iter()
         .map(|&s| {
@@ -315,6 +351,20 @@ fn build_generic_map(
         return Err(crate::Error::invalid(origin, "efficiency", message));
     }
     Ok(table)
+}
+
+#[cfg(test)]
+fn build_generic_map(
+    peak_power_w: f64,
+    peak_torque_nm: f64,
+    max_speed: f64,
+) -> crate::Result<Table2> {
+    let unit = Unit {
+        machine: Machine::PermanentMagnet,
+        peak_power_w,
+        peak_torque_nm,
+    };
+    build_drive_map(&[unit], peak_torque_nm, max_speed, 1.0)
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@ pub mod battery;
 pub mod dc_motor;
 pub mod ideal_controller;
 pub(crate) mod inverter;
+pub mod machine;
 pub mod map_motor;
 pub mod paper_battery;
 

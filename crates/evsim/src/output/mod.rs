@@ -8,6 +8,7 @@ pub mod paper;
 pub mod paper_plots;
 pub mod plot;
 mod save;
+pub mod validation_charts;
 pub mod vehicle;
 pub mod vehicle_plots;
 
@@ -17,4 +18,5 @@ pub use save::{
     create_folder, save_cycle, save_forward_run, save_paper_run, save_performance,
     save_vehicle_run, write_json, SaveOptions,
 };
+pub use validation_charts::save_validation_plots;
 pub use vehicle::{VehicleHistory, VehicleSample, VehicleSummary};

@@ -51,11 +51,25 @@ fn full_other_forms() -> String {
             "\nresistance_ohm = 0.020\n",
             "\nresistance_soc = [0.0, 0.5, 1.0]\nresistance_table_ohm = [0.026, 0.020, 0.019]\n",
         )
+        .replace("[inverter]\n", "[inverter]\nstandby_w = 120.0\n")
+        .replace(
+            "[charger]\n",
+            "[charger]\npower_kw = 7.0\nstandby_w = 100.0\n",
+        )
+        .replace(
+            "generic_map_power_kw = 211.0\n",
+            "generic_map_power_kw = 211.0\nloss_scale = 0.6\n",
+        )
 }
 
 /// Keys of the vehicle file that the draws leave out, and why.
-const NOT_DRAWN: [(&str, &str); 12] = [
+const NOT_DRAWN: [(&str, &str); 14] = [
     ("name", "text"),
+    ("motor.machine", "text"),
+    (
+        "motor.unit",
+        "the machines of the generic map, built with the vehicle: a table the look-up reads as any map",
+    ),
     ("description", "text"),
     ("motor.type", "text"),
     (
@@ -96,6 +110,8 @@ fn not_drawn(key: &str) -> bool {
         // A DC machine's voltage limit; an inverter's table over power (a lane of its own).
         || key == "motor.max_voltage_v"
         || key.starts_with("inverter.efficiency_")
+        // The inverter's loss model, which builds such a table.
+        || ["inverter.switching_loss_fraction", "inverter.conduction_loss_fraction", "inverter.rated_power_kw"].contains(&key)
 }
 
 /// The keys a section of the vehicle file takes, as its error for an unknown key lists them.

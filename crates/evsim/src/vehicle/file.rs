@@ -89,6 +89,16 @@ struct InverterFile {
     /// A map over the power through the inverter (either direction), instead of one value.
     efficiency_power_kw: Option<Vec<f64>>,
     efficiency_table: Option<Vec<f64>>,
+    /// A loss model instead: switching loss, a share of the power through the inverter (∝ the
+    /// current at a given pack voltage), and conduction loss ∝ current², a share of the power
+    /// at `rated_power_kw`.
+    switching_loss_fraction: Option<f64>,
+    conduction_loss_fraction: Option<f64>,
+    rated_power_kw: Option<f64>,
+    /// The drive's draw while the vehicle is on (gate drivers, controllers, coolant pump), W;
+    /// served with the auxiliaries.
+    #[serde(default)]
+    standby_w: f64,
 }
 
 impl Default for InverterFile {
@@ -97,13 +107,66 @@ impl Default for InverterFile {
             efficiency: 1.0,
             efficiency_power_kw: None,
             efficiency_table: None,
+            switching_loss_fraction: None,
+            conduction_loss_fraction: None,
+            rated_power_kw: None,
+            standby_w: 0.0,
         }
     }
 }
 
+/// Points of the inverter's loss model on its table, from no power to `RATED_SPAN` × rated.
+const LOSS_POINTS: usize = 41;
+const RATED_SPAN: f64 = 1.5;
+
 impl InverterFile {
     /// The efficiency over |power| in W: one value, or the map (linear, held beyond its ends).
     fn build(&self, o: &str) -> Result<crate::table::Table1> {
+        require_non_negative(o, "inverter.standby_w", self.standby_w)?;
+        let model = [
+            self.switching_loss_fraction,
+            self.conduction_loss_fraction,
+            self.rated_power_kw,
+        ];
+        if model.iter().any(Option::is_some) {
+            if self.efficiency_power_kw.is_some()
+                || self.efficiency_table.is_some()
+                || self.efficiency != 1.0
+            {
+                return Err(Error::invalid(o, "inverter.switching_loss_fraction", "give either efficiency (or its table) or the loss model (switching_loss_fraction, conduction_loss_fraction, rated_power_kw), not both"));
+            }
+            let names = [
+                "inverter.switching_loss_fraction",
+                "inverter.conduction_loss_fraction",
+                "inverter.rated_power_kw",
+            ];
+            let mut v = [0.0; 3];
+            for (k, (x, name)) in model.iter().zip(names).enumerate() {
+                let x = x.ok_or_else(|| Error::invalid(o, name, "missing: the inverter's loss model needs switching_loss_fraction, conduction_loss_fraction and rated_power_kw"))?;
+                if k < 2 {
+                    fraction(o, name, x, true)?;
+                } else {
+                    require_positive(o, name, x)?;
+                }
+                v[k] = x;
+            }
+            let [switching, conduction, rated_kw] = v;
+            let rated = rated_kw * 1e3;
+            let power: Vec<f64> = (0..LOSS_POINTS)
+                .map(|i| RATED_SPAN * rated * i as f64 / (LOSS_POINTS - 1) as f64)
+                .collect();
+            let eta = power
+                .iter()
+                .map(|&p| 1.0 / (1.0 + switching + conduction * p / rated))
+                .collect();
+            return crate::table::Table1::new(
+                o,
+                "inverter.rated_power_kw",
+                "inverter.conduction_loss_fraction",
+                power,
+                eta,
+            );
+        }
         match (&self.efficiency_power_kw, &self.efficiency_table) {
             (None, None) => {
                 fraction(o, "inverter.efficiency", self.efficiency, false)?;
@@ -164,13 +227,48 @@ struct AuxFile {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ChargerFile {
+    /// Wall to battery, of the conversion alone when `standby_w` is given.
     #[serde(default = "one")]
     efficiency: f64,
+    /// Power into the battery while charging, kW (needed with `standby_w`).
+    power_kw: Option<f64>,
+    /// What the vehicle draws from the wall while it charges besides the conversion's loss
+    /// (controllers, battery management, coolant pump), W.
+    standby_w: Option<f64>,
 }
 
 impl Default for ChargerFile {
     fn default() -> Self {
-        Self { efficiency: 1.0 }
+        Self {
+            efficiency: 1.0,
+            power_kw: None,
+            standby_w: None,
+        }
+    }
+}
+
+impl ChargerFile {
+    /// Wall-to-battery efficiency at the charging power: `P_batt / (P_batt/η + P_standby)`.
+    fn efficiency(&self, o: &str) -> Result<f64> {
+        fraction(o, "charger.efficiency", self.efficiency, false)?;
+        match (self.power_kw, self.standby_w) {
+            (None, None) => Ok(self.efficiency),
+            (Some(p), Some(standby)) => {
+                require_positive(o, "charger.power_kw", p)?;
+                require_non_negative(o, "charger.standby_w", standby)?;
+                Ok(1.0 / (1.0 / self.efficiency + standby / (p * 1e3)))
+            }
+            (None, Some(_)) => Err(Error::invalid(
+                o,
+                "charger.power_kw",
+                "missing: a charger's standby_w needs the charging power power_kw",
+            )),
+            (Some(_), None) => Err(Error::invalid(
+                o,
+                "charger.standby_w",
+                "missing: power_kw matters only with the standby draw standby_w",
+            )),
+        }
     }
 }
 
@@ -386,7 +484,8 @@ impl VehicleFile {
             full_speed_mps: b.regen_full_speed_kmh / 3.6,
         };
         require_non_negative(o, "aux.power_w", self.aux.power_w)?;
-        fraction(o, "charger.efficiency", self.charger.efficiency, false)?;
+        require_non_negative(o, "inverter.standby_w", self.inverter.standby_w)?;
+        let charger_efficiency = self.charger.efficiency(o)?;
         Ok(Vehicle {
             name: self.name,
             mass_kg: self.body.mass_kg,
@@ -399,8 +498,8 @@ impl VehicleFile {
             battery,
             soc_initial,
             regen,
-            aux_power_w: self.aux.power_w,
-            charger_efficiency: self.charger.efficiency,
+            aux_power_w: self.aux.power_w + self.inverter.standby_w,
+            charger_efficiency,
         })
     }
 }

@@ -123,7 +123,7 @@ pub struct Vehicle {
     pub soc_initial: f64,
     /// Regeneration blending.
     pub regen: RegenBlend,
-    /// Auxiliary load, W.
+    /// Constant load while the car is on: the auxiliaries and the drive's standby draw, W.
     pub aux_power_w: f64,
     /// Charger efficiency (wall → battery).
     pub charger_efficiency: f64,

@@ -4,7 +4,8 @@ use serde::Deserialize;
 
 use super::file::RPM;
 use super::{DcTraction, Motor};
-use crate::components::map_motor::try_generic_map;
+use crate::components::machine::{Machine, Unit};
+use crate::components::map_motor::try_drive_map;
 use crate::components::{DcMotor, MapMotor};
 use crate::control::PiGain;
 use crate::error::{require_non_negative, require_positive, Error, Result};
@@ -23,6 +24,13 @@ pub(super) struct MotorFile {
     #[serde(default)]
     rotor_inertia_kg_m2: f64,
     generic_map_power_kw: Option<f64>,
+    /// The kind of machine the generic map models (`permanent_magnet` by default).
+    machine: Option<String>,
+    /// A factor on every term of the generic loss model.
+    loss_scale: Option<f64>,
+    /// The machines of a drive with more than one (one per axle), each with its share of the
+    /// combined ratings.
+    unit: Option<Vec<UnitFile>>,
     efficiency_speed_rpm: Option<Vec<f64>>,
     efficiency_torque_nm: Option<Vec<f64>>,
     efficiency: Option<Vec<Vec<f64>>>,
@@ -34,7 +42,89 @@ pub(super) struct MotorFile {
     gain_controller: Option<PiGain>,
 }
 
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct UnitFile {
+    machine: String,
+    /// Share of the combined peak power and torque.
+    power_share: f64,
+}
+
+fn machine(o: &str, key: &str, name: &str) -> Result<Machine> {
+    Machine::from_name(name).ok_or_else(|| {
+        Error::invalid(
+            o,
+            key,
+            format!(
+                "found \"{name}\", expected one of {}",
+                Machine::NAMES.map(|n| format!("\"{n}\"")).join(", ")
+            ),
+        )
+    })
+}
+
 impl MotorFile {
+    /// The machines the generic map is built from: `[[motor.unit]]`, or one machine of kind
+    /// `machine` at the motor's ratings (or `generic_map_power_kw`).
+    fn units(&self, o: &str, p: f64, t: f64) -> Result<Vec<Unit>> {
+        match &self.unit {
+            None => {
+                let kind = match &self.machine {
+                    Some(name) => machine(o, "motor.machine", name)?,
+                    None => Machine::PermanentMagnet,
+                };
+                let loss_power = match self.generic_map_power_kw {
+                    Some(v) => {
+                        require_positive(o, "motor.generic_map_power_kw", v).map(|_| v * 1e3)?
+                    }
+                    None => p,
+                };
+                Ok(vec![Unit {
+                    machine: kind,
+                    peak_power_w: loss_power,
+                    peak_torque_nm: t,
+                }])
+            }
+            Some(units) => {
+                for (key, present) in [
+                    ("motor.machine", self.machine.is_some()),
+                    (
+                        "motor.generic_map_power_kw",
+                        self.generic_map_power_kw.is_some(),
+                    ),
+                ] {
+                    if present {
+                        return Err(Error::invalid(
+                            o,
+                            key,
+                            "is given per machine by [[motor.unit]]; leave it out",
+                        ));
+                    }
+                }
+                let mut out = Vec::with_capacity(units.len());
+                for (i, u) in units.iter().enumerate() {
+                    let key = format!("motor.unit[{i}].power_share");
+                    super::file::fraction(o, &key, u.power_share, false)?;
+                    let kind = machine(o, &format!("motor.unit[{i}].machine"), &u.machine)?;
+                    out.push(Unit {
+                        machine: kind,
+                        peak_power_w: p * u.power_share,
+                        peak_torque_nm: t * u.power_share,
+                    });
+                }
+                let sum: f64 = units.iter().map(|u| u.power_share).sum();
+                if (sum - 1.0).abs() > 1e-6 {
+                    return Err(Error::invalid(
+                        o,
+                        "motor.unit",
+                        format!("power shares add up to {sum}, expected 1"),
+                    ));
+                }
+                Ok(out)
+            }
+        }
+    }
+
     pub(super) fn build(&self, o: &str) -> Result<(Motor, f64)> {
         require_positive(o, "motor.peak_power_kw", self.peak_power_kw)?;
         require_positive(o, "motor.peak_torque_nm", self.peak_torque_nm)?;
@@ -83,12 +173,13 @@ impl MotorFile {
                 })?;
                 let efficiency = match (&self.efficiency_speed_rpm, &self.efficiency_torque_nm, &self.efficiency) {
                     (None, None, None) => {
-                        let loss_power = match self.generic_map_power_kw {
-                            Some(v) => require_positive(o, "motor.generic_map_power_kw", v).map(|_| v * 1e3)?,
-                            None => p,
+                        let units = self.units(o, p, t)?;
+                        let scale = match self.loss_scale {
+                            Some(v) => require_non_negative(o, "motor.loss_scale", v).map(|_| v)?,
+                            None => 1.0,
                         };
                         // Ratings near the limits of f64 overflow the grid or its efficiencies.
-                        try_generic_map(loss_power, t, w).map_err(|e| match e {
+                        try_drive_map(&units, t, w, scale).map_err(|e| match e {
                             Error::InvalidValue { key, message, .. } => {
                                 let file_key = match key.as_str() {
                                     "speed" => "motor.max_speed_rpm",
@@ -102,8 +193,15 @@ impl MotorFile {
                         })?
                     }
                     (Some(s), Some(q), Some(rows)) => {
-                        if self.generic_map_power_kw.is_some() {
-                            return Err(Error::invalid(o, "motor.generic_map_power_kw", "applies to the generic map only; this motor gives its own efficiency map"));
+                        for (key, present) in [
+                            ("motor.generic_map_power_kw", self.generic_map_power_kw.is_some()),
+                            ("motor.machine", self.machine.is_some()),
+                            ("motor.loss_scale", self.loss_scale.is_some()),
+                            ("motor.unit", self.unit.is_some()),
+                        ] {
+                            if present {
+                                return Err(Error::invalid(o, key, "applies to the generic map only; this motor gives its own efficiency map"));
+                            }
                         }
                         let table = Table2::new(o, ["motor.efficiency_speed_rpm", "motor.efficiency_torque_nm", "motor.efficiency"], s.iter().map(|v| v * RPM).collect(), q.clone(), rows)?;
                         let (lo, hi) = table.range();

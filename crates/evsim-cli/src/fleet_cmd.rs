@@ -1,0 +1,206 @@
+//! `evsim import`, `evsim validate` and `evsim calibrate`: a fleet from public data, the model
+//! against its measurements, and one vehicle fitted to its own.
+
+use std::path::Path;
+use std::time::Instant;
+
+use evsim::epa::{self, validate::Validation, Facts, TestCarList};
+
+use crate::args::{CalibrateArgs, ImportArgs, ImportSource, ValidateArgs};
+
+pub fn import(args: ImportArgs) -> anyhow::Result<()> {
+    let ImportSource::EpaTestCarList {
+        file,
+        out,
+        defaults,
+        quiet,
+    } = args.source;
+    let mut d = epa::DEFAULTS;
+    for a in &defaults {
+        d = d.with(a)?;
+    }
+    let started = Instant::now();
+    let bytes = std::fs::read(&file).map_err(|source| evsim::Error::Read {
+        path: file.clone(),
+        source,
+    })?;
+    let list = TestCarList::parse(&file.display().to_string(), &bytes)?;
+    let imported = epa::import(&list, &Facts::embedded(), &d);
+    evsim::output::create_folder(&out)?;
+    epa::import::save(&out, &imported)?;
+    if !quiet {
+        let count =
+            |f: &dyn Fn(&epa::Status) -> bool| imported.iter().filter(|i| f(&i.status)).count();
+        println!("evsim · import of {}", file.display());
+        println!("  rows            {} ({} BEV)", list.rows, list.bev_rows);
+        println!("  configurations  {}", imported.len());
+        println!("  ok              {}", count(&|s| *s == epa::Status::Ok));
+        for i in &imported {
+            if i.status != epa::Status::Ok {
+                let c = &i.configuration;
+                println!(
+                    "  {} {} ({} #{}): {}",
+                    c.make(),
+                    c.model,
+                    c.test_vehicle_id,
+                    c.configuration,
+                    i.status.text()
+                );
+            }
+        }
+        println!(
+            "  written         {} vehicle files and index.csv in {} ({:.0} ms)",
+            imported.iter().filter(|i| i.file.is_some()).count(),
+            out.display(),
+            started.elapsed().as_secs_f64() * 1e3
+        );
+    }
+    Ok(())
+}
+
+fn percent(x: f64) -> String {
+    format!("{:+.1} %", 100.0 * x)
+}
+
+pub fn validate(args: ValidateArgs) -> anyhow::Result<()> {
+    let started = Instant::now();
+    let index = args.dir.join("index.csv");
+    let text = std::fs::read_to_string(&index).map_err(|source| evsim::Error::Read {
+        path: index.clone(),
+        source,
+    })?;
+    let entries = epa::validate::read_index(&index.display().to_string(), &text)?;
+    let v = epa::validate::validate(&args.dir, &entries, &args.set, args.calibrate_on_udds)?;
+    let out = args.out.clone().unwrap_or_else(|| args.dir.clone());
+    evsim::output::create_folder(&out)?;
+    write(&out.join("validation.csv"), &v.csv()?)?;
+    evsim::output::write_json(
+        &out.join("validation.json"),
+        &serde_json::json!({
+            "all": v.all, "training": v.training, "held_out": v.held_out, "left_out": v.left_out,
+            "overrides": args.set, "calibrated_on_udds": args.calibrate_on_udds,
+        }),
+    )?;
+    if !args.no_plots {
+        evsim::output::save_validation_plots(&v, &out)?;
+    }
+    if !args.quiet {
+        print_validation(&v, &args, started.elapsed().as_secs_f64());
+    }
+    Ok(())
+}
+
+fn write(path: &Path, text: &str) -> anyhow::Result<()> {
+    std::fs::write(path, text).map_err(|source| evsim::Error::Write {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    Ok(())
+}
+
+fn print_validation(v: &Validation, args: &ValidateArgs, seconds: f64) {
+    println!("evsim · validation of {}", args.dir.display());
+    if !args.summary_only {
+        println!(
+            "  {:<52} {:>16} {:>16}",
+            "vehicle (measured → predicted Wh/mi)", "UDDS", "HWFET"
+        );
+        for r in &v.rows {
+            let mark = if r.status == "ok" { "" } else { "  (left out)" };
+            println!(
+                "  {:<52} {:>6.1} {:>8} {:>6.1} {:>8}{mark}",
+                format!("{} {}", r.make, r.model)
+                    .chars()
+                    .take(52)
+                    .collect::<String>(),
+                r.udds_measured_wh_per_mi,
+                percent(r.udds_error),
+                r.hwfet_measured_wh_per_mi,
+                percent(r.hwfet_error)
+            );
+        }
+    }
+    println!(
+        "  {:<28} {:>8} {:>10} {:>10} {:>10}",
+        "set", "vehicles", "mean", "mean |err|", "within 5 %"
+    );
+    for (name, s) in [
+        ("all usable", v.all),
+        ("training (A-M)", v.training),
+        ("held out (N-Z)", v.held_out),
+    ] {
+        for (cycle, c) in [("UDDS", s.udds), ("HWFET", s.hwfet)] {
+            println!(
+                "  {:<28} {:>8} {:>10} {:>10} {:>9.0} %",
+                format!("{name}, {cycle}"),
+                c.vehicles,
+                percent(c.mean_error),
+                format!("{:.1} %", 100.0 * c.mean_absolute_error),
+                100.0 * c.within_5_percent
+            );
+        }
+    }
+    println!(
+        "  left out for their status: {}; {:.2} s",
+        v.left_out, seconds
+    );
+}
+
+pub fn calibrate(args: CalibrateArgs) -> anyhow::Result<()> {
+    use evsim::calibrate::{calibrate_text, Measurement};
+    let origin = args.vehicle.display().to_string();
+    let text = std::fs::read_to_string(&args.vehicle).map_err(|source| evsim::Error::Read {
+        path: args.vehicle.clone(),
+        source,
+    })?;
+    let measured = args
+        .measured
+        .iter()
+        .map(|m| {
+            let (cycle, value) = m.split_once('=').ok_or_else(|| {
+                crate::args::UsageError(format!("--measured `{m}`: expected CYCLE=WH_PER_MI"))
+            })?;
+            let wh: f64 = value
+                .trim()
+                .parse()
+                .ok()
+                .filter(|v: &f64| v.is_finite() && *v > 0.0)
+                .ok_or_else(|| {
+                    crate::args::UsageError(format!(
+                        "--measured `{m}`: `{value}` is not a positive consumption in Wh/mi"
+                    ))
+                })?;
+            Ok(Measurement {
+                name: cycle.to_string(),
+                cycle: evsim::cycle::resolve_cycle(cycle)?,
+                wh_per_mi: wh,
+            })
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let started = Instant::now();
+    let c = calibrate_text(&origin, &text, &args.set, &args.vary, &measured)?;
+    let seconds = started.elapsed().as_secs_f64();
+    if let Some(parent) = args.out.parent().filter(|p| !p.as_os_str().is_empty()) {
+        evsim::output::create_folder(parent)?;
+    }
+    write(&args.out, &c.text)?;
+    if !args.quiet {
+        println!("evsim · calibration of {}", args.vehicle.display());
+        for ((k, v), s) in c.fit.values.iter().zip(&c.start) {
+            println!("  {k:<32} {s} → {v:.6}");
+        }
+        for (name, m, p) in &c.fit.residuals {
+            println!(
+                "  {name:<32} measured {m:.2} Wh/mi, predicted {p:.2} ({:+.3} %)",
+                100.0 * (p / m - 1.0)
+            );
+        }
+        println!(
+            "  {} evaluations, {:.0} ms; written to {}",
+            c.fit.evaluations,
+            seconds * 1e3,
+            args.out.display()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,444 @@
+//! Calibration: the values of a few numeric keys of a vehicle file for which its predicted
+//! unadjusted wall consumption meets measured figures on named cycles.
+//!
+//! One key and one measurement: a bracketed root search. From the file's value the bracket
+//! widens geometrically (×2, ÷2, and through zero to negative values where the key takes them)
+//! until the residual changes sign, stopping where the vehicle refuses the value (the key's valid
+//! range is the model's own check); then bisection and secant steps (Illinois) to a relative
+//! residual of 10⁻⁶. More keys or measurements: damped Gauss-Newton (Levenberg-Marquardt) on the
+//! relative residuals, with finite-difference derivatives, each step held within the values the
+//! vehicle accepts. Every evaluation is a backward run per cycle, so a fit takes milliseconds.
+
+use crate::cycle::SpeedCycle;
+use crate::error::{Error, Result};
+use crate::sim::{run_backward, PreparedCycle, VehicleRunOptions};
+use crate::vehicle::VehicleTemplate;
+
+/// The key the docs recommend for fitting a vehicle to one measured cycle: the drive's constant
+/// draw while the car is on (controllers, pumps; the 12 V loads are `aux.power_w`). Across the 2022 EPA fleet, what the model
+/// misses is mostly such a draw, which differs from maker to maker and weighs on the city cycle
+/// twice and a half as much per mile as on the highway; fitted on UDDS, it carries over to
+/// HWFET (see `docs/vehicle-model.md`).
+pub const RECOMMENDED_KEY: &str = "inverter.standby_w";
+
+/// The largest trace miss a calibration run may have, km/h: a value at which the vehicle no
+/// longer drives the cycle (a draw the pack cannot serve) is outside the fit's range.
+pub const MAX_TRACE_MISS_KMH: f64 = 0.5;
+
+/// A measured consumption on a cycle.
+#[derive(Debug, Clone)]
+pub struct Measurement {
+    /// Name shown in reports.
+    pub name: String,
+    /// The cycle.
+    pub cycle: SpeedCycle,
+    /// Unadjusted wall consumption, Wh/mi.
+    pub wh_per_mi: f64,
+}
+
+/// A fit's result.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Fit {
+    /// Each key and its fitted value.
+    pub values: Vec<(String, f64)>,
+    /// Each measurement: name, measured and predicted Wh/mi.
+    pub residuals: Vec<(String, f64, f64)>,
+    /// Vehicles built and run.
+    pub evaluations: usize,
+}
+
+impl Fit {
+    /// The largest |predicted/measured − 1|.
+    pub fn worst_relative_residual(&self) -> f64 {
+        self.residuals
+            .iter()
+            .map(|r| (r.2 / r.1 - 1.0).abs())
+            .fold(0.0, f64::max)
+    }
+}
+
+struct Problem<'a> {
+    template: &'a VehicleTemplate,
+    origin: &'a str,
+    keys: &'a [String],
+    targets: Vec<(PreparedCycle, f64)>,
+    evaluations: usize,
+}
+
+impl Problem<'_> {
+    /// Relative residuals at `x`, or the vehicle's error for values it refuses.
+    fn residuals(&mut self, x: &[f64]) -> Result<Vec<f64>> {
+        self.evaluations += 1;
+        let values: Vec<(&str, f64)> = self
+            .keys
+            .iter()
+            .map(|k| k.as_str())
+            .zip(x.iter().copied())
+            .collect();
+        let vehicle = self.template.build(self.origin, &values)?;
+        self.targets
+            .iter()
+            .map(|(cycle, measured)| {
+                let run = run_backward(&vehicle, cycle, VehicleRunOptions { save_interval: 0 })?;
+                if run.summary.trace_miss_max_kmh > MAX_TRACE_MISS_KMH {
+                    return Err(Error::invalid(
+                        self.origin,
+                        &self.keys.join(", "),
+                        format!(
+                            "at {x:?} the vehicle misses its cycle by {:.1} km/h",
+                            run.summary.trace_miss_max_kmh
+                        ),
+                    ));
+                }
+                Ok(run.summary.consumption_wh_per_mi_wall / measured - 1.0)
+            })
+            .collect()
+    }
+}
+
+/// Fits `keys` of the vehicle `template` (from `origin`) to `measured`; `start` holds each key's
+/// value in the file. A key the file lacks and its default (`start` none) starts at 1, or 0 for
+/// keys that end in `_w`.
+pub fn calibrate(
+    template: &VehicleTemplate,
+    origin: &str,
+    keys: &[String],
+    start: &[f64],
+    measured: &[Measurement],
+) -> Result<Fit> {
+    if keys.is_empty() || measured.is_empty() {
+        return Err(Error::invalid(
+            origin,
+            "--vary",
+            "a fit needs at least one key and one measurement",
+        ));
+    }
+    let mut problem = Problem {
+        template,
+        origin,
+        keys,
+        targets: measured
+            .iter()
+            .map(|m| (PreparedCycle::new(&m.cycle), m.wh_per_mi))
+            .collect(),
+        evaluations: 0,
+    };
+    let x = if keys.len() == 1 && measured.len() == 1 {
+        vec![bracketed(&mut problem, start[0])?]
+    } else {
+        levenberg_marquardt(&mut problem, start.to_vec())?
+    };
+    let r = problem.residuals(&x)?;
+    Ok(Fit {
+        values: keys.iter().cloned().zip(x).collect(),
+        residuals: measured
+            .iter()
+            .zip(r)
+            .map(|(m, e)| (m.name.clone(), m.wh_per_mi, m.wh_per_mi * (1.0 + e)))
+            .collect(),
+        evaluations: problem.evaluations,
+    })
+}
+
+/// The value of the one key at which the one residual is 0.
+fn bracketed(p: &mut Problem<'_>, x0: f64) -> Result<f64> {
+    let f0 = p.residuals(&[x0])?[0];
+    if f0 == 0.0 {
+        return Ok(x0);
+    }
+    // Widen towards where the residual shrinks (the other way if that way is refused) until
+    // its sign changes or the vehicle refuses the value.
+    let mut best: (f64, f64) = (x0, f0);
+    let mut bracket = None;
+    let first_step = if x0 != 0.0 { 0.5 * x0.abs() } else { 1.0 };
+    let probe = 1e-3 * first_step;
+    let toward = match p.residuals(&[x0 + probe]) {
+        Ok(r) if (r[0].abs() < f0.abs()) == (f0.signum() == r[0].signum()) => 1.0,
+        Ok(_) => -1.0,
+        Err(_) => -1.0,
+    };
+    'outer: for direction in [toward, -toward] {
+        let mut step = first_step;
+        let mut last = (x0, f0);
+        let mut refused = 0;
+        for _ in 0..120 {
+            let x = last.0 + direction * step;
+            let f = match p.residuals(&[x]) {
+                Ok(r) => r[0],
+                // Refused: close in on the edge of the accepted values.
+                Err(_) if refused < 40 => {
+                    refused += 1;
+                    step *= 0.5;
+                    continue;
+                }
+                Err(_) => break,
+            };
+            if f.abs() < best.1.abs() {
+                best = (x, f);
+            }
+            if f.signum() != last.1.signum() {
+                bracket = Some((last, (x, f)));
+                break 'outer;
+            }
+            last = (x, f);
+            if refused == 0 {
+                step *= 2.0;
+            }
+        }
+    }
+    let Some((mut a, mut b)) = bracket else {
+        return Err(Error::invalid(
+            p.origin,
+            &p.keys[0],
+            format!(
+                "cannot meet the measurement within the values the vehicle accepts: the closest, {:.6}, leaves the prediction {:+.2} % off",
+                best.0,
+                100.0 * best.1
+            ),
+        ));
+    };
+    // Illinois: secant steps that halve the stale end's weight, so the bracket always shrinks.
+    let mut side = 0;
+    for _ in 0..100 {
+        let x = (a.0 * b.1 - b.0 * a.1) / (b.1 - a.1);
+        let x = if x.is_finite() && x > a.0.min(b.0) && x < a.0.max(b.0) {
+            x
+        } else {
+            0.5 * (a.0 + b.0)
+        };
+        let f = p.residuals(&[x])?[0];
+        if f.abs() < 1e-6 || (b.0 - a.0).abs() <= 1e-12 * x.abs().max(1e-12) {
+            return Ok(x);
+        }
+        if f.signum() == b.1.signum() {
+            b = (x, f);
+            if side == 1 {
+                a.1 *= 0.5;
+            }
+            side = 1;
+        } else {
+            a = (x, f);
+            if side == -1 {
+                b.1 *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    Ok(if a.1.abs() < b.1.abs() { a.0 } else { b.0 })
+}
+
+/// Damped Gauss-Newton on the relative residuals.
+fn levenberg_marquardt(p: &mut Problem<'_>, mut x: Vec<f64>) -> Result<Vec<f64>> {
+    let n = x.len();
+    let cost = |r: &[f64]| r.iter().map(|e| e * e).sum::<f64>();
+    let mut r = p.residuals(&x)?;
+    let mut lambda = 1e-3;
+    for _ in 0..50 {
+        if cost(&r) < 1e-14 {
+            break;
+        }
+        // Jacobian by forward differences.
+        let mut jac = vec![vec![0.0; n]; r.len()];
+        for j in 0..n {
+            let h = 1e-4 * x[j].abs().max(1e-2);
+            let mut xh = x.clone();
+            xh[j] += h;
+            let rh = match p.residuals(&xh) {
+                Ok(rh) => rh,
+                Err(_) => {
+                    xh[j] = x[j] - h;
+                    p.residuals(&xh)?
+                        .iter()
+                        .zip(&r)
+                        .map(|(v, ri)| 2.0 * ri - v)
+                        .collect::<Vec<_>>()
+                }
+            };
+            for (i, row) in jac.iter_mut().enumerate() {
+                row[j] = (rh[i] - r[i]) / h;
+            }
+        }
+        // (JᵀJ + λ·diag) δ = −Jᵀr
+        let mut improved = false;
+        for _ in 0..20 {
+            let mut a = vec![vec![0.0; n]; n];
+            let mut g = vec![0.0; n];
+            for (i, row) in jac.iter().enumerate() {
+                for j in 0..n {
+                    g[j] -= row[j] * r[i];
+                    for k in 0..n {
+                        a[j][k] += row[j] * row[k];
+                    }
+                }
+            }
+            for (j, a_row) in a.iter_mut().enumerate() {
+                a_row[j] *= 1.0 + lambda;
+                a_row[j] += 1e-12;
+            }
+            let Some(delta) = solve(a, g) else { break };
+            let candidate: Vec<f64> = x.iter().zip(&delta).map(|(x, d)| x + d).collect();
+            match p.residuals(&candidate) {
+                Ok(rc) if cost(&rc) < cost(&r) => {
+                    x = candidate;
+                    r = rc;
+                    lambda = (lambda * 0.3).max(1e-9);
+                    improved = true;
+                    break;
+                }
+                _ => lambda *= 10.0,
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
+    Ok(x)
+}
+
+/// Solves `a·x = b` by Gaussian elimination with partial pivoting (`None` if singular).
+fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
+    let n = b.len();
+    for c in 0..n {
+        let pivot = (c..n).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
+        if a[pivot][c].abs() < 1e-300 {
+            return None;
+        }
+        a.swap(c, pivot);
+        b.swap(c, pivot);
+        for i in c + 1..n {
+            let f = a[i][c] / a[c][c];
+            let (upper, lower) = a.split_at_mut(i);
+            for (x, y) in lower[0][c..].iter_mut().zip(&upper[c][c..]) {
+                *x -= f * y;
+            }
+            b[i] -= f * b[c];
+        }
+    }
+    let mut x = vec![0.0; n];
+    for i in (0..n).rev() {
+        let s: f64 = (i + 1..n).map(|k| a[i][k] * x[k]).sum();
+        x[i] = (b[i] - s) / a[i][i];
+    }
+    Some(x)
+}
+
+/// `text` (a vehicle file) with each `section.key = value` of `values` set: the key's line
+/// replaced (keeping its comment), or added under its section's header (the section added at
+/// the end if the file has none). Keys deeper than `section.key` are refused.
+pub fn set_in_text(text: &str, values: &[(String, f64)]) -> Result<String> {
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    for (key, value) in values {
+        let Some((section, name)) = key.split_once('.').filter(|(_, n)| !n.contains('.')) else {
+            return Err(Error::invalid(
+                "--vary",
+                key,
+                "calibration writes keys of the form section.key",
+            ));
+        };
+        let header = format!("[{section}]");
+        let start = lines
+            .iter()
+            .position(|l| l.split('#').next().unwrap_or("").trim() == header);
+        let formatted = format!("{name} = {}", ryu::Buffer::new().format(*value));
+        match start {
+            None => {
+                lines.push(String::new());
+                lines.push(header);
+                lines.push(formatted);
+            }
+            Some(s) => {
+                let end = (s + 1..lines.len())
+                    .find(|&i| lines[i].trim_start().starts_with('['))
+                    .unwrap_or(lines.len());
+                let found = (s + 1..end)
+                    .find(|&i| lines[i].split('=').next().is_some_and(|k| k.trim() == name));
+                match found {
+                    Some(i) => {
+                        let comment = lines[i].find('#').map(|c| lines[i][c..].to_string());
+                        lines[i] = match comment {
+                            Some(c) => format!("{formatted}   {c}"),
+                            None => formatted,
+                        };
+                    }
+                    None => lines.insert(s + 1, formatted),
+                }
+            }
+        }
+    }
+    Ok(lines.join("\n") + "\n")
+}
+
+/// A calibrated vehicle file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Calibration {
+    /// The fit.
+    pub fit: Fit,
+    /// Each key's value before it (the file's, or where the file lacks it, the start used).
+    pub start: Vec<f64>,
+    /// The vehicle file with the fitted values and the fit in comments at its end.
+    pub text: String,
+}
+
+/// Fits `keys` (none: [`RECOMMENDED_KEY`]) of the vehicle file `text` (from `origin`, with
+/// `overrides` as `--set` applies them) to `measured`, and writes the file anew.
+pub fn calibrate_text(
+    origin: &str,
+    text: &str,
+    overrides: &[String],
+    keys: &[String],
+    measured: &[Measurement],
+) -> Result<Calibration> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut table: toml::Table = toml::from_str(text).map_err(|e| Error::toml(origin, &e))?;
+    for a in overrides {
+        crate::scenario::apply_override(&mut table, a)?;
+    }
+    let keys: Vec<String> = if keys.is_empty() {
+        vec![RECOMMENDED_KEY.to_string()]
+    } else {
+        keys.to_vec()
+    };
+    let start = keys
+        .iter()
+        .map(|k| {
+            let mut node = Some(&table).map(|t| t as &toml::Table).and_then(|t| {
+                let mut parts = k.split('.');
+                let first = t.get(parts.next()?)?;
+                parts.try_fold(first, |n, p| n.get(p))
+            });
+            match node.take() {
+                Some(v) => v
+                    .as_float()
+                    .or_else(|| v.as_integer().map(|i| i as f64))
+                    .ok_or_else(|| {
+                        Error::invalid(origin, k, "is not a number, so it cannot be fitted")
+                    }),
+                None => Ok(if k.ends_with("_w") { 0.0 } else { 1.0 }),
+            }
+        })
+        .collect::<Result<Vec<f64>>>()?;
+    let template = VehicleTemplate::new(origin, table)?;
+    let fit = calibrate(&template, origin, &keys, &start, measured)?;
+    let mut out = set_in_text(text, &fit.values)?;
+    out.push_str(&format!(
+        "\n# Calibrated by `evsim calibrate` ({} evaluations):\n",
+        fit.evaluations
+    ));
+    for ((k, v), s) in fit.values.iter().zip(&start) {
+        out.push_str(&format!("#   {k} = {v} (was {s})\n"));
+    }
+    for (name, m, p) in &fit.residuals {
+        out.push_str(&format!(
+            "#   {name}: measured {m:.2} Wh/mi, predicted {p:.2} ({:+.3} %)\n",
+            100.0 * (p / m - 1.0)
+        ));
+    }
+    // The file written must build with the values fitted (with the overrides, which the file
+    // does not hold: a key set by --set and not fitted is the caller's to keep).
+    crate::vehicle::Vehicle::from_toml_str(origin, &out, overrides)?;
+    Ok(Calibration {
+        fit,
+        start,
+        text: out,
+    })
+}

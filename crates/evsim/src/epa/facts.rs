@@ -1,0 +1,158 @@
+//! Public facts about drive units that the test car list lacks (`data/epa/facts.csv`, embedded):
+//! the machine on each axle, the front's share of the power, and corrections of values the list
+//! holds wrongly, each with its source.
+
+use crate::components::machine::Machine;
+use crate::error::{Error, Result};
+
+/// The embedded table.
+pub const FACTS_CSV: &str = include_str!("../../../../data/epa/facts.csv");
+
+/// One row of the table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fact {
+    /// Make.
+    pub make: String,
+    /// Text the model's name contains (case-insensitive).
+    pub model: String,
+    /// The machines on the front and the rear axle (`None`: no motor there).
+    pub front: Option<Machine>,
+    /// The machine on the rear axle (`None`: no motor there).
+    pub rear: Option<Machine>,
+    /// The front machine's share of the combined power.
+    pub front_power_share: Option<f64>,
+    /// Rated power replacing an implausible one in the list, kW.
+    pub rated_power_kw: Option<f64>,
+    /// Motor rpm per mph.
+    pub nv_rpm_per_mph: Option<f64>,
+    /// Where the facts come from.
+    pub source: String,
+    /// Line in the table.
+    pub line: usize,
+}
+
+/// The table: rows tried in order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Facts(pub Vec<Fact>);
+
+impl Facts {
+    /// The embedded table.
+    pub fn embedded() -> Self {
+        Self::parse("data/epa/facts.csv", FACTS_CSV).expect("the embedded facts table is valid")
+    }
+
+    /// Reads a table in the format of `data/epa/facts.csv` (`#` lines are comments).
+    pub fn parse(origin: &str, text: &str) -> Result<Self> {
+        let mut reader = csv::ReaderBuilder::new()
+            .comment(Some(b'#'))
+            .from_reader(text.as_bytes());
+        let bad = |line: usize, column: &str, message: String| Error::Csv {
+            origin: origin.to_string(),
+            line,
+            column: Some(column.to_string()),
+            message,
+        };
+        let mut rows = Vec::new();
+        for record in reader.records() {
+            let record = record.map_err(|e| bad(0, "", e.to_string()))?;
+            let line = record.position().map_or(0, |p| p.line() as usize);
+            let f = |i: usize| record.get(i).unwrap_or("").trim();
+            let machine = |i: usize, name: &str| -> Result<Option<Machine>> {
+                match f(i) {
+                    "none" => Ok(None),
+                    m => Machine::from_name(m)
+                        .map(Some)
+                        .ok_or_else(|| bad(line, name, format!("unknown machine `{m}`"))),
+                }
+            };
+            let number = |i: usize, name: &str| -> Result<Option<f64>> {
+                match f(i) {
+                    "" => Ok(None),
+                    v => v
+                        .parse::<f64>()
+                        .ok()
+                        .filter(|x| x.is_finite() && *x > 0.0)
+                        .map(Some)
+                        .ok_or_else(|| bad(line, name, format!("`{v}` is not a positive number"))),
+                }
+            };
+            rows.push(Fact {
+                make: f(0).to_string(),
+                model: f(1).to_string(),
+                front: machine(2, "front")?,
+                rear: machine(3, "rear")?,
+                front_power_share: number(4, "front_power_share")?,
+                rated_power_kw: number(5, "rated_power_kw")?,
+                nv_rpm_per_mph: number(6, "nv_rpm_per_mph")?,
+                source: f(7).to_string(),
+                line,
+            });
+        }
+        Ok(Self(rows))
+    }
+
+    /// The first row for `make` (or `manufacturer`) whose model text `model` contains.
+    pub fn find(&self, make: &str, manufacturer: &str, model: &str) -> Option<&Fact> {
+        let model = model.to_lowercase();
+        self.0.iter().find(|f| {
+            (f.make.eq_ignore_ascii_case(make)
+                || manufacturer
+                    .to_lowercase()
+                    .starts_with(&f.make.to_lowercase()))
+                && model.contains(&f.model.to_lowercase())
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_specific_rows_win_over_the_general_ones() {
+        let facts = Facts::embedded();
+        let rwd = facts.find("Tesla", "Tesla", "Model 3 RWD").unwrap();
+        assert_eq!(
+            (rwd.front, rwd.rear),
+            (None, Some(Machine::PermanentMagnet))
+        );
+        let awd = facts
+            .find("Tesla", "Tesla", "Model 3 Long Range AWD")
+            .unwrap();
+        assert_eq!(awd.front, Some(Machine::Induction));
+        assert_eq!(
+            facts
+                .find("Audi", "Volkswagen Group of", "Q4 e-tron 50")
+                .unwrap()
+                .rear,
+            Some(Machine::PermanentMagnet)
+        );
+        assert_eq!(
+            facts
+                .find("AUDI", "Volkswagen Group of", "e-tron GT")
+                .unwrap()
+                .front,
+            Some(Machine::PermanentMagnet)
+        );
+        assert_eq!(
+            facts
+                .find(
+                    "AUDI",
+                    "Volkswagen Group of",
+                    "Audi e-tron 55 quattro Sportback"
+                )
+                .unwrap()
+                .front,
+            Some(Machine::Induction)
+        );
+        assert_eq!(
+            facts
+                .find("HYUNDAI", "Hyundai", "Kona Electric")
+                .unwrap()
+                .rated_power_kw,
+            Some(150.0)
+        );
+        assert!(facts.find("Ford", "FOMOCO", "Mach-E").is_none());
+        assert!(facts.0.iter().all(|f| !f.source.is_empty()));
+    }
+}

@@ -1,0 +1,12 @@
+//! The EPA test car list: importing its BEV configurations as vehicle files
+//! ([`list`], [`facts`], [`import`]) and checking the model against their measurements
+//! ([`validate`]).
+
+pub mod facts;
+pub mod import;
+pub mod list;
+pub mod validate;
+
+pub use facts::Facts;
+pub use import::{import, Defaults, Imported, Status, DEFAULTS};
+pub use list::TestCarList;

@@ -1,0 +1,197 @@
+//! The EPA fleet: importing the 2022 test car list's BEV rows (`data/epa/22-tstcar-bev.csv`),
+//! the statuses the importer gives, the vehicles it writes, and calibration.
+
+use evsim::calibrate::{calibrate_text, set_in_text, Measurement};
+use evsim::cycle::builtin;
+use evsim::epa::{self, Facts, Status, TestCarList};
+use evsim::Vehicle;
+
+const LIST: &[u8] = include_bytes!("../../../data/epa/22-tstcar-bev.csv");
+const MODEL3: &str = include_str!("../../../vehicles/tesla-model-3-lr-awd-2022.toml");
+
+fn imported() -> Vec<epa::Imported> {
+    let list = TestCarList::parse("22-tstcar-bev.csv", LIST).unwrap();
+    assert_eq!((list.rows, list.bev_rows), (238, 238));
+    epa::import(&list, &Facts::embedded(), &epa::DEFAULTS)
+}
+
+fn find<'a>(all: &'a [epa::Imported], id: &str, configuration: &str) -> &'a epa::Imported {
+    all.iter()
+        .find(|i| {
+            i.configuration.test_vehicle_id == id && i.configuration.configuration == configuration
+        })
+        .unwrap()
+}
+
+#[test]
+fn every_configuration_is_imported_and_the_doubtful_ones_say_why() {
+    let all = imported();
+    assert_eq!(all.len(), 97);
+    let not_ok: Vec<(&str, &str)> = all
+        .iter()
+        .filter(|i| i.status != Status::Ok)
+        .map(|i| {
+            (
+                i.configuration.test_vehicle_id.as_str(),
+                i.configuration.configuration.as_str(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        not_ok,
+        [
+            ("1NFV5831", "0"),
+            ("1NFV5831", "1"),
+            ("V297ed245r-Z2290", "0")
+        ]
+    );
+    let bolt = find(&all, "1NFV5831", "0").status.text();
+    assert!(
+        bolt.starts_with("suspect: the highway result 309.2 Wh/mi is 1.59 times"),
+        "{bolt}"
+    );
+    let eqs = find(&all, "V297ed245r-Z2290", "0").status.text();
+    assert!(
+        eqs.contains("reads as MPGe (138)") && eqs.contains("kWh/100 mi (38.1)"),
+        "{eqs}"
+    );
+    // No row is dropped: every configuration has a file, the suspect ones too.
+    assert!(all.iter().all(|i| i.file.is_some()));
+}
+
+#[test]
+fn results_are_read_in_the_unit_each_maker_wrote_them_and_repeats_are_averaged() {
+    let all = imported();
+    // Model 3 Long Range AWD: 184.5 MPGe → 33,705 / 184.5 = 182.68 Wh/mi; highway 173.4 MPGe.
+    let m3 = find(&all, "3D322-028886", "0").configuration.clone();
+    assert!((m3.udds.unwrap().wh_per_mi - 33_705.0 / 184.5).abs() < 1e-9);
+    assert!((m3.highway.unwrap().wh_per_mi - 33_705.0 / 173.4).abs() < 1e-9);
+    assert!((m3.cold_ftp.unwrap().wh_per_mi - 250.0).abs() < 1e-9); // 25.0 kWh/100 mi
+                                                                    // Ioniq 5 (NE-A238EA138A #0): 22.4 kWh/100 mi → 224 Wh/mi.
+    let ioniq = find(&all, "NE-A238EA138A", "0").configuration.clone();
+    assert!((ioniq.udds.unwrap().wh_per_mi - 224.0).abs() < 1e-9);
+    // Bolt EUV configuration 1 ran UDDS twice: 175.4 and 172.9 MPGe, averaged in Wh/mi.
+    let euv = find(&all, "1NY71250", "1").configuration.clone();
+    let mean = 0.5 * (33_705.0 / 175.4 + 33_705.0 / 172.9);
+    assert!((euv.udds.unwrap().wh_per_mi - mean).abs() < 1e-9);
+    // The 20 °F and other tests stay in the index.
+    assert!(m3.other_tests.iter().any(|t| t.starts_with("SC03")));
+}
+
+#[test]
+fn implausible_and_placeholder_values_are_replaced_from_the_cited_table_and_said() {
+    let all = imported();
+    let kona = find(&all, "OS9F6EU03AC", "0");
+    assert_eq!(kona.status, Status::Ok);
+    assert!(
+        kona.notes
+            .iter()
+            .any(|n| n.contains("rated power 150 kW") && n.contains("37 hp")),
+        "{:?}",
+        kona.notes
+    );
+    let (_, text) = kona.file.as_ref().unwrap();
+    assert!(text.contains("peak_power_kw = 150.00"), "{text}");
+    let rivian = find(&all, "Madison", "0");
+    assert!(
+        rivian.notes.iter().any(|n| n.contains("N/V 128.8")),
+        "{:?}",
+        rivian.notes
+    );
+    let lucid = find(&all, "2022111", "0");
+    assert_eq!(lucid.configuration.make(), "Lucid");
+}
+
+#[test]
+fn every_written_vehicle_runs_and_the_three_with_a_negative_b_are_among_them() {
+    let all = imported();
+    let udds = evsim::PreparedCycle::new(&builtin("udds").unwrap());
+    let mut negative_b = 0;
+    for i in &all {
+        let (name, text) = i.file.as_ref().unwrap();
+        let v = Vehicle::from_toml_str(name, text, &[]).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let run =
+            evsim::run_backward(&v, &udds, evsim::VehicleRunOptions { save_interval: 0 }).unwrap();
+        assert!(
+            run.summary.trace_miss_max_kmh < 0.5,
+            "{name}: {}",
+            run.summary.trace_miss_max_kmh
+        );
+        assert!(run.summary.ledger.closure_relative_error < 1e-9, "{name}");
+        if i.configuration.target[1].unwrap() < 0.0 {
+            negative_b += 1;
+        }
+    }
+    assert_eq!(negative_b, 3);
+}
+
+#[test]
+fn a_missing_column_is_named() {
+    let text = String::from_utf8_lossy(LIST).replace("N/V Ratio", "NV");
+    let e = TestCarList::parse("list.csv", text.as_bytes())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("N/V Ratio") && e.contains("list.csv"), "{e}");
+}
+
+#[test]
+fn one_key_calibrated_to_one_measurement_meets_it_to_a_millionth() {
+    let udds = Measurement {
+        name: "udds".into(),
+        cycle: builtin("udds").unwrap(),
+        wh_per_mi: 200.0,
+    };
+    let c = calibrate_text("model3", MODEL3, &[], &[], &[udds]).unwrap();
+    let (_, measured, predicted) = c.fit.residuals[0].clone();
+    assert!((predicted / measured - 1.0).abs() < 1e-6, "{predicted}");
+    // The file written holds the value, and a run of it gives the measurement.
+    assert_eq!(c.fit.values[0].0, "inverter.standby_w");
+    let v = Vehicle::from_toml_str("fitted", &c.text, &[]).unwrap();
+    let [u, _] = epa::validate::predict(&v).unwrap();
+    assert!((u / 200.0 - 1.0).abs() < 1e-3, "{u}");
+    // 150 is below the file's own 182.2 Wh/mi with no standby draw: the fit says it cannot.
+    let low = Measurement {
+        name: "udds".into(),
+        cycle: builtin("udds").unwrap(),
+        wh_per_mi: 150.0,
+    };
+    let e = calibrate_text("model3", MODEL3, &[], &[], &[low])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("cannot meet the measurement"), "{e}");
+}
+
+#[test]
+fn two_keys_meet_two_measurements() {
+    let m = |name: &str, wh| Measurement {
+        name: name.into(),
+        cycle: builtin(name).unwrap(),
+        wh_per_mi: wh,
+    };
+    let keys = ["aux.power_w".to_string(), "charger.efficiency".to_string()];
+    let c = calibrate_text(
+        "model3",
+        MODEL3,
+        &[],
+        &keys,
+        &[m("udds", 190.0), m("hwfet", 215.0)],
+    )
+    .unwrap();
+    assert!(c.fit.worst_relative_residual() < 1e-4, "{:?}", c.fit);
+}
+
+#[test]
+fn values_are_set_in_the_text_keeping_comments() {
+    let text = "name = \"x\"\n[aux]\npower_w = 250.0   # 12 V\n[charger]\nefficiency = 0.9\n";
+    let out = set_in_text(
+        text,
+        &[
+            ("aux.power_w".into(), 300.5),
+            ("inverter.standby_w".into(), 20.0),
+        ],
+    )
+    .unwrap();
+    assert!(out.contains("power_w = 300.5   # 12 V"), "{out}");
+    assert!(out.ends_with("[inverter]\nstandby_w = 20.0\n"), "{out}");
+    assert!(set_in_text(text, &[("motor.unit.power_share".into(), 0.5)]).is_err());
+}
