@@ -195,3 +195,28 @@ fn values_are_set_in_the_text_keeping_comments() {
     assert!(out.ends_with("[inverter]\nstandby_w = 20.0\n"), "{out}");
     assert!(set_in_text(text, &[("motor.unit.power_share".into(), 0.5)]).is_err());
 }
+
+#[test]
+fn the_charger_and_inverter_loss_models_by_hand() {
+    let sets = |s: &[&str]| s.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+    // 0.9 conversion at 7 kW with 100 W drawn besides: 1 / (1/0.9 + 100/7000).
+    let v = Vehicle::from_toml_str(
+        "m3",
+        MODEL3,
+        &sets(&[
+            "charger.power_kw=7",
+            "charger.standby_w=100",
+            "charger.efficiency=0.9",
+        ]),
+    )
+    .unwrap();
+    assert!((v.charger_efficiency - 1.0 / (1.0 / 0.9 + 100.0 / 7000.0)).abs() < 1e-15);
+    // Switching 1.2 %, conduction 1 % at 200 kW: at 150 kW (a point of the table, which holds
+    // 41 from 0 to 300 kW) η = 1/(1 + 0.012 + 0.0075), at 0 1/1.012; the standby draw joins the
+    // auxiliaries' 250 W.
+    let text = MODEL3.replace("[inverter]\nefficiency = 0.975\n", "[inverter]\nswitching_loss_fraction = 0.012\nconduction_loss_fraction = 0.01\nrated_power_kw = 200\nstandby_w = 80\n");
+    let v = Vehicle::from_toml_str("m3", &text, &[]).unwrap();
+    assert!((v.inverter.eval(150e3) - 1.0 / 1.0195).abs() < 1e-12);
+    assert!((v.inverter.eval(0.0) - 1.0 / 1.012).abs() < 1e-12);
+    assert_eq!(v.aux_power_w, 330.0);
+}
