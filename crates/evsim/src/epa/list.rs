@@ -220,11 +220,7 @@ impl Configuration {
 
     /// Whether the first letter of the manufacturer's name is A to M (the fit's training half).
     pub fn in_training_half(&self) -> bool {
-        self.manufacturer
-            .trim()
-            .chars()
-            .next()
-            .is_some_and(|c| c.to_ascii_uppercase() <= 'M')
+        in_training_half(&self.manufacturer)
     }
 
     /// Problems of the results that the file does not say: units mixed within a result or
@@ -250,6 +246,16 @@ impl Configuration {
 /// A configuration's tests as read: UDDS, highway and cold FTP, each value with its unit and
 /// line.
 type Tests = [Vec<(f64, ResultUnit, usize)>; 3];
+
+/// Whether a manufacturer's name starts with A to M: the half the imported defaults were
+/// fitted on (N to Z is held out).
+pub fn in_training_half(manufacturer: &str) -> bool {
+    manufacturer
+        .trim()
+        .chars()
+        .next()
+        .is_some_and(|c| c.to_ascii_uppercase() <= 'M')
+}
 
 /// A whole list's BEV configurations, in the order of their first rows.
 #[derive(Debug, Clone, PartialEq)]

@@ -6,6 +6,7 @@ pub mod facts;
 pub mod import;
 pub mod list;
 pub mod validate;
+mod write;
 
 pub use facts::Facts;
 pub use import::{import, Defaults, Imported, Status, DEFAULTS};

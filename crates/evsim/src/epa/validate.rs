@@ -38,11 +38,7 @@ impl Entry {
 
     /// Whether the manufacturer sorts from A to M.
     pub fn training(&self) -> bool {
-        self.manufacturer
-            .trim()
-            .chars()
-            .next()
-            .is_some_and(|c| c.to_ascii_uppercase() <= 'M')
+        super::list::in_training_half(&self.manufacturer)
     }
 }
 

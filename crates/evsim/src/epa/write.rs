@@ -1,0 +1,223 @@
+//! The text of an imported vehicle file: the configuration's values, its measurements and notes
+//! in comments, and [`super::Defaults`] for the rest.
+
+use std::fmt::Write as _;
+
+use super::facts::Fact;
+use super::import::{Defaults, Status, MPH_MPS};
+use super::list::Configuration;
+use crate::components::machine::Machine;
+
+fn machine_name(m: Machine) -> &'static str {
+    match m {
+        Machine::PermanentMagnet => "permanent_magnet",
+        Machine::Induction => "induction",
+        Machine::SeparatelyExcited => "separately_excited",
+    }
+}
+
+fn quoted(s: &str) -> String {
+    toml::Value::String(s.to_string()).to_string()
+}
+
+#[allow(clippy::too_many_arguments)]
+pub(super) fn vehicle_text(
+    c: &Configuration,
+    name: &str,
+    mass: f64,
+    abc: [f64; 3],
+    power_kw: f64,
+    nv: f64,
+    machines: &[(Machine, f64, &str)],
+    fact: Option<&Fact>,
+    notes: &[String],
+    status: &Status,
+    wheel: [f64; 3],
+    d: &Defaults,
+) -> String {
+    let (u, h) = (
+        c.udds.as_ref().expect("checked"),
+        c.highway.as_ref().expect("checked"),
+    );
+    let [a, b, cc] = c.target.map(|x| x.unwrap_or(0.0));
+    let r = d.wheel_radius_m;
+    // N/V = G · 60 · v / (2π r) per mph: G = N/V · 2π r / (60 · 0.44704).
+    let gear = nv * std::f64::consts::TAU * r / (60.0 * MPH_MPS);
+    let max_rpm = nv * d.top_speed_mph;
+    let corner = max_rpm / d.speed_range * std::f64::consts::PI / 30.0;
+    let torque = power_kw * 1e3 / corner;
+    let units = machines.len() as f64;
+    let mut t = String::new();
+    let w = &mut t;
+    let _ = writeln!(
+        w,
+        "# {name}: imported from the EPA test car list, model year {}.",
+        c.model_year
+    );
+    let _ = writeln!(w, "#");
+    let _ = writeln!(
+        w,
+        "# Test: vehicle ID {}, configuration {}, from line {} of the list; manufacturer",
+        c.test_vehicle_id, c.configuration, c.line
+    );
+    let _ = writeln!(
+        w,
+        "#   {}, make {}, model {}.",
+        c.manufacturer, c.make_as_written, c.model
+    );
+    let _ = writeln!(w, "# Measured, unadjusted, at the wall:");
+    let _ = writeln!(w, "#   UDDS {:.1} Wh/mi ({}),", u.wh_per_mi, u.describe());
+    let _ = writeln!(
+        w,
+        "#   highway {:.1} Wh/mi ({}).",
+        h.wh_per_mi,
+        h.describe()
+    );
+    if let Some(f) = &c.cold_ftp {
+        let _ = writeln!(
+            w,
+            "#   20 °F FTP {:.1} Wh/mi ({}).",
+            f.wh_per_mi,
+            f.describe()
+        );
+    }
+    let _ = writeln!(
+        w,
+        "#   (RND_ADJ_FE below 60 is kWh/100 mi, Wh/mi = 10 × it; else MPGe, Wh/mi = 33,705 / it.)"
+    );
+    let _ = writeln!(w, "# Status: {}.", status.text());
+    let _ = writeln!(
+        w,
+        "# From the list: equivalent test weight {} lb × 0.45359237 = {mass:.2} kg; target",
+        c.weight_lb.unwrap_or(0.0)
+    );
+    let _ = writeln!(
+        w,
+        "#   A = {a} lbf, B = {b} lbf/mph, C = {cc} lbf/mph² (in SI below); rated power {} hp;",
+        c.rated_hp.unwrap_or(0.0)
+    );
+    let _ = writeln!(
+        w,
+        "#   drive {}; N/V {nv} rpm/mph; {} gear(s).",
+        c.drive,
+        c.gears.unwrap_or(1.0)
+    );
+    let _ = writeln!(w, "# Wheel energy of the targets at the test weight: UDDS +{:.1} / {:.1} Wh/mi, highway +{:.1} Wh/mi.", wheel[1], wheel[2], wheel[0]);
+    for n in notes {
+        let _ = writeln!(w, "# Note: {n}.");
+    }
+    if let Some(f) = fact {
+        let _ = writeln!(w, "# Drive units: data/epa/facts.csv line {}.", f.line);
+    }
+    let _ = writeln!(
+        w,
+        "# Everything else is evsim's default for imported vehicles (docs/vehicle-model.md,"
+    );
+    let _ = writeln!(w, "# \"Imported vehicles\"): tyre radius {r} m, so the overall ratio is N/V × 2π·{r} / (60 × 0.44704);");
+    let _ = writeln!(
+        w,
+        "# motor top speed N/V × {} mph, corner speed a {}th of it; none was adjusted to this",
+        d.top_speed_mph, d.speed_range
+    );
+    let _ = writeln!(w, "# vehicle's results.");
+    let _ = writeln!(w);
+    let _ = writeln!(w, "name = {}", quoted(name));
+    let _ = writeln!(w);
+    let _ = writeln!(w, "[body]");
+    let _ = writeln!(w, "mass_kg = {mass:.3}");
+    let _ = writeln!(
+        w,
+        "rotating_inertia_kg_m2 = 0.0   # the dynamometer's inertia is the test weight"
+    );
+    let _ = writeln!(
+        w,
+        "driven_axle_weight_fraction = {}",
+        if units > 1.0 { "1.0" } else { "0.5" }
+    );
+    let _ = writeln!(w);
+    let _ = writeln!(w, "[road_load]");
+    let _ = writeln!(w, "a_n = {:.4}", abc[0]);
+    let _ = writeln!(w, "b_n_per_mps = {:.6}", abc[1]);
+    let _ = writeln!(w, "c_n_per_mps2 = {:.6}", abc[2]);
+    let _ = writeln!(w);
+    let _ = writeln!(w, "[driveline]");
+    let _ = writeln!(w, "gear_ratio = {gear:.4}");
+    let _ = writeln!(w, "wheel_radius_m = {r}");
+    let _ = writeln!(w, "efficiency = {}", d.gear_efficiency);
+    let _ = writeln!(w);
+    let _ = writeln!(w, "[motor]");
+    let _ = writeln!(w, "type = \"map\"");
+    let _ = writeln!(w, "peak_power_kw = {power_kw:.2}");
+    let _ = writeln!(w, "peak_torque_nm = {torque:.2}");
+    let _ = writeln!(w, "max_speed_rpm = {max_rpm:.1}");
+    let _ = writeln!(w, "loss_scale = {}", d.motor_loss_scale);
+    if machines.len() == 1 {
+        let _ = writeln!(
+            w,
+            "machine = \"{}\"   # {} axle",
+            machine_name(machines[0].0),
+            machines[0].2
+        );
+    } else {
+        for (m, share, axle) in machines {
+            let _ = writeln!(w);
+            let _ = writeln!(w, "[[motor.unit]]   # {axle} axle");
+            let _ = writeln!(w, "machine = \"{}\"", machine_name(*m));
+            let _ = writeln!(w, "power_share = {share}");
+        }
+    }
+    let _ = writeln!(w);
+    let _ = writeln!(w, "[inverter]");
+    let _ = writeln!(w, "switching_loss_fraction = {}", d.inverter_switching);
+    let _ = writeln!(w, "conduction_loss_fraction = {}", d.inverter_conduction);
+    let _ = writeln!(w, "rated_power_kw = {power_kw:.2}");
+    let _ = writeln!(
+        w,
+        "standby_w = {}   # {} drive unit(s) × {} W",
+        d.standby_w_per_unit * units,
+        units,
+        d.standby_w_per_unit
+    );
+    let _ = writeln!(w);
+    let _ = writeln!(
+        w,
+        "[battery]   # a typical 400 V pack of 2170 NCA cells (the list gives no pack)"
+    );
+    let _ = writeln!(w, "cells_series = 96");
+    let _ = writeln!(w, "cells_parallel = 46");
+    let _ = writeln!(w, "capacity_ah = 4.8");
+    let _ = writeln!(w, "soc_initial = 0.95");
+    let _ = writeln!(w, "soc_min = 0.03");
+    let _ = writeln!(w, "soc_max = 0.97");
+    let _ = writeln!(
+        w,
+        "ocv_soc = [0.0, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]"
+    );
+    let _ = writeln!(
+        w,
+        "ocv_v = [3.00, 3.30, 3.42, 3.52, 3.60, 3.66, 3.72, 3.80, 3.88, 3.96, 4.06, 4.18]"
+    );
+    let _ = writeln!(w, "resistance_ohm = 0.020");
+    let _ = writeln!(w, "rc_resistance_ohm = [0.010]");
+    let _ = writeln!(w, "rc_capacitance_f = [3000.0]");
+    let _ = writeln!(w, "min_voltage_v = 2.7");
+    let _ = writeln!(w, "max_voltage_v = 4.2");
+    let _ = writeln!(w);
+    let _ = writeln!(w, "[brakes]");
+    let _ = writeln!(w, "regen_max_fraction = 1.0");
+    let _ = writeln!(w, "regen_zero_speed_kmh = 3.0");
+    let _ = writeln!(w, "regen_full_speed_kmh = 12.0");
+    let _ = writeln!(w);
+    let _ = writeln!(w, "[aux]");
+    let _ = writeln!(
+        w,
+        "power_w = {}   # 12 V loads, climate control off as on the test",
+        d.aux_w
+    );
+    let _ = writeln!(w);
+    let _ = writeln!(w, "[charger]   # Level 2 recharge after the test");
+    let _ = writeln!(w, "efficiency = {}", d.charger_efficiency);
+    let _ = writeln!(w, "power_kw = {}", d.charger_power_kw);
+    let _ = writeln!(w, "standby_w = {}", d.charger_standby_w);
+    t
+}
