@@ -19,4 +19,4 @@ pub use save::{
     save_vehicle_run, write_json, SaveOptions,
 };
 pub use validation_charts::save_validation_plots;
-pub use vehicle::{VehicleHistory, VehicleSample, VehicleSummary};
+pub use vehicle::{ForwardSummary, VehicleHistory, VehicleSample, VehicleSummary};

@@ -177,25 +177,7 @@ pub fn save_forward_run(
     dir: &Path,
     options: SaveOptions,
 ) -> Result<Vec<PathBuf>> {
-    #[derive(serde::Serialize)]
-    struct Forward<'a> {
-        mode: &'static str,
-        #[serde(flatten)]
-        summary: &'a super::VehicleSummary,
-        trace_error_max_kmh: f64,
-        trace_error_rms_kmh: f64,
-        epa_tolerance: &'a crate::sim::tolerance::ToleranceReport,
-        #[serde(skip_serializing_if = "Option::is_none")]
-        dc_drive: Option<&'a super::DcDriveSummary>,
-    }
-    let summary = Forward {
-        mode: "forward",
-        summary: &run.run.summary,
-        trace_error_max_kmh: run.trace_error_max_kmh,
-        trace_error_rms_kmh: run.trace_error_rms_kmh,
-        epa_tolerance: &run.tolerance,
-        dc_drive: run.dc_summary.as_ref(),
-    };
+    let summary = super::ForwardSummary::of(run);
     let mut written = save_vehicle_files(&run.run, &summary, vehicle, dir, options)?;
     if let Some(h) = run.dc_history.as_ref().filter(|h| !h.is_empty()) {
         if options.timeseries {

@@ -165,3 +165,37 @@ pub struct VehicleSummary {
     /// Energy by mechanism.
     pub ledger: VehicleLedger,
 }
+
+/// A forward run's `summary.json`: `mode`, the backward run's figures, the trace error and the
+/// EPA tolerance report (and the DC drive's figures, for the paper's DC machine).
+#[derive(Debug, Clone, Serialize)]
+pub struct ForwardSummary<'a> {
+    /// Always `"forward"`.
+    pub mode: &'static str,
+    /// The figures a backward run reports.
+    #[serde(flatten)]
+    pub summary: &'a VehicleSummary,
+    /// Largest |achieved − trace| at the cycle's sample times, km/h.
+    pub trace_error_max_kmh: f64,
+    /// Root mean square of achieved − trace at the cycle's sample times, km/h.
+    pub trace_error_rms_kmh: f64,
+    /// The EPA tolerance check.
+    pub epa_tolerance: &'a crate::sim::tolerance::ToleranceReport,
+    /// The DC drive train's figures, for a vehicle with the paper's DC machine.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dc_drive: Option<&'a super::DcDriveSummary>,
+}
+
+impl<'a> ForwardSummary<'a> {
+    /// The summary of `run`.
+    pub fn of(run: &'a crate::sim::ForwardRun) -> Self {
+        Self {
+            mode: "forward",
+            summary: &run.run.summary,
+            trace_error_max_kmh: run.trace_error_max_kmh,
+            trace_error_rms_kmh: run.trace_error_rms_kmh,
+            epa_tolerance: &run.tolerance,
+            dc_drive: run.dc_summary.as_ref(),
+        }
+    }
+}

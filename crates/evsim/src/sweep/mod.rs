@@ -1,6 +1,7 @@
 //! Sweeps: many cases of one base vehicle, with parameters varied over grids and random
 //! designs, run in parallel and streamed out in case order; shardable across machines.
 
+mod columns;
 pub mod design;
 #[cfg(feature = "parquet")]
 pub mod parquet;
@@ -9,5 +10,6 @@ mod parquet_read;
 mod run;
 mod spec;
 
+pub use columns::{column_names, Columns};
 pub use run::{figures, shard_range, Row, FIGURES};
 pub use spec::{Case, Parameter, Sweep, MAX_CASES};

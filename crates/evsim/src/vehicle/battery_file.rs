@@ -1,7 +1,7 @@
 //! The `[battery]` section of a vehicle file: pack-level values, or cell values scaled by
 //! `cells_series` and `cells_parallel`.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use super::file::{fraction, one, optional_positive};
 use crate::components::battery::RcPair;
@@ -9,7 +9,7 @@ use crate::components::Pack;
 use crate::error::{require_non_negative, require_positive, Error, Result};
 use crate::table::Table1;
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct BatteryFile {
     capacity_kwh: Option<f64>,

@@ -4,6 +4,7 @@
 mod battery_file;
 pub(crate) mod chain;
 pub mod file;
+mod inverter_file;
 mod motor_file;
 mod plausible;
 pub mod road;

@@ -1,6 +1,6 @@
 //! The `[motor]` section of a vehicle file.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use super::file::RPM;
 use super::{DcTraction, Motor};
@@ -11,7 +11,7 @@ use crate::control::PiGain;
 use crate::error::{require_non_negative, require_positive, Error, Result};
 use crate::table::Table2;
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct MotorFile {
     #[serde(rename = "type")]
@@ -42,7 +42,7 @@ pub(super) struct MotorFile {
     gain_controller: Option<PiGain>,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 struct UnitFile {
     machine: String,
