@@ -4,6 +4,22 @@ use serde::Serialize;
 
 use crate::ledger::PaperLedger;
 
+/// The numeric columns' accessors, from one list of fields (each column is named after its field).
+macro_rules! paper_columns {
+    ($($field:ident),*) => {
+        /// The numeric columns with their CSV header names (unit in each name), in file order.
+        pub fn columns(&self) -> [(&'static str, &[f64]); 12] {
+            [$((stringify!($field), &self.$field[..])),*]
+        }
+
+        /// [`Self::columns`] and the quadrant column, the vectors moved out rather than
+        /// borrowed.
+        pub fn into_columns(self) -> ([(&'static str, Vec<f64>); 12], Vec<u8>) {
+            ([$((stringify!($field), self.$field)),*], self.quadrant)
+        }
+    };
+}
+
 /// The paper's five simulation points, one entry per recorded step (structure of arrays).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PaperHistory {
@@ -109,23 +125,20 @@ impl PaperHistory {
             .push(crate::quadrant::quadrant(s.speed_rad_s, s.torque_nm));
     }
 
-    /// The numeric columns with their CSV header names (unit in each name), in file order.
-    pub fn columns(&self) -> [(&'static str, &[f64]); 12] {
-        [
-            ("time_s", &self.time_s),
-            ("speed_rad_s", &self.speed_rad_s),
-            ("torque_nm", &self.torque_nm),
-            ("road_power_w", &self.road_power_w),
-            ("motor_voltage_v", &self.motor_voltage_v),
-            ("motor_current_a", &self.motor_current_a),
-            ("motor_power_w", &self.motor_power_w),
-            ("battery_voltage_v", &self.battery_voltage_v),
-            ("battery_current_a", &self.battery_current_a),
-            ("battery_power_w", &self.battery_power_w),
-            ("battery_error_v", &self.battery_error_v),
-            ("gain", &self.gain),
-        ]
-    }
+    paper_columns!(
+        time_s,
+        speed_rad_s,
+        torque_nm,
+        road_power_w,
+        motor_voltage_v,
+        motor_current_a,
+        motor_power_w,
+        battery_voltage_v,
+        battery_current_a,
+        battery_power_w,
+        battery_error_v,
+        gain
+    );
 }
 
 /// Figures of a whole paper-model run (written as `summary.json`).

@@ -35,6 +35,11 @@ macro_rules! signals {
             pub fn columns(&self) -> Vec<(&'static str, &[f64])> {
                 vec![$(($column, &self.$field[..]),)*]
             }
+
+            /// [`Self::columns`], the vectors moved out rather than borrowed.
+            pub fn into_columns(self) -> Vec<(&'static str, Vec<f64>)> {
+                vec![$(($column, self.$field),)*]
+            }
         }
     };
 }

@@ -1,0 +1,281 @@
+//! `import evsim`: the evsim library in Python, over its public API only (no physics here).
+//! Runs release the GIL; results come back as numpy arrays without copying the signals.
+
+use std::ffi::CString;
+use std::sync::Arc;
+
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+mod batch;
+mod convert;
+mod cycle;
+mod results;
+mod vehicle;
+
+use convert::{evsim_err, path_arg, py_to_toml, to_py, to_py_err, EvsimError};
+use cycle::Cycle;
+use results::{vehicle_columns, Column, Run, Summary, Table};
+use vehicle::Vehicle;
+
+/// Warns (a `UserWarning`, as the command line's note) that the history is thinned.
+fn warn(py: Python<'_>, message: &str) -> PyResult<()> {
+    let message = CString::new(message).unwrap_or_default();
+    PyErr::warn(
+        py,
+        &py.get_type::<pyo3::exceptions::PyUserWarning>(),
+        &message,
+        1,
+    )
+}
+
+/// The recording interval for `steps` steps: as asked, but raised (with a warning) where the
+/// history would pass the library's cap, as the command line does.
+fn recording(py: Python<'_>, save_interval: usize, steps: usize) -> PyResult<usize> {
+    let cap = evsim::sim::MAX_HISTORY_ROWS;
+    if save_interval > 0 && evsim::sim::history_rows(steps, save_interval) > cap {
+        let k = evsim::sim::save_interval_for(steps, cap);
+        warn(
+            py,
+            &format!("{steps} steps: recording every {k}-th step to keep the history within {cap} rows (save_interval to choose)"),
+        )?;
+        return Ok(k);
+    }
+    Ok(save_interval)
+}
+
+/// Runs a vehicle over a cycle and returns a :class:`Run`.
+///
+/// ``cycle`` is a :class:`Cycle`, a built-in name or a CSV path. ``mode`` is ``"backward"``
+/// (quasi-static: the vehicle follows the trace exactly where it can) or ``"forward"`` (a
+/// driver model follows the trace, with a time step of ``time_step_s``, 0.1 s by default).
+/// ``save_interval`` records every n-th step (0: the summary only). The GIL is released while
+/// the run goes.
+///
+/// >>> import evsim
+/// >>> tesla = evsim.Vehicle.from_file("vehicles/tesla-model-3-lr-awd-2022.toml")
+/// >>> run = evsim.run(tesla, evsim.Cycle.builtin("hwfet"), save_interval=0)
+/// >>> run.history
+/// {}
+/// >>> round(run.summary["distance_km"], 2)
+/// 16.51
+/// >>> evsim.run(tesla, "udds", mode="sideways")
+/// Traceback (most recent call last):
+/// ...
+/// evsim.EvsimError: mode "sideways": expected "backward" or "forward"
+#[pyfunction]
+#[pyo3(signature = (vehicle, cycle, mode = "backward", time_step_s = None, save_interval = 1))]
+fn run(
+    py: Python<'_>,
+    vehicle: &Bound<'_, Vehicle>,
+    cycle: &Bound<'_, PyAny>,
+    mode: &str,
+    time_step_s: Option<f64>,
+    save_interval: usize,
+) -> PyResult<Run> {
+    let v = vehicle.get().inner.clone();
+    let c = Cycle::from_arg(cycle)?;
+    match mode {
+        "backward" => {
+            if time_step_s.is_some() {
+                return Err(evsim_err(
+                    "time_step_s applies to forward runs; a backward run takes the cycle's own steps",
+                ));
+            }
+            let options = evsim::VehicleRunOptions {
+                save_interval: recording(py, save_interval, c.prepared.steps.len())?,
+            };
+            let mut r = py
+                .detach(|| evsim::run_backward(&v, &c.prepared, options))
+                .map_err(to_py_err)?;
+            let history = r.history.take().map(vehicle_columns).unwrap_or_default();
+            Ok(Run::new(
+                Summary::Backward(Box::new(r.summary)),
+                history,
+                Vec::new(),
+            ))
+        }
+        "forward" => {
+            let dt = time_step_s.unwrap_or(0.1);
+            if !(dt.is_finite() && dt > 0.0) {
+                return Err(evsim_err(format!(
+                    "time_step_s = {dt}: expected a positive number of seconds"
+                )));
+            }
+            let steps = c
+                .prepared
+                .steps
+                .iter()
+                .map(|s| (s.h / dt).ceil().max(1.0) as usize)
+                .sum();
+            let options = evsim::sim::ForwardOptions {
+                save_interval: recording(py, save_interval, steps)?,
+                time_step_s: dt,
+                driver: evsim::control::Driver::default(),
+            };
+            let mut r = py
+                .detach(|| evsim::sim::run_forward(&v, &c.prepared, options))
+                .map_err(to_py_err)?;
+            let history = r
+                .run
+                .history
+                .take()
+                .map(vehicle_columns)
+                .unwrap_or_default();
+            let extra = r
+                .dc_history
+                .take()
+                .map(|h| {
+                    h.into_columns()
+                        .into_iter()
+                        .map(|(n, v)| (n, Column::F64(v)))
+                        .collect()
+                })
+                .unwrap_or_default();
+            Ok(Run::new(Summary::Forward(Box::new(r)), history, extra))
+        }
+        other => Err(evsim_err(format!(
+            "mode {other:?}: expected \"backward\" or \"forward\""
+        ))),
+    }
+}
+
+/// Runs the paper's model (Mohd, Hassan & Aziz 2015): the embedded scenario by default, or a
+/// paper scenario file, with ``overrides`` (``{"controller.ki_per_v_s": 0.1}``, the keys and
+/// checks of ``--set``). ``save_interval`` overrides the scenario's recording interval.
+///
+/// >>> import evsim
+/// >>> p = evsim.run_paper(save_interval=0)
+/// >>> round(p.summary["motoring_energy_wh"]), round(p.summary["regen_energy_wh"])
+/// (744, -414)
+#[pyfunction]
+#[pyo3(signature = (scenario = None, overrides = None, save_interval = None))]
+fn run_paper(
+    py: Python<'_>,
+    scenario: Option<&Bound<'_, PyAny>>,
+    overrides: Option<&Bound<'_, PyDict>>,
+    save_interval: Option<usize>,
+) -> PyResult<Run> {
+    let mut set = Vec::new();
+    if let Some(d) = overrides {
+        for (k, v) in d.iter() {
+            let key: String = k.extract()?;
+            let value = py_to_toml(&v, &key)?;
+            set.push(format!("{key}={value}"));
+        }
+    }
+    let s = match scenario {
+        None => evsim::Scenario::from_toml_str(
+            evsim::scenario::PAPER_ORIGIN,
+            evsim::scenario::PAPER_TOML,
+            None,
+            &set,
+        ),
+        Some(p) => {
+            let path = path_arg(p)?;
+            let text = evsim::read_text(&path).map_err(to_py_err)?;
+            if evsim::DriveScenario::is_drive_scenario(&text) {
+                return Err(evsim_err(format!(
+                    "{}: a drive scenario (a vehicle on a cycle), not a paper scenario: load its vehicle with evsim.Vehicle and use evsim.run",
+                    path.display()
+                )));
+            }
+            evsim::Scenario::from_toml_str(&path.display().to_string(), &text, path.parent(), &set)
+        }
+    }
+    .map_err(to_py_err)?;
+    let mut options = s.options;
+    let steps = s.model.validate(&s.origin).map_err(to_py_err)?;
+    options.save_interval = recording(py, save_interval.unwrap_or(options.save_interval), steps)?;
+    let model = Arc::new(s.model);
+    let origin = s.origin.clone();
+    let mut r = py
+        .detach(|| evsim::run_paper(&model, options, &origin))
+        .map_err(to_py_err)?;
+    let history = match r.history.take() {
+        Some(h) => {
+            let (numeric, quadrant) = h.into_columns();
+            let mut cols: Vec<(&'static str, Column)> = numeric
+                .into_iter()
+                .map(|(n, v)| (n, Column::F64(v)))
+                .collect();
+            cols.push(("quadrant", Column::U8(quadrant)));
+            cols
+        }
+        None => Vec::new(),
+    };
+    Ok(Run::new(
+        Summary::Paper(Box::new(r.summary)),
+        history,
+        Vec::new(),
+    ))
+}
+
+/// The vehicle's EPA-style label figures (``evsim label``): the city and highway cycles, the
+/// adjusted consumption, MPGe and range, as a dict (the keys of ``label.json``).
+///
+/// >>> import evsim
+/// >>> lab = evsim.label(evsim.Vehicle.from_file("vehicles/tesla-model-3-lr-awd-2022.toml"))
+/// >>> lab["city"]["wall_wh_per_mi"] < lab["highway"]["wall_wh_per_mi"]
+/// True
+/// >>> lab["range_km"] > 400
+/// True
+#[pyfunction]
+fn label<'py>(py: Python<'py>, vehicle: &Bound<'py, Vehicle>) -> PyResult<Bound<'py, PyAny>> {
+    let v = vehicle.get().inner.clone();
+    let l = py.detach(|| evsim::label::label(&v)).map_err(to_py_err)?;
+    to_py(py, &l)
+}
+
+/// The vehicle's performance (``evsim perf``): 0-100 km/h and other times, top speed, the
+/// grades it holds, as a dict (the keys of ``perf.json``).
+///
+/// >>> import evsim
+/// >>> p = evsim.perf(evsim.Vehicle.from_file("vehicles/tesla-model-3-lr-awd-2022.toml"))
+/// >>> p["zero_to_60_mph_s"] < p["zero_to_100_kmh_s"]
+/// True
+#[pyfunction]
+fn perf<'py>(py: Python<'py>, vehicle: &Bound<'py, Vehicle>) -> PyResult<Bound<'py, PyAny>> {
+    let v = vehicle.get().inner.clone();
+    let p = py
+        .detach(|| evsim::sim::perf::performance(&v))
+        .map_err(to_py_err)?;
+    to_py(py, &p)
+}
+
+/// The built-in cycles' names.
+///
+/// >>> import evsim
+/// >>> "udds" in evsim.cycles() and "hwfet" in evsim.cycles()
+/// True
+#[pyfunction]
+fn cycles() -> Vec<&'static str> {
+    evsim::cycle::builtin_names().to_vec()
+}
+
+/// evsim: electric-vehicle drive-train simulation (backward- and forward-facing runs, sweeps,
+/// EPA figures, the Mohd-Hassan-Aziz paper model), with results as numpy arrays.
+///
+/// >>> import evsim
+/// >>> bolt = evsim.Vehicle.from_file("vehicles/chevrolet-bolt-ev-2017.toml")
+/// >>> run = evsim.run(bolt, "udds")
+/// >>> run.summary["distance_km"] > 11.9, len(run.history["speed_kmh"])
+/// (True, 1370)
+#[pymodule]
+#[pyo3(name = "evsim")]
+fn evsim_py(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("EvsimError", m.py().get_type::<EvsimError>())?;
+    m.add_class::<Vehicle>()?;
+    m.add_class::<Cycle>()?;
+    m.add_class::<Run>()?;
+    m.add_class::<Table>()?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(run_paper, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::run_many, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(label, m)?)?;
+    m.add_function(wrap_pyfunction!(perf, m)?)?;
+    m.add_function(wrap_pyfunction!(cycles, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,93 @@
+"""The binding gives what the command line gives: the same summary.json, to the last digit
+printed, the same timeseries.csv columns, the same label and performance figures."""
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+import evsim
+from conftest import BOLT, DC, ROOT, TESLA, run_cli
+
+
+def read_csv_columns(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    return {name: np.array([float(r[i]) for r in body]) for i, name in enumerate(header)}
+
+
+@pytest.mark.parametrize(
+    "vehicle, cycle, mode",
+    [
+        (BOLT, "udds", "backward"),
+        (TESLA, "us06", "backward"),
+        (TESLA, "hwfet", "forward"),
+        (DC, "hwfet", "forward"),
+    ],
+)
+def test_vehicle_run_matches_the_cli(cli, tmp_path, vehicle, cycle, mode):
+    out = tmp_path / "out"
+    run_cli(cli, "run", "--vehicle", vehicle, "--cycle", cycle, "--mode", mode, "--no-plots", "-q", "--out", out)
+    run = evsim.run(evsim.Vehicle.from_file(vehicle), cycle, mode=mode)
+    expected = json.loads((out / "summary.json").read_text())
+    # Equal as parsed: every figure to the last digit summary.json prints (shortest round trip).
+    assert run.summary == expected
+    assert run.ledger == expected["ledger"]
+    columns = read_csv_columns(out / "timeseries.csv")
+    assert list(run.history) == list(columns)
+    for name, values in columns.items():
+        assert run.history[name].dtype == np.float64
+        np.testing.assert_array_equal(run.history[name], values, err_msg=name)
+    if vehicle == DC:
+        dc = read_csv_columns(out / "dc_drive.csv")
+        assert list(run.dc_drive_history) == list(dc)
+        for name, values in dc.items():
+            np.testing.assert_array_equal(run.dc_drive_history[name], values, err_msg=name)
+    else:
+        assert run.dc_drive_history == {}
+
+
+def test_paper_run_matches_the_cli(cli, tmp_path):
+    out = tmp_path / "paper"
+    run_cli(cli, "run", "--set", "controller.ki_per_v_s=0.1", "--no-plots", "-q", "--out", out)
+    run = evsim.run_paper(overrides={"controller.ki_per_v_s": 0.1})
+    assert run.summary == json.loads((out / "summary.json").read_text())
+    columns = read_csv_columns(out / "timeseries.csv")
+    assert list(run.history) == list(columns)
+    for name, values in columns.items():
+        np.testing.assert_array_equal(run.history[name], values, err_msg=name)
+    assert run.history["quadrant"].dtype == np.uint8
+
+
+def test_label_and_perf_match_the_cli(cli, tmp_path):
+    run_cli(cli, "label", "--vehicle", BOLT, "-q", "--out", tmp_path / "label")
+    run_cli(cli, "perf", "--vehicle", BOLT, "-q", "--out", tmp_path / "perf")
+    bolt = evsim.Vehicle.from_file(BOLT)
+    assert evsim.label(bolt) == json.loads((tmp_path / "label" / "label.json").read_text())
+    assert evsim.perf(bolt) == json.loads((tmp_path / "perf" / "perf.json").read_text())
+
+
+def test_sweep_matches_the_cli(cli, tmp_path):
+    spec = tmp_path / "sweep.toml"
+    spec.write_text(
+        f'vehicle = "{ROOT / BOLT}"\n'
+        'cycles = ["udds", "hwfet"]\n'
+        '[[parameter]]\nkey = "body.mass_kg"\nvalues = [1400.0, 1700.0, 2000.0]\n'
+        '[[parameter]]\nkey = "battery.soc_initial"\nuniform = [0.5, 0.95]\n'
+        "[design]\nsamples = 4\nseed = 7\n"
+    )
+    run_cli(cli, "sweep", spec, "-q", "--out", tmp_path / "out")
+    table = evsim.sweep(spec)
+    with open(tmp_path / "out" / "results.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert len(table) == len(rows) == 2 * 3 * 4
+    assert list(table.keys()) == list(rows[0].keys())
+    for name in table.keys():
+        got = table[name]
+        if name in ("cycle", "error"):
+            assert [x or "" for x in got] == [r[name] for r in rows]
+        else:
+            np.testing.assert_array_equal(got, np.array([float(r[name]) for r in rows]), err_msg=name)
+

@@ -1,0 +1,92 @@
+"""Runs release the GIL, and a sweep from Python goes as fast as the command line's.
+
+These are timing checks, so each takes the best of a few tries and leaves a wide margin: they
+fail when the GIL is held (two threads then take twice one) or when the binding adds a cost of
+its own, not when the machine is busy for a moment."""
+
+import threading
+import time
+
+import pytest
+
+import evsim
+from conftest import ROOT, run_cli
+
+SPEC = {
+    "vehicle": "vehicles/tesla-model-3-lr-awd-2022.toml",
+    "cycles": ["udds"],
+    "parameter": [{"key": "body.mass_kg", "start": 1500.0, "stop": 2499.0, "step": 1.0}],
+}
+
+
+def best_of(tries, f):
+    times = []
+    for _ in range(tries):
+        t = time.perf_counter()
+        f()
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def test_two_threads_sweep_in_about_the_time_of_one():
+    one = best_of(3, lambda: evsim.sweep(SPEC, threads=1))
+
+    def two():
+        results = [None, None]
+
+        def work(i):
+            results[i] = evsim.sweep(SPEC, threads=1)
+
+        threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        assert len(results[0]) == len(results[1]) == 1000
+
+    both = best_of(3, two)
+    # Held GIL: both ≈ 2 × one. Released, on two cores: both ≈ one.
+    assert both < 1.6 * one, f"one sweep {one:.3f} s, two at once {both:.3f} s"
+
+
+def test_a_10000_case_sweep_runs_at_the_command_lines_rate(cli, tmp_path):
+    spec = ROOT / "examples" / "sweep-10k.toml"
+    # Taken in turns, so that both see the same moments of a busy machine.
+    python, command = [], []
+    for _ in range(5):
+        python.append(best_of(1, lambda: evsim.sweep(spec)))
+        command.append(best_of(1, lambda: run_cli(cli, "sweep", spec, "-q", "--out", tmp_path / "cli")))
+    # The command line also starts a process and writes a CSV; the binding builds arrays.
+    py, cl = min(python), min(command)
+    assert py < 1.15 * cl, f"Python {py:.3f} s, command line {cl:.3f} s"
+    assert len(evsim.sweep(spec, shard="1/100")) == 100
+
+
+@pytest.mark.parametrize("function", ["run", "run_many", "label"])
+def test_batch_calls_release_the_gil(function):
+    # While one thread runs evsim, another Python thread keeps running.
+    bolt = evsim.Vehicle.from_file("vehicles/chevrolet-bolt-ev-2017.toml")
+    calls = {
+        "run": lambda: [evsim.run(bolt, "wltc3b", save_interval=0) for _ in range(100)],
+        "run_many": lambda: evsim.run_many([bolt] * 400, ["udds", "hwfet"], threads=1),
+        "label": lambda: [evsim.label(bolt) for _ in range(3000)],
+    }
+    ticks = 0
+    done = threading.Event()
+
+    def counter():
+        nonlocal ticks
+        while not done.is_set():
+            ticks += 1
+            time.sleep(0)
+
+    t = threading.Thread(target=counter)
+    t.start()
+    start = time.perf_counter()
+    calls[function]()
+    elapsed = time.perf_counter() - start
+    done.set()
+    t.join()
+    # With the GIL held through the Rust work, the counter would get only the switch interval's
+    # share (5 ms slices); released, it spins freely on the other core.
+    assert ticks > 1000 * elapsed, f"{ticks} ticks in {elapsed:.3f} s"
