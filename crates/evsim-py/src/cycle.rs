@@ -72,20 +72,15 @@ impl Cycle {
     /// >>> evsim.Cycle.builtin("ud")
     /// Traceback (most recent call last):
     /// ...
-    /// evsim.EvsimError: ...not a built-in cycle and no such file; the built-in cycles are udds, ...
+    /// evsim.EvsimError: ud: not a built-in cycle; the built-in cycles are udds, hwfet, ...
     #[staticmethod]
     fn builtin(name: &str) -> PyResult<Self> {
-        match evsim::cycle::builtin(name) {
-            Some(c) => Ok(Cycle::new(c)),
-            None => evsim::cycle::resolve_cycle(&format!("<builtin {name}>"))
-                .map(Cycle::new)
-                .map_err(|_| {
-                    evsim_err(format!(
-                        "{name}: not a built-in cycle and no such file; the built-in cycles are {}",
-                        evsim::cycle::builtin_names().join(", ")
-                    ))
-                }),
-        }
+        evsim::cycle::builtin(name).map(Cycle::new).ok_or_else(|| {
+            evsim_err(format!(
+                "{name}: not a built-in cycle; the built-in cycles are {}",
+                evsim::cycle::builtin_names().join(", ")
+            ))
+        })
     }
 
     /// Reads a cycle CSV file (``time_s`` and ``speed_mps`` or ``speed_kmh`` or ``speed_mph``,
