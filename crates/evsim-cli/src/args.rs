@@ -32,6 +32,60 @@ pub enum Command {
     Validate(ValidateArgs),
     /// Fit keys of a vehicle file to measured consumption on named cycles.
     Calibrate(CalibrateArgs),
+    /// Every key of a file kind: unit, required or default, valid and typical range, meaning.
+    Keys(KeysArgs),
+    /// A complete, commented template of a file kind that runs as written.
+    New(NewArgs),
+}
+
+/// The kinds of file evsim reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FileKind {
+    /// A vehicle file (`--vehicle`).
+    Vehicle,
+    /// A paper-model scenario.
+    Scenario,
+    /// A drive scenario (a vehicle file on a cycle).
+    Drive,
+    /// A sweep file.
+    Sweep,
+}
+
+impl FileKind {
+    pub fn kind(self) -> evsim::keys::Kind {
+        match self {
+            FileKind::Vehicle => evsim::keys::Kind::Vehicle,
+            FileKind::Scenario => evsim::keys::Kind::Scenario,
+            FileKind::Drive => evsim::keys::Kind::Drive,
+            FileKind::Sweep => evsim::keys::Kind::Sweep,
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct KeysArgs {
+    /// The kind of file (all of them when left out).
+    #[arg(value_enum)]
+    pub kind: Option<FileKind>,
+    /// Print Markdown (the text of docs/keys.md) instead of the terminal table.
+    #[arg(long)]
+    pub markdown: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct NewArgs {
+    /// The kind of file.
+    #[arg(value_enum)]
+    pub kind: FileKind,
+    /// Write it to this file instead of standard output.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Overwrite the file given to --out if it exists.
+    #[arg(long)]
+    pub force: bool,
+    /// Print nothing (the file is still written).
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Args)]

@@ -8,7 +8,9 @@ use evsim::cycle::{builtin_names, resolve_cycle};
 use evsim::output::SaveOptions;
 use evsim::{PreparedCycle, Scenario, Vehicle, VehicleRunOptions};
 
-use crate::args::{BenchArgs, CyclesArgs, CyclesCommand, LabelArgs, Mode, PerfArgs, RunArgs};
+use crate::args::{
+    BenchArgs, CyclesArgs, CyclesCommand, KeysArgs, LabelArgs, Mode, NewArgs, PerfArgs, RunArgs,
+};
 use crate::report;
 
 /// Says which of `vehicle`'s parameters lie outside their typical ranges: a warning on
@@ -312,5 +314,54 @@ pub fn perf(args: PerfArgs) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
     report::perf_table(&mut out, &p, &args.out, &written)?;
     out.flush()?;
+    Ok(())
+}
+
+pub fn keys(args: KeysArgs) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    if args.markdown {
+        if args.kind.is_some() {
+            anyhow::bail!(crate::args::UsageError(
+                "--markdown prints every kind (docs/keys.md); leave out the kind".into()
+            ));
+        }
+        write!(out, "{}", evsim::keys::markdown())?;
+    } else {
+        let kinds = match args.kind {
+            Some(k) => vec![k.kind()],
+            None => evsim::keys::Kind::ALL.to_vec(),
+        };
+        for (i, kind) in kinds.into_iter().enumerate() {
+            if i > 0 {
+                writeln!(out)?;
+            }
+            write!(out, "{}", evsim::keys::text(kind))?;
+        }
+    }
+    out.flush()?;
+    Ok(())
+}
+
+pub fn new(args: NewArgs) -> anyhow::Result<()> {
+    let text = evsim::keys::template(args.kind.kind());
+    let Some(path) = &args.out else {
+        let mut out = std::io::stdout().lock();
+        write!(out, "{text}")?;
+        out.flush()?;
+        return Ok(());
+    };
+    if path.exists() && !args.force {
+        anyhow::bail!(crate::args::UsageError(format!(
+            "{}: exists; --force overwrites it",
+            path.display()
+        )));
+    }
+    std::fs::write(path, text).map_err(|source| evsim::Error::Write {
+        path: path.clone(),
+        source,
+    })?;
+    if !args.quiet {
+        println!("wrote {}", path.display());
+    }
     Ok(())
 }

@@ -34,6 +34,8 @@ fn main() -> ExitCode {
         Command::Import(args) => fleet_cmd::import(args),
         Command::Validate(args) => fleet_cmd::validate(args),
         Command::Calibrate(args) => fleet_cmd::calibrate(args),
+        Command::Keys(args) => commands::keys(args),
+        Command::New(args) => commands::new(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

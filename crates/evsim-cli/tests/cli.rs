@@ -134,7 +134,7 @@ fn bad_scenarios_name_the_file_and_key() {
     expect_bad(
         "armature_inductance_h = 0.01 ",
         "",
-        &["bad.toml", "missing field `armature_inductance_h`"],
+        &["bad.toml", "missing key: motor.armature_inductance_h"],
     );
     expect_bad(
         "resistance_ohm = 0.02",

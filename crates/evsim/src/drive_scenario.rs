@@ -141,9 +141,10 @@ impl DriveScenario {
         for assignment in &own {
             apply_override(&mut table, assignment)?;
         }
-        let file: DriveFile = toml::Value::Table(table)
-            .try_into()
-            .map_err(|e| Error::toml(origin, &e))?;
+        let file: DriveFile = toml::Value::Table(table.clone()).try_into().map_err(|e| {
+            let error = Error::toml(origin, &e);
+            crate::keys::or_missing(crate::keys::Kind::Drive, origin, &table, error)
+        })?;
         let sim = &file.simulation;
         require_positive(origin, "simulation.time_step_s", sim.time_step_s)?;
         file.driver.validate(origin, "driver")?;

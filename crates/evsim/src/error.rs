@@ -33,6 +33,16 @@ pub enum Error {
         /// The parser's message, with line and column where it knows them.
         message: String,
     },
+    /// Keys a file must have are missing: all of them, at once.
+    #[error("{origin}: missing {}: {} (`evsim keys {kind}` lists every key; `evsim new {kind}` writes a template)", if keys.len() == 1 { "key" } else { "keys" }, keys.join(", "))]
+    Missing {
+        /// The file.
+        origin: String,
+        /// Its kind, as `evsim keys` names it (`vehicle`, `scenario`, `drive`, `sweep`).
+        kind: &'static str,
+        /// The missing keys (and sections that hold only alternatives, as `[road_load]`).
+        keys: Vec<String>,
+    },
     /// A key holds a value the model cannot accept.
     #[error("{origin}: key `{key}`: {message}")]
     InvalidValue {
@@ -122,6 +132,7 @@ impl Error {
                 | Error::Write { .. }
                 | Error::Toml { .. }
                 | Error::InvalidValue { .. }
+                | Error::Missing { .. }
                 | Error::Override { .. }
                 | Error::Csv { .. }
                 | Error::Parquet { .. }

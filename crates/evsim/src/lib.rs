@@ -28,6 +28,7 @@ pub mod cycle;
 pub mod drive_scenario;
 pub mod epa;
 mod error;
+pub mod keys;
 pub mod label;
 mod lane;
 pub mod ledger;

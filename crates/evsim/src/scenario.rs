@@ -115,7 +115,14 @@ impl Scenario {
                 .any(|k| t.contains_key(*k))
                 .then_some("this looks like a vehicle file: run it with `evsim run --vehicle FILE`")
         };
-        let toml = |e: toml::de::Error| Error::toml(origin, &e).with_kind_hint(text, hint);
+        let toml = |e: toml::de::Error| {
+            let error = Error::toml(origin, &e);
+            match text.parse::<toml::Table>() {
+                Ok(t) if hint(&t).is_some() => error.with_kind_hint(text, hint),
+                Ok(t) => crate::keys::or_missing(crate::keys::Kind::Scenario, origin, &t, error),
+                Err(_) => error,
+            }
+        };
         let file: ScenarioFile = if overrides.is_empty() {
             toml::from_str(text).map_err(toml)?
         } else {
@@ -125,9 +132,10 @@ impl Scenario {
                 apply_override(&mut table, assignment)?;
             }
             let origin = format!("{origin} (with --set)");
-            toml::Value::Table(table)
-                .try_into()
-                .map_err(|e| Error::toml(&origin, &e))?
+            toml::Value::Table(table.clone()).try_into().map_err(|e| {
+                let error = Error::toml(&origin, &e);
+                crate::keys::or_missing(crate::keys::Kind::Scenario, &origin, &table, error)
+            })?
         };
         file.into_scenario(origin, base_dir)
     }

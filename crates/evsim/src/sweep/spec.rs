@@ -124,8 +124,11 @@ impl Sweep {
 
     /// Parses a sweep; relative paths are resolved against `base_dir`.
     pub fn from_toml_str(origin: &str, text: &str, base_dir: Option<&Path>) -> Result<Self> {
-        let file: SweepFile = toml::from_str(text.strip_prefix('\u{feff}').unwrap_or(text))
-            .map_err(|e| Error::toml(origin, &e))?;
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let file: SweepFile = toml::from_str(text).map_err(|e| {
+            let error = Error::toml(origin, &e);
+            crate::keys::text_or_missing(crate::keys::Kind::Sweep, origin, text, error)
+        })?;
         let vehicle_path = match base_dir {
             Some(d) if file.vehicle.is_relative() => d.join(&file.vehicle),
             _ => file.vehicle.clone(),

@@ -10,6 +10,7 @@ use super::motor_file::MotorFile;
 use super::{Driveline, Motor, RegenBlend, RoadLoad, Vehicle};
 use crate::components::battery::Pack;
 use crate::error::{require_non_negative, require_positive, Error, Result};
+use crate::keys::{self, Kind};
 use crate::scenario::apply_override;
 use crate::table::Table1;
 
@@ -236,7 +237,16 @@ impl VehicleFile {
                 None
             }
         };
-        let toml = |e: toml::de::Error| Error::toml(origin, &e).with_kind_hint(text, hint);
+        // A file of another kind gets the hint; one of this kind that leaves out required keys
+        // gets them all listed at once.
+        let toml = |e: toml::de::Error| {
+            let error = Error::toml(origin, &e);
+            match text.parse::<toml::Table>() {
+                Ok(t) if hint(&t).is_some() => error.with_kind_hint(text, hint),
+                Ok(t) => keys::or_missing(Kind::Vehicle, origin, &t, error),
+                Err(_) => error,
+            }
+        };
         let file: VehicleFile = if overrides.is_empty() {
             toml::from_str(text).map_err(toml)?
         } else {
@@ -245,9 +255,10 @@ impl VehicleFile {
             for a in overrides {
                 apply_override(&mut table, a)?;
             }
-            toml::Value::Table(table)
-                .try_into()
-                .map_err(|e| Error::toml(&format!("{origin} (with --set)"), &e))?
+            let with_set = format!("{origin} (with --set)");
+            toml::Value::Table(table.clone()).try_into().map_err(|e| {
+                keys::or_missing(Kind::Vehicle, &with_set, &table, Error::toml(&with_set, &e))
+            })?
         };
         let origin = if overrides.is_empty() {
             origin.to_string()
@@ -269,9 +280,11 @@ impl Vehicle {
 impl VehicleFile {
     /// Reads a whole vehicle-file table.
     pub(super) fn from_table(origin: &str, table: toml::Table) -> Result<Self> {
-        toml::Value::Table(table)
+        toml::Value::Table(table.clone())
             .try_into()
-            .map_err(|e: toml::de::Error| Error::toml(origin, &e))
+            .map_err(|e: toml::de::Error| {
+                keys::or_missing(Kind::Vehicle, origin, &table, Error::toml(origin, &e))
+            })
     }
 
     /// Reads section `name` anew from `table`, as reading the whole file would.

@@ -3,6 +3,7 @@
 //! tonnes, an area in cm², a pack in Wh), so the binary warns, or with `--strict` refuses.
 
 use super::{Motor, RoadLoad, Vehicle};
+use crate::keys::{self, Kind};
 
 /// A parameter outside its typical range.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,25 +32,27 @@ impl std::fmt::Display for Implausible {
 impl Vehicle {
     /// The parameters that lie outside their typical ranges (none for the shipped vehicles).
     pub fn implausible(&self) -> Vec<Implausible> {
-        let mut checks: Vec<(&'static str, f64, (f64, f64), &'static str)> = vec![
-            ("body.mass_kg", self.mass_kg, (300.0, 40_000.0), "kg"),
+        // (key, value, unit); the typical range is the key's in `keys` (one for a figure
+        // worked out from several keys, named after the key it stands for).
+        let mut checks: Vec<(&'static str, &'static str, f64, &'static str)> = vec![
+            ("body.mass_kg", "body.mass_kg", self.mass_kg, "kg"),
             (
                 "driveline.gear_ratio",
+                "driveline.gear_ratio",
                 self.driveline.gear_ratio,
-                (1.0, 40.0),
                 "",
             ),
             (
                 "driveline.wheel_radius_m",
+                "driveline.wheel_radius_m",
                 self.driveline.wheel_radius_m,
-                (0.15, 0.8),
                 "m",
             ),
-            ("aux.power_w", self.aux_power_w, (0.0, 20_000.0), "W"),
+            ("aux.power_w", "aux.power_w", self.aux_power_w, "W"),
             (
                 "battery capacity (at mean OCV)",
+                "battery.capacity_kwh",
                 self.battery.capacity_c * self.battery.ocv.mean(0.0, 1.0) / 3.6e6,
-                (0.5, 1_000.0),
                 "kWh",
             ),
         ];
@@ -61,31 +64,31 @@ impl Vehicle {
             } => checks.extend([
                 (
                     "road_load: drag_coefficient × frontal_area_m2",
+                    DRAG_AREA,
                     drag_area_m2,
-                    (0.15, 10.0),
                     "m²",
                 ),
                 (
                     "road_load.rolling_resistance_coefficient",
+                    "road_load.rolling_resistance_coefficient",
                     rolling_resistance_coefficient,
-                    (0.003, 0.03),
                     "",
                 ),
                 (
                     "road_load.air_density_kg_m3",
+                    "road_load.air_density_kg_m3",
                     air_density_kg_m3,
-                    (0.7, 1.5),
                     "kg/m³",
                 ),
             ]),
             RoadLoad::Coastdown {
                 a_n, c_n_per_mps2, ..
             } => checks.extend([
-                ("road_load.a_n", a_n, (10.0, 5_000.0), "N"),
+                ("road_load.a_n", "road_load.a_n", a_n, "N"),
                 (
                     "road_load.c_n_per_mps2",
+                    "road_load.c_n_per_mps2",
                     c_n_per_mps2,
-                    (0.05, 10.0),
                     "N/(m/s)²",
                 ),
             ]),
@@ -94,19 +97,30 @@ impl Vehicle {
             Motor::Map(m) => m.peak_power_w,
             Motor::Dc(d) => d.peak_power_w,
         } / 1e3;
-        checks.push(("motor.peak_power_kw", power_kw, (1.0, 2_000.0), "kW"));
+        checks.push(("motor.peak_power_kw", "motor.peak_power_kw", power_kw, "kW"));
         checks
             .into_iter()
-            .filter(|&(_, v, (lo, hi), _)| !(lo..=hi).contains(&v))
-            .map(|(key, value, typical, unit)| Implausible {
-                key,
-                value,
-                typical,
-                unit,
+            .filter_map(|(key, range_of, value, unit)| {
+                let typical = if range_of == DRAG_AREA {
+                    DRAG_AREA_TYPICAL
+                } else {
+                    keys::typical(Kind::Vehicle, range_of)?
+                };
+                let (lo, hi) = typical;
+                (!(lo..=hi).contains(&value)).then_some(Implausible {
+                    key,
+                    value,
+                    typical,
+                    unit,
+                })
             })
             .collect()
     }
 }
+
+/// The drag area, C_d × A, a figure of two keys (`keys` says its range in their meaning).
+const DRAG_AREA: &str = "drag area";
+const DRAG_AREA_TYPICAL: (f64, f64) = (0.15, 10.0);
 
 #[cfg(test)]
 mod tests {

@@ -1,0 +1,310 @@
+//! The key list against the readers: it names every key they accept and nothing else, its
+//! defaults are what a run takes, its required keys are refused when left out, its templates
+//! run, and `docs/keys.md` is what it generates.
+
+use super::*;
+use crate::{DriveScenario, Scenario, Vehicle};
+
+const MODEL3: &str = include_str!("../../../../vehicles/tesla-model-3-lr-awd-2022.toml");
+const DC: &str = include_str!("../../../../vehicles/paper-dc-ev.toml");
+const PAPER: &str = include_str!("../../../../scenarios/paper.toml");
+
+fn table(text: &str) -> toml::Table {
+    text.parse().unwrap()
+}
+
+fn section_mut<'a>(t: &'a mut toml::Table, section: &str) -> &'a mut toml::Table {
+    let mut current = t;
+    for part in section.split('.').filter(|p| !p.is_empty()) {
+        let (name, array) = match part.strip_suffix("[]") {
+            Some(n) => (n, true),
+            None => (part, false),
+        };
+        let entry = current
+            .entry(name.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        current = if array {
+            entry.as_array_mut().unwrap()[0].as_table_mut().unwrap()
+        } else {
+            entry.as_table_mut().unwrap()
+        };
+    }
+    current
+}
+
+/// The field names the reader of `section` accepts, from serde's message for an unknown one.
+fn accepted(mut t: toml::Table, section: &str, read: &dyn Fn(&str) -> String) -> Vec<String> {
+    section_mut(&mut t, section).insert("zz_probe".into(), toml::Value::Integer(1));
+    let message = read(&toml::to_string(&t).unwrap());
+    let list = message
+        .split("unknown field `zz_probe`, expected ")
+        .nth(1)
+        .unwrap_or_else(|| panic!("{section}: {message}"));
+    let list = list.lines().next().unwrap();
+    list.split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_string)
+        .collect()
+}
+
+/// Every key the reader takes, by probing each section the list names.
+fn reader_keys(kind: Kind, base: &toml::Table, read: &dyn Fn(&str) -> String) -> Vec<String> {
+    let mut sections: Vec<&str> = kind.keys().iter().map(|k| split(k.path).0).collect();
+    sections.dedup();
+    let mut out = Vec::new();
+    for s in sections {
+        for name in accepted(base.clone(), s, read) {
+            // A field that is itself a section (`motor.gain_controller`, `body`) is listed by
+            // its own probe.
+            let path = if s.is_empty() {
+                name
+            } else {
+                format!("{s}.{name}")
+            };
+            let is_section = kind.keys().iter().any(|k| {
+                k.path.starts_with(&format!("{path}.")) || k.path.starts_with(&format!("{path}[]."))
+            });
+            if !is_section {
+                out.push(path);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+fn listed(kind: Kind) -> Vec<String> {
+    let mut v: Vec<String> = kind.keys().iter().map(|k| k.path.to_string()).collect();
+    v.sort();
+    v
+}
+
+fn vehicle_error(text: &str) -> String {
+    Vehicle::from_toml_str("v", text, &[])
+        .unwrap_err()
+        .to_string()
+}
+
+/// The Model 3 with a DC motor's section, a gain controller and a drive of two machines, so
+/// that every section is there to probe.
+fn every_section() -> toml::Table {
+    let mut t = table(MODEL3);
+    let dc = table(DC);
+    let motor = section_mut(&mut t, "motor");
+    motor.insert(
+        "gain_controller".into(),
+        dc["motor"]["gain_controller"].clone(),
+    );
+    let unit: toml::Table = "machine = \"induction\"\npower_share = 1.0"
+        .parse()
+        .unwrap();
+    motor.insert(
+        "unit".into(),
+        toml::Value::Array(vec![toml::Value::Table(unit)]),
+    );
+    t
+}
+
+#[test]
+fn the_vehicle_list_names_every_key_the_reader_takes_and_no_other() {
+    assert_eq!(
+        reader_keys(Kind::Vehicle, &every_section(), &vehicle_error),
+        listed(Kind::Vehicle)
+    );
+}
+
+#[test]
+fn the_scenario_list_names_every_key_the_reader_takes_and_no_other() {
+    let read = |text: &str| {
+        Scenario::from_toml_str("s", text, None, &[])
+            .unwrap_err()
+            .to_string()
+    };
+    assert_eq!(
+        reader_keys(Kind::Scenario, &table(PAPER), &read),
+        listed(Kind::Scenario)
+    );
+}
+
+#[test]
+fn the_drive_and_sweep_lists_name_every_key_their_readers_take() {
+    let drive = table(&template(Kind::Drive));
+    let read = |text: &str| {
+        DriveScenario::from_toml_str("d", text, None, &[])
+            .unwrap_err()
+            .to_string()
+    };
+    assert_eq!(reader_keys(Kind::Drive, &drive, &read), listed(Kind::Drive));
+    let sweep = table(&template(Kind::Sweep));
+    let read = |text: &str| {
+        crate::sweep::Sweep::from_toml_str("s", text, None)
+            .unwrap_err()
+            .to_string()
+    };
+    assert_eq!(reader_keys(Kind::Sweep, &sweep, &read), listed(Kind::Sweep));
+}
+
+/// A base file in which `path` takes effect: the physical road load's density, the DC machine's
+/// keys, the gain controller's.
+fn base_for(path: &str) -> toml::Table {
+    if path == "road_load.air_density_kg_m3" {
+        let mut t = table(MODEL3);
+        let rl: toml::Table = "drag_coefficient = 0.23\nfrontal_area_m2 = 2.22\nrolling_resistance_coefficient = 0.0085".parse().unwrap();
+        t.insert("road_load".into(), toml::Value::Table(rl));
+        return t;
+    }
+    if path.starts_with("motor.current_loop") || path.starts_with("motor.gain_controller") {
+        return table(DC);
+    }
+    let mut t = table(MODEL3);
+    if path.starts_with("battery.rc_") {
+        // The pairs' two lists go together: the default of one needs the other's too.
+        remove(&mut t, "battery.rc_resistance_ohm");
+        remove(&mut t, "battery.rc_capacitance_f");
+    }
+    t
+}
+
+fn remove(t: &mut toml::Table, path: &str) {
+    let (s, name) = split(path);
+    section_mut(t, s).remove(name);
+}
+
+fn set(t: &mut toml::Table, path: &str, value: &str) {
+    let (s, name) = split(path);
+    let v: toml::Table = format!("v = {value}").parse().unwrap();
+    section_mut(t, s).insert(name.to_string(), v["v"].clone());
+}
+
+#[test]
+fn each_documented_default_is_what_a_vehicle_takes_without_the_key() {
+    let mut checked = 0;
+    for k in Kind::Vehicle.keys() {
+        let Need::Default(value) = k.need else {
+            continue;
+        };
+        let mut without = base_for(k.path);
+        remove(&mut without, k.path);
+        let mut with = without.clone();
+        set(&mut with, k.path, value);
+        let a = Vehicle::from_table("v", without).unwrap_or_else(|e| panic!("{}: {e}", k.path));
+        let b = Vehicle::from_table("v", with).unwrap_or_else(|e| panic!("{}: {e}", k.path));
+        assert_eq!(a, b, "{}: the default is not {value}", k.path);
+        checked += 1;
+    }
+    assert!(checked >= 20, "{checked}");
+}
+
+#[test]
+fn each_documented_default_of_a_scenario_is_what_it_takes() {
+    for k in Kind::Scenario.keys() {
+        let Need::Default(value) = k.need else {
+            continue;
+        };
+        let mut without = table(PAPER);
+        remove(&mut without, k.path);
+        let mut with = without.clone();
+        set(&mut with, k.path, value);
+        let read = |t: toml::Table| {
+            Scenario::from_toml_str("s", &toml::to_string(&t).unwrap(), None, &[]).unwrap()
+        };
+        assert_eq!(read(without), read(with), "{}", k.path);
+    }
+}
+
+#[test]
+fn every_missing_required_key_is_named_at_once() {
+    let mut t = table(MODEL3);
+    for path in [
+        "body.mass_kg",
+        "driveline.gear_ratio",
+        "battery.ocv_v",
+        "name",
+    ] {
+        remove(&mut t, path);
+    }
+    let e = Vehicle::from_table("v", t).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "v: missing keys: name, body.mass_kg, driveline.gear_ratio, battery.ocv_v (`evsim keys vehicle` lists every key; `evsim new vehicle` writes a template)"
+    );
+    // Each required key alone, in each kind's own file.
+    for k in Kind::Vehicle
+        .keys()
+        .iter()
+        .filter(|k| k.need == Need::Required)
+    {
+        let mut t = every_section();
+        remove(&mut t, k.path);
+        let e = Vehicle::from_table("v", t).unwrap_err().to_string();
+        let shown = k.path.replace("[]", "[0]");
+        assert!(
+            e.contains(&format!("missing key: {shown}")),
+            "{}: {e}",
+            k.path
+        );
+    }
+    let mut t = table(PAPER);
+    t.remove("cycle");
+    remove(&mut t, "motor.armature_resistance_ohm");
+    let e = Scenario::from_toml_str("s", &toml::to_string(&t).unwrap(), None, &[]).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("missing keys: motor.armature_resistance_ohm, [cycle]"),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_templates_read_and_run_as_written() {
+    use crate::cycle::builtin;
+    let vehicle = template(Kind::Vehicle);
+    let v = Vehicle::from_toml_str("new vehicle", &vehicle, &[]).unwrap();
+    assert_eq!(v.implausible(), []);
+    let run = crate::run_backward(
+        &v,
+        &crate::PreparedCycle::new(&builtin("udds").unwrap()),
+        crate::VehicleRunOptions { save_interval: 0 },
+    )
+    .unwrap();
+    assert!(run.summary.trace_miss_max_kmh < 0.1);
+    // It is the Model 3 of vehicles/ (the same values), written from the key list.
+    let mut m3 = Vehicle::from_toml_str("m3", MODEL3, &[]).unwrap();
+    m3.name = "My sedan".into();
+    assert_eq!(v, m3);
+    let s = Scenario::from_toml_str("new scenario", &template(Kind::Scenario), None, &[]).unwrap();
+    crate::run_paper(&s.model, s.options, &s.origin).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("vehicle.toml"), &vehicle).unwrap();
+    DriveScenario::from_toml_str("new drive", &template(Kind::Drive), Some(dir.path()), &[])
+        .unwrap();
+    let sweep =
+        crate::sweep::Sweep::from_toml_str("new sweep", &template(Kind::Sweep), Some(dir.path()))
+            .unwrap();
+    assert_eq!(sweep.total_cases(), 2 * 3);
+    // Every key is in its template, set or commented out.
+    for kind in Kind::ALL {
+        let text = template(kind);
+        for k in kind.keys() {
+            let name = split(k.path).1;
+            assert!(
+                text.lines().any(|l| l
+                    .trim_start_matches("# ")
+                    .starts_with(&format!("{name} = "))),
+                "{}",
+                k.path
+            );
+        }
+    }
+}
+
+#[test]
+fn the_keys_document_is_up_to_date() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/keys.md");
+    let on_disk = std::fs::read_to_string(path).unwrap_or_default();
+    assert!(
+        on_disk == markdown(),
+        "docs/keys.md is stale: cargo run -- keys --markdown > docs/keys.md"
+    );
+}
