@@ -50,6 +50,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     if let Some(path) = &args.vehicle {
         let job = VehicleJob {
             vehicle: load_vehicle(path, &args.set, args.strict)?,
+            vehicle_file: path.clone(),
+            vehicle_overrides: args.set.clone(),
             cycle: resolve_cycle(&args.cycle)?,
             mode: args.mode.unwrap_or(Mode::Backward),
             time_step_s: args.time_step.unwrap_or(0.1),
@@ -70,6 +72,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
             check_plausible(&s.vehicle, path, args.strict)?;
             let job = VehicleJob {
                 vehicle: s.vehicle,
+                vehicle_file: s.vehicle_file,
+                vehicle_overrides: s.vehicle_overrides,
                 cycle: s.cycle,
                 mode: args.mode.unwrap_or(match s.mode {
                     evsim::RunMode::Backward => Mode::Backward,
@@ -102,8 +106,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let steps = scenario.model.validate(&scenario.origin)?;
     options.save_interval = save_interval(&args, options.save_interval, steps);
     let started = Instant::now();
-    let run = evsim::run_paper(&scenario.model, options, &scenario.origin)?;
+    let mut run = evsim::run_paper(&scenario.model, options, &scenario.origin)?;
     let elapsed = started.elapsed();
+    let inputs = evsim::output::Inputs::paper(&scenario, &args.set)?;
+    run.summary.inputs = Some(Box::new(inputs.with_command(command_line())));
     let save = SaveOptions {
         timeseries: true,
         plots: !args.no_plots,
@@ -124,9 +130,17 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The command line, as given.
+fn command_line() -> Vec<String> {
+    std::env::args().collect()
+}
+
 /// A vehicle run, from --vehicle or a drive scenario.
 struct VehicleJob {
     vehicle: Vehicle,
+    /// The vehicle's file and overrides, for the summary's `inputs`.
+    vehicle_file: std::path::PathBuf,
+    vehicle_overrides: Vec<String>,
     cycle: evsim::cycle::SpeedCycle,
     mode: Mode,
     time_step_s: f64,
@@ -138,6 +152,8 @@ struct VehicleJob {
 fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
     let VehicleJob {
         vehicle,
+        vehicle_file,
+        vehicle_overrides,
         cycle,
         mode,
         time_step_s,
@@ -145,6 +161,16 @@ fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
         driver,
     } = job;
     let prepared = PreparedCycle::new(&cycle);
+    let (mode_name, step) = match mode {
+        Mode::Backward => ("backward", None),
+        Mode::Forward => ("forward", Some(time_step_s)),
+    };
+    let text = evsim::read_text(&vehicle_file)?;
+    let file = vehicle_file.display().to_string();
+    let inputs =
+        evsim::output::Inputs::vehicle(&file, &text, &vehicle_overrides, &cycle, mode_name, step)?
+            .with_command(command_line());
+    let inputs = Some(Box::new(inputs));
     let save = SaveOptions {
         timeseries: true,
         plots: !args.no_plots,
@@ -157,8 +183,9 @@ fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
                 save_interval: save_interval(args, default_save, prepared.steps.len()),
             };
             let started = Instant::now();
-            let run = evsim::run_backward(&vehicle, &prepared, options)?;
+            let mut run = evsim::run_backward(&vehicle, &prepared, options)?;
             elapsed = started.elapsed();
+            run.summary.inputs = inputs;
             let written = evsim::output::save_vehicle_run(&run, &vehicle, &args.out, save)?;
             (run.summary, None, written)
         }
@@ -174,8 +201,9 @@ fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
                 driver,
             };
             let started = Instant::now();
-            let run = evsim::sim::run_forward(&vehicle, &prepared, options)?;
+            let mut run = evsim::sim::run_forward(&vehicle, &prepared, options)?;
             elapsed = started.elapsed();
+            run.run.summary.inputs = inputs;
             let written = evsim::output::save_forward_run(&run, &vehicle, &args.out, save)?;
             let extra = (run.trace_error_max_kmh, run.tolerance, run.dc_summary);
             (run.run.summary, Some(extra), written)

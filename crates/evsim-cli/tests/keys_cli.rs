@@ -89,3 +89,79 @@ fn keys_lists_each_kind_and_prints_the_keys_document() {
     let o = sb.evsim(&["keys", "car"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn a_summary_says_what_made_it() {
+    // `inputs.resolved`, written out as a vehicle file, runs to the same figures: it is the
+    // vehicle the run took, defaults and overrides included.
+    let sb = Sandbox::new();
+    let vehicle = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../vehicles/chevrolet-bolt-ev-2017.toml"
+    );
+    let o = sb.evsim(&[
+        "run",
+        "--vehicle",
+        vehicle,
+        "--cycle",
+        "us06",
+        "--set",
+        "body.mass_kg=1800",
+        "--no-plots",
+        "-q",
+        "--out",
+        "a",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let a = summary(&sb.path("a"));
+    let inputs = &a["inputs"];
+    assert_eq!(inputs["overrides"][0], "body.mass_kg=1800");
+    assert_eq!(inputs["resolved"]["body"]["mass_kg"], 1800.0);
+    assert_eq!(inputs["mode"], "backward");
+    assert_eq!(inputs["cycle"]["name"], "us06");
+    assert_eq!(inputs["command"][1], "run");
+    let resolved: toml::Table = serde_json::from_value(inputs["resolved"].clone()).unwrap();
+    sb.write("resolved.toml", &toml::to_string(&resolved).unwrap());
+    let o = sb.evsim(&[
+        "run",
+        "--vehicle",
+        "resolved.toml",
+        "--cycle",
+        "us06",
+        "--no-plots",
+        "-q",
+        "--out",
+        "b",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let b = summary(&sb.path("b"));
+    for k in [
+        "consumption_wh_per_km",
+        "regen_energy_wh",
+        "soc_final",
+        "ledger",
+    ] {
+        assert_eq!(a[k], b[k], "{k}");
+    }
+    // The same cycle hashes alike from a file; another cycle does not.
+    assert_eq!(
+        a["inputs"]["cycle"]["data_hash"],
+        b["inputs"]["cycle"]["data_hash"]
+    );
+    let o = sb.evsim(&[
+        "run",
+        "--vehicle",
+        "resolved.toml",
+        "--cycle",
+        "udds",
+        "--no-plots",
+        "-q",
+        "--out",
+        "c",
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+    assert_ne!(
+        summary(&sb.path("c"))["inputs"]["cycle"]["data_hash"],
+        a["inputs"]["cycle"]["data_hash"]
+    );
+}

@@ -51,11 +51,10 @@ pub fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound
     })
 }
 
-/// A serialisable value (a summary, a label) as Python objects, through JSON: the keys and
-/// values `summary.json` holds.
+/// A serialisable value (a summary, a label) as Python objects: the keys and values
+/// `summary.json` holds, in its order (a value JSON cannot hold, such as NaN, stays a float).
 pub fn to_py<'py>(py: Python<'py>, value: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
-    let v = serde_json::to_value(value).map_err(|e| evsim_err(e.to_string()))?;
-    json_to_py(py, &v)
+    pythonize::pythonize(py, value).map_err(|e| evsim_err(e.to_string()))
 }
 
 /// A TOML value as Python objects.

@@ -14,6 +14,16 @@ use evsim::PreparedCycle;
 pub struct CycleData {
     pub cycle: SpeedCycle,
     pub prepared: PreparedCycle,
+    /// Its identity in a summary's `inputs` (its data's hash), worked out once.
+    identity: std::sync::OnceLock<evsim::output::CycleInputs>,
+}
+
+impl CycleData {
+    pub fn identity(&self) -> evsim::output::CycleInputs {
+        self.identity
+            .get_or_init(|| evsim::output::CycleInputs::of(&self.cycle))
+            .clone()
+    }
 }
 
 /// A drive cycle: speed and grade against time, linear between points.
@@ -33,7 +43,11 @@ impl Cycle {
     pub(crate) fn new(cycle: SpeedCycle) -> Self {
         let prepared = PreparedCycle::new(&cycle);
         Self {
-            data: Arc::new(CycleData { cycle, prepared }),
+            data: Arc::new(CycleData {
+                cycle,
+                prepared,
+                identity: std::sync::OnceLock::new(),
+            }),
         }
     }
 

@@ -75,6 +75,13 @@ fn run(
 ) -> PyResult<Run> {
     let v = vehicle.get().inner.clone();
     let c = Cycle::from_arg(cycle)?;
+    let owner = vehicle.clone().unbind();
+    let pending = |c: Arc<cycle::CycleData>,
+                   mode: &'static str,
+                   step: Option<f64>|
+     -> results::PendingInputs {
+        Box::new(move || owner.get().inputs(c.identity(), mode, step))
+    };
     match mode {
         "backward" => {
             if time_step_s.is_some() {
@@ -89,8 +96,10 @@ fn run(
                 .detach(|| evsim::run_backward(&v, &c.prepared, options))
                 .map_err(to_py_err)?;
             let history = r.history.take().map(vehicle_columns).unwrap_or_default();
+            let inputs = pending(c.clone(), "backward", None);
             Ok(Run::new(
                 Summary::Backward(Box::new(r.summary)),
+                Some(inputs),
                 history,
                 Vec::new(),
             ))
@@ -132,7 +141,13 @@ fn run(
                         .collect()
                 })
                 .unwrap_or_default();
-            Ok(Run::new(Summary::Forward(Box::new(r)), history, extra))
+            let inputs = pending(c.clone(), "forward", Some(dt));
+            Ok(Run::new(
+                Summary::Forward(Box::new(r)),
+                Some(inputs),
+                history,
+                extra,
+            ))
         }
         other => Err(evsim_err(format!(
             "mode {other:?}: expected \"backward\" or \"forward\""
@@ -187,6 +202,7 @@ fn run_paper(
     let mut options = s.options;
     let steps = s.model.validate(&s.origin).map_err(to_py_err)?;
     options.save_interval = recording(py, save_interval.unwrap_or(options.save_interval), steps)?;
+    let inputs = evsim::output::Inputs::paper(&s, &set).map_err(to_py_err)?;
     let model = Arc::new(s.model);
     let origin = s.origin.clone();
     let mut r = py
@@ -204,8 +220,10 @@ fn run_paper(
         }
         None => Vec::new(),
     };
+    let pending: results::PendingInputs = Box::new(move || Ok(inputs));
     Ok(Run::new(
         Summary::Paper(Box::new(r.summary)),
+        Some(pending),
         history,
         Vec::new(),
     ))

@@ -7,7 +7,7 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::convert::{evsim_err, json_to_py};
+use crate::convert::{evsim_err, json_to_py, to_py};
 
 /// A run's figures, kept as the library's own until Python asks for them.
 pub enum Summary {
@@ -22,15 +22,34 @@ pub enum Summary {
 }
 
 impl Summary {
-    fn to_json(&self) -> serde_json::Result<serde_json::Value> {
+    /// The summary as Python objects, the keys `summary.json` holds, with `inputs` where given.
+    fn into_py<'py>(
+        self,
+        py: Python<'py>,
+        inputs: Option<evsim::output::Inputs>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let inputs = inputs.map(Box::new);
         match self {
-            Summary::Backward(s) => serde_json::to_value(s.as_ref()),
-            Summary::Forward(r) => serde_json::to_value(evsim::output::ForwardSummary::of(r)),
-            Summary::Paper(s) => serde_json::to_value(s.as_ref()),
-            Summary::Json(v) => Ok(v.clone()),
+            Summary::Backward(mut s) => {
+                s.inputs = inputs;
+                to_py(py, s.as_ref())
+            }
+            Summary::Forward(mut r) => {
+                r.run.summary.inputs = inputs;
+                to_py(py, &evsim::output::ForwardSummary::of(&r))
+            }
+            Summary::Paper(mut s) => {
+                s.inputs = inputs;
+                to_py(py, s.as_ref())
+            }
+            Summary::Json(v) => json_to_py(py, &v),
         }
     }
 }
+
+/// What made a run, worked out when its summary is first read (the vehicle's keys are resolved
+/// once per vehicle, the cycle's hash once per cycle).
+pub type PendingInputs = Box<dyn FnOnce() -> PyResult<evsim::output::Inputs> + Send>;
 
 /// One recorded signal.
 pub enum Column {
@@ -64,7 +83,7 @@ pub fn vehicle_columns(h: evsim::output::VehicleHistory) -> Columns {
 /// True
 #[pyclass(module = "evsim", frozen)]
 pub struct Run {
-    summary: Mutex<Option<Summary>>,
+    summary: Mutex<Option<(Summary, Option<PendingInputs>)>>,
     summary_cache: PyOnceLock<Py<PyDict>>,
     history: Mutex<Option<Columns>>,
     history_cache: PyOnceLock<Py<PyDict>>,
@@ -74,9 +93,14 @@ pub struct Run {
 
 impl Run {
     /// A run of these figures and signals (`extra`: the DC drive's signals of a forward run).
-    pub fn new(summary: Summary, history: Columns, extra: Columns) -> Self {
+    pub fn new(
+        summary: Summary,
+        inputs: Option<PendingInputs>,
+        history: Columns,
+        extra: Columns,
+    ) -> Self {
         Self {
-            summary: Mutex::new(Some(summary)),
+            summary: Mutex::new(Some((summary, inputs))),
             summary_cache: PyOnceLock::new(),
             history: Mutex::new(Some(history)),
             history_cache: PyOnceLock::new(),
@@ -87,14 +111,14 @@ impl Run {
 
     fn summary_dict<'py>(&self, py: Python<'py>) -> PyResult<&Py<PyDict>> {
         self.summary_cache.get_or_try_init(py, || {
-            let s = self
+            let (s, inputs) = self
                 .summary
                 .lock()
                 .map_err(|_| evsim_err("a run's summary is unavailable"))?
                 .take()
                 .ok_or_else(|| evsim_err("a run's summary is unavailable"))?;
-            let v = s.to_json().map_err(|e| evsim_err(e.to_string()))?;
-            Ok(json_to_py(py, &v)?.cast_into::<PyDict>()?.unbind())
+            let inputs = inputs.map(|f| f()).transpose()?;
+            Ok(s.into_py(py, inputs)?.cast_into::<PyDict>()?.unbind())
         })
     }
 }
@@ -217,7 +241,7 @@ impl Run {
     ) -> PyResult<Self> {
         let v: serde_json::Value =
             serde_json::from_str(summary).map_err(|e| evsim_err(e.to_string()))?;
-        let run = Run::new(Summary::Json(v), Vec::new(), Vec::new());
+        let run = Run::new(Summary::Json(v), None, Vec::new(), Vec::new());
         let _ = run.history_cache.set(py, history.unbind());
         let _ = run.extra_cache.set(py, dc_drive.unbind());
         Ok(run)

@@ -31,6 +31,8 @@ pub struct Vehicle {
     numeric: Option<Vec<(String, f64)>>,
     /// The text read once, shared by the vehicles derived from it (`None`: it does not read).
     template: Arc<OnceLock<Option<evsim::vehicle::VehicleTemplate>>>,
+    /// Every key with the value a run takes (for a summary's `inputs`), worked out once.
+    resolved: OnceLock<Result<toml::Table, String>>,
     pub(crate) inner: Arc<evsim::Vehicle>,
 }
 
@@ -43,8 +45,34 @@ impl Vehicle {
             numeric: overrides.is_empty().then(Vec::new),
             overrides,
             template: Arc::new(OnceLock::new()),
+            resolved: OnceLock::new(),
             inner: Arc::new(inner),
         })
+    }
+
+    /// What a summary's `inputs` says of a run of this vehicle over `cycle`.
+    pub(crate) fn inputs(
+        &self,
+        cycle: evsim::output::CycleInputs,
+        mode: &'static str,
+        time_step_s: Option<f64>,
+    ) -> PyResult<evsim::output::Inputs> {
+        let resolved = self
+            .resolved
+            .get_or_init(|| {
+                evsim::Vehicle::resolved_keys(&self.origin, &self.text, &self.overrides)
+                    .map_err(|e| e.to_string())
+            })
+            .clone()
+            .map_err(evsim_err)?;
+        Ok(evsim::output::Inputs::vehicle_resolved(
+            &self.origin,
+            resolved,
+            &self.overrides,
+            cycle,
+            mode,
+            time_step_s,
+        ))
     }
 
     /// This vehicle's text with `numeric` set, through the template; `None` where the template
@@ -153,6 +181,7 @@ impl Vehicle {
             overrides: all,
             numeric,
             template: self.template.clone(),
+            resolved: OnceLock::new(),
             inner,
         })
     }

@@ -11,6 +11,15 @@ import evsim
 from conftest import BOLT, DC, ROOT, TESLA, run_cli
 
 
+def without_command(summary):
+    """A summary as JSON holds it (pairs such as ``gain_range``, tuples in Python, as lists;
+    floats printed and read back exactly), without the command line that made it (the
+    binding's runs have none)."""
+    s = json.loads(json.dumps(summary))
+    s["inputs"] = {k: v for k, v in s["inputs"].items() if k != "command"}
+    return s
+
+
 def read_csv_columns(path):
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
@@ -32,8 +41,10 @@ def test_vehicle_run_matches_the_cli(cli, tmp_path, vehicle, cycle, mode):
     run_cli(cli, "run", "--vehicle", vehicle, "--cycle", cycle, "--mode", mode, "--no-plots", "-q", "--out", out)
     run = evsim.run(evsim.Vehicle.from_file(vehicle), cycle, mode=mode)
     expected = json.loads((out / "summary.json").read_text())
-    # Equal as parsed: every figure to the last digit summary.json prints (shortest round trip).
-    assert run.summary == expected
+    # Equal as parsed: every figure to the last digit summary.json prints (shortest round trip),
+    # and what made the run (the resolved vehicle, the cycle's hash), but the command line.
+    assert run.summary["inputs"]["command"] == []
+    assert without_command(run.summary) == without_command(expected)
     assert run.ledger == expected["ledger"]
     columns = read_csv_columns(out / "timeseries.csv")
     assert list(run.history) == list(columns)
@@ -53,7 +64,9 @@ def test_paper_run_matches_the_cli(cli, tmp_path):
     out = tmp_path / "paper"
     run_cli(cli, "run", "--set", "controller.ki_per_v_s=0.1", "--no-plots", "-q", "--out", out)
     run = evsim.run_paper(overrides={"controller.ki_per_v_s": 0.1})
-    assert run.summary == json.loads((out / "summary.json").read_text())
+    expected = json.loads((out / "summary.json").read_text())
+    assert without_command(run.summary) == without_command(expected)
+    assert run.summary["inputs"]["resolved"]["controller"]["ki_per_v_s"] == 0.1
     columns = read_csv_columns(out / "timeseries.csv")
     assert list(run.history) == list(columns)
     for name, values in columns.items():

@@ -93,6 +93,10 @@ pub struct DriveScenario {
     pub origin: String,
     /// The vehicle, with its overrides applied.
     pub vehicle: Vehicle,
+    /// The vehicle's file (relative paths taken from the scenario's folder).
+    pub vehicle_file: PathBuf,
+    /// The overrides that went to the vehicle (the others set the scenario).
+    pub vehicle_overrides: Vec<String>,
     /// The cycle.
     pub cycle: SpeedCycle,
     /// Backward- or forward-facing.
@@ -149,7 +153,8 @@ impl DriveScenario {
         require_positive(origin, "simulation.time_step_s", sim.time_step_s)?;
         file.driver.validate(origin, "driver")?;
         let base = base_dir.unwrap_or_else(|| Path::new(""));
-        let vehicle = Vehicle::from_file(&base.join(&file.vehicle), &for_vehicle)?;
+        let vehicle_file = base.join(&file.vehicle);
+        let vehicle = Vehicle::from_file(&vehicle_file, &for_vehicle)?;
         let cycle = match builtin(&file.cycle) {
             Some(c) => c,
             None => resolve_cycle(&base.join(&file.cycle).display().to_string())
@@ -162,6 +167,8 @@ impl DriveScenario {
             description: file.description.unwrap_or_default(),
             origin: origin.to_string(),
             vehicle,
+            vehicle_file,
+            vehicle_overrides: for_vehicle,
             cycle,
             mode: sim.mode,
             time_step_s: sim.time_step_s,

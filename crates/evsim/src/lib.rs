@@ -28,6 +28,7 @@ pub mod cycle;
 pub mod drive_scenario;
 pub mod epa;
 mod error;
+mod hash;
 pub mod keys;
 pub mod label;
 mod lane;

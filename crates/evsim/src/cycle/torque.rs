@@ -45,6 +45,11 @@ impl Segment {
 }
 
 impl TorqueCycle {
+    /// The three columns: time (s), speed (rad/s), torque (N·m).
+    pub fn columns(&self) -> [&[f64]; 3] {
+        [&self.time_s, &self.speed_rad_s, &self.torque_nm]
+    }
+
     /// Builds a cycle from its three columns. `origin` names the source in error messages and
     /// `first_line` is the line (1-based) of the first data row, so that errors point at the
     /// right place in a file; pass 0 for data that has no lines.

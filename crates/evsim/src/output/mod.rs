@@ -3,6 +3,7 @@
 pub mod charts;
 pub mod csv_writer;
 pub mod dc_drive;
+mod inputs;
 mod ledger_chart;
 pub mod paper;
 pub mod paper_plots;
@@ -13,6 +14,7 @@ pub mod vehicle;
 pub mod vehicle_plots;
 
 pub use dc_drive::{DcDriveHistory, DcDriveSample, DcDriveSummary};
+pub use inputs::{CycleInputs, Inputs};
 pub use paper::{PaperHistory, PaperSummary, QuadrantTimes};
 pub use save::{
     create_folder, save_cycle, save_forward_run, save_paper_run, save_performance,

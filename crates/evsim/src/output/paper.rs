@@ -186,6 +186,10 @@ pub struct PaperSummary {
     pub ledger: PaperLedger,
     /// Closure of the ledger, relative to the battery's gross throughput.
     pub ledger_closure_relative_error: f64,
+    /// What made the run (set by whoever starts it: the command line, the Python binding);
+    /// written last in `summary.json`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inputs: Option<Box<super::Inputs>>,
 }
 
 /// Time spent at rest and in each operating quadrant of the paper's Figure 2, s.

@@ -169,6 +169,10 @@ pub struct VehicleSummary {
     pub battery_voltage_min_v: f64,
     /// Energy by mechanism.
     pub ledger: VehicleLedger,
+    /// What made the run (set by whoever starts it: the command line, the Python binding);
+    /// written last in `summary.json`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inputs: Option<Box<super::Inputs>>,
 }
 
 /// A forward run's `summary.json`: `mode`, the backward run's figures, the trace error and the

@@ -328,6 +328,7 @@ impl<'a> Runner<'a> {
             battery_voltage_max_v: if any { ranges[1][0] } else { 0.0 },
             battery_voltage_min_v: if any { ranges[1][1] } else { 0.0 },
             ledger,
+            inputs: None,
         };
         // Every ledger term feeds the closure, so one test covers them all.
         let last = cycle.steps.last().map_or(cycle.t0, |s| s.t);

@@ -440,25 +440,20 @@ impl ParameterFile {
 /// FNV-1a over the sweep file's text, the vehicle file's, each cycle's name and steps (time,
 /// speed and grade, bit for bit) and evsim's version (see [`Sweep::design_id`]).
 fn design_hash(sweep: &str, vehicle: &str, cycles: &[Arc<PreparedCycle>]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut eat = |bytes: &[u8]| {
-        for &b in bytes {
-            h = (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    };
-    eat(env!("CARGO_PKG_VERSION").as_bytes());
+    let mut h = crate::hash::Fnv1a::new();
+    h.eat(env!("CARGO_PKG_VERSION").as_bytes());
     for text in [sweep, vehicle] {
-        eat(&(text.len() as u64).to_le_bytes());
-        eat(text.as_bytes());
+        h.eat(&(text.len() as u64).to_le_bytes());
+        h.eat(text.as_bytes());
     }
     for c in cycles {
-        eat(c.name.as_bytes());
-        eat(&(c.steps.len() as u64).to_le_bytes());
+        h.eat(c.name.as_bytes());
+        h.eat(&(c.steps.len() as u64).to_le_bytes());
         for s in &c.steps {
             for x in [s.t, s.v, s.grade] {
-                eat(&x.to_bits().to_le_bytes());
+                h.eat(&x.to_bits().to_le_bytes());
             }
         }
     }
-    h
+    h.finish()
 }

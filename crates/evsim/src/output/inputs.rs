@@ -1,0 +1,167 @@
+//! What made a run, written as `inputs` in its `summary.json`: the file and its overrides, every
+//! key with the value the run took (defaults filled in), the cycle and a hash of its data, the
+//! mode and step, evsim's version and the command line.
+
+use serde::Serialize;
+
+use crate::cycle::SpeedCycle;
+use crate::error::{Error, Result};
+use crate::Scenario;
+
+/// The identity of a run's cycle.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CycleInputs {
+    /// Its name (a built-in's, or a file's stem).
+    pub name: String,
+    /// Its points.
+    pub points: usize,
+    /// Its span, s.
+    pub duration_s: f64,
+    /// FNV-1a over its columns (time, speed, grade; or time, speed, torque), bit for bit: two
+    /// runs with the same hash ran the same trace.
+    pub data_hash: String,
+}
+
+/// What made a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Inputs {
+    /// The version of evsim that ran it.
+    pub evsim_version: &'static str,
+    /// The command line, as given (empty where the run was not started from one).
+    pub command: Vec<String>,
+    /// The vehicle or scenario file (a path, or `<embedded ...>`).
+    pub file: String,
+    /// The `--set` overrides, as given.
+    pub overrides: Vec<String>,
+    /// `backward`, `forward` or `paper`.
+    pub mode: &'static str,
+    /// The forward run's step, s (the cycle's own steps otherwise; the paper's fixed step).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_step_s: Option<f64>,
+    /// The cycle.
+    pub cycle: CycleInputs,
+    /// Every key with the value the run took, the file's, the overrides' and the defaults.
+    pub resolved: toml::Table,
+}
+
+impl CycleInputs {
+    /// A speed cycle's identity.
+    pub fn of(cycle: &SpeedCycle) -> Self {
+        Self {
+            name: cycle.name().to_string(),
+            points: cycle.len(),
+            duration_s: cycle.duration_s(),
+            data_hash: crate::hash::columns_hash(&[
+                cycle.time_s(),
+                cycle.speed_mps(),
+                cycle.grade(),
+            ]),
+        }
+    }
+}
+
+impl Inputs {
+    /// A vehicle run's: `text` is the vehicle file read from `file`, with `overrides`.
+    pub fn vehicle(
+        file: &str,
+        text: &str,
+        overrides: &[String],
+        cycle: &SpeedCycle,
+        mode: &'static str,
+        time_step_s: Option<f64>,
+    ) -> Result<Self> {
+        let resolved = crate::Vehicle::resolved_keys(file, text, overrides)?;
+        Ok(Self::vehicle_resolved(
+            file,
+            resolved,
+            overrides,
+            CycleInputs::of(cycle),
+            mode,
+            time_step_s,
+        ))
+    }
+
+    /// [`Inputs::vehicle`] from the file's keys already resolved and the cycle's identity
+    /// (which a caller running one vehicle or cycle many times keeps).
+    pub fn vehicle_resolved(
+        file: &str,
+        resolved: toml::Table,
+        overrides: &[String],
+        cycle: CycleInputs,
+        mode: &'static str,
+        time_step_s: Option<f64>,
+    ) -> Self {
+        Self {
+            evsim_version: env!("CARGO_PKG_VERSION"),
+            command: Vec::new(),
+            file: file.to_string(),
+            overrides: overrides.to_vec(),
+            mode,
+            time_step_s,
+            cycle,
+            resolved,
+        }
+    }
+
+    /// A paper-model run's, from the loaded scenario (its values are the ones it runs with).
+    pub fn paper(scenario: &Scenario, overrides: &[String]) -> Result<Self> {
+        #[derive(Serialize)]
+        struct Simulation {
+            time_step_s: f64,
+            save_interval: usize,
+        }
+        #[derive(Serialize)]
+        struct Resolved<'a> {
+            name: &'a str,
+            description: &'a str,
+            simulation: Simulation,
+            motor: &'a crate::components::DcMotor,
+            battery: &'a crate::components::PaperBattery,
+            controller: &'a crate::control::PiGain,
+        }
+        let m = &scenario.model;
+        let resolved = Resolved {
+            name: &scenario.name,
+            description: &scenario.description,
+            simulation: Simulation {
+                time_step_s: m.time_step_s,
+                save_interval: scenario.options.save_interval,
+            },
+            motor: &m.motor,
+            battery: &m.battery,
+            controller: &m.controller,
+        };
+        let resolved = match toml::Value::try_from(&resolved) {
+            Ok(toml::Value::Table(t)) => t,
+            other => {
+                return Err(Error::invalid(
+                    &scenario.origin,
+                    "name",
+                    format!("cannot be written as keys: {other:?}"),
+                ))
+            }
+        };
+        let columns = m.cycle.columns();
+        Ok(Self {
+            evsim_version: env!("CARGO_PKG_VERSION"),
+            command: Vec::new(),
+            file: scenario.origin.clone(),
+            overrides: overrides.to_vec(),
+            mode: "paper",
+            time_step_s: Some(m.time_step_s),
+            cycle: CycleInputs {
+                name: "paper".to_string(),
+                points: m.cycle.len(),
+                duration_s: m.cycle.duration_s(),
+                data_hash: crate::hash::columns_hash(&columns),
+            },
+            resolved,
+        })
+    }
+
+    /// The same, with the command line that started the run.
+    pub fn with_command(mut self, command: Vec<String>) -> Self {
+        self.command = command;
+        self
+    }
+}
