@@ -5,7 +5,7 @@ use std::sync::Mutex;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::{PyDict, PyModule, PyTuple};
 
 use crate::convert::{evsim_err, json_to_py, to_py};
 
@@ -140,17 +140,38 @@ fn columns_dict<'py>(py: Python<'py>, cell: &Mutex<Option<Columns>>) -> PyResult
     Ok(d.unbind())
 }
 
-/// A DataFrame of the columns in `dict` with the library `module` (pandas or polars).
+/// The library `module` (pandas or polars), with a message saying it is not a dependency.
+fn import_frame_library<'py>(py: Python<'py>, module: &str) -> PyResult<Bound<'py, PyModule>> {
+    py.import(module).map_err(|e| {
+        pyo3::exceptions::PyImportError::new_err(format!(
+            "{module} is not installed (evsim does not depend on it; pip install {module}): {e}"
+        ))
+    })
+}
+
+/// A DataFrame of the columns in `dict` with the library `module` (pandas or polars). Columns
+/// all of float64 go to pandas as one two-dimensional block (one copy, no consolidation by
+/// pandas: about a third of the time of a dict of columns).
 fn frame<'py>(
     py: Python<'py>,
     module: &str,
     dict: &Bound<'py, PyDict>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let m = py.import(module).map_err(|e| {
-        pyo3::exceptions::PyImportError::new_err(format!(
-            "{module} is not installed (evsim does not depend on it; pip install {module}): {e}"
-        ))
-    })?;
+    let m = import_frame_library(py, module)?;
+    if module == "pandas" && !dict.is_empty() {
+        let values: Vec<Bound<'py, PyAny>> = dict.values().iter().collect();
+        let all_f64 = values
+            .iter()
+            .all(|v| v.cast::<numpy::PyArray1<f64>>().is_ok());
+        if all_f64 {
+            let np = py.import("numpy")?;
+            let block = np.call_method1("stack", (values,))?.getattr("T")?;
+            let kwargs = PyDict::new(py);
+            kwargs.set_item("columns", dict.keys())?;
+            kwargs.set_item("copy", false)?;
+            return m.getattr("DataFrame")?.call((block,), Some(&kwargs));
+        }
+    }
     m.getattr("DataFrame")?.call1((dict,))
 }
 

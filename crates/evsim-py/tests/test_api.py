@@ -147,5 +147,11 @@ def test_tables_and_runs_become_data_frames():
     run = evsim.run(evsim.Vehicle.from_file(BOLT), "hwfet")
     df = run.to_pandas()
     assert isinstance(df, pd.DataFrame) and df.shape == (len(run.history["time_s"]), 18)
+    assert list(df.columns) == list(run.history)
+    for name, values in run.history.items():
+        np.testing.assert_array_equal(df[name].to_numpy(), values, err_msg=name)
+    # A paper run's quadrant column stays an integer column.
+    paper = evsim.run_paper(save_interval=100).to_pandas()
+    assert paper["quadrant"].dtype == np.uint8 and paper["gain"].dtype == np.float64
     t = evsim.run_many([evsim.Vehicle.from_file(BOLT)], ["udds", "hwfet"]).to_pandas()
     assert list(t["cycle"]) == ["udds", "hwfet"] and t["error"].isna().all()
