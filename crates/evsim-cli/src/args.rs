@@ -174,9 +174,12 @@ pub struct PerfArgs {
     /// Refuse a vehicle whose parameters lie outside their typical ranges (else a warning).
     #[arg(long)]
     pub strict: bool,
-    /// Output folder for perf.json and the acceleration plot.
-    #[arg(long, default_value = "out")]
-    pub out: PathBuf,
+    /// Output folder for perf.json and the acceleration plot (default out/VEHICLE-perf).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write into an output folder that holds files evsim did not write there.
+    #[arg(long)]
+    pub force: bool,
     /// Print nothing (the files are still written).
     #[arg(short, long)]
     pub quiet: bool,
@@ -211,9 +214,13 @@ pub struct SweepArgs {
     pub command: Option<SweepCommand>,
     /// Sweep file (TOML).
     pub file: Option<PathBuf>,
-    /// Output folder: results.csv (results-shard-I-of-N.csv with --shard), or .parquet.
-    #[arg(long, default_value = "out")]
-    pub out: PathBuf,
+    /// Output folder: results.csv (results-shard-I-of-N.csv with --shard), or .parquet
+    /// (default out/sweep-NAME, NAME the sweep file's stem without a leading "sweep-").
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write into an output folder that holds files evsim did not write there.
+    #[arg(long)]
+    pub force: bool,
     /// Results file format; parquet needs an evsim built with `--features parquet`.
     #[arg(long, value_enum, default_value = "csv")]
     pub format: SweepFormat,
@@ -302,9 +309,13 @@ pub struct RunArgs {
     /// Step of a forward-facing run, s (default 0.1, or the drive scenario's).
     #[arg(long)]
     pub time_step: Option<f64>,
-    /// Output folder for timeseries.csv, summary.json and the plots.
-    #[arg(long, default_value = "out")]
-    pub out: PathBuf,
+    /// Output folder for timeseries.csv, summary.json and the plots (default out/paper, or
+    /// out/SCENARIO for a scenario file, out/VEHICLE-CYCLE for a vehicle).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write into an output folder that holds files evsim did not write there.
+    #[arg(long)]
+    pub force: bool,
     /// Override a key of the scenario or vehicle file, e.g. --set body.mass_kg=1800 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
@@ -344,9 +355,12 @@ pub enum CyclesCommand {
     Show {
         /// Built-in name or CSV file.
         name: String,
-        /// Output folder.
-        #[arg(long, default_value = "out")]
-        out: PathBuf,
+        /// Output folder (default out/cycle-NAME).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Write into an output folder that holds files evsim did not write there.
+        #[arg(long)]
+        force: bool,
         /// Print nothing (the files are still written).
         #[arg(short, long)]
         quiet: bool,

@@ -39,6 +39,25 @@ fn check_plausible(vehicle: &Vehicle, origin: &Path, strict: bool) -> anyhow::Re
     Ok(())
 }
 
+/// The stem of a file's name ("tesla-model-3" of vehicles/tesla-model-3.toml).
+fn stem(path: &Path) -> String {
+    path.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "run".into())
+}
+
+/// The output folder: `--out`, or `out/NAME`; made ready (see
+/// `evsim::output::folder::prepare_folder`).
+fn output_folder(
+    given: &Option<std::path::PathBuf>,
+    name: String,
+    force: bool,
+) -> anyhow::Result<std::path::PathBuf> {
+    let dir = given.clone().unwrap_or_else(|| Path::new("out").join(name));
+    evsim::output::folder::prepare_folder(&dir, force, false)?;
+    Ok(dir)
+}
+
 /// A vehicle file, loaded with its overrides and checked for plausibility.
 fn load_vehicle(path: &Path, set: &[String], strict: bool) -> anyhow::Result<Vehicle> {
     let vehicle = Vehicle::from_file(path, set)?;
@@ -52,6 +71,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
             vehicle: load_vehicle(path, &args.set, args.strict)?,
             vehicle_file: path.clone(),
             vehicle_overrides: args.set.clone(),
+            folder: String::new(),
             cycle: resolve_cycle(&args.cycle)?,
             mode: args.mode.unwrap_or(Mode::Backward),
             time_step_s: args.time_step.unwrap_or(0.1),
@@ -74,6 +94,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
                 vehicle: s.vehicle,
                 vehicle_file: s.vehicle_file,
                 vehicle_overrides: s.vehicle_overrides,
+                folder: stem(path),
                 cycle: s.cycle,
                 mode: args.mode.unwrap_or(match s.mode {
                     evsim::RunMode::Backward => Mode::Backward,
@@ -114,17 +135,16 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         timeseries: true,
         plots: !args.no_plots,
     };
-    let written = evsim::output::save_paper_run(&run, &args.out, save)?;
+    let name = match &file {
+        Some((path, _)) => stem(path),
+        None => "paper".into(),
+    };
+    let dir = output_folder(&args.out, name, args.force)?;
+    let written = evsim::output::save_paper_run(&run, &dir, save)?;
+    evsim::output::folder::record_written(&dir, &written)?;
     if !args.quiet {
         let mut out = std::io::stdout().lock();
-        report::paper_table(
-            &mut out,
-            &scenario,
-            &run.summary,
-            elapsed,
-            &args.out,
-            &written,
-        )?;
+        report::paper_table(&mut out, &scenario, &run.summary, elapsed, &dir, &written)?;
         out.flush()?;
     }
     Ok(())
@@ -141,6 +161,8 @@ struct VehicleJob {
     /// The vehicle's file and overrides, for the summary's `inputs`.
     vehicle_file: std::path::PathBuf,
     vehicle_overrides: Vec<String>,
+    /// The default output folder's name (empty: VEHICLE-CYCLE).
+    folder: String,
     cycle: evsim::cycle::SpeedCycle,
     mode: Mode,
     time_step_s: f64,
@@ -154,6 +176,7 @@ fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
         vehicle,
         vehicle_file,
         vehicle_overrides,
+        folder,
         cycle,
         mode,
         time_step_s,
@@ -161,6 +184,12 @@ fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
         driver,
     } = job;
     let prepared = PreparedCycle::new(&cycle);
+    let folder = if folder.is_empty() {
+        format!("{}-{}", stem(&vehicle_file), stem(Path::new(cycle.name())))
+    } else {
+        folder
+    };
+    let dir = output_folder(&args.out, folder, args.force)?;
     let (mode_name, step) = match mode {
         Mode::Backward => ("backward", None),
         Mode::Forward => ("forward", Some(time_step_s)),
@@ -186,7 +215,8 @@ fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
             let mut run = evsim::run_backward(&vehicle, &prepared, options)?;
             elapsed = started.elapsed();
             run.summary.inputs = inputs;
-            let written = evsim::output::save_vehicle_run(&run, &vehicle, &args.out, save)?;
+            let written = evsim::output::save_vehicle_run(&run, &vehicle, &dir, save)?;
+            evsim::output::folder::record_written(&dir, &written)?;
             (run.summary, None, written)
         }
         Mode::Forward => {
@@ -204,14 +234,15 @@ fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
             let mut run = evsim::sim::run_forward(&vehicle, &prepared, options)?;
             elapsed = started.elapsed();
             run.run.summary.inputs = inputs;
-            let written = evsim::output::save_forward_run(&run, &vehicle, &args.out, save)?;
+            let written = evsim::output::save_forward_run(&run, &vehicle, &dir, save)?;
+            evsim::output::folder::record_written(&dir, &written)?;
             let extra = (run.trace_error_max_kmh, run.tolerance, run.dc_summary);
             (run.run.summary, Some(extra), written)
         }
     };
     if !args.quiet {
         let mut out = std::io::stdout().lock();
-        report::vehicle_table(&mut out, &summary, elapsed, &args.out, &written)?;
+        report::vehicle_table(&mut out, &summary, elapsed, &dir, &written)?;
         if let Some((max, tol, dc)) = forward {
             writeln!(
                 out,
@@ -260,11 +291,18 @@ pub fn cycles(args: CyclesArgs) -> anyhow::Result<()> {
         }
         Some(CyclesCommand::Show {
             name,
-            out: dir,
+            out: given,
+            force,
             quiet,
         }) => {
             let cycle = resolve_cycle(&name)?;
+            let dir = output_folder(
+                &given,
+                format!("cycle-{}", stem(Path::new(cycle.name()))),
+                force,
+            )?;
             let written = evsim::output::save_cycle(&cycle, &dir)?;
+            evsim::output::folder::record_written(&dir, &written)?;
             if quiet {
                 return Ok(());
             }
@@ -335,12 +373,18 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
 pub fn perf(args: PerfArgs) -> anyhow::Result<()> {
     let vehicle = load_vehicle(&args.vehicle, &args.set, args.strict)?;
     let p = evsim::sim::perf::performance(&vehicle)?;
-    let written = evsim::output::save_performance(&p, &args.out)?;
+    let dir = output_folder(
+        &args.out,
+        format!("{}-perf", stem(&args.vehicle)),
+        args.force,
+    )?;
+    let written = evsim::output::save_performance(&p, &dir)?;
+    evsim::output::folder::record_written(&dir, &written)?;
     if args.quiet {
         return Ok(());
     }
     let mut out = std::io::stdout().lock();
-    report::perf_table(&mut out, &p, &args.out, &written)?;
+    report::perf_table(&mut out, &p, &dir, &written)?;
     out.flush()?;
     Ok(())
 }

@@ -136,13 +136,27 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         None => (1, 1),
     };
     let range = shard_range(total, shard.0 - 1, shard.1);
-    evsim::output::create_folder(&args.out)?;
+    let dir = match &args.out {
+        Some(d) => d.clone(),
+        None => {
+            let name = file
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let name = name.strip_prefix("sweep-").unwrap_or(&name).to_string();
+            PathBuf::from("out").join(format!("sweep-{name}"))
+        }
+    };
+    // Shards of one sweep, and --resume, add to the folder: nothing of ours is removed.
+    evsim::output::folder::prepare_folder(&dir, args.force, true)?;
     let stem = if shard.1 == 1 {
         "results".to_string()
     } else {
         format!("results-shard-{}-of-{}", shard.0, shard.1)
     };
-    let path = args.out.join(format!("{stem}.{}", args.format.extension()));
+    let path = dir.join(format!("{stem}.{}", args.format.extension()));
+    let part = PathBuf::from(format!("{}.part", path.display()));
+    evsim::output::folder::record_written(&dir, &[path.clone(), meta_path(&path), part])?;
     let meta = marker(&sweep.design_id(), total, shard, range.start, range.end);
     let bar = if args.quiet {
         ProgressBar::hidden()
@@ -295,6 +309,10 @@ fn resume_point(path: &Path, meta: &str, header: &str, start: usize) -> anyhow::
 /// True when `path` starts with Parquet's magic bytes.
 fn is_parquet(path: &Path) -> anyhow::Result<bool> {
     use std::io::Read as _;
+    let text = path.to_string_lossy();
+    if !path.exists() && (text.contains('*') || text.contains('?')) {
+        bail!("{text}: no file matches (the shell passes a pattern that matches nothing as it is)");
+    }
     let mut magic = [0u8; 4];
     let mut f = File::open(path).map_err(|source| evsim::Error::Read {
         path: path.to_path_buf(),
@@ -309,7 +327,7 @@ fn merge(files: &[PathBuf], out: Option<&Path>) -> anyhow::Result<()> {
         .iter()
         .map(|f| is_parquet(f))
         .collect::<anyhow::Result<Vec<bool>>>()
-        .map_err(|e| UsageError(format!("sweep merge: {e:#}")))?;
+        .map_err(|e| UsageError(format!("sweep merge: {e}")))?;
     let format = match (kinds.iter().all(|&p| p), kinds.iter().any(|&p| p)) {
         (true, _) => SweepFormat::Parquet,
         (false, false) => SweepFormat::Csv,

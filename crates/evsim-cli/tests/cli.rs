@@ -11,7 +11,8 @@ fn default_run_writes_everything_and_prints_a_table() {
     let sb = Sandbox::new();
     let o = sb.evsim(&["run"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let out = sb.path("out");
+    // The paper run's own folder.
+    let out = sb.path("out/paper");
     let s = summary(&out);
     for key in [
         "duration_s",
@@ -99,10 +100,10 @@ fn set_overrides_a_key_and_csv_cycles_load() {
         "--no-plots",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let csv = std::fs::read_to_string(sb.path("out/timeseries.csv")).unwrap();
+    let csv = std::fs::read_to_string(sb.path("out/s/timeseries.csv")).unwrap();
     assert_eq!(csv.lines().count(), 2002);
     // ∫T·ω: 50·150·1 s (ramp 100→200) + ∫₀¹ 200·(50 − 100s) ds = 7500 + 0 J = 2.083 Wh.
-    let road = summary(&sb.path("out"))["ledger"]["road_wh"]
+    let road = summary(&sb.path("out/s"))["ledger"]["road_wh"]
         .as_f64()
         .unwrap();
     assert!((road - 7500.0 / 3600.0).abs() < 1e-9, "{road}");

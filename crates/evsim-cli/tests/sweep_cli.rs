@@ -110,7 +110,16 @@ fn an_interrupted_sweep_resumes_where_it_stopped() {
         sb.path("a/results-shard-2-of-2.csv"),
     )
     .unwrap();
+    // A file evsim did not write is refused; with --force, its marker is checked.
     let o = sb.evsim(&["sweep", f, "--out", "a", "--resume", "--shard", "2/2", "-q"]);
+    assert!(
+        stderr(&o).contains("holds files evsim did not write there (results-shard-2-of-2.csv)"),
+        "{}",
+        stderr(&o)
+    );
+    let o = sb.evsim(&[
+        "sweep", f, "--out", "a", "--resume", "--shard", "2/2", "-q", "--force",
+    ]);
     assert!(
         !o.status.success() && stderr(&o).contains("another sweep or shard"),
         "{}",
@@ -139,7 +148,7 @@ fn parquet_without_the_feature_says_how_to_get_it() {
     let o = sb.evsim(&["sweep", file.to_str().unwrap(), "--format", "parquet", "-q"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("--features parquet"), "{}", stderr(&o));
-    assert!(!sb.path("out/results.parquet").exists());
+    assert!(!sb.path("out").exists());
     // Parquet shards cannot be merged either (found by their magic bytes, not their name).
     sb.write("a.csv", "PAR1...");
     let o = sb.evsim(&["sweep", "merge", "a.csv"]);

@@ -90,7 +90,8 @@ fn a_cycle_file_and_set_overrides_work() {
         "--no-plots",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let s = summary(&sb.path("out"));
+    // The vehicle's and cycle's own folder.
+    let s = summary(&sb.path("out/tesla-model-3-lr-awd-2022-c"));
     // 0→10 m/s in 10 s, 10 s at 10 m/s, 10→0 in 10 s: 200 m.
     assert!((s["distance_km"].as_f64().unwrap() - 0.2).abs() < 1e-12);
 }

@@ -25,6 +25,14 @@ pub enum Error {
         /// The operating system's reason.
         source: std::io::Error,
     },
+    /// An output folder holds files evsim did not write there.
+    #[error("{}: holds files evsim did not write there ({}); give another --out, remove them, or --force to write beside them", path.display(), files.join(", "))]
+    ForeignFiles {
+        /// The folder.
+        path: PathBuf,
+        /// The files (and folders) it holds that no manifest lists.
+        files: Vec<String>,
+    },
     /// A TOML document is malformed or does not match the expected keys.
     #[error("{origin}: {message}")]
     Toml {
@@ -130,6 +138,7 @@ impl Error {
             self,
             Error::Read { .. }
                 | Error::Write { .. }
+                | Error::ForeignFiles { .. }
                 | Error::Toml { .. }
                 | Error::InvalidValue { .. }
                 | Error::Missing { .. }

@@ -3,6 +3,7 @@
 pub mod charts;
 pub mod csv_writer;
 pub mod dc_drive;
+pub mod folder;
 mod inputs;
 mod ledger_chart;
 pub mod paper;
