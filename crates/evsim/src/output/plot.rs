@@ -1,6 +1,7 @@
 //! Plots: stacked time-series panels, rendered to SVG text or PNG bytes with an embedded font
 //! (DejaVu Sans), so that no system font library is needed.
 
+use std::cell::Cell;
 use std::sync::OnceLock;
 
 use plotters::coord::Shift;
@@ -112,15 +113,38 @@ pub fn to_svg(chart: &impl Chart) -> Result<String> {
     Ok(text)
 }
 
+/// How thick lines are drawn. A vector backend strokes a polyline (its viewer joins the
+/// segments within a miter limit); a raster one gets a brush: the line drawn one pixel wide at
+/// each offset of a square of the line's width, so that no join reaches beyond half the width
+/// from the data (plotters' raster polylines join thick segments with unlimited miters, which at
+/// a sharp corner spike far past the data).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Pen {
+    Stroke,
+    Brush,
+}
+
+thread_local! {
+    /// The pen of the rendering under way on this thread ([`to_png`] sets the brush).
+    static PEN: Cell<Pen> = const { Cell::new(Pen::Stroke) };
+}
+
 /// Renders a chart as a PNG image (text drawn with the embedded font).
 pub fn to_png(chart: &impl Chart) -> Result<Vec<u8>> {
+    to_png_with(chart, Pen::Brush)
+}
+
+fn to_png_with(chart: &impl Chart, pen: Pen) -> Result<Vec<u8>> {
     register_font();
     let (w, h) = chart.size();
     let err = |e: &dyn std::fmt::Display| plot_error(chart.name(), e);
     let mut pixels = vec![0u8; (w * h * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area();
-        chart.draw(&root).map_err(|e| err(&e))?;
+        let before = PEN.with(|p| p.replace(pen));
+        let drawn = chart.draw(&root);
+        PEN.with(|p| p.set(before));
+        drawn.map_err(|e| err(&e))?;
         root.present().map_err(|e| err(&e))?;
     }
     let mut out = Vec::new();
@@ -162,7 +186,8 @@ impl Chart for Figure<'_> {
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
         root.fill(&WHITE)?;
-        let root = root.titled(&self.title, (FAMILY, 30).into_font())?;
+        let size = title_size(root, &self.title)?;
+        let root = root.titled(&self.title, (FAMILY, size).into_font())?;
         let areas = root.split_evenly((self.panels.len(), 1));
         let full = padded_range(self.x.iter().copied(), 0.0);
         for (k, (area, panel)) in areas.iter().zip(&self.panels).enumerate() {
@@ -219,16 +244,46 @@ impl Chart for Figure<'_> {
                 let color = PALETTE[i % PALETTE.len()];
                 // With several lines, the first is drawn wide and pale underneath, so that a line
                 // that lies on it (achieved speed on target speed) leaves it visible.
-                let style = if i == 0 && panel.series.len() > 1 {
-                    color.mix(0.45).stroke_width(5)
+                let (shade, width) = if i == 0 && panel.series.len() > 1 {
+                    (pale(color), 5)
                 } else {
-                    color.stroke_width(2)
+                    (color, 2)
                 };
-                let drawn = chart.draw_series(LineSeries::new(line, style))?;
+                let drawn = match PEN.with(Cell::get) {
+                    Pen::Stroke => {
+                        chart.draw_series(LineSeries::new(line, shade.stroke_width(width)))?
+                    }
+                    Pen::Brush => {
+                        // One data unit in pixels, to offset the line by whole pixels.
+                        let (pw, ph) = chart.plotting_area().dim_in_pixel();
+                        let dx = (x1 - x0) / f64::from(pw.max(1));
+                        let dy = (y1 - y0) / f64::from(ph.max(1));
+                        let w = i32::try_from(width).unwrap_or(2);
+                        let offsets = (0..w).flat_map(|a| (0..w).map(move |b| (a, b)));
+                        let mut drawn = None;
+                        for (a, b) in offsets {
+                            let (ox, oy) = (
+                                f64::from(2 * a - w + 1) / 2.0,
+                                f64::from(2 * b - w + 1) / 2.0,
+                            );
+                            let moved = line.iter().map(|&(x, y)| (x + ox * dx, y + oy * dy));
+                            drawn = Some(
+                                chart.draw_series(LineSeries::new(moved, shade.stroke_width(1)))?,
+                            );
+                        }
+                        match drawn {
+                            Some(d) => d,
+                            None => {
+                                chart.draw_series(LineSeries::new(line, shade.stroke_width(1)))?
+                            }
+                        }
+                    }
+                };
                 if !series.label.is_empty() {
                     any_label = true;
+                    // The legend's swatch in the line's own colour (pale for the wide first line).
                     drawn.label(series.label.as_str()).legend(move |(x, y)| {
-                        PathElement::new([(x, y), (x + 20, y)], color.stroke_width(3))
+                        PathElement::new([(x, y), (x + 20, y)], shade.stroke_width(3))
                     });
                 }
             }
@@ -244,6 +299,32 @@ impl Chart for Figure<'_> {
         }
         Ok(())
     }
+}
+
+/// The title's font size: 30 px, or the largest below it (down to 12) at which the title, as
+/// the font measures it, fits in 95 % of the width.
+fn title_size<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+) -> std::result::Result<f64, DrawingAreaErrorKind<DB::ErrorType>> {
+    let room = 0.95 * f64::from(root.dim_in_pixel().0);
+    let mut size = 30.0;
+    while size > 12.0 {
+        let (w, _) =
+            root.estimate_text_size(title, &TextStyle::from((FAMILY, size).into_font()))?;
+        if f64::from(w) <= room {
+            break;
+        }
+        size -= 1.0;
+    }
+    Ok(size)
+}
+
+/// A colour mixed with white (45 % of it): the wide first line's, opaque, so that the brush's
+/// overlapping passes do not darken it.
+fn pale(c: RGBColor) -> RGBColor {
+    let mix = |v: u8| (0.45 * f64::from(v) + 0.55 * 255.0).round() as u8;
+    RGBColor(mix(c.0), mix(c.1), mix(c.2))
 }
 
 fn register_font() {
@@ -340,6 +421,86 @@ mod tests {
         assert_eq!(d.first().unwrap().0, 0.0);
         assert_eq!(d.last().unwrap().0, 9_999.0);
         assert!(d.windows(2).all(|w| w[0].0 < w[1].0), "x stays increasing");
+    }
+
+    /// The lowest row (largest y) holding a pixel within 14 of `rgb`, in a PNG.
+    fn lowest_row(png: &[u8], rgb: [u8; 3]) -> Option<usize> {
+        let decoder = png::Decoder::new(std::io::Cursor::new(png));
+        let mut reader = decoder.read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        let near = |p: &[u8]| p.iter().zip(rgb).all(|(&a, b)| a.abs_diff(b) <= 14);
+        (0..info.height as usize).rev().find(|&r| {
+            buf[r * info.line_size..(r + 1) * info.line_size]
+                .chunks(3)
+                .any(near)
+        })
+    }
+
+    #[test]
+    fn png_lines_stay_within_their_data_at_sharp_corners() {
+        // Noise from 0 to −20 over more points than the figure keeps: the kept minima and maxima
+        // alternate, steep and close, as a real run's power does. A second line lies at the
+        // noise's minimum; the wide pale first line may reach below it by half their widths'
+        // difference and a pixel of rounding, not by a miter's spike.
+        let x: Vec<f64> = (0..6000).map(f64::from).collect();
+        let zig: Vec<f64> = (0..6000u64)
+            .map(|i| {
+                let u = (crate::sweep::design::splitmix64(i) >> 11) as f64 / (1u64 << 53) as f64;
+                -20.0 * u
+            })
+            .collect();
+        let lowest = zig.iter().copied().fold(f64::INFINITY, f64::min);
+        let floor = vec![lowest; x.len()];
+        let fig = Figure {
+            name: "zig".into(),
+            title: "corners".into(),
+            x_label: "t".into(),
+            x: &x,
+            panels: vec![Panel::new(
+                "y",
+                vec![Series::new("", &zig, 1.0), Series::new("", &floor, 1.0)],
+            )],
+        };
+        let p = pale(PALETTE[0]);
+        let pale_rgb = [p.0, p.1, p.2];
+        let red = [214, 39, 40];
+        let brush = to_png(&fig).unwrap();
+        let (a, b) = (
+            lowest_row(&brush, pale_rgb).unwrap(),
+            lowest_row(&brush, red).unwrap(),
+        );
+        assert!(
+            a <= b + 3,
+            "the pale line reaches row {a}, the line at its minimum row {b}"
+        );
+        // Stroked as one polyline, plotters' raster joins spike past the data.
+        let stroke = to_png_with(&fig, Pen::Stroke).unwrap();
+        let (a, b) = (
+            lowest_row(&stroke, pale_rgb).unwrap(),
+            lowest_row(&stroke, red).unwrap(),
+        );
+        assert!(a > b + 3, "no spike to guard against: {a} against {b}");
+    }
+
+    #[test]
+    fn long_titles_get_a_smaller_font_that_fits() {
+        register_font();
+        let mut svg = String::new();
+        let root = SVGBackend::with_string(&mut svg, (1000, 300)).into_drawing_area();
+        assert_eq!(title_size(&root, "Speed: a car on udds").unwrap(), 30.0);
+        let long = "DC drive, forward: a vehicle whose name is long enough to run past the edge";
+        let size = title_size(&root, long).unwrap();
+        let (w, _) = root
+            .estimate_text_size(long, &TextStyle::from((FAMILY, size).into_font()))
+            .unwrap();
+        let (w30, _) = root
+            .estimate_text_size(long, &TextStyle::from((FAMILY, 30.0).into_font()))
+            .unwrap();
+        assert!(
+            size < 30.0 && w <= 950 && w30 > 950,
+            "{size}: {w} px (at 30: {w30} px)"
+        );
     }
 
     #[test]

@@ -20,24 +20,28 @@ pub fn vehicle_figures<'a>(
         x,
         panels,
     };
-    vec![
-        fig(
-            "speed",
-            title("Speed"),
+    let mut speed = vec![
+        Panel::new(
+            "speed (km/h)",
             vec![
-                Panel::new(
-                    "speed (km/h)",
-                    vec![
-                        Series::new("target", &h.target_speed_kmh, 1.0),
-                        Series::new("achieved", &h.speed_kmh, 1.0),
-                    ],
-                ),
-                Panel::new(
-                    "shortfall (km/h)",
-                    vec![Series::new("", &h.trace_shortfall_kmh, 1.0)],
-                ),
+                Series::new("target", &h.target_speed_kmh, 1.0),
+                Series::new("achieved", &h.speed_kmh, 1.0),
             ],
         ),
+        Panel::new(
+            "shortfall (km/h)",
+            vec![Series::new("", &h.trace_shortfall_kmh, 1.0)],
+        ),
+    ];
+    // The road's grade, where the cycle has one.
+    if h.grade_pct.iter().any(|&g| g != 0.0) {
+        speed.push(Panel::new(
+            "grade (%)",
+            vec![Series::new("", &h.grade_pct, 1.0)],
+        ));
+    }
+    vec![
+        fig("speed", title("Speed"), speed),
         fig(
             "power",
             title("Power flow"),
