@@ -33,10 +33,14 @@ fn every_catalogued_mistake_gets_its_message_and_exit_code() {
             "vehicle" => vec!["run", "--vehicle", &file, "--cycle", "hwfet"],
             "cycle" => vec!["run", "--vehicle", MODEL3, "--cycle", &file],
             "scenario" => vec!["run", &file, "--summary-only"],
+            "sweep" => vec!["sweep", &file],
             other => panic!("unknown kind {other}"),
         };
         let mut args = args;
-        args.extend(["-q", "--no-plots", "--out", "o"]);
+        if !args.contains(&"sweep") {
+            args.push("--no-plots");
+        }
+        args.extend(["-q", "--out", "o"]);
         let o = sb.evsim(&args);
         let e = stderr(&o);
         let code = case["exit"].as_integer().unwrap() as i32;

@@ -39,6 +39,14 @@ use crate::vehicle::{Vehicle, VehicleTemplate};
 /// The most cases one sweep may define.
 pub const MAX_CASES: usize = 1_000_000_000;
 
+/// Vehicle keys (or sections) that only a forward-facing run reads (`sim::dc_drive`).
+const FORWARD_ONLY: [&str; 4] = [
+    "motor.gain_controller",
+    "motor.armature_inductance_h",
+    "motor.current_loop_time_constant_s",
+    "motor.max_voltage_v",
+];
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SweepFile {
@@ -319,6 +327,19 @@ impl Sweep {
     /// parameter, the value and why. (Cases that combine values into a vehicle that cannot be
     /// built still run, with the reason in their error column.)
     fn check_extremes(&self) -> Result<()> {
+        // A key that only the forward-facing run reads would give the same figures in every row.
+        for (k, p) in self.parameters.iter().enumerate() {
+            if FORWARD_ONLY
+                .iter()
+                .any(|f| p.key == *f || p.key.starts_with(&format!("{f}.")))
+            {
+                return Err(Error::invalid(
+                    &self.origin,
+                    &format!("parameter[{k}] ({})", p.key),
+                    "is read by forward-facing runs only (the DC drive's armature dynamics and gain loop); a sweep runs backward-facing, so every row would be the same",
+                ));
+            }
+        }
         let mut low = vec![f64::INFINITY; self.parameters.len()];
         let mut high = vec![f64::NEG_INFINITY; self.parameters.len()];
         for (k, p) in self.parameters.iter().enumerate() {
