@@ -36,6 +36,31 @@ pub enum Command {
     Keys(KeysArgs),
     /// A complete, commented template of a file kind that runs as written.
     New(NewArgs),
+    /// Runs side by side: their summaries' differences from the first, and the main signals
+    /// overlaid (`evsim compare out/a out/b`).
+    Compare(CompareArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Output folders of runs (each with its summary.json); the first is the reference.
+    #[arg(required = true, num_args = 2..)]
+    pub dirs: Vec<PathBuf>,
+    /// Every figure, not only those that differ.
+    #[arg(long)]
+    pub all: bool,
+    /// Output folder for compare.csv and the overlay plot (default out/compare).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write into an output folder that holds files evsim did not write there.
+    #[arg(long)]
+    pub force: bool,
+    /// No overlay plot.
+    #[arg(long)]
+    pub no_plots: bool,
+    /// Print nothing (the files are still written).
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 /// The kinds of file evsim reads.

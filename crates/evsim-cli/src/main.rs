@@ -3,6 +3,7 @@
 
 mod args;
 mod commands;
+mod compare_cmd;
 mod fleet_cmd;
 mod report;
 mod sweep_cmd;
@@ -36,6 +37,7 @@ fn main() -> ExitCode {
         Command::Calibrate(args) => fleet_cmd::calibrate(args),
         Command::Keys(args) => commands::keys(args),
         Command::New(args) => commands::new(args),
+        Command::Compare(args) => compare_cmd::compare(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

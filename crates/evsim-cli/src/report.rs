@@ -192,7 +192,7 @@ fn print_rows(out: &mut impl Write, rows: &[(&str, String)]) -> io::Result<()> {
 
 /// `text` with the sign dropped from every number that prints as zero ("-0.0 Wh" is "0.0 Wh":
 /// a figure rounded to nothing has no sign worth showing).
-fn no_negative_zero(text: &str) -> String {
+pub fn no_negative_zero(text: &str) -> String {
     let b = text.as_bytes();
     let mut out = String::with_capacity(text.len());
     for (i, ch) in text.char_indices() {

@@ -1,6 +1,7 @@
 //! Results: histories (structure of arrays), summaries, and their writers (CSV, JSON, plots).
 
 pub mod charts;
+pub mod compare;
 pub mod csv_writer;
 pub mod dc_drive;
 pub mod folder;
@@ -19,7 +20,7 @@ pub use inputs::{CycleInputs, Inputs};
 pub use paper::{PaperHistory, PaperSummary, QuadrantTimes};
 pub use save::{
     create_folder, save_cycle, save_forward_run, save_paper_run, save_performance,
-    save_vehicle_run, write_json, SaveOptions,
+    save_vehicle_run, write_chart, write_json, SaveOptions,
 };
 pub use validation_charts::save_validation_plots;
 pub use vehicle::{ForwardSummary, VehicleHistory, VehicleSample, VehicleSummary};

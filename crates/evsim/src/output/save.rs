@@ -127,8 +127,8 @@ fn save_vehicle_files(
     Ok(written)
 }
 
-/// Writes one chart as SVG and PNG.
-pub(super) fn write_chart(dir: &Path, chart: &impl super::plot::Chart) -> Result<[PathBuf; 2]> {
+/// Writes one chart as SVG and PNG; returns their paths.
+pub fn write_chart(dir: &Path, chart: &impl super::plot::Chart) -> Result<[PathBuf; 2]> {
     let svg = dir.join(format!("{}.svg", chart.name()));
     fs::write(&svg, super::plot::to_svg(chart)?).map_err(write_error(&svg))?;
     let png = dir.join(format!("{}.png", chart.name()));
