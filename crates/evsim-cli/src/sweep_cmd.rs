@@ -169,15 +169,16 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
             .progress_chars("=> "),
     );
     let started = std::time::Instant::now();
+    let mut study = evsim::sweep::study::Study::new(&sweep);
     let Ran {
         ran,
         failed,
         first_error,
     } = match args.format {
-        SweepFormat::Csv => write_csv(&sweep, &args, &path, &meta, range, &bar)?,
+        SweepFormat::Csv => write_csv(&sweep, &args, &path, &meta, range, &bar, &mut study)?,
         #[cfg(feature = "parquet")]
         SweepFormat::Parquet => {
-            crate::sweep_parquet::write(&sweep, &args, &path, &meta, range, &bar)?
+            crate::sweep_parquet::write(&sweep, &args, &path, &meta, range, &bar, &mut study)?
         }
         #[cfg(not(feature = "parquet"))]
         SweepFormat::Parquet => return Err(no_parquet().into()),
@@ -191,20 +192,59 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         ))
         .into());
     }
+    // What the sweep found, beside its results (of the rows this command ran).
+    let report = study.report();
+    let summary = PathBuf::from(format!("{}.summary.json", path.display()));
+    evsim::output::folder::record_written(&dir, std::slice::from_ref(&summary))?;
+    evsim::output::write_json(&summary, &report)?;
     if !args.quiet {
         let secs = started.elapsed().as_secs_f64();
         eprintln!(
-            "evsim sweep: {ran} cases in {secs:.2} s ({:.0} per second){}; wrote {}",
+            "evsim sweep: {ran} cases in {secs:.2} s ({:.0} per second){}; wrote {} and {}",
             ran as f64 / secs.max(1e-9),
             if failed > 0 {
                 format!(", {failed} could not run (see the error column)")
             } else {
                 String::new()
             },
-            path.display()
+            path.display(),
+            summary.display()
         );
+        print_study(&report);
     }
     Ok(())
+}
+
+/// The study's table, on standard error beside the progress (standard output stays free).
+fn print_study(report: &[evsim::sweep::study::CycleStudy]) {
+    for c in report {
+        eprintln!(
+            "  {} ({} cases{}):",
+            c.cycle,
+            c.cases,
+            if c.failed > 0 {
+                format!(", {} failed", c.failed)
+            } else {
+                String::new()
+            }
+        );
+        for f in &c.figures {
+            eprintln!(
+                "    {:26} min {:>12.4}  median {:>12.4}  max {:>12.4}",
+                f.figure, f.min, f.median, f.max
+            );
+        }
+        for s in c
+            .sensitivity
+            .iter()
+            .filter(|s| s.figure == evsim::sweep::study::MAIN_FIGURES[0])
+        {
+            eprintln!(
+                "    d {} / d {}: {:+.4e} per unit (correlation {:+.3})",
+                s.figure, s.parameter, s.slope, s.correlation
+            );
+        }
+    }
 }
 
 /// Writes `.meta` beside a results file.
@@ -225,6 +265,7 @@ fn write_csv(
     meta: &str,
     range: Range<usize>,
     bar: &ProgressBar,
+    study: &mut evsim::sweep::study::Study,
 ) -> anyhow::Result<Ran> {
     let header = sweep.csv_header();
     let start = if args.resume && path.exists() {
@@ -251,6 +292,7 @@ fn write_csv(
     let mut failed = 0usize;
     let mut first_error = None;
     sweep.run_range(start..range.end, args.chunk, |rows| {
+        study.add(rows);
         for row in rows {
             if let Err(e) = &row.outcome {
                 failed += 1;

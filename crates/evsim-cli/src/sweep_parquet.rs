@@ -42,6 +42,7 @@ pub fn write(
     meta: &str,
     range: Range<usize>,
     bar: &ProgressBar,
+    study: &mut evsim::sweep::study::Study,
 ) -> anyhow::Result<Ran> {
     let part = part_path(path);
     if args.resume && path.exists() {
@@ -80,6 +81,7 @@ pub fn write(
     let mut failed = 0usize;
     let mut first_error = None;
     sweep.run_range(range.clone(), args.chunk, |rows| {
+        study.add(rows);
         for row in rows {
             if let Err(e) = &row.outcome {
                 failed += 1;

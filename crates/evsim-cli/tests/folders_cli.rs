@@ -93,8 +93,10 @@ fn shards_of_a_sweep_add_to_its_folder() {
             ".evsim-manifest",
             "results-shard-1-of-2.csv",
             "results-shard-1-of-2.csv.meta",
+            "results-shard-1-of-2.csv.summary.json",
             "results-shard-2-of-2.csv",
-            "results-shard-2-of-2.csv.meta"
+            "results-shard-2-of-2.csv.meta",
+            "results-shard-2-of-2.csv.summary.json"
         ]
     );
 }

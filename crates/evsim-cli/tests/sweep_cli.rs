@@ -29,11 +29,13 @@ fn the_10k_example_writes_one_row_per_case() {
     let text = std::fs::read_to_string(sb.path("big/results.csv")).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 10_001, "one header row and 10,000 rows");
-    assert!(lines[0].starts_with("case,cycle,body.mass_kg,road_load.c_n_per_mps2,distance_km"));
+    assert!(
+        lines[0].starts_with("case,sample,cycle,body.mass_kg,road_load.c_n_per_mps2,distance_km")
+    );
     // Every case ran (no error column filled) and closed its ledger.
     assert!(lines[1..].iter().all(|l| l.ends_with(',')));
     // Heavier and draggier costs more: the last case (2490 kg, C = 0.3985) against the first.
-    let wh = |l: &str| l.split(',').nth(6).unwrap().parse::<f64>().unwrap();
+    let wh = |l: &str| l.split(',').nth(7).unwrap().parse::<f64>().unwrap();
     assert!(wh(lines[10_000]) > wh(lines[1]));
 }
 
@@ -238,17 +240,23 @@ mod parquet_output {
         let (names, rows) = read(&sb.path("p/results.parquet"));
         let (header, csv) = read_csv(&sb.path("c/results.csv"));
         assert_eq!(names, header);
-        assert_eq!(names.len(), 2 + 2 + evsim::sweep::FIGURES.len() + 1);
+        assert_eq!(names.len(), 3 + 2 + evsim::sweep::FIGURES.len() + 1);
         assert_eq!(rows.len(), 2 * 2 * 20);
         assert_eq!(rows.len(), csv.len());
         for (p, c) in rows.iter().zip(&csv) {
             assert_eq!(p, c, "every value, in case order");
         }
-        let failed: Vec<&Vec<String>> = rows.iter().filter(|r| !r[18].is_empty()).collect();
+        let failed: Vec<&Vec<String>> = rows.iter().filter(|r| !r[19].is_empty()).collect();
         assert!(!failed.is_empty() && failed.len() < 40, "{}", failed.len());
         assert!(failed
             .iter()
-            .all(|r| r[18].contains("soc_min") && r[4..18].iter().all(String::is_empty)));
+            .all(|r| r[19].contains("soc_min") && r[5..19].iter().all(String::is_empty)));
+        // A design point's sample is the same on both cycles: the rows of one cycle, then the
+        // other's, with the same samples in the same order.
+        let samples: Vec<&String> = rows.iter().map(|r| &r[1]).collect();
+        assert_eq!(samples[..40], samples[40..]);
+        assert_eq!(samples[0], "0");
+        assert_eq!(samples[39], "39");
         // The footer carries the .meta sidecar's marker; nothing is left half-written.
         let meta = std::fs::read_to_string(sb.path("p/results.parquet.meta")).unwrap();
         let design = meta.strip_prefix("evsim-sweep design=").unwrap_or_default();
@@ -493,4 +501,71 @@ fn shards_of_different_designs_do_not_merge_and_every_merge_problem_exits_2() {
     // The two shards of one design merge.
     let o = merge(&["a/results-shard-1-of-2.csv", "a/results-shard-2-of-2.csv"]);
     assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn a_sweep_says_what_it_found() {
+    // Auxiliary draw adds P·t of battery energy over the cycle: consumption per km rises by
+    // t / (3600 s/h · d) Wh/km per watt (a little more: the extra current's resistive loss).
+    let sb = Sandbox::new();
+    sb.write(
+        "aux.toml",
+        &format!(
+            "vehicle = \"{VEHICLE}\"\ncycles = [\"udds\"]\n[[parameter]]\nkey = \"aux.power_w\"\nvalues = [0.0, 500.0, 1000.0, 1500.0, 2000.0]\n"
+        ),
+    );
+    let o = sb.evsim(&["sweep", "aux.toml", "--out", "a"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("d consumption_wh_per_km / d aux.power_w"),
+        "{}",
+        stderr(&o)
+    );
+    let (header, rows) = {
+        let text = std::fs::read_to_string(sb.path("a/results.csv")).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<String> = lines
+            .next()
+            .unwrap()
+            .split(',')
+            .map(str::to_string)
+            .collect();
+        let rows: Vec<Vec<String>> = lines
+            .map(|l| l.split(',').map(str::to_string).collect())
+            .collect();
+        (header, rows)
+    };
+    let col = |name: &str| -> Vec<f64> {
+        let i = header.iter().position(|h| h == name).unwrap();
+        rows.iter().map(|r| r[i].parse().unwrap()).collect()
+    };
+    let (wh, d, t) = (
+        col("consumption_wh_per_km"),
+        col("distance_km"),
+        col("duration_s"),
+    );
+    let s: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(sb.path("a/results.csv.summary.json")).unwrap(),
+    )
+    .unwrap();
+    let udds = &s[0];
+    assert_eq!(udds["cases"], 5);
+    let fig = &udds["figures"][0];
+    assert_eq!(fig["figure"], "consumption_wh_per_km");
+    assert_eq!(fig["min"].as_f64().unwrap(), wh[0]);
+    assert_eq!(fig["median"].as_f64().unwrap(), wh[2]);
+    assert_eq!(fig["max"].as_f64().unwrap(), wh[4]);
+    let sens = udds["sensitivity"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|x| x["figure"] == "consumption_wh_per_km")
+        .unwrap();
+    let expected = t[0] / (3600.0 * d[0]);
+    let slope = sens["slope"].as_f64().unwrap();
+    assert!(
+        slope > expected && slope < 1.02 * expected,
+        "{slope} against {expected}"
+    );
+    assert!(sens["correlation"].as_f64().unwrap() > 0.9999);
 }

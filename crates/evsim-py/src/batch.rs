@@ -146,7 +146,8 @@ fn shard_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<(usize, usize)> {
 
 /// Runs a sweep (a sweep file's path, or the same as a dict) with the GIL released, in parallel
 /// on ``threads`` threads (one per core by default), and returns its rows as a :class:`Table`:
-/// ``case``, ``cycle``, the varied parameters, the figures and ``error``, in case order, the
+/// ``case``, ``sample`` (the design point, shared by its rows on every cycle), ``cycle``, the
+/// varied parameters, the figures and ``error``, in case order, the
 /// rows ``evsim sweep`` writes. ``shard="I/N"`` runs the I-th of N contiguous slices, as
 /// ``evsim sweep --shard I/N`` does. A dict's relative paths (``vehicle``, cycle files) are
 /// taken from the working folder.
@@ -199,6 +200,7 @@ pub fn sweep(
     let rows = columns.len();
     let d = PyDict::new(py);
     d.set_item("case", columns.case.into_pyarray(py))?;
+    d.set_item("sample", columns.sample.into_pyarray(py))?;
     d.set_item(
         "cycle",
         object_column(py, columns.cycle.into_iter().map(Some).collect())?,

@@ -84,8 +84,8 @@ fn assert_same(parquet: &Path, csv: &str) -> usize {
             assert_eq!(*name, &header[j]);
             let at = format!("case {}, column `{name}`", rec[0]);
             match (j, field) {
-                (0, Field::Long(v)) => assert_eq!(v.to_string(), *cell, "{at}"),
-                (1, Field::Str(v)) => assert_eq!(v, cell, "{at}"),
+                (0 | 1, Field::Long(v)) => assert_eq!(v.to_string(), *cell, "{at}"),
+                (2, Field::Str(v)) => assert_eq!(v, cell, "{at}"),
                 (_, Field::Null) => assert!(cell.is_empty(), "{at}: null, CSV has {cell:?}"),
                 (_, Field::Double(v)) => {
                     let c: f64 = cell.parse().unwrap_or_else(|_| panic!("{at}: {cell:?}"));
@@ -132,23 +132,25 @@ fn parquet_holds_the_csv_values_with_nulls_for_failed_cases() {
     assert!(kv
         .iter()
         .any(|k| k.key == "evsim-sweep" && k.value.as_deref() == Some(marker.as_str())));
-    // The types: case INT64, cycle and error UTF8, doubles; only the figures and error nullable.
+    // The types: case and sample INT64, cycle and error UTF8, doubles; only the figures and
+    // error nullable.
     let schema = meta.file_metadata().schema_descr();
     let col = |i: usize| schema.column(i);
     assert_eq!(col(0).physical_type(), PhysicalType::INT64);
-    assert_eq!(col(1).logical_type_ref(), Some(&LogicalType::String));
-    assert_eq!(col(18).logical_type_ref(), Some(&LogicalType::String));
-    assert_eq!(col(2).physical_type(), PhysicalType::DOUBLE);
+    assert_eq!(col(1).physical_type(), PhysicalType::INT64);
+    assert_eq!(col(2).logical_type_ref(), Some(&LogicalType::String));
+    assert_eq!(col(19).logical_type_ref(), Some(&LogicalType::String));
+    assert_eq!(col(3).physical_type(), PhysicalType::DOUBLE);
     assert_eq!(
-        col(2).self_type().get_basic_info().repetition(),
+        col(3).self_type().get_basic_info().repetition(),
         Repetition::REQUIRED
     );
     assert_eq!(
-        col(4).self_type().get_basic_info().repetition(),
+        col(5).self_type().get_basic_info().repetition(),
         Repetition::OPTIONAL
     );
     assert_eq!(
-        col(18).self_type().get_basic_info().repetition(),
+        col(19).self_type().get_basic_info().repetition(),
         Repetition::OPTIONAL
     );
 

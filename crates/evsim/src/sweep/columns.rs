@@ -9,6 +9,8 @@ use super::spec::Sweep;
 pub struct Columns {
     /// Case numbers.
     pub case: Vec<i64>,
+    /// Design points (see [`super::Case::sample`]).
+    pub sample: Vec<i64>,
     /// Cycle names.
     pub cycle: Vec<String>,
     /// One column per varied parameter, in the sweep's order.
@@ -42,6 +44,7 @@ impl Columns {
     /// Appends a sweep's row.
     pub fn push_row(&mut self, sweep: &Sweep, row: &Row) {
         self.case.push(row.case.index as i64);
+        self.sample.push(row.case.sample as i64);
         self.cycle
             .push(sweep.cycles[row.case.cycle].name.to_string());
         for (column, v) in self.parameters.iter_mut().zip(&row.case.values) {
@@ -70,6 +73,7 @@ impl Columns {
     /// If `i` is not a row of `other`, as slice indexing does.
     pub fn push_from(&mut self, other: &Columns, i: usize) {
         self.case.push(other.case[i]);
+        self.sample.push(other.sample[i]);
         self.cycle.push(other.cycle[i].clone());
         for (column, from) in self.parameters.iter_mut().zip(&other.parameters) {
             column.push(from[i]);
@@ -83,6 +87,7 @@ impl Columns {
     /// Removes every row, keeping the columns.
     pub fn clear(&mut self) {
         self.case.clear();
+        self.sample.clear();
         self.cycle.clear();
         self.parameters.iter_mut().for_each(Vec::clear);
         self.figures.iter_mut().for_each(Vec::clear);
@@ -90,10 +95,14 @@ impl Columns {
     }
 }
 
-/// The column names, in file order: case, cycle, the parameters, the figures, error (as in
+/// The column names, in file order: case, sample, cycle, the parameters, the figures, error (as in
 /// [`Sweep::csv_header`]).
 pub fn column_names(parameters: &[String]) -> Vec<String> {
-    let mut names = vec!["case".to_string(), "cycle".to_string()];
+    let mut names = vec![
+        "case".to_string(),
+        "sample".to_string(),
+        "cycle".to_string(),
+    ];
     names.extend(parameters.iter().cloned());
     names.extend(FIGURES.iter().map(|s| s.to_string()));
     names.push("error".to_string());

@@ -9,6 +9,7 @@ pub mod parquet;
 mod parquet_read;
 mod run;
 mod spec;
+pub mod study;
 
 pub use columns::{column_names, Columns};
 pub use run::{figures, shard_range, Row, FIGURES};

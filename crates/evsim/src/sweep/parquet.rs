@@ -1,5 +1,5 @@
-//! Sweep results as Parquet (feature `parquet`): the same columns as the CSV, typed. `case` is
-//! a required INT64, `cycle` a required UTF8 string, each varied parameter a required DOUBLE,
+//! Sweep results as Parquet (feature `parquet`): the same columns as the CSV, typed. `case` and
+//! `sample` are required INT64s, `cycle` a required UTF8 string, each varied parameter a required DOUBLE,
 //! each of [`FIGURES`] an optional DOUBLE (null where the case could not run) and `error` an
 //! optional UTF8 string (null where it ran).
 //!
@@ -29,6 +29,9 @@ use crate::error::{Error, Result};
 
 pub use super::columns::{column_names, Columns};
 pub use super::parquet_read::ParquetReader;
+
+/// The columns before the parameters: case, sample, cycle.
+pub(super) const LEAD: usize = 3;
 
 /// Rows per row group: about 20 MB of buffered values for a sweep of a few parameters.
 pub const ROW_GROUP_ROWS: usize = 65_536;
@@ -134,6 +137,7 @@ impl ParquetWriter {
         }
         let n = columns.len();
         let lengths_agree = columns.cycle.len() == n
+            && columns.sample.len() == n
             && columns.error.len() == n
             && columns.figures.len() == FIGURES.len()
             && columns.parameters.iter().all(|c| c.len() == n)
@@ -201,6 +205,7 @@ fn schema(parameters: &[String]) -> parquet::errors::Result<Type> {
     const REQUIRED: Repetition = Repetition::REQUIRED;
     let mut fields = vec![
         column("case", INT64, REQUIRED, false)?,
+        column("sample", INT64, REQUIRED, false)?,
         column("cycle", BYTE_ARRAY, REQUIRED, true)?,
     ];
     for p in parameters {
@@ -250,17 +255,18 @@ fn write_column(
     // non-null values only.
     match (index, column.untyped()) {
         (0, ColumnWriter::Int64ColumnWriter(w)) => w.write_batch(&c.case, None, None)?,
-        (1, ColumnWriter::ByteArrayColumnWriter(w)) => {
+        (1, ColumnWriter::Int64ColumnWriter(w)) => w.write_batch(&c.sample, None, None)?,
+        (2, ColumnWriter::ByteArrayColumnWriter(w)) => {
             w.write_batch(&strings(&c.cycle), None, None)?
         }
-        (i, ColumnWriter::DoubleColumnWriter(w)) if i < 2 + params => {
-            w.write_batch(&c.parameters[i - 2], None, None)?
+        (i, ColumnWriter::DoubleColumnWriter(w)) if i < LEAD + params => {
+            w.write_batch(&c.parameters[i - LEAD], None, None)?
         }
-        (i, ColumnWriter::DoubleColumnWriter(w)) if i < 2 + params + figures => {
-            let (defs, values) = levels(&c.figures[i - 2 - params]);
+        (i, ColumnWriter::DoubleColumnWriter(w)) if i < LEAD + params + figures => {
+            let (defs, values) = levels(&c.figures[i - LEAD - params]);
             w.write_batch(&values, Some(&defs), None)?
         }
-        (i, ColumnWriter::ByteArrayColumnWriter(w)) if i == 2 + params + figures => {
+        (i, ColumnWriter::ByteArrayColumnWriter(w)) if i == LEAD + params + figures => {
             let (defs, values) = levels(&c.error);
             w.write_batch(&strings(&values), Some(&defs), None)?
         }

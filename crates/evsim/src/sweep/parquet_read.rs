@@ -10,7 +10,7 @@ use parquet::column::reader::{ColumnReader, ColumnReaderImpl};
 use parquet::data_type::{ByteArray, DataType};
 use parquet::file::reader::{FileReader, SerializedFileReader};
 
-use super::parquet::{column_names, parquet_error, Columns};
+use super::parquet::{column_names, parquet_error, Columns, LEAD};
 use super::run::FIGURES;
 use crate::error::{Error, Result};
 
@@ -44,20 +44,20 @@ impl ParquetReader {
         };
         let columns = reader.metadata().file_metadata().schema_descr().columns();
         let n = columns.len();
-        let fixed = 3 + FIGURES.len();
+        let fixed = LEAD + 1 + FIGURES.len();
         if n < fixed {
             return Err(bad(format!("{n} columns, expected at least {fixed}")));
         }
-        let parameters: Vec<String> = columns[2..n - 1 - FIGURES.len()]
+        let parameters: Vec<String> = columns[LEAD..n - 1 - FIGURES.len()]
             .iter()
             .map(|c| c.name().to_string())
             .collect();
-        let figures = 2 + parameters.len();
+        let figures = LEAD + parameters.len();
         for (i, (c, expected)) in columns.iter().zip(column_names(&parameters)).enumerate() {
             use PhysicalType::{BYTE_ARRAY, DOUBLE, INT64};
             let (physical, optional) = match i {
-                0 => (INT64, false),
-                1 => (BYTE_ARRAY, false),
+                0 | 1 => (INT64, false),
+                2 => (BYTE_ARRAY, false),
                 i if i < figures => (DOUBLE, false),
                 i if i < n - 1 => (DOUBLE, true),
                 _ => (BYTE_ARRAY, true),
@@ -133,16 +133,19 @@ impl ParquetReader {
                 (0, ColumnReader::Int64ColumnReader(mut r)) => {
                     out.case = self.required(read(&mut r, rows, false).map_err(e)?, i)?;
                 }
-                (1, ColumnReader::ByteArrayColumnReader(mut r)) => {
+                (1, ColumnReader::Int64ColumnReader(mut r)) => {
+                    out.sample = self.required(read(&mut r, rows, false).map_err(e)?, i)?;
+                }
+                (2, ColumnReader::ByteArrayColumnReader(mut r)) => {
                     let v = self.required(read(&mut r, rows, false).map_err(e)?, i)?;
                     out.cycle = v.iter().map(|b| self.utf8(b)).collect::<Result<_>>()?;
                 }
-                (i, ColumnReader::DoubleColumnReader(mut r)) if i < 2 + params => {
-                    out.parameters[i - 2] =
+                (i, ColumnReader::DoubleColumnReader(mut r)) if i < LEAD + params => {
+                    out.parameters[i - LEAD] =
                         self.required(read(&mut r, rows, false).map_err(e)?, i)?;
                 }
                 (i, ColumnReader::DoubleColumnReader(mut r)) if i < n - 1 => {
-                    out.figures[i - 2 - params] = read(&mut r, rows, true).map_err(e)?;
+                    out.figures[i - LEAD - params] = read(&mut r, rows, true).map_err(e)?;
                 }
                 (i, ColumnReader::ByteArrayColumnReader(mut r)) if i == n - 1 => {
                     out.error = read(&mut r, rows, true)

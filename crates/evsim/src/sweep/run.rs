@@ -118,9 +118,13 @@ impl Sweep {
             .collect()
     }
 
-    /// The CSV header: case, cycle, the parameters, the figures, error.
+    /// The CSV header: case, sample, cycle, the parameters, the figures, error.
     pub fn csv_header(&self) -> String {
-        let mut cols = vec!["case".to_string(), "cycle".to_string()];
+        let mut cols = vec![
+            "case".to_string(),
+            "sample".to_string(),
+            "cycle".to_string(),
+        ];
         cols.extend(self.parameters.iter().map(|p| p.key.clone()));
         cols.extend(FIGURES.iter().map(|s| s.to_string()));
         cols.push("error".to_string());
@@ -134,8 +138,8 @@ impl Sweep {
         let mut line = String::with_capacity(384);
         let _ = write!(
             line,
-            "{},{}",
-            row.case.index, self.cycles[row.case.cycle].name
+            "{},{},{}",
+            row.case.index, row.case.sample, self.cycles[row.case.cycle].name
         );
         // The shortest representation that reads back exactly (in `{:?}`'s notation), with an
         // exponent for very small and very large values.

@@ -117,6 +117,9 @@ pub struct Sweep {
 pub struct Case {
     /// Index in the whole sweep.
     pub index: usize,
+    /// The design point: the same for a point's cases on every cycle (the index within a
+    /// cycle's cases), so that a point's UDDS row joins its HWFET row.
+    pub sample: usize,
     /// Index into [`Sweep::cycles`].
     pub cycle: usize,
     /// One value per parameter, in [`Sweep::parameters`] order.
@@ -309,6 +312,7 @@ impl Sweep {
             .collect();
         Case {
             index,
+            sample: index % (self.grid_points * self.samples),
             cycle,
             values,
         }
