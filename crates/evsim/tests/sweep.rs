@@ -171,3 +171,47 @@ fn cases_run_side_by_side_give_the_rows_of_each_case_alone() {
         }
     }
 }
+
+#[test]
+fn derived_keys_follow_their_parameter() {
+    // Pack capacity varied, the test mass following it at 0.4 kg per Ah of cell (46 in
+    // parallel): each case is the vehicle with both keys set by hand, to the bit.
+    let s = sweep(
+        "cycles = [\"udds\"]\n[[parameter]]\nkey = \"battery.capacity_ah\"\nvalues = [4.0, 4.8, 5.6]\n\
+         [[derived]]\nkey = \"body.mass_kg\"\nfrom = \"battery.capacity_ah\"\nbase = 1700.0\nper_unit = 40.0\n",
+    );
+    assert_eq!(s.derived.len(), 1);
+    let rows = s.run_cases(0..3);
+    let text = std::fs::read_to_string(VEHICLE).unwrap();
+    let cycle = &s.cycles[0];
+    for (row, ah) in rows.iter().zip([4.0, 4.8, 5.6]) {
+        let mass = 1700.0 + 40.0 * ah;
+        let set = [
+            format!("battery.capacity_ah={ah:?}"),
+            format!("body.mass_kg={mass:?}"),
+        ];
+        let v = evsim::Vehicle::from_toml_str("v", &text, &set).unwrap();
+        assert_eq!(v.mass_kg, mass);
+        let alone =
+            evsim::run_backward(&v, cycle, evsim::VehicleRunOptions { save_interval: 0 }).unwrap();
+        let got = row.outcome.as_ref().unwrap();
+        assert_eq!(
+            got.consumption_wh_per_km.to_bits(),
+            alone.summary.consumption_wh_per_km.to_bits()
+        );
+    }
+    // A derived key must follow a varied parameter, and be set once.
+    let bad = |body: &str| {
+        let t = format!("vehicle = \"{VEHICLE}\"\n{body}");
+        Sweep::from_toml_str("s.toml", &t, None)
+            .unwrap_err()
+            .to_string()
+    };
+    let e = bad("cycles = [\"udds\"]\n[[parameter]]\nkey = \"aux.power_w\"\nvalues = [0.0]\n[[derived]]\nkey = \"body.mass_kg\"\nfrom = \"battery.capacity_kwh\"\nbase = 1.0\nper_unit = 1.0\n");
+    assert!(
+        e.contains("derived[0] (body.mass_kg)") && e.contains("not a varied parameter"),
+        "{e}"
+    );
+    let e = bad("cycles = [\"udds\"]\n[[parameter]]\nkey = \"aux.power_w\"\nvalues = [0.0]\n[[derived]]\nkey = \"aux.power_w\"\nfrom = \"aux.power_w\"\nbase = 1.0\nper_unit = 1.0\n");
+    assert!(e.contains("set once"), "{e}");
+}

@@ -347,4 +347,8 @@ pub(super) const SWEEP: &[Key] = &[
         "random, normal",
         Commented("[0.9, 0.03]"),
     ),
+    key("derived[].key", "", Required, "a numeric vehicle key, not also varied", "a key that follows a varied one ([[derived]]): set to base + per_unit × from in every case", Commented("\"body.mass_kg\"")),
+    key("derived[].from", "", Required, "a varied parameter's key", "the parameter it follows", Commented("\"battery.capacity_kwh\"")),
+    key("derived[].base", "", Required, "finite", "its value where the parameter is 0 (in the key's unit)", Commented("1450.0")),
+    key("derived[].per_unit", "", Required, "finite", "its change per unit of the parameter (6 kg per kWh of pack, say)", Commented("6.0")),
 ];

@@ -136,7 +136,15 @@ fn the_drive_and_sweep_lists_name_every_key_their_readers_take() {
             .to_string()
     };
     assert_eq!(reader_keys(Kind::Drive, &drive, &read), listed(Kind::Drive));
-    let sweep = table(&template(Kind::Sweep));
+    let mut sweep = table(&template(Kind::Sweep));
+    let derived: toml::Table =
+        "key = \"aux.power_w\"\nfrom = \"body.mass_kg\"\nbase = 0.0\nper_unit = 0.1"
+            .parse()
+            .unwrap();
+    sweep.insert(
+        "derived".into(),
+        toml::Value::Array(vec![toml::Value::Table(derived)]),
+    );
     let read = |text: &str| {
         crate::sweep::Sweep::from_toml_str("s", text, None)
             .unwrap_err()

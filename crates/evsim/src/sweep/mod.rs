@@ -13,4 +13,4 @@ pub mod study;
 
 pub use columns::{column_names, Columns};
 pub use run::{figures, shard_range, Row, FIGURES};
-pub use spec::{Case, Parameter, Sweep, MAX_CASES};
+pub use spec::{Case, Derived, Parameter, Sweep, MAX_CASES};

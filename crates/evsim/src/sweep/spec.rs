@@ -56,6 +56,38 @@ struct SweepFile {
     design: DesignFile,
     #[serde(default, rename = "parameter")]
     parameters: Vec<ParameterFile>,
+    #[serde(default, rename = "derived")]
+    derived: Vec<DerivedFile>,
+}
+
+/// A key that follows a varied one: `base + per_unit × from` (pack mass with pack size).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DerivedFile {
+    key: String,
+    from: String,
+    base: f64,
+    per_unit: f64,
+}
+
+impl Derived {
+    /// Its value where the parameter it follows is `x`.
+    pub fn value(&self, x: f64) -> f64 {
+        self.base + self.per_unit * x
+    }
+}
+
+/// A vehicle key set in every case from a varied parameter: `base + per_unit × value`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Derived {
+    /// The key it sets.
+    pub key: String,
+    /// The index, in [`Sweep::parameters`], of the parameter it follows.
+    pub from: usize,
+    /// Its value where the parameter is 0.
+    pub base: f64,
+    /// Its change per unit of the parameter.
+    pub per_unit: f64,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -101,6 +133,8 @@ pub struct Sweep {
     pub cycles: Vec<Arc<PreparedCycle>>,
     /// The varied parameters, in file order.
     pub parameters: Vec<Parameter>,
+    /// The keys that follow them, in file order.
+    pub derived: Vec<Derived>,
     grid_sizes: Vec<usize>,
     grid_points: usize,
     samples: usize,
@@ -246,6 +280,42 @@ impl Sweep {
         } else {
             Vec::new()
         };
+        let mut derived = Vec::new();
+        for (k, d) in file.derived.iter().enumerate() {
+            let at = format!("derived[{k}] ({})", d.key);
+            let from = parameters
+                .iter()
+                .position(|p| p.key == d.from)
+                .ok_or_else(|| {
+                    Error::invalid(
+                        origin,
+                        &at,
+                        format!("follows `{}`, which is not a varied parameter", d.from),
+                    )
+                })?;
+            if parameters.iter().any(|p| p.key == d.key)
+                || file.derived[..k].iter().any(|e| e.key == d.key)
+            {
+                return Err(Error::invalid(
+                    origin,
+                    &at,
+                    "is also varied or derived elsewhere; a key is set once",
+                ));
+            }
+            if !(d.base.is_finite() && d.per_unit.is_finite()) {
+                return Err(Error::invalid(
+                    origin,
+                    &at,
+                    "base and per_unit must be finite",
+                ));
+            }
+            derived.push(Derived {
+                key: d.key.clone(),
+                from,
+                base: d.base,
+                per_unit: d.per_unit,
+            });
+        }
         let design = design_hash(text, &vehicle_text, &cycles);
         let sweep = Self {
             origin: origin.to_string(),
@@ -253,6 +323,7 @@ impl Sweep {
             base,
             cycles,
             parameters,
+            derived,
             grid_sizes,
             grid_points,
             samples,
@@ -371,7 +442,15 @@ impl Sweep {
         for (k, p) in self.parameters.iter().enumerate() {
             for (which, value) in [("lowest", low[k]), ("highest", high[k])] {
                 let origin = format!("{} ({} = {value})", self.vehicle_origin, p.key);
-                if let Err(e) = self.base.build(&origin, &[(p.key.as_str(), value)]) {
+                // With the keys that follow it.
+                let mut set = vec![(p.key.as_str(), value)];
+                set.extend(
+                    self.derived
+                        .iter()
+                        .filter(|d| d.from == k)
+                        .map(|d| (d.key.as_str(), d.value(value))),
+                );
+                if let Err(e) = self.base.build(&origin, &set) {
                     return Err(Error::invalid(
                         &self.origin,
                         &format!("parameter[{k}] ({})", p.key),
@@ -383,14 +462,29 @@ impl Sweep {
         Ok(())
     }
 
+    /// The derived keys' values for the parameters' `values`.
+    pub fn derived_values<'s>(
+        &'s self,
+        values: &[f64],
+    ) -> impl Iterator<Item = (&'s str, f64)> + 's {
+        let values = values.to_vec();
+        self.derived.iter().map(move |d| {
+            (
+                d.key.as_str(),
+                d.value(values.get(d.from).copied().unwrap_or(0.0)),
+            )
+        })
+    }
+
     /// The vehicle of a case: the base file with the case's values set.
     pub fn vehicle(&self, case: &Case) -> Result<Vehicle> {
-        let values: Vec<(&str, f64)> = self
+        let mut values: Vec<(&str, f64)> = self
             .parameters
             .iter()
             .zip(&case.values)
             .map(|(p, &v)| (p.key.as_str(), v))
             .collect();
+        values.extend(self.derived_values(&case.values));
         self.base.build(
             &format!("{} (case {})", self.vehicle_origin, case.index),
             &values,
