@@ -155,3 +155,13 @@ def test_tables_and_runs_become_data_frames():
     assert paper["quadrant"].dtype == np.uint8 and paper["gain"].dtype == np.float64
     t = evsim.run_many([evsim.Vehicle.from_file(BOLT)], ["udds", "hwfet"]).to_pandas()
     assert list(t["cycle"]) == ["udds", "hwfet"] and t["error"].isna().all()
+
+
+def test_runs_and_tables_become_polars_frames():
+    pl = pytest.importorskip("polars")
+    run = evsim.run(evsim.Vehicle.from_file(BOLT), "udds")
+    df = run.to_polars()
+    assert isinstance(df, pl.DataFrame) and df.columns == list(run.history)
+    np.testing.assert_array_equal(df["soc"].to_numpy(), run.history["soc"])
+    t = evsim.run_many([evsim.Vehicle.from_file(BOLT)], ["udds", "hwfet"]).to_polars()
+    assert t["cycle"].to_list() == ["udds", "hwfet"]
