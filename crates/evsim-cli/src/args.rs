@@ -239,6 +239,9 @@ pub struct SweepArgs {
     pub command: Option<SweepCommand>,
     /// Sweep file (TOML).
     pub file: Option<PathBuf>,
+    /// No plots of the main figure against each parameter.
+    #[arg(long)]
+    pub no_plots: bool,
     /// Output folder: results.csv (results-shard-I-of-N.csv with --shard), or .parquet
     /// (default out/sweep-NAME, NAME the sweep file's stem without a leading "sweep-").
     #[arg(long)]
@@ -274,6 +277,27 @@ pub enum SweepCommand {
         /// The merged file, in the shards' format [default: results.csv or results.parquet].
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// Plot one column of a results CSV against another, grouped by a third.
+    Plot {
+        /// A sweep's results CSV.
+        file: PathBuf,
+        /// The column along x (a parameter, say).
+        #[arg(long)]
+        x: String,
+        /// The column along y (a figure, say).
+        #[arg(long)]
+        y: String,
+        /// A column whose values group the points (by value where there are at most eight,
+        /// else in quartiles) [default: cycle].
+        #[arg(long)]
+        color: Option<String>,
+        /// Output folder for the plot [default: the results file's folder].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print nothing (the plot is still written).
+        #[arg(short, long)]
+        quiet: bool,
     },
 }
 

@@ -569,3 +569,43 @@ fn a_sweep_says_what_it_found() {
     );
     assert!(sens["correlation"].as_f64().unwrap() > 0.9999);
 }
+
+#[test]
+fn a_sweep_plots_its_main_figure_and_any_column_on_request() {
+    let sb = Sandbox::new();
+    let file = with_failures(&sb);
+    let f = file.to_str().unwrap();
+    let o = sb.evsim(&["sweep", f, "--out", "s", "-q"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for key in ["battery_soc_min", "battery_soc_max"] {
+        assert!(sb.path(&format!("s/sweep-{key}.png")).exists(), "{key}");
+    }
+    let o = sb.evsim(&[
+        "sweep",
+        "plot",
+        "s/results.csv",
+        "--x",
+        "battery.soc_min",
+        "--y",
+        "range_km",
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(sb.path("s/plot-range_km-battery_soc_min.svg")).unwrap();
+    // Grouped by cycle by default: both in the legend; the failed cases (no range) left out.
+    assert!(svg.contains("cycle = udds") && svg.contains("cycle = hwfet"));
+    let o = sb.evsim(&[
+        "sweep",
+        "plot",
+        "s/results.csv",
+        "--x",
+        "soc_min",
+        "--y",
+        "range_km",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("no column `soc_min`"), "{}", stderr(&o));
+    let o = sb.evsim(&["sweep", f, "--out", "n", "-q", "--no-plots"]);
+    assert!(o.status.success());
+    assert!(!sb.path("n/sweep-battery_soc_min.png").exists());
+}

@@ -11,6 +11,7 @@ pub mod paper;
 pub mod paper_plots;
 pub mod plot;
 mod save;
+pub mod scatter;
 pub mod validation_charts;
 pub mod vehicle;
 pub mod vehicle_plots;

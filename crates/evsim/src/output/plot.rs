@@ -186,7 +186,9 @@ impl Chart for Figure<'_> {
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
         root.fill(&WHITE)?;
-        let size = title_size(root, &self.title)?;
+        // 30 px, or smaller where the title would not fit in 95 % of the width.
+        let width = root.dim_in_pixel().0;
+        let size = super::charts::fitted_title_size(root, &self.title, 30, width * 19 / 20)?;
         let root = root.titled(&self.title, (FAMILY, size).into_font())?;
         let areas = root.split_evenly((self.panels.len(), 1));
         let full = padded_range(self.x.iter().copied(), 0.0);
@@ -299,25 +301,6 @@ impl Chart for Figure<'_> {
         }
         Ok(())
     }
-}
-
-/// The title's font size: 30 px, or the largest below it (down to 12) at which the title, as
-/// the font measures it, fits in 95 % of the width.
-fn title_size<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    title: &str,
-) -> std::result::Result<f64, DrawingAreaErrorKind<DB::ErrorType>> {
-    let room = 0.95 * f64::from(root.dim_in_pixel().0);
-    let mut size = 30.0;
-    while size > 12.0 {
-        let (w, _) =
-            root.estimate_text_size(title, &TextStyle::from((FAMILY, size).into_font()))?;
-        if f64::from(w) <= room {
-            break;
-        }
-        size -= 1.0;
-    }
-    Ok(size)
 }
 
 /// A colour mixed with white (45 % of it): the wide first line's, opaque, so that the brush's
@@ -488,17 +471,18 @@ mod tests {
         register_font();
         let mut svg = String::new();
         let root = SVGBackend::with_string(&mut svg, (1000, 300)).into_drawing_area();
-        assert_eq!(title_size(&root, "Speed: a car on udds").unwrap(), 30.0);
+        let fit = |t: &str| super::super::charts::fitted_title_size(&root, t, 30, 950).unwrap();
+        assert_eq!(fit("Speed: a car on udds"), 30);
         let long = "DC drive, forward: a vehicle whose name is long enough to run past the edge";
-        let size = title_size(&root, long).unwrap();
+        let size = fit(long);
         let (w, _) = root
             .estimate_text_size(long, &TextStyle::from((FAMILY, size).into_font()))
             .unwrap();
         let (w30, _) = root
-            .estimate_text_size(long, &TextStyle::from((FAMILY, 30.0).into_font()))
+            .estimate_text_size(long, &TextStyle::from((FAMILY, 30).into_font()))
             .unwrap();
         assert!(
-            size < 30.0 && w <= 950 && w30 > 950,
+            size < 30 && w <= 950 && w30 > 950,
             "{size}: {w} px (at 30: {w30} px)"
         );
     }

@@ -153,6 +153,66 @@ impl Study {
     }
 }
 
+impl Study {
+    /// For each varied parameter, the first main figure against it, one group per cycle:
+    /// the sweep's own plots (`sweep-PARAMETER`).
+    pub fn charts(&self) -> Vec<crate::output::scatter::ScatterChart> {
+        self.parameters
+            .iter()
+            .enumerate()
+            .map(|(k, key)| {
+                let groups = self
+                    .rows
+                    .iter()
+                    .zip(&self.cycles)
+                    .filter(|(c, _)| !c.figures[0].is_empty())
+                    .map(|(c, name)| {
+                        let points = c.parameters[k]
+                            .iter()
+                            .copied()
+                            .zip(c.figures[0].iter().copied())
+                            .collect();
+                        (name.clone(), points)
+                    })
+                    .collect();
+                crate::output::scatter::ScatterChart::new(
+                    &format!("sweep-{}", key.replace(['.', '[', ']'], "_")),
+                    &format!("{} against {key}", MAIN_FIGURES[0]),
+                    key,
+                    MAIN_FIGURES[0],
+                    groups,
+                )
+            })
+            .collect()
+    }
+}
+
+/// A results CSV read back: its header and its rows as text (quoted fields unquoted).
+pub fn read_results_csv(path: &std::path::Path) -> crate::Result<(Vec<String>, Vec<Vec<String>>)> {
+    let bad = |e: csv::Error| crate::Error::Csv {
+        origin: path.display().to_string(),
+        line: e.position().map_or(0, |p| p.line() as usize),
+        column: None,
+        message: e.to_string(),
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .flexible(false)
+        .from_path(path)
+        .map_err(bad)?;
+    let header = reader
+        .headers()
+        .map_err(bad)?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let rows = reader
+        .records()
+        .map(|r| r.map(|r| r.iter().map(str::to_string).collect()))
+        .collect::<std::result::Result<_, _>>()
+        .map_err(bad)?;
+    Ok((header, rows))
+}
+
 /// Lowest, median and highest of the finite values (`None` where there are none).
 fn spread(v: &[f64]) -> Option<(f64, f64, f64)> {
     let mut s: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
