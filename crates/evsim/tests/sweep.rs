@@ -215,3 +215,66 @@ fn derived_keys_follow_their_parameter() {
     let e = bad("cycles = [\"udds\"]\n[[parameter]]\nkey = \"aux.power_w\"\nvalues = [0.0]\n[[derived]]\nkey = \"aux.power_w\"\nfrom = \"aux.power_w\"\nbase = 1.0\nper_unit = 1.0\n");
     assert!(e.contains("set once"), "{e}");
 }
+
+#[test]
+fn a_forward_sweep_runs_each_case_with_the_driver_and_takes_the_armature_keys() {
+    // The DC drive's converter voltage limit: only a forward-facing run reads it, and a low one
+    // keeps the motor off US06's peaks.
+    let dc = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../vehicles/paper-dc-ev.toml"
+    );
+    let body = "cycles = [\"us06\"]\n[[parameter]]\nkey = \"motor.max_voltage_v\"\nvalues = [120.0, 600.0]\n";
+    let backward =
+        Sweep::from_toml_str("s.toml", &format!("vehicle = \"{dc}\"\n{body}"), None).unwrap_err();
+    assert!(
+        backward.to_string().contains("set mode = \"forward\""),
+        "{backward}"
+    );
+    let text = format!("vehicle = \"{dc}\"\nmode = \"forward\"\ntime_step_s = 0.1\n{body}");
+    let s = Sweep::from_toml_str("s.toml", &text, None).unwrap();
+    let rows = s.run_cases(0..2);
+    let vehicle_text = std::fs::read_to_string(dc).unwrap();
+    for (row, volts) in rows.iter().zip([120.0, 600.0]) {
+        let set = [format!("motor.max_voltage_v={volts:?}")];
+        let v = evsim::Vehicle::from_toml_str("v", &vehicle_text, &set).unwrap();
+        let options = evsim::sim::ForwardOptions {
+            save_interval: 0,
+            time_step_s: 0.1,
+            driver: evsim::control::Driver::default(),
+        };
+        let alone = evsim::sim::run_forward(&v, &s.cycles[0], options).unwrap();
+        let got = row.outcome.as_ref().unwrap();
+        assert_eq!(
+            got.consumption_wh_per_km.to_bits(),
+            alone.run.summary.consumption_wh_per_km.to_bits()
+        );
+        assert_eq!(
+            got.trace_miss_max_kmh.to_bits(),
+            alone.run.summary.trace_miss_max_kmh.to_bits()
+        );
+    }
+    let (low, high) = (
+        rows[0].outcome.as_ref().unwrap(),
+        rows[1].outcome.as_ref().unwrap(),
+    );
+    assert!(
+        low.trace_miss_max_kmh > high.trace_miss_max_kmh + 1.0,
+        "{} against {}",
+        low.trace_miss_max_kmh,
+        high.trace_miss_max_kmh
+    );
+    // The gain loop's keys stay refused: no column shows what they move.
+    let gain = "cycles = [\"us06\"]\nmode = \"forward\"\n[[parameter]]\nkey = \"motor.gain_controller.kp_per_v\"\nvalues = [0.001]\n";
+    let e =
+        Sweep::from_toml_str("s.toml", &format!("vehicle = \"{dc}\"\n{gain}"), None).unwrap_err();
+    assert!(e.to_string().contains("no column"), "{e}");
+    // A step belongs to forward sweeps.
+    let e = Sweep::from_toml_str(
+        "s.toml",
+        &format!("vehicle = \"{VEHICLE}\"\ntime_step_s = 0.1\ncycles = [\"udds\"]\n"),
+        None,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("time_step_s"), "{e}");
+}

@@ -63,16 +63,23 @@ impl Sweep {
     /// Runs one case.
     pub fn run_case(&self, index: usize) -> Row {
         let case = self.case(index);
+        let cycle = &self.cycles[case.cycle];
         let outcome = self
             .vehicle(&case)
-            .and_then(|v| {
-                run_backward(
-                    &v,
-                    &self.cycles[case.cycle],
-                    VehicleRunOptions { save_interval: 0 },
-                )
+            .and_then(|v| match self.mode {
+                crate::RunMode::Backward => {
+                    run_backward(&v, cycle, VehicleRunOptions { save_interval: 0 })
+                        .map(|r| r.summary)
+                }
+                crate::RunMode::Forward => {
+                    let options = crate::sim::ForwardOptions {
+                        save_interval: 0,
+                        time_step_s: self.time_step_s,
+                        driver: crate::control::Driver::default(),
+                    };
+                    crate::sim::run_forward(&v, cycle, options).map(|r| r.run.summary)
+                }
             })
-            .map(|r| r.summary)
             .map_err(|e| e.to_string());
         Row { case, outcome }
     }
@@ -80,6 +87,9 @@ impl Sweep {
     /// Runs the cases in `range`, those on one cycle side by side
     /// ([`run_backward_lanes`]): the rows [`Sweep::run_case`] gives, in order.
     pub fn run_cases(&self, range: Range<usize>) -> Vec<Row> {
+        if self.mode == crate::RunMode::Forward {
+            return range.map(|i| self.run_case(i)).collect();
+        }
         let cases: Vec<Case> = range.map(|i| self.case(i)).collect();
         let vehicles: Vec<Result<Vehicle>> = cases.iter().map(|c| self.vehicle(c)).collect();
         // Each case's reason it could not be built; a built case's outcome replaces its

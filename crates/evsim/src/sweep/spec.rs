@@ -53,6 +53,9 @@ struct SweepFile {
     vehicle: PathBuf,
     cycles: Vec<String>,
     #[serde(default)]
+    mode: crate::RunMode,
+    time_step_s: Option<f64>,
+    #[serde(default)]
     design: DesignFile,
     #[serde(default, rename = "parameter")]
     parameters: Vec<ParameterFile>,
@@ -135,6 +138,10 @@ pub struct Sweep {
     pub parameters: Vec<Parameter>,
     /// The keys that follow them, in file order.
     pub derived: Vec<Derived>,
+    /// Backward-facing (the default; cases run side by side) or forward-facing.
+    pub mode: crate::RunMode,
+    /// The forward-facing run's step, s.
+    pub time_step_s: f64,
     grid_sizes: Vec<usize>,
     grid_points: usize,
     samples: usize,
@@ -316,8 +323,19 @@ impl Sweep {
                 per_unit: d.per_unit,
             });
         }
+        let time_step_s = match (file.mode, file.time_step_s) {
+            (_, Some(h)) if !(h.is_finite() && h > 0.0) => {
+                return Err(Error::invalid(origin, "time_step_s", format!("found {h}, expected a positive step in s")))
+            }
+            (crate::RunMode::Backward, Some(_)) => {
+                return Err(Error::invalid(origin, "time_step_s", "applies to mode = \"forward\"; a backward-facing sweep takes the cycle's own steps"))
+            }
+            (_, h) => h.unwrap_or(0.1),
+        };
         let design = design_hash(text, &vehicle_text, &cycles);
         let sweep = Self {
+            mode: file.mode,
+            time_step_s,
             origin: origin.to_string(),
             vehicle_origin,
             base,
@@ -403,7 +421,18 @@ impl Sweep {
     /// built still run, with the reason in their error column.)
     fn check_extremes(&self) -> Result<()> {
         // A key that only the forward-facing run reads would give the same figures in every row.
+        let backward = self.mode == crate::RunMode::Backward;
         for (k, p) in self.parameters.iter().enumerate() {
+            // The gain loop changes the battery error, which no results column shows.
+            if p.key.starts_with("motor.gain_controller.") {
+                return Err(Error::invalid(
+                    &self.origin,
+                    &format!("parameter[{k}] ({})", p.key),
+                    "moves the gain loop's battery error and settling, which no column of a sweep's results shows (every row would be the same); run the cases with evsim run --mode forward --set, whose summary.json has a dc_drive block",
+                ));
+            }
+        }
+        for (k, p) in self.parameters.iter().enumerate().filter(|_| backward) {
             if FORWARD_ONLY
                 .iter()
                 .any(|f| p.key == *f || p.key.starts_with(&format!("{f}.")))
@@ -411,7 +440,7 @@ impl Sweep {
                 return Err(Error::invalid(
                     &self.origin,
                     &format!("parameter[{k}] ({})", p.key),
-                    "is read by forward-facing runs only (the DC drive's armature dynamics and gain loop); a sweep runs backward-facing, so every row would be the same",
+                    "is read by forward-facing runs only (the DC drive's armature dynamics and gain loop), and this sweep runs backward-facing, so every row would be the same: set mode = \"forward\"",
                 ));
             }
         }
