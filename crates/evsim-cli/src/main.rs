@@ -9,6 +9,7 @@ mod report;
 mod sweep_cmd;
 #[cfg(feature = "parquet")]
 mod sweep_parquet;
+mod sweep_study;
 
 use std::process::ExitCode;
 

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{stderr, Sandbox};
+use common::{stderr, with_failures, Sandbox};
 
 const EXAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/sweep-10k.toml");
 const VEHICLE: &str = concat!(
@@ -127,19 +127,6 @@ fn an_interrupted_sweep_resumes_where_it_stopped() {
         "{}",
         stderr(&o)
     );
-}
-
-/// A sweep some of whose cases cannot be built: each parameter's range builds on its own, but
-/// a SOC window's bottom drawn above its top does not.
-fn with_failures(sb: &Sandbox) -> std::path::PathBuf {
-    sb.write(
-        "f.toml",
-        &format!(
-            "vehicle = \"{VEHICLE}\"\ncycles = [\"udds\", \"hwfet\"]\n[design]\nsamples = 20\nseed = 5\n\
-             [[parameter]]\nkey = \"battery.soc_min\"\nuniform = [0.03, 0.6]\n\
-             [[parameter]]\nkey = \"battery.soc_max\"\nvalues = [0.55, 0.97]\n"
-        ),
-    )
 }
 
 #[cfg(not(feature = "parquet"))]
@@ -501,111 +488,4 @@ fn shards_of_different_designs_do_not_merge_and_every_merge_problem_exits_2() {
     // The two shards of one design merge.
     let o = merge(&["a/results-shard-1-of-2.csv", "a/results-shard-2-of-2.csv"]);
     assert!(o.status.success(), "{}", stderr(&o));
-}
-
-#[test]
-fn a_sweep_says_what_it_found() {
-    // Auxiliary draw adds P·t of battery energy over the cycle: consumption per km rises by
-    // t / (3600 s/h · d) Wh/km per watt (a little more: the extra current's resistive loss).
-    let sb = Sandbox::new();
-    sb.write(
-        "aux.toml",
-        &format!(
-            "vehicle = \"{VEHICLE}\"\ncycles = [\"udds\"]\n[[parameter]]\nkey = \"aux.power_w\"\nvalues = [0.0, 500.0, 1000.0, 1500.0, 2000.0]\n"
-        ),
-    );
-    let o = sb.evsim(&["sweep", "aux.toml", "--out", "a"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("d consumption_wh_per_km / d aux.power_w"),
-        "{}",
-        stderr(&o)
-    );
-    let (header, rows) = {
-        let text = std::fs::read_to_string(sb.path("a/results.csv")).unwrap();
-        let mut lines = text.lines();
-        let header: Vec<String> = lines
-            .next()
-            .unwrap()
-            .split(',')
-            .map(str::to_string)
-            .collect();
-        let rows: Vec<Vec<String>> = lines
-            .map(|l| l.split(',').map(str::to_string).collect())
-            .collect();
-        (header, rows)
-    };
-    let col = |name: &str| -> Vec<f64> {
-        let i = header.iter().position(|h| h == name).unwrap();
-        rows.iter().map(|r| r[i].parse().unwrap()).collect()
-    };
-    let (wh, d, t) = (
-        col("consumption_wh_per_km"),
-        col("distance_km"),
-        col("duration_s"),
-    );
-    let s: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(sb.path("a/results.csv.summary.json")).unwrap(),
-    )
-    .unwrap();
-    let udds = &s[0];
-    assert_eq!(udds["cases"], 5);
-    let fig = &udds["figures"][0];
-    assert_eq!(fig["figure"], "consumption_wh_per_km");
-    assert_eq!(fig["min"].as_f64().unwrap(), wh[0]);
-    assert_eq!(fig["median"].as_f64().unwrap(), wh[2]);
-    assert_eq!(fig["max"].as_f64().unwrap(), wh[4]);
-    let sens = udds["sensitivity"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|x| x["figure"] == "consumption_wh_per_km")
-        .unwrap();
-    let expected = t[0] / (3600.0 * d[0]);
-    let slope = sens["slope"].as_f64().unwrap();
-    assert!(
-        slope > expected && slope < 1.02 * expected,
-        "{slope} against {expected}"
-    );
-    assert!(sens["correlation"].as_f64().unwrap() > 0.9999);
-}
-
-#[test]
-fn a_sweep_plots_its_main_figure_and_any_column_on_request() {
-    let sb = Sandbox::new();
-    let file = with_failures(&sb);
-    let f = file.to_str().unwrap();
-    let o = sb.evsim(&["sweep", f, "--out", "s", "-q"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    for key in ["battery_soc_min", "battery_soc_max"] {
-        assert!(sb.path(&format!("s/sweep-{key}.png")).exists(), "{key}");
-    }
-    let o = sb.evsim(&[
-        "sweep",
-        "plot",
-        "s/results.csv",
-        "--x",
-        "battery.soc_min",
-        "--y",
-        "range_km",
-        "-q",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let svg = std::fs::read_to_string(sb.path("s/plot-range_km-battery_soc_min.svg")).unwrap();
-    // Grouped by cycle by default: both in the legend; the failed cases (no range) left out.
-    assert!(svg.contains("cycle = udds") && svg.contains("cycle = hwfet"));
-    let o = sb.evsim(&[
-        "sweep",
-        "plot",
-        "s/results.csv",
-        "--x",
-        "soc_min",
-        "--y",
-        "range_km",
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("no column `soc_min`"), "{}", stderr(&o));
-    let o = sb.evsim(&["sweep", f, "--out", "n", "-q", "--no-plots"]);
-    assert!(o.status.success());
-    assert!(!sb.path("n/sweep-battery_soc_min.png").exists());
 }

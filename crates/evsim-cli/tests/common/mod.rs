@@ -42,3 +42,21 @@ pub fn stderr(o: &Output) -> String {
 pub fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
 }
+
+const MODEL3: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../vehicles/tesla-model-3-lr-awd-2022.toml"
+);
+
+/// A sweep some of whose cases cannot be built: each parameter's range builds on its own, but
+/// a SOC window's bottom drawn above its top does not.
+pub fn with_failures(sb: &Sandbox) -> std::path::PathBuf {
+    sb.write(
+        "f.toml",
+        &format!(
+            "vehicle = \"{MODEL3}\"\ncycles = [\"udds\", \"hwfet\"]\n[design]\nsamples = 20\nseed = 5\n\
+             [[parameter]]\nkey = \"battery.soc_min\"\nuniform = [0.03, 0.6]\n\
+             [[parameter]]\nkey = \"battery.soc_max\"\nvalues = [0.55, 0.97]\n"
+        ),
+    )
+}

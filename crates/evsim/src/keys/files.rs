@@ -5,6 +5,7 @@ use super::Example::{Commented, Set};
 use super::Key;
 use super::Need::{Alternative, Default, Optional, Required};
 
+/// A key without a typical range (these files hold no vehicle quantities).
 const fn key(
     path: &'static str,
     unit: &'static str,
@@ -13,15 +14,7 @@ const fn key(
     meaning: &'static str,
     example: super::Example,
 ) -> Key {
-    Key {
-        path,
-        unit,
-        need,
-        valid,
-        typical: None,
-        meaning,
-        example,
-    }
+    super::key(path, unit, need, valid, None, meaning, example)
 }
 
 const INLINE: &str = "file, or time_s with speed_rad_s and torque_nm";

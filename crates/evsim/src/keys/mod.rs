@@ -104,6 +104,27 @@ pub struct Key {
     pub example: Example,
 }
 
+/// A key, its fields in order (for the lists' tables).
+pub(super) const fn key(
+    path: &'static str,
+    unit: &'static str,
+    need: Need,
+    valid: &'static str,
+    typical: Option<(f64, f64)>,
+    meaning: &'static str,
+    example: Example,
+) -> Key {
+    Key {
+        path,
+        unit,
+        need,
+        valid,
+        typical,
+        meaning,
+        example,
+    }
+}
+
 /// The key at `path` in a file of `kind`.
 pub fn find(kind: Kind, path: &str) -> Option<&'static Key> {
     kind.keys().iter().find(|k| k.path == path)

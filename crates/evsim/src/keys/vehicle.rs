@@ -2,28 +2,8 @@
 //! `battery_file`). The template's values are the 2022 Model 3's (vehicles/).
 
 use super::Example::{Commented, Set};
-use super::Key;
 use super::Need::{Alternative, Default, Optional, Required};
-
-const fn key(
-    path: &'static str,
-    unit: &'static str,
-    need: super::Need,
-    valid: &'static str,
-    typical: Option<(f64, f64)>,
-    meaning: &'static str,
-    example: super::Example,
-) -> Key {
-    Key {
-        path,
-        unit,
-        need,
-        valid,
-        typical,
-        meaning,
-        example,
-    }
-}
+use super::{key, Key};
 
 const COAST: &str = "a coastdown road load (a_n, b_n_per_mps, c_n_per_mps2) or a physical one (drag_coefficient, frontal_area_m2, rolling_resistance_coefficient)";
 const CAPACITY: &str = "capacity_kwh or capacity_ah";

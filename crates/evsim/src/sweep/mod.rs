@@ -2,6 +2,7 @@
 //! designs, run in parallel and streamed out in case order; shardable across machines.
 
 mod columns;
+mod derived;
 pub mod design;
 #[cfg(feature = "parquet")]
 pub mod parquet;
@@ -12,5 +13,6 @@ mod spec;
 pub mod study;
 
 pub use columns::{column_names, Columns};
+pub use derived::Derived;
 pub use run::{figures, shard_range, Row, FIGURES};
-pub use spec::{Case, Derived, Parameter, Sweep, MAX_CASES};
+pub use spec::{Case, Parameter, Sweep, MAX_CASES};

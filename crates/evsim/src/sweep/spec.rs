@@ -30,6 +30,7 @@ use std::sync::Arc;
 
 use serde::Deserialize;
 
+use super::derived::{Derived, DerivedFile};
 use super::design::{normal_quantile, permutation, unit, Axis, Method};
 use crate::cycle::resolve_cycle;
 use crate::error::{Error, Result};
@@ -61,36 +62,6 @@ struct SweepFile {
     parameters: Vec<ParameterFile>,
     #[serde(default, rename = "derived")]
     derived: Vec<DerivedFile>,
-}
-
-/// A key that follows a varied one: `base + per_unit × from` (pack mass with pack size).
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct DerivedFile {
-    key: String,
-    from: String,
-    base: f64,
-    per_unit: f64,
-}
-
-impl Derived {
-    /// Its value where the parameter it follows is `x`.
-    pub fn value(&self, x: f64) -> f64 {
-        self.base + self.per_unit * x
-    }
-}
-
-/// A vehicle key set in every case from a varied parameter: `base + per_unit × value`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Derived {
-    /// The key it sets.
-    pub key: String,
-    /// The index, in [`Sweep::parameters`], of the parameter it follows.
-    pub from: usize,
-    /// Its value where the parameter is 0.
-    pub base: f64,
-    /// Its change per unit of the parameter.
-    pub per_unit: f64,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -287,42 +258,7 @@ impl Sweep {
         } else {
             Vec::new()
         };
-        let mut derived = Vec::new();
-        for (k, d) in file.derived.iter().enumerate() {
-            let at = format!("derived[{k}] ({})", d.key);
-            let from = parameters
-                .iter()
-                .position(|p| p.key == d.from)
-                .ok_or_else(|| {
-                    Error::invalid(
-                        origin,
-                        &at,
-                        format!("follows `{}`, which is not a varied parameter", d.from),
-                    )
-                })?;
-            if parameters.iter().any(|p| p.key == d.key)
-                || file.derived[..k].iter().any(|e| e.key == d.key)
-            {
-                return Err(Error::invalid(
-                    origin,
-                    &at,
-                    "is also varied or derived elsewhere; a key is set once",
-                ));
-            }
-            if !(d.base.is_finite() && d.per_unit.is_finite()) {
-                return Err(Error::invalid(
-                    origin,
-                    &at,
-                    "base and per_unit must be finite",
-                ));
-            }
-            derived.push(Derived {
-                key: d.key.clone(),
-                from,
-                base: d.base,
-                per_unit: d.per_unit,
-            });
-        }
+        let derived = super::derived::read(origin, &file.derived, &parameters)?;
         let time_step_s = match (file.mode, file.time_step_s) {
             (_, Some(h)) if !(h.is_finite() && h > 0.0) => {
                 return Err(Error::invalid(origin, "time_step_s", format!("found {h}, expected a positive step in s")))
@@ -494,9 +430,8 @@ impl Sweep {
     /// The derived keys' values for the parameters' `values`.
     pub fn derived_values<'s>(
         &'s self,
-        values: &[f64],
+        values: &'s [f64],
     ) -> impl Iterator<Item = (&'s str, f64)> + 's {
-        let values = values.to_vec();
         self.derived.iter().map(move |d| {
             (
                 d.key.as_str(),
