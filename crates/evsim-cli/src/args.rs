@@ -136,6 +136,8 @@ pub enum FileKind {
     Drive,
     /// A sweep file.
     Sweep,
+    /// A sizing file.
+    Sizing,
 }
 
 impl FileKind {
@@ -145,6 +147,7 @@ impl FileKind {
             FileKind::Scenario => evsim::keys::Kind::Scenario,
             FileKind::Drive => evsim::keys::Kind::Drive,
             FileKind::Sweep => evsim::keys::Kind::Sweep,
+            FileKind::Sizing => evsim::keys::Kind::Sizing,
         }
     }
 }

@@ -29,6 +29,9 @@ pub fn size(args: SizeArgs) -> anyhow::Result<()> {
         "evaluations": sizing.evaluations,
         "grid": sizing.grid,
         "refinements": sizing.refinements,
+        "rounds": sizing.rounds,
+        "front": sizing.front,
+        "energy_management": sizing.control,
         "seconds": elapsed.as_secs_f64(),
     });
     evsim::output::write_json(&written[0], &report)?;
@@ -43,6 +46,9 @@ pub fn size(args: SizeArgs) -> anyhow::Result<()> {
                 .zip(&best.values)
             {
                 written.extend(evsim::output::write_chart(&dir, &m.figure(chosen))?);
+            }
+            if let Some(front) = &sizing.front {
+                written.extend(evsim::output::write_chart(&dir, &front.chart())?);
             }
         }
     }
@@ -76,7 +82,43 @@ pub fn size(args: SizeArgs) -> anyhow::Result<()> {
                     100.0 * c.margin
                 )?;
             }
-            writeln!(out, "  objective {:.3}", best.objective)?;
+            let criteria = spec.objective.criteria();
+            for (c, v) in criteria.iter().zip(&best.criteria) {
+                writeln!(out, "  {:<24} {v:>12.3}", c.label())?;
+            }
+            if let Some(front) = &sizing.front {
+                writeln!(
+                    out,
+                    "  the knee of a front of {} designs ({} feasible): {} {:.3} to {:.3}, {} {:.3} to {:.3}",
+                    front.designs.len(),
+                    front.feasible.len(),
+                    front.criteria[0],
+                    front.designs[0].criteria[0],
+                    front.designs[front.designs.len() - 1].criteria[0],
+                    front.criteria[1],
+                    front.designs[0].criteria[1],
+                    front.designs[front.designs.len() - 1].criteria[1],
+                )?;
+            }
+            if let Some(c) = &sizing.control {
+                writeln!(
+                    out,
+                    "  energy management on {} ({}): {:.3} Wh/km, {:+.3} % against the file's values ({:.3} Wh/km at this size); {} round{} of sizing",
+                    c.cycle,
+                    c.mode,
+                    c.wh_per_km,
+                    100.0 * (c.wh_per_km / c.base_wh_per_km - 1.0),
+                    c.base_wh_per_km,
+                    sizing.rounds,
+                    if sizing.rounds == 1 { "" } else { "s" },
+                )?;
+                for ((k, v), (lo, hi)) in c.keys.iter().zip(&c.values).zip(&c.spans) {
+                    writeln!(
+                        out,
+                        "  {k:<32} {v:>12.4}   (over its bounds {lo:.3} to {hi:.3} Wh/km)"
+                    )?;
+                }
+            }
         }
         None => {
             writeln!(

@@ -78,3 +78,42 @@ fn a_specification_that_cannot_be_met_fails_naming_the_requirement() {
     assert_eq!(s["unmet"][0]["name"], "range_km");
     assert!(!sb.path("f/design.toml").exists());
 }
+
+#[test]
+fn a_pareto_sizing_writes_its_front_and_the_city_ev_its_energy_management() {
+    let sb = Sandbox::new();
+    let spec = format!("{ROOT}/examples/size-pareto-range.toml");
+    let o = sb.evsim(&["size", &spec, "--out", "f", "-q"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(sb.path("f/pareto-front.svg").exists() && sb.path("f/pareto-front.png").exists());
+    let s = json(&sb.path("f/sizing.json"));
+    let front = s["front"]["designs"].as_array().unwrap();
+    let chosen = s["front"]["chosen"].as_u64().unwrap() as usize;
+    assert_eq!(s["best"]["values"], front[chosen]["values"]);
+    assert_eq!(s["front"]["criteria"], serde_json::json!(["mass", "range"]));
+    // The city EV: its design file carries the stage's blending, and runs.
+    let spec = format!("{ROOT}/examples/size-city-ev.toml");
+    let o = sb.evsim(&["size", &spec, "--out", "c", "--no-plots"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("energy management on udds"));
+    let s = json(&sb.path("c/sizing.json"));
+    let em = &s["energy_management"];
+    assert_eq!(
+        em["keys"],
+        serde_json::json!(["brakes.regen_full_speed_kmh"])
+    );
+    let kmh = em["values"][0].as_f64().unwrap();
+    let design = std::fs::read_to_string(sb.path("c/design.toml")).unwrap();
+    assert!(
+        design.contains(&format!("regen_full_speed_kmh = {kmh}")),
+        "{design}"
+    );
+    // `evsim keys sizing` lists the file's keys.
+    let o = sb.evsim(&["keys", "sizing"]);
+    assert!(o.status.success());
+    let keys = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        keys.contains("requirements.battery_power_margin_pct")
+            && keys.contains("energy_management.variable[].key")
+    );
+}

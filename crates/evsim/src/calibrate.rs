@@ -324,18 +324,31 @@ fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
 
 /// `text` (a vehicle file) with each `section.key = value` of `values` set: the key's line
 /// replaced (keeping its comment), or added under its section's header (the section added at
-/// the end if the file has none). Keys deeper than `section.key` are refused.
+/// the end if the file has none; `section.subsection.key` in `[section.subsection]`). Keys in
+/// arrays of tables (`motor.unit[].…`) are refused.
 pub fn set_in_text(text: &str, values: &[(String, f64)]) -> Result<String> {
     let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
     for (key, value) in values {
-        let Some((section, name)) = key.split_once('.').filter(|(_, n)| !n.contains('.')) else {
+        // The last dot splits the section (`motor.gain_controller`) from the key's name.
+        let Some((section, name)) = key.rsplit_once('.').filter(|_| !key.contains('[')) else {
             return Err(Error::invalid(
                 "--vary",
                 key,
-                "calibration writes keys of the form section.key",
+                "calibration writes keys of the form section.key (or section.subsection.key)",
             ));
         };
         let header = format!("[{section}]");
+        let array = format!("[{header}]");
+        if lines
+            .iter()
+            .any(|l| l.split('#').next().unwrap_or("").trim() == array)
+        {
+            return Err(Error::invalid(
+                "--vary",
+                key,
+                format!("{array} is an array of tables: calibration writes a section's key"),
+            ));
+        }
         let start = lines
             .iter()
             .position(|l| l.split('#').next().unwrap_or("").trim() == header);

@@ -193,7 +193,16 @@ fn values_are_set_in_the_text_keeping_comments() {
     .unwrap();
     assert!(out.contains("power_w = 300.5   # 12 V"), "{out}");
     assert!(out.ends_with("[inverter]\nstandby_w = 20.0\n"), "{out}");
-    assert!(set_in_text(text, &[("motor.unit.power_share".into(), 0.5)]).is_err());
+    // A subsection's key under its own header; an array of tables' keys refused.
+    let dc = "[motor]\ntype = \"dc\"\n[motor.gain_controller]\nkp_per_v = 0.002 # K_P\n";
+    let out = set_in_text(dc, &[("motor.gain_controller.kp_per_v".into(), 0.004)]).unwrap();
+    assert!(
+        out.contains("[motor.gain_controller]\nkp_per_v = 0.004   # K_P"),
+        "{out}"
+    );
+    let awd = "[motor]\ntype = \"map\"\n[[motor.unit]]\npower_share = 0.4\n";
+    assert!(set_in_text(awd, &[("motor.unit.power_share".into(), 0.5)]).is_err());
+    assert!(set_in_text(text, &[("name".into(), 0.5)]).is_err());
 }
 
 #[test]

@@ -280,6 +280,13 @@ impl Pack {
             .discharge(soc, c.e, c.r, 1.0 / c.r, c.q_over_h)
     }
 
+    /// [`Pack::available_discharge`] over circuit `c` with the SOC window's own bound left out
+    /// (a pulse judged by the circuit and the current, power and voltage limits alone), W.
+    pub fn pulse_discharge(&self, c: &Circuit) -> f64 {
+        self.limits()
+            .discharge(f64::INFINITY, c.e, c.r, 1.0 / c.r, c.q_over_h)
+    }
+
     /// The charge half of [`Pack::available`] at state of charge `soc`, W (≤ 0).
     #[inline(always)]
     pub fn available_charge(&self, soc: f64, c: &Circuit) -> f64 {

@@ -6,6 +6,7 @@
 //! accepts is here and nothing else, and each documented default is the value a run takes.
 
 mod files;
+mod sizing;
 mod vehicle;
 
 use std::fmt::Write as _;
@@ -21,11 +22,19 @@ pub enum Kind {
     Drive,
     /// A sweep file (`evsim sweep FILE`).
     Sweep,
+    /// A sizing file (`evsim size FILE`).
+    Sizing,
 }
 
 impl Kind {
     /// Every kind, in the order `evsim keys` lists them.
-    pub const ALL: [Kind; 4] = [Kind::Vehicle, Kind::Scenario, Kind::Drive, Kind::Sweep];
+    pub const ALL: [Kind; 5] = [
+        Kind::Vehicle,
+        Kind::Scenario,
+        Kind::Drive,
+        Kind::Sweep,
+        Kind::Sizing,
+    ];
 
     /// The name on the command line (`evsim keys vehicle`).
     pub fn name(self) -> &'static str {
@@ -34,6 +43,7 @@ impl Kind {
             Kind::Scenario => "scenario",
             Kind::Drive => "drive",
             Kind::Sweep => "sweep",
+            Kind::Sizing => "sizing",
         }
     }
 
@@ -49,6 +59,7 @@ impl Kind {
             Kind::Scenario => "Paper scenario (`evsim run FILE`: the paper's DC drive on a speed and torque cycle)",
             Kind::Drive => "Drive scenario (`evsim run FILE`: a vehicle file on a cycle, with the run's settings)",
             Kind::Sweep => "Sweep file (`evsim sweep FILE`)",
+            Kind::Sizing => "Sizing file (`evsim size FILE`)",
         }
     }
 
@@ -59,6 +70,7 @@ impl Kind {
             Kind::Scenario => files::SCENARIO,
             Kind::Drive => files::DRIVE,
             Kind::Sweep => files::SWEEP,
+            Kind::Sizing => sizing::SIZING,
         }
     }
 }
@@ -391,6 +403,12 @@ pub fn template(kind: Kind) -> String {
             "# A sweep: a base vehicle on one or more cycles (or the paper scenario), with\n\
              # parameters varied over grids and random draws (`evsim keys sweep`).\n\
              #   evsim sweep FILE --out DIR\n",
+        ),
+        Kind::Sizing => String::from(
+            "# A sizing: the base vehicle's pack, motor and gearing (any numeric keys) sized to\n\
+             # requirements at the least mass, cost or consumption, the mass a fixed point of the\n\
+             # components' sizes (`evsim keys sizing`, docs/sizing.md).\n\
+             #   evsim size FILE --out DIR\n",
         ),
     };
     let mut section: Option<&str> = None;

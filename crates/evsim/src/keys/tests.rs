@@ -181,6 +181,36 @@ fn the_drive_and_sweep_lists_name_every_key_their_readers_take() {
     assert_eq!(reader_keys(Kind::Sweep, &sweep, &read), listed(Kind::Sweep));
 }
 
+#[test]
+fn the_sizing_list_names_every_key_its_reader_takes() {
+    // The template with its commented sections given, so that each can be probed.
+    let mut sizing = table(&template(Kind::Sizing));
+    let extra: toml::Table = "[[cost]]\nkey = \"battery.cells_parallel\"\nper_unit = 1.0\n\
+         [energy_management]\ncycle = \"udds\"\n\
+         [[energy_management.variable]]\nkey = \"brakes.regen_full_speed_kmh\"\nmin = 5.0\nmax = 20.0\n"
+        .parse()
+        .unwrap();
+    sizing.extend(extra);
+    let read = |text: &str| {
+        crate::sizing::SizingSpec::from_toml_str("s", text, None)
+            .unwrap_err()
+            .to_string()
+    };
+    assert_eq!(
+        reader_keys(Kind::Sizing, &sizing, &read),
+        listed(Kind::Sizing)
+    );
+    // A missing required key is named with every other one.
+    let mut t = table(&template(Kind::Sizing));
+    t.remove("vehicle");
+    remove(&mut t, "mass_model.glider_kg");
+    let e = read(&toml::to_string(&t).unwrap());
+    assert!(
+        e.contains("missing keys: vehicle, mass_model.glider_kg"),
+        "{e}"
+    );
+}
+
 /// A base file in which `path` takes effect: the physical road load's density, the DC machine's
 /// keys, the gain controller's.
 fn base_for(path: &str) -> toml::Table {
@@ -330,6 +360,16 @@ fn the_templates_read_and_run_as_written() {
         crate::sweep::Sweep::from_toml_str("new sweep", &template(Kind::Sweep), Some(dir.path()))
             .unwrap();
     assert_eq!(sweep.total_cases(), 2 * 3);
+    // The sizing template sizes the template vehicle's parallel strings to its range.
+    let spec = crate::sizing::SizingSpec::from_toml_str(
+        "new sizing",
+        &template(Kind::Sizing),
+        Some(dir.path()),
+    )
+    .unwrap();
+    let sized = crate::sizing::size(&crate::sizing::Evaluator::new(&spec).unwrap()).unwrap();
+    let best = sized.best.unwrap();
+    assert!(best.feasible() && (30.0..=60.0).contains(&best.values[0]));
     // Every key is in its template, set or commented out (but those left out on purpose).
     for kind in Kind::ALL {
         let text = template(kind);

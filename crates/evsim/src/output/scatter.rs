@@ -115,8 +115,13 @@ impl Chart for ScatterChart {
                 .draw()?;
             for (i, (label, points)) in groups.iter().enumerate() {
                 let color = PALETTE[i % PALETTE.len()];
-                let drawn =
-                    chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+                // A group of one point (a chosen design) is drawn larger, over the others.
+                let radius = if points.len() == 1 { 7 } else { 3 };
+                let drawn = chart.draw_series(
+                    points
+                        .iter()
+                        .map(|&p| Circle::new(p, radius, color.filled())),
+                )?;
                 if !label.is_empty() {
                     drawn
                         .label(label.as_str())

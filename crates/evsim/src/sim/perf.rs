@@ -157,6 +157,24 @@ pub(crate) fn acceleration_run(veh: &Vehicle, stop_at: Option<f64>) -> Result<Ve
     })
 }
 
+/// The pack's power over a 10 s pulse from rest at the bottom of its window (`soc_min`: its
+/// open-circuit voltage and resistance there, the RC pairs charging over the pulse, within its
+/// current, power and voltage limits), and the most the drive draws at full torque
+/// (`full_torque_demand_w`), W: a pack that gives the second when empty gives the drive's
+/// full performance at any state of charge.
+pub fn battery_power_w(veh: &Vehicle) -> (f64, f64) {
+    /// The pulse, s.
+    const PULSE_S: f64 = 10.0;
+    let pack = &veh.battery;
+    let soc = pack.soc_min;
+    let mut state = pack.initial_state(soc);
+    let c = pack.circuit(&mut state, &pack.constants(PULSE_S));
+    (
+        pack.pulse_discharge(&c),
+        super::backward::full_torque_demand_w(veh),
+    )
+}
+
 /// Runs the performance tests.
 pub fn performance(veh: &Vehicle) -> Result<Performance> {
     let kmh = |v: f64| v / 3.6;

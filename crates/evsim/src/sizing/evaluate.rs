@@ -3,7 +3,8 @@
 
 use serde::Serialize;
 
-use super::spec::{Objective, RangeBasis, SizingSpec};
+use super::objective::{Criterion, Objective};
+use super::spec::{RangeBasis, SizingSpec};
 use crate::error::{Error, Result};
 use crate::sim::perf::{acceleration_run, holds, steepest_within, time_between};
 use crate::sim::{run_backward, PreparedCycle, VehicleRunOptions};
@@ -44,8 +45,14 @@ pub struct Design {
     pub mass_breakdown: Vec<(String, f64)>,
     /// Each requirement asked for.
     pub checks: Vec<Check>,
-    /// The objective's value (kg, cost, or Wh/km).
+    /// What the search minimises: the objective's (first) criterion as minimised (kg, cost,
+    /// Wh/km, or the negative of a range in km).
     pub objective: f64,
+    /// Each criterion of the objective, as it is (a range positive).
+    pub criteria: Vec<f64>,
+    /// The energy-management stage's control values, where it ran (in its variables' order).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub controls: Vec<f64>,
 }
 
 impl Design {
@@ -56,7 +63,7 @@ impl Design {
 }
 
 /// What evaluates candidates: the spec with its base vehicle and cycles read once.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Evaluator<'a> {
     /// The specification.
     pub spec: &'a SizingSpec,
@@ -66,6 +73,13 @@ pub struct Evaluator<'a> {
     range_cycle: Option<PreparedCycle>,
     objective_cycle: Option<PreparedCycle>,
     follow_cycle: Option<PreparedCycle>,
+    /// The energy-management stage's cycle.
+    pub(super) control_cycle: Option<PreparedCycle>,
+    /// The base file's values of the energy-management stage's keys.
+    pub(super) control_base: Vec<f64>,
+    /// The values of those keys that candidates are evaluated with (as `control_base` at
+    /// first; the stage's result on a later round of the search).
+    pub(super) controls: Vec<f64>,
 }
 
 fn lookup(table: &toml::Table, path: &str) -> Option<f64> {
@@ -86,8 +100,10 @@ impl<'a> Evaluator<'a> {
         let template = VehicleTemplate::new(&origin, table)?;
         let resolved = Vehicle::resolved_keys(&origin, text, &[])?;
         let mut keys: Vec<&str> = spec.mass.terms.iter().map(|t| t.key.as_str()).collect();
-        if let Objective::Cost(terms) = &spec.objective {
-            keys.extend(terms.iter().map(|t| t.key.as_str()));
+        for c in spec.objective.criteria() {
+            if let Criterion::Cost(terms) = c {
+                keys.extend(terms.iter().map(|t| t.key.as_str()));
+            }
         }
         let mut fixed = Vec::new();
         for key in keys {
@@ -114,9 +130,31 @@ impl<'a> Evaluator<'a> {
             Some(c) => Some(cycle(c)?),
             None => None,
         };
-        let objective_cycle = match &spec.objective {
-            Objective::Consumption(c) => Some(cycle(c)?),
+        let objective_cycle = match spec.objective.criteria().into_iter().find_map(|c| match c {
+            Criterion::Consumption(c) => Some(c),
             _ => None,
+        }) {
+            Some(c) => Some(cycle(c)?),
+            None => None,
+        };
+        let (control_cycle, control_base) = match &spec.energy_management {
+            Some(em) => {
+                let base = em
+                    .variables
+                    .iter()
+                    .map(|v| {
+                        lookup(&resolved, &v.key).ok_or_else(|| {
+                            Error::invalid(
+                                &spec.origin,
+                                &format!("energy_management.variable ({})", v.key),
+                                format!("is not a numeric key of {origin}"),
+                            )
+                        })
+                    })
+                    .collect::<Result<Vec<f64>>>()?;
+                (Some(cycle(&em.cycle)?), base)
+            }
+            None => (None, Vec::new()),
         };
         Ok(Self {
             spec,
@@ -125,6 +163,9 @@ impl<'a> Evaluator<'a> {
             range_cycle,
             objective_cycle,
             follow_cycle,
+            control_cycle,
+            controls: control_base.clone(),
+            control_base,
         })
     }
 
@@ -166,6 +207,16 @@ impl<'a> Evaluator<'a> {
 
     /// The vehicle of a candidate, its mass set.
     pub fn vehicle(&self, values: &[f64], mass_kg: f64) -> Result<Vehicle> {
+        self.controlled_vehicle(values, mass_kg, &self.controls)
+    }
+
+    /// [`Evaluator::vehicle`] with the energy-management stage's keys set to `controls`.
+    pub fn controlled_vehicle(
+        &self,
+        values: &[f64],
+        mass_kg: f64,
+        controls: &[f64],
+    ) -> Result<Vehicle> {
         let mut settings: Vec<(&str, f64)> = self
             .spec
             .variables
@@ -174,20 +225,36 @@ impl<'a> Evaluator<'a> {
             .map(|(v, &x)| (v.key.as_str(), x))
             .collect();
         settings.push((self.spec.mass.mass_key.as_str(), mass_kg));
+        if let Some(em) = &self.spec.energy_management {
+            settings.extend(
+                em.variables
+                    .iter()
+                    .zip(controls)
+                    .map(|(v, &x)| (v.key.as_str(), x)),
+            );
+        }
         self.template.build(&self.spec.origin, &settings)
     }
 
     /// The objective where it follows from the sizes alone (mass and cost: no run needed).
     pub fn sizes_objective(&self, values: &[f64]) -> Option<f64> {
         match &self.spec.objective {
-            Objective::Mass => Some(self.mass(values).0),
-            Objective::Cost(terms) => Some(
+            Objective::Single(c) => self.sizes_criterion(c, values),
+            Objective::Pareto(..) => None,
+        }
+    }
+
+    /// A criterion's value where it follows from the sizes alone.
+    fn sizes_criterion(&self, c: &Criterion, values: &[f64]) -> Option<f64> {
+        match c {
+            Criterion::Mass => Some(self.mass(values).0),
+            Criterion::Cost(terms) => Some(
                 terms
                     .iter()
                     .map(|t| t.per_unit * self.value_of(&t.key, values))
                     .sum(),
             ),
-            Objective::Consumption(_) => None,
+            Criterion::Consumption(_) | Criterion::Range => None,
         }
     }
 
@@ -199,8 +266,13 @@ impl<'a> Evaluator<'a> {
     /// [`Evaluator::evaluate`], stopping at the first requirement missed where `stop` (the
     /// checks after it left out: the design is infeasible whatever they give).
     pub fn evaluate_to(&self, values: &[f64], stop: bool) -> Result<Design> {
+        self.evaluate_at(values, &self.controls, stop)
+    }
+
+    /// [`Evaluator::evaluate_to`] with the energy-management stage's keys at `controls`.
+    pub fn evaluate_at(&self, values: &[f64], controls: &[f64], stop: bool) -> Result<Design> {
         let (mass_kg, mass_iterations, mass_breakdown) = self.mass(values);
-        let v = self.vehicle(values, mass_kg)?;
+        let v = self.controlled_vehicle(values, mass_kg, controls)?;
         let r = &self.spec.requirements;
         let mut checks = Vec::new();
         let at_least = |name, value: f64, limit: f64| Check {
@@ -266,25 +338,46 @@ impl<'a> Evaluator<'a> {
                 name: "follow_cycle_outside_kmh",
                 value: worst,
                 limit: 0.0,
-                margin: -worst / BAND_KMH,
+                margin: if worst > 0.0 { -worst / BAND_KMH } else { 0.0 },
             });
         }
-        let objective = match self.sizes_objective(values) {
-            Some(o) => o,
-            None => {
-                let cycle = self.objective_cycle.as_ref().ok_or_else(|| {
-                    Error::invalid(&self.spec.origin, "objective_cycle", "was not read")
-                })?;
-                run_backward(&v, cycle, none)?.summary.consumption_wh_per_km
-            }
-        };
+        if let (Some(pct), false) = (r.battery_power_margin_pct, missed(&checks)) {
+            let (available, demand) = crate::sim::perf::battery_power_w(&v);
+            let ratio = available / demand.max(1e-9);
+            checks.push(Check {
+                name: "battery_power_margin_pct",
+                value: 100.0 * (ratio - 1.0),
+                limit: pct,
+                margin: ratio / (1.0 + pct / 100.0) - 1.0,
+            });
+        }
+        let mut criteria = Vec::new();
+        for c in self.spec.objective.criteria() {
+            let value = match (self.sizes_criterion(c, values), c) {
+                (Some(x), _) => x,
+                (None, Criterion::Range) => checks
+                    .iter()
+                    .find(|c| c.name == "range_km")
+                    .map_or(0.0, |c| c.value),
+                (None, _) => {
+                    let cycle = self.objective_cycle.as_ref().ok_or_else(|| {
+                        Error::invalid(&self.spec.origin, "objective_cycle", "was not read")
+                    })?;
+                    run_backward(&v, cycle, none)?.summary.consumption_wh_per_km
+                }
+            };
+            criteria.push(value);
+        }
+        let first = self.spec.objective.criteria()[0];
         Ok(Design {
             values: values.to_vec(),
             mass_kg,
             mass_iterations,
             mass_breakdown,
             checks,
-            objective,
+            objective: first.minimised(criteria[0]),
+            criteria,
+            controls: controls.to_vec(),
         })
     }
 }

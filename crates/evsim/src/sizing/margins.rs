@@ -21,7 +21,8 @@ pub struct Margins {
     pub mass_kg: Vec<f64>,
 }
 
-/// The margins along every variable from `best` (values that cannot be built are left out).
+/// The margins along every variable from `best`, its control values held (values that cannot
+/// be built are left out).
 pub fn margins(ev: &Evaluator<'_>, best: &Design) -> Result<Vec<Margins>> {
     let mut out = Vec::new();
     for (i, var) in ev.spec.variables.iter().enumerate() {
@@ -35,7 +36,7 @@ pub fn margins(ev: &Evaluator<'_>, best: &Design) -> Result<Vec<Margins>> {
                 .filter_map(|&xi| {
                     let mut values = best.values.clone();
                     values[i] = xi;
-                    ev.evaluate(&values).ok()
+                    ev.evaluate_at(&values, &best.controls, false).ok()
                 })
                 .collect()
         };

@@ -2,15 +2,21 @@
 //! that meet a cycle's range, an acceleration, a top speed and a grade at the least mass, cost
 //! or consumption, the mass a fixed point of the components' sizes (`evsim size`).
 
+pub mod control;
 pub mod evaluate;
 pub mod margins;
+pub mod objective;
+pub mod pareto;
 pub mod search;
 pub mod spec;
 
+pub use control::{ControlResult, EnergyManagement};
 pub use evaluate::{Check, Design, Evaluator, MASS_TOLERANCE_KG};
 pub use margins::{margins, Margins};
+pub use objective::{Criterion, Objective};
+pub use pareto::Front;
 pub use search::{size, Sizing, Unmet};
-pub use spec::{Objective, Requirements, SizingSpec, Variable};
+pub use spec::{Requirements, SizingSpec, Variable};
 
 /// The vehicle file of the chosen design: the base file with the variables' values and the
 /// mass set (comments kept, `calibrate::set_in_text`), named as sized by `spec_name`, and a
@@ -30,6 +36,9 @@ pub fn design_text(spec: &SizingSpec, sizing: &Sizing, spec_name: &str) -> crate
         .zip(best.values.iter().copied())
         .collect();
     values.push((spec.mass.mass_key.clone(), best.mass_kg));
+    if let Some(c) = &sizing.control {
+        values.extend(c.keys.iter().cloned().zip(c.values.iter().copied()));
+    }
     let text = crate::calibrate::set_in_text(&spec.vehicle_text, &values)?;
     // The top-level `name` (before the first section), as the sized design's.
     let mut lines: Vec<String> = text.lines().map(str::to_string).collect();

@@ -8,6 +8,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::evaluate::{Design, Evaluator};
+use super::objective::{Criterion, Objective};
 use crate::error::{Error, Result};
 
 /// The most candidates a grid may hold.
@@ -47,6 +48,12 @@ pub struct Sizing {
     pub grid: usize,
     /// The refinement's steps that lowered the objective.
     pub refinements: usize,
+    /// For a Pareto objective, the front (the chosen design its knee).
+    pub front: Option<super::pareto::Front>,
+    /// The energy-management stage, where the spec asks for it.
+    pub control: Option<super::control::ControlResult>,
+    /// Rounds of sizing and energy management (1 without the stage).
+    pub rounds: usize,
 }
 
 /// The grid's candidates: the full factorial of each variable's values, the first variable
@@ -179,31 +186,118 @@ fn grid_bests(ev: &Evaluator<'_>, candidates: &[Vec<f64>]) -> (Vec<Design>, usiz
     (out, evaluations, error)
 }
 
-/// Runs the search.
+/// The most rounds of sizing and energy management.
+const MAX_ROUNDS: usize = 4;
+
+/// Runs the search, and the energy-management stage at the chosen size; where the stage
+/// changes the control keys, the search again with them, until a round leaves them as they
+/// were (the size and its control values then agree).
 pub fn size(ev: &Evaluator<'_>) -> Result<Sizing> {
+    let mut ev = ev.clone();
+    let mut evaluations = 0;
+    for round in 1..=MAX_ROUNDS {
+        let mut sizing = match &ev.spec.objective {
+            Objective::Pareto(a, b) => pareto(&ev, a, b)?,
+            Objective::Single(_) => single(&ev)?,
+        };
+        evaluations += sizing.evaluations;
+        sizing.evaluations = evaluations;
+        sizing.rounds = round;
+        let Some(best) = &sizing.best else {
+            return Ok(sizing);
+        };
+        let Some(c) = super::control::manage(&ev, best)? else {
+            return Ok(sizing);
+        };
+        sizing.evaluations += c.evaluations;
+        evaluations = sizing.evaluations;
+        let settled = c.values == ev.controls;
+        // The design as written: its sizes with the stage's control values.
+        sizing.best = Some(c.design.clone());
+        if settled || round == MAX_ROUNDS {
+            sizing.control = Some(c);
+            return Ok(sizing);
+        }
+        ev.controls = c.values;
+    }
+    unreachable!("the loop returns on its last round")
+}
+
+/// Every candidate of the grid evaluated (each to its first miss), the feasible ones' front
+/// taken and its knee chosen.
+fn pareto(ev: &Evaluator<'_>, a: &Criterion, b: &Criterion) -> Result<Sizing> {
+    let candidates = grid(ev)?;
+    let keys = ev.spec.variables.iter().map(|v| v.key.clone()).collect();
+    let designs: Vec<Result<Design>> = candidates
+        .par_iter()
+        .map(|c| ev.evaluate_to(c, true))
+        .collect();
+    let mut error = None;
+    let mut feasible = Vec::new();
+    for d in designs {
+        match d {
+            Ok(d) if d.feasible() => feasible.push(d),
+            Ok(_) => {}
+            Err(e) => {
+                error.get_or_insert(e);
+            }
+        }
+    }
+    let Some(front) = super::pareto::front(feasible, a, b) else {
+        return infeasible(ev, &candidates, candidates.len(), error);
+    };
+    let best = ev.evaluate(&front.designs[front.chosen].values)?;
+    Ok(Sizing {
+        keys,
+        best: Some(best),
+        unmet: Vec::new(),
+        evaluations: candidates.len() + 1,
+        grid: candidates.len(),
+        refinements: 0,
+        front: Some(front),
+        control: None,
+        rounds: 1,
+    })
+}
+
+/// No candidate feasible: every candidate evaluated in full, for the best each requirement
+/// reached.
+fn infeasible(
+    ev: &Evaluator<'_>,
+    candidates: &[Vec<f64>],
+    evaluations: usize,
+    error: Option<Error>,
+) -> Result<Sizing> {
+    let designs: Vec<Design> = candidates
+        .par_iter()
+        .filter_map(|c| ev.evaluate(c).ok())
+        .collect();
+    if designs.is_empty() {
+        return Err(error.unwrap_or_else(|| {
+            Error::invalid(&ev.spec.origin, "variable", "no candidate could be built")
+        }));
+    }
+    Ok(Sizing {
+        keys: ev.spec.variables.iter().map(|v| v.key.clone()).collect(),
+        best: None,
+        unmet: unmet(&designs),
+        evaluations: evaluations + candidates.len(),
+        grid: candidates.len(),
+        refinements: 0,
+        front: None,
+        control: None,
+        rounds: 1,
+    })
+}
+
+/// The search for one criterion: the grid's best of each combination of the discrete
+/// variables, refined on the boundary of feasibility.
+fn single(ev: &Evaluator<'_>) -> Result<Sizing> {
     let candidates = grid(ev)?;
     let keys = ev.spec.variables.iter().map(|v| v.key.clone()).collect();
     let (bests, mut evaluations, error) = grid_bests(ev, &candidates);
     if bests.is_empty() {
-        // None feasible: every candidate in full, for the best each requirement reached.
-        let designs: Vec<Design> = candidates
-            .par_iter()
-            .filter_map(|c| ev.evaluate(c).ok())
-            .collect();
-        if designs.is_empty() {
-            return Err(error.unwrap_or_else(|| {
-                Error::invalid(&ev.spec.origin, "variable", "no candidate could be built")
-            }));
-        }
-        evaluations += candidates.len();
-        return Ok(Sizing {
-            keys,
-            best: None,
-            unmet: unmet(&designs),
-            evaluations,
-            grid: candidates.len(),
-            refinements: 0,
-        });
+        return infeasible(ev, &candidates, evaluations, error);
     }
     // Each combination's best refined, in order, while it could still win.
     let mut best: Option<Design> = None;
@@ -237,6 +331,9 @@ pub fn size(ev: &Evaluator<'_>) -> Result<Sizing> {
         evaluations: evaluations + 1,
         grid: candidates.len(),
         refinements,
+        front: None,
+        control: None,
+        rounds: 1,
     })
 }
 

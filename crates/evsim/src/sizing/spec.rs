@@ -3,7 +3,8 @@
 //!
 //! ```toml
 //! vehicle = "../vehicles/chevrolet-bolt-ev-2017.toml"   # relative to this file
-//! objective = "mass"          # or "cost", or "consumption" (on objective_cycle)
+//! objective = "mass"          # or "cost", "consumption" (on objective_cycle), or "pareto"
+//! # pareto = ["mass", "range"] # with objective = "pareto": two of mass, cost, consumption, range
 //!
 //! [requirements]              # any of them
 //! range_km = 300.0
@@ -15,6 +16,7 @@
 //! grade_speed_kmh = 10.0
 //! max_mass_kg = 1900.0
 //! follow_cycle = "us06"       # followed forward-facing within the EPA's ±2 mph / ±1 s band
+//! battery_power_margin_pct = 10.0  # the pack's 10 s power when empty over the drive's peak
 //!
 //! [[variable]]
 //! key = "battery.cells_parallel"
@@ -28,12 +30,20 @@
 //! [[mass_model.per_unit]]
 //! key = "battery.cells_parallel"
 //! kg_per_unit = 110.0
+//!
+//! [energy_management]         # a second stage over control keys at the chosen size
+//! cycle = "udds"
+//! [[energy_management.variable]]
+//! key = "brakes.regen_full_speed_kmh"
+//! min = 5.0
+//! max = 20.0
 //! ```
 
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use super::objective::Objective;
 use crate::error::{Error, Result};
 
 #[derive(Debug, Deserialize)]
@@ -43,15 +53,17 @@ struct SizingFile {
     #[serde(default = "mass")]
     objective: String,
     objective_cycle: Option<String>,
+    pareto: Option<Vec<String>>,
     #[serde(default)]
     requirements: RequirementsFile,
     #[serde(default, rename = "variable")]
     variables: Vec<VariableFile>,
     mass_model: MassFile,
     #[serde(default)]
-    cost: Vec<PerUnitFile>,
+    cost: Vec<CostFile>,
     #[serde(default = "levels")]
     levels: usize,
+    energy_management: Option<super::control::ControlFile>,
 }
 
 fn mass() -> String {
@@ -74,11 +86,12 @@ struct RequirementsFile {
     grade_speed_kmh: Option<f64>,
     max_mass_kg: Option<f64>,
     follow_cycle: Option<String>,
+    battery_power_margin_pct: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct VariableFile {
+pub(super) struct VariableFile {
     key: String,
     min: f64,
     max: f64,
@@ -94,7 +107,7 @@ struct MassFile {
     #[serde(default)]
     compounding: f64,
     #[serde(default)]
-    per_unit: Vec<PerUnitFile>,
+    per_unit: Vec<MassTermFile>,
 }
 
 fn mass_key() -> String {
@@ -103,10 +116,15 @@ fn mass_key() -> String {
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct PerUnitFile {
+struct MassTermFile {
     key: String,
-    /// kg (mass terms, also `kg_per_unit`) or cost per unit of the key's value.
-    #[serde(alias = "kg_per_unit")]
+    kg_per_unit: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CostFile {
+    key: String,
     per_unit: f64,
 }
 
@@ -139,6 +157,9 @@ pub struct Requirements {
     /// A cycle the design follows forward-facing (the default driver, 0.1 s) within the EPA's
     /// speed tolerance (a built-in name or a CSV path).
     pub follow_cycle: Option<String>,
+    /// The least margin, %, of the pack's power over a 10 s pulse at the bottom of its window
+    /// (`soc_min`) over the most the drive draws at full torque anywhere on its speed range.
+    pub battery_power_margin_pct: Option<f64>,
 }
 
 /// A design variable: a numeric key of the vehicle file within bounds, discrete with a step.
@@ -182,6 +203,54 @@ impl Variable {
     }
 }
 
+/// The variables of `files` (named `what[k] (key)` in errors), none of them a key of
+/// `forbidden` (the mass model's key, or the sizes' variables) nor given twice.
+pub(super) fn variables(
+    origin: &str,
+    what: &str,
+    files: &[VariableFile],
+    forbidden: &[&str],
+) -> Result<Vec<Variable>> {
+    let mut out = Vec::new();
+    for (k, v) in files.iter().enumerate() {
+        let bad = |m: String| {
+            Err(Error::invalid(
+                origin,
+                &format!("{what}[{k}] ({})", v.key),
+                m,
+            ))
+        };
+        if !(v.min.is_finite() && v.max.is_finite() && v.min < v.max) {
+            return bad(format!(
+                "min {} and max {}: expected finite bounds, min below max",
+                v.min, v.max
+            ));
+        }
+        if let Some(s) = v.step {
+            if !(s.is_finite() && s > 0.0 && s <= v.max - v.min) {
+                return bad(format!(
+                    "step {s}: expected a positive step within the bounds"
+                ));
+            }
+        }
+        if forbidden.contains(&v.key.as_str()) {
+            return bad(format!(
+                "is the mass model's key or a sizing variable: {what} cannot set it"
+            ));
+        }
+        if files[..k].iter().any(|w| w.key == v.key) {
+            return bad("is given twice".into());
+        }
+        out.push(Variable {
+            key: v.key.clone(),
+            min: v.min,
+            max: v.max,
+            step: v.step,
+        });
+    }
+    Ok(out)
+}
+
 /// A term `per_unit × key` (kg, or cost).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PerUnit {
@@ -204,17 +273,6 @@ pub struct MassModel {
     pub terms: Vec<PerUnit>,
 }
 
-/// What the search minimises.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Objective {
-    /// The design's mass.
-    Mass,
-    /// Σ cost per unit × key.
-    Cost(Vec<PerUnit>),
-    /// Wall consumption on a cycle, Wh/km.
-    Consumption(String),
-}
-
 /// A sizing specification, read and checked.
 #[derive(Debug, Clone)]
 pub struct SizingSpec {
@@ -234,6 +292,8 @@ pub struct SizingSpec {
     pub mass: MassModel,
     /// A continuous variable's values on the first grid.
     pub levels: usize,
+    /// The second stage over control keys at the chosen size, if asked for.
+    pub energy_management: Option<super::control::EnergyManagement>,
 }
 
 impl SizingSpec {
@@ -245,8 +305,11 @@ impl SizingSpec {
 
     /// Parses a sizing file; relative paths are resolved against `base_dir`.
     pub fn from_toml_str(origin: &str, text: &str, base_dir: Option<&Path>) -> Result<Self> {
-        let f: SizingFile = toml::from_str(text.strip_prefix('\u{feff}').unwrap_or(text))
-            .map_err(|e| Error::toml(origin, &e))?;
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let f: SizingFile = toml::from_str(text).map_err(|e| {
+            let error = Error::toml(origin, &e);
+            crate::keys::text_or_missing(crate::keys::Kind::Sizing, origin, text, error)
+        })?;
         let bad = |key: &str, m: String| Error::invalid(origin, key, m);
         let vehicle_file = match base_dir {
             Some(d) if f.vehicle.is_relative() => d.join(&f.vehicle),
@@ -321,6 +384,15 @@ impl SizingSpec {
             grade,
             max_mass_kg: positive("requirements.max_mass_kg", r.max_mass_kg)?,
             follow_cycle: r.follow_cycle.clone(),
+            battery_power_margin_pct: match r.battery_power_margin_pct {
+                Some(m) if !(m.is_finite() && m > -100.0) => {
+                    return Err(bad(
+                        "requirements.battery_power_margin_pct",
+                        format!("found {m}, expected a margin above -100 %"),
+                    ))
+                }
+                m => m,
+            },
         };
         let asks = [
             requirements.range_km.is_some(),
@@ -328,11 +400,12 @@ impl SizingSpec {
             requirements.top_speed_min_kmh.is_some(),
             requirements.grade.is_some(),
             requirements.follow_cycle.is_some(),
+            requirements.battery_power_margin_pct.is_some(),
         ];
         if !asks.contains(&true) {
             return Err(bad(
                 "requirements",
-                "asks for nothing a design must do: give range_km, zero_to_100_kmh_max_s, top_speed_min_kmh, grade_pct or follow_cycle".into(),
+                "asks for nothing a design must do: give range_km, zero_to_100_kmh_max_s, top_speed_min_kmh, grade_pct, follow_cycle or battery_power_margin_pct".into(),
             ));
         }
         if f.variables.is_empty() {
@@ -341,60 +414,27 @@ impl SizingSpec {
                 "none given: at least one [[variable]]".into(),
             ));
         }
-        let mut variables = Vec::new();
-        for (k, v) in f.variables.iter().enumerate() {
-            let at = format!("variable[{k}] ({})", v.key);
-            if !(v.min.is_finite() && v.max.is_finite() && v.min < v.max) {
-                return Err(bad(
-                    &at,
-                    format!(
-                        "min {} and max {}: expected finite bounds, min below max",
-                        v.min, v.max
-                    ),
-                ));
-            }
-            if let Some(s) = v.step {
-                if !(s.is_finite() && s > 0.0 && s <= v.max - v.min) {
-                    return Err(bad(
-                        &at,
-                        format!("step {s}: expected a positive step within the bounds"),
-                    ));
-                }
-            }
-            if v.key == f.mass_model.mass_key {
-                return Err(bad(
-                    &at,
-                    "is the mass model's key: the mass follows the variables".into(),
-                ));
-            }
-            if f.variables[..k].iter().any(|w| w.key == v.key) {
-                return Err(bad(&at, "is given twice".into()));
-            }
-            variables.push(Variable {
-                key: v.key.clone(),
-                min: v.min,
-                max: v.max,
-                step: v.step,
-            });
-        }
-        let terms = |entries: &[PerUnitFile], what: &str| -> Result<Vec<PerUnit>> {
+        let variables = variables(
+            origin,
+            "variable",
+            &f.variables,
+            &[f.mass_model.mass_key.as_str()],
+        )?;
+        let terms = |entries: Vec<(&String, f64)>, what: &str| -> Result<Vec<PerUnit>> {
             entries
-                .iter()
+                .into_iter()
                 .enumerate()
-                .map(|(k, e)| {
-                    let at = format!("{what}[{k}] ({})", e.key);
-                    if e.per_unit.is_finite() && e.per_unit >= 0.0 {
+                .map(|(k, (key, per_unit))| {
+                    let at = format!("{what}[{k}] ({key})");
+                    if per_unit.is_finite() && per_unit >= 0.0 {
                         Ok(PerUnit {
-                            key: e.key.clone(),
-                            per_unit: e.per_unit,
+                            key: key.clone(),
+                            per_unit,
                         })
                     } else {
                         Err(bad(
                             &at,
-                            format!(
-                                "found {}, expected a per-unit value of at least 0",
-                                e.per_unit
-                            ),
+                            format!("found {per_unit}, expected a per-unit value of at least 0"),
                         ))
                     }
                 })
@@ -420,44 +460,31 @@ impl SizingSpec {
             mass_key: m.mass_key.clone(),
             glider_kg: m.glider_kg,
             compounding: m.compounding,
-            terms: terms(&m.per_unit, "mass_model.per_unit")?,
+            terms: terms(
+                m.per_unit.iter().map(|t| (&t.key, t.kg_per_unit)).collect(),
+                "mass_model.per_unit",
+            )?,
         };
-        let objective = match (f.objective.as_str(), &f.objective_cycle) {
-            ("mass", None) => Objective::Mass,
-            ("cost", None) if !f.cost.is_empty() => Objective::Cost(terms(&f.cost, "cost")?),
-            ("cost", None) => {
-                return Err(bad(
+        let objective = super::objective::parse(
+            origin,
+            super::objective::ObjectiveFile {
+                objective: &f.objective,
+                objective_cycle: f.objective_cycle.as_deref(),
+                pareto: f.pareto.as_deref(),
+                cost: terms(
+                    f.cost.iter().map(|c| (&c.key, c.per_unit)).collect(),
                     "cost",
-                    "objective = \"cost\" needs [[cost]] entries (key, per_unit)".into(),
-                ))
-            }
-            ("consumption", Some(c)) => Objective::Consumption(c.clone()),
-            ("consumption", None) => {
-                return Err(bad(
-                    "objective_cycle",
-                    "is needed with objective = \"consumption\"".into(),
-                ))
-            }
-            ("mass" | "cost", Some(_)) => {
-                return Err(bad(
-                    "objective_cycle",
-                    "applies to objective = \"consumption\"".into(),
-                ))
-            }
-            (o, _) => {
-                return Err(bad(
-                    "objective",
-                    format!("found \"{o}\", expected \"mass\", \"cost\" or \"consumption\""),
-                ))
-            }
-        };
+                )?,
+                has_range: requirements.range_km.is_some(),
+            },
+        )?;
         if f.levels < 2 || f.levels > 65 {
             return Err(bad(
                 "levels",
                 format!("found {}, expected 2 to 65", f.levels),
             ));
         }
-        Ok(Self {
+        Self {
             origin: origin.to_string(),
             vehicle_file,
             vehicle_text,
@@ -466,6 +493,8 @@ impl SizingSpec {
             variables,
             mass,
             levels: f.levels,
-        })
+            energy_management: None,
+        }
+        .with_control(f.energy_management.as_ref())
     }
 }

@@ -16,6 +16,11 @@ const FORWARD_ONLY: [&str; 4] = [
     "motor.max_voltage_v",
 ];
 
+/// Whether a vehicle key is read by forward-facing runs only.
+pub(crate) fn forward_only(key: &str) -> bool {
+    FORWARD_ONLY.iter().any(|f| within(key, f))
+}
+
 /// The gain loop's section of a DC vehicle.
 const GAIN_LOOP: &str = "motor.gain_controller";
 
@@ -53,7 +58,7 @@ impl Sweep {
             if !matches!(self.base, Base::Vehicle(_)) {
                 continue;
             }
-            if self.mode == RunMode::Backward && FORWARD_ONLY.iter().any(|f| within(key, f)) {
+            if self.mode == RunMode::Backward && forward_only(key) {
                 return refuse(k, key, "is read by forward-facing runs only (the DC drive's armature dynamics and gain loop), and this sweep runs backward-facing, so every row would be the same: set mode = \"forward\"");
             }
             if within(key, GAIN_LOOP) && self.figures != Figures::GainLoop {

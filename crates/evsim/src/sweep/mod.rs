@@ -15,6 +15,7 @@ mod run;
 mod spec;
 pub mod study;
 
+pub(crate) use checks::forward_only;
 pub use columns::{column_names, Columns};
 pub use derived::Derived;
 pub use figures::{figures, Figures, Values, FIGURES};

@@ -84,11 +84,17 @@ impl Motor {
     /// envelope, exactly (see `map_motor::beyond_envelope`).
     #[inline]
     pub(crate) fn beyond_envelope(&self, w: f64, torque: f64) -> bool {
-        let (t, p, s) = match self {
+        let (t, p, s) = self.envelope();
+        crate::components::map_motor::beyond_envelope(t, p, s, w, torque)
+    }
+
+    /// The envelope's peak torque (N·m), peak power (W) and top speed (rad/s).
+    #[inline]
+    pub(crate) fn envelope(&self) -> (f64, f64, f64) {
+        match self {
             Motor::Map(m) => (m.peak_torque_nm, m.peak_power_w, m.max_speed_rad_s),
             Motor::Dc(d) => (d.peak_torque_nm, d.peak_power_w, d.max_speed_rad_s),
-        };
-        crate::components::map_motor::beyond_envelope(t, p, s, w, torque)
+        }
     }
 
     /// Top speed, rad/s.
