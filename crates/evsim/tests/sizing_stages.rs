@@ -103,7 +103,8 @@ fn the_pareto_front_holds_every_design_no_other_beats() {
             }
         }
     }
-    assert_eq!(feasible.len(), front.feasible.len());
+    // (The chart's points: the grid's feasible designs and the refined ones.)
+    assert!(front.feasible.len() > feasible.len());
     let eps = 1e-9;
     for &(m, r) in &feasible {
         assert!(
@@ -126,6 +127,16 @@ fn the_pareto_front_holds_every_design_no_other_beats() {
     // More range costs mass along the front; the chosen design is its knee, on it.
     for w in front.designs.windows(2) {
         assert!(w[1].criteria[0] > w[0].criteria[0] && w[1].criteria[1] > w[0].criteria[1]);
+    }
+    // Each refined to the least power that meets 0-100 km/h in 10 s: the acceleration binds
+    // on the whole front (the grid's 18.3 kW steps would leave up to a step of room).
+    for d in &front.designs {
+        let accel = d
+            .checks
+            .iter()
+            .find(|c| c.name == "zero_to_100_kmh_s")
+            .unwrap();
+        assert!((0.0..1e-4).contains(&accel.margin), "{:?}", d.values);
     }
     let chosen = &front.designs[front.chosen];
     assert_eq!(sizing.best.unwrap().values, chosen.values);

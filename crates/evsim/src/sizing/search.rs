@@ -243,17 +243,38 @@ fn pareto(ev: &Evaluator<'_>, a: &Criterion, b: &Criterion) -> Result<Sizing> {
             }
         }
     }
-    let Some(front) = super::pareto::front(feasible, a, b) else {
+    let Some(grid_front) = super::pareto::front(feasible.clone(), a, b) else {
         return infeasible(ev, &candidates, candidates.len(), error);
     };
+    // Each design of the grid's front refined by the moves that lower the first criterion and
+    // leave the second no worse (less motor where the acceleration has room, say), and the
+    // front taken again over them and the grid's.
+    let refined: Vec<(Design, usize, usize)> = grid_front
+        .designs
+        .par_iter()
+        .map(|d| {
+            let second = b.minimised(d.criteria[1]);
+            refine(ev, d.clone(), move |x: &Design| {
+                x.feasible() && b.minimised(x.criteria[1]) <= second
+            })
+        })
+        .collect();
+    let mut evaluations = candidates.len() + 1;
+    let mut refinements = 0;
+    for (d, n, r) in refined {
+        evaluations += n;
+        refinements += r;
+        feasible.push(d);
+    }
+    let front = super::pareto::front(feasible, a, b).unwrap_or(grid_front);
     let best = ev.evaluate(&front.designs[front.chosen].values)?;
     Ok(Sizing {
         keys,
         best: Some(best),
         unmet: Vec::new(),
-        evaluations: candidates.len() + 1,
+        evaluations,
         grid: candidates.len(),
-        refinements: 0,
+        refinements,
         front: Some(front),
         control: None,
         rounds: 1,
@@ -308,7 +329,7 @@ fn single(ev: &Evaluator<'_>) -> Result<Sizing> {
                 continue;
             }
         }
-        let (d, n, r) = refine(ev, start);
+        let (d, n, r) = refine(ev, start, Design::feasible);
         evaluations += n;
         refinements += r;
         if best.as_ref().is_none_or(|b| better(&d, b)) {
@@ -341,9 +362,15 @@ fn single(ev: &Evaluator<'_>) -> Result<Sizing> {
 const MAX_REFINED: usize = 64;
 
 /// Each continuous variable of `best` moved toward the neighbour the objective favours, to the
-/// boundary of feasibility by bisection, twice over the variables: the design, the evaluations
-/// and the moves that lowered the objective.
-fn refine(ev: &Evaluator<'_>, mut best: Design) -> (Design, usize, usize) {
+/// boundary of what `holds` (feasibility; for a Pareto front, feasibility and the second
+/// criterion no worse) by bisection, twice over the variables: the design, the evaluations and
+/// the moves that lowered the objective.
+fn refine(
+    ev: &Evaluator<'_>,
+    mut best: Design,
+    holds: impl Fn(&Design) -> bool,
+) -> (Design, usize, usize) {
+    let better = |a: &Design, b: &Design| holds(a) && a.objective < b.objective;
     let (mut evaluations, mut refinements) = (0, 0);
     for _round in 0..2 {
         for (i, var) in ev.spec.variables.iter().enumerate() {
@@ -378,7 +405,7 @@ fn refine(ev: &Evaluator<'_>, mut best: Design) -> (Design, usize, usize) {
                         continue;
                     };
                     evaluations += 1;
-                    if d.feasible() {
+                    if holds(&d) {
                         near = mid[i];
                         if better(&d, &best) {
                             best = d;
