@@ -21,6 +21,8 @@ KEYS = [
     ("motor_loss_scale", 1.0, 0.5, 2.0),  # beyond, the PM map leaves the 95-97 % peaks of published maps
     ("standby_w_per_unit", 100.0, 0.0, 1500.0),
     ("charger_efficiency", 0.92, 0.80, 0.99),
+    # a silicon inverter's loss at its peak current, 400 V: 0 to 3 % of peak power
+    ("inverter_linear", 0.015, 0.0, 0.03),
 ]
 
 

@@ -14,12 +14,13 @@ use crate::error::{Error, Result};
 use crate::sim::{run_backward, PreparedCycle, VehicleRunOptions};
 use crate::vehicle::VehicleTemplate;
 
-/// The key the docs recommend for fitting a vehicle to one measured cycle: the drive's constant
-/// draw while the car is on (controllers, pumps; the 12 V loads are `aux.power_w`). Across the 2022 EPA fleet, what the model
-/// misses is mostly such a draw, which differs from maker to maker and weighs on the city cycle
-/// twice and a half as much per mile as on the highway; fitted on UDDS, it carries over to
-/// HWFET (see `docs/vehicle-model.md`).
-pub const RECOMMENDED_KEY: &str = "inverter.standby_w";
+/// The key the docs recommend for fitting a vehicle to one measured cycle: the inverter's loss
+/// ∝ phase current, folded into the generic map (`motor.inverter_linear_loss_fraction`). Across
+/// the 2022 EPA fleet, what the model misses is mostly part-load loss that differs from maker to
+/// maker and weighs more on the city cycle than on the highway; fitted on UDDS, it carries
+/// over to HWFET (see `docs/vehicle-model.md`), and unlike a constant draw it can move the
+/// prediction either way from the imported default.
+pub const RECOMMENDED_KEY: &str = "motor.inverter_linear_loss_fraction";
 
 /// The largest trace miss a calibration run may have, km/h: a value at which the vehicle no
 /// longer drives the cycle (a draw the pack cannot serve) is outside the fit's range.

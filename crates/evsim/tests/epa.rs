@@ -145,7 +145,7 @@ fn one_key_calibrated_to_one_measurement_meets_it_to_a_millionth() {
     let (_, measured, predicted) = c.fit.residuals[0].clone();
     assert!((predicted / measured - 1.0).abs() < 1e-6, "{predicted}");
     // The file written holds the value, and a run of it gives the measurement.
-    assert_eq!(c.fit.values[0].0, "inverter.standby_w");
+    assert_eq!(c.fit.values[0].0, "motor.inverter_linear_loss_fraction");
     let v = Vehicle::from_toml_str("fitted", &c.text, &[]).unwrap();
     let [u, _] = epa::validate::predict(&v).unwrap();
     assert!((u / 200.0 - 1.0).abs() < 1e-3, "{u}");
@@ -228,4 +228,78 @@ fn the_charger_and_inverter_loss_models_by_hand() {
     assert!((v.inverter.eval(150e3) - 1.0 / 1.0195).abs() < 1e-12);
     assert!((v.inverter.eval(0.0) - 1.0 / 1.012).abs() < 1e-12);
     assert_eq!(v.aux_power_w, 330.0);
+}
+
+#[test]
+fn the_inverters_current_losses_follow_its_semiconductor_and_voltage() {
+    // The imported linear term: 3 % at 400 V for silicon IGBTs, ∝ the DC-link voltage, 0.3 of
+    // it for silicon-carbide MOSFETs (data/epa/inverters.csv).
+    let all = imported();
+    let linear = |model: &str| {
+        let i = all
+            .iter()
+            .find(|i| i.configuration.model == model && i.status == Status::Ok)
+            .unwrap();
+        let text = &i.file.as_ref().unwrap().1;
+        let line = text
+            .lines()
+            .find(|l| l.starts_with("inverter_linear_loss_fraction"))
+            .unwrap();
+        let value: f64 = line
+            .split('=')
+            .nth(1)
+            .unwrap()
+            .split('#')
+            .next()
+            .unwrap()
+            .trim()
+            .parse()
+            .unwrap();
+        (value, line.to_string())
+    };
+    let d = epa::DEFAULTS;
+    let cases = [
+        ("Mach-E", d.inverter_linear),
+        ("Taycan Turbo", d.inverter_linear * 800.0 / 400.0),
+        (
+            "Model 3 Long Range AWD",
+            d.inverter_linear * d.sic_linear_ratio * 350.0 / 400.0,
+        ),
+        ("Ioniq 5", d.inverter_linear * d.sic_linear_ratio * 2.0),
+    ];
+    for (model, expected) in cases {
+        let (value, line) = linear(model);
+        assert!((value - expected).abs() < 1e-6, "{model}: {line}");
+    }
+    // In the map: a unit's loss grows by P·(k_lin·t + k_quad·t²) at torque ratio t, whatever
+    // the speed (the Model 3's generic map, at half its peak torque and a tenth of its speed).
+    let plain = Vehicle::from_toml_str("m3", MODEL3, &[]).unwrap();
+    let with = Vehicle::from_toml_str(
+        "m3",
+        MODEL3,
+        &[
+            "motor.inverter_linear_loss_fraction=0.02".to_string(),
+            "motor.inverter_quadratic_loss_fraction=0.01".to_string(),
+        ],
+    )
+    .unwrap();
+    let (evsim::vehicle::Motor::Map(a), evsim::vehicle::Motor::Map(b)) =
+        (&plain.motor, &with.motor)
+    else {
+        panic!("map motors")
+    };
+    // A grid point of the map (25 speeds, 21 torques): speed 3/24 of the top, torque 10/20.
+    let (w, t) = (a.max_speed_rad_s * 3.0 / 24.0, a.peak_torque_nm * 0.5);
+    let loss = |m: &evsim::components::MapMotor| {
+        let (p, _) = m.electrical_power(w, t);
+        p - w * t
+    };
+    // The generic map's loss model is rated at generic_map_power_kw (211 kW).
+    let extra = 211e3 * (0.02 * 0.5 + 0.01 * 0.25);
+    assert!(
+        (loss(b) - loss(a) - extra).abs() < 1e-6 * extra,
+        "{} {}",
+        loss(b) - loss(a),
+        extra
+    );
 }

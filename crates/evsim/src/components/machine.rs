@@ -25,6 +25,14 @@
 //! c₀ = 0.002, c_cu = 0.03, c_fe = 0.016, c_w = 0.01, c_f = 0.006 (evsim's generic PM map, with
 //! the excitation term sized so that a wound-rotor machine sits about a point below a PM one at
 //! light load, as published comparisons find); `scale` multiplies them all.
+//!
+//! A unit may carry its inverter's losses too, from the phase current it carries (taken as its
+//! torque ratio `t`, the share of its peak current): `k_lin·t + k_quad·t²` of its peak power.
+//! The linear term is the switching loss (each switching event's energy ∝ the DC-link voltage
+//! and the current) and a silicon IGBT's on-state knee voltage (∝ current); the quadratic
+//! term the resistive conduction loss. Unlike a share of the power through the inverter, they
+//! stay where the current is high and the power low: at low speed, under high torque, in
+//! the city.
 
 use crate::error::{Error, Result};
 
@@ -94,14 +102,21 @@ pub struct Unit {
     pub peak_power_w: f64,
     /// Peak torque, N·m.
     pub peak_torque_nm: f64,
+    /// Its inverter's losses from the phase current, as fractions of its peak power at its
+    /// peak current: linear (switching, an IGBT's knee) and quadratic (resistive); zero where
+    /// the vehicle's `[inverter]` accounts for the inverter instead.
+    pub inverter_loss: [f64; 2],
 }
 
 impl Unit {
-    /// Loss at `(speed, torque)`, W, for a drive of top speed `max_speed` (rad/s).
+    /// Loss at `(speed, torque)`, W, for a drive of top speed `max_speed` (rad/s): the
+    /// machine's, `scale` on its terms, and its inverter's.
     pub fn loss_w(&self, max_speed: f64, speed: f64, torque: f64, scale: f64) -> f64 {
         let t = (torque.abs() / self.peak_torque_nm).min(1.0);
         let s = speed.abs() / max_speed;
-        self.peak_power_w * self.machine.loss_fraction(t, s, scale)
+        let [linear, quadratic] = self.inverter_loss;
+        self.peak_power_w
+            * (self.machine.loss_fraction(t, s, scale) + linear * t + quadratic * t * t)
     }
 
     /// Largest torque at `speed`, N·m.
@@ -225,6 +240,7 @@ mod tests {
 
     fn unit(machine: Machine, kw: f64, nm: f64) -> Unit {
         Unit {
+            inverter_loss: [0.0; 2],
             machine,
             peak_power_w: kw * 1e3,
             peak_torque_nm: nm,

@@ -234,6 +234,7 @@ pub fn generic_efficiency(
     torque: f64,
 ) -> f64 {
     let unit = Unit {
+        inverter_loss: [0.0; 2],
         machine: Machine::PermanentMagnet,
         peak_power_w,
         peak_torque_nm,
@@ -269,6 +270,7 @@ pub fn try_generic_map(
     max_speed: f64,
 ) -> crate::Result<Table2> {
     let unit = Unit {
+        inverter_loss: [0.0; 2],
         machine: Machine::PermanentMagnet,
         peak_power_w,
         peak_torque_nm,
@@ -303,6 +305,8 @@ pub fn try_drive_map(
             u.machine as u64,
             u.peak_power_w.to_bits(),
             u.peak_torque_nm.to_bits(),
+            u.inverter_loss[0].to_bits(),
+            u.inverter_loss[1].to_bits(),
         ]);
     }
     if let Some(table) = LAST.with_borrow(|last| {
@@ -360,6 +364,7 @@ fn build_generic_map(
     max_speed: f64,
 ) -> crate::Result<Table2> {
     let unit = Unit {
+        inverter_loss: [0.0; 2],
         machine: Machine::PermanentMagnet,
         peak_power_w,
         peak_torque_nm,

@@ -39,6 +39,8 @@ pub struct Facts {
     pub drive_units: Vec<Fact>,
     /// The cabins' heaters (`data/epa/heaters.csv`).
     pub heaters: Vec<HeaterFact>,
+    /// The traction inverters (`data/epa/inverters.csv`).
+    pub inverters: Vec<super::inverters::InverterFact>,
 }
 
 impl Facts {
@@ -49,6 +51,11 @@ impl Facts {
                 .expect("the embedded facts table is valid"),
             heaters: super::heaters::parse("data/epa/heaters.csv", super::heaters::HEATERS_CSV)
                 .expect("the embedded heaters table is valid"),
+            inverters: super::inverters::parse(
+                "data/epa/inverters.csv",
+                super::inverters::INVERTERS_CSV,
+            )
+            .expect("the embedded inverters table is valid"),
         }
     }
 
@@ -99,6 +106,16 @@ impl Facts {
         self.drive_units
             .iter()
             .find(|f| matches(&f.make, &f.model, make, manufacturer, model))
+    }
+
+    /// The first inverter row for the make and model, as [`Facts::find`] looks.
+    pub fn inverter(
+        &self,
+        make: &str,
+        manufacturer: &str,
+        model: &str,
+    ) -> Option<&super::inverters::InverterFact> {
+        super::inverters::find(&self.inverters, make, manufacturer, model)
     }
 
     /// The first heater row for the make and model, as [`Facts::find`] looks.

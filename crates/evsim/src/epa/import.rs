@@ -33,10 +33,14 @@ pub struct Defaults {
     pub gear_efficiency: f64,
     /// Factor on the machines' loss models (fitted).
     pub motor_loss_scale: f64,
-    /// Inverter switching loss, a share of the power through it.
-    pub inverter_switching: f64,
-    /// Inverter conduction loss at rated power, a share of it.
-    pub inverter_conduction: f64,
+    /// A silicon-IGBT inverter's loss ∝ phase current at 400 V (switching and the knee), at
+    /// the machine's peak current, a share of its peak power (fitted); ∝ the DC-link voltage.
+    pub inverter_linear: f64,
+    /// The inverter's resistive conduction loss at peak current, a share of peak power.
+    pub inverter_quadratic: f64,
+    /// A silicon-carbide MOSFET inverter's linear loss relative to a silicon IGBT's at the
+    /// same voltage (no knee; faster switching).
+    pub sic_linear_ratio: f64,
     /// Each drive unit's draw while the car is on, W (fitted).
     pub standby_w_per_unit: f64,
     /// 12 V loads with climate control off, W.
@@ -53,14 +57,15 @@ pub struct Defaults {
 
 impl Defaults {
     /// The names of the fields, as `--default NAME=VALUE` takes them.
-    pub const NAMES: [&'static str; 13] = [
+    pub const NAMES: [&'static str; 14] = [
         "wheel_radius_m",
         "top_speed_mph",
         "speed_range",
         "gear_efficiency",
         "motor_loss_scale",
-        "inverter_switching",
-        "inverter_conduction",
+        "inverter_linear",
+        "inverter_quadratic",
+        "sic_linear_ratio",
         "standby_w_per_unit",
         "aux_w",
         "charger_efficiency",
@@ -90,8 +95,9 @@ impl Defaults {
             "speed_range" => &mut self.speed_range,
             "gear_efficiency" => &mut self.gear_efficiency,
             "motor_loss_scale" => &mut self.motor_loss_scale,
-            "inverter_switching" => &mut self.inverter_switching,
-            "inverter_conduction" => &mut self.inverter_conduction,
+            "inverter_linear" => &mut self.inverter_linear,
+            "inverter_quadratic" => &mut self.inverter_quadratic,
+            "sic_linear_ratio" => &mut self.sic_linear_ratio,
             "standby_w_per_unit" => &mut self.standby_w_per_unit,
             "aux_w" => &mut self.aux_w,
             "charger_efficiency" => &mut self.charger_efficiency,
@@ -117,11 +123,12 @@ pub const DEFAULTS: Defaults = Defaults {
     speed_range: 3.0,
     gear_efficiency: 0.97,
     motor_loss_scale: 0.5,
-    inverter_switching: 0.012,
-    inverter_conduction: 0.01,
-    standby_w_per_unit: 300.0,
+    inverter_linear: 0.03,
+    inverter_quadratic: 0.01,
+    sic_linear_ratio: 0.3,
+    standby_w_per_unit: 70.0,
     aux_w: 250.0,
-    charger_efficiency: 0.89,
+    charger_efficiency: 0.878,
     charger_power_kw: 7.0,
     charger_standby_w: 100.0,
     fresh_air_kg_per_s: 0.02,
@@ -264,6 +271,7 @@ fn import_one(
     };
     let fact = facts.find(&make, &c.manufacturer, &c.model);
     let heater = facts.heater(&make, &c.manufacturer, &c.model);
+    let inverter = facts.inverter(&make, &c.manufacturer, &c.model);
     let Some(weight_lb) = c.weight_lb.filter(|&w| w > 0.0) else {
         return unusable("no equivalent test weight".into(), notes);
     };
@@ -365,6 +373,7 @@ fn import_one(
         &machines,
         fact,
         heater,
+        inverter,
         &notes,
         &status,
         [hw_pos, ud_pos, ud_neg],

@@ -5,6 +5,7 @@
 pub mod facts;
 pub mod heaters;
 pub mod import;
+pub mod inverters;
 pub mod list;
 pub mod validate;
 mod write;

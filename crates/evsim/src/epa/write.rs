@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 use super::facts::Fact;
 use super::heaters::HeaterFact;
 use super::import::{Defaults, Status, MPH_MPS};
+use super::inverters::{InverterFact, Semiconductor, DEFAULT_DC_LINK_V};
 use super::list::Configuration;
 use crate::components::machine::Machine;
 
@@ -32,6 +33,7 @@ pub(super) fn vehicle_text(
     machines: &[(Machine, f64, &str)],
     fact: Option<&Fact>,
     heater: Option<&HeaterFact>,
+    inverter: Option<&InverterFact>,
     notes: &[String],
     status: &Status,
     wheel: [f64; 3],
@@ -153,6 +155,33 @@ pub(super) fn vehicle_text(
     let _ = writeln!(w, "peak_torque_nm = {torque:.2}");
     let _ = writeln!(w, "max_speed_rpm = {max_rpm:.1}");
     let _ = writeln!(w, "loss_scale = {}", d.motor_loss_scale);
+    // The inverter's losses from the phase current, in the map: the linear term ∝ the DC-link
+    // voltage, a silicon-carbide inverter's a share of a silicon one's.
+    let (semiconductor, volts) = inverter.map_or((Semiconductor::SiIgbt, DEFAULT_DC_LINK_V), |f| {
+        (f.semiconductor, f.dc_link_v)
+    });
+    let ratio = match semiconductor {
+        Semiconductor::SiIgbt => 1.0,
+        Semiconductor::SicMosfet => d.sic_linear_ratio,
+    };
+    let linear = d.inverter_linear * ratio * volts / DEFAULT_DC_LINK_V;
+    let _ = writeln!(
+        w,
+        "inverter_linear_loss_fraction = {linear:.6}   # {} at {volts} V{}",
+        match semiconductor {
+            Semiconductor::SiIgbt => "silicon IGBTs",
+            Semiconductor::SicMosfet => "silicon-carbide MOSFETs",
+        },
+        inverter.map_or(" (not listed: the default)".to_string(), |f| format!(
+            " (data/epa/inverters.csv line {})",
+            f.line
+        ))
+    );
+    let _ = writeln!(
+        w,
+        "inverter_quadratic_loss_fraction = {}",
+        d.inverter_quadratic
+    );
     if machines.len() == 1 {
         let _ = writeln!(
             w,
@@ -169,10 +198,11 @@ pub(super) fn vehicle_text(
         }
     }
     let _ = writeln!(w);
-    let _ = writeln!(w, "[inverter]");
-    let _ = writeln!(w, "switching_loss_fraction = {}", d.inverter_switching);
-    let _ = writeln!(w, "conduction_loss_fraction = {}", d.inverter_conduction);
-    let _ = writeln!(w, "rated_power_kw = {power_kw:.2}");
+    let _ = writeln!(
+        w,
+        "[inverter]   # its losses are the motor map's (inverter_*_loss_fraction above)"
+    );
+    let _ = writeln!(w, "efficiency = 1.0");
     let _ = writeln!(
         w,
         "standby_w = {}   # {} drive unit(s) × {} W",

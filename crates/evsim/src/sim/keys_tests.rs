@@ -58,7 +58,7 @@ fn full_other_forms() -> String {
         )
         .replace(
             "generic_map_power_kw = 211.0\n",
-            "generic_map_power_kw = 211.0\nloss_scale = 0.6\n",
+            "generic_map_power_kw = 211.0\nloss_scale = 0.6\ninverter_linear_loss_fraction = 0.01\ninverter_quadratic_loss_fraction = 0.005\n",
         )
 }
 

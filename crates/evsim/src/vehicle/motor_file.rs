@@ -28,6 +28,10 @@ pub(super) struct MotorFile {
     machine: Option<String>,
     /// A factor on every term of the generic loss model.
     loss_scale: Option<f64>,
+    /// The inverter's losses from the phase current, folded into the generic map: linear and
+    /// quadratic in the current's share of its peak, as fractions of the peak power.
+    inverter_linear_loss_fraction: Option<f64>,
+    inverter_quadratic_loss_fraction: Option<f64>,
     /// The machines of a drive with more than one (one per axle), each with its share of the
     /// combined ratings.
     unit: Option<Vec<UnitFile>>,
@@ -67,6 +71,25 @@ impl MotorFile {
     /// The machines the generic map is built from: `[[motor.unit]]`, or one machine of kind
     /// `machine` at the motor's ratings (or `generic_map_power_kw`).
     fn units(&self, o: &str, p: f64, t: f64) -> Result<Vec<Unit>> {
+        let mut inverter_loss = [0.0; 2];
+        for (k, (key, v)) in [
+            (
+                "motor.inverter_linear_loss_fraction",
+                self.inverter_linear_loss_fraction,
+            ),
+            (
+                "motor.inverter_quadratic_loss_fraction",
+                self.inverter_quadratic_loss_fraction,
+            ),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            if let Some(v) = v {
+                super::file::fraction(o, key, v, true)?;
+                inverter_loss[k] = v;
+            }
+        }
         match &self.unit {
             None => {
                 let kind = match &self.machine {
@@ -83,6 +106,7 @@ impl MotorFile {
                     machine: kind,
                     peak_power_w: loss_power,
                     peak_torque_nm: t,
+                    inverter_loss,
                 }])
             }
             Some(units) => {
@@ -110,6 +134,7 @@ impl MotorFile {
                         machine: kind,
                         peak_power_w: p * u.power_share,
                         peak_torque_nm: t * u.power_share,
+                        inverter_loss,
                     });
                 }
                 let sum: f64 = units.iter().map(|u| u.power_share).sum();
@@ -197,6 +222,8 @@ impl MotorFile {
                             ("motor.generic_map_power_kw", self.generic_map_power_kw.is_some()),
                             ("motor.machine", self.machine.is_some()),
                             ("motor.loss_scale", self.loss_scale.is_some()),
+                            ("motor.inverter_linear_loss_fraction", self.inverter_linear_loss_fraction.is_some()),
+                            ("motor.inverter_quadratic_loss_fraction", self.inverter_quadratic_loss_fraction.is_some()),
                             ("motor.unit", self.unit.is_some()),
                         ] {
                             if present {
