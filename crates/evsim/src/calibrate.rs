@@ -395,6 +395,14 @@ pub fn set_in_text(text: &str, values: &[(String, f64)]) -> Result<String> {
     Ok(lines.join("\n") + "\n")
 }
 
+/// The documented numeric default of a vehicle key (`evsim keys vehicle`), if it has one.
+fn documented_default(key: &str) -> Option<f64> {
+    match crate::keys::find(crate::keys::Kind::Vehicle, key)?.need {
+        crate::keys::Need::Default(v) => v.parse().ok(),
+        _ => None,
+    }
+}
+
 /// A calibrated vehicle file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Calibration {
@@ -440,7 +448,10 @@ pub fn calibrate_text(
                     .ok_or_else(|| {
                         Error::invalid(origin, k, "is not a number, so it cannot be fitted")
                     }),
-                None => Ok(if k.ends_with("_w") { 0.0 } else { 1.0 }),
+                // The key's documented default, else 0 for a draw (W) and 1 otherwise.
+                None => {
+                    Ok(documented_default(k).unwrap_or(if k.ends_with("_w") { 0.0 } else { 1.0 }))
+                }
             }
         })
         .collect::<Result<Vec<f64>>>()?;

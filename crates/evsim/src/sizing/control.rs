@@ -195,39 +195,18 @@ fn lower(a: f64, b: f64) -> bool {
     a < b - 1e-6 * b.abs()
 }
 
-/// The grid's candidates of the control keys (the first slowest).
-fn grid(em: &EnergyManagement, levels: usize, origin: &str) -> Result<Vec<Vec<f64>>> {
-    let axes: Vec<Vec<f64>> = em.variables.iter().map(|v| v.grid(levels)).collect();
-    let total = axes
-        .iter()
-        .try_fold(1usize, |n, a| n.checked_mul(a.len()))
-        .filter(|&n| n <= MAX_GRID)
-        .ok_or_else(|| {
-            Error::invalid(
-                origin,
-                "energy_management.variable",
-                format!("the grid holds more than {MAX_GRID} candidates: take coarser steps or fewer keys"),
-            )
-        })?;
-    Ok((0..total)
-        .map(|i| {
-            let mut rest = i;
-            let mut values = vec![0.0; axes.len()];
-            for (k, a) in axes.iter().enumerate().rev() {
-                values[k] = a[rest % a.len()];
-                rest /= a.len();
-            }
-            values
-        })
-        .collect())
-}
-
 /// Runs the stage at the chosen size `size` (`None` where the spec has none).
 pub fn manage(ev: &Evaluator<'_>, size: &Design) -> Result<Option<ControlResult>> {
     let Some(em) = &ev.spec.energy_management else {
         return Ok(None);
     };
-    let candidates = grid(em, em.levels, &ev.spec.origin)?;
+    let candidates = super::search::factorial(
+        &em.variables,
+        em.levels,
+        MAX_GRID,
+        &ev.spec.origin,
+        "energy_management.variable",
+    )?;
     let results: Vec<(f64, Option<Design>)> = candidates
         .par_iter()
         .map(|c| consumption(ev, size, c))

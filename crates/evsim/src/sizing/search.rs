@@ -59,34 +59,49 @@ pub struct Sizing {
 /// The grid's candidates: the full factorial of each variable's values, the first variable
 /// slowest.
 fn grid(ev: &Evaluator<'_>) -> Result<Vec<Vec<f64>>> {
-    let axes: Vec<Vec<f64>> = ev
-        .spec
-        .variables
-        .iter()
-        .map(|v| v.grid(ev.spec.levels))
-        .collect();
+    factorial(
+        &ev.spec.variables,
+        ev.spec.levels,
+        MAX_GRID,
+        &ev.spec.origin,
+        "variable",
+    )
+}
+
+/// The full factorial of `variables`' grids at `levels` (the first variable slowest), at most
+/// `max` candidates (else an error on `key` of `origin`).
+pub(super) fn factorial(
+    variables: &[super::spec::Variable],
+    levels: usize,
+    max: usize,
+    origin: &str,
+    key: &str,
+) -> Result<Vec<Vec<f64>>> {
+    let axes: Vec<Vec<f64>> = variables.iter().map(|v| v.grid(levels)).collect();
     let total = axes
         .iter()
         .try_fold(1usize, |n, a| n.checked_mul(a.len()))
-        .filter(|&n| n <= MAX_GRID)
+        .filter(|&n| n <= max)
         .ok_or_else(|| {
             Error::invalid(
-                &ev.spec.origin,
-                "variable",
-                format!("the grid holds more than {MAX_GRID} candidates: take coarser steps or fewer levels"),
+                origin,
+                key,
+                format!(
+                    "the grid holds more than {max} candidates: take coarser steps or fewer levels"
+                ),
             )
         })?;
-    let mut out = Vec::with_capacity(total);
-    for i in 0..total {
-        let mut rest = i;
-        let mut values = vec![0.0; axes.len()];
-        for (k, a) in axes.iter().enumerate().rev() {
-            values[k] = a[rest % a.len()];
-            rest /= a.len();
-        }
-        out.push(values);
-    }
-    Ok(out)
+    Ok((0..total)
+        .map(|i| {
+            let mut rest = i;
+            let mut values = vec![0.0; axes.len()];
+            for (k, a) in axes.iter().enumerate().rev() {
+                values[k] = a[rest % a.len()];
+                rest /= a.len();
+            }
+            values
+        })
+        .collect())
 }
 
 fn better(a: &Design, b: &Design) -> bool {
