@@ -250,3 +250,31 @@ fn mistakes_in_the_later_stages_are_named() {
         assert!(e.contains(why), "{why}: {e}");
     }
 }
+
+#[test]
+fn a_front_over_consumption_and_range_trades_one_for_the_other() {
+    // More pack gives more range and, by its mass, costs energy per km: the front is the
+    // designs whose extra consumption buys range (the least motor that meets 0-100 km/h at
+    // each pack, lighter still).
+    let s = spec(&bolt(
+        "objective = \"pareto\"\npareto = [\"consumption\", \"range\"]\nobjective_cycle = \"udds\"\nlevels = 5",
+        "",
+    ));
+    let sizing = size(&Evaluator::new(&s).unwrap()).unwrap();
+    let front = sizing.front.unwrap();
+    assert_eq!(front.criteria, ["consumption", "range"]);
+    assert!(front.designs.len() >= 3, "{}", front.designs.len());
+    for w in front.designs.windows(2) {
+        assert!(w[1].criteria[0] > w[0].criteria[0] && w[1].criteria[1] > w[0].criteria[1]);
+    }
+    // Each design's consumption is its UDDS run's battery Wh/km, its range the requirement's.
+    let ev = Evaluator::new(&s).unwrap();
+    let udds = PreparedCycle::new(&evsim::cycle::builtin("udds").unwrap());
+    for d in &front.designs {
+        let v = ev.vehicle(&d.values, d.mass_kg).unwrap();
+        let run = run_backward(&v, &udds, VehicleRunOptions { save_interval: 0 }).unwrap();
+        assert!((d.criteria[0] - run.summary.consumption_wh_per_km).abs() < 1e-9);
+        assert!((d.criteria[1] - run.summary.range_km).abs() < 1e-9);
+        assert!(d.feasible());
+    }
+}

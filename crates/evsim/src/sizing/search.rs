@@ -209,8 +209,9 @@ const MAX_ROUNDS: usize = 4;
 /// were (the size and its control values then agree).
 pub fn size(ev: &Evaluator<'_>) -> Result<Sizing> {
     let mut ev = ev.clone();
-    let mut evaluations = 0;
-    for round in 1..=MAX_ROUNDS {
+    let (mut evaluations, mut round) = (0, 0);
+    loop {
+        round += 1;
         let mut sizing = match &ev.spec.objective {
             Objective::Pareto(a, b) => pareto(&ev, a, b)?,
             Objective::Single(_) => single(&ev)?,
@@ -235,7 +236,6 @@ pub fn size(ev: &Evaluator<'_>) -> Result<Sizing> {
         }
         ev.controls = c.values;
     }
-    unreachable!("the loop returns on its last round")
 }
 
 /// Every candidate of the grid evaluated (each to its first miss), the feasible ones' front
