@@ -16,7 +16,30 @@ pub fn size(args: SizeArgs) -> anyhow::Result<()> {
     let dir = output_folder(&args.out, folder, args.force)?;
     let started = Instant::now();
     let evaluator = Evaluator::new(&spec)?;
-    let sizing = search(&evaluator)?;
+    // A spinner with the designs evaluated, while the search runs (none with -q).
+    let bar = if args.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new_spinner()
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} {msg} ({elapsed})")
+            .expect("the template is valid"),
+    );
+    let done = std::sync::atomic::AtomicBool::new(false);
+    let sizing = std::thread::scope(|scope| {
+        scope.spawn(|| {
+            while !done.load(std::sync::atomic::Ordering::Relaxed) {
+                bar.set_message(format!("{} designs evaluated", evaluator.evaluated()));
+                bar.tick();
+                std::thread::sleep(std::time::Duration::from_millis(100));
+            }
+        });
+        let sizing = search(&evaluator);
+        done.store(true, std::sync::atomic::Ordering::Relaxed);
+        sizing
+    })?;
+    bar.finish_and_clear();
     let elapsed = started.elapsed();
     let mut written = vec![dir.join("sizing.json")];
     let report = serde_json::json!({

@@ -80,6 +80,8 @@ pub struct Evaluator<'a> {
     /// The values of those keys that candidates are evaluated with (as `control_base` at
     /// first; the stage's result on a later round of the search).
     pub(super) controls: Vec<f64>,
+    /// Candidates evaluated so far, by this evaluator and its clones (for progress).
+    evaluated: std::sync::Arc<std::sync::atomic::AtomicUsize>,
 }
 
 fn lookup(table: &toml::Table, path: &str) -> Option<f64> {
@@ -166,6 +168,7 @@ impl<'a> Evaluator<'a> {
             control_cycle,
             controls: control_base.clone(),
             control_base,
+            evaluated: Default::default(),
         })
     }
 
@@ -269,8 +272,16 @@ impl<'a> Evaluator<'a> {
         self.evaluate_at(values, &self.controls, stop)
     }
 
+    /// Candidates evaluated so far by this evaluator and its clones (another thread may read
+    /// it while a search runs, for progress).
+    pub fn evaluated(&self) -> usize {
+        self.evaluated.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
     /// [`Evaluator::evaluate_to`] with the energy-management stage's keys at `controls`.
     pub fn evaluate_at(&self, values: &[f64], controls: &[f64], stop: bool) -> Result<Design> {
+        self.evaluated
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let (mass_kg, mass_iterations, mass_breakdown) = self.mass(values);
         let v = self.controlled_vehicle(values, mass_kg, controls)?;
         let r = &self.spec.requirements;
