@@ -205,8 +205,9 @@ fn grid_bests(ev: &Evaluator<'_>, candidates: &[Vec<f64>]) -> (Vec<Design>, usiz
 const MAX_ROUNDS: usize = 4;
 
 /// Runs the search, and the energy-management stage at the chosen size; where the stage
-/// changes the control keys, the search again with them, until a round leaves them as they
-/// were (the size and its control values then agree).
+/// changes the control keys, the search again with them, until a round leaves each within a
+/// thousandth of its range of where it was (the size and its control values then agree), at
+/// most [`MAX_ROUNDS`] rounds.
 pub fn size(ev: &Evaluator<'_>) -> Result<Sizing> {
     let mut ev = ev.clone();
     let (mut evaluations, mut round) = (0, 0);
@@ -227,7 +228,13 @@ pub fn size(ev: &Evaluator<'_>) -> Result<Sizing> {
         };
         sizing.evaluations += c.evaluations;
         evaluations = sizing.evaluations;
-        let settled = c.values == ev.controls;
+        // Settled where no key moved by more than a thousandth of its range.
+        let settled = ev.spec.energy_management.as_ref().is_some_and(|em| {
+            em.variables
+                .iter()
+                .zip(c.values.iter().zip(&ev.controls))
+                .all(|(v, (a, b))| (a - b).abs() <= 1e-3 * (v.max - v.min))
+        });
         // The design as written: its sizes with the stage's control values.
         sizing.best = Some(c.design.clone());
         if settled || round == MAX_ROUNDS {
