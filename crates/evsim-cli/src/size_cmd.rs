@@ -42,21 +42,12 @@ pub fn size(args: SizeArgs) -> anyhow::Result<()> {
     bar.finish_and_clear();
     let elapsed = started.elapsed();
     let mut written = vec![dir.join("sizing.json")];
-    let report = serde_json::json!({
-        "spec": args.spec.display().to_string(),
-        "vehicle": spec.vehicle_file.display().to_string(),
-        "keys": sizing.keys,
-        "feasible": sizing.best.is_some(),
-        "best": sizing.best,
-        "unmet": sizing.unmet,
-        "evaluations": sizing.evaluations,
-        "grid": sizing.grid,
-        "refinements": sizing.refinements,
-        "rounds": sizing.rounds,
-        "front": sizing.front,
-        "energy_management": sizing.control,
-        "seconds": elapsed.as_secs_f64(),
-    });
+    let report = evsim::sizing::report(
+        &args.spec.display().to_string(),
+        &spec,
+        &sizing,
+        elapsed.as_secs_f64(),
+    );
     evsim::output::write_json(&written[0], &report)?;
     if sizing.best.is_some() {
         let text = evsim::sizing::design_text(&spec, &sizing, &args.spec.display().to_string())?;

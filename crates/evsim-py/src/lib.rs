@@ -294,6 +294,47 @@ fn perf<'py>(
     to_py(py, &p)
 }
 
+/// Sizes a vehicle to its requirements (``evsim size SPEC``): the sizing file's search, and
+/// its energy-management stage where it has one, as a dict with the keys of ``sizing.json``
+/// and ``design_toml``, the chosen design's vehicle file (``None`` where no design within the
+/// bounds meets every requirement; ``unmet`` then says which requirement, and the best
+/// reached). Paths in the file are relative to it. The search runs with the GIL released.
+///
+/// >>> import evsim
+/// >>> s = evsim.size("examples/size-wltc-400km.toml")
+/// >>> s["feasible"], s["keys"][0]
+/// (True, 'battery.cells_parallel')
+/// >>> range_km = next(c for c in s["best"]["checks"] if c["name"] == "range_km")
+/// >>> range_km["value"] >= 400.0
+/// True
+/// >>> design = evsim.Vehicle.from_toml(s["design_toml"])
+/// >>> evsim.run(design, "wltc3b").summary["range_km"] == range_km["value"]
+/// True
+#[pyfunction]
+fn size<'py>(py: Python<'py>, spec: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let path = path_arg(spec)?;
+    let (mut report, design) = py
+        .detach(|| -> evsim::Result<(serde_json::Value, Option<String>)> {
+            let started = std::time::Instant::now();
+            let spec = evsim::sizing::SizingSpec::from_file(&path)?;
+            let ev = evsim::sizing::Evaluator::new(&spec)?;
+            let sizing = evsim::sizing::size(&ev)?;
+            let seconds = started.elapsed().as_secs_f64();
+            let name = path.display().to_string();
+            let design = match sizing.best {
+                Some(_) => Some(evsim::sizing::design_text(&spec, &sizing, &name)?),
+                None => None,
+            };
+            Ok((
+                evsim::sizing::report(&name, &spec, &sizing, seconds),
+                design,
+            ))
+        })
+        .map_err(to_py_err)?;
+    report["design_toml"] = design.map_or(serde_json::Value::Null, serde_json::Value::String);
+    convert::json_to_py(py, &report)
+}
+
 /// The built-in cycles' names.
 ///
 /// >>> import evsim
@@ -327,6 +368,7 @@ fn evsim_py(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(batch::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(label, m)?)?;
     m.add_function(wrap_pyfunction!(perf, m)?)?;
+    m.add_function(wrap_pyfunction!(size, m)?)?;
     m.add_function(wrap_pyfunction!(cycles, m)?)?;
     Ok(())
 }

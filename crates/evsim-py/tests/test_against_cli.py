@@ -132,3 +132,23 @@ def test_the_label_and_perf_at_an_ambient_temperature_match_the_cli(cli, tmp_pat
     assert evsim.label(v, ambient_c=-10.0) == json.loads((tmp_path / "l/label.json").read_text())
     p = json.loads((tmp_path / "p/perf.json").read_text())
     assert evsim.perf(v, ambient_c=-10.0)["ambient_c"] == p["ambient_c"] == -10.0
+
+
+def test_size_matches_the_cli(cli, tmp_path):
+    spec = ROOT / "examples" / "size-wltc-400km.toml"
+    run_cli(cli, "size", spec, "-q", "--no-plots", "--out", tmp_path / "s")
+    cli_report = json.loads((tmp_path / "s" / "sizing.json").read_text())
+    report = evsim.size(spec)
+    design = report.pop("design_toml")
+    for r in (report, cli_report):
+        r.pop("seconds")
+        r.pop("spec")
+    assert report == cli_report
+    assert design == (tmp_path / "s" / "design.toml").read_text()
+    # A specification no design meets: no design, and the requirement it misses.
+    bad = tmp_path / "bad.toml"
+    bad.write_text(spec.read_text().replace("range_km = 400.0", "range_km = 4000.0").replace(
+        '"../vehicles/', f'"{ROOT}/vehicles/'))
+    report = evsim.size(bad)
+    assert report["feasible"] is False and report["design_toml"] is None
+    assert [u["name"] for u in report["unmet"]] == ["range_km"]

@@ -18,6 +18,34 @@ pub use pareto::Front;
 pub use search::{size, Sizing, Unmet};
 pub use spec::{Requirements, SizingSpec, Variable};
 
+/// What `sizing.json` holds: the spec and its base vehicle, the variables' keys, whether a
+/// design is feasible, the best design (each requirement's value and margin, its mass and
+/// breakdown, the fixed point's iterations), what no design meets, the evaluations, the grid,
+/// the refinements and rounds, the Pareto front and the energy-management stage, and the
+/// search's time (`seconds`).
+pub fn report(
+    spec_name: &str,
+    spec: &SizingSpec,
+    sizing: &Sizing,
+    seconds: f64,
+) -> serde_json::Value {
+    serde_json::json!({
+        "spec": spec_name,
+        "vehicle": spec.vehicle_file.display().to_string(),
+        "keys": sizing.keys,
+        "feasible": sizing.best.is_some(),
+        "best": sizing.best,
+        "unmet": sizing.unmet,
+        "evaluations": sizing.evaluations,
+        "grid": sizing.grid,
+        "refinements": sizing.refinements,
+        "rounds": sizing.rounds,
+        "front": sizing.front,
+        "energy_management": sizing.control,
+        "seconds": seconds,
+    })
+}
+
 /// The vehicle file of the chosen design: the base file with the variables' values and the
 /// mass set (comments kept, `calibrate::set_in_text`), named as sized by `spec_name`, and a
 /// closing comment with the values; an error where no design was feasible.
