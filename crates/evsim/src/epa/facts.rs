@@ -103,9 +103,13 @@ impl Facts {
     /// The first drive-unit row for `make` (or `manufacturer`) whose model text `model`
     /// contains.
     pub fn find(&self, make: &str, manufacturer: &str, model: &str) -> Option<&Fact> {
-        self.drive_units
-            .iter()
-            .find(|f| matches(&f.make, &f.model, make, manufacturer, model))
+        first(
+            &self.drive_units,
+            |f| (&f.make, &f.model),
+            make,
+            manufacturer,
+            model,
+        )
     }
 
     /// The first inverter row for the make and model, as [`Facts::find`] looks.
@@ -147,6 +151,21 @@ pub(super) fn csv_error(origin: &str, line: usize, column: &str, message: String
         column: Some(column.to_string()),
         message,
     }
+}
+
+/// The first of `rows` (each with its make and model text, `key`) for the vehicle, as
+/// [`matches`] decides.
+pub(super) fn first<'a, T>(
+    rows: &'a [T],
+    key: impl Fn(&T) -> (&str, &str),
+    make: &str,
+    manufacturer: &str,
+    model: &str,
+) -> Option<&'a T> {
+    rows.iter().find(|r| {
+        let (row_make, row_model) = key(r);
+        matches(row_make, row_model, make, manufacturer, model)
+    })
 }
 
 /// Whether a table's row (`row_make`, `row_model`) is for the vehicle: its make is the row's

@@ -1,7 +1,7 @@
 //! What heats each make and model's cabin (`data/epa/heaters.csv`, embedded): a heat pump or a
 //! resistance heater, with its source. The test car list does not say.
 
-use super::facts::{csv_error, matches, records};
+use super::facts::{csv_error, first, records};
 use crate::error::Result;
 
 /// The embedded table.
@@ -60,8 +60,7 @@ pub fn find<'a>(
     manufacturer: &str,
     model: &str,
 ) -> Option<&'a HeaterFact> {
-    rows.iter()
-        .find(|h| matches(&h.make, &h.model, make, manufacturer, model))
+    first(rows, |h| (&h.make, &h.model), make, manufacturer, model)
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! What each make and model's traction inverter switches with, and at what voltage
 //! (`data/epa/inverters.csv`, embedded), with its source. The test car list does not say.
 
-use super::facts::{csv_error, matches, records};
+use super::facts::{csv_error, first, records};
 use crate::error::Result;
 
 /// The embedded table.
@@ -17,6 +17,17 @@ pub enum Semiconductor {
     SiIgbt,
     /// Silicon-carbide MOSFETs (resistive on-state, fast switching).
     SicMosfet,
+}
+
+/// The inverter's loss ∝ phase current at peak current, a share of peak power: the imported
+/// default for silicon IGBTs at 400 V, ∝ the DC-link voltage (the switching energy per event),
+/// a silicon-carbide inverter's `d.sic_linear_ratio` of a silicon one's.
+pub fn linear_loss(semiconductor: Semiconductor, dc_link_v: f64, d: &super::Defaults) -> f64 {
+    let ratio = match semiconductor {
+        Semiconductor::SiIgbt => 1.0,
+        Semiconductor::SicMosfet => d.sic_linear_ratio,
+    };
+    d.inverter_linear * ratio * dc_link_v / DEFAULT_DC_LINK_V
 }
 
 /// One row of the table.
@@ -86,8 +97,7 @@ pub fn find<'a>(
     manufacturer: &str,
     model: &str,
 ) -> Option<&'a InverterFact> {
-    rows.iter()
-        .find(|h| matches(&h.make, &h.model, make, manufacturer, model))
+    first(rows, |h| (&h.make, &h.model), make, manufacturer, model)
 }
 
 #[cfg(test)]

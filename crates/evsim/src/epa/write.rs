@@ -155,16 +155,10 @@ pub(super) fn vehicle_text(
     let _ = writeln!(w, "peak_torque_nm = {torque:.2}");
     let _ = writeln!(w, "max_speed_rpm = {max_rpm:.1}");
     let _ = writeln!(w, "loss_scale = {}", d.motor_loss_scale);
-    // The inverter's losses from the phase current, in the map: the linear term ∝ the DC-link
-    // voltage, a silicon-carbide inverter's a share of a silicon one's.
     let (semiconductor, volts) = inverter.map_or((Semiconductor::SiIgbt, DEFAULT_DC_LINK_V), |f| {
         (f.semiconductor, f.dc_link_v)
     });
-    let ratio = match semiconductor {
-        Semiconductor::SiIgbt => 1.0,
-        Semiconductor::SicMosfet => d.sic_linear_ratio,
-    };
-    let linear = d.inverter_linear * ratio * volts / DEFAULT_DC_LINK_V;
+    let linear = super::inverters::linear_loss(semiconductor, volts, d);
     let _ = writeln!(
         w,
         "inverter_linear_loss_fraction = {linear:.6}   # {} at {volts} V{}",

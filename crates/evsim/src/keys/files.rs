@@ -6,7 +6,7 @@ use super::Key;
 use super::Need::{Alternative, Default, Optional, Required};
 
 /// A key without a typical range (these files hold no vehicle quantities).
-const fn key(
+pub(super) const fn key(
     path: &'static str,
     unit: &'static str,
     need: super::Need,

@@ -1,20 +1,9 @@
 //! The keys of the sizing file (`sizing::spec`, `evsim size`).
 
+use super::files::key;
 use super::Example::{Commented, Set};
 use super::Key;
 use super::Need::{Default, Optional, Required};
-
-/// A key without a typical range.
-const fn key(
-    path: &'static str,
-    unit: &'static str,
-    need: super::Need,
-    valid: &'static str,
-    meaning: &'static str,
-    example: super::Example,
-) -> Key {
-    super::key(path, unit, need, valid, None, meaning, example)
-}
 
 pub(super) const SIZING: &[Key] = &[
     key("vehicle", "", Required, "a vehicle file's path, relative to this file", "the base vehicle: every key the variables and the mass model do not set", Set("\"vehicle.toml\"")),

@@ -262,7 +262,7 @@ impl Ctx<'_> {
 
     /// Fills in the powers downstream of the motor torque.
     #[inline(always)]
-    fn finish(&self, out: &mut Step, h: f64) {
+    pub(super) fn finish(&self, out: &mut Step, h: f64) {
         let d = &self.veh.driveline;
         out.shaft = out.motor_torque * out.motor_speed;
         if out.force < 0.0 {
@@ -292,39 +292,6 @@ impl Ctx<'_> {
             .min((self.discharge_total - out.dc).max(0.0));
         out.terminal = out.dc + out.aux;
     }
-}
-
-/// The most terminal power the drive train draws at full motoring torque anywhere on the
-/// motor's speed range (W, auxiliaries included; the DC machine in steady state), the pack's
-/// own limits left out: what a pack must give for the drive's full performance. Taken at the
-/// envelope's corner and at 401 speeds from rest to the top (losses that rise with speed can
-/// put the most beyond the corner).
-pub(crate) fn full_torque_demand_w(veh: &Vehicle) -> f64 {
-    /// Speeds from rest to the top speed.
-    const POINTS: usize = 400;
-    let mut ctx = Ctx::new(veh);
-    ctx.discharge_total = f64::INFINITY;
-    let (peak_torque, peak_power, top) = veh.motor.envelope();
-    // The envelope's corner, where full torque meets full power, and speeds evenly spread.
-    let corner = (peak_power / peak_torque).min(top);
-    (0..=POINTS)
-        .map(|k| top * k as f64 / POINTS as f64)
-        .chain([corner])
-        .map(|speed| {
-            let torque = veh.motor.max_torque(speed);
-            if let Motor::Dc(d) = &veh.motor {
-                ctx.dc_current_prev = d.machine.current(torque);
-            }
-            let mut step = Step {
-                force: 1.0,
-                motor_speed: speed,
-                motor_torque: torque,
-                ..Step::default()
-            };
-            ctx.finish(&mut step, 1.0);
-            step.terminal
-        })
-        .fold(0.0, f64::max)
 }
 
 /// A DC machine's efficiency as the ratio of shaft and electrical power, whichever way the power

@@ -169,10 +169,40 @@ pub fn battery_power_w(veh: &Vehicle) -> (f64, f64) {
     let soc = pack.soc_min;
     let mut state = pack.initial_state(soc);
     let c = pack.circuit(&mut state, &pack.constants(PULSE_S));
-    (
-        pack.pulse_discharge(&c),
-        super::backward::full_torque_demand_w(veh),
-    )
+    (pack.pulse_discharge(&c), full_torque_demand_w(veh))
+}
+
+/// The most terminal power the drive train draws at full motoring torque anywhere on the
+/// motor's speed range (W, auxiliaries included; the DC machine in steady state), the pack's
+/// own limits left out: what a pack must give for the drive's full performance. Taken at the
+/// envelope's corner and at 401 speeds from rest to the top (losses that rise with speed can
+/// put the most beyond the corner).
+fn full_torque_demand_w(veh: &Vehicle) -> f64 {
+    /// Speeds from rest to the top speed.
+    const POINTS: usize = 400;
+    let mut ctx = super::backward::Ctx::new(veh);
+    ctx.discharge_total = f64::INFINITY;
+    let (peak_torque, peak_power, top) = veh.motor.envelope();
+    // The envelope's corner, where full torque meets full power, and speeds evenly spread.
+    let corner = (peak_power / peak_torque).min(top);
+    (0..=POINTS)
+        .map(|k| top * k as f64 / POINTS as f64)
+        .chain([corner])
+        .map(|speed| {
+            let torque = veh.motor.max_torque(speed);
+            if let crate::vehicle::Motor::Dc(d) = &veh.motor {
+                ctx.dc_current_prev = d.machine.current(torque);
+            }
+            let mut step = super::backward::Step {
+                force: 1.0,
+                motor_speed: speed,
+                motor_torque: torque,
+                ..Default::default()
+            };
+            ctx.finish(&mut step, 1.0);
+            step.terminal
+        })
+        .fold(0.0, f64::max)
 }
 
 /// Runs the performance tests.

@@ -48,7 +48,8 @@ pub struct Design {
     /// What the search minimises: the objective's (first) criterion as minimised (kg, cost,
     /// Wh/km, or the negative of a range in km).
     pub objective: f64,
-    /// Each criterion of the objective, as it is (a range positive).
+    /// Each criterion of the objective, as it is (a range positive; a consumption infinite
+    /// where the evaluation stopped at a missed requirement).
     pub criteria: Vec<f64>,
     /// The energy-management stage's control values, where it ran (in its variables' order).
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -370,6 +371,8 @@ impl<'a> Evaluator<'a> {
                     .iter()
                     .find(|c| c.name == "range_km")
                     .map_or(0.0, |c| c.value),
+                // A candidate stopped at a miss is infeasible whatever it uses: no run.
+                (None, _) if missed(&checks) => f64::INFINITY,
                 (None, _) => {
                     let cycle = self.objective_cycle.as_ref().ok_or_else(|| {
                         Error::invalid(&self.spec.origin, "objective_cycle", "was not read")
