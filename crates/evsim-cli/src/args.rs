@@ -221,7 +221,8 @@ pub struct ValidateArgs {
     #[arg(long)]
     pub summary_only: bool,
     /// Calibrate each vehicle to its UDDS result first (by the key `evsim calibrate` varies
-    /// by default), so that the HWFET errors are those of a one-cycle calibration.
+    /// by default), so that the HWFET errors are those of a one-cycle calibration; one the key
+    /// cannot bring to its result keeps the closest value (its UDDS error says how far).
     #[arg(long)]
     pub calibrate_on_udds: bool,
     /// Print nothing (the files are still written).

@@ -201,7 +201,7 @@ fn bad_vehicle_files_name_the_key() {
         &["driveline.efficiency", "not a percentage"],
     );
     expect_bad(
-        "generic_map_power_kw = 211.0",
+        "generic_map_power_kw = 211.0\ndrag_in_road_load = true",
         "efficiency_speed_rpm = []\nefficiency_torque_nm = []\nefficiency = []",
         &["motor.efficiency_speed_rpm", "empty"],
     );

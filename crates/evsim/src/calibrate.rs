@@ -14,13 +14,14 @@ use crate::error::{Error, Result};
 use crate::sim::{run_backward, PreparedCycle, VehicleRunOptions};
 use crate::vehicle::VehicleTemplate;
 
-/// The key the docs recommend for fitting a vehicle to one measured cycle: the inverter's loss
-/// ∝ phase current, folded into the generic map (`motor.inverter_linear_loss_fraction`). Across
-/// the 2022 EPA fleet, what the model misses is mostly part-load loss that differs from maker to
-/// maker and weighs more on the city cycle than on the highway; fitted on UDDS, it carries
-/// over to HWFET (see `docs/vehicle-model.md`), and unlike a constant draw it can move the
-/// prediction either way from the imported default.
-pub const RECOMMENDED_KEY: &str = "motor.inverter_linear_loss_fraction";
+/// The key the docs recommend for fitting a vehicle to one measured cycle: the driveline's
+/// efficiency (`driveline.efficiency`, which the regeneration's takes too unless a file gives
+/// it), a share of every watt between the motor and the wheels. Across the 2022 EPA fleet, what
+/// the model misses from maker to maker is mostly a loss in proportion to the drive's work,
+/// about as large on the highway as in the city; fitted on UDDS, this key carries over to HWFET
+/// best of the keys tried (see `docs/vehicle-model.md`). It cannot exceed 1, so a vehicle the
+/// model over-predicts by more than the default's 3 % stays above its measurement.
+pub const RECOMMENDED_KEY: &str = "driveline.efficiency";
 
 /// The largest trace miss a calibration run may have, km/h: a value at which the vehicle no
 /// longer drives the cycle (a draw the pack cannot serve) is outside the fit's range.
@@ -107,6 +108,20 @@ pub fn calibrate(
     start: &[f64],
     measured: &[Measurement],
 ) -> Result<Fit> {
+    fit(template, origin, keys, start, measured, false)
+}
+
+/// [`calibrate`]; with `closest`, one key that cannot meet its one measurement within the
+/// values the vehicle accepts takes the value that comes closest (its residual in the fit)
+/// instead of failing.
+fn fit(
+    template: &VehicleTemplate,
+    origin: &str,
+    keys: &[String],
+    start: &[f64],
+    measured: &[Measurement],
+    closest: bool,
+) -> Result<Fit> {
     if keys.is_empty() || measured.is_empty() {
         return Err(Error::invalid(
             origin,
@@ -125,7 +140,7 @@ pub fn calibrate(
         evaluations: 0,
     };
     let x = if keys.len() == 1 && measured.len() == 1 {
-        vec![bracketed(&mut problem, start[0])?]
+        vec![bracketed(&mut problem, start[0], closest)?]
     } else {
         levenberg_marquardt(&mut problem, start.to_vec())?
     };
@@ -141,8 +156,9 @@ pub fn calibrate(
     })
 }
 
-/// The value of the one key at which the one residual is 0.
-fn bracketed(p: &mut Problem<'_>, x0: f64) -> Result<f64> {
+/// The value of the one key at which the one residual is 0 (or, with `closest`, the accepted
+/// value nearest to it where none meets it).
+fn bracketed(p: &mut Problem<'_>, x0: f64, closest: bool) -> Result<f64> {
     let f0 = p.residuals(&[x0])?[0];
     if f0 == 0.0 {
         return Ok(x0);
@@ -188,6 +204,9 @@ fn bracketed(p: &mut Problem<'_>, x0: f64) -> Result<f64> {
         }
     }
     let Some((mut a, mut b)) = bracket else {
+        if closest {
+            return Ok(best.0);
+        }
         return Err(Error::invalid(
             p.origin,
             &p.keys[0],
@@ -423,6 +442,29 @@ pub fn calibrate_text(
     keys: &[String],
     measured: &[Measurement],
 ) -> Result<Calibration> {
+    calibrate_text_with(origin, text, overrides, keys, measured, false)
+}
+
+/// [`calibrate_text`], where one key that cannot meet its one measurement takes the value
+/// that comes closest (the fit's residual says by how much it is missed).
+pub fn calibrate_text_or_closest(
+    origin: &str,
+    text: &str,
+    overrides: &[String],
+    keys: &[String],
+    measured: &[Measurement],
+) -> Result<Calibration> {
+    calibrate_text_with(origin, text, overrides, keys, measured, true)
+}
+
+fn calibrate_text_with(
+    origin: &str,
+    text: &str,
+    overrides: &[String],
+    keys: &[String],
+    measured: &[Measurement],
+    closest: bool,
+) -> Result<Calibration> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut table: toml::Table = toml::from_str(text).map_err(|e| Error::toml(origin, &e))?;
     for a in overrides {
@@ -456,7 +498,7 @@ pub fn calibrate_text(
         })
         .collect::<Result<Vec<f64>>>()?;
     let template = VehicleTemplate::new(origin, table)?;
-    let fit = calibrate(&template, origin, &keys, &start, measured)?;
+    let fit = fit(&template, origin, &keys, &start, measured, closest)?;
     let mut out = set_in_text(text, &fit.values)?;
     out.push_str(&format!(
         "\n# Calibrated by `evsim calibrate` ({} evaluations):\n",

@@ -1,7 +1,7 @@
 //! The EPA fleet: importing the 2022 test car list's BEV rows (`data/epa/22-tstcar-bev.csv`),
 //! the statuses the importer gives, the vehicles it writes, and calibration.
 
-use evsim::calibrate::{calibrate_text, set_in_text, Measurement};
+use evsim::calibrate::{calibrate_text, calibrate_text_or_closest, set_in_text, Measurement};
 use evsim::cycle::builtin;
 use evsim::epa::{self, Facts, Status, TestCarList};
 use evsim::Vehicle;
@@ -145,20 +145,34 @@ fn one_key_calibrated_to_one_measurement_meets_it_to_a_millionth() {
     let (_, measured, predicted) = c.fit.residuals[0].clone();
     assert!((predicted / measured - 1.0).abs() < 1e-6, "{predicted}");
     // The file written holds the value, and a run of it gives the measurement.
-    assert_eq!(c.fit.values[0].0, "motor.inverter_linear_loss_fraction");
+    assert_eq!(c.fit.values[0].0, "driveline.efficiency");
     let v = Vehicle::from_toml_str("fitted", &c.text, &[]).unwrap();
     let [u, _] = epa::validate::predict(&v).unwrap();
     assert!((u / 200.0 - 1.0).abs() < 1e-3, "{u}");
-    // 150 is below the file's own 182.2 Wh/mi with no standby draw: the fit says it cannot.
+    // 150 is below what the file gives with a lossless driveline: the fit says it cannot.
     let low = Measurement {
         name: "udds".into(),
         cycle: builtin("udds").unwrap(),
         wh_per_mi: 150.0,
     };
-    let e = calibrate_text("model3", MODEL3, &[], &[], &[low])
+    let lossless =
+        Vehicle::from_toml_str("m3", MODEL3, &["driveline.efficiency=1".into()]).unwrap();
+    let [floor, _] = epa::validate::predict(&lossless).unwrap();
+    assert!(floor > 160.0, "{floor}");
+    let e = calibrate_text("model3", MODEL3, &[], &[], std::slice::from_ref(&low))
         .unwrap_err()
         .to_string();
     assert!(e.contains("cannot meet the measurement"), "{e}");
+    // Or it takes the closest value the vehicle accepts, the lossless driveline, and says
+    // how far that stays.
+    let c = calibrate_text_or_closest("model3", MODEL3, &[], &[], &[low]).unwrap();
+    assert!((c.fit.values[0].1 - 1.0).abs() < 1e-6, "{:?}", c.fit);
+    let (_, measured, predicted) = c.fit.residuals[0].clone();
+    assert!(
+        (predicted - floor).abs() < 1e-3 * floor,
+        "{predicted} {floor}"
+    );
+    assert!(predicted > measured);
 }
 
 #[test]
@@ -260,12 +274,14 @@ fn the_inverters_current_losses_follow_its_semiconductor_and_voltage() {
     let d = epa::DEFAULTS;
     let cases = [
         ("Mach-E", d.inverter_linear),
-        ("Taycan Turbo", d.inverter_linear * 800.0 / 400.0),
+        // Switching half as at 400 V, the knee's half at 400/800 of it.
+        ("Taycan Turbo", d.inverter_linear * (0.5 + 0.5 * 0.5)),
+        // No knee: the switching half, at the SiC ratio, whatever the voltage.
         (
             "Model 3 Long Range AWD",
-            d.inverter_linear * d.sic_linear_ratio * 350.0 / 400.0,
+            d.inverter_linear * 0.5 * d.sic_switching_ratio,
         ),
-        ("Ioniq 5", d.inverter_linear * d.sic_linear_ratio * 2.0),
+        ("Ioniq 5", d.inverter_linear * 0.5 * d.sic_switching_ratio),
     ];
     for (model, expected) in cases {
         let (value, line) = linear(model);

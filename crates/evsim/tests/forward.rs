@@ -109,6 +109,7 @@ fn constant_power_acceleration_matches_the_energy_balance() {
             "motor.efficiency_speed_rpm=[0, 100000]",
             "motor.efficiency_torque_nm=[0, 1000000]",
             "motor.efficiency=[[1.0, 1.0], [1.0, 1.0]]",
+            "motor.drag_in_road_load=false",
             "aux.power_w=0",
             // Tyres that never slip: the test is about power, not grip.
             "body.tyre_friction_coefficient=100",

@@ -306,3 +306,39 @@ fn an_inverter_map_is_read_at_the_power_through_it() {
         .to_string();
     assert!(e.contains("inverter.efficiency_table"), "{e}");
 }
+
+#[test]
+fn the_drive_drag_comes_off_a_coastdown_generic_map_only() {
+    // The 2017 Bolt's road load is physical (C_d·A and C_rr): it holds no drive drag.
+    let e = Vehicle::from_toml_str("bolt", BOLT, &["motor.drag_in_road_load=true".into()])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("motor.drag_in_road_load") && e.contains("coastdown"),
+        "{e}"
+    );
+    // A measured map is the machine's own, with nothing to take off.
+    let measured = MODEL3.replace(
+        "generic_map_power_kw = 211.0\n",
+        "efficiency_speed_rpm = [0.0, 18000.0]\nefficiency_torque_nm = [0.0, 510.0]\n\
+         efficiency = [[0.9, 0.9], [0.9, 0.9]]\n",
+    );
+    let e = Vehicle::from_toml_str("m3", &measured, &[])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("motor.drag_in_road_load") && e.contains("generic map only"),
+        "{e}"
+    );
+    // Taken off, the drag lowers the consumption on every cycle; the Model 3's coastdown holds
+    // it, so its file says so.
+    let with = vehicle(MODEL3, &[]);
+    let without = vehicle(MODEL3, &["motor.drag_in_road_load=false"]);
+    for name in ["udds", "hwfet", "us06"] {
+        let (a, b) = (run(&with, &cycle(name), 0), run(&without, &cycle(name), 0));
+        assert!(
+            a.summary.consumption_wh_per_km < b.summary.consumption_wh_per_km,
+            "{name}"
+        );
+    }
+}

@@ -275,7 +275,7 @@ pub fn try_generic_map(
         peak_power_w,
         peak_torque_nm,
     };
-    try_drive_map(&[unit], peak_torque_nm, max_speed, 1.0)
+    try_drive_map(&[unit], peak_torque_nm, max_speed, 1.0, false)
 }
 
 /// The efficiency map of the machines `units` driving together (one machine, or the axles of
@@ -283,11 +283,16 @@ pub fn try_generic_map(
 /// torques up to `peak_torque_nm`: at each point the torque split with the least loss
 /// ([`best_split`]), each machine's loss from its type's model times `loss_scale`. Built once,
 /// with the vehicle; a run looks it up as any map.
+///
+/// With `net_of_drag`, the map counts only the losses above the drive's drag: what its machines
+/// lose turning at zero torque at that speed (a PM rotor's iron loss, every machine's windage),
+/// which a coastdown run with the drive turning unpowered has already put into the road load.
 pub fn try_drive_map(
     units: &[Unit],
     peak_torque_nm: f64,
     max_speed: f64,
     loss_scale: f64,
+    net_of_drag: bool,
 ) -> crate::Result<Table2> {
     // A sweep builds thousands of vehicles with the same motor: keep each thread's last map
     // (its 525 efficiencies cost a power and a square root each, more with two machines).
@@ -299,6 +304,7 @@ pub fn try_drive_map(
         peak_torque_nm.to_bits(),
         max_speed.to_bits(),
         loss_scale.to_bits(),
+        u64::from(net_of_drag),
     ];
     for u in units {
         key.extend([
@@ -316,7 +322,7 @@ pub fn try_drive_map(
     }) {
         return Ok(table);
     }
-    let table = build_drive_map(units, peak_torque_nm, max_speed, loss_scale)?;
+    let table = build_drive_map(units, peak_torque_nm, max_speed, loss_scale, net_of_drag)?;
     LAST.with_borrow_mut(|last| *last = Some((key, table.clone())));
     Ok(table)
 }
@@ -326,12 +332,24 @@ fn build_drive_map(
     peak_torque_nm: f64,
     max_speed: f64,
     loss_scale: f64,
+    net_of_drag: bool,
 ) -> crate::Result<Table2> {
     let speeds: Vec<f64> = (0..25).map(|i| max_speed * i as f64 / 24.0).collect();
     let torques: Vec<f64> = (0..21).map(|j| peak_torque_nm * j as f64 / 20.0).collect();
-    let eta = |s: f64, t: f64| match units {
-        [one] => efficiency_of(one.loss_w(max_speed, s, t, loss_scale), s, t),
-        _ => efficiency_of(best_split(units, max_speed, s, t, loss_scale).0, s, t),
+    // Every machine's loss is least at zero torque, so the net loss is never negative.
+    let drag = |s: f64| match net_of_drag {
+        true => units
+            .iter()
+            .map(|u| u.loss_w(max_speed, s, 0.0, loss_scale))
+            .sum(),
+        false => 0.0,
+    };
+    let eta = |s: f64, t: f64| {
+        let loss = match units {
+            [one] => one.loss_w(max_speed, s, t, loss_scale),
+            _ => best_split(units, max_speed, s, t, loss_scale).0,
+        };
+        efficiency_of(loss - drag(s), s, t)
     };
     let rows: Vec<Vec<f64>> = speeds
         .iter()
@@ -369,7 +387,7 @@ fn build_generic_map(
         peak_power_w,
         peak_torque_nm,
     };
-    build_drive_map(&[unit], peak_torque_nm, max_speed, 1.0)
+    build_drive_map(&[unit], peak_torque_nm, max_speed, 1.0, false)
 }
 
 #[cfg(test)]
@@ -423,6 +441,46 @@ mod tests {
         assert_ne!(a, b);
         assert_eq!(b, build_generic_map(100e3, 400.0, 1500.0).unwrap());
         assert_eq!(try_generic_map(200e3, 400.0, 1500.0).unwrap(), a);
+    }
+
+    #[test]
+    fn a_map_net_of_drag_counts_the_losses_above_the_idle_ones_by_hand() {
+        // One PM machine, 150 kW / 300 N·m, top 1500 rad/s, at ω = 500 (s = 1/3), T = 150
+        // (t = 1/2): loss/P = 0.002 + 0.03/4 + 0.016·(1/3)^1.5 + 0.01/27; idle at that speed
+        // 0.016·(1/3)^1.5 + 0.01/27 (the magnets' iron loss and windage), so net of the drag
+        // 0.002 + 0.0075 = 0.0095 of 150 kW: 1425 W on a shaft power of 75 kW.
+        let pm = Unit {
+            machine: Machine::PermanentMagnet,
+            peak_power_w: 150e3,
+            peak_torque_nm: 300.0,
+            inverter_loss: [0.0; 2],
+        };
+        let net = try_drive_map(&[pm], 300.0, 1500.0, 1.0, true).unwrap();
+        let by_hand = 75e3 / (75e3 + 1425.0);
+        assert!((net.eval(500.0, 150.0) - by_hand).abs() < 1e-12);
+        let gross = try_drive_map(&[pm], 300.0, 1500.0, 1.0, false).unwrap();
+        let s: f64 = 1.0 / 3.0;
+        let full = 150e3 * (0.0095 + 0.016 * s.powf(1.5) + 0.01 / 27.0);
+        assert!((gross.eval(500.0, 150.0) - 75e3 / (75e3 + full)).abs() < 1e-12);
+        // Two machines: every machine's drag comes off, the idle one's too. A PM rear and an
+        // induction front, at a light torque that the best split puts on the rear alone: net,
+        // the rear's working loss (fixed and copper) and nothing of the front's windage.
+        let im = Unit {
+            machine: Machine::Induction,
+            ..pm
+        };
+        let pair = try_drive_map(&[pm, im], 600.0, 1500.0, 1.0, true).unwrap();
+        let (w, t) = (500.0, 30.0); // a grid point: 8/24 of the top speed, 1/20 of 600 N·m
+        let (loss, share) = best_split(&[pm, im], 1500.0, w, t, 1.0);
+        assert!((share - 1.0).abs() < 1e-9, "{share}");
+        let drag = pm.loss_w(1500.0, w, 0.0, 1.0) + im.loss_w(1500.0, w, 0.0, 1.0);
+        let working = 150e3 * (0.002 + 0.03 * 0.01);
+        assert!(
+            (loss - drag - working).abs() < 1e-9 * working,
+            "{loss} {drag}"
+        );
+        let mech = w * t;
+        assert!((pair.eval(w, t) - mech / (mech + working)).abs() < 1e-12);
     }
 
     #[test]

@@ -34,13 +34,13 @@ pub struct Defaults {
     /// Factor on the machines' loss models (fitted).
     pub motor_loss_scale: f64,
     /// A silicon-IGBT inverter's loss ∝ phase current at 400 V (switching and the knee), at
-    /// the machine's peak current, a share of its peak power (fitted); ∝ the DC-link voltage.
+    /// the machine's peak current, a share of its peak power (fitted); its knee share falls as
+    /// 1/V ([`super::inverters::linear_loss`]).
     pub inverter_linear: f64,
     /// The inverter's resistive conduction loss at peak current, a share of peak power.
     pub inverter_quadratic: f64,
-    /// A silicon-carbide MOSFET inverter's linear loss relative to a silicon IGBT's at the
-    /// same voltage (no knee; faster switching).
-    pub sic_linear_ratio: f64,
+    /// A silicon-carbide MOSFET's switching loss relative to a silicon IGBT's (it has no knee).
+    pub sic_switching_ratio: f64,
     /// Each drive unit's draw while the car is on, W (fitted).
     pub standby_w_per_unit: f64,
     /// 12 V loads with climate control off, W.
@@ -65,7 +65,7 @@ impl Defaults {
         "motor_loss_scale",
         "inverter_linear",
         "inverter_quadratic",
-        "sic_linear_ratio",
+        "sic_switching_ratio",
         "standby_w_per_unit",
         "aux_w",
         "charger_efficiency",
@@ -97,7 +97,7 @@ impl Defaults {
             "motor_loss_scale" => &mut self.motor_loss_scale,
             "inverter_linear" => &mut self.inverter_linear,
             "inverter_quadratic" => &mut self.inverter_quadratic,
-            "sic_linear_ratio" => &mut self.sic_linear_ratio,
+            "sic_switching_ratio" => &mut self.sic_switching_ratio,
             "standby_w_per_unit" => &mut self.standby_w_per_unit,
             "aux_w" => &mut self.aux_w,
             "charger_efficiency" => &mut self.charger_efficiency,
@@ -122,13 +122,13 @@ pub const DEFAULTS: Defaults = Defaults {
     top_speed_mph: 125.0,
     speed_range: 3.0,
     gear_efficiency: 0.97,
-    motor_loss_scale: 0.5,
-    inverter_linear: 0.03,
+    motor_loss_scale: 0.67,
+    inverter_linear: 0.018,
     inverter_quadratic: 0.01,
-    sic_linear_ratio: 0.3,
-    standby_w_per_unit: 70.0,
+    sic_switching_ratio: 0.3,
+    standby_w_per_unit: 190.0,
     aux_w: 250.0,
-    charger_efficiency: 0.878,
+    charger_efficiency: 0.866,
     charger_power_kw: 7.0,
     charger_standby_w: 100.0,
     fresh_air_kg_per_s: 0.02,

@@ -19,15 +19,26 @@ pub enum Semiconductor {
     SicMosfet,
 }
 
-/// The inverter's loss ∝ phase current at peak current, a share of peak power: the imported
-/// default for silicon IGBTs at 400 V, ∝ the DC-link voltage (the switching energy per event),
-/// a silicon-carbide inverter's `d.sic_linear_ratio` of a silicon one's.
+/// The share of a silicon-IGBT inverter's linear loss at 400 V that is its IGBTs' on-state knee
+/// (`V_ce0·I`); the rest is switching. Typical of traction IGBT modules at their peak current
+/// and 10 kHz: conduction about 60 % of the loss (two-thirds of it the knee's), switching 40 %.
+pub const SI_KNEE_SHARE: f64 = 0.5;
+
+/// The inverter's loss ∝ phase current at peak current, a share of peak power. A machine is
+/// wound for its pack, so at a given share of its peak power its current is ∝ 1/V: the
+/// switching loss (each event's energy ∝ V·I) is then the same share at any voltage, the
+/// knee's (`V_ce0·I`) falls as 1/V. A silicon IGBT inverter: `d.inverter_linear` at 400 V,
+/// its knee share ([`SI_KNEE_SHARE`]) scaled by 400/V; a silicon-carbide MOSFET has no knee
+/// (its on-state is resistive, in the quadratic term) and `d.sic_switching_ratio` of the
+/// silicon switching loss.
 pub fn linear_loss(semiconductor: Semiconductor, dc_link_v: f64, d: &super::Defaults) -> f64 {
-    let ratio = match semiconductor {
-        Semiconductor::SiIgbt => 1.0,
-        Semiconductor::SicMosfet => d.sic_linear_ratio,
-    };
-    d.inverter_linear * ratio * dc_link_v / DEFAULT_DC_LINK_V
+    let switching = d.inverter_linear * (1.0 - SI_KNEE_SHARE);
+    match semiconductor {
+        Semiconductor::SiIgbt => {
+            switching + d.inverter_linear * SI_KNEE_SHARE * DEFAULT_DC_LINK_V / dc_link_v
+        }
+        Semiconductor::SicMosfet => switching * d.sic_switching_ratio,
+    }
 }
 
 /// One row of the table.

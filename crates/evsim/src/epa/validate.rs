@@ -274,7 +274,15 @@ pub fn validate(
                     cycle: builtin("udds").expect("built in"),
                     wh_per_mi: e.measured[0],
                 };
-                let c = crate::calibrate::calibrate_text(&origin, &text, overrides, &[], &[udds])?;
+                // A vehicle the key cannot bring to its measurement keeps the closest value:
+                // its UDDS error says how far it stays.
+                let c = crate::calibrate::calibrate_text_or_closest(
+                    &origin,
+                    &text,
+                    overrides,
+                    &[],
+                    &[udds],
+                )?;
                 Vehicle::from_toml_str(&origin, &c.text, overrides)?
             } else {
                 Vehicle::from_file(&path, overrides)?

@@ -155,6 +155,10 @@ pub(super) fn vehicle_text(
     let _ = writeln!(w, "peak_torque_nm = {torque:.2}");
     let _ = writeln!(w, "max_speed_rpm = {max_rpm:.1}");
     let _ = writeln!(w, "loss_scale = {}", d.motor_loss_scale);
+    let _ = writeln!(
+        w,
+        "drag_in_road_load = true   # the target coastdown holds the unpowered drive's drag"
+    );
     let (semiconductor, volts) = inverter.map_or((Semiconductor::SiIgbt, DEFAULT_DC_LINK_V), |f| {
         (f.semiconductor, f.dc_link_v)
     });

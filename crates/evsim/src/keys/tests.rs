@@ -218,6 +218,7 @@ fn base_for(path: &str) -> toml::Table {
         let mut t = table(MODEL3);
         let rl: toml::Table = "drag_coefficient = 0.23\nfrontal_area_m2 = 2.22\nrolling_resistance_coefficient = 0.0085".parse().unwrap();
         t.insert("road_load".into(), toml::Value::Table(rl));
+        remove(&mut t, "motor.drag_in_road_load");
         return t;
     }
     if path.starts_with("motor.current_loop") || path.starts_with("motor.gain_controller") {

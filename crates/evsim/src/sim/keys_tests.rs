@@ -47,6 +47,8 @@ fn full_other_forms() -> String {
             "drag_coefficient = 0.23\nfrontal_area_m2 = 2.22\n\
              rolling_resistance_coefficient = 0.0085\nair_density_kg_m3 = 1.2\n",
         )
+        // A physical road load holds no drive drag.
+        .replace("drag_in_road_load = true", "drag_in_road_load = false")
         .replace(
             "\nresistance_ohm = 0.020\n",
             "\nresistance_soc = [0.0, 0.5, 1.0]\nresistance_table_ohm = [0.026, 0.020, 0.019]\n",
@@ -63,7 +65,7 @@ fn full_other_forms() -> String {
 }
 
 /// Keys of the vehicle file that the draws leave out, and why.
-const NOT_DRAWN: [(&str, &str); 14] = [
+const NOT_DRAWN: [(&str, &str); 15] = [
     ("name", "text"),
     ("motor.machine", "text"),
     (
@@ -81,6 +83,10 @@ const NOT_DRAWN: [(&str, &str); 14] = [
         "a map from the file: a table the look-up reads as it reads the generic map",
     ),
     ("motor.efficiency_torque_nm", "as above"),
+    (
+        "motor.drag_in_road_load",
+        "a choice in building the generic map: a table the look-up reads as any map",
+    ),
     ("motor.efficiency", "as above"),
     (
         "motor.torque_constant_nm_per_a",

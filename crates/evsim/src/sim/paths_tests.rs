@@ -72,7 +72,7 @@ fn the_standard_runs_take_the_fast_paths_they_took() {
             MODEL3,
             &["battery.max_charge_power_kw=10"],
             "udds",
-            [112, 1253, 4],
+            [113, 1252, 4],
         ),
     ];
     let mut wrong = Vec::new();

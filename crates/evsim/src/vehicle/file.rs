@@ -363,6 +363,13 @@ impl VehicleFile {
             regen_efficiency: regen_eff,
         };
         let road_load = self.road_load.build(o)?;
+        if self.motor.drag_in_road_load && matches!(road_load, RoadLoad::Physical { .. }) {
+            return Err(Error::invalid(
+                o,
+                "motor.drag_in_road_load",
+                "needs a coastdown road load (a_n, b_n_per_mps, c_n_per_mps2): a physical road load holds no drive drag",
+            ));
+        }
         let (motor, rotor) = match &reuse.motor {
             Some(built) if kept("motor") => built.clone(),
             _ => self.motor.build(o)?,

@@ -32,6 +32,10 @@ pub(super) struct MotorFile {
     /// quadratic in the current's share of its peak, as fractions of the peak power.
     inverter_linear_loss_fraction: Option<f64>,
     inverter_quadratic_loss_fraction: Option<f64>,
+    /// The road load (a coastdown with the drive turning unpowered) holds the drive's drag: the
+    /// generic map counts only the losses above it.
+    #[serde(default)]
+    pub(super) drag_in_road_load: bool,
     /// The machines of a drive with more than one (one per axle), each with its share of the
     /// combined ratings.
     unit: Option<Vec<UnitFile>>,
@@ -204,7 +208,7 @@ impl MotorFile {
                             None => 1.0,
                         };
                         // Ratings near the limits of f64 overflow the grid or its efficiencies.
-                        try_drive_map(&units, t, w, scale).map_err(|e| match e {
+                        try_drive_map(&units, t, w, scale, self.drag_in_road_load).map_err(|e| match e {
                             Error::InvalidValue { key, message, .. } => {
                                 let file_key = match key.as_str() {
                                     "speed" => "motor.max_speed_rpm",
@@ -225,6 +229,7 @@ impl MotorFile {
                             ("motor.inverter_linear_loss_fraction", self.inverter_linear_loss_fraction.is_some()),
                             ("motor.inverter_quadratic_loss_fraction", self.inverter_quadratic_loss_fraction.is_some()),
                             ("motor.unit", self.unit.is_some()),
+                            ("motor.drag_in_road_load", self.drag_in_road_load),
                         ] {
                             if present {
                                 return Err(Error::invalid(o, key, "applies to the generic map only; this motor gives its own efficiency map"));

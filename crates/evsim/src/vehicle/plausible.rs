@@ -160,7 +160,8 @@ mod tests {
         let physical = MODEL3.replace(
             "a_n = 155.60\nb_n_per_mps = 0.86073\nc_n_per_mps2 = 0.32942\n",
             "drag_coefficient = 30\nfrontal_area_m2 = 2.22\nrolling_resistance_coefficient = 0.0085\n",
-        );
+        )
+        .replace("drag_in_road_load = true", "drag_in_road_load = false");
         let v = Vehicle::from_toml_str("t", &physical, &[]).unwrap();
         let keys: Vec<_> = v.implausible().into_iter().map(|i| i.key).collect();
         assert_eq!(keys, ["road_load: drag_coefficient × frontal_area_m2"]);
