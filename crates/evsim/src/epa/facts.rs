@@ -234,6 +234,21 @@ mod tests {
             Some(150.0)
         );
         assert!(facts.find("Ford", "FOMOCO", "Mach-E").is_none());
+        // A later list's wound-rotor cars: the Ariya's e-4ORCE, the i7 (not taken for the i4's
+        // or the iX's rows, which come first and do not match).
+        let ariya = facts.find("NISSAN", "Nissan", "ARIYA e-4ORCE").unwrap();
+        assert_eq!(
+            (ariya.front, ariya.rear),
+            (
+                Some(Machine::SeparatelyExcited),
+                Some(Machine::SeparatelyExcited)
+            )
+        );
+        assert!(facts
+            .find("BMW", "BMW", "i7 xDrive60")
+            .unwrap()
+            .source
+            .contains("i7"));
         assert!(facts.drive_units.iter().all(|f| !f.source.is_empty()));
     }
 }
