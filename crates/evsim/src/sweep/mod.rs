@@ -2,6 +2,7 @@
 //! designs, run in parallel and streamed out in case order; shardable across machines.
 
 pub mod ambient;
+mod cases;
 mod checks;
 mod columns;
 mod derived;

@@ -34,7 +34,7 @@ use std::sync::Arc;
 use serde::Deserialize;
 
 use super::derived::{Derived, DerivedFile};
-use super::design::{normal_quantile, permutation, unit, Axis, Method, ParameterFile};
+use super::design::{permutation, Axis, Method, ParameterFile};
 use super::figures::Figures;
 use crate::cycle::resolve_cycle;
 use crate::error::{Error, Result};
@@ -115,13 +115,13 @@ pub struct Sweep {
     pub time_step_s: f64,
     /// Where the cases take their ambient temperature from (isothermal runs by default).
     pub ambient: super::ambient::SweepAmbient,
-    grid_sizes: Vec<usize>,
-    grid_points: usize,
-    samples: usize,
-    method: Method,
-    seed: u64,
+    pub(super) grid_sizes: Vec<usize>,
+    pub(super) grid_points: usize,
+    pub(super) samples: usize,
+    pub(super) method: Method,
+    pub(super) seed: u64,
     /// Latin hypercube strata order per random parameter.
-    strata: Vec<Vec<u32>>,
+    pub(super) strata: Vec<Vec<u32>>,
     /// The design's identity: see [`Sweep::design_id`].
     pub(super) design: u64,
 }
@@ -338,54 +338,6 @@ impl Sweep {
     /// Number of cases.
     pub fn total_cases(&self) -> usize {
         self.cycle_names.len() * self.grid_points * self.samples
-    }
-
-    /// The inputs of case `index` (< [`Sweep::total_cases`]).
-    pub fn case(&self, index: usize) -> Case {
-        let sample = index % self.samples;
-        let rest = index / self.samples;
-        let mut grid = rest % self.grid_points;
-        let cycle = rest / self.grid_points;
-        // Grid digits: the last grid parameter varies fastest.
-        let mut digits = vec![0usize; self.grid_sizes.len()];
-        for (d, &n) in digits.iter_mut().zip(&self.grid_sizes).rev() {
-            *d = grid % n;
-            grid /= n;
-        }
-        let (mut g, mut r) = (0, 0);
-        let values = self
-            .parameters
-            .iter()
-            .enumerate()
-            .map(|(k, p)| match &p.axis {
-                Axis::Grid(v) => {
-                    g += 1;
-                    v[digits[g - 1]]
-                }
-                random => {
-                    r += 1;
-                    let u = match self.method {
-                        Method::Random => unit(self.seed, sample as u64, k as u64),
-                        Method::LatinHypercube => {
-                            (f64::from(self.strata[r - 1][sample])
-                                + unit(self.seed, sample as u64, k as u64))
-                                / self.samples as f64
-                        }
-                    };
-                    match random {
-                        Axis::Uniform(lo, hi) => lo + (hi - lo) * u,
-                        Axis::Normal(mean, sd) => mean + sd * normal_quantile(u),
-                        Axis::Grid(_) => unreachable!(),
-                    }
-                }
-            })
-            .collect();
-        Case {
-            index,
-            sample: index % (self.grid_points * self.samples),
-            cycle,
-            values,
-        }
     }
 
     /// The design's identity, 16 hexadecimal digits: a hash of the sweep file, the base
