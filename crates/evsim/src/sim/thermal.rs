@@ -18,8 +18,11 @@ use super::runner::{Carry, Runner};
 use crate::components::thermal::{ConditioningFlows, NodeStep, MOVING_MPS};
 use crate::error::{Error, Result};
 use crate::ledger::J_PER_WH;
-use crate::output::{CoolantSummary, ThermalHistory, ThermalSummary};
+use crate::output::{ThermalHistory, ThermalSummary};
 use crate::vehicle::{ThermalModel, Vehicle};
+
+mod nodes;
+use nodes::{Nodes, Sources};
 
 /// Where a thermal run starts and what it runs in.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -73,10 +76,10 @@ pub(super) fn run_thermal(
     let t_amb = ambient.ambient_c;
     let n = cycle.steps.len();
     let (pack, cabin, hvac) = (&th.pack, &th.cabin, &th.hvac);
-    let g_pc = pack.conductance_to_cabin_w_per_k;
+    let g_pk = th.coolant.map_or(0.0, |c| c.conductance_to_pack_w_per_k);
     let mut work = veh.clone();
     let mut carry: Option<Carry> = None;
-    let (mut t_pack, mut t_cab) = (soak, soak);
+    let mut nodes = Nodes::soaked(soak);
     let mut s = ThermalSummary {
         ambient_c: t_amb,
         step_s: th.step_s,
@@ -87,29 +90,24 @@ pub(super) fn run_thermal(
         resistance_factor_start: pack.resistance_factor(soak),
         ..ThermalSummary::default()
     };
-    let mut history = (save_interval > 0).then(|| {
-        let mut h = ThermalHistory::default();
-        push(
-            &mut h,
-            cycle.t0,
-            soak,
-            soak,
-            0.0,
-            0.0,
-            s.resistance_factor_start,
-        );
-        h
-    });
-    // Heat books, J: the pack's and the cabin's sources and links over the run.
-    let (mut generated, mut pack_to_amb, mut pack_to_cab) = (0.0, 0.0, 0.0);
-    let (mut hvac_heat, mut cab_to_amb, mut other) = (0.0, 0.0, 0.0);
-    let (mut conditioned, mut losses_w) = (0.0, 0.0);
-    // The coolant loop: its temperature, the drive's losses so far, and its books, J.
-    let mut t_cool = soak;
-    let g_pk = th.coolant.map_or(0.0, |c| c.conductance_to_pack_w_per_k);
-    let (mut drive_before, mut cool_books) = (0.0, CoolantSummary::default());
-    let mut pack_from_coolant = 0.0;
-    let (mut loss_before, mut time, mut k) = (0.0, cycle.t0, 0);
+    let mut history = (save_interval > 0).then(ThermalHistory::default);
+    let record_row = |h: &mut Option<ThermalHistory>, t: f64, n: &Nodes, heat, power, f| {
+        if let Some(h) = h {
+            push(h, t, n.t_pack, n.t_cab, heat, power, f);
+        }
+    };
+    record_row(
+        &mut history,
+        cycle.t0,
+        &nodes,
+        0.0,
+        0.0,
+        s.resistance_factor_start,
+    );
+    // The pack's losses of the step before, W, which its conditioning reckons with.
+    let mut losses_w = 0.0;
+    let (mut loss_before, mut drive_before) = (0.0, 0.0);
+    let (mut time, mut k) = (cycle.t0, 0);
     let mut last_factor = 1.0;
     let bag_ends: Vec<usize> = super::ftp::bag_ends(cycle).map_or(Vec::new(), |b| b.to_vec());
     let (mut bags, mut bag_start) = (Vec::new(), (0.0, 0.0));
@@ -123,31 +121,11 @@ pub(super) fn run_thermal(
             end += 1;
         }
         let dt = cycle.steps[end - 1].t - time;
-        // The cabin's conductance over the step: the time at rest (each of the cycle's steps at
-        // its mean speed) at rest's, the time moving at that of the mean moving speed (the
-        // node's equation is linear in it; one look-up of the film a step).
-        let (mut rest, mut moving, mut distance) = (0.0, 0.0, 0.0);
-        for c in &cycle.steps[k..end] {
-            let v = 0.5 * (c.v_start + c.v);
-            if v.abs() < MOVING_MPS {
-                rest += c.h;
-            } else {
-                moving += c.h;
-                distance += v.abs() * c.h;
-            }
-        }
-        let shell = if moving > 0.0 {
-            (rest * cabin.conductance_w_per_k(0.0)
-                + moving * cabin.conductance_w_per_k(distance / moving))
-                / (rest + moving)
-        } else {
-            cabin.conductance_w_per_k(0.0)
-        };
         // The fresh air while the key is on (driving and stopped alike).
-        let ua = shell + cabin.ventilation_w_per_k();
+        let ua = cabin_shell_w_per_k(th, &cycle.steps[k..end]) + cabin.ventilation_w_per_k();
         // The pack at its temperature: its resistances scaled anew only where their factor
         // changed (a table's copy), its charge limit each step.
-        let factor = pack.resistance_factor(t_pack);
+        let factor = pack.resistance_factor(nodes.t_pack);
         if factor != last_factor {
             work.battery.set_resistance_factor(&veh.battery, factor);
             if let Some(c) = &mut carry {
@@ -155,11 +133,14 @@ pub(super) fn run_thermal(
             }
             last_factor = factor;
         }
-        work.battery.max_charge_power_w = charge_limit_w(veh, t_pack);
-        let links = [(ua, t_amb), (g_pc, t_pack)];
+        work.battery.max_charge_power_w = charge_limit_w(veh, nodes.t_pack);
+        let links = [
+            (ua, t_amb),
+            (pack.conductance_to_cabin_w_per_k, nodes.t_pack),
+        ];
         let ask = if dt > 0.0 {
             NodeStep::heat_to_reach(
-                t_cab,
+                nodes.t_cab,
                 cabin.heat_capacity_j_per_k,
                 hvac.set_point_c,
                 &links,
@@ -168,12 +149,12 @@ pub(super) fn run_thermal(
         } else {
             0.0
         };
-        let flows = hvac.flows(ask, t_cab, t_amb);
+        let flows = hvac.flows(ask, nodes.t_cab, t_amb);
         // The pack's heater or chiller, reckoning with the losses of the step before.
-        let pack_links = pack.links(t_amb, t_cab, (g_pk, t_cool));
+        let pack_links = pack.links(t_amb, nodes.t_cab, (g_pk, nodes.t_cool));
         let cond = th.conditioning.map_or(ConditioningFlows::default(), |c| {
             c.flows(
-                t_pack,
+                nodes.t_pack,
                 pack.heat_capacity_j_per_k,
                 &pack_links,
                 losses_w,
@@ -187,110 +168,45 @@ pub(super) fn run_thermal(
         };
         runner.end = end;
         drive(&mut runner, k, end)?;
-        let loss = runner.resistive_loss_j();
-        let drive_loss = runner.drive_loss_j();
+        let (loss, drive_loss) = (runner.resistive_loss_j(), runner.drive_loss_j());
         if end == n || bag_ends.contains(&end) {
             let now = runner.energy_and_distance();
             bags.push((now.0 - bag_start.0, now.1 - bag_start.1));
             bag_start = now;
         }
         carry = Some(runner.release());
-        let heat = loss - loss_before;
-        loss_before = loss;
-        // The pack and the cabin over the step, each seeing the other's start temperature.
-        let q_pack = if dt > 0.0 { heat / dt } else { 0.0 };
-        losses_w = q_pack;
-        let p = pack.step(
-            t_pack,
-            q_pack,
-            cond.heat_w,
-            t_amb,
-            t_cab,
-            (g_pk, t_cool),
-            dt,
-        );
-        pack_from_coolant += p.link_heat_j(g_pk, t_cool, dt);
-        if let Some(coolant) = th.coolant {
-            let q = if dt > 0.0 {
-                (drive_loss - drive_before) / dt
-            } else {
-                0.0
-            };
-            let c = coolant.step(t_cool, q, t_amb, t_pack, dt);
-            cool_books.drive_heat_wh += q * dt;
-            cool_books.to_ambient_wh -= c.link_heat_j(coolant.radiator_w_per_k, t_amb, dt);
-            cool_books.to_pack_wh -= c.link_heat_j(g_pk, t_pack, dt);
-            t_cool = c.end_c;
-        }
-        drive_before = drive_loss;
-        conditioned += cond.heat_w * dt;
+        let src = Sources {
+            pack_j: loss - loss_before,
+            conditioning_w: cond.heat_w,
+            drive_j: drive_loss - drive_before,
+            hvac_w: flows.heat_to_cabin_w,
+            cabin_ua: ua,
+        };
+        (loss_before, drive_before) = (loss, drive_loss);
+        losses_w = if dt > 0.0 { src.pack_j / dt } else { 0.0 };
+        nodes.step(th, t_amb, &src, dt);
         s.pack_heater_wh += cond.heater_w * dt / J_PER_WH;
         s.pack_chiller_wh += cond.chiller_w * dt / J_PER_WH;
-        let q_cab = flows.heat_to_cabin_w + th.cabin_other_heat_w;
-        let c = NodeStep::exact(t_cab, cabin.heat_capacity_j_per_k, q_cab, &links, dt);
-        generated += heat;
-        pack_to_amb -= p.link_heat_j(pack.conductance_to_ambient_w_per_k, t_amb, dt);
-        pack_to_cab -= p.link_heat_j(g_pc, t_cab, dt);
-        hvac_heat += flows.heat_to_cabin_w * dt;
-        other += th.cabin_other_heat_w * dt;
-        cab_to_amb -= c.link_heat_j(links[0].0, t_amb, dt);
         s.heat_pump_wh += flows.heat_pump_w * dt / J_PER_WH;
         s.resistance_heater_wh += flows.resistance_w * dt / J_PER_WH;
         s.air_conditioning_wh += flows.cooling_w * dt / J_PER_WH;
-        // The cabin's share of the pack's link, from the cabin's side.
-        let pack_into_cabin = c.link_heat_j(g_pc, t_pack, dt);
-        (t_pack, t_cab) = (p.end_c, c.end_c);
-        s.cabin_min_c = s.cabin_min_c.min(t_cab);
-        s.cabin_max_c = s.cabin_max_c.max(t_cab);
-        other += pack_into_cabin;
+        s.cabin_min_c = s.cabin_min_c.min(nodes.t_cab);
+        s.cabin_max_c = s.cabin_max_c.max(nodes.t_cab);
         time = cycle.steps[end - 1].t;
-        if let Some(h) = &mut history {
-            push(
-                h,
-                time,
-                t_pack,
-                t_cab,
-                flows.heat_to_cabin_w,
-                flows.electrical_w(),
-                factor,
-            );
-        }
-        // The FTP-75's soak after bag 2: parked, the key off (no HVAC, no losses).
+        let (heat, power) = (flows.heat_to_cabin_w, flows.electrical_w());
+        record_row(&mut history, time, &nodes, heat, power, factor);
+        // The FTP-75's soak after bag 2: parked, the key off (no HVAC, no losses, the cabin's
+        // shell at rest and no fresh air).
         if bag_ends.get(1) == Some(&end) {
-            let dt = super::ftp::SOAK_S;
-            let links = [(cabin.conductance_w_per_k(0.0), t_amb), (g_pc, t_pack)];
-            let p = pack.step(t_pack, 0.0, 0.0, t_amb, t_cab, (g_pk, t_cool), dt);
-            pack_from_coolant += p.link_heat_j(g_pk, t_cool, dt);
-            if let Some(coolant) = th.coolant {
-                let c = coolant.step(t_cool, 0.0, t_amb, t_pack, dt);
-                cool_books.to_ambient_wh -= c.link_heat_j(coolant.radiator_w_per_k, t_amb, dt);
-                cool_books.to_pack_wh -= c.link_heat_j(g_pk, t_pack, dt);
-                t_cool = c.end_c;
-            }
-            let c = NodeStep::exact(
-                t_cab,
-                cabin.heat_capacity_j_per_k,
-                th.cabin_other_heat_w,
-                &links,
-                dt,
-            );
-            pack_to_amb -= p.link_heat_j(pack.conductance_to_ambient_w_per_k, t_amb, dt);
-            pack_to_cab -= p.link_heat_j(g_pc, t_cab, dt);
-            other += (th.cabin_other_heat_w * dt) + c.link_heat_j(g_pc, t_pack, dt);
-            cab_to_amb -= c.link_heat_j(links[0].0, t_amb, dt);
-            (t_pack, t_cab) = (p.end_c, c.end_c);
-            s.cabin_min_c = s.cabin_min_c.min(t_cab);
-            if let Some(h) = &mut history {
-                push(
-                    h,
-                    time,
-                    t_pack,
-                    t_cab,
-                    0.0,
-                    0.0,
-                    pack.resistance_factor(t_pack),
-                );
-            }
+            let parked = Sources {
+                cabin_ua: cabin.conductance_w_per_k(0.0),
+                ..Sources::default()
+            };
+            nodes.step(th, t_amb, &parked, super::ftp::SOAK_S);
+            s.cabin_min_c = s.cabin_min_c.min(nodes.t_cab);
+            s.cabin_max_c = s.cabin_max_c.max(nodes.t_cab);
+            let f = pack.resistance_factor(nodes.t_pack);
+            record_row(&mut history, time, &nodes, 0.0, 0.0, f);
         }
         k = end;
     }
@@ -298,45 +214,14 @@ pub(super) fn run_thermal(
         return Err(Error::invalid(origin, "cycle", "has no steps"));
     };
     let mut run = Runner::resume(&work, carry).finish(cycle)?;
-    s.pack_end_c = t_pack;
-    s.cabin_end_c = t_cab;
-    s.resistance_factor_end = pack.resistance_factor(t_pack);
+    nodes.summarise(th, &mut s);
     let limit_kw = |t: f64| {
         th.charge_limit_w
             .as_ref()
             .map(|_| charge_limit_w(veh, t) / 1e3)
     };
     s.charge_limit_start_kw = limit_kw(soak);
-    s.charge_limit_end_kw = limit_kw(t_pack);
-    s.pack_heat_generated_wh = generated / J_PER_WH;
-    s.pack_heat_to_ambient_wh = pack_to_amb / J_PER_WH;
-    s.pack_heat_to_cabin_wh = pack_to_cab / J_PER_WH;
-    s.pack_heat_stored_wh = pack.heat_capacity_j_per_k * (t_pack - soak) / J_PER_WH;
-    s.cabin_hvac_heat_wh = hvac_heat / J_PER_WH;
-    s.cabin_heat_to_ambient_wh = cab_to_amb / J_PER_WH;
-    let pack_book = closure(
-        pack.heat_capacity_j_per_k * (t_pack - soak),
-        generated + conditioned + pack_from_coolant - pack_to_amb - pack_to_cab,
-    );
-    let coolant_book = th.coolant.map_or(0.0, |c| {
-        closure(
-            c.heat_capacity_j_per_k * (t_cool - soak),
-            cool_books.drive_heat_wh - cool_books.to_ambient_wh - cool_books.to_pack_wh,
-        )
-    });
-    s.coolant = th.coolant.map(|_| CoolantSummary {
-        start_c: soak,
-        end_c: t_cool,
-        drive_heat_wh: cool_books.drive_heat_wh / J_PER_WH,
-        to_ambient_wh: cool_books.to_ambient_wh / J_PER_WH,
-        to_pack_wh: cool_books.to_pack_wh / J_PER_WH,
-    });
-    s.pack_conditioning_heat_wh = conditioned / J_PER_WH;
-    let cabin_book = closure(
-        cabin.heat_capacity_j_per_k * (t_cab - soak),
-        hvac_heat + other - cab_to_amb,
-    );
-    s.heat_closure_relative_error = pack_book.max(cabin_book).max(coolant_book);
+    s.charge_limit_end_kw = limit_kw(nodes.t_pack);
     // The HVAC's electrical energy, out of the auxiliaries' line into lines of its own.
     let ledger = &mut run.summary.ledger;
     let heating = s.heat_pump_wh + s.resistance_heater_wh;
@@ -355,6 +240,30 @@ pub(super) fn run_thermal(
     run.summary.thermal = Some(Box::new(s));
     run.thermal = history;
     Ok(run)
+}
+
+/// The cabin shell's conductance over a thermal step of the cycle's `steps`, W/K: the time at
+/// rest (each step at its mean speed) at rest's, the time moving at that of the mean moving
+/// speed (the node's equation is linear in it; one look-up of the film a step).
+fn cabin_shell_w_per_k(th: &ThermalModel, steps: &[super::prepared::CycleStep]) -> f64 {
+    let (mut rest, mut moving, mut distance) = (0.0, 0.0, 0.0);
+    for c in steps {
+        let v = 0.5 * (c.v_start + c.v);
+        if v.abs() < MOVING_MPS {
+            rest += c.h;
+        } else {
+            moving += c.h;
+            distance += v.abs() * c.h;
+        }
+    }
+    let cabin = &th.cabin;
+    if moving > 0.0 {
+        (rest * cabin.conductance_w_per_k(0.0)
+            + moving * cabin.conductance_w_per_k(distance / moving))
+            / (rest + moving)
+    } else {
+        cabin.conductance_w_per_k(0.0)
+    }
 }
 
 /// `veh` with its pack as a soak at `t_c` leaves it, by its thermal model: its resistances by
@@ -380,16 +289,6 @@ fn charge_limit_w(veh: &Vehicle, t_pack_c: f64) -> f64 {
     by_temperature.map_or(veh.battery.max_charge_power_w, |t| {
         veh.battery.max_charge_power_w.min(t.eval(t_pack_c))
     })
-}
-
-/// `|a − b|` relative to the larger magnitude (0 where both are 0).
-fn closure(a: f64, b: f64) -> f64 {
-    let scale = a.abs().max(b.abs());
-    if scale > 0.0 {
-        (a - b).abs() / scale
-    } else {
-        0.0
-    }
 }
 
 #[allow(clippy::too_many_arguments)]
