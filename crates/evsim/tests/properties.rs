@@ -223,11 +223,21 @@ proptest! {
         };
         let (e0, miss0) = energy(&base);
         prop_assume!(miss0 == 0.0);
-        for heavier in [
-            Spec { mass: base.mass * k, ..base.clone() },
+        // Where the vehicle slows more gently than its road load alone would slow it, the
+        // drive still pushes, and a heavier vehicle's kinetic energy pays part of that push
+        // (the lighter one's drive pays it, through its losses): more mass may then cost less.
+        // Mass is compared only where every slowing step is braked.
+        let h = run(&base.vehicle(), &c).history.unwrap();
+        let pushes_while_slowing =
+            (1..h.len()).any(|i| h.speed_kmh[i] < h.speed_kmh[i - 1] && h.tractive_force_n[i] > 0.0);
+        let mut heavier = vec![
             Spec { c: base.c * k, ..base.clone() },
             Spec { a: base.a * k, ..base.clone() },
-        ] {
+        ];
+        if !pushes_while_slowing {
+            heavier.push(Spec { mass: base.mass * k, ..base.clone() });
+        }
+        for heavier in heavier {
             let (e1, miss1) = energy(&heavier);
             prop_assume!(miss1 == 0.0);
             prop_assert!(e1 >= e0 - 1e-9 * e0.abs(), "{} < {}", e1, e0);
