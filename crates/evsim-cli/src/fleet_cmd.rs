@@ -147,7 +147,7 @@ fn print_validation(v: &Validation, args: &ValidateArgs, seconds: f64) {
 }
 
 pub fn calibrate(args: CalibrateArgs) -> anyhow::Result<()> {
-    use evsim::calibrate::{calibrate_text, Measurement};
+    use evsim::calibrate::{calibrate_text, Measurement, Unmet};
     let origin = args.vehicle.display().to_string();
     let text = std::fs::read_to_string(&args.vehicle).map_err(|source| evsim::Error::Read {
         path: args.vehicle.clone(),
@@ -178,7 +178,14 @@ pub fn calibrate(args: CalibrateArgs) -> anyhow::Result<()> {
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
     let started = Instant::now();
-    let c = calibrate_text(&origin, &text, &args.set, &args.vary, &measured)?;
+    let c = calibrate_text(
+        &origin,
+        &text,
+        &args.set,
+        &args.vary,
+        &measured,
+        Unmet::Fail,
+    )?;
     let seconds = started.elapsed().as_secs_f64();
     if let Some(parent) = args.out.parent().filter(|p| !p.as_os_str().is_empty()) {
         evsim::output::create_folder(parent)?;

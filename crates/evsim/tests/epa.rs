@@ -1,7 +1,7 @@
 //! The EPA fleet: importing the 2022 test car list's BEV rows (`data/epa/22-tstcar-bev.csv`),
 //! the statuses the importer gives, the vehicles it writes, and calibration.
 
-use evsim::calibrate::{calibrate_text, calibrate_text_or_closest, set_in_text, Measurement};
+use evsim::calibrate::{calibrate_text, set_in_text, Measurement, Unmet};
 use evsim::cycle::builtin;
 use evsim::epa::{self, Facts, Status, TestCarList};
 use evsim::Vehicle;
@@ -141,7 +141,7 @@ fn one_key_calibrated_to_one_measurement_meets_it_to_a_millionth() {
         cycle: builtin("udds").unwrap(),
         wh_per_mi: 200.0,
     };
-    let c = calibrate_text("model3", MODEL3, &[], &[], &[udds]).unwrap();
+    let c = calibrate_text("model3", MODEL3, &[], &[], &[udds], Unmet::Fail).unwrap();
     let (_, measured, predicted) = c.fit.residuals[0].clone();
     assert!((predicted / measured - 1.0).abs() < 1e-6, "{predicted}");
     // The file written holds the value, and a run of it gives the measurement.
@@ -159,13 +159,20 @@ fn one_key_calibrated_to_one_measurement_meets_it_to_a_millionth() {
         Vehicle::from_toml_str("m3", MODEL3, &["driveline.efficiency=1".into()]).unwrap();
     let [floor, _] = epa::validate::predict(&lossless).unwrap();
     assert!(floor > 160.0, "{floor}");
-    let e = calibrate_text("model3", MODEL3, &[], &[], std::slice::from_ref(&low))
-        .unwrap_err()
-        .to_string();
+    let e = calibrate_text(
+        "model3",
+        MODEL3,
+        &[],
+        &[],
+        std::slice::from_ref(&low),
+        Unmet::Fail,
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("cannot meet the measurement"), "{e}");
     // Or it takes the closest value the vehicle accepts, the lossless driveline, and says
     // how far that stays.
-    let c = calibrate_text_or_closest("model3", MODEL3, &[], &[], &[low]).unwrap();
+    let c = calibrate_text("model3", MODEL3, &[], &[], &[low], Unmet::Closest).unwrap();
     assert!((c.fit.values[0].1 - 1.0).abs() < 1e-6, "{:?}", c.fit);
     let (_, measured, predicted) = c.fit.residuals[0].clone();
     assert!(
@@ -189,6 +196,7 @@ fn two_keys_meet_two_measurements() {
         &[],
         &keys,
         &[m("udds", 190.0), m("hwfet", 215.0)],
+        Unmet::Fail,
     )
     .unwrap();
     assert!(c.fit.worst_relative_residual() < 1e-4, "{:?}", c.fit);

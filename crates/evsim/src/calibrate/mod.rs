@@ -15,7 +15,7 @@ use crate::sim::{run_backward, PreparedCycle, VehicleRunOptions};
 use crate::vehicle::VehicleTemplate;
 
 mod text;
-pub use text::{calibrate_text, calibrate_text_or_closest, set_in_text, Calibration};
+pub use text::{calibrate_text, set_in_text, Calibration};
 
 /// The key the docs recommend for fitting a vehicle to one measured cycle: the driveline's
 /// efficiency (`driveline.efficiency`, which the regeneration's takes too unless a file gives
@@ -101,6 +101,15 @@ impl Problem<'_> {
     }
 }
 
+/// What a fit of one key to one measurement does when no value the vehicle accepts meets it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unmet {
+    /// Fail, naming the closest value and how far it leaves the prediction.
+    Fail,
+    /// Take the closest accepted value; the fit's residual says by how much it misses.
+    Closest,
+}
+
 /// Fits `keys` of the vehicle `template` (from `origin`) to `measured`; `start` holds each key's
 /// value in the file. A key the file lacks and its default (`start` none) starts at 1, or 0 for
 /// keys that end in `_w`.
@@ -110,20 +119,7 @@ pub fn calibrate(
     keys: &[String],
     start: &[f64],
     measured: &[Measurement],
-) -> Result<Fit> {
-    fit(template, origin, keys, start, measured, false)
-}
-
-/// [`calibrate`]; with `closest`, one key that cannot meet its one measurement within the
-/// values the vehicle accepts takes the value that comes closest (its residual in the fit)
-/// instead of failing.
-fn fit(
-    template: &VehicleTemplate,
-    origin: &str,
-    keys: &[String],
-    start: &[f64],
-    measured: &[Measurement],
-    closest: bool,
+    unmet: Unmet,
 ) -> Result<Fit> {
     if keys.is_empty() || measured.is_empty() {
         return Err(Error::invalid(
@@ -143,7 +139,7 @@ fn fit(
         evaluations: 0,
     };
     let x = if keys.len() == 1 && measured.len() == 1 {
-        vec![bracketed(&mut problem, start[0], closest)?]
+        vec![bracketed(&mut problem, start[0], unmet)?]
     } else {
         levenberg_marquardt(&mut problem, start.to_vec())?
     };
@@ -159,9 +155,9 @@ fn fit(
     })
 }
 
-/// The value of the one key at which the one residual is 0 (or, with `closest`, the accepted
-/// value nearest to it where none meets it).
-fn bracketed(p: &mut Problem<'_>, x0: f64, closest: bool) -> Result<f64> {
+/// The value of the one key at which the one residual is 0 (or, with [`Unmet::Closest`], the
+/// accepted value nearest to it where none meets it).
+fn bracketed(p: &mut Problem<'_>, x0: f64, unmet: Unmet) -> Result<f64> {
     let f0 = p.residuals(&[x0])?[0];
     if f0 == 0.0 {
         return Ok(x0);
@@ -207,7 +203,7 @@ fn bracketed(p: &mut Problem<'_>, x0: f64, closest: bool) -> Result<f64> {
         }
     }
     let Some((mut a, mut b)) = bracket else {
-        if closest {
+        if unmet == Unmet::Closest {
             return Ok(best.0);
         }
         return Err(Error::invalid(

@@ -1,7 +1,7 @@
 //! Calibration of a vehicle file's text: the keys' values written in place (comments kept)
 //! and the fit's residuals in comments at its end.
 
-use super::{fit, Fit, Measurement, RECOMMENDED_KEY};
+use super::{calibrate, Fit, Measurement, Unmet, RECOMMENDED_KEY};
 use crate::error::{Error, Result};
 use crate::vehicle::VehicleTemplate;
 
@@ -97,36 +97,15 @@ pub struct Calibration {
 }
 
 /// Fits `keys` (none: [`RECOMMENDED_KEY`]) of the vehicle file `text` (from `origin`, with
-/// `overrides` as `--set` applies them) to `measured`, and writes the file anew.
+/// `overrides` as `--set` applies them) to `measured`, and writes the file anew; `unmet` says
+/// what one key that cannot meet its one measurement does.
 pub fn calibrate_text(
     origin: &str,
     text: &str,
     overrides: &[String],
     keys: &[String],
     measured: &[Measurement],
-) -> Result<Calibration> {
-    calibrate_text_with(origin, text, overrides, keys, measured, false)
-}
-
-/// [`calibrate_text`], where one key that cannot meet its one measurement takes the value
-/// that comes closest (the fit's residual says by how much it is missed).
-pub fn calibrate_text_or_closest(
-    origin: &str,
-    text: &str,
-    overrides: &[String],
-    keys: &[String],
-    measured: &[Measurement],
-) -> Result<Calibration> {
-    calibrate_text_with(origin, text, overrides, keys, measured, true)
-}
-
-fn calibrate_text_with(
-    origin: &str,
-    text: &str,
-    overrides: &[String],
-    keys: &[String],
-    measured: &[Measurement],
-    closest: bool,
+    unmet: Unmet,
 ) -> Result<Calibration> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut table: toml::Table = toml::from_str(text).map_err(|e| Error::toml(origin, &e))?;
@@ -161,7 +140,7 @@ fn calibrate_text_with(
         })
         .collect::<Result<Vec<f64>>>()?;
     let template = VehicleTemplate::new(origin, table)?;
-    let fit = fit(&template, origin, &keys, &start, measured, closest)?;
+    let fit = calibrate(&template, origin, &keys, &start, measured, unmet)?;
     let mut out = set_in_text(text, &fit.values)?;
     out.push_str(&format!(
         "\n# Calibrated by `evsim calibrate` ({} evaluations):\n",

@@ -336,26 +336,31 @@ fn build_drive_map(
 ) -> crate::Result<Table2> {
     let speeds: Vec<f64> = (0..25).map(|i| max_speed * i as f64 / 24.0).collect();
     let torques: Vec<f64> = (0..21).map(|j| peak_torque_nm * j as f64 / 20.0).collect();
-    // Every machine's loss is least at zero torque, so the net loss is never negative.
-    let drag = |s: f64| match net_of_drag {
-        true => units
-            .iter()
-            .map(|u| u.loss_w(max_speed, s, 0.0, loss_scale))
-            .sum(),
-        false => 0.0,
-    };
-    let eta = |s: f64, t: f64| {
-        let loss = match units {
-            [one] => one.loss_w(max_speed, s, t, loss_scale),
-            _ => best_split(units, max_speed, s, t, loss_scale).0,
-        };
-        efficiency_of(loss - drag(s), s, t)
+    let loss = |s: f64, t: f64| match units {
+        [one] => one.loss_w(max_speed, s, t, loss_scale),
+        _ => best_split(units, max_speed, s, t, loss_scale).0,
     };
     let rows: Vec<Vec<f64>> = speeds
         .iter()
         .map(|&s| {
             let s = s.max(speeds[1]);
-            torques.iter().map(|&t| eta(s, t.max(torques[1]))).collect()
+            // The drive's drag at this speed: every machine's loss at zero torque, its least,
+            // so the net loss is never negative.
+            let drag = if net_of_drag {
+                units
+                    .iter()
+                    .map(|u| u.loss_w(max_speed, s, 0.0, loss_scale))
+                    .sum()
+            } else {
+                0.0
+            };
+            torques
+                .iter()
+                .map(|&t| {
+                    let t = t.max(torques[1]);
+                    efficiency_of(loss(s, t) - drag, s, t)
+                })
+                .collect()
         })
         .collect();
     let origin = "<generic map>";

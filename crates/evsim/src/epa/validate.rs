@@ -276,12 +276,13 @@ pub fn validate(
                 };
                 // A vehicle the key cannot bring to its measurement keeps the closest value:
                 // its UDDS error says how far it stays.
-                let c = crate::calibrate::calibrate_text_or_closest(
+                let c = crate::calibrate::calibrate_text(
                     &origin,
                     &text,
                     overrides,
                     &[],
                     &[udds],
+                    crate::calibrate::Unmet::Closest,
                 )?;
                 Vehicle::from_toml_str(&origin, &c.text, overrides)?
             } else {
