@@ -351,12 +351,7 @@ fn bench_takes_set_and_says_which_paths_the_steps_took() {
     // Every one of UDDS's 1,369 steps on one path or another, nearly all along the trace.
     let p = &plain["paths"];
     let n = |k: &str| p[k].as_u64().unwrap();
-    assert_eq!(
-        n("step") + n("stretch") + n("block") + n("lanes"),
-        1369,
-        "{p}"
-    );
-    assert_eq!(n("lanes"), 0, "{p}");
+    assert_eq!(n("step") + n("stretch") + n("block"), 1369, "{p}");
     // A mistyped key is a usage error naming it, as for `run`.
     let bad = bench(&["battery.capacity_kw=1"]);
     assert_eq!(bad.status.code(), Some(2));

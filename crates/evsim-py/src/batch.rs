@@ -40,7 +40,7 @@ fn one_or_many<'py>(obj: &Bound<'py, PyAny>, single: bool) -> PyResult<Vec<Bound
 }
 
 /// Runs every vehicle over every cycle, backward-facing and summary only, in parallel with the
-/// GIL released (several vehicles side by side in vector lanes where the CPU allows). Returns a
+/// GIL released (the runs in parallel on the pool's threads). Returns a
 /// :class:`Table` of ``case``, ``cycle``, ``vehicle`` (its index in ``vehicles``), the figures
 /// ``evsim sweep`` writes, and ``error``; the rows run through the vehicles for each cycle in
 /// turn, as a sweep's run through its grid. ``threads`` caps the threads (one per core by
@@ -77,12 +77,9 @@ pub fn run_many(
         on_threads(threads, || {
             cs.iter()
                 .flat_map(|c| {
-                    let refs: Vec<&evsim::Vehicle> = vs.iter().map(|v| v.as_ref()).collect();
-                    refs.par_chunks(evsim::sim::LANES)
-                        .map(|group| evsim::sim::run_backward_lanes(group, &c.prepared))
-                        .collect::<Vec<_>>()
-                        .into_iter()
-                        .flatten()
+                    let options = evsim::VehicleRunOptions { save_interval: 0 };
+                    vs.par_iter()
+                        .map(|v| evsim::run_backward(v, &c.prepared, options))
                         .collect::<Vec<_>>()
                 })
                 .collect::<Vec<_>>()

@@ -153,6 +153,7 @@ pub(crate) trait Wide<const N: usize>: Lane {
 
     /// Whether lane `l` of `m` holds.
     #[inline(always)]
+    #[cfg(test)]
     fn mask_lane(m: Self::Mask, l: usize) -> bool {
         Self::mask_to_array(m)[l]
     }

@@ -282,7 +282,7 @@ const AXIS: &str = "values; start, stop and step; uniform; or normal";
 const BASE: &str = "vehicle or scenario";
 
 pub(super) const SWEEP: &[Key] = &[
-    key("mode", "", Default("\"backward\""), "\"backward\" or \"forward\"", "quasi-static cases, side by side; or each with a driver in the loop (needed for the DC drive's gain loop and armature keys, whose figures it then adds as columns)", Commented("\"forward\"")),
+    key("mode", "", Default("\"backward\""), "\"backward\" or \"forward\"", "quasi-static cases; or each with a driver in the loop (needed for the DC drive's gain loop and armature keys, whose figures it then adds as columns)", Commented("\"forward\"")),
     key("time_step_s", "s", Optional("0.1, with mode = \"forward\""), "> 0; forward only", "the forward-facing run's step", Commented("0.1")),
     key(
         "vehicle",

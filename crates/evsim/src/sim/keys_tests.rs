@@ -1,8 +1,7 @@
-//! Every numeric key of a vehicle file, drawn at random and differently in each lane: a run
-//! one step at a time (`Runner::step` alone), in blocks (compiled for this CPU and for the
-//! build's target) and side by side with seven other cars (four and eight lanes) comes out the
-//! same, to the bit. A path that ignores a key, or takes another lane's value for it, gives a
-//! different run for some draw.
+//! Every numeric key of a vehicle file, drawn at random for each of eight cars: a run one step
+//! at a time (`Runner::step` alone) and in blocks (compiled for this CPU and for the build's
+//! target) comes out the same, to the bit. A path that ignores a key gives a different run for
+//! some draw.
 //!
 //! The keys are those of [`FULL`], found by walking its TOML table, so a key added to that file
 //! is drawn with no change here; it holds every key of the Model 3's file and the optional
@@ -10,7 +9,6 @@
 
 use super::follow_tests::{one_at_a_time_or_error, two_rc_pairs};
 use super::prepared::PreparedCycle;
-use super::runner::lanes::{run_lanes_on, LANES};
 use super::runner::paths::{Kernel, Width};
 use super::{backward::run_backward_on, VehicleRunOptions};
 use crate::cycle::builtin;
@@ -297,7 +295,7 @@ proptest! {
         let mut all = Vec::new();
         keys(&table, "", &mut all);
         prop_assert!(all.len() >= 40, "{} keys", all.len());
-        let vehicles: Vec<Vehicle> = (0..LANES as u64)
+        let vehicles: Vec<Vehicle> = (0..8u64)
             .map(|l| draw_vehicle(&text, &all, seed ^ (l + 1).wrapping_mul(0x2545_F491_4F6C_DD1D)))
             .collect();
         let c = PreparedCycle::new(&builtin(["udds", "us06", "hwfet"][cycle]).unwrap());
@@ -310,13 +308,6 @@ proptest! {
             for (kernel, width) in [(Kernel::detect(), Width::detect()), (Kernel::Portable, Width::Alone)] {
                 let run = run_backward_on(v, &c, options, kernel, width);
                 prop_assert_eq!(&format!("{run:?}"), want, "blocks, {:?}", kernel);
-            }
-        }
-        let refs: Vec<&Vehicle> = vehicles.iter().collect();
-        for width in [Width::Eight, Width::Four] {
-            let runs = run_lanes_on(&refs, &c, Kernel::detect(), width);
-            for (l, (run, _)) in runs.iter().enumerate() {
-                prop_assert_eq!(&format!("{run:?}"), &alone[l], "lane {} of {:?}", l, width);
             }
         }
     }

@@ -9,8 +9,6 @@ pub mod forward;
 pub mod ftp;
 #[cfg(test)]
 mod keys_tests;
-#[cfg(test)]
-mod lanes_tests;
 pub mod paper;
 mod paper_stats;
 #[cfg(test)]
@@ -27,7 +25,6 @@ pub use forward::{coast_down, run_forward, run_forward_at, ForwardOptions, Forwa
 pub use paper::{run_paper, PaperModel, RunOptions};
 pub use prepared::PreparedCycle;
 pub use quadrature::split_quadratic;
-pub use runner::lanes::{run_backward_lanes, LANES};
 pub use runner::paths::PathCounts;
 pub use thermal::{run_backward_at, soaked, temperature_sweep, Ambient};
 

@@ -9,7 +9,6 @@
 use super::backward::run_backward_counted_on;
 use super::follow_tests::two_rc_pairs;
 use super::prepared::PreparedCycle;
-use super::runner::lanes::run_lanes_on;
 use super::runner::paths::{Kernel, PathCounts, Width};
 use super::VehicleRunOptions;
 use crate::cycle::builtin;
@@ -86,31 +85,25 @@ fn the_standard_runs_take_the_fast_paths_they_took() {
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
 
-/// The sweep of `examples/sweep-10k.toml`: how many of its steps ran side by side, in blocks
-/// and one at a time.
+/// Every 100th case of `examples/sweep-10k.toml` (the Model 3 over mass and drag on UDDS):
+/// each follows the trace in blocks, none of its steps one at a time.
 #[test]
-fn the_10k_sweep_takes_the_lanes_it_took() {
-    if Width::detect() == Width::Alone {
-        return;
-    }
+fn the_10k_sweep_takes_the_blocks() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
     let text = std::fs::read_to_string(dir.join("sweep-10k.toml")).unwrap();
     let sweep = Sweep::from_toml_str("sweep-10k.toml", &text, Some(&dir)).unwrap();
-    let vehicles: Vec<Vehicle> = (0..sweep.total_cases())
-        .map(|i| sweep.vehicle(&sweep.case(i)).unwrap())
-        .collect();
-    let refs: Vec<&Vehicle> = vehicles.iter().collect();
     let cycle = PreparedCycle::new(&builtin("udds").unwrap());
-    let runs = run_lanes_on(&refs, &cycle, Kernel::detect(), Width::detect());
+    let options = VehicleRunOptions { save_interval: 0 };
     let mut all = PathCounts::default();
-    for (run, p) in runs {
-        run.unwrap();
+    for i in (0..sweep.total_cases()).step_by(100) {
+        let v = sweep.vehicle(&sweep.case(i)).unwrap();
+        let (_, p) =
+            run_backward_counted_on(&v, &cycle, options, Kernel::detect(), Width::detect())
+                .unwrap();
         all.step += p.step;
         all.stretch += p.stretch;
         all.block += p.block;
-        all.lanes += p.lanes;
     }
-    assert_eq!(all.total(), refs.len() * cycle.steps.len());
-    let got = [all.step, all.stretch, all.block, all.lanes];
-    assert_eq!(got, [0, 0, 0, 13_690_000], "step, stretch, block, lanes");
+    assert_eq!(all.total(), 100 * cycle.steps.len());
+    assert_eq!(all.step, 0, "{all:?}");
 }

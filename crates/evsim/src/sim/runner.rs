@@ -4,7 +4,6 @@
 //! battery once and records.
 
 pub(super) mod block;
-pub(super) mod lanes;
 mod maps;
 pub(super) mod paths;
 mod totals;

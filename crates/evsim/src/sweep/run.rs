@@ -9,10 +9,7 @@ use super::figures::{Figures, Values};
 use super::spec::{Case, Sweep};
 use crate::error::Result;
 use crate::output::csv_writer::push_f64;
-use crate::sim::{
-    run_backward, run_backward_at, run_backward_lanes, Ambient, VehicleRunOptions, LANES,
-};
-use crate::vehicle::Vehicle;
+use crate::sim::{run_backward, run_backward_at, Ambient, VehicleRunOptions};
 
 /// What a case produced.
 #[derive(Debug, Clone, PartialEq)]
@@ -84,52 +81,10 @@ impl Sweep {
         Row { case, outcome }
     }
 
-    /// Runs the cases in `range`, those on one cycle side by side
-    /// ([`run_backward_lanes`]): the rows [`Sweep::run_case`] gives, in order.
+    /// Runs the cases in `range`, one after the other: the rows [`Sweep::run_case`] gives, in
+    /// order.
     pub fn run_cases(&self, range: Range<usize>) -> Vec<Row> {
-        // (Runs at an ambient temperature step their thermal model one case at a time.)
-        if self.mode == crate::RunMode::Forward
-            || self.figures == Figures::Paper
-            || self.ambient != super::ambient::SweepAmbient::None
-        {
-            return range.map(|i| self.run_case(i)).collect();
-        }
-        let cases: Vec<Case> = range.map(|i| self.case(i)).collect();
-        let vehicles: Vec<Result<Vehicle>> = cases.iter().map(|c| self.vehicle(c)).collect();
-        // Each case's reason it could not be built; a built case's outcome replaces its
-        // placeholder below (`run_backward_lanes` gives one result per vehicle).
-        let mut outcomes: Vec<std::result::Result<Values, String>> = vehicles
-            .iter()
-            .map(|v| match v {
-                Ok(_) => Err("not run".to_string()),
-                Err(e) => Err(e.to_string()),
-            })
-            .collect();
-        // The cases whose vehicle was built, cycle by cycle (cases run through the cycles in
-        // order, so a range spans one cycle or two).
-        let mut first = 0;
-        while first < cases.len() {
-            let cycle = cases[first].cycle;
-            let end = first
-                + cases[first..]
-                    .iter()
-                    .take_while(|c| c.cycle == cycle)
-                    .count();
-            let built: Vec<(usize, &Vehicle)> = (first..end)
-                .filter_map(|i| vehicles[i].as_ref().ok().map(|v| (i, v)))
-                .collect();
-            let refs: Vec<&Vehicle> = built.iter().map(|&(_, v)| v).collect();
-            let runs = run_backward_lanes(&refs, &self.cycles[cycle]);
-            for (&(i, _), run) in built.iter().zip(runs) {
-                outcomes[i] = vehicle_outcome(self.figures, run, None);
-            }
-            first = end;
-        }
-        cases
-            .into_iter()
-            .zip(outcomes)
-            .map(|(case, outcome)| Row { case, outcome })
-            .collect()
+        range.map(|i| self.run_case(i)).collect()
     }
 
     /// The CSV header: case, sample, cycle, the parameters, the figures, error.
@@ -202,17 +157,9 @@ impl Sweep {
         let mut start = range.start;
         while start < range.end {
             let end = (start + chunk).min(range.end);
-            // Groups of consecutive cases, each run side by side where it can be.
-            let groups: Vec<Range<usize>> = (start..end)
-                .step_by(LANES)
-                .map(|g| g..(g + LANES).min(end))
-                .collect();
-            let rows: Vec<Row> = groups
+            let rows: Vec<Row> = (start..end)
                 .into_par_iter()
-                .map(|g| self.run_cases(g))
-                .collect::<Vec<_>>()
-                .into_iter()
-                .flatten()
+                .map(|i| self.run_case(i))
                 .collect();
             sink(&rows)?;
             start = end;

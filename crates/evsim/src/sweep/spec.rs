@@ -109,7 +109,7 @@ pub struct Sweep {
     pub parameters: Vec<Parameter>,
     /// The keys that follow them, in file order.
     pub derived: Vec<Derived>,
-    /// Backward-facing (the default; cases run side by side) or forward-facing.
+    /// Backward-facing (the default) or forward-facing.
     pub mode: crate::RunMode,
     /// The forward-facing run's step, s.
     pub time_step_s: f64,

@@ -213,8 +213,6 @@ pub(crate) struct Chain<L: Lane> {
     pub torque: L,
     /// Friction-brake power at the wheels, W (≤ 0).
     pub friction: L,
-    /// Whether the step drives (tractive force ≥ 0) rather than brakes.
-    pub driving: L::Mask,
     /// Whether the motor's regeneration envelope bound.
     pub regen_limited: L::Mask,
     /// Whether the motor's envelope or the tyres' grip binds (or may: see
@@ -276,7 +274,6 @@ impl<L: Lane> ChainConstants<L> {
             k,
             torque: traction,
             friction: zero,
-            driving,
             regen_limited: zero.lt(zero),
             bound: driving & binds,
         };

@@ -18,7 +18,7 @@
 //! [`Pack::advance`] works it out; [`Pack::circuit_of`] takes it where it was worked out for the
 //! state's SOC and the step length, and looks `E` up afresh otherwise (the first step, a new
 //! step length, a step that crossed a breakpoint of the OCV). Every path of a run (the step
-//! path, the block path and the sweep's lanes) does the same, so they agree to the bit; `E'`
+//! path and the block path) does the same, so they agree to the bit; `E'`
 //! differs from the fresh look-up in its last bits only.
 
 use super::{carried_source_voltage, Circuit, Pack, StepConstants};

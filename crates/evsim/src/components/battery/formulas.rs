@@ -1,7 +1,6 @@
 //! The pack's formulas over a step, written once over a [`Lane`] type: the circuit, the limits,
 //! the current, the state at the step's end, the carried source voltage and the flows. `Pack`'s
-//! own methods call them with `f64`; a block's books with four of its steps in one vector; a
-//! sweep's lanes with a run in each lane.
+//! own methods call them with `f64`; a block's books with four of its steps in one vector.
 
 use super::{Pack, PackFlows, StepConstants};
 use crate::lane::{Lane, Mask, Wide};

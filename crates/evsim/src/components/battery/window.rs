@@ -12,7 +12,7 @@
 //! step taken through the window is the same step.
 
 use super::{Circuit, Pack};
-use crate::lane::{Lane, Wide};
+use crate::lane::Lane;
 
 /// See the module's notes: a value per lane (`f64`, one pack, by default).
 #[derive(Debug, Clone, Copy)]
@@ -55,37 +55,6 @@ impl Window {
 }
 
 impl<L: Lane> Window<L> {
-    /// Lane `l`'s window from `w[l]`.
-    #[inline(always)]
-    pub(crate) fn of<const N: usize>(p: L::Proof, w: &[Window; N]) -> Self
-    where
-        L: Wide<N>,
-    {
-        let v = |f: fn(&Window) -> f64| L::each(p, |l| f(&w[l]));
-        Window {
-            soc: [v(|w| w.soc[0]), v(|w| w.soc[1])],
-            e: [v(|w| w.e[0]), v(|w| w.e[1])],
-            r: v(|w| w.r),
-            discharge_w: v(|w| w.discharge_w),
-            charge_w: v(|w| w.charge_w),
-        }
-    }
-
-    /// Lane `l`'s window.
-    #[inline(always)]
-    pub(crate) fn lane<const N: usize>(&self, l: usize) -> Window
-    where
-        L: Wide<N>,
-    {
-        Window {
-            soc: self.soc.map(|x| x.lane(l)),
-            e: self.e.map(|x| x.lane(l)),
-            r: self.r.lane(l),
-            discharge_w: self.discharge_w.lane(l),
-            charge_w: self.charge_w.lane(l),
-        }
-    }
-
     /// Whether the state of charge `soc`, source voltage `e` and resistance `r` lie in the box.
     #[inline(always)]
     pub(crate) fn holds(&self, soc: L, e: L, r: L) -> L::Mask {

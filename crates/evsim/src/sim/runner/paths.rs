@@ -28,8 +28,8 @@ impl Kernel {
     }
 }
 
-/// How many lanes the vector paths take at once (a block's motor map, its steps a lane; a
-/// sweep's runs side by side, a run a lane), where the CPU has them.
+/// How many lanes a block's vector paths take at once (its motor map and books, a step a
+/// lane), where the CPU has them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(in crate::sim) enum Width {
     /// None: a step, or a run, at a time.
@@ -43,18 +43,6 @@ pub(in crate::sim) enum Width {
 }
 
 impl Width {
-    /// Runs a group of this width holds.
-    #[cfg(test)]
-    pub(in crate::sim) const fn lanes(self) -> usize {
-        match self {
-            Width::Alone => 1,
-            #[cfg(target_arch = "x86_64")]
-            Width::Four => 4,
-            #[cfg(target_arch = "x86_64")]
-            Width::Eight => 8,
-        }
-    }
-
     /// The most this CPU takes.
     pub(in crate::sim) fn detect() -> Self {
         #[cfg(target_arch = "x86_64")]
@@ -82,13 +70,11 @@ pub struct PathCounts {
     /// Steps a block took along the trace otherwise (the pack's own functions a step at a
     /// time).
     pub block: usize,
-    /// Steps taken side by side with other runs in a sweep's lanes.
-    pub lanes: usize,
 }
 
 impl PathCounts {
     /// Every step counted.
     pub fn total(&self) -> usize {
-        self.step + self.stretch + self.block + self.lanes
+        self.step + self.stretch + self.block
     }
 }

@@ -5,7 +5,7 @@
 //! adds to part `k mod 4`, and the run's figure is `(p₀ + p₁) + (p₂ + p₃)` (for the extremes,
 //! the greatest or least of the parts). Every path adds each step to the same part, with the
 //! same operations, in step order within the part: `Runner::book` one step at a time, the block
-//! path four steps to a vector instruction (a step a lane), the sweep's lanes a case a lane. So
+//! path four steps to a vector instruction (a step a lane). So
 //! a figure does not depend on which path took which step, and the block's books need not wait
 //! on one another from step to step.
 
@@ -86,12 +86,6 @@ impl Totals {
             limits: LimitCounts::default(),
             steps: 0,
         }
-    }
-
-    /// The part the next step adds to.
-    #[inline(always)]
-    pub(super) fn part(&self) -> usize {
-        self.steps % PARTS
     }
 
     /// A sum's figure for the run: `(p₀ + p₁) + (p₂ + p₃)`.
@@ -195,7 +189,7 @@ pub(super) struct DriveFigures<L> {
 
 /// Adds the drive train's part of a step to one part of the sums (`s`, by [`at`]), a value per
 /// lane: every path's books (`Runner::book` one step at a time, a block's four steps a lane and
-/// a part each, the sweep's lanes a run a lane).
+/// a part each).
 #[inline(always)]
 pub(super) fn book_drive<L: Lane>(s: &mut [L; at::SUMS], d: &DriveFigures<L>) {
     use at::*;
