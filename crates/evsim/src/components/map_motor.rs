@@ -106,16 +106,18 @@ pub(crate) struct Envelope<L: Lane> {
 }
 
 impl Envelope<f64> {
-    /// `motor`'s envelope.
-    pub(crate) fn new(motor: &MapMotor) -> Self {
+    /// The envelope of peak torque and power `motoring` (N·m, W), of the most regeneration
+    /// torque and power `regen`, and top speed `max_speed_rad_s`.
+    pub(crate) fn of_peaks(motoring: (f64, f64), regen: (f64, f64), max_speed_rad_s: f64) -> Self {
+        let (regen_torque_nm, regen_power_w) = regen;
         Envelope {
-            peak_torque_nm: motor.peak_torque_nm,
-            peak_power_slack_w: power_slack(motor.peak_power_w),
-            regen_torque_nm: motor.regen_torque_nm,
-            regen_power_w: motor.regen_power_w,
-            regen_power_slack_w: power_slack(motor.regen_power_w),
-            max_speed_rad_s: motor.max_speed_rad_s,
-            regen_envelope_positive: motor.regen_torque_nm >= 0.0 && motor.regen_power_w >= 0.0,
+            peak_torque_nm: motoring.0,
+            peak_power_slack_w: power_slack(motoring.1),
+            regen_torque_nm,
+            regen_power_w,
+            regen_power_slack_w: power_slack(regen_power_w),
+            max_speed_rad_s,
+            regen_envelope_positive: regen_torque_nm >= 0.0 && regen_power_w >= 0.0,
         }
     }
 }

@@ -15,7 +15,7 @@ use super::runner::Runner;
 use crate::components::inverter::Inverter;
 use crate::error::Result;
 use crate::output::vehicle::{VehicleHistory, VehicleSummary};
-use crate::vehicle::chain::{friction_brake, Body, ChainConstants};
+use crate::vehicle::chain::{friction_brake, ChainConstants, Kinematics};
 use crate::vehicle::{Motor, Vehicle};
 
 /// What to record.
@@ -72,12 +72,30 @@ pub(super) struct Step {
     pub(super) regen_limit: Limit,
 }
 
+impl Step {
+    /// The step to end speed `v` at mean speed `v_mean` with kinematics `k`; no torque yet.
+    #[inline(always)]
+    fn of(v: f64, v_mean: f64, k: &Kinematics<f64>) -> Self {
+        Step {
+            v,
+            v_mean,
+            aero: k.aero,
+            rolling: k.rolling,
+            grade: k.grade,
+            inertia: k.inertia,
+            force: k.force,
+            wheel: k.wheel,
+            motor_speed: k.motor_speed,
+            ..Step::default()
+        }
+    }
+}
+
 pub(super) struct Ctx<'a> {
     veh: &'a Vehicle,
-    /// What the step's kinematics need of the vehicle, and, for a map motor, its chain along
-    /// the trace.
-    body: Body<f64>,
-    pub(super) chain: Option<ChainConstants<f64>>,
+    /// What the step's chain needs of the vehicle: its kinematics, the regeneration blend, the
+    /// motor's envelope and the driveline's arms.
+    pub(super) chain: ChainConstants<f64>,
     /// Largest terminal discharge power for traction over this step, W.
     pub(super) available_traction: f64,
     /// Largest terminal charge power over this step (≤ 0), W.
@@ -88,31 +106,20 @@ pub(super) struct Ctx<'a> {
     pub(super) dc_current_prev: f64,
     /// Efficiency-map look-up hint.
     pub(super) map_hint: std::cell::Cell<[usize; 2]>,
-    /// Motor torque per newton at the wheels while driving, r/(G·η), m.
-    pub(super) traction_arm: f64,
-    /// Motor torque per newton at the wheels while regenerating, r·η/G, m.
-    pub(super) regen_arm: f64,
     /// The inverter.
     inverter: Inverter<'a>,
 }
 
 impl<'a> Ctx<'a> {
     pub(super) fn new(veh: &'a Vehicle) -> Self {
-        let d = &veh.driveline;
         Ctx {
             veh,
             available_traction: 0.0,
             available_charge: 0.0,
             discharge_total: 0.0,
             dc_current_prev: 0.0,
-            body: Body::new(veh),
-            chain: match &veh.motor {
-                Motor::Map(m) => Some(ChainConstants::new(veh, m)),
-                Motor::Dc(_) => None,
-            },
+            chain: ChainConstants::new(veh),
             map_hint: std::cell::Cell::new([0, 0]),
-            traction_arm: d.traction_arm(),
-            regen_arm: d.regen_arm(),
             inverter: Inverter::new(&veh.inverter),
         }
     }
@@ -155,19 +162,11 @@ impl Ctx<'_> {
     #[inline(always)]
     pub(super) fn kinematics(&self, s: &CycleStep, v0: f64, v: f64) -> Step {
         let v_mean = 0.5 * (v0 + v);
-        let k = self.body.kinematics(v_mean, (v - v0) / s.h, s.sin, s.cos);
-        Step {
-            v,
-            v_mean,
-            aero: k.aero,
-            rolling: k.rolling,
-            grade: k.grade,
-            inertia: k.inertia,
-            force: k.force,
-            wheel: k.wheel,
-            motor_speed: k.motor_speed,
-            ..Step::default()
-        }
+        let k = self
+            .chain
+            .body
+            .kinematics(v_mean, (v - v0) / s.h, s.sin, s.cos);
+        Step::of(v, v_mean, &k)
     }
 
     /// The force at the wheels that a motor torque gives: through the driveline's efficiency
@@ -175,37 +174,36 @@ impl Ctx<'_> {
     #[inline]
     pub(super) fn wheel_force(&self, torque: f64) -> f64 {
         if torque >= 0.0 {
-            torque / self.traction_arm
+            torque / self.chain.traction_arm
         } else {
-            torque / self.regen_arm
+            torque / self.chain.regen_arm
         }
     }
 
     /// The step from `v0` to `v` under `s`. Traction beyond the limits is flagged, not clipped.
+    ///
+    /// The chain is the one every path takes ([`ChainConstants::chain`]); where its
+    /// division-free tests say the motor's envelope or the tyres' grip may bind, the exact
+    /// tests decide.
     #[inline(always)]
     pub(super) fn evaluate(&self, s: &CycleStep, v0: f64, v: f64) -> Step {
         let veh = self.veh;
         let h = s.h;
-        let mut out = self.kinematics(s, v0, v);
-        let (force, motor_speed, v_mean) = (out.force, out.motor_speed, out.v_mean);
-        if force >= 0.0 {
-            let torque = force * self.traction_arm;
-            out.motor_torque = torque;
-            out.shaft = torque * motor_speed;
-            if veh.motor.beyond_envelope(motor_speed, torque) {
+        let v_mean = 0.5 * (v0 + v);
+        let c = self.chain.chain(v_mean, (v - v0) / h, s.sin, s.cos);
+        let mut out = Step::of(v, v_mean, &c.k);
+        out.motor_torque = c.torque;
+        let force = out.force;
+        if c.bound {
+            if veh.motor.beyond_envelope(out.motor_speed, out.motor_torque) {
                 out.limit = Limit::Motor;
-            } else if force > veh.grip * veh.mass_kg * crate::vehicle::G * s.cos {
+            } else if force > self.chain.body.grip_force(s.cos) {
                 // More than the driven tyres can carry: they would slip.
                 out.limit = Limit::Grip;
             }
-        } else {
-            // Braking: ask the motor for the regeneration fraction, within its envelope.
-            let ask = self.body.regen_fraction(v_mean, true) * force * self.regen_arm;
-            let cap = veh.motor.max_regen_torque(motor_speed);
-            if ask < -cap {
-                out.regen_limit = Limit::Motor;
-            }
-            out.motor_torque = ask.max(-cap);
+        }
+        if c.regen_limited {
+            out.regen_limit = Limit::Motor;
         }
         self.finish(&mut out, h);
         let charge = self.available_charge;
@@ -255,7 +253,7 @@ impl Ctx<'_> {
         let m = &veh.motor;
         let speed = t.motor_speed / m.max_speed() - 1.0;
         let torque = t.motor_torque / m.max_torque(t.motor_speed).max(1e-9) - 1.0;
-        let grip = t.force / (veh.grip * veh.mass_kg * crate::vehicle::G * s.cos).max(1e-9) - 1.0;
+        let grip = t.force / self.chain.body.grip_force(s.cos).max(1e-9) - 1.0;
         let battery = (t.dc - self.available_traction) / self.available_traction.max(1e3);
         speed.max(torque).max(grip).max(battery)
     }

@@ -7,7 +7,7 @@
 
 use super::road::{Driveline, RegenBlend, RoadCoefficients};
 use super::{Vehicle, G};
-use crate::components::map_motor::{Envelope, MapMotor};
+use crate::components::map_motor::Envelope;
 use crate::lane::{Lane, Mask, Wide};
 
 /// The road-load forces at one instant, N, a value per lane.
@@ -109,6 +109,8 @@ pub(crate) struct Body<L: Lane> {
     pub regen_max: L,
     pub regen_zero_mps: L,
     pub regen_full_mps: L,
+    /// The most tractive force the driven tyres carry on the level, N (see [`Body::grip_force`]).
+    pub grip_n: L,
 }
 
 /// A step's forces at mean speed `v_mean` and acceleration `accel`, with the motor's speed.
@@ -137,6 +139,7 @@ impl Body<f64> {
             regen_max: veh.regen.max_fraction,
             regen_zero_mps: veh.regen.zero_speed_mps,
             regen_full_mps: veh.regen.full_speed_mps,
+            grip_n: veh.grip * veh.mass_kg * G,
         }
     }
 }
@@ -156,7 +159,15 @@ impl<L: Lane> Body<L> {
             regen_max: L::each(p, |l| b[l].regen_max),
             regen_zero_mps: L::each(p, |l| b[l].regen_zero_mps),
             regen_full_mps: L::each(p, |l| b[l].regen_full_mps),
+            grip_n: L::each(p, |l| b[l].grip_n),
         }
+    }
+
+    /// The most tractive force the driven tyres carry on a slope with `cos θ` before they slip:
+    /// the friction coefficient times the weight on the driven wheels normal to the road, N.
+    #[inline(always)]
+    pub(crate) fn grip_force(&self, cos: L) -> L {
+        self.grip_n * cos
     }
 
     /// The step at mean speed `vm` and acceleration `accel` on a slope with `sin θ`, `cos θ`:
@@ -191,7 +202,7 @@ impl<L: Lane> Body<L> {
     }
 }
 
-/// What a step's chain along the trace needs of a vehicle with a map motor, a value per lane.
+/// What a step's chain needs of a vehicle, a value per lane.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct ChainConstants<L: Lane> {
     pub body: Body<L>,
@@ -201,8 +212,6 @@ pub(crate) struct ChainConstants<L: Lane> {
     pub traction_arm: L,
     pub regen_arm: L,
     pub regen_efficiency: L,
-    /// The grip force on the level, N.
-    pub grip_n: L,
 }
 
 /// A step's chain along the trace with the battery's limits open, up to the motor's shaft, a
@@ -221,15 +230,14 @@ pub(crate) struct Chain<L: Lane> {
 }
 
 impl ChainConstants<f64> {
-    /// What the chain needs of `veh`, whose motor is `motor`.
-    pub(crate) fn new(veh: &Vehicle, motor: &MapMotor) -> Self {
+    /// What the chain needs of `veh`.
+    pub(crate) fn new(veh: &Vehicle) -> Self {
         ChainConstants {
             body: Body::new(veh),
-            motor: Envelope::new(motor),
+            motor: veh.motor.chain_envelope(),
             traction_arm: veh.driveline.traction_arm(),
             regen_arm: veh.driveline.regen_arm(),
             regen_efficiency: veh.driveline.regen_efficiency,
-            grip_n: veh.grip * veh.mass_kg * G,
         }
     }
 }
@@ -247,7 +255,6 @@ impl<L: Lane> ChainConstants<L> {
             traction_arm: L::each(p, |l| k[l].traction_arm),
             regen_arm: L::each(p, |l| k[l].regen_arm),
             regen_efficiency: L::each(p, |l| k[l].regen_efficiency),
-            grip_n: L::each(p, |l| k[l].grip_n),
         }
     }
 
@@ -269,7 +276,8 @@ impl<L: Lane> ChainConstants<L> {
         let traction = force * self.traction_arm;
         // `envelope`'s speed floor.
         let floor = w.abs().max(vm.like(1e-9));
-        let binds = self.motor.may_be_beyond(w, floor, traction) | force.gt(self.grip_n * cos);
+        let binds =
+            self.motor.may_be_beyond(w, floor, traction) | force.gt(self.body.grip_force(cos));
         let mut chain = Chain {
             k,
             torque: traction,

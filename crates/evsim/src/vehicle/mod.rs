@@ -97,6 +97,24 @@ impl Motor {
         }
     }
 
+    /// The envelope the chain tests torques against (a DC machine regenerates within its
+    /// motoring envelope).
+    pub(crate) fn chain_envelope(&self) -> crate::components::map_motor::Envelope<f64> {
+        use crate::components::map_motor::Envelope;
+        match self {
+            Motor::Map(m) => Envelope::of_peaks(
+                (m.peak_torque_nm, m.peak_power_w),
+                (m.regen_torque_nm, m.regen_power_w),
+                m.max_speed_rad_s,
+            ),
+            Motor::Dc(d) => Envelope::of_peaks(
+                (d.peak_torque_nm, d.peak_power_w),
+                (d.peak_torque_nm, d.peak_power_w),
+                d.max_speed_rad_s,
+            ),
+        }
+    }
+
     /// Top speed, rad/s.
     pub fn max_speed(&self) -> f64 {
         match self {

@@ -73,15 +73,27 @@ impl<L: Lane> Limits<L> {
     /// [`Limits::discharge`].
     #[inline(always)]
     pub(crate) fn charge(&self, soc: L, e: L, r: L, q_over_h: L) -> L {
-        let zero = soc.like(0.0);
+        let p = self.charge_power(e, r, self.charge_current(soc, e, r, q_over_h));
+        let full = soc.ge(self.soc_max) | e.ge(self.max_voltage_v);
+        L::select(full, soc.like(0.0), p)
+    }
+
+    /// The most charge current (A, ≤ 0) from state of charge `soc` through `V = e − i·r`: within
+    /// the current limit, the room left below `soc_max` over the step and the highest voltage.
+    #[inline(always)]
+    pub(crate) fn charge_current(&self, soc: L, e: L, r: L, q_over_h: L) -> L {
         let i = (-self.max_charge_current_a).greater(-(self.soc_max - soc) * q_over_h);
         let by_voltage = (e - self.max_voltage_v) / r;
-        let i = L::select(self.voltage_capped, i.greater(by_voltage), i);
-        let p = ((e - i * r) * i)
+        L::select(self.voltage_capped, i.greater(by_voltage), i)
+    }
+
+    /// The terminal power (W, ≤ 0) of charge current `i` through `V = e − i·r`, within the
+    /// charge power limit.
+    #[inline(always)]
+    pub(crate) fn charge_power(&self, e: L, r: L, i: L) -> L {
+        ((e - i * r) * i)
             .greater(-self.max_charge_power_w)
-            .lesser(zero);
-        let full = soc.ge(self.soc_max) | e.ge(self.max_voltage_v);
-        L::select(full, zero, p)
+            .lesser(e.like(0.0))
     }
 
     /// Whether a step of DC-side power `dc` with the auxiliaries (`aux`, W) served in full lies

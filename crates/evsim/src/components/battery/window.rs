@@ -97,7 +97,7 @@ impl Pack {
         if self.r0.constant_value().is_none() {
             return Window::NONE;
         }
-        let (lesser, greater) = (f64::lesser, f64::greater);
+        let lesser = f64::lesser;
         let de = E_HALF_WIDTH * e.abs() + E_HALF_WIDTH_V;
         // At most half the way to the edge of the pack's window, where the state lies inside.
         let below = |x: f64, edge: f64, half: f64| {
@@ -120,27 +120,19 @@ impl Pack {
         let e1 = e + above(e, self.max_voltage_v, de);
         let shrink = |x: f64| x - x.abs() * MARGIN - MARGIN_W;
         let usable = r > 0.0 && r.is_finite() && e0 > 0.0;
+        let limits = self.limits();
         // `available_discharge` at (s₀, e₀); nothing where the box reaches an empty pack.
         let discharge_w = if usable && s0 > self.soc_min && e0 > self.min_voltage_v {
-            let mut i = lesser(self.max_discharge_current_a, (e0 - self.min_voltage_v) / r);
-            i = lesser(i, 0.5 * e0 / r);
-            i = lesser(i, (s0 - self.soc_min) * q_over_h);
-            shrink(greater(
-                lesser((e0 - i * r) * i, self.max_discharge_power_w),
-                0.0,
-            ))
+            shrink(limits.discharge(s0, e0, r, 1.0 / r, q_over_h))
         } else {
             f64::NEG_INFINITY
         };
-        // The charge limit's least magnitude over the box; where the box reaches a full pack,
-        // only powers out of the pack (at least 0) are certainly within it.
+        // The charge limit's least magnitude over the box: the current at (s₁, e₁) through the
+        // source voltage e₀. Where the box reaches a full pack, only powers out of the pack (at
+        // least 0) are certainly within it.
         let charge_w = if usable && s1 < self.soc_max && e1 < self.max_voltage_v {
-            let mut a = lesser(self.max_charge_current_a, (self.soc_max - s1) * q_over_h);
-            if self.max_voltage_v.is_finite() {
-                a = lesser(a, (self.max_voltage_v - e1) / r);
-            }
-            let m = lesser((e0 + a * r) * a, self.max_charge_power_w);
-            lesser(-shrink(greater(m, 0.0)), 0.0)
+            let i = limits.charge_current(s1, e1, r, q_over_h);
+            lesser(-shrink(-limits.charge_power(e0, r, i)), 0.0)
         } else {
             0.0
         };

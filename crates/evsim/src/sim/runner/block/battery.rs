@@ -225,7 +225,7 @@ impl Battery<'_> {
         else {
             return 0;
         };
-        let r = r0 + k.r_rc;
+        let r = k.resistance(r0);
         // The carry's piece is the OCV's interval the hint names (both hold for the SOC).
         let piece = carry.piece;
         if !(carry.holds(state.soc, k) && w.r == r && piece.x0 == x0 && piece.x1 == x1) {

@@ -87,9 +87,7 @@ impl ChainColumns {
         n: usize,
         (kernel, width): (Kernel, Width),
     ) -> usize {
-        let Some(chain) = &ctx.chain else {
-            return 0;
-        };
+        let chain = &ctx.chain;
         let end = (first + n.min(BLOCK)).min(trace.len());
         let r = first.min(end)..end;
         let steps = Steps {
