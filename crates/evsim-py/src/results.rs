@@ -61,7 +61,7 @@ pub enum Column {
 pub type Columns = Vec<(&'static str, Column)>;
 
 /// Moves a vehicle history's vectors out as columns.
-pub fn vehicle_columns(h: evsim::output::VehicleHistory) -> Columns {
+pub fn vehicle_columns(h: evsim::output::History) -> Columns {
     h.into_columns()
         .into_iter()
         .map(|(n, v)| (n, Column::F64(v)))
@@ -74,7 +74,7 @@ pub fn run_columns(run: &mut evsim::VehicleRun) -> Columns {
     let Some(h) = run.history.take() else {
         return Columns::default();
     };
-    let thermal = run.thermal.as_ref().map(|t| t.at_times(&h.time_s));
+    let thermal = run.thermal.as_ref().map(|t| t.at_times(h.time_s()));
     let mut columns = vehicle_columns(h);
     for (name, v) in thermal.into_iter().flatten() {
         columns.push((name, Column::F64(v)));

@@ -35,7 +35,7 @@ fn main() {
     let cycle = PreparedCycle::new(&builtin("udds").unwrap());
     let run = run_backward(&v, &cycle, VehicleRunOptions { save_interval: 1 }).unwrap();
     // The history's first row is the start; each later row is a step's terminal power.
-    let power: Vec<f64> = run.history.unwrap().battery_power_w[1..].to_vec();
+    let power: Vec<f64> = run.history.unwrap().column("battery_power_w").unwrap()[1..].to_vec();
     let n = power.len();
     let pack = &v.battery;
     let k = pack.constants(1.0);

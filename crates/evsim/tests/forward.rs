@@ -133,7 +133,7 @@ fn constant_power_acceleration_matches_the_energy_balance() {
         .unwrap();
         let h = f.run.history.unwrap();
         let m = 1927.8;
-        for (t, kmh) in h.time_s.iter().zip(&h.speed_kmh) {
+        for (t, kmh) in h.time_s().iter().zip(h.column("speed_kmh").unwrap()) {
             let exact = (25.0 + 2.0 * 100_000.0 * t / m).sqrt();
             assert!(
                 (kmh / 3.6 - exact).abs() < 1e-6 * exact,

@@ -186,20 +186,20 @@ proptest! {
         let b = &v.battery;
         let aux_soc = s.aux * c.duration_s() / (b.capacity_c * s.ocv_low);
         for i in 1..h.len() {
-            let w = h.motor_speed_rpm[i] * std::f64::consts::PI / 30.0;
-            let t = h.motor_torque_nm[i];
+            let w = h.column("motor_speed_rpm").unwrap()[i] * std::f64::consts::PI / 30.0;
+            let t = h.column("motor_torque_nm").unwrap()[i];
             prop_assert!(t <= m.max_torque(w) * (1.0 + 1e-9) + 1e-9, "torque {} > {} at step {}", t, m.max_torque(w), i);
             prop_assert!(-t <= m.max_regen_torque(w) * (1.0 + 1e-9) + 1e-9);
-            prop_assert!(h.battery_current_a[i] >= -s.charge_a * (1.0 + 1e-9), "charge current {}", h.battery_current_a[i]);
-            prop_assert!(h.soc[i] <= b.soc_max + 1e-12 || h.soc[i] <= h.soc[i - 1], "SOC {} above the window", h.soc[i]);
-            prop_assert!(h.soc[i] >= b.soc_min - aux_soc - 1e-12 || h.soc[i] >= h.soc[i - 1], "SOC {} below the window", h.soc[i]);
-            prop_assert!(h.speed_kmh[i] <= h.target_speed_kmh[i] + 1e-9);
-            prop_assert!(h.battery_voltage_v[i] > 0.0);
+            prop_assert!(h.column("battery_current_a").unwrap()[i] >= -s.charge_a * (1.0 + 1e-9), "charge current {}", h.column("battery_current_a").unwrap()[i]);
+            prop_assert!(h.column("soc").unwrap()[i] <= b.soc_max + 1e-12 || h.column("soc").unwrap()[i] <= h.column("soc").unwrap()[i - 1], "SOC {} above the window", h.column("soc").unwrap()[i]);
+            prop_assert!(h.column("soc").unwrap()[i] >= b.soc_min - aux_soc - 1e-12 || h.column("soc").unwrap()[i] >= h.column("soc").unwrap()[i - 1], "SOC {} below the window", h.column("soc").unwrap()[i]);
+            prop_assert!(h.column("speed_kmh").unwrap()[i] <= h.column("target_speed_kmh").unwrap()[i] + 1e-9);
+            prop_assert!(h.column("battery_voltage_v").unwrap()[i] > 0.0);
             // The terminal power never exceeds the circuit's maximum, which at least E²/(4R)
             // bounds: with E ≤ the highest OCV and R ≥ R0.
             let e_max = s.ocv_low + s.ocv_span;
-            prop_assert!(h.battery_power_w[i] <= e_max * e_max / (4.0 * s.r0) * (1.0 + 1e-9));
-            for x in [h.battery_current_a[i], h.battery_power_w[i], h.motor_power_w[i], h.tractive_force_n[i], h.soc[i]] {
+            prop_assert!(h.column("battery_power_w").unwrap()[i] <= e_max * e_max / (4.0 * s.r0) * (1.0 + 1e-9));
+            for x in [h.column("battery_current_a").unwrap()[i], h.column("battery_power_w").unwrap()[i], h.column("motor_power_w").unwrap()[i], h.column("tractive_force_n").unwrap()[i], h.column("soc").unwrap()[i]] {
                 prop_assert!(x.is_finite());
             }
         }
@@ -229,7 +229,7 @@ proptest! {
         // Mass is compared only where every slowing step is braked.
         let h = run(&base.vehicle(), &c).history.unwrap();
         let pushes_while_slowing =
-            (1..h.len()).any(|i| h.speed_kmh[i] < h.speed_kmh[i - 1] && h.tractive_force_n[i] > 0.0);
+            (1..h.len()).any(|i| h.column("speed_kmh").unwrap()[i] < h.column("speed_kmh").unwrap()[i - 1] && h.column("tractive_force_n").unwrap()[i] > 0.0);
         let mut heavier = vec![
             Spec { c: base.c * k, ..base.clone() },
             Spec { a: base.a * k, ..base.clone() },

@@ -97,8 +97,11 @@ fn soc_falls_monotonically_without_regeneration() {
     let v = vehicle(MODEL3, &["brakes.regen_max_fraction=0"]);
     let r = run(&v, &cycle("udds"), 1);
     let h = r.history.unwrap();
-    assert!(h.soc.windows(2).all(|w| w[1] <= w[0]), "SOC never rises");
-    assert!(h.soc.windows(2).any(|w| w[1] < w[0]));
+    assert!(
+        h.column("soc").unwrap().windows(2).all(|w| w[1] <= w[0]),
+        "SOC never rises"
+    );
+    assert!(h.column("soc").unwrap().windows(2).any(|w| w[1] < w[0]));
     assert!(r.summary.regen_energy_wh == 0.0);
     // All braking then goes to the friction brakes: friction = −(negative wheel energy).
     let s = r.summary;
@@ -115,7 +118,9 @@ fn constant_speed_matches_the_analytic_road_load() {
     let r = run(&v, &c, 1);
     let f = 155.60 + 0.86073 * 20.0 + 0.32942 * 400.0;
     let h = r.history.unwrap();
-    assert!(h.tractive_force_n[1..].iter().all(|x| (x - f).abs() < 1e-9));
+    assert!(h.column("tractive_force_n").unwrap()[1..]
+        .iter()
+        .all(|x| (x - f).abs() < 1e-9));
     assert!((r.summary.wheel_energy_positive_wh - f * 20.0 * 100.0 / 3600.0).abs() < 1e-9);
     assert!((r.summary.distance_km - 2.0).abs() < 1e-12);
     // On a 3 % grade the extra force is m·g·sin(atan 0.03).
@@ -130,7 +135,7 @@ fn constant_speed_matches_the_analytic_road_load() {
     .unwrap();
     let hill = run(&v, &g, 1).history.unwrap();
     let extra = 1927.8 * 9.80665 * 0.03 / (1.0f64 + 0.0009).sqrt();
-    assert!((hill.tractive_force_n[50] - f - extra).abs() < 1e-9);
+    assert!((hill.column("tractive_force_n").unwrap()[50] - f - extra).abs() < 1e-9);
 }
 
 #[test]
@@ -155,19 +160,21 @@ fn limits_hold_at_every_step_and_misses_are_reported() {
         _ => unreachable!(),
     };
     for i in 0..h.len() {
-        let w = h.motor_speed_rpm[i] * std::f64::consts::PI / 30.0;
-        let t = h.motor_torque_nm[i];
+        let w = h.column("motor_speed_rpm").unwrap()[i] * std::f64::consts::PI / 30.0;
+        let t = h.column("motor_torque_nm").unwrap()[i];
         assert!(
             t <= crate_motor.max_torque(w) * (1.0 + 1e-6) + 1e-9,
             "torque {t} at {w} rad/s, step {i}"
         );
         assert!(-t <= crate_motor.max_regen_torque(w) * (1.0 + 1e-6) + 1e-9);
-        assert!(h.speed_kmh[i] <= h.target_speed_kmh[i] + 1e-9);
-        assert!(h.soc[i] > 0.0 && h.soc[i] <= 1.0);
+        assert!(
+            h.column("speed_kmh").unwrap()[i] <= h.column("target_speed_kmh").unwrap()[i] + 1e-9
+        );
+        assert!(h.column("soc").unwrap()[i] > 0.0 && h.column("soc").unwrap()[i] <= 1.0);
         for x in [
-            h.battery_current_a[i],
-            h.battery_voltage_v[i],
-            h.motor_power_w[i],
+            h.column("battery_current_a").unwrap()[i],
+            h.column("battery_voltage_v").unwrap()[i],
+            h.column("motor_power_w").unwrap()[i],
         ] {
             assert!(x.is_finite());
         }
@@ -186,7 +193,8 @@ fn battery_limits_bind_and_hold() {
     let r = run(&v, &cycle("us06"), 1);
     let h = r.history.unwrap();
     let (hi, lo) = h
-        .battery_current_a
+        .column("battery_current_a")
+        .unwrap()
         .iter()
         .fold((f64::MIN, f64::MAX), |(a, b), &x| (a.max(x), b.min(x)));
     assert!(hi > 149.0 && hi <= 150.0 * (1.0 + 1e-9), "{hi}");
@@ -252,7 +260,12 @@ fn soc_stays_inside_its_window_at_both_ends() {
         ],
     );
     let h = run(&v, &brake, 1).history.unwrap();
-    let top = h.soc.iter().cloned().fold(f64::MIN, f64::max);
+    let top = h
+        .column("soc")
+        .unwrap()
+        .iter()
+        .cloned()
+        .fold(f64::MIN, f64::max);
     assert!(top <= 0.98 + 1e-12 && top > 0.9799, "{top}");
     let v = vehicle(
         BOLT,
@@ -266,7 +279,8 @@ fn soc_stays_inside_its_window_at_both_ends() {
     let low = r
         .history
         .unwrap()
-        .soc
+        .column("soc")
+        .unwrap()
         .iter()
         .cloned()
         .fold(f64::MAX, f64::min);
@@ -288,10 +302,10 @@ fn an_inverter_map_is_read_at_the_power_through_it() {
     let r = run(&v, &c, 1);
     let h = r.history.unwrap();
     for i in 1..h.len() {
-        let p = h.motor_power_w[i];
+        let p = h.column("motor_power_w").unwrap()[i];
         let eta = 0.90 + 0.008 * (p / 1000.0).min(10.0);
         assert!(
-            (h.inverter_power_w[i] - p / eta).abs() < 1e-9 * p.abs(),
+            (h.column("inverter_power_w").unwrap()[i] - p / eta).abs() < 1e-9 * p.abs(),
             "step {i}"
         );
     }

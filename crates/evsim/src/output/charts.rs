@@ -8,7 +8,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::plot::{Chart, FONT_FAMILY};
-use super::{VehicleHistory, VehicleSummary};
+use super::{History, VehicleSummary};
 use crate::components::MapMotor;
 use crate::vehicle::{Motor, Vehicle};
 
@@ -306,15 +306,16 @@ pub struct EfficiencyMapChart {
 
 impl EfficiencyMapChart {
     /// The chart for a run of `vehicle`; `None` for a motor without a map (the DC machine).
-    pub fn new(h: &VehicleHistory, s: &VehicleSummary, vehicle: &Vehicle) -> Option<Self> {
+    pub fn new(h: &History, s: &VehicleSummary, vehicle: &Vehicle) -> Option<Self> {
         let Motor::Map(m) = &vehicle.motor else {
             return None;
         };
-        let n = h.motor_speed_rpm.len().min(h.motor_torque_nm.len());
+        let (speed, torque) = (h.column("motor_speed_rpm")?, h.column("motor_torque_nm")?);
+        let n = speed.len().min(torque.len());
         let stride = n.div_ceil(MAX_POINTS).max(1);
         let points = (0..n)
             .step_by(stride)
-            .map(|i| (h.motor_speed_rpm[i], h.motor_torque_nm[i]))
+            .map(|i| (speed[i], torque[i]))
             .filter(|(w, t)| w.is_finite() && t.is_finite() && t.abs() > 1e-9)
             .collect();
         Some(Self {

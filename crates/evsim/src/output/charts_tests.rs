@@ -155,7 +155,12 @@ fn map_chart_renders_a_run() {
         "Motor operating points over its efficiency map: \
          2022 Tesla Model 3 Long Range AWD on udds"
     );
-    let moving = h.motor_torque_nm.iter().filter(|t| **t != 0.0).count();
+    let moving = h
+        .column("motor_torque_nm")
+        .unwrap()
+        .iter()
+        .filter(|t| **t != 0.0)
+        .count();
     assert!(moving > 500 && moving < h.len());
     assert_eq!(chart.points.len(), moving, "zero-torque points left out");
     check_renders(&chart, chart.title());
@@ -177,7 +182,7 @@ fn a_dc_motor_has_no_map_chart() {
         current_loop_time_constant_s: 0.005,
         gain_controller: None,
     });
-    let h = VehicleHistory::default();
+    let h = History::default();
     assert!(EfficiencyMapChart::new(&h, &udds(&model3()).summary, &v).is_none());
 }
 

@@ -27,4 +27,4 @@ pub use save::{
 };
 pub use thermal::{temperature_sweep_figure, CoolantSummary, ThermalHistory, ThermalSummary};
 pub use validation_charts::save_validation_plots;
-pub use vehicle::{ForwardSummary, VehicleHistory, VehicleSample, VehicleSummary};
+pub use vehicle::{ForwardSummary, History, VehicleSummary, ELECTRIC_COLUMNS};

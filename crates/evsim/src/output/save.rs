@@ -124,7 +124,7 @@ fn save_vehicle_files(
     if options.timeseries {
         let mut columns = history.columns();
         // A thermal run's temperatures, HVAC and resistance factor beside each row.
-        let thermal = run.thermal.as_ref().map(|h| h.at_times(&history.time_s));
+        let thermal = run.thermal.as_ref().map(|h| h.at_times(history.time_s()));
         if let Some(t) = &thermal {
             columns.extend(t.iter().map(|(name, v)| (*name, v.as_slice())));
         }

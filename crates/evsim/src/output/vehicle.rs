@@ -45,56 +45,135 @@ macro_rules! signals {
 }
 pub(crate) use signals;
 
-signals! {
-    VehicleSample, VehicleHistory, "a vehicle run";
-    /// Time at the end of the step, s.
-    time_s: "time_s",
-    /// Speed the cycle asks for, km/h.
-    target_speed_kmh: "target_speed_kmh",
-    /// Speed achieved, km/h.
-    speed_kmh: "speed_kmh",
-    /// Shortfall, target minus achieved, km/h.
-    trace_shortfall_kmh: "trace_shortfall_kmh",
-    /// Grade, percent.
-    grade_pct: "grade_pct",
-    /// Tractive force at the wheels (mean over the step), N.
-    tractive_force_n: "tractive_force_n",
-    /// Tractive power at the wheels, W.
-    wheel_power_w: "wheel_power_w",
-    /// Motor speed, rpm.
-    motor_speed_rpm: "motor_speed_rpm",
-    /// Motor torque, N·m.
-    motor_torque_nm: "motor_torque_nm",
-    /// Motor efficiency (map motor) or shaft/electrical power ratio (DC), 0 when idle.
-    motor_efficiency: "motor_efficiency",
-    /// Operating quadrant (paper's Figure 2).
-    quadrant: "quadrant",
-    /// Motor electrical power, W.
-    motor_power_w: "motor_power_w",
-    /// Inverter DC-side power, W.
-    inverter_power_w: "inverter_power_w",
-    /// Battery terminal power (auxiliaries included), W.
-    battery_power_w: "battery_power_w",
-    /// Battery current, A.
-    battery_current_a: "battery_current_a",
-    /// Battery terminal voltage (mean over the step), V.
-    battery_voltage_v: "battery_voltage_v",
-    /// State of charge at the end of the step.
-    soc: "soc",
-    /// Friction-brake power (dissipated, ≥ 0), W.
-    friction_brake_power_w: "friction_brake_power_w",
+/// Recorded signals of a vehicle run: named columns, the unit in each name (`speed_kmh`), one
+/// entry per recorded step. Which columns a run records is its powertrain's to say (the
+/// chassis's first and last, see [`crate::powertrain`]); the first is always `time_s`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct History {
+    names: &'static [&'static str],
+    columns: Vec<Vec<f64>>,
 }
 
-impl VehicleHistory {
+impl History {
+    /// An empty history of columns `names` with room for `n` samples each.
+    pub fn with_capacity(names: &'static [&'static str], n: usize) -> Self {
+        Self {
+            names,
+            columns: names.iter().map(|_| Vec::with_capacity(n)).collect(),
+        }
+    }
+
+    /// The columns' names, in file order.
+    pub fn names(&self) -> &'static [&'static str] {
+        self.names
+    }
+
+    /// The column named `name`, if the run recorded one.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        let i = self.names.iter().position(|n| *n == name)?;
+        self.columns.get(i).map(Vec::as_slice)
+    }
+
+    /// The column named `name`, or nothing (for figures that draw what a run has).
+    pub fn column_or_empty(&self, name: &str) -> &[f64] {
+        self.column(name).unwrap_or_default()
+    }
+
+    /// The recorded times, s.
+    pub fn time_s(&self) -> &[f64] {
+        self.columns.first().map(Vec::as_slice).unwrap_or_default()
+    }
+
+    /// Column `i` (in the order of [`History::names`]), to extend.
+    #[inline(always)]
+    pub(crate) fn at_mut(&mut self, i: usize) -> &mut Vec<f64> {
+        &mut self.columns[i]
+    }
+
+    /// Appends one instant: a value per column, in order.
+    #[inline]
+    pub fn push(&mut self, row: &[f64]) {
+        for (c, &x) in self.columns.iter_mut().zip(row) {
+            c.push(x);
+        }
+    }
+
+    /// The columns with their CSV header names (unit in each name), in file order.
+    pub fn columns(&self) -> Vec<(&'static str, &[f64])> {
+        self.names
+            .iter()
+            .zip(&self.columns)
+            .map(|(n, c)| (*n, c.as_slice()))
+            .collect()
+    }
+
+    /// [`Self::columns`], the vectors moved out rather than borrowed.
+    pub fn into_columns(self) -> Vec<(&'static str, Vec<f64>)> {
+        self.names.iter().copied().zip(self.columns).collect()
+    }
+
     /// Number of recorded samples.
     pub fn len(&self) -> usize {
-        self.time_s.len()
+        self.time_s().len()
     }
 
     /// True when nothing was recorded.
     pub fn is_empty(&self) -> bool {
-        self.time_s.is_empty()
+        self.time_s().is_empty()
     }
+}
+
+/// The columns a battery-electric run records, in file order.
+pub const ELECTRIC_COLUMNS: &[&str] = &[
+    // Time at the end of the step, s; the speed the cycle asks for and the speed achieved,
+    // km/h; the shortfall, target minus achieved, km/h; the grade, percent.
+    "time_s",
+    "target_speed_kmh",
+    "speed_kmh",
+    "trace_shortfall_kmh",
+    "grade_pct",
+    // Tractive force at the wheels (mean over the step), N, and tractive power, W.
+    "tractive_force_n",
+    "wheel_power_w",
+    // Motor speed, rpm; torque, N·m; efficiency (map motor) or shaft/electrical power ratio
+    // (DC), 0 when idle; operating quadrant (the paper's Figure 2); electrical power, W.
+    "motor_speed_rpm",
+    "motor_torque_nm",
+    "motor_efficiency",
+    "quadrant",
+    "motor_power_w",
+    // Inverter DC-side power, W; battery terminal power (auxiliaries included), W; current, A;
+    // terminal voltage (mean over the step), V; state of charge at the end of the step.
+    "inverter_power_w",
+    "battery_power_w",
+    "battery_current_a",
+    "battery_voltage_v",
+    "soc",
+    // Friction-brake power (dissipated, ≥ 0), W.
+    "friction_brake_power_w",
+];
+
+/// Where each of [`ELECTRIC_COLUMNS`] sits.
+#[allow(missing_docs)]
+pub mod electric_column {
+    pub const TIME: usize = 0;
+    pub const TARGET_SPEED: usize = 1;
+    pub const SPEED: usize = 2;
+    pub const SHORTFALL: usize = 3;
+    pub const GRADE: usize = 4;
+    pub const FORCE: usize = 5;
+    pub const WHEEL: usize = 6;
+    pub const MOTOR_SPEED: usize = 7;
+    pub const MOTOR_TORQUE: usize = 8;
+    pub const MOTOR_EFFICIENCY: usize = 9;
+    pub const QUADRANT: usize = 10;
+    pub const MOTOR_POWER: usize = 11;
+    pub const INVERTER_POWER: usize = 12;
+    pub const BATTERY_POWER: usize = 13;
+    pub const BATTERY_CURRENT: usize = 14;
+    pub const BATTERY_VOLTAGE: usize = 15;
+    pub const SOC: usize = 16;
+    pub const FRICTION: usize = 17;
 }
 
 /// How often each limit bound during a run (counts of steps).

@@ -2,16 +2,13 @@
 
 use super::charts::{EfficiencyMapChart, LedgerChart};
 use super::plot::{Figure, Panel, Series};
-use super::{VehicleHistory, VehicleSummary};
+use super::{History, VehicleSummary};
 use crate::vehicle::Vehicle;
 
 /// Speed trace, power flow, battery state.
-pub fn vehicle_figures<'a>(
-    h: &'a VehicleHistory,
-    s: &VehicleSummary,
-    _v: &Vehicle,
-) -> Vec<Figure<'a>> {
-    let x: &[f64] = &h.time_s;
+pub fn vehicle_figures<'a>(h: &'a History, s: &VehicleSummary, _v: &Vehicle) -> Vec<Figure<'a>> {
+    let x: &[f64] = h.time_s();
+    let c = |name: &str| h.column_or_empty(name);
     let title = |what: &str| format!("{what}: {} on {}", s.vehicle, s.cycle);
     let fig = |name: &str, title: String, panels| Figure {
         name: name.into(),
@@ -24,20 +21,20 @@ pub fn vehicle_figures<'a>(
         Panel::new(
             "speed (km/h)",
             vec![
-                Series::new("target", &h.target_speed_kmh, 1.0),
-                Series::new("achieved", &h.speed_kmh, 1.0),
+                Series::new("target", c("target_speed_kmh"), 1.0),
+                Series::new("achieved", c("speed_kmh"), 1.0),
             ],
         ),
         Panel::new(
             "shortfall (km/h)",
-            vec![Series::new("", &h.trace_shortfall_kmh, 1.0)],
+            vec![Series::new("", c("trace_shortfall_kmh"), 1.0)],
         ),
     ];
     // The road's grade, where the cycle has one.
-    if h.grade_pct.iter().any(|&g| g != 0.0) {
+    if c("grade_pct").iter().any(|&g| g != 0.0) {
         speed.push(Panel::new(
             "grade (%)",
-            vec![Series::new("", &h.grade_pct, 1.0)],
+            vec![Series::new("", c("grade_pct"), 1.0)],
         ));
     }
     vec![
@@ -48,9 +45,9 @@ pub fn vehicle_figures<'a>(
             vec![Panel::new(
                 "power (kW)",
                 vec![
-                    Series::new("wheels", &h.wheel_power_w, 1e-3),
-                    Series::new("battery", &h.battery_power_w, 1e-3),
-                    Series::new("friction brakes", &h.friction_brake_power_w, -1e-3),
+                    Series::new("wheels", c("wheel_power_w"), 1e-3),
+                    Series::new("battery", c("battery_power_w"), 1e-3),
+                    Series::new("friction brakes", c("friction_brake_power_w"), -1e-3),
                 ],
             )],
         ),
@@ -58,14 +55,14 @@ pub fn vehicle_figures<'a>(
             "battery",
             title("Battery"),
             vec![
-                Panel::new("SOC (%)", vec![Series::new("", &h.soc, 100.0)]),
+                Panel::new("SOC (%)", vec![Series::new("", c("soc"), 100.0)]),
                 Panel::new(
                     "current (A)",
-                    vec![Series::new("", &h.battery_current_a, 1.0)],
+                    vec![Series::new("", c("battery_current_a"), 1.0)],
                 ),
                 Panel::new(
                     "terminal voltage (V)",
-                    vec![Series::new("", &h.battery_voltage_v, 1.0)],
+                    vec![Series::new("", c("battery_voltage_v"), 1.0)],
                 ),
             ],
         ),
@@ -82,7 +79,7 @@ pub struct VehicleCharts {
 }
 
 /// The efficiency map (map motors only) and the energy ledger.
-pub fn vehicle_charts(h: &VehicleHistory, s: &VehicleSummary, v: &Vehicle) -> VehicleCharts {
+pub fn vehicle_charts(h: &History, s: &VehicleSummary, v: &Vehicle) -> VehicleCharts {
     VehicleCharts {
         efficiency_map: EfficiencyMapChart::new(h, s, v),
         ledger: LedgerChart::new(s),

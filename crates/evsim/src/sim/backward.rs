@@ -14,7 +14,7 @@ use super::runner::paths::{Kernel, PathCounts, Width};
 use super::runner::Runner;
 use crate::components::inverter::Inverter;
 use crate::error::Result;
-use crate::output::vehicle::{VehicleHistory, VehicleSummary};
+use crate::output::vehicle::{History, VehicleSummary};
 use crate::vehicle::chain::{friction_brake, ChainConstants, Kinematics};
 use crate::vehicle::{Motor, Vehicle};
 
@@ -31,7 +31,7 @@ pub struct VehicleRun {
     /// Whole-run figures.
     pub summary: VehicleSummary,
     /// Recorded signals, if asked for.
-    pub history: Option<VehicleHistory>,
+    pub history: Option<History>,
     /// The thermal steps of a run at an ambient temperature (`thermal.csv`), if asked for.
     pub thermal: Option<crate::output::ThermalHistory>,
 }

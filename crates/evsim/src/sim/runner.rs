@@ -15,7 +15,7 @@ use super::VehicleRun;
 use crate::components::battery::{Circuit, PackState, StepConstants, Window};
 use crate::error::{check_finite as check, Result};
 use crate::ledger::{VehicleLedger, J_PER_WH};
-use crate::output::vehicle::{VehicleHistory, VehicleSample, VehicleSummary};
+use crate::output::vehicle::{History, VehicleSummary, ELECTRIC_COLUMNS};
 use crate::quadrant::quadrant;
 use crate::vehicle::Vehicle;
 use totals::{at, book_drive, book_pack, DriveFigures, Totals, PARTS};
@@ -29,7 +29,7 @@ pub(super) struct Runner<'a> {
     constants: StepConstants,
     /// The run's sums and statistics.
     totals: Totals,
-    history: Option<VehicleHistory>,
+    history: Option<History>,
     /// The DC machine's armature current and the gain loop, when they are stepped as states of
     /// their own (forward runs; see [`DcDrive`]).
     pub dc: Option<DcDrive<'a>>,
@@ -59,7 +59,7 @@ pub(super) struct Runner<'a> {
 pub(super) struct Carry {
     state: PackState,
     totals: Totals,
-    history: Option<VehicleHistory>,
+    history: Option<History>,
     save: usize,
     until_save: usize,
     v: f64,
@@ -93,17 +93,17 @@ impl<'a> Runner<'a> {
         let pack = &veh.battery;
         let mut state = pack.initial_state(veh.soc_initial);
         let mut history =
-            (save > 0).then(|| VehicleHistory::with_capacity(steps / save.max(1) + 2));
+            (save > 0).then(|| History::with_capacity(ELECTRIC_COLUMNS, steps / save.max(1) + 2));
         if let Some(h) = &mut history {
+            use crate::output::vehicle::electric_column as col;
             let c = pack.circuit(&mut state, &pack.constants(1.0));
-            h.push(&VehicleSample {
-                time_s: t0,
-                target_speed_kmh: v0 * 3.6,
-                speed_kmh: v0 * 3.6,
-                battery_voltage_v: c.ocv_v,
-                soc: state.soc,
-                ..VehicleSample::default()
-            });
+            let mut row = [0.0; 18];
+            row[col::TIME] = t0;
+            row[col::TARGET_SPEED] = v0 * 3.6;
+            row[col::SPEED] = v0 * 3.6;
+            row[col::BATTERY_VOLTAGE] = c.ocv_v;
+            row[col::SOC] = state.soc;
+            h.push(&row);
         }
         Self {
             veh,
@@ -337,26 +337,26 @@ impl<'a> Runner<'a> {
             self.until_save -= 1;
             if self.until_save == 0 || last {
                 self.until_save = self.save;
-                hist.push(&VehicleSample {
-                    time_s: s.t,
-                    target_speed_kmh: s.v * 3.6,
-                    speed_kmh: step.v * 3.6,
-                    trace_shortfall_kmh: shortfall * 3.6,
-                    grade_pct: s.grade * 100.0,
-                    tractive_force_n: step.force,
-                    wheel_power_w: step.wheel,
-                    motor_speed_rpm: step.motor_speed * 30.0 / std::f64::consts::PI,
-                    motor_torque_nm: step.motor_torque,
-                    motor_efficiency: step.eta,
-                    quadrant: f64::from(quadrant(step.motor_speed, step.motor_torque)),
-                    motor_power_w: step.electrical,
-                    inverter_power_w: step.dc,
-                    battery_power_w: flows.power_w,
-                    battery_current_a: flows.current_a,
-                    battery_voltage_v: flows.terminal_v,
-                    soc: self.state.soc,
-                    friction_brake_power_w: -step.friction,
-                });
+                hist.push(&[
+                    s.t,
+                    s.v * 3.6,
+                    step.v * 3.6,
+                    shortfall * 3.6,
+                    s.grade * 100.0,
+                    step.force,
+                    step.wheel,
+                    step.motor_speed * 30.0 / std::f64::consts::PI,
+                    step.motor_torque,
+                    step.eta,
+                    f64::from(quadrant(step.motor_speed, step.motor_torque)),
+                    step.electrical,
+                    step.dc,
+                    flows.power_w,
+                    flows.current_a,
+                    flows.terminal_v,
+                    self.state.soc,
+                    -step.friction,
+                ]);
             }
         }
         Ok(())

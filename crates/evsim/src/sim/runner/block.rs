@@ -237,45 +237,46 @@ impl Runner<'_> {
             let steps = &steps[..taken];
             // Every step, or the ones picked; each column in one loop, and a column the block
             // holds as it is recorded in one copy when every step is.
+            use crate::output::vehicle::electric_column as col;
             macro_rules! record {
                 ($($column:ident: |$j:ident| $value:expr;)*) => {
                     if picked == taken {
-                        $(hist.$column.extend((0..taken).map(|$j| $value));)*
+                        $(hist.at_mut(col::$column).extend((0..taken).map(|$j| $value));)*
                     } else {
-                        $(hist.$column.extend(pick.iter().map(|&$j| $value));)*
+                        $(hist.at_mut(col::$column).extend(pick.iter().map(|&$j| $value));)*
                     }
                 };
             }
             macro_rules! copy {
                 ($($column:ident: $from:expr;)*) => {
                     if picked == taken {
-                        $(hist.$column.extend_from_slice(&$from[from..from + taken]);)*
+                        $(hist.at_mut(col::$column).extend_from_slice(&$from[from..from + taken]);)*
                     } else {
-                        $(hist.$column.extend(pick.iter().map(|&j| $from[from + j]));)*
+                        $(hist.at_mut(col::$column).extend(pick.iter().map(|&j| $from[from + j]));)*
                     }
                 };
             }
             record! {
-                time_s: |j| steps[j].t;
-                target_speed_kmh: |j| steps[j].v * 3.6;
-                speed_kmh: |j| steps[j].v * 3.6;
-                trace_shortfall_kmh: |_j| 0.0;
-                grade_pct: |j| steps[j].grade * 100.0;
-                motor_speed_rpm: |j| c.motor_speed[from + j] * 30.0 / std::f64::consts::PI;
-                quadrant: |j| f64::from(quadrant(c.motor_speed[from + j], c.torque[from + j]));
-                friction_brake_power_w: |j| -c.friction[from + j];
+                TIME: |j| steps[j].t;
+                TARGET_SPEED: |j| steps[j].v * 3.6;
+                SPEED: |j| steps[j].v * 3.6;
+                SHORTFALL: |_j| 0.0;
+                GRADE: |j| steps[j].grade * 100.0;
+                MOTOR_SPEED: |j| c.motor_speed[from + j] * 30.0 / std::f64::consts::PI;
+                QUADRANT: |j| f64::from(quadrant(c.motor_speed[from + j], c.torque[from + j]));
+                FRICTION: |j| -c.friction[from + j];
             }
             copy! {
-                tractive_force_n: c.force;
-                wheel_power_w: c.wheel;
-                motor_torque_nm: c.torque;
-                motor_efficiency: c.eta;
-                motor_power_w: c.electrical;
-                inverter_power_w: c.dc;
-                battery_power_w: out.power_w;
-                battery_current_a: p.current_a;
-                battery_voltage_v: out.terminal_v;
-                soc: p.soc_end;
+                FORCE: c.force;
+                WHEEL: c.wheel;
+                MOTOR_TORQUE: c.torque;
+                MOTOR_EFFICIENCY: c.eta;
+                MOTOR_POWER: c.electrical;
+                INVERTER_POWER: c.dc;
+                BATTERY_POWER: out.power_w;
+                BATTERY_CURRENT: p.current_a;
+                BATTERY_VOLTAGE: out.terminal_v;
+                SOC: p.soc_end;
             }
         }
 
