@@ -136,6 +136,7 @@ pub fn vehicle_table(
 ) -> io::Result<()> {
     writeln!(out, "evsim · {} on {}", s.vehicle, s.cycle)?;
     let l = &s.ledger;
+    let wh = |key: &str| l.wh(key).unwrap_or(0.0);
     let rows: Vec<(&str, String)> = vec![
         (
             "distance",
@@ -195,7 +196,11 @@ pub fn vehicle_table(
             "losses",
             format!(
                 "motor {:.1}, inverter {:.1}, driveline {:.1}, battery {:.1}, aux {:.1} Wh",
-                l.motor_wh, l.inverter_wh, l.driveline_wh, l.battery_resistive_wh, l.aux_wh
+                wh("motor_wh"),
+                wh("inverter_wh"),
+                wh("driveline_wh"),
+                wh("battery_resistive_wh"),
+                wh("aux_wh")
             ),
         ),
         ("ledger closure", closure(l.closure_relative_error)),

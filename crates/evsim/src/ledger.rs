@@ -115,56 +115,141 @@ pub struct VehicleAccumulator {
     pub battery_chemical_in_j: f64,
 }
 
-/// Energy by mechanism for a vehicle run, Wh. Sources: the battery's chemical energy, net.
-/// Sinks: everything else. Kinetic and grade terms are negative when they give energy back.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// One line of a vehicle ledger: its key in `summary.json` (`aero_wh`), its label in tables and
+/// charts, and its energy, Wh.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LedgerLine {
+    /// The key in `summary.json`'s `ledger`.
+    pub key: &'static str,
+    /// The label in tables and charts.
+    pub label: &'static str,
+    /// The energy, Wh.
+    pub wh: f64,
+    /// Whether it is a store's energy (a source: the battery's chemical energy out and in, a
+    /// tank's fuel) rather than where energy went.
+    pub source: bool,
+}
+
+/// Energy by mechanism for a vehicle run, Wh, a line each, in the order the powertrain gives
+/// them (sinks first, then the stores' energies). Kinetic and grade terms are negative when
+/// they give energy back; a store's energy in is negative. The closure is worked out from the
+/// run's sums in joules, before they become lines ([`VehicleLedger::closure`]).
+#[derive(Debug, Clone, PartialEq)]
 pub struct VehicleLedger {
-    /// Aerodynamic drag.
-    pub aero_wh: f64,
-    /// Rolling resistance (for coastdown road load, `A + B·v`).
-    pub rolling_wh: f64,
-    /// Work against grade.
-    pub grade_wh: f64,
-    /// Change of kinetic energy.
-    pub kinetic_wh: f64,
-    /// Driveline loss.
-    pub driveline_wh: f64,
-    /// Motor loss.
-    pub motor_wh: f64,
-    /// Change of the energy stored in the motor's inductance (DC machine).
-    pub motor_magnetic_wh: f64,
-    /// Inverter (or ideal controller) loss.
-    pub inverter_wh: f64,
-    /// Auxiliary load (but the HVAC's, where a thermal run gives it lines of its own).
-    pub aux_wh: f64,
-    /// The HVAC's electrical energy heating the cabin (heat pump and resistance heater), in a
-    /// run at an ambient temperature.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub cabin_heating_wh: Option<f64>,
-    /// The A/C's electrical energy, in a run at an ambient temperature.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub cabin_cooling_wh: Option<f64>,
-    /// The pack heater's and chiller's electrical energy, in a run at an ambient temperature
-    /// of a vehicle that has them.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub pack_conditioning_wh: Option<f64>,
-    /// Friction brakes.
-    pub friction_brake_wh: f64,
-    /// Battery resistive loss (R0 and RC resistors).
-    pub battery_resistive_wh: f64,
-    /// Change of the energy in the battery's RC capacitors.
-    pub battery_rc_stored_wh: f64,
-    /// Chemical energy out of the battery (discharging).
-    pub battery_out_wh: f64,
-    /// Chemical energy into the battery (charging), negative.
-    pub battery_in_wh: f64,
+    lines: Vec<LedgerLine>,
     /// |sources − sinks| ÷ the sum of all terms' magnitudes.
     pub closure_relative_error: f64,
 }
 
+/// A ledger line as its builder gives it: key, label, J.
+pub type Line = (&'static str, &'static str, f64);
+
+impl Serialize for VehicleLedger {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(self.lines.len() + 1))?;
+        for l in &self.lines {
+            m.serialize_entry(l.key, &l.wh)?;
+        }
+        m.serialize_entry("closure_relative_error", &self.closure_relative_error)?;
+        m.end()
+    }
+}
+
 impl VehicleLedger {
-    /// Converts running sums into the ledger.
-    pub fn from_accumulator(a: &VehicleAccumulator) -> Self {
+    /// A ledger of `sinks` and then `sources`, each (key, label, J), that closes to
+    /// `closure_relative_error`.
+    pub fn new(sinks: &[Line], sources: &[Line], closure_relative_error: f64) -> Self {
+        let line = |source: bool| {
+            move |&(key, label, j): &Line| LedgerLine {
+                key,
+                label,
+                wh: j / J_PER_WH,
+                source,
+            }
+        };
+        Self {
+            lines: sinks
+                .iter()
+                .map(line(false))
+                .chain(sources.iter().map(line(true)))
+                .collect(),
+            closure_relative_error,
+        }
+    }
+
+    /// How far `sources` (J: each store's net energy out, by its parts, in and out) and `sinks`
+    /// (J: every mechanism) are from closing: `|Σ sources − Σ sinks|` over the sum of all
+    /// terms' magnitudes (the absolute residual when every term is 0).
+    pub fn closure(sources: &[f64], sinks: &[f64]) -> f64 {
+        let scale = sources
+            .iter()
+            .fold(sinks.iter().map(|v| v.abs()).sum::<f64>(), |a, v| {
+                a + v.abs()
+            });
+        let residual = sources.iter().sum::<f64>() - sinks.iter().sum::<f64>();
+        if scale > 0.0 {
+            residual.abs() / scale
+        } else {
+            residual.abs()
+        }
+    }
+
+    /// The lines, in order.
+    pub fn lines(&self) -> &[LedgerLine] {
+        &self.lines
+    }
+
+    /// The energy of the line `key` (`aux_wh`), Wh, if the ledger has it.
+    pub fn wh(&self, key: &str) -> Option<f64> {
+        self.lines.iter().find(|l| l.key == key).map(|l| l.wh)
+    }
+
+    /// Takes `wh` out of line `key` (nothing where the ledger has no such line).
+    pub fn take(&mut self, key: &str, wh: f64) {
+        if let Some(l) = self.lines.iter_mut().find(|l| l.key == key) {
+            l.wh -= wh;
+        }
+    }
+
+    /// Inserts the line `key` (`label`, `wh`) right after line `after` (at the end where the
+    /// ledger has no such line). A thermal run gives the HVAC's share of the auxiliaries lines
+    /// of their own.
+    pub fn insert_after(&mut self, after: &str, key: &'static str, label: &'static str, wh: f64) {
+        let at = self
+            .lines
+            .iter()
+            .position(|l| l.key == after)
+            .map_or(self.lines.len(), |i| i + 1);
+        let source = false;
+        self.lines.insert(
+            at,
+            LedgerLine {
+                key,
+                label,
+                wh,
+                source,
+            },
+        );
+    }
+
+    /// Removes the line `key`, returning it (`None` where the ledger has no such line).
+    pub fn remove(&mut self, key: &str) -> Option<LedgerLine> {
+        let i = self.lines.iter().position(|l| l.key == key)?;
+        Some(self.lines.remove(i))
+    }
+
+    /// The terms as (label, Wh) pairs, in order, for tables and bar charts.
+    pub fn terms(&self) -> Vec<(&'static str, f64)> {
+        self.lines.iter().map(|l| (l.label, l.wh)).collect()
+    }
+}
+
+impl VehicleAccumulator {
+    /// The battery-electric drive's ledger: the chassis's lines, the motor's, the inverter's,
+    /// the auxiliaries', the friction brakes', the battery's losses and its chemical energy.
+    pub fn ledger(&self) -> VehicleLedger {
+        let a = self;
         let sinks = [
             a.aero_j,
             a.rolling_j,
@@ -180,62 +265,37 @@ impl VehicleLedger {
             a.battery_rc_j,
             a.battery_rc_stored_j,
         ];
-        let source = a.battery_chemical_out_j + a.battery_chemical_in_j;
-        let scale: f64 = sinks.iter().map(|v| v.abs()).sum::<f64>() + a.battery_chemical_out_j
-            - a.battery_chemical_in_j;
-        let residual = source - sinks.iter().sum::<f64>();
-        let wh = |j: f64| j / J_PER_WH;
-        Self {
-            aero_wh: wh(a.aero_j),
-            rolling_wh: wh(a.rolling_j),
-            grade_wh: wh(a.grade_j),
-            kinetic_wh: wh(a.kinetic_j),
-            driveline_wh: wh(a.driveline_j),
-            motor_wh: wh(a.motor_j),
-            motor_magnetic_wh: wh(a.motor_magnetic_j),
-            inverter_wh: wh(a.inverter_j),
-            aux_wh: wh(a.aux_j),
-            cabin_heating_wh: None,
-            cabin_cooling_wh: None,
-            pack_conditioning_wh: None,
-            friction_brake_wh: wh(a.friction_brake_j),
-            battery_resistive_wh: wh(a.battery_r0_j + a.battery_rc_j),
-            battery_rc_stored_wh: wh(a.battery_rc_stored_j),
-            battery_out_wh: wh(a.battery_chemical_out_j),
-            battery_in_wh: wh(a.battery_chemical_in_j),
-            closure_relative_error: if scale > 0.0 {
-                residual.abs() / scale
-            } else {
-                residual.abs()
-            },
-        }
-    }
-
-    /// The terms as (label, Wh) pairs, sinks first, for tables and bar charts (the HVAC's
-    /// lines where the run has them).
-    pub fn terms(&self) -> Vec<(&'static str, f64)> {
-        let mut terms = vec![
-            ("aerodynamic", self.aero_wh),
-            ("rolling", self.rolling_wh),
-            ("grade", self.grade_wh),
-            ("kinetic (net)", self.kinetic_wh),
-            ("driveline", self.driveline_wh),
-            ("motor", self.motor_wh),
-            ("motor inductance", self.motor_magnetic_wh),
-            ("inverter", self.inverter_wh),
-            ("auxiliaries", self.aux_wh),
-        ];
-        terms.extend(self.cabin_heating_wh.map(|w| ("cabin heating", w)));
-        terms.extend(self.cabin_cooling_wh.map(|w| ("cabin cooling", w)));
-        terms.extend(self.pack_conditioning_wh.map(|w| ("pack conditioning", w)));
-        terms.extend([
-            ("friction brakes", self.friction_brake_wh),
-            ("battery resistance", self.battery_resistive_wh),
-            ("battery RC stored", self.battery_rc_stored_wh),
-            ("battery out", self.battery_out_wh),
-            ("battery in", self.battery_in_wh),
-        ]);
-        terms
+        let closure =
+            VehicleLedger::closure(&[a.battery_chemical_out_j, a.battery_chemical_in_j], &sinks);
+        VehicleLedger::new(
+            &[
+                ("aero_wh", "aerodynamic", a.aero_j),
+                ("rolling_wh", "rolling", a.rolling_j),
+                ("grade_wh", "grade", a.grade_j),
+                ("kinetic_wh", "kinetic (net)", a.kinetic_j),
+                ("driveline_wh", "driveline", a.driveline_j),
+                ("motor_wh", "motor", a.motor_j),
+                ("motor_magnetic_wh", "motor inductance", a.motor_magnetic_j),
+                ("inverter_wh", "inverter", a.inverter_j),
+                ("aux_wh", "auxiliaries", a.aux_j),
+                ("friction_brake_wh", "friction brakes", a.friction_brake_j),
+                (
+                    "battery_resistive_wh",
+                    "battery resistance",
+                    a.battery_r0_j + a.battery_rc_j,
+                ),
+                (
+                    "battery_rc_stored_wh",
+                    "battery RC stored",
+                    a.battery_rc_stored_j,
+                ),
+            ],
+            &[
+                ("battery_out_wh", "battery out", a.battery_chemical_out_j),
+                ("battery_in_wh", "battery in", a.battery_chemical_in_j),
+            ],
+            closure,
+        )
     }
 }
 

@@ -219,7 +219,7 @@ proptest! {
         let base = Spec { power_kw: 400.0, torque: 700.0, rpm: 20000.0, capacity_ah: 300.0, soc0: 0.9, regen_fraction: 0.0, ..s };
         let energy = |s: &Spec| {
             let r = run(&s.vehicle(), &c).summary;
-            (r.ledger.battery_out_wh + r.ledger.battery_in_wh, r.trace_miss_max_kmh)
+            (r.ledger.wh("battery_out_wh").unwrap() + r.ledger.wh("battery_in_wh").unwrap(), r.trace_miss_max_kmh)
         };
         let (e0, miss0) = energy(&base);
         prop_assume!(miss0 == 0.0);

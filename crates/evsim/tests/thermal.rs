@@ -61,10 +61,11 @@ fn a_thermal_run_that_changes_nothing_is_the_isothermal_run_to_the_bit() {
         assert!(warm.summary.thermal.is_some());
         let ledger = &mut warm.summary.ledger;
         assert_eq!(
-            (ledger.cabin_heating_wh, ledger.cabin_cooling_wh),
+            (ledger.wh("cabin_heating_wh"), ledger.wh("cabin_cooling_wh")),
             (Some(0.0), Some(0.0))
         );
-        (ledger.cabin_heating_wh, ledger.cabin_cooling_wh) = (None, None);
+        ledger.remove("cabin_heating_wh");
+        ledger.remove("cabin_cooling_wh");
         warm.summary.thermal = None;
         assert_eq!(warm.summary, plain.summary);
         assert_eq!(warm.history, plain.history);
@@ -101,20 +102,25 @@ fn the_books_close_with_the_hvac_and_the_pack_heats_by_the_circuits_loss() {
         th.heat_closure_relative_error
     );
     // The pack's heat is the circuit's loss, the same number.
-    let rel = (th.pack_heat_generated_wh - l.battery_resistive_wh).abs() / l.battery_resistive_wh;
+    let rel = (th.pack_heat_generated_wh - l.wh("battery_resistive_wh").unwrap()).abs()
+        / l.wh("battery_resistive_wh").unwrap();
     assert!(
         rel < 1e-12,
         "{} {}",
         th.pack_heat_generated_wh,
-        l.battery_resistive_wh
+        l.wh("battery_resistive_wh").unwrap()
     );
     // The heater's electrical energy is its heat (COP 1), and its own ledger line; the
     // auxiliaries' line keeps the 12 V loads alone (its power × the cycle's span).
-    let heating = l.cabin_heating_wh.unwrap();
+    let heating = l.wh("cabin_heating_wh").unwrap();
     assert!((heating - th.cabin_hvac_heat_wh).abs() < 1e-9 * heating);
     assert!(heating > 100.0, "{heating}");
     let aux = v.aux_power_w * s.duration_s / 3600.0;
-    assert!((l.aux_wh - aux).abs() < 1e-9 * aux, "{} {aux}", l.aux_wh);
+    assert!(
+        (l.wh("aux_wh").unwrap() - aux).abs() < 1e-9 * aux,
+        "{} {aux}",
+        l.wh("aux_wh").unwrap()
+    );
     // Soaked at −6.7 °C, the cabin reaches its set point within the run and holds it.
     assert!((th.cabin_end_c - 22.0).abs() < 1e-6, "{}", th.cabin_end_c);
     let h = run.thermal.as_ref().unwrap();
@@ -139,9 +145,11 @@ fn the_cold_costs_the_heat_the_cabin_loses_and_a_resistance_that_rises() {
     // The battery's net chemical energy rises by the heater's energy and a little more (the
     // extra current's loss, the colder pack's higher resistance). (Net: while braking, the
     // heater takes regeneration that would have charged the pack.)
-    let net = |s: &evsim::output::VehicleSummary| s.ledger.battery_out_wh + s.ledger.battery_in_wh;
+    let net = |s: &evsim::output::VehicleSummary| {
+        s.ledger.wh("battery_out_wh").unwrap() + s.ledger.wh("battery_in_wh").unwrap()
+    };
     let extra = net(&cold) - net(&warm);
-    let heating = cold.ledger.cabin_heating_wh.unwrap();
+    let heating = cold.ledger.wh("cabin_heating_wh").unwrap();
     assert!(
         extra > heating && extra < 1.1 * heating,
         "{extra} {heating}"
@@ -157,7 +165,8 @@ fn the_cold_costs_the_heat_the_cabin_loses_and_a_resistance_that_rises() {
     );
     let cold_pack = run_backward_at(&off, &c, NONE, at(-6.7)).unwrap().summary;
     let t = cold_pack.thermal.as_ref().unwrap();
-    let ratio = cold_pack.ledger.battery_resistive_wh / warm.ledger.battery_resistive_wh;
+    let ratio = cold_pack.ledger.wh("battery_resistive_wh").unwrap()
+        / warm.ledger.wh("battery_resistive_wh").unwrap();
     let (f0, f1) = (t.resistance_factor_start, t.resistance_factor_end);
     assert!(f0 > 1.5, "{f0}");
     assert!(
@@ -173,7 +182,7 @@ fn the_thermal_step_converges() {
     let heat = |step: f64| {
         let v = vehicle(&thermal(""), &[&format!("thermal.step_s={step:?}")]);
         let s = run_backward_at(&v, &c, NONE, at(-6.7)).unwrap().summary;
-        s.ledger.cabin_heating_wh.unwrap()
+        s.ledger.wh("cabin_heating_wh").unwrap()
     };
     let (a, b, d) = (heat(20.0), heat(10.0), heat(5.0));
     // The heat to warm the cabin and hold it is nearly the step's; what changes is when the
@@ -300,8 +309,8 @@ fn a_pack_heater_warms_the_pack_and_its_energy_has_its_own_line() {
     assert!(th.heat_closure_relative_error < 1e-9);
     // A resistance heater: its heat is its electrical energy, the ledger's own line.
     assert!((th.pack_heater_wh - th.pack_conditioning_heat_wh).abs() < 1e-9);
-    assert_eq!(s.ledger.pack_conditioning_wh, Some(th.pack_heater_wh));
-    assert_eq!(base.summary.ledger.pack_conditioning_wh, None);
+    assert_eq!(s.ledger.wh("pack_conditioning_wh"), Some(th.pack_heater_wh));
+    assert_eq!(base.summary.ledger.wh("pack_conditioning_wh"), None);
     // 4 kW for the 1369 s at most; the pack (193.5 kJ/K) rises at most 4 kW × t / C.
     let most_wh = 4000.0 * s.duration_s / 3600.0;
     assert!(th.pack_heater_wh > 0.3 * most_wh && th.pack_heater_wh <= most_wh * (1.0 + 1e-12));
@@ -318,7 +327,7 @@ fn a_pack_heater_warms_the_pack_and_its_energy_has_its_own_line() {
     let base_th = base.summary.thermal.as_ref().unwrap();
     assert!(th.resistance_factor_end < 0.8 * base_th.resistance_factor_end);
     let aux = v.aux_power_w * s.duration_s / 3600.0;
-    assert!((s.ledger.aux_wh - aux).abs() < 1e-9 * aux);
+    assert!((s.ledger.wh("aux_wh").unwrap() - aux).abs() < 1e-9 * aux);
 }
 
 #[test]
@@ -392,7 +401,8 @@ fn a_forward_run_steps_the_same_thermal_model() {
     let mut f = run_forward_at(&still, &c, options, at(-6.7)).unwrap();
     let plain = run_forward(&still, &c, options).unwrap();
     let l = &mut f.run.summary.ledger;
-    (l.cabin_heating_wh, l.cabin_cooling_wh) = (None, None);
+    l.remove("cabin_heating_wh");
+    l.remove("cabin_cooling_wh");
     f.run.summary.thermal = None;
     assert_eq!(f.run.summary, plain.run.summary);
     assert_eq!(f.tolerance, plain.tolerance);
@@ -464,7 +474,7 @@ fn a_coolant_loop_carries_the_drives_losses_to_the_pack_and_the_radiator() {
     let k = th.coolant.unwrap();
     assert!(th.heat_closure_relative_error < 1e-9 && s.ledger.closure_relative_error < 1e-9);
     // Its heat is the drive's losses, the ledger's motor and inverter lines.
-    let drive = s.ledger.motor_wh + s.ledger.inverter_wh;
+    let drive = s.ledger.wh("motor_wh").unwrap() + s.ledger.wh("inverter_wh").unwrap();
     assert!(
         (k.drive_heat_wh - drive).abs() < 1e-9 * drive,
         "{} {drive}",

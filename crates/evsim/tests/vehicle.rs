@@ -221,7 +221,10 @@ fn the_papers_dc_drive_train_drives_a_vehicle() {
     let s = run(&v, &cycle("udds"), 0).summary;
     assert!(s.ledger.closure_relative_error < 1e-9);
     // The machine's only loss is copper: ∫ I²·R_a, with I = T/K_m; the inductance returns all it stores.
-    assert!(s.ledger.motor_wh > 0.0 && s.ledger.motor_magnetic_wh.abs() < 1e-6);
+    assert!(
+        s.ledger.wh("motor_wh").unwrap() > 0.0
+            && s.ledger.wh("motor_magnetic_wh").unwrap().abs() < 1e-6
+    );
     assert!(
         s.consumption_wh_per_km > 80.0 && s.consumption_wh_per_km < 200.0,
         "{}",

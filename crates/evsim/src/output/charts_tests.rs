@@ -215,6 +215,9 @@ fn ledger_chart_renders_and_groups_its_bars() {
     assert_eq!(wh_label(-20.0), "−20.0 Wh");
     assert_eq!(wh_label(123.44), "123.4 Wh");
     let svg = to_svg(&chart).unwrap();
-    assert!(svg.contains(&wh_label(l.aero_wh)) && svg.contains(&wh_label(l.battery_in_wh)));
+    assert!(
+        svg.contains(&wh_label(l.wh("aero_wh").unwrap()))
+            && svg.contains(&wh_label(l.wh("battery_in_wh").unwrap()))
+    );
     check_renders(&chart, chart.title());
 }

@@ -63,25 +63,28 @@ impl LedgerChart {
         let l = &s.ledger;
         let mut sources = Vec::new();
         let mut sinks = Vec::new();
-        for (label, wh) in l.terms() {
+        for line in l.lines() {
+            let wh = line.wh;
             if wh.abs() < LEDGER_MIN_WH || !wh.is_finite() {
                 continue;
             }
-            let (list, kind) = match label {
-                "battery out" | "battery in" => (&mut sources, BarKind::Source),
+            let (list, kind) = match () {
+                _ if line.source => (&mut sources, BarKind::Source),
                 _ if wh < 0.0 => (&mut sinks, BarKind::Returned),
                 _ => (&mut sinks, BarKind::Sink),
             };
             list.push(Bar {
-                label: label.to_string(),
+                label: line.label.to_string(),
                 wh,
                 kind,
             });
         }
-        if sources.len() == 2 {
+        // A store's energy out and in (the battery's), and their net.
+        if let [out, back] = &sources[..] {
+            let store = out.label.strip_suffix(" out").unwrap_or(&out.label);
             sources.push(Bar {
-                label: "battery net".into(),
-                wh: l.battery_out_wh + l.battery_in_wh,
+                label: format!("{store} net"),
+                wh: out.wh + back.wh,
                 kind: BarKind::Source,
             });
         }

@@ -14,7 +14,7 @@ use super::prepared::{CycleStep, PreparedCycle};
 use super::VehicleRun;
 use crate::components::battery::{Circuit, PackState, StepConstants, Window};
 use crate::error::{check_finite as check, Result};
-use crate::ledger::{VehicleLedger, J_PER_WH};
+use crate::ledger::J_PER_WH;
 use crate::output::vehicle::{History, VehicleSummary, ELECTRIC_COLUMNS};
 use crate::quadrant::quadrant;
 use crate::vehicle::Vehicle;
@@ -376,7 +376,7 @@ impl<'a> Runner<'a> {
         let veh = self.veh;
         let t = &self.totals;
         let acc = &t.accumulator();
-        let ledger = VehicleLedger::from_accumulator(acc);
+        let ledger = acc.ledger();
         let net_chem_wh = (acc.battery_chemical_out_j + acc.battery_chemical_in_j) / J_PER_WH;
         let km = t.sum(at::DISTANCE) / 1000.0;
         let per_km = if km > 0.0 { net_chem_wh / km } else { 0.0 };
@@ -403,7 +403,7 @@ impl<'a> Runner<'a> {
             wheel_energy_negative_wh: t.sum(at::WHEEL_NEG) / J_PER_WH,
             battery_terminal_out_wh: t.sum(at::TERMINAL_OUT) / J_PER_WH,
             regen_energy_wh: t.sum(at::REGEN) / J_PER_WH,
-            friction_brake_energy_wh: ledger.friction_brake_wh,
+            friction_brake_energy_wh: acc.friction_brake_j / J_PER_WH,
             soc_initial: veh.soc_initial,
             soc_final: self.state.soc,
             usable_energy_kwh: usable_kwh,

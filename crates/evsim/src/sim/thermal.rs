@@ -225,13 +225,20 @@ pub(super) fn run_thermal(
     // The HVAC's electrical energy, out of the auxiliaries' line into lines of its own.
     let ledger = &mut run.summary.ledger;
     let heating = s.heat_pump_wh + s.resistance_heater_wh;
-    ledger.aux_wh -= heating + s.air_conditioning_wh;
-    ledger.cabin_heating_wh = Some(heating);
-    ledger.cabin_cooling_wh = Some(s.air_conditioning_wh);
+    ledger.take("aux_wh", heating + s.air_conditioning_wh);
+    ledger.insert_after("aux_wh", "cabin_heating_wh", "cabin heating", heating);
+    let cooling = s.air_conditioning_wh;
+    ledger.insert_after(
+        "cabin_heating_wh",
+        "cabin_cooling_wh",
+        "cabin cooling",
+        cooling,
+    );
     if th.conditioning.is_some() {
         let conditioning = s.pack_heater_wh + s.pack_chiller_wh;
-        ledger.aux_wh -= conditioning;
-        ledger.pack_conditioning_wh = Some(conditioning);
+        ledger.take("aux_wh", conditioning);
+        let key = "pack_conditioning_wh";
+        ledger.insert_after("cabin_cooling_wh", key, "pack conditioning", conditioning);
     }
     if let [a, b, c] = bags[..] {
         let w = super::ftp::weighted_wh_per_mi([a, b, c]);
