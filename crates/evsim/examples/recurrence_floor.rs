@@ -37,10 +37,11 @@ fn main() {
     // The history's first row is the start; each later row is a step's terminal power.
     let power: Vec<f64> = run.history.unwrap().column("battery_power_w").unwrap()[1..].to_vec();
     let n = power.len();
-    let pack = &v.battery;
+    let pack = v.battery().unwrap();
+    let soc_initial = v.powertrain.soc_initial();
     let k = pack.constants(1.0);
     let steps = best(batches, runs, n, || {
-        let mut s = pack.initial_state(v.soc_initial);
+        let mut s = pack.initial_state(soc_initial);
         for &p in &power {
             let c = pack.circuit(&mut s, &k);
             pack.step(&mut s, &k, &c, black_box(p));
@@ -50,8 +51,8 @@ fn main() {
     // Two cases' recurrences in one loop (the second under 90 % of the power): independent
     // chains, which the core overlaps. Per step of each case.
     let pair = best(batches, runs, 2 * n, || {
-        let mut s = pack.initial_state(v.soc_initial);
-        let mut t = pack.initial_state(v.soc_initial);
+        let mut s = pack.initial_state(soc_initial);
+        let mut t = pack.initial_state(soc_initial);
         for &p in &power {
             let c = pack.circuit(&mut s, &k);
             pack.step(&mut s, &k, &c, black_box(p));

@@ -225,7 +225,7 @@ mod tests {
         assert_eq!(s.mode, RunMode::Forward);
         assert_eq!((s.time_step_s, s.save_interval), (0.05, 5));
         assert_eq!(s.driver.kp_per_s, 3.0);
-        assert_eq!(s.vehicle.mass_kg, 1500.0);
+        assert_eq!(s.vehicle.chassis.mass_kg, 1500.0);
         assert_eq!(s.cycle.name(), "hwfet");
     }
 

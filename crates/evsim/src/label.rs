@@ -63,7 +63,8 @@ pub struct Label {
     pub ambient_c: Option<f64>,
 }
 
-fn figures(vehicle: &Vehicle, cycle: &str, ambient_c: Option<f64>) -> Result<CycleFigures> {
+/// The cycle's figures, and the usable energy the range is of, kWh.
+fn figures(vehicle: &Vehicle, cycle: &str, ambient_c: Option<f64>) -> Result<(CycleFigures, f64)> {
     let c = builtin(cycle)
         .ok_or_else(|| Error::invalid("<label>", "cycle", format!("{cycle} is not built in")))?;
     let (prepared, options) = (
@@ -83,7 +84,7 @@ fn figures(vehicle: &Vehicle, cycle: &str, ambient_c: Option<f64>) -> Result<Cyc
     let s = run.summary;
     let usable_wh = s.usable_energy_kwh * 1e3;
     let adjusted_battery = s.consumption_wh_per_mi / ADJUSTMENT;
-    Ok(CycleFigures {
+    let f = CycleFigures {
         battery_wh_per_mi: s.consumption_wh_per_mi,
         wall_wh_per_mi: s.consumption_wh_per_mi_wall,
         mpge_unadjusted: s.mpge_unadjusted,
@@ -93,7 +94,8 @@ fn figures(vehicle: &Vehicle, cycle: &str, ambient_c: Option<f64>) -> Result<Cyc
         } else {
             0.0
         },
-    })
+    };
+    Ok((f, s.usable_energy_kwh))
 }
 
 /// Runs the city and highway cycles and derives the label.
@@ -104,8 +106,8 @@ pub fn label(vehicle: &Vehicle) -> Result<Label> {
 /// [`label`] with each cycle run at `ambient_c` (soaked at it), for a vehicle with a thermal
 /// model (`[thermal]`): winter's or summer's figures and range, the HVAC included.
 pub fn label_at(vehicle: &Vehicle, ambient_c: Option<f64>) -> Result<Label> {
-    let city = figures(vehicle, "udds", ambient_c)?;
-    let highway = figures(vehicle, "hwfet", ambient_c)?;
+    let (city, usable_energy_kwh) = figures(vehicle, "udds", ambient_c)?;
+    let (highway, _) = figures(vehicle, "hwfet", ambient_c)?;
     let harmonic = |c: f64, h: f64| {
         if c > 0.0 && h > 0.0 {
             1.0 / (CITY_SHARE / c + (1.0 - CITY_SHARE) / h)
@@ -129,7 +131,7 @@ pub fn label_at(vehicle: &Vehicle, ambient_c: Option<f64>) -> Result<Label> {
         },
         range_mi,
         range_km: range_mi * MI_KM,
-        usable_energy_kwh: vehicle.battery.usable_energy_j() / 3.6e6,
+        usable_energy_kwh,
         ambient_c: ambient_c.filter(|_| vehicle.thermal.is_some()),
     })
 }

@@ -22,6 +22,7 @@
 #![deny(missing_docs)]
 
 pub mod calibrate;
+pub mod chassis;
 pub mod components;
 pub mod control;
 pub mod cycle;
@@ -34,6 +35,7 @@ pub mod label;
 mod lane;
 pub mod ledger;
 pub mod output;
+pub mod powertrain;
 pub mod quadrant;
 pub mod scenario;
 pub mod sim;

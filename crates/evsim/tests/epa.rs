@@ -241,15 +241,18 @@ fn the_charger_and_inverter_loss_models_by_hand() {
         ]),
     )
     .unwrap();
-    assert!((v.charger_efficiency - 1.0 / (1.0 / 0.9 + 100.0 / 7000.0)).abs() < 1e-15);
+    assert!((v.powertrain.charger_efficiency() - 1.0 / (1.0 / 0.9 + 100.0 / 7000.0)).abs() < 1e-15);
     // Switching 1.2 %, conduction 1 % at 200 kW: at 150 kW (a point of the table, which holds
     // 41 from 0 to 300 kW) η = 1/(1 + 0.012 + 0.0075), at 0 1/1.012; the standby draw joins the
     // auxiliaries' 250 W.
     let text = MODEL3.replace("[inverter]\nefficiency = 0.975\n", "[inverter]\nswitching_loss_fraction = 0.012\nconduction_loss_fraction = 0.01\nrated_power_kw = 200\nstandby_w = 80\n");
     let v = Vehicle::from_toml_str("m3", &text, &[]).unwrap();
-    assert!((v.inverter.eval(150e3) - 1.0 / 1.0195).abs() < 1e-12);
-    assert!((v.inverter.eval(0.0) - 1.0 / 1.012).abs() < 1e-12);
-    assert_eq!(v.aux_power_w, 330.0);
+    let evsim::vehicle::Powertrain::Electric(e) = &v.powertrain else {
+        panic!("the Model 3 is battery-electric")
+    };
+    assert!((e.inverter.eval(150e3) - 1.0 / 1.0195).abs() < 1e-12);
+    assert!((e.inverter.eval(0.0) - 1.0 / 1.012).abs() < 1e-12);
+    assert_eq!(v.chassis.aux_power_w, 330.0);
 }
 
 #[test]
@@ -307,11 +310,12 @@ fn the_inverters_current_losses_follow_its_semiconductor_and_voltage() {
         ],
     )
     .unwrap();
-    let (evsim::vehicle::Motor::Map(a), evsim::vehicle::Motor::Map(b)) =
-        (&plain.motor, &with.motor)
+    let (evsim::vehicle::Powertrain::Electric(a), evsim::vehicle::Powertrain::Electric(b)) =
+        (&plain.powertrain, &with.powertrain)
     else {
         panic!("map motors")
     };
+    let (a, b) = (&a.motor, &b.motor);
     // A grid point of the map (25 speeds, 21 torques): speed 3/24 of the top, torque 10/20.
     let (w, t) = (a.max_speed_rad_s * 3.0 / 24.0, a.peak_torque_nm * 0.5);
     let loss = |m: &evsim::components::MapMotor| {

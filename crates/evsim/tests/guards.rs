@@ -20,7 +20,7 @@ const SUMMARY: VehicleRunOptions = VehicleRunOptions { save_interval: 0 };
 fn a_nan_inside_a_run_is_an_error_naming_step_time_and_signal() {
     // The file would refuse a NaN mass; built in code it reaches the step loop.
     let mut v = model3();
-    v.mass_kg = f64::NAN;
+    v.chassis.mass_kg = f64::NAN;
     let c = PreparedCycle::new(&builtin("udds").unwrap());
     match run_backward(&v, &c, SUMMARY) {
         Err(Error::NonFinite {
@@ -40,7 +40,7 @@ fn a_nan_inside_a_run_is_an_error_naming_step_time_and_signal() {
     // An infinite capacity is finite arithmetic until SOC: 0/∞ is fine, but an infinite
     // resistance gives no current: also reported, not passed on.
     let mut v = model3();
-    v.battery.r0 = evsim::table::Table1::constant(f64::INFINITY);
+    v.powertrain.battery_mut().unwrap().r0 = evsim::table::Table1::constant(f64::INFINITY);
     assert!(matches!(
         run_backward(&v, &c, SUMMARY),
         Err(Error::NonFinite { .. })
@@ -69,7 +69,7 @@ fn a_ten_hour_cycle_runs_the_battery_down_and_says_so() {
     assert!(s.ledger.closure_relative_error < 1e-9);
     // Empty, it stops at the bottom of its window, and even the auxiliaries go unserved.
     assert!(
-        (s.soc_final - veh.battery.soc_min).abs() < 1e-9,
+        (s.soc_final - veh.battery().unwrap().soc_min).abs() < 1e-9,
         "{}",
         s.soc_final
     );

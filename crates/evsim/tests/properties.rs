@@ -3,7 +3,7 @@
 //! bitwise, and energy use moves the right way with mass, drag, rolling and efficiency.
 
 use evsim::cycle::SpeedCycle;
-use evsim::vehicle::Motor;
+use evsim::vehicle::Powertrain;
 use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRun, VehicleRunOptions};
 use proptest::prelude::*;
 
@@ -164,9 +164,9 @@ fn run(v: &Vehicle, c: &SpeedCycle) -> VehicleRun {
 }
 
 fn map(v: &Vehicle) -> &evsim::components::MapMotor {
-    match &v.motor {
-        Motor::Map(m) => m,
-        Motor::Dc(_) => unreachable!("the strategy makes map motors"),
+    match &v.powertrain {
+        Powertrain::Electric(e) => &e.motor,
+        _ => unreachable!("the strategy makes map motors"),
     }
 }
 
@@ -183,7 +183,7 @@ proptest! {
         prop_assert!(sum.friction_brake_energy_wh >= -1e-12);
         let h = r.history.unwrap();
         let m = map(&v);
-        let b = &v.battery;
+        let b = v.battery().unwrap();
         let aux_soc = s.aux * c.duration_s() / (b.capacity_c * s.ocv_low);
         for i in 1..h.len() {
             let w = h.column("motor_speed_rpm").unwrap()[i] * std::f64::consts::PI / 30.0;

@@ -45,7 +45,7 @@ fn the_mass_is_the_fixed_point_of_its_components() {
     let sum: f64 = breakdown.iter().map(|(_, kg)| kg).sum();
     assert!((sum - m).abs() < 1e-9);
     // The vehicle built for it carries that mass.
-    assert_eq!(ev.vehicle(&[40.0], m).unwrap().mass_kg, m);
+    assert_eq!(ev.vehicle(&[40.0], m).unwrap().chassis.mass_kg, m);
 }
 
 /// The best feasible objective over an enumeration of `values` (each a full candidate).

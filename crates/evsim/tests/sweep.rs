@@ -30,7 +30,7 @@ fn grid_cases_enumerate_in_order() {
     assert_eq!((c.cycle, c.values), (1, vec![1700.0, 1000.0]));
     // A case's vehicle carries its values.
     let v = s.vehicle(&s.case(5)).unwrap();
-    assert_eq!((v.mass_kg, v.aux_power_w), (1600.0, 1000.0));
+    assert_eq!((v.chassis.mass_kg, v.chassis.aux_power_w), (1600.0, 1000.0));
 }
 
 #[test]
@@ -197,7 +197,7 @@ fn derived_keys_follow_their_parameter() {
             format!("body.mass_kg={mass:?}"),
         ];
         let v = evsim::Vehicle::from_toml_str("v", &text, &set).unwrap();
-        assert_eq!(v.mass_kg, mass);
+        assert_eq!(v.chassis.mass_kg, mass);
         let alone =
             evsim::run_backward(&v, cycle, evsim::VehicleRunOptions { save_interval: 0 }).unwrap();
         let got = row.outcome.as_ref().unwrap();

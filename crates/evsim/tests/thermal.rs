@@ -115,7 +115,7 @@ fn the_books_close_with_the_hvac_and_the_pack_heats_by_the_circuits_loss() {
     let heating = l.wh("cabin_heating_wh").unwrap();
     assert!((heating - th.cabin_hvac_heat_wh).abs() < 1e-9 * heating);
     assert!(heating > 100.0, "{heating}");
-    let aux = v.aux_power_w * s.duration_s / 3600.0;
+    let aux = v.chassis.aux_power_w * s.duration_s / 3600.0;
     assert!(
         (l.wh("aux_wh").unwrap() - aux).abs() < 1e-9 * aux,
         "{} {aux}",
@@ -326,7 +326,7 @@ fn a_pack_heater_warms_the_pack_and_its_energy_has_its_own_line() {
     // flows through them).
     let base_th = base.summary.thermal.as_ref().unwrap();
     assert!(th.resistance_factor_end < 0.8 * base_th.resistance_factor_end);
-    let aux = v.aux_power_w * s.duration_s / 3600.0;
+    let aux = v.chassis.aux_power_w * s.duration_s / 3600.0;
     assert!((s.ledger.wh("aux_wh").unwrap() - aux).abs() < 1e-9 * aux);
 }
 

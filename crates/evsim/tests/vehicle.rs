@@ -155,8 +155,8 @@ fn limits_hold_at_every_step_and_misses_are_reported() {
     assert!(s.limited_steps.motor > 0);
     assert!(s.ledger.closure_relative_error < 1e-9);
     let h = r.history.unwrap();
-    let crate_motor = match &v.motor {
-        evsim::vehicle::Motor::Map(m) => m.clone(),
+    let crate_motor = match &v.powertrain {
+        evsim::vehicle::Powertrain::Electric(e) => e.motor.clone(),
         _ => unreachable!(),
     };
     for i in 0..h.len() {

@@ -161,8 +161,16 @@ fn split(path: &str) -> (&str, &str) {
 pub fn missing(kind: Kind, table: &toml::Table) -> Vec<String> {
     let mut out = Vec::new();
     let mut sections_seen: Vec<&str> = Vec::new();
+    // A vehicle file's sections of another powertrain than its own are not asked for.
+    let powertrain = match table.get("powertrain") {
+        Some(toml::Value::String(p)) => p.as_str(),
+        _ => "electric",
+    };
     for key in kind.keys() {
         let (section, name) = split(key.path);
+        if kind == Kind::Vehicle && !vehicle::of_powertrain(key.path, powertrain) {
+            continue;
+        }
         if let Some(array) = section.strip_suffix("[]") {
             if key.need != Need::Required {
                 continue;

@@ -8,6 +8,7 @@ use crate::{DriveScenario, Scenario, Vehicle};
 const MODEL3: &str = include_str!("../../../../vehicles/tesla-model-3-lr-awd-2022.toml");
 const DC: &str = include_str!("../../../../vehicles/paper-dc-ev.toml");
 const PAPER: &str = include_str!("../../../../scenarios/paper.toml");
+const IDEAL: &str = include_str!("../../../../vehicles/ideal-drive-model-3-chassis.toml");
 
 fn table(text: &str) -> toml::Table {
     text.parse().unwrap()
@@ -224,6 +225,9 @@ fn base_for(path: &str) -> toml::Table {
     if path.starts_with("motor.current_loop") || path.starts_with("motor.gain_controller") {
         return table(DC);
     }
+    if path.starts_with("ideal.") {
+        return table(IDEAL);
+    }
     if path.starts_with("thermal.") {
         let mut t = table(MODEL3);
         let mut thermal = table(THERMAL);
@@ -313,7 +317,11 @@ fn every_missing_required_key_is_named_at_once() {
         .iter()
         .filter(|k| k.need == Need::Required)
     {
-        let mut t = every_section();
+        let mut t = if k.path.starts_with("ideal.") {
+            table(IDEAL)
+        } else {
+            every_section()
+        };
         remove(&mut t, k.path);
         let e = Vehicle::from_table("v", t).unwrap_err().to_string();
         let shown = k.path.replace("[]", "[0]");

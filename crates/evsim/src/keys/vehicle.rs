@@ -9,9 +9,28 @@ const COAST: &str = "a coastdown road load (a_n, b_n_per_mps, c_n_per_mps2) or a
 const CAPACITY: &str = "capacity_kwh or capacity_ah";
 const R0: &str = "resistance_ohm, or resistance_soc with resistance_table_ohm";
 
+/// The sections only one kind of powertrain reads, with that kind.
+const POWERTRAIN_SECTIONS: [(&str, &str); 5] = [
+    ("motor", "electric"),
+    ("inverter", "electric"),
+    ("battery", "electric"),
+    ("charger", "electric"),
+    ("ideal", "ideal"),
+];
+
+/// Whether a file of `powertrain` reads the key at `path` (a key of the chassis, or of that
+/// powertrain's sections).
+pub(super) fn of_powertrain(path: &str, powertrain: &str) -> bool {
+    let section = path.split(['.', '[']).next().unwrap_or_default();
+    POWERTRAIN_SECTIONS
+        .iter()
+        .all(|&(s, kind)| s != section || kind == powertrain)
+}
+
 pub(super) const KEYS: &[Key] = &[
     key("name", "", Required, "text", None, "the vehicle's name, in outputs", Set("\"My sedan\"")),
     key("description", "", Optional("none"), "text", None, "free text", Commented("\"where the values come from\"")),
+    key("powertrain", "", Default("\"electric\""), "\"electric\" or \"ideal\"", None, "what drives the wheels: a battery-electric drive ([motor], [inverter], [battery], [charger]), or an ideal drive of fixed efficiency ([ideal])", Commented("\"electric\"")),
     // [body]
     key("body.mass_kg", "kg", Required, "> 0", Some((300.0, 40_000.0)), "test mass: the vehicle with its driver and load, as the road load was measured", Set("1927.8")),
     key("body.rotating_inertia_kg_m2", "kg·m²", Default("0.0"), "≥ 0", None, "inertia of the wheels and what turns with them at wheel speed (the motor's own is motor.rotor_inertia_kg_m2)", Set("0.0")),
@@ -87,6 +106,11 @@ pub(super) const KEYS: &[Key] = &[
     key("battery.max_charge_power_kw", "kW", Optional("no limit"), "> 0", None, "charge (regeneration) power limit", Commented("100.0")),
     key("battery.min_voltage_v", "V", Default("0.0"), "≥ 0", None, "lowest terminal voltage (a cell's, with cells_series)", Set("2.7")),
     key("battery.max_voltage_v", "V", Optional("no limit"), "> 0", None, "highest terminal voltage (a cell's, with cells_series)", Set("4.2")),
+    // [ideal]: powertrain = "ideal"
+    key("ideal.efficiency", "", Required, "more than 0, at most 1", None, "an ideal drive's efficiency from its store to the driven shaft (the final drive's input)", Commented("0.9")),
+    key("ideal.regen_efficiency", "", Optional("the same as efficiency"), "more than 0, at most 1", None, "from the driven shaft back to the store while regenerating", Commented("0.9")),
+    key("ideal.capacity_kwh", "kWh", Required, "> 0", Some((0.5, 1_000.0)), "the ideal store's usable energy", Commented("75.0")),
+    key("ideal.soc_initial", "", Default("1.0"), "0 to 1", None, "the store's state of charge at the start", Commented("1.0")),
     // [brakes]
     key("brakes.regen_max_fraction", "", Default("1.0"), "0 to 1", None, "the most of the braking the motor takes; friction brakes the rest", Set("1.0")),
     key("brakes.regen_zero_speed_kmh", "km/h", Default("3.0"), "≥ 0", None, "below this speed the friction brakes take all the braking", Set("3.0")),

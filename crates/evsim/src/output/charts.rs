@@ -10,7 +10,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::plot::{Chart, FONT_FAMILY};
 use super::{History, VehicleSummary};
 use crate::components::MapMotor;
-use crate::vehicle::{Motor, Vehicle};
+use crate::vehicle::{Powertrain, Vehicle};
 
 /// Font sizes as plotters takes them: it draws text at `size / 1.24` pixels per em, so the
 /// smallest text here is 18 / 1.24 = 14.5 px.
@@ -307,9 +307,10 @@ pub struct EfficiencyMapChart {
 impl EfficiencyMapChart {
     /// The chart for a run of `vehicle`; `None` for a motor without a map (the DC machine).
     pub fn new(h: &History, s: &VehicleSummary, vehicle: &Vehicle) -> Option<Self> {
-        let Motor::Map(m) = &vehicle.motor else {
+        let Powertrain::Electric(e) = &vehicle.powertrain else {
             return None;
         };
+        let m = &e.motor;
         let (speed, torque) = (h.column("motor_speed_rpm")?, h.column("motor_torque_nm")?);
         let n = speed.len().min(torque.len());
         let stride = n.div_ceil(MAX_POINTS).max(1);

@@ -21,9 +21,9 @@ fn udds(v: &Vehicle) -> VehicleRun {
 }
 
 fn map_motor(v: &Vehicle) -> &MapMotor {
-    match &v.motor {
-        Motor::Map(m) => m,
-        Motor::Dc(_) => panic!("the Model 3 has a map motor"),
+    match &v.powertrain {
+        crate::powertrain::Powertrain::Electric(e) => &e.motor,
+        _ => panic!("the Model 3 has a map motor"),
     }
 }
 
@@ -168,20 +168,33 @@ fn map_chart_renders_a_run() {
 
 #[test]
 fn a_dc_motor_has_no_map_chart() {
-    let mut v = model3();
-    v.motor = Motor::Dc(DcTraction {
-        machine: DcMotor {
-            torque_constant_nm_per_a: 0.5,
-            armature_resistance_ohm: 0.05,
-            armature_inductance_h: 1e-3,
+    let v = model3();
+    let crate::powertrain::Powertrain::Electric(e) = v.powertrain.clone() else {
+        panic!("the Model 3 has a map motor");
+    };
+    let dc = crate::powertrain::Electric {
+        motor: DcTraction {
+            machine: DcMotor {
+                torque_constant_nm_per_a: 0.5,
+                armature_resistance_ohm: 0.05,
+                armature_inductance_h: 1e-3,
+            },
+            peak_power_w: 100_000.0,
+            peak_torque_nm: 300.0,
+            max_speed_rad_s: 1000.0,
+            max_voltage_v: 600.0,
+            current_loop_time_constant_s: 0.005,
+            gain_controller: None,
         },
-        peak_power_w: 100_000.0,
-        peak_torque_nm: 300.0,
-        max_speed_rad_s: 1000.0,
-        max_voltage_v: 600.0,
-        current_loop_time_constant_s: 0.005,
-        gain_controller: None,
-    });
+        inverter: e.inverter,
+        battery: e.battery,
+        soc_initial: e.soc_initial,
+        charger_efficiency: e.charger_efficiency,
+    };
+    let v = Vehicle {
+        powertrain: crate::powertrain::Powertrain::Dc(dc),
+        ..v
+    };
     let h = History::default();
     assert!(EfficiencyMapChart::new(&h, &udds(&model3()).summary, &v).is_none());
 }

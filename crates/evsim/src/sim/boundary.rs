@@ -11,7 +11,7 @@
 //! the test's own answer, never the margin's: the point returned passes the test.
 
 /// A point's side of the boundary and its margin, with what the caller keeps of it.
-pub(super) struct Probe<T> {
+pub(crate) struct Probe<T> {
     /// Whether the test holds at the point.
     pub holds: bool,
     /// The margin: at most 0 where the test holds, above 0 where it fails (a margin of the
@@ -28,7 +28,7 @@ const MAX_PROBES: usize = 200;
 /// The last point at which `test` held, and what it gave there, once the bracket from `holds`
 /// (where it holds, with its margin and value) to `fails` (where it fails, with its margin) is
 /// at most `tol` wide. The ends may come in either order.
-pub(super) fn search<T>(
+pub(crate) fn search<T>(
     holds: (f64, f64, T),
     fails: (f64, f64),
     tol: f64,

@@ -1,11 +1,9 @@
-//! The two-pass path of the backward run (`Runner::follow`) against stepping every step one at a
+//! The battery-electric drive's block (`Drive::follow`) against stepping every step one at a
 //! time: the same runs to the bit, on cycles where limits bind and where they do not.
 
 use super::backward::run_backward_on;
+use super::paths::{Choice, Kernel, Width};
 use super::prepared::PreparedCycle;
-use super::runner::paths::Kernel;
-use super::runner::paths::Width;
-use super::runner::Runner;
 use super::{run_backward, VehicleRun, VehicleRunOptions};
 use crate::cycle::builtin;
 use crate::error::Result;
@@ -15,7 +13,7 @@ const MODEL3: &str = include_str!("../../../../vehicles/tesla-model-3-lr-awd-202
 const BOLT: &str = include_str!("../../../../vehicles/chevrolet-bolt-ev-2017.toml");
 const BOLT_2020: &str = include_str!("../../../../vehicles/chevrolet-bolt-ev-2020.toml");
 
-/// The backward run with every step taken by `Runner::step`.
+/// The backward run with every step taken by `Drive::step`.
 fn one_at_a_time(veh: &Vehicle, cycle: &PreparedCycle, save: usize) -> VehicleRun {
     one_at_a_time_or_error(veh, cycle, save).unwrap()
 }
@@ -90,8 +88,9 @@ fn packs_with_no_or_two_rc_pairs_and_r0_over_soc_follow_in_blocks_as_one_at_a_ti
     let packs = [(BOLT_2020, 0, true), (two_pairs.as_str(), 2, false)];
     for (text, pairs, constant_r0) in packs {
         let v = Vehicle::from_toml_str("t", text, &[]).unwrap();
-        assert_eq!(v.battery.constants(1.0).active(), pairs);
-        assert_eq!(v.battery.r0.constant_value().is_some(), constant_r0);
+        let b = v.battery().unwrap();
+        assert_eq!(b.constants(1.0).active(), pairs);
+        assert_eq!(b.r0.constant_value().is_some(), constant_r0);
         for cycle in ["udds", "us06"] {
             let c = PreparedCycle::new(&builtin(cycle).unwrap());
             for save in [0, 1] {
@@ -168,7 +167,12 @@ fn every_kernel(
     ];
     ways.into_iter()
         .map(|(kernel, width)| {
-            let run = run_backward_on(veh, cycle, options, kernel, width);
+            let paths = Choice {
+                block: true,
+                kernel,
+                width,
+            };
+            let run = run_backward_on(veh, cycle, options, paths).map(|(run, _)| run);
             (format!("{kernel:?}, map {width:?}"), run)
         })
         .collect()
@@ -186,18 +190,18 @@ pub(super) fn two_rc_pairs(text: &str) -> String {
     )
 }
 
-/// The run with every step taken by `Runner::step`, or its error.
+/// The run with every step taken by `Drive::step`, or its error.
 pub(super) fn one_at_a_time_or_error(
     veh: &Vehicle,
     cycle: &PreparedCycle,
     save: usize,
 ) -> Result<VehicleRun> {
-    let n = cycle.steps.len();
-    let mut r = Runner::new(veh, cycle.t0, cycle.v0, save, n);
-    for (k, s) in cycle.steps.iter().enumerate() {
-        r.step(s, Some(s.v), k + 1, k + 1 == n)?;
-    }
-    r.finish(cycle)
+    let options = VehicleRunOptions {
+        save_interval: save,
+    };
+    let (run, paths) = run_backward_on(veh, cycle, options, Choice::one_at_a_time())?;
+    assert_eq!(paths.step, cycle.steps.len(), "every step one at a time");
+    Ok(run)
 }
 
 /// `cycle` with one step of 1e308 s while cruising: its energies overflow, so a block holding
@@ -332,7 +336,8 @@ proptest::proptest! {
 /// another car that starts where the last run's rows were must not take them up.
 #[test]
 fn a_run_takes_up_none_of_the_last_runs_rows() {
-    use super::backward::drive_from;
+    use super::backward::{drive_range, RunState};
+    use crate::powertrain::{Powertrain, Start};
     let cycle = PreparedCycle::new(&builtin("udds").unwrap());
     let n = cycle.steps.len();
     // A stop among the cycle's last steps, where the last run's last block holds rows, and
@@ -343,9 +348,17 @@ fn a_run_takes_up_none_of_the_last_runs_rows() {
     let heavy =
         Vehicle::from_toml_str("model 3", MODEL3, &["body.mass_kg=2400".to_string()]).unwrap();
     let from_rest = |veh: &Vehicle| {
-        let mut r = Runner::new(veh, cycle.t0, 0.0, 1, n);
-        drive_from(&mut r, &cycle, first).unwrap();
-        r.finish(&cycle).unwrap()
+        let Powertrain::Electric(p) = &veh.powertrain else {
+            panic!("the Model 3 is battery-electric");
+        };
+        let ch = &veh.chassis;
+        let start = Start {
+            dynamics: false,
+            paths: Choice::detect(),
+        };
+        let mut r = RunState::start(p, ch, (cycle.t0, 0.0), (1, n), start);
+        drive_range(p, ch, &mut r, &cycle, first, n).unwrap();
+        r.finish(p, ch, &veh.name, &cycle).unwrap()
     };
     // On a thread of its own (no columns to take up), and after the other car's run.
     let alone = std::thread::scope(|s| s.spawn(|| from_rest(&heavy)).join().unwrap());

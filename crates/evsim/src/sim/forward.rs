@@ -13,13 +13,16 @@
 //! The drive train's fast states (battery RC voltages, SOC) are stepped with exact exponential
 //! updates inside each step, so the step can be long compared with their time constants.
 
+use super::backward::RunState;
+use super::paths::Choice;
 use super::prepared::{CycleStep, PreparedCycle};
-use super::runner::Runner;
 use super::tolerance::{check as tolerance_check, ToleranceReport};
 use super::VehicleRun;
+use crate::chassis::Chassis;
 use crate::control::{Driver, DriverState};
 use crate::error::{require_positive, Result};
 use crate::output::{DcDriveHistory, DcDriveSummary};
+use crate::powertrain::{each_drive, Drive, Start};
 use crate::vehicle::Vehicle;
 
 /// How a forward run steps and records.
@@ -75,7 +78,7 @@ fn trace_at(cycle: &PreparedCycle, t: f64) -> f64 {
 
 /// A driver following a cycle's trace on the forward run's grid: what it carries from one
 /// stretch of the cycle to the next (a thermal run drives the cycle a thermal step at a time).
-struct Follow {
+pub(super) struct Follow {
     driver: Driver,
     state: DriverState,
     /// Each cycle interval's sub-steps.
@@ -89,7 +92,7 @@ struct Follow {
 }
 
 impl Follow {
-    fn new(cycle: &PreparedCycle, options: ForwardOptions) -> Result<Self> {
+    pub(super) fn new(cycle: &PreparedCycle, options: ForwardOptions) -> Result<Self> {
         require_positive(&cycle.name, "time_step_s", options.time_step_s)?;
         options.driver.validate(&cycle.name, "driver")?;
         let splits: Vec<usize> = cycle
@@ -111,10 +114,11 @@ impl Follow {
         })
     }
 
-    /// Drives the cycle's steps `first..end` on `runner`.
-    fn drive(
+    /// Drives the cycle's steps `first..end` on `run` of powertrain `p` on chassis `ch`.
+    pub(super) fn drive<P: Drive>(
         &mut self,
-        runner: &mut Runner<'_>,
+        (p, ch): (&P, &Chassis),
+        run: &mut RunState<P>,
         cycle: &PreparedCycle,
         first: usize,
         end: usize,
@@ -141,21 +145,21 @@ impl Follow {
                 } else {
                     (v_ref_a, v_ref_b)
                 };
-                let v0 = runner.v;
+                let v0 = run.core.v;
                 let ask = driver.target(&self.state, v0, ahead_a, ahead_b, hs);
                 self.index += 1;
                 let last = self.index == self.total;
-                let delivered = runner.step(&sub, Some(ask), self.index, last)?;
+                let delivered = run.step(p, ch, &sub, Some(ask), self.index, last)?;
                 let stopped = v_ref_a <= 0.0 && v_ref_b <= 0.0;
                 driver.update(&mut self.state, v_ref_a - v0, hs, delivered, stopped);
             }
-            self.achieved.push(runner.v);
+            self.achieved.push(run.core.v);
         }
         Ok(())
     }
 
     /// The forward run of `run`: how well the driver followed the trace.
-    fn finish(
+    pub(super) fn finish(
         self,
         cycle: &PreparedCycle,
         run: VehicleRun,
@@ -197,14 +201,40 @@ pub fn run_forward(
     cycle: &PreparedCycle,
     options: ForwardOptions,
 ) -> Result<ForwardRun> {
+    run_forward_on(veh, cycle, options, Choice::detect())
+}
+
+/// [`run_forward`] on the paths `paths` chooses.
+pub(crate) fn run_forward_on(
+    veh: &Vehicle,
+    cycle: &PreparedCycle,
+    options: ForwardOptions,
+    paths: Choice,
+) -> Result<ForwardRun> {
+    each_drive!(&veh.powertrain, |p| forward(veh, p, cycle, options, paths))
+}
+
+/// The forward run of `veh`, whose powertrain is `p`.
+fn forward<P: Drive>(
+    veh: &Vehicle,
+    p: &P,
+    cycle: &PreparedCycle,
+    options: ForwardOptions,
+    paths: Choice,
+) -> Result<ForwardRun> {
     let mut follow = Follow::new(cycle, options)?;
-    let mut runner = Runner::new(veh, cycle.t0, cycle.v0, options.save_interval, follow.total)
-        .with_dc_dynamics(cycle.t0);
-    follow.drive(&mut runner, cycle, 0, cycle.steps.len())?;
+    let ch = &veh.chassis;
+    let start = Start {
+        dynamics: true,
+        paths,
+    };
+    let record = (options.save_interval, follow.total);
+    let mut run = RunState::start(p, ch, (cycle.t0, cycle.v0), record, start);
+    follow.drive((p, ch), &mut run, cycle, 0, cycle.steps.len())?;
     let t_end = cycle.steps.last().map_or(cycle.t0, |s| s.t);
-    let dc = runner.dc.take().map(|d| d.finish(t_end));
-    let run = runner.finish(cycle)?;
-    Ok(follow.finish(cycle, run, dc))
+    let dc = p.finish_dynamics(&mut run.st, t_end);
+    let out = run.finish(p, ch, &veh.name, cycle)?;
+    Ok(follow.finish(cycle, out, dc))
 }
 
 /// [`run_forward`] at `ambient` for a vehicle with a thermal model (`[thermal]`), the thermal
@@ -217,10 +247,21 @@ pub fn run_forward_at(
     options: ForwardOptions,
     ambient: super::Ambient,
 ) -> Result<ForwardRun> {
+    run_forward_at_on(veh, cycle, options, ambient, Choice::detect())
+}
+
+/// [`run_forward_at`] on the paths `paths` chooses.
+pub(crate) fn run_forward_at_on(
+    veh: &Vehicle,
+    cycle: &PreparedCycle,
+    options: ForwardOptions,
+    ambient: super::Ambient,
+    paths: Choice,
+) -> Result<ForwardRun> {
     let Some(th) = veh.thermal.as_ref() else {
-        return run_forward(veh, cycle, options);
+        return run_forward_on(veh, cycle, options, paths);
     };
-    if matches!(veh.motor, crate::vehicle::Motor::Dc(_)) {
+    if matches!(veh.powertrain, crate::powertrain::Powertrain::Dc(_)) {
         return Err(crate::Error::invalid(
             &veh.name,
             "thermal",
@@ -229,9 +270,22 @@ pub fn run_forward_at(
     }
     let mut follow = Follow::new(cycle, options)?;
     let record = (options.save_interval, follow.total);
-    let run = super::thermal::run_thermal(veh, th, cycle, record, ambient, |r, first, end| {
-        follow.drive(r, cycle, first, end)
-    })?;
+    let how = super::thermal::How {
+        record,
+        ambient,
+        start: Start {
+            dynamics: true,
+            paths,
+        },
+    };
+    let run = each_drive!(&veh.powertrain, |p| super::thermal::run_thermal(
+        veh,
+        p,
+        th,
+        cycle,
+        how,
+        |pc, r, first, end| follow.drive(pc, r, cycle, first, end)
+    ))?;
     Ok(follow.finish(cycle, run, None))
 }
 
@@ -239,8 +293,17 @@ pub fn run_forward_at(
 /// `dt`; returns the speed at each step's end. Road load alone slows the vehicle.
 pub fn coast_down(veh: &Vehicle, v0: f64, duration: f64, dt: f64) -> Result<Vec<f64>> {
     require_positive("coast-down", "dt", dt)?;
+    each_drive!(&veh.powertrain, |p| coasting(veh, p, v0, duration, dt))
+}
+
+fn coasting<P: Drive>(veh: &Vehicle, p: &P, v0: f64, duration: f64, dt: f64) -> Result<Vec<f64>> {
     let n = (duration / dt).round().max(1.0) as usize;
-    let mut runner = Runner::new(veh, 0.0, v0, 0, n).with_dc_dynamics(0.0);
+    let ch = &veh.chassis;
+    let start = Start {
+        dynamics: true,
+        paths: Choice::detect(),
+    };
+    let mut run = RunState::start(p, ch, (0.0, v0), (0, n), start);
     let mut speeds = Vec::with_capacity(n);
     for k in 0..n {
         let s = CycleStep {
@@ -252,8 +315,8 @@ pub fn coast_down(veh: &Vehicle, v0: f64, duration: f64, dt: f64) -> Result<Vec<
             sin: 0.0,
             cos: 1.0,
         };
-        runner.step(&s, None, k + 1, false)?;
-        speeds.push(runner.v);
+        run.step(p, ch, &s, None, k + 1, false)?;
+        speeds.push(run.core.v);
     }
     Ok(speeds)
 }

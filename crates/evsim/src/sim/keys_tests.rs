@@ -8,8 +8,8 @@
 //! limits the shipped files leave out.
 
 use super::follow_tests::{one_at_a_time_or_error, two_rc_pairs};
+use super::paths::{Choice, Kernel, Width};
 use super::prepared::PreparedCycle;
-use super::runner::paths::{Kernel, Width};
 use super::{backward::run_backward_on, VehicleRunOptions};
 use crate::cycle::builtin;
 use crate::vehicle::Vehicle;
@@ -119,6 +119,10 @@ fn not_drawn(key: &str) -> bool {
         // Read by a run at an ambient temperature alone, which sets the vehicle's resistances
         // and auxiliary draw anew for each stretch (`sim::thermal`); those are drawn here.
         || key.starts_with("thermal.")
+        // Another powertrain's (`powertrain::ideal`, held to its references by its own tests)
+        // and the key that picks it.
+        || key == "powertrain"
+        || key.starts_with("ideal.")
 }
 
 /// The keys a section of the vehicle file takes, as its error for an unknown key lists them.
@@ -164,7 +168,7 @@ fn every_key_of_the_vehicle_file_is_drawn_or_left_out_for_a_reason() {
     }
     let sections: Vec<String> = section_keys("")
         .into_iter()
-        .filter(|k| !["name", "description"].contains(&k.as_str()))
+        .filter(|k| !["name", "description", "powertrain"].contains(&k.as_str()))
         .collect();
     let mut missing = Vec::new();
     for key in sections.iter().flat_map(|s| section_keys(s)) {
@@ -306,7 +310,8 @@ proptest! {
             .collect();
         for (v, want) in vehicles.iter().zip(&alone) {
             for (kernel, width) in [(Kernel::detect(), Width::detect()), (Kernel::Portable, Width::Alone)] {
-                let run = run_backward_on(v, &c, options, kernel, width);
+                let paths = Choice { block: true, kernel, width };
+                let run = run_backward_on(v, &c, options, paths).map(|(run, _)| run);
                 prop_assert_eq!(&format!("{run:?}"), want, "blocks, {:?}", kernel);
             }
         }

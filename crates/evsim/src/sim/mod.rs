@@ -1,8 +1,8 @@
 //! Simulation loops.
 
 pub mod backward;
-mod boundary;
-mod dc_drive;
+pub(crate) mod boundary;
+pub(crate) mod core;
 #[cfg(test)]
 mod follow_tests;
 pub mod forward;
@@ -11,21 +11,24 @@ pub mod ftp;
 mod keys_tests;
 pub mod paper;
 mod paper_stats;
+pub(crate) mod paths;
 #[cfg(test)]
 mod paths_tests;
 pub mod perf;
 pub mod prepared;
 mod quadrature;
-mod runner;
+pub(crate) mod search;
+pub(crate) mod summary;
 pub mod thermal;
 pub mod tolerance;
+pub(crate) mod totals;
 
 pub use backward::{run_backward, run_backward_counted, VehicleRun, VehicleRunOptions};
 pub use forward::{coast_down, run_forward, run_forward_at, ForwardOptions, ForwardRun};
 pub use paper::{run_paper, PaperModel, RunOptions};
+pub use paths::PathCounts;
 pub use prepared::PreparedCycle;
 pub use quadrature::split_quadratic;
-pub use runner::paths::PathCounts;
 pub use thermal::{run_backward_at, soaked, temperature_sweep, Ambient};
 
 /// The most rows a recorded history may hold (about 150 to 300 MB); beyond it a run asks for a

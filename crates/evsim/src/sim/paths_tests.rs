@@ -6,10 +6,10 @@
 //! machine's widest lanes (AVX-512 where it has them, else AVX2); a CPU without AVX2 takes
 //! every step in blocks a step at a time, which the last test checks instead.
 
-use super::backward::run_backward_counted_on;
+use super::backward::run_backward_on;
 use super::follow_tests::two_rc_pairs;
+use super::paths::{Choice, Kernel, PathCounts};
 use super::prepared::PreparedCycle;
-use super::runner::paths::{Kernel, PathCounts, Width};
 use super::VehicleRunOptions;
 use crate::cycle::builtin;
 use crate::sweep::Sweep;
@@ -25,8 +25,7 @@ fn counts(text: &str, set: &[&str], cycle: &str) -> PathCounts {
     let v = Vehicle::from_toml_str("t", text, &set).unwrap();
     let c = PreparedCycle::new(&builtin(cycle).unwrap());
     let options = VehicleRunOptions { save_interval: 0 };
-    let (_, paths) =
-        run_backward_counted_on(&v, &c, options, Kernel::detect(), Width::detect()).unwrap();
+    let (_, paths) = run_backward_on(&v, &c, options, Choice::detect()).unwrap();
     assert_eq!(
         paths.total(),
         c.steps.len(),
@@ -97,9 +96,7 @@ fn the_10k_sweep_takes_the_blocks() {
     let mut all = PathCounts::default();
     for i in (0..sweep.total_cases()).step_by(100) {
         let v = sweep.vehicle(&sweep.case(i)).unwrap();
-        let (_, p) =
-            run_backward_counted_on(&v, &cycle, options, Kernel::detect(), Width::detect())
-                .unwrap();
+        let (_, p) = run_backward_on(&v, &cycle, options, Choice::detect()).unwrap();
         all.step += p.step;
         all.stretch += p.stretch;
         all.block += p.block;

@@ -8,9 +8,11 @@
 
 use serde::Serialize;
 
+use super::backward::RunState;
+use super::paths::Choice;
 use super::prepared::CycleStep;
-use super::runner::Runner;
 use crate::error::Result;
+use crate::powertrain::{each_drive, Drive, Powertrain, Start};
 use crate::vehicle::Vehicle;
 
 /// What a full-throttle ask exceeds the current speed by, per second, m/s².
@@ -65,17 +67,39 @@ pub(crate) fn full_throttle(
     duration: f64,
     stop: impl Fn(f64, f64) -> bool,
 ) -> Result<Vec<(f64, f64)>> {
+    each_drive!(&veh.powertrain, |p| throttle(
+        veh, p, v0, grade, duration, &stop
+    ))
+}
+
+/// A performance test's run of `veh` (whose powertrain is `p`) from speed `v0`, over `n` steps.
+fn test_run<P: Drive>(veh: &Vehicle, p: &P, v0: f64, n: usize) -> RunState<P> {
+    let start = Start {
+        dynamics: true,
+        paths: Choice::detect(),
+    };
+    RunState::start(p, &veh.chassis, (0.0, v0), (0, n), start)
+}
+
+fn throttle<P: Drive>(
+    veh: &Vehicle,
+    p: &P,
+    v0: f64,
+    grade: f64,
+    duration: f64,
+    stop: &impl Fn(f64, f64) -> bool,
+) -> Result<Vec<(f64, f64)>> {
     let n = (duration / DT).round() as usize;
-    let mut r = Runner::new(veh, 0.0, v0, 0, n).with_dc_dynamics(0.0);
+    let mut r = test_run(veh, p, v0, n);
     let mut out = vec![(0.0, v0)];
     for k in 0..n {
         let t = (k + 1) as f64 * DT;
         let mut s = flat(t, grade);
-        s.v = r.v + ASK_MPS2 * DT;
-        r.step(&s, Some(s.v), k + 1, false)?;
+        s.v = r.core.v + ASK_MPS2 * DT;
+        r.step(p, &veh.chassis, &s, Some(s.v), k + 1, false)?;
         let prev = out[out.len() - 1].1;
-        out.push((t, r.v));
-        if stop(prev, r.v) {
+        out.push((t, r.core.v));
+        if stop(prev, r.core.v) {
             break;
         }
     }
@@ -98,14 +122,18 @@ pub(crate) fn time_between(run: &[(f64, f64)], from: f64, to: f64) -> Option<f64
 
 /// Whether the vehicle holds `v` (m/s) for 10 s on `grade`: the ask is the same speed each step.
 pub(crate) fn holds(veh: &Vehicle, v: f64, grade: f64) -> Result<bool> {
+    each_drive!(&veh.powertrain, |p| holds_on(veh, p, v, grade))
+}
+
+fn holds_on<P: Drive>(veh: &Vehicle, p: &P, v: f64, grade: f64) -> Result<bool> {
     let n = (10.0 / DT) as usize;
-    let mut r = Runner::new(veh, 0.0, v, 0, n).with_dc_dynamics(0.0);
+    let mut r = test_run(veh, p, v, n);
     for k in 0..n {
         let mut s = flat((k + 1) as f64 * DT, grade);
         s.v = v;
-        r.step(&s, Some(v), k + 1, false)?;
+        r.step(p, &veh.chassis, &s, Some(v), k + 1, false)?;
     }
-    Ok(r.v >= v * (1.0 - 1e-3))
+    Ok(r.core.v >= v * (1.0 - 1e-3))
 }
 
 /// The largest grade in [0, 1) (rise over run) for which `ok(grade)`, by bisection.
@@ -159,50 +187,22 @@ pub(crate) fn acceleration_run(veh: &Vehicle, stop_at: Option<f64>) -> Result<Ve
 
 /// The pack's power over a 10 s pulse from rest at the bottom of its window (`soc_min`: its
 /// open-circuit voltage and resistance there, the RC pairs charging over the pulse, within its
-/// current, power and voltage limits), and the most the drive draws at full torque
-/// (`full_torque_demand_w`), W: a pack that gives the second when empty gives the drive's
-/// full performance at any state of charge.
-pub fn battery_power_w(veh: &Vehicle) -> (f64, f64) {
+/// current, power and voltage limits), and the most the drive draws at full torque (see
+/// `Electric::full_torque_demand_w`), W: a pack that gives the second when empty gives the
+/// drive's full performance at any state of charge. `None` for a powertrain without a pack.
+pub fn battery_power_w(veh: &Vehicle) -> Option<(f64, f64)> {
     /// The pulse, s.
     const PULSE_S: f64 = 10.0;
-    let pack = &veh.battery;
+    let ch = &veh.chassis;
+    let (pack, demand) = match &veh.powertrain {
+        Powertrain::Electric(e) => (&e.battery, e.full_torque_demand_w(ch)),
+        Powertrain::Dc(e) => (&e.battery, e.full_torque_demand_w(ch)),
+        Powertrain::Ideal(_) => return None,
+    };
     let soc = pack.soc_min;
     let mut state = pack.initial_state(soc);
     let c = pack.circuit(&mut state, &pack.constants(PULSE_S));
-    (pack.pulse_discharge(&c), full_torque_demand_w(veh))
-}
-
-/// The most terminal power the drive train draws at full motoring torque anywhere on the
-/// motor's speed range (W, auxiliaries included; the DC machine in steady state), the pack's
-/// own limits left out: what a pack must give for the drive's full performance. Taken at the
-/// envelope's corner and at 401 speeds from rest to the top (losses that rise with speed can
-/// put the most beyond the corner).
-fn full_torque_demand_w(veh: &Vehicle) -> f64 {
-    /// Speeds from rest to the top speed.
-    const POINTS: usize = 400;
-    let mut ctx = super::backward::Ctx::new(veh);
-    ctx.discharge_total = f64::INFINITY;
-    let (peak_torque, peak_power, top) = veh.motor.envelope();
-    // The envelope's corner, where full torque meets full power, and speeds evenly spread.
-    let corner = (peak_power / peak_torque).min(top);
-    (0..=POINTS)
-        .map(|k| top * k as f64 / POINTS as f64)
-        .chain([corner])
-        .map(|speed| {
-            let torque = veh.motor.max_torque(speed);
-            if let crate::vehicle::Motor::Dc(d) = &veh.motor {
-                ctx.dc_current_prev = d.machine.current(torque);
-            }
-            let mut step = super::backward::Step {
-                force: 1.0,
-                motor_speed: speed,
-                motor_torque: torque,
-                ..Default::default()
-            };
-            ctx.finish(&mut step, 1.0);
-            step.terminal
-        })
-        .fold(0.0, f64::max)
+    Some((pack.pulse_discharge(&c), demand))
 }
 
 /// Runs the performance tests.

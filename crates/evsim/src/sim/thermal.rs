@@ -12,13 +12,17 @@
 //! 10-minute soak after bag 2 is run parked with the key off. A vehicle without a thermal model
 //! runs as [`run_backward`] runs it.
 
-use super::backward::{drive_range, run_backward, VehicleRun, VehicleRunOptions};
+use super::backward::{
+    drive_range, energy_and_distance, run_backward_on, RunState, VehicleRun, VehicleRunOptions,
+};
+use super::paths::Choice;
 use super::prepared::PreparedCycle;
-use super::runner::{Carry, Runner};
+use crate::chassis::Chassis;
 use crate::components::thermal::{ConditioningFlows, NodeStep, MOVING_MPS};
 use crate::error::{Error, Result};
 use crate::ledger::J_PER_WH;
 use crate::output::{ThermalHistory, ThermalSummary};
+use crate::powertrain::{each_drive, Drive, Start};
 use crate::vehicle::{ThermalModel, Vehicle};
 
 mod nodes;
@@ -33,40 +37,69 @@ pub struct Ambient {
     pub soak_c: Option<f64>,
 }
 
-/// [`run_backward`] at `ambient` for a vehicle with a thermal model (`[thermal]`); the plain
-/// run for one without. `options.save_interval > 0` also records the thermal steps.
+/// [`run_backward`](super::run_backward) at `ambient` for a vehicle with a thermal model
+/// (`[thermal]`); the plain run for one without. `options.save_interval > 0` also records the
+/// thermal steps.
 pub fn run_backward_at(
     veh: &Vehicle,
     cycle: &PreparedCycle,
     options: VehicleRunOptions,
     ambient: Ambient,
 ) -> Result<VehicleRun> {
-    let Some(th) = veh.thermal.as_ref() else {
-        return run_backward(veh, cycle, options);
-    };
-    let steps = cycle.steps.len();
-    run_thermal(
-        veh,
-        th,
-        cycle,
-        (options.save_interval, steps),
-        ambient,
-        |runner, first, end| drive_range(runner, cycle, first, end),
-    )
+    run_backward_at_on(veh, cycle, options, ambient, Choice::detect())
 }
 
-/// The thermal model `th` of `veh` stepped beside a drive of `cycle`, whichever way `drive`
-/// takes the cycle's steps `first..end` on a runner (the backward run's, or the forward run's
-/// driver): `record` is (every how many steps a history row, 0 for none; how many steps the
-/// run takes, for the history's size).
-pub(super) fn run_thermal(
+/// [`run_backward_at`] on the paths `paths` chooses.
+pub(crate) fn run_backward_at_on(
     veh: &Vehicle,
+    cycle: &PreparedCycle,
+    options: VehicleRunOptions,
+    ambient: Ambient,
+    paths: Choice,
+) -> Result<VehicleRun> {
+    let Some(th) = veh.thermal.as_ref() else {
+        return run_backward_on(veh, cycle, options, paths).map(|(run, _)| run);
+    };
+    let how = How {
+        record: (options.save_interval, cycle.steps.len()),
+        ambient,
+        start: Start {
+            dynamics: false,
+            paths,
+        },
+    };
+    each_drive!(&veh.powertrain, |p| run_thermal(
+        veh,
+        p,
+        th,
+        cycle,
+        how,
+        |(p, ch), run, first, end| drive_range(p, ch, run, cycle, first, end)
+    ))
+}
+
+/// How a thermal run runs: `record` is (every how many steps a history row, 0 for none; how
+/// many steps the run takes, for the history's size), in `ambient`, its powertrain started as
+/// `start` says.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct How {
+    pub record: (usize, usize),
+    pub ambient: Ambient,
+    pub start: Start,
+}
+
+/// The thermal model `th` of `veh` (whose powertrain is `p`) stepped beside a drive of `cycle`,
+/// whichever way `drive` takes the cycle's steps `first..end` on a run (the backward run's, or
+/// the forward run's driver).
+pub(super) fn run_thermal<P: Drive>(
+    veh: &Vehicle,
+    _p: &P,
     th: &ThermalModel,
     cycle: &PreparedCycle,
-    record: (usize, usize),
-    ambient: Ambient,
-    mut drive: impl FnMut(&mut Runner<'_>, usize, usize) -> Result<()>,
+    how: How,
+    mut drive: impl FnMut((&P, &Chassis), &mut RunState<P>, usize, usize) -> Result<()>,
 ) -> Result<VehicleRun> {
+    let (record, ambient) = (how.record, how.ambient);
     let (save_interval, history_steps) = record;
     let origin = cycle.name.as_str();
     crate::vehicle::check_celsius(origin, "ambient_c", ambient.ambient_c)?;
@@ -78,7 +111,7 @@ pub(super) fn run_thermal(
     let (pack, cabin, hvac) = (&th.pack, &th.cabin, &th.hvac);
     let g_pk = th.coolant.map_or(0.0, |c| c.conductance_to_pack_w_per_k);
     let mut work = veh.clone();
-    let mut carry: Option<Carry> = None;
+    let mut run: Option<RunState<P>> = None;
     let mut nodes = Nodes::soaked(soak);
     let mut s = ThermalSummary {
         ambient_c: t_amb,
@@ -126,14 +159,16 @@ pub(super) fn run_thermal(
         // The pack at its temperature: its resistances scaled anew only where their factor
         // changed (a table's copy), its charge limit each step.
         let factor = pack.resistance_factor(nodes.t_pack);
-        if factor != last_factor {
-            work.battery.set_resistance_factor(&veh.battery, factor);
-            if let Some(c) = &mut carry {
-                c.pack_changed();
+        let pack_changed = factor != last_factor;
+        if let (Some(w), Some(base)) = (work.powertrain.battery_mut(), veh.powertrain.battery()) {
+            if pack_changed {
+                w.set_resistance_factor(base, factor);
             }
+            w.max_charge_power_w = charge_limit_w(veh, nodes.t_pack);
+        }
+        if pack_changed {
             last_factor = factor;
         }
-        work.battery.max_charge_power_w = charge_limit_w(veh, nodes.t_pack);
         let links = [
             (ua, t_amb),
             (pack.conductance_to_cabin_w_per_k, nodes.t_pack),
@@ -161,20 +196,32 @@ pub(super) fn run_thermal(
                 dt,
             )
         });
-        work.aux_power_w = veh.aux_power_w + flows.electrical_w() + cond.heater_w + cond.chiller_w;
-        let mut runner = match carry.take() {
-            None => Runner::new(&work, cycle.t0, cycle.v0, save_interval, history_steps),
-            Some(c) => Runner::resume(&work, c),
+        work.chassis.aux_power_w =
+            veh.chassis.aux_power_w + flows.electrical_w() + cond.heater_w + cond.chiller_w;
+        let p = P::of(&work.powertrain)
+            .ok_or_else(|| Error::invalid(origin, "powertrain", "changed kind within a run"))?;
+        let ch = &work.chassis;
+        let r = match &mut run {
+            None => run.insert(RunState::start(
+                p,
+                ch,
+                (cycle.t0, cycle.v0),
+                (save_interval, history_steps),
+                how.start,
+            )),
+            Some(r) => {
+                p.changed(&mut r.st, &mut r.cache, pack_changed);
+                r
+            }
         };
-        runner.end = end;
-        drive(&mut runner, k, end)?;
-        let (loss, drive_loss) = (runner.resistive_loss_j(), runner.drive_loss_j());
+        r.core.end = end;
+        drive((p, ch), r, k, end)?;
+        let (loss, drive_loss) = P::losses_j(&r.core);
         if end == n || bag_ends.contains(&end) {
-            let now = runner.energy_and_distance();
+            let now = energy_and_distance::<P>(&r.core);
             bags.push((now.0 - bag_start.0, now.1 - bag_start.1));
             bag_start = now;
         }
-        carry = Some(runner.release());
         let src = Sources {
             pack_j: loss - loss_before,
             conditioning_w: cond.heat_w,
@@ -210,10 +257,12 @@ pub(super) fn run_thermal(
         }
         k = end;
     }
-    let Some(carry) = carry else {
+    let Some(r) = run else {
         return Err(Error::invalid(origin, "cycle", "has no steps"));
     };
-    let mut run = Runner::resume(&work, carry).finish(cycle)?;
+    let p = P::of(&work.powertrain)
+        .ok_or_else(|| Error::invalid(origin, "powertrain", "changed kind within a run"))?;
+    let mut run = r.finish(p, &work.chassis, &veh.name, cycle)?;
     nodes.summarise(th, &mut s);
     let limit_kw = |t: f64| {
         th.charge_limit_w
@@ -242,7 +291,7 @@ pub(super) fn run_thermal(
     }
     if let [a, b, c] = bags[..] {
         let w = super::ftp::weighted_wh_per_mi([a, b, c]);
-        run.summary.ftp_weighted_wh_per_mi_wall = Some(w / veh.charger_efficiency);
+        run.summary.ftp_weighted_wh_per_mi_wall = Some(w / veh.powertrain.charger_efficiency());
     }
     run.summary.thermal = Some(Box::new(s));
     run.thermal = history;
@@ -278,10 +327,12 @@ fn cabin_shell_w_per_k(th: &ThermalModel, steps: &[super::prepared::CycleStep]) 
 /// a short test (the performance runs) takes, too short for the pack to warm.
 pub fn soaked(veh: &Vehicle, t_c: f64) -> Vehicle {
     let mut work = veh.clone();
-    if let Some(th) = veh.thermal.as_ref() {
+    if let (Some(th), Some(base)) = (veh.thermal.as_ref(), veh.powertrain.battery()) {
         let factor = th.pack.resistance_factor(t_c);
-        work.battery.set_resistance_factor(&veh.battery, factor);
-        work.battery.max_charge_power_w = charge_limit_w(veh, t_c);
+        if let Some(pack) = work.powertrain.battery_mut() {
+            pack.set_resistance_factor(base, factor);
+            pack.max_charge_power_w = charge_limit_w(veh, t_c);
+        }
     }
     work
 }
@@ -293,9 +344,11 @@ fn charge_limit_w(veh: &Vehicle, t_pack_c: f64) -> f64 {
         .thermal
         .as_ref()
         .and_then(|th| th.charge_limit_w.as_ref());
-    by_temperature.map_or(veh.battery.max_charge_power_w, |t| {
-        veh.battery.max_charge_power_w.min(t.eval(t_pack_c))
-    })
+    let base = veh
+        .powertrain
+        .battery()
+        .map_or(f64::INFINITY, |p| p.max_charge_power_w);
+    by_temperature.map_or(base, |t| base.min(t.eval(t_pack_c)))
 }
 
 #[allow(clippy::too_many_arguments)]

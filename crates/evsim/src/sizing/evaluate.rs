@@ -354,7 +354,9 @@ impl<'a> Evaluator<'a> {
             });
         }
         if let (Some(pct), false) = (r.battery_power_margin_pct, missed(&checks)) {
-            let (available, demand) = crate::sim::perf::battery_power_w(&v);
+            // A powertrain without a pack has no such limit: the margin is as large as can be.
+            let (available, demand) =
+                crate::sim::perf::battery_power_w(&v).unwrap_or((f64::INFINITY, 0.0));
             let ratio = available / demand.max(1e-9);
             checks.push(Check {
                 name: "battery_power_margin_pct",

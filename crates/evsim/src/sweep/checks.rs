@@ -5,7 +5,7 @@ use super::design::Axis;
 use super::figures::Figures;
 use super::spec::{Base, Sweep};
 use crate::error::{Error, Result};
-use crate::vehicle::{Motor, Vehicle};
+use crate::vehicle::{Powertrain, Vehicle};
 use crate::RunMode;
 
 /// Vehicle keys (or sections) that only a forward-facing run reads (`sim::dc_drive`).
@@ -27,9 +27,11 @@ const GAIN_LOOP: &str = "motor.gain_controller";
 /// The figures of a sweep of `vehicle` in `mode`: a DC machine's forward-facing runs add the
 /// armature's, and, with the paper's gain loop, the loop's.
 pub(super) fn vehicle_figures(vehicle: &Vehicle, mode: RunMode) -> Figures {
-    match (mode, &vehicle.motor) {
-        (RunMode::Forward, Motor::Dc(dc)) if dc.gain_controller.is_some() => Figures::GainLoop,
-        (RunMode::Forward, Motor::Dc(_)) => Figures::DcDrive,
+    match (mode, &vehicle.powertrain) {
+        (RunMode::Forward, Powertrain::Dc(dc)) if dc.motor.gain_controller.is_some() => {
+            Figures::GainLoop
+        }
+        (RunMode::Forward, Powertrain::Dc(_)) => Figures::DcDrive,
         _ => Figures::Vehicle,
     }
 }

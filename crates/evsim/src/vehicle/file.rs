@@ -6,12 +6,13 @@ use serde::{Deserialize, Serialize};
 
 use super::battery_file::BatteryFile;
 use super::inverter_file::InverterFile;
-use super::motor_file::MotorFile;
+use super::motor_file::{Motor, MotorFile};
 use super::thermal_file::ThermalFile;
-use super::{Driveline, Motor, RegenBlend, RoadLoad, Vehicle};
+use super::{Chassis, Driveline, RegenBlend, RoadLoad, Vehicle};
 use crate::components::battery::Pack;
 use crate::error::{require_non_negative, require_positive, Error, Result};
 use crate::keys::{self, Kind};
+use crate::powertrain::{Electric, Ideal, Powertrain};
 use crate::scenario::apply_override;
 use crate::table::Table1;
 
@@ -23,13 +24,20 @@ pub(super) struct VehicleFile {
     name: String,
     #[serde(default)]
     description: Option<String>,
+    /// The kind of powertrain (`electric` when left out).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    powertrain: Option<String>,
     body: BodyFile,
     road_load: RoadLoadFile,
     driveline: DrivelineFile,
-    motor: MotorFile,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    motor: Option<MotorFile>,
     #[serde(default)]
     inverter: InverterFile,
-    battery: BatteryFile,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    battery: Option<BatteryFile>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    ideal: Option<IdealFile>,
     #[serde(default)]
     brakes: BrakesFile,
     #[serde(default)]
@@ -47,6 +55,33 @@ pub(super) struct Reuse {
     motor: Option<(Motor, f64)>,
     inverter: Option<Table1>,
     battery: Option<(Pack, f64)>,
+}
+
+/// `[ideal]`: a drive of fixed efficiency (`powertrain = "ideal"`).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct IdealFile {
+    efficiency: f64,
+    regen_efficiency: Option<f64>,
+    capacity_kwh: f64,
+    #[serde(default = "one")]
+    soc_initial: f64,
+}
+
+impl IdealFile {
+    fn build(&self, o: &str) -> Result<Ideal> {
+        fraction(o, "ideal.efficiency", self.efficiency, false)?;
+        let regen = self.regen_efficiency.unwrap_or(self.efficiency);
+        fraction(o, "ideal.regen_efficiency", regen, false)?;
+        require_positive(o, "ideal.capacity_kwh", self.capacity_kwh)?;
+        fraction(o, "ideal.soc_initial", self.soc_initial, true)?;
+        Ok(Ideal {
+            efficiency: self.efficiency,
+            regen_efficiency: regen,
+            capacity_j: self.capacity_kwh * 3.6e6,
+            soc_initial: self.soc_initial,
+        })
+    }
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -114,7 +149,7 @@ struct AuxFile {
     power_w: f64,
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 struct ChargerFile {
     /// Wall to battery, of the conversion alone when `standby_w` is given.
@@ -301,9 +336,10 @@ impl VehicleFile {
             "body" => self.body = v.try_into()?,
             "road_load" => self.road_load = v.try_into()?,
             "driveline" => self.driveline = v.try_into()?,
-            "motor" => self.motor = v.try_into()?,
+            "motor" => self.motor = Some(v.try_into()?),
             "inverter" => self.inverter = v.try_into()?,
-            "battery" => self.battery = v.try_into()?,
+            "battery" => self.battery = Some(v.try_into()?),
+            "ideal" => self.ideal = Some(v.try_into()?),
             "brakes" => self.brakes = v.try_into()?,
             "aux" => self.aux = v.try_into()?,
             "charger" => self.charger = v.try_into()?,
@@ -321,9 +357,9 @@ impl VehicleFile {
     /// a template to reuse (`None` for a section that does not build).
     pub(super) fn reusable(&self) -> Reuse {
         Reuse {
-            motor: self.motor.build("").ok(),
+            motor: self.motor.as_ref().and_then(|m| m.build("").ok()),
             inverter: self.inverter.build("").ok(),
-            battery: self.battery.build("").ok(),
+            battery: self.battery.as_ref().and_then(|b| b.build("").ok()),
         }
     }
 
@@ -363,38 +399,58 @@ impl VehicleFile {
             regen_efficiency: regen_eff,
         };
         let road_load = self.road_load.build(o)?;
-        if self.motor.drag_in_road_load && matches!(road_load, RoadLoad::Physical { .. }) {
-            return Err(Error::invalid(
-                o,
-                "motor.drag_in_road_load",
-                "needs a coastdown road load (a_n, b_n_per_mps, c_n_per_mps2): a physical road load holds no drive drag",
-            ));
+        let electric = self.electric(o)?;
+        if let Some((_, m, _)) = &electric {
+            if m.drag_in_road_load && matches!(road_load, RoadLoad::Physical { .. }) {
+                return Err(Error::invalid(
+                    o,
+                    "motor.drag_in_road_load",
+                    "needs a coastdown road load (a_n, b_n_per_mps, c_n_per_mps2): a physical road load holds no drive drag",
+                ));
+            }
         }
-        let (motor, rotor) = match &reuse.motor {
-            Some(built) if kept("motor") => built.clone(),
-            _ => self.motor.build(o)?,
+        let (motor, rotor) = match &electric {
+            Some((_, m, _)) => match &reuse.motor {
+                Some(built) if kept("motor") => (Some(built.0.clone()), built.1),
+                _ => {
+                    let (motor, rotor) = m.build(o)?;
+                    (Some(motor), rotor)
+                }
+            },
+            None => (None, 0.0),
         };
-        if let Some((key, v)) = road_load.turns_negative(driveline.road_speed(motor.max_speed())) {
+        let ideal = self.ideal.as_ref().map(|i| i.build(o)).transpose()?;
+        let top = match (&motor, &ideal) {
+            (Some(m), _) => m.max_speed(),
+            _ => f64::INFINITY,
+        };
+        if let Some((key, v)) = road_load.turns_negative(driveline.road_speed(top)) {
             return Err(Error::invalid(
                 o,
                 key,
                 format!(
                     "makes the coastdown force A + B·v + C·v² negative at {:.1} km/h, within the vehicle's top speed ({:.1} km/h): a road load must resist motion at every speed a run reaches",
                     v * 3.6,
-                    driveline.road_speed(motor.max_speed()) * 3.6
+                    driveline.road_speed(top) * 3.6
                 ),
             ));
         }
         let r = d.wheel_radius_m;
         let inertial_mass_kg = self.body.mass_kg
             + (self.body.rotating_inertia_kg_m2 + rotor * d.gear_ratio * d.gear_ratio) / (r * r);
-        let inverter = match &reuse.inverter {
-            Some(built) if kept("inverter") => built.clone(),
-            _ => self.inverter.build(o)?,
-        };
-        let (battery, soc_initial) = match &reuse.battery {
-            Some(built) if kept("battery") => built.clone(),
-            _ => self.battery.build(o)?,
+        let pack = match &electric {
+            Some((_, _, battery)) => {
+                let inverter = match &reuse.inverter {
+                    Some(built) if kept("inverter") => built.clone(),
+                    _ => self.inverter.build(o)?,
+                };
+                let battery = match &reuse.battery {
+                    Some(built) if kept("battery") => built.clone(),
+                    _ => battery.build(o)?,
+                };
+                Some((inverter, battery))
+            }
+            None => None,
         };
         let b = &self.brakes;
         fraction(o, "brakes.regen_max_fraction", b.regen_max_fraction, true)?;
@@ -417,24 +473,112 @@ impl VehicleFile {
         };
         require_non_negative(o, "aux.power_w", self.aux.power_w)?;
         require_non_negative(o, "inverter.standby_w", self.inverter.standby_w)?;
-        let charger_efficiency = self.charger.efficiency(o)?;
+        let powertrain = match (motor, ideal, pack) {
+            (Some(motor), None, Some((inverter, (battery, soc_initial)))) => {
+                let charger_efficiency = self.charger.efficiency(o)?;
+                match motor {
+                    Motor::Map(motor) => Powertrain::Electric(Electric {
+                        motor,
+                        inverter,
+                        battery,
+                        soc_initial,
+                        charger_efficiency,
+                    }),
+                    Motor::Dc(motor) => Powertrain::Dc(Electric {
+                        motor,
+                        inverter,
+                        battery,
+                        soc_initial,
+                        charger_efficiency,
+                    }),
+                }
+            }
+            (None, Some(ideal), None) => Powertrain::Ideal(ideal),
+            _ => {
+                return Err(Error::invalid(
+                    o,
+                    "powertrain",
+                    "has neither its sections nor a kind",
+                ))
+            }
+        };
         let thermal = self.thermal.as_ref().map(|t| t.build(o)).transpose()?;
         Ok(Vehicle {
             name: self.name,
-            mass_kg: self.body.mass_kg,
-            inertial_mass_kg,
-            grip: self.body.tyre_friction_coefficient * self.body.driven_axle_weight_fraction,
-            road_load,
-            driveline,
-            motor,
-            inverter,
-            battery,
-            soc_initial,
-            regen,
-            aux_power_w: self.aux.power_w + self.inverter.standby_w,
-            charger_efficiency,
+            chassis: Chassis {
+                mass_kg: self.body.mass_kg,
+                inertial_mass_kg,
+                grip: self.body.tyre_friction_coefficient * self.body.driven_axle_weight_fraction,
+                road_load,
+                driveline,
+                regen,
+                aux_power_w: self.aux.power_w + self.inverter.standby_w,
+            },
+            powertrain,
             thermal,
         })
+    }
+
+    /// The electric powertrain's sections (`[motor]` and `[battery]`), where the file's
+    /// powertrain is electric; `None` for another kind, whose sections are the file's alone.
+    #[allow(clippy::type_complexity)]
+    fn electric(&self, o: &str) -> Result<Option<((), &MotorFile, &BatteryFile)>> {
+        let kind = self.powertrain.as_deref().unwrap_or("electric");
+        let (electric_sections, ideal_sections): (&[(&str, bool)], &[(&str, bool)]) = (
+            &[
+                ("motor", self.motor.is_some()),
+                ("battery", self.battery.is_some()),
+            ],
+            &[("ideal", self.ideal.is_some())],
+        );
+        let refuse = |sections: &[(&str, bool)], what: &str| -> Result<()> {
+            match sections.iter().find(|(_, given)| *given) {
+                Some((name, _)) => Err(Error::invalid(
+                    o,
+                    name,
+                    format!("belongs to another powertrain; this vehicle's is {what}: leave the section out or set `powertrain`"),
+                )),
+                None => Ok(()),
+            }
+        };
+        let need = |sections: &[(&str, bool)], what: &str| -> Result<()> {
+            match sections.iter().find(|(_, given)| !*given) {
+                Some((name, _)) => Err(Error::invalid(
+                    o,
+                    name,
+                    format!("missing: a vehicle whose powertrain is {what} needs [{name}]"),
+                )),
+                None => Ok(()),
+            }
+        };
+        match kind {
+            "electric" => {
+                refuse(ideal_sections, "\"electric\"")?;
+                need(electric_sections, "\"electric\"")?;
+                match (&self.motor, &self.battery) {
+                    (Some(m), Some(b)) => Ok(Some(((), m, b))),
+                    _ => Ok(None),
+                }
+            }
+            "ideal" => {
+                refuse(electric_sections, "\"ideal\"")?;
+                need(ideal_sections, "\"ideal\"")?;
+                for (key, given) in [
+                    ("inverter", self.inverter != InverterFile::default()),
+                    ("charger", self.charger != ChargerFile::default()),
+                ] {
+                    if given {
+                        refuse(&[(key, true)], "\"ideal\"")?;
+                    }
+                }
+                Ok(None)
+            }
+            other => Err(Error::invalid(
+                o,
+                "powertrain",
+                format!("found \"{other}\", expected \"electric\" or \"ideal\""),
+            )),
+        }
     }
 }
 

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::file::{fraction, one};
 use crate::error::{require_non_negative, require_positive, Error, Result};
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct InverterFile {
     #[serde(default = "one")]

@@ -3,13 +3,32 @@
 use serde::{Deserialize, Serialize};
 
 use super::file::RPM;
-use super::{DcTraction, Motor};
+use super::DcTraction;
 use crate::components::machine::{Machine, Unit};
 use crate::components::map_motor::try_drive_map;
 use crate::components::{DcMotor, MapMotor};
 use crate::control::PiGain;
 use crate::error::{require_non_negative, require_positive, Error, Result};
 use crate::table::Table2;
+
+/// The traction motor a `[motor]` section builds.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) enum Motor {
+    /// Map-based motor.
+    Map(MapMotor),
+    /// The paper's DC machine with an ideal controller.
+    Dc(DcTraction),
+}
+
+impl Motor {
+    /// Top speed, rad/s.
+    pub(super) fn max_speed(&self) -> f64 {
+        match self {
+            Motor::Map(m) => m.max_speed_rad_s,
+            Motor::Dc(d) => d.max_speed_rad_s,
+        }
+    }
+}
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]

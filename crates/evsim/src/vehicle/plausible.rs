@@ -2,7 +2,7 @@
 //! vehicle may be anything) but is most often a mistake of unit or magnitude (a mass in
 //! tonnes, an area in cm², a pack in Wh), so the binary warns, or with `--strict` refuses.
 
-use super::{Motor, RoadLoad, Vehicle};
+use super::{Powertrain, RoadLoad, Vehicle};
 use crate::keys::{self, Kind};
 
 /// A parameter outside its typical range.
@@ -34,29 +34,32 @@ impl Vehicle {
     pub fn implausible(&self) -> Vec<Implausible> {
         // (key, value, unit); the typical range is the key's in `keys` (one for a figure
         // worked out from several keys, named after the key it stands for).
+        let ch = &self.chassis;
         let mut checks: Vec<(&'static str, &'static str, f64, &'static str)> = vec![
-            ("body.mass_kg", "body.mass_kg", self.mass_kg, "kg"),
+            ("body.mass_kg", "body.mass_kg", ch.mass_kg, "kg"),
             (
                 "driveline.gear_ratio",
                 "driveline.gear_ratio",
-                self.driveline.gear_ratio,
+                ch.driveline.gear_ratio,
                 "",
             ),
             (
                 "driveline.wheel_radius_m",
                 "driveline.wheel_radius_m",
-                self.driveline.wheel_radius_m,
+                ch.driveline.wheel_radius_m,
                 "m",
             ),
-            ("aux.power_w", "aux.power_w", self.aux_power_w, "W"),
-            (
+            ("aux.power_w", "aux.power_w", ch.aux_power_w, "W"),
+        ];
+        if let Some(b) = self.battery() {
+            checks.push((
                 "battery capacity (at mean OCV)",
                 "battery.capacity_kwh",
-                self.battery.capacity_c * self.battery.ocv.mean(0.0, 1.0) / 3.6e6,
+                b.capacity_c * b.ocv.mean(0.0, 1.0) / 3.6e6,
                 "kWh",
-            ),
-        ];
-        match self.road_load {
+            ));
+        }
+        match ch.road_load {
             RoadLoad::Physical {
                 drag_area_m2,
                 rolling_resistance_coefficient,
@@ -93,11 +96,14 @@ impl Vehicle {
                 ),
             ]),
         }
-        let power_kw = match &self.motor {
-            Motor::Map(m) => m.peak_power_w,
-            Motor::Dc(d) => d.peak_power_w,
-        } / 1e3;
-        checks.push(("motor.peak_power_kw", "motor.peak_power_kw", power_kw, "kW"));
+        let power_w = match &self.powertrain {
+            Powertrain::Electric(e) => Some(e.motor.peak_power_w),
+            Powertrain::Dc(e) => Some(e.motor.peak_power_w),
+            Powertrain::Ideal(_) => None,
+        };
+        if let Some(p) = power_w {
+            checks.push(("motor.peak_power_kw", "motor.peak_power_kw", p / 1e3, "kW"));
+        }
         checks
             .into_iter()
             .filter_map(|(key, range_of, value, unit)| {

@@ -1,12 +1,12 @@
-//! A step's drive chain from the road to the motor's shaft, written once over a [`Lane`] type:
-//! the road-load forces, inertia, the driveline's speeds and arms, the regeneration blend and the
-//! motor's envelope. `Ctx::evaluate` (a step at any speed, any motor) takes the kinematics and
-//! the blend with `f64`; a block's first pass takes [`ChainConstants::chain`] four consecutive
-//! steps to a vector where the CPU has AVX2 (else a step at a time); a sweep's lanes take it a
-//! run a lane.
+//! A step's chain from the road to the driven shaft (the final drive's input), written once over
+//! a [`Lane`] type: the road-load forces, inertia, the final drive's speeds and arms, the
+//! regeneration blend, the tyres' grip and the torque the powertrain is asked for within its
+//! envelope. A powertrain's single step (any speed) takes it with `f64`; the battery-electric
+//! drive's block takes [`ChainConstants::chain`] four consecutive steps to a vector where the
+//! CPU has AVX2 (else a step at a time).
 
 use super::road::{Driveline, RegenBlend, RoadCoefficients};
-use super::{Vehicle, G};
+use super::{Chassis, G};
 use crate::components::map_motor::Envelope;
 use crate::lane::{Lane, Mask, Wide};
 
@@ -129,17 +129,17 @@ pub(crate) struct Kinematics<L> {
 }
 
 impl Body<f64> {
-    /// What the kinematics need of `veh`.
-    pub(crate) fn new(veh: &Vehicle) -> Self {
+    /// What the kinematics need of chassis `ch`.
+    pub(crate) fn new(ch: &Chassis) -> Self {
         Body {
-            road: veh.road_load.coefficients(veh.mass_kg),
-            inertial_mass_kg: veh.inertial_mass_kg,
-            wheel_radius_m: veh.driveline.wheel_radius_m,
-            gear_ratio: veh.driveline.gear_ratio,
-            regen_max: veh.regen.max_fraction,
-            regen_zero_mps: veh.regen.zero_speed_mps,
-            regen_full_mps: veh.regen.full_speed_mps,
-            grip_n: veh.grip * veh.mass_kg * G,
+            road: ch.road_load.coefficients(ch.mass_kg),
+            inertial_mass_kg: ch.inertial_mass_kg,
+            wheel_radius_m: ch.driveline.wheel_radius_m,
+            gear_ratio: ch.driveline.gear_ratio,
+            regen_max: ch.regen.max_fraction,
+            regen_zero_mps: ch.regen.zero_speed_mps,
+            regen_full_mps: ch.regen.full_speed_mps,
+            grip_n: ch.grip * ch.mass_kg * G,
         }
     }
 }
@@ -202,7 +202,8 @@ impl<L: Lane> Body<L> {
     }
 }
 
-/// What a step's chain needs of a vehicle, a value per lane.
+/// What a step's chain needs of a vehicle: its chassis and the envelope of the torque its
+/// powertrain gives the driven shaft, a value per lane.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct ChainConstants<L: Lane> {
     pub body: Body<L>,
@@ -230,14 +231,15 @@ pub(crate) struct Chain<L: Lane> {
 }
 
 impl ChainConstants<f64> {
-    /// What the chain needs of `veh`.
-    pub(crate) fn new(veh: &Vehicle) -> Self {
+    /// What the chain needs of chassis `ch` driven within `envelope` (the powertrain's, at the
+    /// final drive's input).
+    pub(crate) fn new(ch: &Chassis, envelope: Envelope<f64>) -> Self {
         ChainConstants {
-            body: Body::new(veh),
-            motor: veh.motor.chain_envelope(),
-            traction_arm: veh.driveline.traction_arm(),
-            regen_arm: veh.driveline.regen_arm(),
-            regen_efficiency: veh.driveline.regen_efficiency,
+            body: Body::new(ch),
+            motor: envelope,
+            traction_arm: ch.driveline.traction_arm(),
+            regen_arm: ch.driveline.regen_arm(),
+            regen_efficiency: ch.driveline.regen_efficiency,
         }
     }
 }

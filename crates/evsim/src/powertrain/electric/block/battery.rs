@@ -19,8 +19,8 @@ use super::BLOCK;
 use crate::components::battery::{
     carried_source_voltage, current, Carry, Circuit, Pack, PackState, StepConstants, Window,
 };
-use crate::sim::runner::paths::Width;
-use crate::sim::runner::totals::{book_drive, book_pack, DriveFigures, Totals, PARTS};
+use crate::sim::paths::Width;
+use crate::sim::totals::{book_drive, book_pack, DriveFigures, Totals, PARTS};
 use crate::table::segment_value;
 
 /// The fewest groups of four steps the books take in vector lanes: they load and store every
@@ -31,7 +31,7 @@ const VECTOR_GROUPS: usize = 8;
 /// What pass 2 keeps of each step it takes: the current and the circuit, for the books, and
 /// what a history records of the pack.
 #[derive(Debug, Clone)]
-pub(in crate::sim::runner) struct PackColumns {
+pub(in crate::powertrain::electric) struct PackColumns {
     /// Current, A.
     pub current_a: [f64; BLOCK],
     /// Open-circuit voltage, effective source voltage, V, and R0, Ω.
@@ -47,7 +47,7 @@ pub(in crate::sim::runner) struct PackColumns {
 
 /// What a history records of the pack's flows over a block: terminal voltage, V, and power, W.
 #[derive(Debug, Clone)]
-pub(in crate::sim::runner) struct FlowColumns {
+pub(in crate::powertrain::electric) struct FlowColumns {
     pub terminal_v: [f64; BLOCK],
     pub power_w: [f64; BLOCK],
 }
@@ -374,7 +374,7 @@ fn vector_books(
     cols: &BookColumns<'_>,
     first: usize,
     groups: usize,
-    parts: &mut [[f64; crate::sim::runner::totals::at::SUMS]; PARTS],
+    parts: &mut [[f64; crate::sim::totals::at::SUMS]; PARTS],
     out: Option<&mut FlowColumns>,
 ) -> bool {
     #[cfg(target_arch = "x86_64")]

@@ -16,14 +16,14 @@
 //! source voltage E and resistance R over the step (the pack's own law, `V = E − I·R`, is the
 //! paper's equation (6) with R_A = −R).
 
-use super::backward::{power_ratio, Ctx, Step};
-use super::prepared::CycleStep;
+use super::DcTraction;
 use crate::components::battery::Circuit;
 use crate::components::dc_motor::{ArmatureStep, ArmatureWeights};
 use crate::control::{gain_loop::Unbounded, LoopPoint, PiGain, PiGainState};
 use crate::error::{Error, Result};
 use crate::output::{DcDriveHistory, DcDriveSample, DcDriveSummary};
-use crate::vehicle::DcTraction;
+use crate::powertrain::electric::step::{power_ratio, Ctx, Step};
+use crate::sim::prepared::CycleStep;
 
 /// The longest step of the gain loop, s: the paper's own step (its time constant K/(K_I·E) is
 /// about 20 ms per unit of K with the paper's gains).
@@ -41,8 +41,7 @@ struct GainLoop {
 }
 
 /// The DC drive train's state in a forward run.
-pub(super) struct DcDrive<'a> {
-    motor: &'a DcTraction,
+pub(crate) struct DcDrive {
     /// Armature current at the end of the last step, A.
     current_a: f64,
     /// The last step's armature figures, for the gain loop and the record, and its start current.
@@ -62,11 +61,10 @@ pub(super) struct DcDrive<'a> {
     t0: f64,
 }
 
-impl<'a> DcDrive<'a> {
+impl DcDrive {
     /// At rest with no current, recording a history if `record`.
-    pub(super) fn new(motor: &'a DcTraction, t0: f64, record: bool) -> Self {
+    pub(super) fn new(motor: &DcTraction, t0: f64, record: bool) -> Self {
         Self {
-            motor,
             current_a: 0.0,
             last: ArmatureStep::default(),
             start_current_a: 0.0,
@@ -99,9 +97,15 @@ impl<'a> DcDrive<'a> {
     /// current gives, plus the friction brakes' force, which answers at once and stays as the
     /// asked step has it.
     #[inline(never)]
-    pub(super) fn respond(&mut self, ctx: &Ctx<'_>, s: &CycleStep, v0: f64, step: &mut Step) {
+    pub(super) fn respond(
+        &mut self,
+        m: &DcTraction,
+        ctx: &Ctx<'_, DcTraction>,
+        s: &CycleStep,
+        v0: f64,
+        step: &mut Step,
+    ) {
         let asked = *step;
-        let m = self.motor;
         let k = &m.machine;
         let (w, follow) = match self.weights {
             Some(w) if w.0.h == s.h => w,
@@ -114,8 +118,8 @@ impl<'a> DcDrive<'a> {
         // The closed current loop answers as a first-order lag: where the current should be at
         // the step's end (the controller holds the voltage that puts it there).
         let aim = target + (i0 - target) * follow;
-        let friction_force = if asked.v_mean > 0.0 {
-            asked.friction / asked.v_mean
+        let friction_force = if asked.w.v_mean > 0.0 {
+            asked.w.friction / asked.w.v_mean
         } else {
             0.0
         };
@@ -124,10 +128,10 @@ impl<'a> DcDrive<'a> {
             let out = ctx.kinematics(s, v0, v);
             let arm = k.current_controlled_step(&w, i0, aim, out.motor_speed, m.max_voltage_v);
             let torque = k.torque_constant_nm_per_a * arm.mean_current_a;
-            let excess = out.force - ctx.wheel_force(torque) - friction_force;
+            let excess = out.w.force - ctx.wheel_force(torque) - friction_force;
             (out, arm, excess)
         };
-        let (mut lo, mut hi) = (0.0, asked.v.max(v0) + 1.0);
+        let (mut lo, mut hi) = (0.0, asked.w.v.max(v0) + 1.0);
         let (mut out, mut arm, start) = at(0.0);
         if start < 0.0 {
             for _ in 0..200 {
@@ -155,9 +159,9 @@ impl<'a> DcDrive<'a> {
         let torque = k.torque_constant_nm_per_a * arm.mean_current_a;
         out.motor_torque = torque;
         out.shaft = torque * out.motor_speed;
-        let drive_wheel = ctx.wheel_force(torque) * out.v_mean;
-        out.friction = if torque < 0.0 || friction_force < 0.0 {
-            out.wheel - drive_wheel
+        let drive_wheel = ctx.wheel_force(torque) * out.w.v_mean;
+        out.w.friction = if torque < 0.0 || friction_force < 0.0 {
+            out.w.wheel - drive_wheel
         } else {
             0.0
         };
@@ -177,8 +181,10 @@ impl<'a> DcDrive<'a> {
 
     /// After the battery's step (its circuit was `c`): steps the gain loop and records the step
     /// that ended at `t`, number `index`.
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn after_pack(
         &mut self,
+        motor: &DcTraction,
         c: &Circuit,
         t: f64,
         h: f64,
@@ -193,7 +199,7 @@ impl<'a> DcDrive<'a> {
             internal_voltage_v: c.e,
             resistance_ohm: -c.r,
         };
-        let k = &self.motor.machine;
+        let k = &motor.machine;
         let fail = |_: Unbounded| Error::GainLoop {
             step: index,
             time_s: t,

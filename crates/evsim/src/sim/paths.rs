@@ -9,7 +9,7 @@ use crate::lane::Avx2;
 /// four steps to an instruction where the baseline's two do not pay. The same figures either
 /// way, to the bit: no fused multiply-adds, the same operations in the same order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(in crate::sim) enum Kernel {
+pub(crate) enum Kernel {
     /// The build's own target.
     Portable,
     /// AVX2, chosen only where the CPU has it (the proof is its).
@@ -19,7 +19,7 @@ pub(in crate::sim) enum Kernel {
 
 impl Kernel {
     /// The fastest this CPU runs.
-    pub(in crate::sim) fn detect() -> Self {
+    pub(crate) fn detect() -> Self {
         #[cfg(target_arch = "x86_64")]
         if let Some(avx) = Avx2::detect() {
             return Kernel::Avx2(avx);
@@ -31,7 +31,7 @@ impl Kernel {
 /// How many lanes a block's vector paths take at once (its motor map and books, a step a
 /// lane), where the CPU has them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(in crate::sim) enum Width {
+pub(crate) enum Width {
     /// None: a step, or a run, at a time.
     Alone,
     /// Four, in AVX2 registers.
@@ -44,7 +44,7 @@ pub(in crate::sim) enum Width {
 
 impl Width {
     /// The most this CPU takes.
-    pub(in crate::sim) fn detect() -> Self {
+    pub(crate) fn detect() -> Self {
         #[cfg(target_arch = "x86_64")]
         {
             if crate::lane::Avx512::detect().is_some() {
@@ -55,6 +55,36 @@ impl Width {
             }
         }
         Width::Alone
+    }
+}
+
+/// Which paths a run's steps may take: the block along the trace (or none: every step one at
+/// a time), how its loops are compiled and how wide they run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Choice {
+    pub block: bool,
+    pub kernel: Kernel,
+    pub width: Width,
+}
+
+impl Choice {
+    /// The fastest this CPU runs.
+    pub(crate) fn detect() -> Self {
+        Choice {
+            block: true,
+            kernel: Kernel::detect(),
+            width: Width::detect(),
+        }
+    }
+
+    /// Every step one at a time.
+    #[cfg(test)]
+    pub(crate) fn one_at_a_time() -> Self {
+        Choice {
+            block: false,
+            kernel: Kernel::Portable,
+            width: Width::Alone,
+        }
     }
 }
 

@@ -9,21 +9,20 @@
 //! vector lanes, a step a lane ([`map_columns`]), where the CPU has them, the map's axes are
 //! even and the inverter has one efficiency, else a step at a time.
 
+use super::maps::Maps;
 use super::BLOCK;
+use crate::chassis::kinematics::{Chain, ChainConstants};
 use crate::components::inverter::Inverter;
 use crate::components::map_motor::MapMotor;
 #[cfg(target_arch = "x86_64")]
 use crate::lane::{Avx2, Avx512, F64x4, F64x8};
 use crate::lane::{Mask, Wide};
-use crate::sim::backward::Ctx;
+use crate::sim::paths::{Kernel, Width};
 use crate::sim::prepared::Trace;
-use crate::sim::runner::maps::Maps;
-use crate::sim::runner::paths::{Kernel, Width};
-use crate::vehicle::chain::{Chain, ChainConstants};
 
 /// The drive chain over a block of steps.
 #[derive(Debug, Clone)]
-pub(in crate::sim::runner) struct ChainColumns {
+pub(in crate::powertrain::electric) struct ChainColumns {
     /// Step length, s, and mean speed, m/s.
     pub h: [f64; BLOCK],
     pub v_mean: [f64; BLOCK],
@@ -80,14 +79,14 @@ impl ChainColumns {
     #[allow(clippy::too_many_arguments)]
     pub(super) fn run(
         &mut self,
-        ctx: &Ctx<'_>,
+        chain: &ChainConstants<f64>,
         motor: &MapMotor,
+        inverter: Inverter<'_>,
+        hint: &mut [usize; 2],
         trace: &Trace,
-        first: usize,
-        n: usize,
+        (first, n): (usize, usize),
         (kernel, width): (Kernel, Width),
     ) -> usize {
-        let chain = &ctx.chain;
         let end = (first + n.min(BLOCK)).min(trace.len());
         let r = first.min(end)..end;
         let steps = Steps {
@@ -109,10 +108,8 @@ impl ChainColumns {
             dc: &mut self.dc,
         };
         let (speed, torque) = (&self.motor_speed, &self.torque);
-        if !map_columns(width, motor, ctx.inverter(), speed, torque, n, out) {
-            let mut hint = ctx.map_hint.get();
-            self.electrical_in(motor, ctx.inverter(), n, &mut hint);
-            ctx.map_hint.set(hint);
+        if !map_columns(width, motor, inverter, speed, torque, n, out) {
+            self.electrical_in(motor, inverter, n, hint);
         }
         n
     }

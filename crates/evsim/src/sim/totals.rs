@@ -15,62 +15,62 @@ use crate::ledger::VehicleAccumulator;
 use crate::output::vehicle::LimitCounts;
 
 /// The parts each sum is kept in.
-pub(super) const PARTS: usize = 4;
+pub(crate) const PARTS: usize = 4;
 
 /// Where each sum sits in [`Totals::parts`]: energies in J, distance in m, current in A,
 /// voltage in V.
-pub(super) mod at {
-    pub(in crate::sim::runner) const AERO: usize = 0;
-    pub(in crate::sim::runner) const ROLLING: usize = 1;
-    pub(in crate::sim::runner) const GRADE: usize = 2;
-    pub(in crate::sim::runner) const KINETIC: usize = 3;
-    pub(in crate::sim::runner) const DRIVELINE: usize = 4;
-    pub(in crate::sim::runner) const MOTOR: usize = 5;
-    pub(in crate::sim::runner) const INVERTER: usize = 6;
-    pub(in crate::sim::runner) const AUX: usize = 7;
-    pub(in crate::sim::runner) const FRICTION: usize = 8;
+pub(crate) mod at {
+    pub(crate) const AERO: usize = 0;
+    pub(crate) const ROLLING: usize = 1;
+    pub(crate) const GRADE: usize = 2;
+    pub(crate) const KINETIC: usize = 3;
+    pub(crate) const DRIVELINE: usize = 4;
+    pub(crate) const MOTOR: usize = 5;
+    pub(crate) const INVERTER: usize = 6;
+    pub(crate) const AUX: usize = 7;
+    pub(crate) const FRICTION: usize = 8;
     /// Wheel energy driving (≥ 0) and braking (≤ 0).
-    pub(in crate::sim::runner) const WHEEL_POS: usize = 9;
-    pub(in crate::sim::runner) const WHEEL_NEG: usize = 10;
-    pub(in crate::sim::runner) const DISTANCE: usize = 11;
-    pub(in crate::sim::runner) const R0: usize = 12;
-    pub(in crate::sim::runner) const RC: usize = 13;
-    pub(in crate::sim::runner) const RC_STORED: usize = 14;
-    pub(in crate::sim::runner) const CHEM_OUT: usize = 15;
-    pub(in crate::sim::runner) const CHEM_IN: usize = 16;
+    pub(crate) const WHEEL_POS: usize = 9;
+    pub(crate) const WHEEL_NEG: usize = 10;
+    pub(crate) const DISTANCE: usize = 11;
+    pub(crate) const R0: usize = 12;
+    pub(crate) const RC: usize = 13;
+    pub(crate) const RC_STORED: usize = 14;
+    pub(crate) const CHEM_OUT: usize = 15;
+    pub(crate) const CHEM_IN: usize = 16;
     /// Battery terminal energy out (≥ 0) and in (≤ 0).
-    pub(in crate::sim::runner) const TERMINAL_OUT: usize = 17;
-    pub(in crate::sim::runner) const REGEN: usize = 18;
+    pub(crate) const TERMINAL_OUT: usize = 17;
+    pub(crate) const REGEN: usize = 18;
     /// The energies above end here: the rest are extremes.
-    pub(in crate::sim::runner) const ENERGIES: usize = 19;
+    pub(crate) const ENERGIES: usize = 19;
     /// Highest and lowest battery current and terminal voltage.
-    pub(in crate::sim::runner) const I_MAX: usize = 19;
-    pub(in crate::sim::runner) const I_MIN: usize = 20;
-    pub(in crate::sim::runner) const V_MAX: usize = 21;
-    pub(in crate::sim::runner) const V_MIN: usize = 22;
-    pub(in crate::sim::runner) const SUMS: usize = 23;
+    pub(crate) const I_MAX: usize = 19;
+    pub(crate) const I_MIN: usize = 20;
+    pub(crate) const V_MAX: usize = 21;
+    pub(crate) const V_MIN: usize = 22;
+    pub(crate) const SUMS: usize = 23;
 }
 
 /// The running sums of a vehicle run.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Totals {
+pub(crate) struct Totals {
     /// The sums along the trace in their parts (see the module's notes): part `q`'s sums,
     /// by [`at`].
-    pub(super) parts: [[f64; at::SUMS]; PARTS],
+    pub(crate) parts: [[f64; at::SUMS]; PARTS],
     /// What only `Runner::book` adds to, one step at a time: the DC machine's magnetic
     /// energy, J; the auxiliary energy the pack could not serve, J; the largest shortfall behind
     /// the trace, m/s, and the time more than 0.1 km/h behind, s.
-    pub(super) motor_magnetic: f64,
-    pub(super) aux_unserved: f64,
-    pub(super) miss_max: f64,
-    pub(super) miss_time: f64,
-    pub(super) limits: LimitCounts,
+    pub(crate) motor_magnetic: f64,
+    pub(crate) aux_unserved: f64,
+    pub(crate) miss_max: f64,
+    pub(crate) miss_time: f64,
+    pub(crate) limits: LimitCounts,
     /// Steps booked: the next step adds to part `steps mod 4`.
-    pub(super) steps: usize,
+    pub(crate) steps: usize,
 }
 
 impl Totals {
-    pub(super) fn new() -> Self {
+    pub(crate) fn new() -> Self {
         let mut part = [0.0; at::SUMS];
         part[at::I_MAX] = f64::NEG_INFINITY;
         part[at::V_MAX] = f64::NEG_INFINITY;
@@ -88,8 +88,20 @@ impl Totals {
         }
     }
 
+    /// Books a step's shortfall behind the trace (m/s) over its length `h` (s): the largest,
+    /// and the time more than 0.1 km/h behind.
+    #[inline(always)]
+    pub(crate) fn book_shortfall(&mut self, shortfall: f64, h: f64) {
+        if shortfall > self.miss_max {
+            self.miss_max = shortfall;
+        }
+        if shortfall > 0.1 / 3.6 {
+            self.miss_time += h;
+        }
+    }
+
     /// A sum's figure for the run: `(p₀ + p₁) + (p₂ + p₃)`.
-    pub(super) fn sum(&self, at: usize) -> f64 {
+    pub(crate) fn sum(&self, at: usize) -> f64 {
         let p = self.sum_parts(at);
         (p[0] + p[1]) + (p[2] + p[3])
     }
@@ -101,7 +113,7 @@ impl Totals {
 
     /// The highest current and voltage, and the lowest, over the run's steps:
     /// `[[i_max, i_min], [v_max, v_min]]`.
-    pub(super) fn ranges(&self) -> [[f64; 2]; 2] {
+    pub(crate) fn ranges(&self) -> [[f64; 2]; 2] {
         // The first part's, then each later part's where it lies beyond (as a step's own
         // figure replaces the part's only where it lies beyond).
         let greatest = |at: usize| {
@@ -119,7 +131,7 @@ impl Totals {
     }
 
     /// The ledger's sums.
-    pub(super) fn accumulator(&self) -> VehicleAccumulator {
+    pub(crate) fn accumulator(&self) -> VehicleAccumulator {
         let s = |at| self.sum(at);
         VehicleAccumulator {
             aero_j: s(at::AERO),
@@ -145,7 +157,7 @@ impl Totals {
     /// (Each tested on its own, which runs several to an instruction, where their plain sum
     /// would wait on each addition in turn: the block path asks twice a block.)
     #[inline]
-    pub(super) fn is_finite(&self) -> bool {
+    pub(crate) fn is_finite(&self) -> bool {
         /// Which of the parts' numbers, one after the other, are energies.
         const ENERGY: [bool; PARTS * at::SUMS] = {
             let mut energy = [false; PARTS * at::SUMS];
@@ -165,7 +177,7 @@ impl Totals {
 
 /// What the books take of a step, up to the inverter, a value per lane (see `Runner::book`).
 #[derive(Debug, Clone, Copy)]
-pub(super) struct DriveFigures<L> {
+pub(crate) struct DriveFigures<L> {
     /// Step length, s, and mean speed, m/s.
     pub h: L,
     pub v_mean: L,
@@ -191,7 +203,7 @@ pub(super) struct DriveFigures<L> {
 /// lane: every path's books (`Runner::book` one step at a time, a block's four steps a lane and
 /// a part each).
 #[inline(always)]
-pub(super) fn book_drive<L: Lane>(s: &mut [L; at::SUMS], d: &DriveFigures<L>) {
+pub(crate) fn book_drive<L: Lane>(s: &mut [L; at::SUMS], d: &DriveFigures<L>) {
     use at::*;
     let (h, vh) = (d.h, d.v_mean * d.h);
     s[AERO] = s[AERO] + d.aero * vh;
@@ -213,7 +225,7 @@ pub(super) fn book_drive<L: Lane>(s: &mut [L; at::SUMS], d: &DriveFigures<L>) {
 /// Adds the battery's part of a step of length `h` (its flows `f`) to one part of the sums, a
 /// value per lane, as [`book_drive`] adds the drive train's.
 #[inline(always)]
-pub(super) fn book_pack<L: Lane>(s: &mut [L; at::SUMS], h: L, f: &PackFlows<L>) {
+pub(crate) fn book_pack<L: Lane>(s: &mut [L; at::SUMS], h: L, f: &PackFlows<L>) {
     use at::*;
     let zero = h.like(0.0);
     s[R0] = s[R0] + f.r0_loss_j;

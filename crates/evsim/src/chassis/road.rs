@@ -1,4 +1,4 @@
-//! Road load and driveline.
+//! Road load, the final drive and wheels, and the braking blend.
 
 use crate::lane::Lane;
 
@@ -139,7 +139,7 @@ impl RoadLoad {
 }
 
 /// A road load's coefficients for one mass (see [`RoadLoad::coefficients`]), a value per lane
-/// (`f64`, one vehicle, by default); its forces are `vehicle::chain`'s.
+/// (`f64`, one vehicle, by default); its forces are `chassis::kinematics`'.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct RoadCoefficients<L: Lane = f64> {
     /// Drag per speed squared, N/(m/s)².
@@ -155,7 +155,8 @@ pub(crate) struct RoadCoefficients<L: Lane = f64> {
     pub(crate) weight: L,
 }
 
-/// A single-speed reduction between motor and wheels.
+/// The reduction between the driven shaft (a battery-electric drive's motor, a gearbox's output)
+/// and the wheels, and the wheels' radius.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Driveline {
     /// Motor turns per wheel turn.
@@ -172,7 +173,7 @@ impl Driveline {
     /// Motor speed for a road speed, rad/s.
     #[inline]
     pub fn motor_speed(&self, v: f64) -> f64 {
-        super::chain::motor_speed(v, self.wheel_radius_m, self.gear_ratio)
+        super::kinematics::motor_speed(v, self.wheel_radius_m, self.gear_ratio)
     }
 
     /// Road speed for a motor speed, m/s.

@@ -1,0 +1,259 @@
+//! The powertrain seam. A vehicle is a chassis (`crate::chassis`) and a powertrain; the
+//! chassis turns each step of a cycle into what the wheels ask (speed, force, power, the step's
+//! length) and the powertrain delivers what it can. Each kind is a room of its own, a variant of
+//! [`Powertrain`] and an implementation of [`Drive`], the one interface the run loops (backward,
+//! forward, thermal, the FTP's bags, the performance tests) call:
+//!
+//! - [`electric`]: the battery-electric drive (efficiency-map machines, inverter, pack, charger)
+//!   and its fast path along the trace;
+//! - [`dc`]: the paper's DC machine in a car (the battery-electric drive's step with the DC
+//!   machine's losses, and, forward-facing, its armature current and gain loop as states);
+//! - [`ideal`]: a drive of fixed efficiency from an ideal store, what the car would use with a
+//!   perfect drive.
+//!
+//! A kind gives its step (a candidate end speed's figures, its limits, the search where one
+//! binds), its state and caches, its ledger lines, its history columns and its summary; the run
+//! loops, the thermal loop, sweeps, sizing, calibration and the outputs know it only through
+//! [`Drive`]. The loops are generic over it, so each kind's step is compiled into them (no
+//! trait object in the hot loop); [`each_drive`] is the one `match` that picks the kind.
+
+pub mod dc;
+pub mod electric;
+pub mod ideal;
+
+use crate::chassis::Chassis;
+use crate::components::battery::Pack;
+use crate::components::map_motor::MapMotor;
+use crate::error::Result;
+use crate::sim::core::Core;
+use crate::sim::prepared::{CycleStep, PreparedCycle};
+use crate::sim::VehicleRun;
+
+pub use dc::DcTraction;
+pub use electric::Electric;
+pub use ideal::Ideal;
+
+/// A vehicle's powertrain: one variant per kind.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Powertrain {
+    /// A battery-electric drive: efficiency-map machines, inverter, pack and charger.
+    Electric(Electric<MapMotor>),
+    /// The paper's separately excited DC machine with its ideal converter, a pack and a charger.
+    Dc(Electric<DcTraction>),
+    /// A drive of fixed efficiency from an ideal energy store.
+    Ideal(Ideal),
+}
+
+/// Runs `$body` with `$p` bound to the powertrain `$pt`'s own kind (a reference to the
+/// variant's value): the one place that lists the kinds for the run loops.
+macro_rules! each_drive {
+    ($pt:expr, |$p:ident| $body:expr) => {
+        match $pt {
+            $crate::powertrain::Powertrain::Electric($p) => $body,
+            $crate::powertrain::Powertrain::Dc($p) => $body,
+            $crate::powertrain::Powertrain::Ideal($p) => $body,
+        }
+    };
+}
+pub(crate) use each_drive;
+
+impl Powertrain {
+    /// The kind's name, as a vehicle file's `powertrain` key gives it.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Powertrain::Electric(_) => "electric",
+            Powertrain::Dc(_) => "dc",
+            Powertrain::Ideal(_) => "ideal",
+        }
+    }
+
+    /// The traction battery, for the kinds that have one.
+    pub fn battery(&self) -> Option<&Pack> {
+        each_drive!(self, |p| p.pack())
+    }
+
+    /// [`Powertrain::battery`], to change (a thermal step's resistances, a sizing's cells).
+    pub fn battery_mut(&mut self) -> Option<&mut Pack> {
+        each_drive!(self, |p| p.pack_mut())
+    }
+
+    /// The state of charge a run starts at (1 for a store that has none of its own).
+    pub fn soc_initial(&self) -> f64 {
+        each_drive!(self, |p| p.soc_initial())
+    }
+
+    /// Wall to store: the charger's efficiency (1 where nothing is charged from the wall).
+    pub fn charger_efficiency(&self) -> f64 {
+        each_drive!(self, |p| p.charger_efficiency())
+    }
+
+    /// The driven shaft's top speed (the final drive's input), rad/s.
+    pub fn max_speed(&self) -> f64 {
+        each_drive!(self, |p| p.max_speed())
+    }
+}
+
+/// What a step is of the chassis: the end speed, the forces and the powers at the wheels, as
+/// every kind's step holds them.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Wheels {
+    /// End speed, m/s, and the mean speed over the step.
+    pub v: f64,
+    pub v_mean: f64,
+    /// Road-load forces and the inertial force, N.
+    pub aero: f64,
+    pub rolling: f64,
+    pub grade: f64,
+    pub inertia: f64,
+    /// Tractive force, N, and wheel power, W.
+    pub force: f64,
+    pub wheel: f64,
+    /// Friction-brake power at the wheels, W (≤ 0).
+    pub friction: f64,
+}
+
+impl Wheels {
+    /// The wheels of the step to end speed `v` at mean speed `v_mean`, from kinematics `k`.
+    #[inline(always)]
+    pub(crate) fn of(v: f64, v_mean: f64, k: &crate::chassis::kinematics::Kinematics<f64>) -> Self {
+        Wheels {
+            v,
+            v_mean,
+            aero: k.aero,
+            rolling: k.rolling,
+            grade: k.grade,
+            inertia: k.inertia,
+            force: k.force,
+            wheel: k.wheel,
+            friction: 0.0,
+        }
+    }
+}
+
+/// Which limit shaped a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) enum Limit {
+    #[default]
+    None,
+    /// The powertrain's envelope (a motor's torque, power or speed).
+    Motor,
+    /// The store (a battery's power, current, voltage or state of charge).
+    Battery,
+    /// The driven tyres' grip.
+    Grip,
+}
+
+/// How a run starts a powertrain.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Start {
+    /// Forward-facing: the powertrain's own fast dynamics (a DC armature's current) are stepped
+    /// as states.
+    pub dynamics: bool,
+    /// Which paths may take the run's steps.
+    pub paths: crate::sim::paths::Choice,
+}
+
+/// A kind of powertrain, as the run loops see it. `State` is what it carries from step to step
+/// (a pack's state, an armature's current); `Cache` what it keeps only to be quick (step
+/// constants, look-up hints, a fast path's columns), which [`Drive::changed`] drops where the
+/// vehicle's parameters change in the course of a run (a thermal step's). The vehicle is passed
+/// to every call: nothing of it is kept.
+pub(crate) trait Drive: Sized {
+    /// What the run carries from step to step.
+    type State;
+    /// What the run keeps to be quick.
+    type Cache;
+
+    /// This kind's value in `pt`, if `pt` is of this kind.
+    fn of(pt: &Powertrain) -> Option<&Self>;
+
+    /// The history's columns, in file order: the chassis's first (time, speeds, grade, force,
+    /// wheel power), the kind's own, the friction brakes' last.
+    fn columns(&self) -> &'static [&'static str];
+
+    /// Starts a run at time `t0` and speed `v0`: the state, the caches, and the history's first
+    /// row (where `core` records one).
+    fn start(&self, ch: &Chassis, core: &mut Core, start: Start) -> (Self::State, Self::Cache);
+
+    /// One step `s` (the trace's target at its end is `s.v`) asking for end speed `ask`, or,
+    /// with `None`, for no tractive or braking force at all (coasting); `index` numbers the
+    /// step in messages, `last` forces a history row. Books it in `core`; returns whether it
+    /// delivered what was asked (the achieved speed is then `core.v`).
+    #[allow(clippy::too_many_arguments)]
+    fn step(
+        &self,
+        ch: &Chassis,
+        core: &mut Core,
+        st: &mut Self::State,
+        cache: &mut Self::Cache,
+        s: &CycleStep,
+        ask: Option<f64>,
+        index: usize,
+        last: bool,
+    ) -> Result<bool>;
+
+    /// Follows the trace from `cycle.steps[first]` on for as long as the drive delivers it, in
+    /// one go where the kind has a fast path for it: how many steps it took, and whether it
+    /// stopped before a step that [`Drive::step`] must take. A kind without one takes none.
+    fn follow(
+        &self,
+        _ch: &Chassis,
+        _core: &mut Core,
+        _st: &mut Self::State,
+        _cache: &mut Self::Cache,
+        _cycle: &PreparedCycle,
+        _first: usize,
+    ) -> Result<(usize, bool)> {
+        Ok((0, true))
+    }
+
+    /// The vehicle's parameters changed between two stretches of a run (a thermal step's
+    /// auxiliaries and, with `pack`, its pack's resistances): drops what was worked out from
+    /// the old ones.
+    fn changed(&self, st: &mut Self::State, cache: &mut Self::Cache, pack: bool);
+
+    /// The net energy drawn from the stores so far (out less in), J.
+    fn net_energy_j(core: &Core) -> f64;
+
+    /// The heat so far of the pack's resistive losses and of the drive's losses (motors,
+    /// inverters: the coolant loop's), J, for a thermal model.
+    fn losses_j(core: &Core) -> (f64, f64);
+
+    /// The run's summary and history, `core`'s books closed.
+    fn finish(
+        &self,
+        ch: &Chassis,
+        name: &str,
+        core: Core,
+        st: Self::State,
+        cycle: &PreparedCycle,
+    ) -> Result<VehicleRun>;
+
+    /// A forward run's own figures of the powertrain's dynamics (a DC drive's armature and gain
+    /// loop), at its end `t_end`.
+    fn finish_dynamics(
+        &self,
+        _st: &mut Self::State,
+        _t_end: f64,
+    ) -> Option<(
+        Option<crate::output::DcDriveHistory>,
+        crate::output::DcDriveSummary,
+    )> {
+        None
+    }
+
+    /// The traction battery, for a kind that has one (a thermal model heats it).
+    fn pack(&self) -> Option<&Pack>;
+
+    /// [`Drive::pack`], to change.
+    fn pack_mut(&mut self) -> Option<&mut Pack>;
+
+    /// The state of charge a run starts at.
+    fn soc_initial(&self) -> f64;
+
+    /// Wall to store.
+    fn charger_efficiency(&self) -> f64;
+
+    /// The driven shaft's top speed, rad/s.
+    fn max_speed(&self) -> f64;
+}
