@@ -16,7 +16,7 @@ use std::path::{Component, Path};
 
 use evsim::cycle::{SpeedCycle, TorqueCycle};
 use evsim::scenario::{apply_override, PAPER_ORIGIN, PAPER_TOML};
-use evsim::{PaperModel, PreparedCycle, RunOptions, Scenario, Vehicle, VehicleRunOptions};
+use evsim::{PaperModel, PreparedCycle, Record, RunOptions, RunSpec, Scenario, Vehicle};
 
 /// The shipped Model 3 file, the base of the vehicle targets.
 pub const MODEL_3: &str = include_str!("../vehicles/tesla-model-3-lr-awd-2022.toml");
@@ -99,8 +99,8 @@ fn non_finite_columns<'a>(columns: impl IntoIterator<Item = (&'a str, &'a [f64])
 /// Runs a vehicle over a speed cycle and checks every number in the result.
 pub fn check_vehicle_run(context: &str, vehicle: &Vehicle, cycle: &SpeedCycle) {
     let prepared = PreparedCycle::new(cycle);
-    let options = VehicleRunOptions { save_interval: 1 };
-    match evsim::run_backward(vehicle, &prepared, options) {
+    let spec = RunSpec::backward().recording(Record::every(1));
+    match evsim::run(vehicle, &prepared, &spec) {
         Ok(run) => {
             let bad = non_finite_fields(serde_json::to_value(&run.summary), &[]);
             assert!(

@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use evsim::cycle::{builtin_names, resolve_cycle};
 use evsim::output::SaveOptions;
-use evsim::{PreparedCycle, Scenario, Vehicle, VehicleRunOptions};
+use evsim::{PreparedCycle, Scenario, Vehicle};
 
 use crate::args::{
     BenchArgs, CyclesArgs, CyclesCommand, KeysArgs, LabelArgs, Mode, NewArgs, PerfArgs, RunArgs,
@@ -228,12 +228,21 @@ fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
         folder
     };
     let dir = output_folder(&args.out, folder, args.force)?;
-    let (mode_name, step) = match mode {
-        Mode::Backward => ("backward", None),
-        Mode::Forward => ("forward", Some(time_step_s)),
-    };
+    let spec = match mode {
+        Mode::Backward => evsim::RunSpec::backward(),
+        Mode::Forward => evsim::RunSpec {
+            mode: evsim::sim::Mode::Forward {
+                time_step_s,
+                driver,
+            },
+            ..evsim::RunSpec::default()
+        },
+    }
+    .at(ambient);
+    let step = matches!(mode, Mode::Forward).then_some(time_step_s);
     let text = evsim::read_text(&vehicle_file)?;
     let file = vehicle_file.display().to_string();
+    let mode_name = spec.mode.name();
     let inputs =
         evsim::output::Inputs::vehicle(&file, &text, &vehicle_overrides, &cycle, mode_name, step)?
             .with_command(command_line());
@@ -242,60 +251,29 @@ fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
         timeseries: true,
         plots: !args.no_plots,
     };
+    let every = save_interval(args, default_save, spec.steps(&prepared));
+    let spec = spec.recording(evsim::Record::every(every));
     // "run time" is the simulation's alone, as for the paper scenario: not the files' writing.
-    let elapsed;
-    let (summary, forward, written) = match mode {
-        Mode::Backward => {
-            let options = VehicleRunOptions {
-                save_interval: save_interval(args, default_save, prepared.steps.len()),
-            };
-            let started = Instant::now();
-            let mut run = match ambient {
-                Some(a) => evsim::sim::run_backward_at(&vehicle, &prepared, options, a)?,
-                None => evsim::run_backward(&vehicle, &prepared, options)?,
-            };
-            elapsed = started.elapsed();
-            run.summary.inputs = with_ambient(inputs);
-            let written = evsim::output::save_vehicle_run(&run, &vehicle, &dir, save)?;
-            evsim::output::folder::record_written(&dir, &written)?;
-            (run.summary, None, written)
-        }
-        Mode::Forward => {
-            let steps = prepared
-                .steps
-                .iter()
-                .map(|s| (s.h / time_step_s).ceil().max(1.0) as usize)
-                .sum();
-            let options = evsim::sim::ForwardOptions {
-                save_interval: save_interval(args, default_save, steps),
-                time_step_s,
-                driver,
-            };
-            let started = Instant::now();
-            let mut run = match ambient {
-                Some(a) => evsim::sim::run_forward_at(&vehicle, &prepared, options, a)?,
-                None => evsim::sim::run_forward(&vehicle, &prepared, options)?,
-            };
-            elapsed = started.elapsed();
-            run.run.summary.inputs = with_ambient(inputs);
-            let written = evsim::output::save_forward_run(&run, &vehicle, &dir, save)?;
-            evsim::output::folder::record_written(&dir, &written)?;
-            let extra = (run.trace_error_max_kmh, run.tolerance, run.dc_summary);
-            (run.run.summary, Some(extra), written)
-        }
-    };
+    let started = Instant::now();
+    let mut run = evsim::run(&vehicle, &prepared, &spec)?;
+    let elapsed = started.elapsed();
+    run.summary.inputs = with_ambient(inputs);
+    let written = evsim::output::save_vehicle_run(&run, &vehicle, &dir, save)?;
+    evsim::output::folder::record_written(&dir, &written)?;
     if !args.quiet {
         let mut out = std::io::stdout().lock();
-        report::vehicle_table(&mut out, &summary, elapsed, &dir, &written)?;
-        if let Some((max, tol, dc)) = forward {
+        report::vehicle_table(&mut out, &run.summary, elapsed, &dir, &written)?;
+        if let Some(f) = &run.forward {
+            let tol = &f.tolerance;
             writeln!(
                 out,
-                "  forward-facing: trace error up to {max:.2} km/h; outside the EPA ±2 mph / ±1 s band {} time(s){}",
+                "  forward-facing: trace error up to {:.2} km/h; outside the EPA ±2 mph / ±1 s band {} time(s){}",
+                f.trace_error_max_kmh,
                 tol.violations,
                 tol.worst_time_s.map(|t| format!(", worst {:.1} km/h at t = {t:.0} s", tol.worst_kmh)).unwrap_or_default()
             )?;
-            if let Some(d) = dc {
-                report::dc_drive_lines(&mut out, &d)?;
+            if let Some(d) = &f.dc_summary {
+                report::dc_drive_lines(&mut out, d)?;
             }
         }
         out.flush()?;
@@ -379,26 +357,24 @@ pub fn label(args: LabelArgs) -> anyhow::Result<()> {
 pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
     let vehicle = load_vehicle(&args.vehicle, &args.set, args.strict)?;
     let cycle = PreparedCycle::new(&resolve_cycle(&args.cycle)?);
-    let options = VehicleRunOptions {
-        save_interval: usize::from(args.history),
-    };
+    let spec =
+        evsim::RunSpec::backward().recording(evsim::Record::every(usize::from(args.history)));
     let runs = args.runs.max(1);
-    let mut last = None;
-    for _ in 0..runs.div_ceil(10) {
-        last = Some(evsim::run_backward(&vehicle, &cycle, options)?);
+    let mut last = evsim::run(&vehicle, &cycle, &spec)?;
+    for _ in 1..runs.div_ceil(10) {
+        last = evsim::run(&vehicle, &cycle, &spec)?;
     }
     let mut times = Vec::with_capacity(runs);
     for _ in 0..runs {
         let t = Instant::now();
-        let run = evsim::run_backward(&vehicle, &cycle, options)?;
+        let run = evsim::run(&vehicle, &cycle, &spec)?;
         times.push(t.elapsed().as_secs_f64());
-        last = Some(run);
+        last = run;
     }
     times.sort_by(f64::total_cmp);
     let q = |f: f64| times[((times.len() - 1) as f64 * f).round() as usize] * 1e6;
-    let s = last.expect("at least one run").summary;
     // Which paths the run's steps took (the same run: see `PathCounts`).
-    let (_, paths) = evsim::sim::run_backward_counted(&vehicle, &cycle, options)?;
+    let (s, paths) = (last.summary, last.paths);
     let report = serde_json::json!({
         "vehicle": s.vehicle,
         "cycle": s.cycle,

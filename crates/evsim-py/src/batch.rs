@@ -77,9 +77,9 @@ pub fn run_many(
         on_threads(threads, || {
             cs.iter()
                 .flat_map(|c| {
-                    let options = evsim::VehicleRunOptions { save_interval: 0 };
+                    let spec = evsim::RunSpec::backward();
                     vs.par_iter()
-                        .map(|v| evsim::run_backward(v, &c.prepared, options))
+                        .map(|v| evsim::run(v, &c.prepared, &spec))
                         .collect::<Vec<_>>()
                 })
                 .collect::<Vec<_>>()

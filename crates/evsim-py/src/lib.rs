@@ -101,78 +101,59 @@ fn run(
             })
         })
     };
-    match mode {
+    let spec = match mode {
         "backward" => {
             if time_step_s.is_some() {
                 return Err(evsim_err(
                     "time_step_s applies to forward runs; a backward run takes the cycle's own steps",
                 ));
             }
-            let options = evsim::VehicleRunOptions {
-                save_interval: recording(py, save_interval, c.prepared.steps.len())?,
-            };
-            let mut r = py
-                .detach(|| match ambient {
-                    Some(a) => evsim::sim::run_backward_at(&v, &c.prepared, options, a),
-                    None => evsim::run_backward(&v, &c.prepared, options),
-                })
-                .map_err(to_py_err)?;
-            let history = results::run_columns(&mut r);
-            let inputs = pending(c.clone(), "backward", None);
-            Ok(Run::new(
-                Summary::Backward(Box::new(r.summary)),
-                Some(inputs),
-                history,
-                Vec::new(),
-            ))
+            evsim::RunSpec::backward()
         }
         "forward" => {
-            let dt = time_step_s.unwrap_or(0.1);
+            let dt = time_step_s.unwrap_or(evsim::sim::FORWARD_STEP_S);
             if !(dt.is_finite() && dt > 0.0) {
                 return Err(evsim_err(format!(
                     "time_step_s = {dt}: expected a positive number of seconds"
                 )));
             }
-            let steps = c
-                .prepared
-                .steps
-                .iter()
-                .map(|s| (s.h / dt).ceil().max(1.0) as usize)
-                .sum();
-            let options = evsim::sim::ForwardOptions {
-                save_interval: recording(py, save_interval, steps)?,
-                time_step_s: dt,
-                driver: evsim::control::Driver::default(),
-            };
-            let mut r = py
-                .detach(|| match ambient {
-                    Some(a) => evsim::sim::run_forward_at(&v, &c.prepared, options, a),
-                    None => evsim::sim::run_forward(&v, &c.prepared, options),
-                })
-                .map_err(to_py_err)?;
-            let history = results::run_columns(&mut r.run);
-            let extra = r
-                .dc_history
-                .take()
-                .map(|h| {
-                    h.into_columns()
-                        .into_iter()
-                        .map(|(n, v)| (n, Column::F64(v)))
-                        .collect()
-                })
-                .unwrap_or_default();
-            let inputs = pending(c.clone(), "forward", Some(dt));
-            Ok(Run::new(
-                Summary::Forward(Box::new(r)),
-                Some(inputs),
-                history,
-                extra,
-            ))
+            evsim::RunSpec::forward(dt)
         }
-        other => Err(evsim_err(format!(
-            "mode {other:?}: expected \"backward\" or \"forward\""
-        ))),
+        other => {
+            return Err(evsim_err(format!(
+                "mode {other:?}: expected \"backward\" or \"forward\""
+            )))
+        }
     }
+    .at(ambient);
+    let every = recording(py, save_interval, spec.steps(&c.prepared))?;
+    let spec = spec.recording(evsim::Record::every(every));
+    let mut r = py
+        .detach(|| evsim::run(&v, &c.prepared, &spec))
+        .map_err(to_py_err)?;
+    let history = results::run_columns(&mut r);
+    let extra = r
+        .forward
+        .as_mut()
+        .and_then(|f| f.dc_history.take())
+        .map(|h| {
+            h.into_columns()
+                .into_iter()
+                .map(|(n, v)| (n, Column::F64(v)))
+                .collect()
+        })
+        .unwrap_or_default();
+    let step = match spec.mode {
+        evsim::sim::Mode::Forward { time_step_s, .. } => Some(time_step_s),
+        evsim::sim::Mode::Backward => None,
+    };
+    let inputs = pending(c.clone(), spec.mode.name(), step);
+    Ok(Run::new(
+        Summary::Vehicle(Box::new(r)),
+        Some(inputs),
+        history,
+        extra,
+    ))
 }
 
 /// Runs the paper's model (Mohd, Hassan & Aziz 2015): the embedded scenario by default, or a

@@ -11,10 +11,8 @@ use crate::convert::{evsim_err, json_to_py, to_py};
 
 /// A run's figures, kept as the library's own until Python asks for them.
 pub enum Summary {
-    /// A backward-facing vehicle run.
-    Backward(Box<evsim::output::VehicleSummary>),
-    /// A forward-facing vehicle run (its histories taken out).
-    Forward(Box<evsim::sim::ForwardRun>),
+    /// A vehicle run (its histories taken out).
+    Vehicle(Box<evsim::Run>),
     /// A paper-model run.
     Paper(Box<evsim::output::PaperSummary>),
     /// A run read back from a pickle.
@@ -30,13 +28,12 @@ impl Summary {
     ) -> PyResult<Bound<'py, PyAny>> {
         let inputs = inputs.map(Box::new);
         match self {
-            Summary::Backward(mut s) => {
-                s.inputs = inputs;
-                to_py(py, s.as_ref())
-            }
-            Summary::Forward(mut r) => {
-                r.run.summary.inputs = inputs;
-                to_py(py, &evsim::output::ForwardSummary::of(&r))
+            Summary::Vehicle(mut r) => {
+                r.summary.inputs = inputs;
+                match &r.forward {
+                    None => to_py(py, &r.summary),
+                    Some(f) => to_py(py, &evsim::output::ForwardSummary::of(&r.summary, f)),
+                }
             }
             Summary::Paper(mut s) => {
                 s.inputs = inputs;
@@ -70,7 +67,7 @@ pub fn vehicle_columns(h: evsim::output::History) -> Columns {
 
 /// A run's signals as `timeseries.csv` holds them: [`vehicle_columns`], then a thermal run's
 /// temperatures, HVAC and resistance factor at each row.
-pub fn run_columns(run: &mut evsim::VehicleRun) -> Columns {
+pub fn run_columns(run: &mut evsim::Run) -> Columns {
     let Some(h) = run.history.take() else {
         return Columns::default();
     };

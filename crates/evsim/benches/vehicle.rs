@@ -10,17 +10,15 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use evsim::cycle::builtin;
-use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
+use evsim::{PreparedCycle, Record, RunSpec, Vehicle};
 
 const MODEL3: &str = include_str!("../../../vehicles/tesla-model-3-lr-awd-2022.toml");
 const BOLT: &str = include_str!("../../../vehicles/chevrolet-bolt-ev-2020.toml");
 
 /// Times `v`'s run on `cycle`, recording every `save`-th step (0: none).
 fn run(b: &mut criterion::Bencher<'_>, v: &Vehicle, cycle: &PreparedCycle, save: usize) {
-    let options = VehicleRunOptions {
-        save_interval: save,
-    };
-    b.iter(|| run_backward(black_box(v), black_box(cycle), options).unwrap())
+    let options = RunSpec::backward().recording(Record::every(save));
+    b.iter(|| evsim::run(black_box(v), black_box(cycle), &options).unwrap())
 }
 
 fn vehicle(c: &mut Criterion) {
@@ -35,7 +33,7 @@ fn vehicle(c: &mut Criterion) {
     g.finish();
     let mut g = c.benchmark_group("bev_thermal");
     let cycle = PreparedCycle::new(&builtin("udds").unwrap());
-    let none = VehicleRunOptions { save_interval: 0 };
+    let none = RunSpec::backward();
     let cold = evsim::sim::Ambient {
         ambient_c: -6.7,
         soak_c: None,
@@ -52,10 +50,9 @@ fn vehicle(c: &mut Criterion) {
         g.bench_function(name, |b| {
             b.iter(|| {
                 if thermal {
-                    evsim::sim::run_backward_at(black_box(&v), black_box(&cycle), none, cold)
-                        .unwrap()
+                    evsim::run(black_box(&v), black_box(&cycle), &none.at(Some(cold))).unwrap()
                 } else {
-                    run_backward(black_box(&v), black_box(&cycle), none).unwrap()
+                    evsim::run(black_box(&v), black_box(&cycle), &none).unwrap()
                 }
             })
         });

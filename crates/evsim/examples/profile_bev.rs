@@ -8,7 +8,7 @@
 //! steadiest figure for comparing two builds (other tenants only ever add time).
 
 use evsim::cycle::builtin;
-use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
+use evsim::{run, PreparedCycle, RunSpec, Vehicle};
 
 const MODEL3: &str = include_str!("../../../vehicles/tesla-model-3-lr-awd-2022.toml");
 
@@ -27,18 +27,26 @@ fn main() {
     for _ in 0..batches {
         let started = std::time::Instant::now();
         for _ in 0..runs {
-            total += run_backward(&v, &cycle, VehicleRunOptions { save_interval })
-                .unwrap()
-                .summary
-                .consumption_wh_per_km;
+            total += run(
+                &v,
+                &cycle,
+                &RunSpec::backward().recording(evsim::Record::every(save_interval)),
+            )
+            .unwrap()
+            .summary
+            .consumption_wh_per_km;
         }
         per_run.push(started.elapsed().as_secs_f64() / runs as f64 * 1e6);
     }
     per_run.sort_by(f64::total_cmp);
-    let limits = run_backward(&v, &cycle, VehicleRunOptions { save_interval })
-        .unwrap()
-        .summary
-        .limited_steps;
+    let limits = run(
+        &v,
+        &cycle,
+        &RunSpec::backward().recording(evsim::Record::every(save_interval)),
+    )
+    .unwrap()
+    .summary
+    .limited_steps;
     println!(
         "{runs} runs × {batches}: median {:.1} µs, best {:.1} µs per run, mean {:.3} Wh/km, \
          limited steps {limits:?}",

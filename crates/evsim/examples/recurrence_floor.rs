@@ -7,7 +7,7 @@
 //! per step is a floor under the whole run's.
 
 use evsim::cycle::builtin;
-use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
+use evsim::{PreparedCycle, Record, RunSpec, Vehicle};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -33,9 +33,9 @@ fn main() {
     let batches = args.next().flatten().unwrap_or(20).max(1);
     let v = Vehicle::from_toml_str("model 3", MODEL3, &[]).unwrap();
     let cycle = PreparedCycle::new(&builtin("udds").unwrap());
-    let run = run_backward(&v, &cycle, VehicleRunOptions { save_interval: 1 }).unwrap();
+    let history = evsim::run(&v, &cycle, &RunSpec::backward().recording(Record::every(1))).unwrap();
     // The history's first row is the start; each later row is a step's terminal power.
-    let power: Vec<f64> = run.history.unwrap().column("battery_power_w").unwrap()[1..].to_vec();
+    let power: Vec<f64> = history.history.unwrap().column("battery_power_w").unwrap()[1..].to_vec();
     let n = power.len();
     let pack = v.battery().unwrap();
     let soc_initial = v.powertrain.soc_initial();
@@ -62,7 +62,7 @@ fn main() {
         s.soc + t.soc
     });
     let whole = best(batches, runs.div_ceil(10), n, || {
-        run_backward(&v, &cycle, VehicleRunOptions { save_interval: 0 })
+        evsim::run(&v, &cycle, &RunSpec::backward())
             .unwrap()
             .summary
             .soc_final

@@ -14,7 +14,7 @@ use serde::Serialize;
 use crate::cycle::builtin;
 use crate::error::{Error, Result};
 use crate::sim::backward::{MI_KM, WH_PER_GALLON};
-use crate::sim::{run_backward, run_backward_at, Ambient, PreparedCycle, VehicleRunOptions};
+use crate::sim::{run, Ambient, PreparedCycle, RunSpec};
 use crate::vehicle::Vehicle;
 
 /// The EPA's factor from unadjusted to label values for BEVs.
@@ -67,20 +67,15 @@ pub struct Label {
 fn figures(vehicle: &Vehicle, cycle: &str, ambient_c: Option<f64>) -> Result<(CycleFigures, f64)> {
     let c = builtin(cycle)
         .ok_or_else(|| Error::invalid("<label>", "cycle", format!("{cycle} is not built in")))?;
-    let (prepared, options) = (
-        PreparedCycle::new(&c),
-        VehicleRunOptions { save_interval: 0 },
-    );
-    let run = match ambient_c {
-        Some(ambient_c) => {
-            let soaked = Ambient {
-                ambient_c,
-                soak_c: None,
-            };
-            run_backward_at(vehicle, &prepared, options, soaked)?
-        }
-        None => run_backward(vehicle, &prepared, options)?,
-    };
+    let soaked = ambient_c.map(|ambient_c| Ambient {
+        ambient_c,
+        soak_c: None,
+    });
+    let run = run(
+        vehicle,
+        &PreparedCycle::new(&c),
+        &RunSpec::backward().at(soaked),
+    )?;
     let s = run.summary;
     let usable_wh = s.usable_energy_kwh * 1e3;
     let adjusted_battery = s.consumption_wh_per_mi / ADJUSTMENT;

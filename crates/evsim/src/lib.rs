@@ -48,7 +48,5 @@ pub use drive_scenario::{DriveScenario, RunMode};
 pub use error::{read_text, Error, Result};
 pub use scenario::Scenario;
 pub use sim::paper::PaperRun;
-pub use sim::{
-    run_backward, run_paper, PaperModel, PreparedCycle, RunOptions, VehicleRun, VehicleRunOptions,
-};
+pub use sim::{run, run_paper, PaperModel, PreparedCycle, Record, Run, RunOptions, RunSpec};
 pub use vehicle::Vehicle;

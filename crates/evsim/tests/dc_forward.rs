@@ -2,8 +2,8 @@
 //! its own under a current controller with a voltage limit, and the paper's P-I gain loop.
 
 use evsim::cycle::builtin;
-use evsim::sim::{run_forward, ForwardOptions};
-use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
+
+use evsim::{run, PreparedCycle, RunSpec, Vehicle};
 
 const PAPER_DC: &str = include_str!("../../../vehicles/paper-dc-ev.toml");
 
@@ -12,15 +12,18 @@ fn vehicle(set: &[&str]) -> Vehicle {
     Vehicle::from_toml_str("paper-dc-ev.toml", PAPER_DC, &set).unwrap()
 }
 
-fn forward(v: &Vehicle, cycle: &str, dt: f64, save: usize) -> evsim::sim::ForwardRun {
+fn forward(v: &Vehicle, cycle: &str, dt: f64, save: usize) -> evsim::Run {
     let c = PreparedCycle::new(&builtin(cycle).unwrap());
-    run_forward(
+    evsim::run(
         v,
         &c,
-        ForwardOptions {
-            save_interval: save,
-            time_step_s: dt,
-            ..ForwardOptions::default()
+        &evsim::RunSpec {
+            mode: evsim::sim::Mode::Forward {
+                time_step_s: dt,
+                driver: evsim::control::Driver::default(),
+            },
+            record: evsim::Record::every(save),
+            ..evsim::RunSpec::backward()
         },
     )
     .unwrap()
@@ -34,16 +37,18 @@ fn the_dc_drive_train_follows_udds_and_hwfet_as_the_backward_run_does() {
     let v = vehicle(&[]);
     for name in ["udds", "hwfet"] {
         let c = PreparedCycle::new(&builtin(name).unwrap());
-        let back = run_backward(&v, &c, VehicleRunOptions { save_interval: 0 })
-            .unwrap()
-            .summary;
+        let back = run(&v, &c, &RunSpec::backward()).unwrap().summary;
         let f = forward(&v, name, 0.1, 0);
-        let s = &f.run.summary;
+        let s = &f.summary;
         let diff = s.consumption_wh_per_km / back.consumption_wh_per_km - 1.0;
         assert!(diff.abs() < 0.005, "{name}: {diff}");
-        assert_eq!(f.tolerance.violations, 0, "{name}");
+        assert_eq!(
+            f.forward.as_ref().unwrap().tolerance.violations,
+            0,
+            "{name}"
+        );
         assert!(s.ledger.closure_relative_error < 1e-9, "{name}");
-        let d = f.dc_summary.unwrap();
+        let d = f.forward.as_ref().unwrap().dc_summary.unwrap();
         // Unlimited, the closed current loop (τ_c = 5 ms against 0.1 s steps) ends each step on
         // its target: e^{−20} of the change is left.
         assert_eq!(d.voltage_limited_steps, 0, "{name}");
@@ -60,8 +65,8 @@ fn the_papers_gain_loop_in_a_vehicle_is_stable_and_its_error_is_large_only_at_th
 ) {
     let v = vehicle(&[]);
     let f = forward(&v, "hwfet", 0.1, 1);
-    let d = f.dc_summary.unwrap();
-    let h = f.dc_history.unwrap();
+    let d = f.forward.as_ref().unwrap().dc_summary.unwrap();
+    let h = f.forward.as_ref().unwrap().dc_history.as_ref().unwrap();
     // At rest no gain matches the pack: the error is −E, as the paper's −200 V at t = 0.
     assert!((d.battery_error_initial_v + E_START).abs() < 1e-9, "{d:?}");
     assert!((h.battery_error_v[0] + E_START).abs() < 1e-9);
@@ -90,7 +95,11 @@ fn the_papers_gain_loop_in_a_vehicle_is_stable_and_its_error_is_large_only_at_th
     // The largest error after settling is where the trace's deceleration steps, well above that.
     assert!(d.battery_error_peak_after_settling_v > 2.0, "{d:?}");
     // On UDDS, with its 17 stops (each a fresh start from K's floor), still most of the time.
-    let u = forward(&v, "udds", 0.1, 0).dc_summary.unwrap();
+    let u = forward(&v, "udds", 0.1, 0)
+        .forward
+        .unwrap()
+        .dc_summary
+        .unwrap();
     assert!(u.battery_error_fraction_within_1v > 0.95, "{u:?}");
     assert!(u.gain_saturated_s > 200.0, "{u:?}");
 }
@@ -100,12 +109,12 @@ fn the_voltage_limit_caps_the_armature_and_the_vehicle_falls_behind() {
     // 300 V is the back-EMF at 176 rad/s, 63 km/h: HWFET goes faster.
     let v = vehicle(&["motor.max_voltage_v=300"]);
     let f = forward(&v, "hwfet", 0.1, 0);
-    let d = f.dc_summary.unwrap();
+    let d = f.forward.as_ref().unwrap().dc_summary.unwrap();
     assert!(d.voltage_limited_steps > 100, "{d:?}");
     assert!(d.armature_voltage_peak_v <= 300.0 + 1e-9, "{d:?}");
-    assert!(f.run.summary.trace_miss_max_kmh > 10.0);
-    assert!(f.tolerance.violations > 0);
-    assert!(f.run.summary.ledger.closure_relative_error < 1e-9);
+    assert!(f.summary.trace_miss_max_kmh > 10.0);
+    assert!(f.forward.as_ref().unwrap().tolerance.violations > 0);
+    assert!(f.summary.ledger.closure_relative_error < 1e-9);
 }
 
 #[test]
@@ -113,7 +122,7 @@ fn energy_converges_as_the_step_is_halved() {
     let v = vehicle(&[]);
     let e: Vec<f64> = [0.2, 0.1, 0.05]
         .iter()
-        .map(|&dt| forward(&v, "udds", dt, 0).run.summary.consumption_wh_per_km)
+        .map(|&dt| forward(&v, "udds", dt, 0).summary.consumption_wh_per_km)
         .collect();
     let (d1, d2) = ((e[0] - e[1]).abs(), (e[1] - e[2]).abs());
     assert!(d2 < d1 && d2 < 1e-3 * e[2], "{e:?}");
@@ -146,20 +155,32 @@ fn one_very_long_step_stays_finite() {
     let csv = b"time_s,speed_kmh\n0,0\n20000,0\n";
     let cycle = evsim::cycle::SpeedCycle::from_csv_bytes("long", "long.csv", csv).unwrap();
     let c = PreparedCycle::new(&cycle);
-    let f = run_forward(
+    let f = evsim::run(
         &vehicle(&[]),
         &c,
-        ForwardOptions {
-            save_interval: 1,
-            time_step_s: 1e5,
-            ..ForwardOptions::default()
+        &evsim::RunSpec {
+            mode: evsim::sim::Mode::Forward {
+                time_step_s: 1e5,
+                driver: evsim::control::Driver::default(),
+            },
+            record: evsim::Record::every(1),
+            ..evsim::RunSpec::backward()
         },
     )
     .unwrap();
-    let d = f.dc_summary.unwrap();
+    let d = f.forward.as_ref().unwrap().dc_summary.unwrap();
     assert!(d.gain_min.is_finite() && d.gain_max.is_finite(), "{d:?}");
-    assert!(f.run.summary.ledger.closure_relative_error < 1e-9);
-    assert_eq!(f.dc_history.unwrap().len(), 2);
+    assert!(f.summary.ledger.closure_relative_error < 1e-9);
+    assert_eq!(
+        f.forward
+            .as_ref()
+            .unwrap()
+            .dc_history
+            .as_ref()
+            .unwrap()
+            .len(),
+        2
+    );
 }
 
 proptest::proptest! {
@@ -195,16 +216,16 @@ proptest::proptest! {
             csv.push_str(&format!("{},{s}\n", 2 * (k + 1)));
         }
         let cycle = evsim::cycle::SpeedCycle::from_csv_bytes("random", "random.csv", csv.as_bytes()).unwrap();
-        let options = ForwardOptions { save_interval: 1, time_step_s: dt, ..ForwardOptions::default() };
-        match run_forward(&v, &PreparedCycle::new(&cycle), options) {
+        let options = evsim::RunSpec { mode: evsim::sim::Mode::Forward { time_step_s: dt, driver: evsim::control::Driver::default() }, record: evsim::Record::every(1), ..evsim::RunSpec::backward() };
+        match evsim::run(&v, &PreparedCycle::new(&cycle), &options) {
             Ok(f) => {
-                let s = &f.run.summary;
+                let s = &f.summary;
                 proptest::prop_assert!(s.ledger.closure_relative_error < 1e-9, "{:?}", s.ledger);
-                let d = f.dc_summary.unwrap();
+                let d = f.forward.as_ref().unwrap().dc_summary.unwrap();
                 proptest::prop_assert!(d.armature_voltage_peak_v <= vmax * (1.0 + 1e-12), "{d:?}");
                 let json = serde_json::to_string(&d).unwrap();
                 proptest::prop_assert!(!json.contains("null"), "{json}");
-                let h = f.dc_history.unwrap();
+                let h = f.forward.as_ref().unwrap().dc_history.as_ref().unwrap();
                 for (name, col) in h.columns() {
                     proptest::prop_assert!(col.iter().all(|x| x.is_finite()), "{name}");
                 }

@@ -110,8 +110,7 @@ fn every_written_vehicle_runs_and_the_three_with_a_negative_b_are_among_them() {
     for i in &all {
         let (name, text) = i.file.as_ref().unwrap();
         let v = Vehicle::from_toml_str(name, text, &[]).unwrap_or_else(|e| panic!("{name}: {e}"));
-        let run =
-            evsim::run_backward(&v, &udds, evsim::VehicleRunOptions { save_interval: 0 }).unwrap();
+        let run = evsim::run(&v, &udds, &evsim::RunSpec::backward()).unwrap();
         assert!(
             run.summary.trace_miss_max_kmh < 0.5,
             "{name}: {}",

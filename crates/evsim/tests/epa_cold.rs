@@ -5,11 +5,11 @@
 //! the Model 3 and Model Y alone).
 
 use evsim::epa::{self, Facts, Status, TestCarList};
-use evsim::sim::{run_backward_at, Ambient};
-use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
+use evsim::sim::Ambient;
+use evsim::{run, PreparedCycle, RunSpec, Vehicle};
 
 const LIST: &[u8] = include_bytes!("../../../data/epa/22-tstcar-bev.csv");
-const NONE: VehicleRunOptions = VehicleRunOptions { save_interval: 0 };
+const NONE: RunSpec = RunSpec::backward();
 
 struct Cold {
     model: String,
@@ -42,8 +42,8 @@ fn teslas() -> Vec<Cold> {
                 training: c.model.starts_with("Model 3") || c.model.starts_with("Model Y"),
                 measured_75f_udds: c.udds.as_ref().unwrap().wh_per_mi,
                 measured_cold: measured,
-                isothermal: weighted(run_backward(&v, &ftp, NONE).unwrap().summary),
-                cold: weighted(run_backward_at(&v, &ftp, NONE, at).unwrap().summary),
+                isothermal: weighted(run(&v, &ftp, &NONE).unwrap().summary),
+                cold: weighted(run(&v, &ftp, &NONE.at(Some(at))).unwrap().summary),
             })
         })
         .collect()
@@ -109,7 +109,7 @@ fn every_imported_vehicle_runs_in_the_cold_and_the_heat() {
                 ambient_c,
                 soak_c: None,
             };
-            let s = run_backward_at(&v, &udds, NONE, at).unwrap().summary;
+            let s = run(&v, &udds, &NONE.at(Some(at))).unwrap().summary;
             assert!(
                 s.ledger.closure_relative_error < 1e-9,
                 "{name} at {ambient_c}"

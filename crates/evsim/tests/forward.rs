@@ -2,8 +2,8 @@
 //! references: coast-down with road load alone, constant-power acceleration.
 
 use evsim::cycle::builtin;
-use evsim::sim::{coast_down, run_forward, ForwardOptions};
-use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
+use evsim::sim::coast_down;
+use evsim::{run, PreparedCycle, RunSpec, Vehicle};
 
 const MODEL3: &str = include_str!("../../../vehicles/tesla-model-3-lr-awd-2022.toml");
 const BOLT: &str = include_str!("../../../vehicles/chevrolet-bolt-ev-2017.toml");
@@ -19,23 +19,30 @@ fn forward_agrees_with_backward_and_stays_in_the_epa_band() {
         let v = vehicle(text, &[]);
         for name in ["udds", "hwfet"] {
             let c = PreparedCycle::new(&builtin(name).unwrap());
-            let back = run_backward(&v, &c, VehicleRunOptions { save_interval: 0 })
-                .unwrap()
-                .summary;
-            let fwd = run_forward(
+            let back = run(&v, &c, &RunSpec::backward()).unwrap().summary;
+            let fwd = evsim::run(
                 &v,
                 &c,
-                ForwardOptions {
-                    save_interval: 0,
-                    ..ForwardOptions::default()
+                &evsim::RunSpec {
+                    mode: evsim::sim::Mode::Forward {
+                        time_step_s: evsim::sim::FORWARD_STEP_S,
+                        driver: evsim::control::Driver::default(),
+                    },
+                    record: evsim::Record::every(0),
+                    ..evsim::RunSpec::backward()
                 },
             )
             .unwrap();
-            let f = &fwd.run.summary;
+            let f = &fwd.summary;
             let diff = f.consumption_wh_per_km / back.consumption_wh_per_km - 1.0;
-            eprintln!("{} {name}: forward {:.2} vs backward {:.2} Wh/km ({:+.3} %), max trace error {:.3} km/h", v.name, f.consumption_wh_per_km, back.consumption_wh_per_km, 100.0 * diff, fwd.trace_error_max_kmh);
+            eprintln!("{} {name}: forward {:.2} vs backward {:.2} Wh/km ({:+.3} %), max trace error {:.3} km/h", v.name, f.consumption_wh_per_km, back.consumption_wh_per_km, 100.0 * diff, fwd.forward.as_ref().unwrap().trace_error_max_kmh);
             assert!(diff.abs() < 0.02, "{name}: {diff}");
-            assert_eq!(fwd.tolerance.violations, 0, "{name}: {:?}", fwd.tolerance);
+            assert_eq!(
+                fwd.forward.as_ref().unwrap().tolerance.violations,
+                0,
+                "{name}: {:?}",
+                fwd.forward.as_ref().unwrap().tolerance
+            );
             assert!(f.ledger.closure_relative_error < 1e-9);
             assert!((f.distance_km / back.distance_km - 1.0).abs() < 0.01);
         }
@@ -49,22 +56,27 @@ fn a_weak_vehicle_falls_behind_and_the_report_says_when() {
         &["motor.peak_power_kw=40", "motor.peak_torque_nm=200"],
     );
     let c = PreparedCycle::new(&builtin("us06").unwrap());
-    let f = run_forward(
+    let f = evsim::run(
         &v,
         &c,
-        ForwardOptions {
-            save_interval: 0,
-            ..ForwardOptions::default()
+        &evsim::RunSpec {
+            mode: evsim::sim::Mode::Forward {
+                time_step_s: evsim::sim::FORWARD_STEP_S,
+                driver: evsim::control::Driver::default(),
+            },
+            record: evsim::Record::every(0),
+            ..evsim::RunSpec::backward()
         },
     )
     .unwrap();
     assert!(
-        f.tolerance.violations > 10 && f.tolerance.worst_time_s.is_some(),
+        f.forward.as_ref().unwrap().tolerance.violations > 10
+            && f.forward.as_ref().unwrap().tolerance.worst_time_s.is_some(),
         "{:?}",
-        f.tolerance
+        f.forward.as_ref().unwrap().tolerance
     );
-    assert!(f.trace_error_max_kmh > 10.0);
-    assert!(f.run.summary.ledger.closure_relative_error < 1e-9);
+    assert!(f.forward.as_ref().unwrap().trace_error_max_kmh > 10.0);
+    assert!(f.summary.ledger.closure_relative_error < 1e-9);
 }
 
 #[test]
@@ -121,17 +133,20 @@ fn constant_power_acceleration_matches_the_energy_balance() {
         evsim::cycle::SpeedCycle::from_csv_bytes("flat out", "test", text.as_bytes()).unwrap();
     let c = PreparedCycle::new(&cycle);
     for dt in [0.5, 0.1] {
-        let f = run_forward(
+        let f = evsim::run(
             &v,
             &c,
-            ForwardOptions {
-                save_interval: 1,
-                time_step_s: dt,
-                ..ForwardOptions::default()
+            &evsim::RunSpec {
+                mode: evsim::sim::Mode::Forward {
+                    time_step_s: dt,
+                    driver: evsim::control::Driver::default(),
+                },
+                record: evsim::Record::every(1),
+                ..evsim::RunSpec::backward()
             },
         )
         .unwrap();
-        let h = f.run.history.unwrap();
+        let h = f.history.unwrap();
         let m = 1927.8;
         for (t, kmh) in h.time_s().iter().zip(h.column("speed_kmh").unwrap()) {
             let exact = (25.0 + 2.0 * 100_000.0 * t / m).sqrt();
@@ -149,17 +164,19 @@ fn the_result_converges_as_the_step_shrinks() {
     let v = vehicle(MODEL3, &[]);
     let c = PreparedCycle::new(&builtin("us06").unwrap());
     let e = |dt: f64| {
-        run_forward(
+        evsim::run(
             &v,
             &c,
-            ForwardOptions {
-                save_interval: 0,
-                time_step_s: dt,
-                ..ForwardOptions::default()
+            &evsim::RunSpec {
+                mode: evsim::sim::Mode::Forward {
+                    time_step_s: dt,
+                    driver: evsim::control::Driver::default(),
+                },
+                record: evsim::Record::every(0),
+                ..evsim::RunSpec::backward()
             },
         )
         .unwrap()
-        .run
         .summary
         .consumption_wh_per_km
     };

@@ -354,12 +354,12 @@ fn the_findings_are_refused_naming_the_place_at_fault() {
     }
 
     let cycle = evsim::PreparedCycle::new(&harness::short_cycle());
-    let options = evsim::VehicleRunOptions { save_interval: 0 };
+    let options = evsim::RunSpec::backward();
     for (set, signal) in [
         ("charger.efficiency=1e-307", "consumption_wh_per_mi_wall"),
         ("aux.power_w=1.7976931348623157e308", "aux_unserved_wh"),
     ] {
-        match evsim::run_backward(&vehicle(&[set]).unwrap(), &cycle, options) {
+        match evsim::run(&vehicle(&[set]).unwrap(), &cycle, &options) {
             Err(Error::NonFinite { signal: s, .. }) => assert_eq!(s, signal, "{set}"),
             other => panic!("{set}: expected a non-finite error, got {other:?}"),
         }

@@ -4,8 +4,8 @@
 
 use evsim::cycle::{builtin, SpeedCycle, TorqueCycle};
 use evsim::{
-    run_backward, run_paper, Error, PaperModel, PreparedCycle, RunOptions, Scenario, Vehicle,
-    VehicleRunOptions,
+    run, run_paper, Error, PaperModel, PreparedCycle, Record, RunOptions, RunSpec, Scenario,
+    Vehicle,
 };
 
 const MODEL3: &str = include_str!("../../../vehicles/tesla-model-3-lr-awd-2022.toml");
@@ -14,7 +14,7 @@ fn model3() -> Vehicle {
     Vehicle::from_toml_str("model 3", MODEL3, &[]).unwrap()
 }
 
-const SUMMARY: VehicleRunOptions = VehicleRunOptions { save_interval: 0 };
+const SUMMARY: RunSpec = RunSpec::backward();
 
 #[test]
 fn a_nan_inside_a_run_is_an_error_naming_step_time_and_signal() {
@@ -22,7 +22,7 @@ fn a_nan_inside_a_run_is_an_error_naming_step_time_and_signal() {
     let mut v = model3();
     v.chassis.mass_kg = f64::NAN;
     let c = PreparedCycle::new(&builtin("udds").unwrap());
-    match run_backward(&v, &c, SUMMARY) {
+    match run(&v, &c, &SUMMARY) {
         Err(Error::NonFinite {
             step,
             time_s,
@@ -42,7 +42,7 @@ fn a_nan_inside_a_run_is_an_error_naming_step_time_and_signal() {
     let mut v = model3();
     v.powertrain.battery_mut().unwrap().r0 = evsim::table::Table1::constant(f64::INFINITY);
     assert!(matches!(
-        run_backward(&v, &c, SUMMARY),
+        run(&v, &c, &SUMMARY),
         Err(Error::NonFinite { .. })
     ));
 }
@@ -63,7 +63,7 @@ fn a_ten_hour_cycle_runs_the_battery_down_and_says_so() {
         .collect();
     let c = SpeedCycle::new("ten hours", "test", 0, t, v, vec![]).unwrap();
     let veh = model3();
-    let s = run_backward(&veh, &PreparedCycle::new(&c), SUMMARY)
+    let s = run(&veh, &PreparedCycle::new(&c), &SUMMARY)
         .unwrap()
         .summary;
     assert!(s.ledger.closure_relative_error < 1e-9);
@@ -134,7 +134,7 @@ fn a_ten_million_point_cycle_runs_in_bounded_memory() {
     let p = PreparedCycle::new(&c);
     let veh =
         Vehicle::from_toml_str("m3", MODEL3, &["battery.capacity_ah=4000".to_string()]).unwrap();
-    let e = run_backward(&veh, &p, VehicleRunOptions { save_interval: 1 })
+    let e = run(&veh, &p, &RunSpec::backward().recording(Record::every(1)))
         .unwrap_err()
         .to_string();
     assert!(
@@ -142,7 +142,7 @@ fn a_ten_million_point_cycle_runs_in_bounded_memory() {
         "{e}"
     );
     let k = evsim::sim::save_interval_for(p.steps.len(), evsim::sim::MAX_HISTORY_ROWS);
-    let r = run_backward(&veh, &p, VehicleRunOptions { save_interval: k }).unwrap();
+    let r = run(&veh, &p, &RunSpec::backward().recording(Record::every(k))).unwrap();
     assert!(r.history.unwrap().len() <= evsim::sim::MAX_HISTORY_ROWS);
     assert!(r.summary.ledger.closure_relative_error < 1e-9);
 }
@@ -157,15 +157,15 @@ fn at_the_edge_of_top_speed() {
         let t: Vec<f64> = (0..=60).map(f64::from).collect();
         SpeedCycle::new("cruise", "test", 0, t, vec![v; 61], vec![]).unwrap()
     };
-    let at = run_backward(
+    let at = run(
         &veh,
         &PreparedCycle::new(&cruise(top * (1.0 - 1e-9))),
-        SUMMARY,
+        &SUMMARY,
     )
     .unwrap()
     .summary;
     assert_eq!(at.trace_miss_max_kmh, 0.0);
-    let over = run_backward(&veh, &PreparedCycle::new(&cruise(top * 1.01)), SUMMARY)
+    let over = run(&veh, &PreparedCycle::new(&cruise(top * 1.01)), &SUMMARY)
         .unwrap()
         .summary;
     assert!(over.trace_miss_max_kmh > 0.0 && over.limited_steps.motor > 0);

@@ -4,7 +4,7 @@
 
 use evsim::cycle::SpeedCycle;
 use evsim::vehicle::Powertrain;
-use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRun, VehicleRunOptions};
+use evsim::{PreparedCycle, Record, Run as VehicleRun, RunSpec, Vehicle};
 use proptest::prelude::*;
 
 /// A random but valid vehicle, written as a vehicle file so that it takes the public path.
@@ -155,10 +155,10 @@ fn cycle(flat: bool) -> impl Strategy<Value = SpeedCycle> {
 }
 
 fn run(v: &Vehicle, c: &SpeedCycle) -> VehicleRun {
-    run_backward(
+    evsim::run(
         v,
         &PreparedCycle::new(c),
-        VehicleRunOptions { save_interval: 1 },
+        &RunSpec::backward().recording(Record::every(1)),
     )
     .unwrap()
 }

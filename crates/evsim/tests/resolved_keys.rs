@@ -1,7 +1,7 @@
 //! `Vehicle::resolved_keys`: the values a run takes, defaults included, and nothing else.
 
 use evsim::cycle::builtin;
-use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
+use evsim::{run, PreparedCycle, RunSpec, Vehicle};
 
 const DC: &str = include_str!("../../../vehicles/paper-dc-ev.toml");
 const BOLT: &str = include_str!("../../../vehicles/chevrolet-bolt-ev-2017.toml");
@@ -68,10 +68,10 @@ fn the_resolved_table_runs_exactly_as_the_file() {
         let again = toml::to_string(&t).unwrap();
         let a = Vehicle::from_toml_str(name, text, &[]).unwrap();
         let b = Vehicle::from_toml_str(name, &again, &[]).unwrap();
-        let o = VehicleRunOptions { save_interval: 0 };
+        let o = RunSpec::backward();
         let (ra, rb) = (
-            run_backward(&a, &cycle, o).unwrap().summary,
-            run_backward(&b, &cycle, o).unwrap().summary,
+            run(&a, &cycle, &o).unwrap().summary,
+            run(&b, &cycle, &o).unwrap().summary,
         );
         assert_eq!(
             ra.consumption_wh_per_km.to_bits(),

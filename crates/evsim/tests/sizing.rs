@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use evsim::sizing::{size, Evaluator, SizingSpec};
-use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
+use evsim::{run, PreparedCycle, RunSpec, Vehicle};
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
 
@@ -146,7 +146,7 @@ fn the_chosen_design_meets_its_requirements_when_run_from_its_own_file() {
     let text = evsim::calibrate::set_in_text(&s.vehicle_text, &values).unwrap();
     let v = Vehicle::from_toml_str("design.toml", &text, &[]).unwrap();
     let udds = PreparedCycle::new(&evsim::cycle::resolve_cycle("udds").unwrap());
-    let range = run_backward(&v, &udds, VehicleRunOptions { save_interval: 0 })
+    let range = run(&v, &udds, &RunSpec::backward())
         .unwrap()
         .summary
         .range_km;
@@ -261,14 +261,20 @@ fn a_cycle_followed_within_the_epa_band_sizes_the_motor() {
         .unwrap();
     assert_eq!(c.value, 0.0);
     let us06 = PreparedCycle::new(&evsim::cycle::resolve_cycle("us06").unwrap());
-    let options = evsim::sim::ForwardOptions {
-        save_interval: 0,
-        ..evsim::sim::ForwardOptions::default()
+    let options = evsim::RunSpec {
+        mode: evsim::sim::Mode::Forward {
+            time_step_s: evsim::sim::FORWARD_STEP_S,
+            driver: evsim::control::Driver::default(),
+        },
+        record: evsim::Record::every(0),
+        ..evsim::RunSpec::backward()
     };
     let follow = |kw: f64| {
         let (m, _, _) = ev.mass(&[kw]);
         let v = ev.vehicle(&[kw], m).unwrap();
-        evsim::sim::run_forward(&v, &us06, options)
+        evsim::run(&v, &us06, &options)
+            .unwrap()
+            .forward
             .unwrap()
             .tolerance
     };

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use evsim::sizing::{size, Evaluator, SizingSpec};
-use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
+use evsim::{run, PreparedCycle, RunSpec, Vehicle};
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
 
@@ -163,7 +163,7 @@ fn energy_management_blends_regeneration_for_less_energy_and_resizes() {
         let v = ev
             .controlled_vehicle(&best.values, best.mass_kg, &[kmh])
             .unwrap();
-        run_backward(&v, &udds, VehicleRunOptions { save_interval: 0 })
+        run(&v, &udds, &RunSpec::backward())
             .unwrap()
             .summary
             .consumption_wh_per_km
@@ -272,7 +272,7 @@ fn a_front_over_consumption_and_range_trades_one_for_the_other() {
     let udds = PreparedCycle::new(&evsim::cycle::builtin("udds").unwrap());
     for d in &front.designs {
         let v = ev.vehicle(&d.values, d.mass_kg).unwrap();
-        let run = run_backward(&v, &udds, VehicleRunOptions { save_interval: 0 }).unwrap();
+        let run = run(&v, &udds, &RunSpec::backward()).unwrap();
         assert!((d.criteria[0] - run.summary.consumption_wh_per_km).abs() < 1e-9);
         assert!((d.criteria[1] - run.summary.range_km).abs() < 1e-9);
         assert!(d.feasible());

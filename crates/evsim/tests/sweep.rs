@@ -198,8 +198,7 @@ fn derived_keys_follow_their_parameter() {
         ];
         let v = evsim::Vehicle::from_toml_str("v", &text, &set).unwrap();
         assert_eq!(v.chassis.mass_kg, mass);
-        let alone =
-            evsim::run_backward(&v, cycle, evsim::VehicleRunOptions { save_interval: 0 }).unwrap();
+        let alone = evsim::run(&v, cycle, &evsim::RunSpec::backward()).unwrap();
         let got = row.outcome.as_ref().unwrap();
         let want = evsim::sweep::figures(&alone.summary);
         assert_eq!(
@@ -245,17 +244,23 @@ fn a_forward_sweep_runs_each_case_with_the_driver_and_takes_the_armature_keys() 
     for (row, volts) in rows.iter().zip([120.0, 600.0]) {
         let set = [format!("motor.max_voltage_v={volts:?}")];
         let v = evsim::Vehicle::from_toml_str("v", &vehicle_text, &set).unwrap();
-        let options = evsim::sim::ForwardOptions {
-            save_interval: 0,
-            time_step_s: 0.1,
-            driver: evsim::control::Driver::default(),
+        let options = evsim::RunSpec {
+            mode: evsim::sim::Mode::Forward {
+                time_step_s: 0.1,
+                driver: evsim::control::Driver::default(),
+            },
+            record: evsim::Record::every(0),
+            ..evsim::RunSpec::backward()
         };
-        let alone = evsim::sim::run_forward(&v, &s.cycles[0], options).unwrap();
+        let alone = evsim::run(&v, &s.cycles[0], &options).unwrap();
         let got = row.outcome.as_ref().unwrap();
         // Every figure, the DC drive's and the gain loop's included, as the run alone gives it.
         let want = s
             .figures
-            .vehicle_values(&alone.run.summary, alone.dc_summary.as_ref())
+            .vehicle_values(
+                &alone.summary,
+                alone.forward.as_ref().unwrap().dc_summary.as_ref(),
+            )
             .unwrap();
         assert_eq!(s.figures, evsim::sweep::Figures::GainLoop);
         assert_eq!(got.len(), s.figures.names().len());
@@ -263,7 +268,7 @@ fn a_forward_sweep_runs_each_case_with_the_driver_and_takes_the_armature_keys() 
             got.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
             want.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
         );
-        let d = alone.dc_summary.unwrap();
+        let d = alone.forward.as_ref().unwrap().dc_summary.unwrap();
         assert_eq!(
             figure(&s, row, "armature_voltage_peak_v"),
             d.armature_voltage_peak_v

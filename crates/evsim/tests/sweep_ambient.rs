@@ -1,11 +1,12 @@
 //! Sweeps at an ambient temperature: `ambient_c` for every case, or varied as a parameter; each
 //! case is the thermal run of its vehicle at its ambient.
 
+use evsim::run;
 use std::path::Path;
 
-use evsim::sim::{run_backward_at, Ambient};
+use evsim::sim::Ambient;
 use evsim::sweep::Sweep;
-use evsim::{PreparedCycle, Vehicle, VehicleRunOptions};
+use evsim::{PreparedCycle, RunSpec, Vehicle};
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
 
@@ -45,11 +46,11 @@ fn each_case_is_the_thermal_run_at_its_ambient() {
     .unwrap();
     let rows = s.run_cases(0..s.total_cases());
     let udds = PreparedCycle::new(&evsim::cycle::resolve_cycle("udds").unwrap());
-    let none = VehicleRunOptions { save_interval: 0 };
+    let none = RunSpec::backward();
     let v = bolt(&[]);
     let mut last = f64::INFINITY;
     for (row, t) in rows.iter().zip([-10.0, 0.0, 22.0]) {
-        let direct = run_backward_at(&v, &udds, none, at(t)).unwrap().summary;
+        let direct = run(&v, &udds, &none.at(Some(at(t)))).unwrap().summary;
         assert_eq!(consumption(&s, row), direct.consumption_wh_per_km, "{t}");
         assert!(consumption(&s, row) < last);
         last = consumption(&s, row);
@@ -62,7 +63,7 @@ fn each_case_is_the_thermal_run_at_its_ambient() {
     .unwrap();
     let row = s.run_case(0);
     let v = bolt(&["body.mass_kg=1700.0".to_string()]);
-    let direct = run_backward_at(&v, &udds, none, at(-6.7)).unwrap().summary;
+    let direct = run(&v, &udds, &none.at(Some(at(-6.7)))).unwrap().summary;
     assert_eq!(consumption(&s, &row), direct.consumption_wh_per_km);
     // The command line's ambient is part of the design: shards at two ambients do not merge.
     let plain = sweep(

@@ -2,8 +2,8 @@
 //! steps, the books close with the HVAC's lines, the pack's heat is the circuit's loss, and the
 //! cold costs what the physics says.
 
-use evsim::sim::{run_backward_at, Ambient};
-use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRunOptions};
+use evsim::sim::Ambient;
+use evsim::{run, PreparedCycle, Record, RunSpec, Vehicle};
 
 const MODEL3: &str = include_str!("../../../vehicles/tesla-model-3-lr-awd-2022.toml");
 
@@ -36,7 +36,7 @@ fn at(ambient_c: f64) -> Ambient {
     }
 }
 
-const NONE: VehicleRunOptions = VehicleRunOptions { save_interval: 0 };
+const NONE: RunSpec = RunSpec::backward();
 
 #[test]
 fn a_thermal_run_that_changes_nothing_is_the_isothermal_run_to_the_bit() {
@@ -53,11 +53,9 @@ fn a_thermal_run_that_changes_nothing_is_the_isothermal_run_to_the_bit() {
     );
     let c = udds();
     for save in [0, 1] {
-        let options = VehicleRunOptions {
-            save_interval: save,
-        };
-        let mut warm = run_backward_at(&v, &c, options, at(-6.7)).unwrap();
-        let plain = run_backward(&v, &c, options).unwrap();
+        let options = RunSpec::backward().recording(Record::every(save));
+        let mut warm = run(&v, &c, &options.at(Some(at(-6.7)))).unwrap();
+        let plain = run(&v, &c, &options).unwrap();
         assert!(warm.summary.thermal.is_some());
         let ledger = &mut warm.summary.ledger;
         assert_eq!(
@@ -73,19 +71,20 @@ fn a_thermal_run_that_changes_nothing_is_the_isothermal_run_to_the_bit() {
     // A vehicle without [thermal] runs as it always has.
     let m3 = vehicle(MODEL3, &[]);
     assert_eq!(
-        run_backward_at(&m3, &c, NONE, at(-20.0)).unwrap(),
-        run_backward(&m3, &c, NONE).unwrap()
+        run(&m3, &c, &NONE.at(Some(at(-20.0)))).unwrap(),
+        run(&m3, &c, &NONE).unwrap()
     );
 }
 
 #[test]
 fn the_books_close_with_the_hvac_and_the_pack_heats_by_the_circuits_loss() {
     let v = vehicle(&thermal(""), &[]);
-    let run = run_backward_at(
+    let run = run(
         &v,
         &udds(),
-        VehicleRunOptions { save_interval: 1 },
-        at(-6.7),
+        &RunSpec::backward()
+            .recording(Record::every(1))
+            .at(Some(at(-6.7))),
     )
     .unwrap();
     let s = &run.summary;
@@ -139,8 +138,8 @@ fn the_books_close_with_the_hvac_and_the_pack_heats_by_the_circuits_loss() {
 fn the_cold_costs_the_heat_the_cabin_loses_and_a_resistance_that_rises() {
     let c = udds();
     let v = vehicle(&thermal(""), &[]);
-    let warm = run_backward(&v, &c, NONE).unwrap().summary;
-    let cold = run_backward_at(&v, &c, NONE, at(-6.7)).unwrap().summary;
+    let warm = run(&v, &c, &NONE).unwrap().summary;
+    let cold = run(&v, &c, &NONE.at(Some(at(-6.7)))).unwrap().summary;
     let th = cold.thermal.as_ref().unwrap();
     // The battery's net chemical energy rises by the heater's energy and a little more (the
     // extra current's loss, the colder pack's higher resistance). (Net: while braking, the
@@ -163,7 +162,7 @@ fn the_cold_costs_the_heat_the_cabin_loses_and_a_resistance_that_rises() {
             "thermal.hvac.cooling_capacity_w=0.0",
         ],
     );
-    let cold_pack = run_backward_at(&off, &c, NONE, at(-6.7)).unwrap().summary;
+    let cold_pack = run(&off, &c, &NONE.at(Some(at(-6.7)))).unwrap().summary;
     let t = cold_pack.thermal.as_ref().unwrap();
     let ratio = cold_pack.ledger.wh("battery_resistive_wh").unwrap()
         / warm.ledger.wh("battery_resistive_wh").unwrap();
@@ -181,7 +180,7 @@ fn the_thermal_step_converges() {
     let c = udds();
     let heat = |step: f64| {
         let v = vehicle(&thermal(""), &[&format!("thermal.step_s={step:?}")]);
-        let s = run_backward_at(&v, &c, NONE, at(-6.7)).unwrap().summary;
+        let s = run(&v, &c, &NONE.at(Some(at(-6.7)))).unwrap().summary;
         s.ledger.wh("cabin_heating_wh").unwrap()
     };
     let (a, b, d) = (heat(20.0), heat(10.0), heat(5.0));
@@ -197,15 +196,15 @@ fn the_ftp75_is_weighted_by_its_bags_and_its_soak_cools_the_cabin() {
     let v = vehicle(&thermal(""), &[]);
     // Isothermal: bags 1 and 2 are UDDS, and bag 3 is bag 1 again, hot, a little lower in SOC:
     // the weighted figure is UDDS's to well within 1 %.
-    let iso = run_backward(&v, &ftp, NONE).unwrap().summary;
-    let udds_wall = run_backward(&v, &udds(), NONE)
+    let iso = run(&v, &ftp, &NONE).unwrap().summary;
+    let udds_wall = run(&v, &udds(), &NONE)
         .unwrap()
         .summary
         .consumption_wh_per_mi_wall;
     let w = iso.ftp_weighted_wh_per_mi_wall.unwrap();
     assert!((w / udds_wall - 1.0).abs() < 0.005, "{w} {udds_wall}");
     assert_eq!(
-        run_backward(&v, &udds(), NONE)
+        run(&v, &udds(), &NONE)
             .unwrap()
             .summary
             .ftp_weighted_wh_per_mi_wall,
@@ -213,7 +212,14 @@ fn the_ftp75_is_weighted_by_its_bags_and_its_soak_cools_the_cabin() {
     );
     // At −6.7 °C the cabin is heated from cold in bag 1 and again after the soak: the weighted
     // figure is well above the warm one, and the soak leaves the cabin below its set point.
-    let run = run_backward_at(&v, &ftp, VehicleRunOptions { save_interval: 1 }, at(-6.7)).unwrap();
+    let run = run(
+        &v,
+        &ftp,
+        &RunSpec::backward()
+            .recording(Record::every(1))
+            .at(Some(at(-6.7))),
+    )
+    .unwrap();
     let cold = run.summary.ftp_weighted_wh_per_mi_wall.unwrap();
     assert!(cold > 1.3 * w, "{cold} {w}");
     let h = run.thermal.unwrap();
@@ -240,15 +246,15 @@ fn a_cold_pack_takes_less_regeneration_and_the_books_still_close() {
             ],
         )
     };
-    let free = run_backward_at(&vehicle(&thermal(""), &[]), &c, NONE, at(-6.7)).unwrap();
+    let free = run(&vehicle(&thermal(""), &[]), &c, &NONE.at(Some(at(-6.7)))).unwrap();
     // A limit above any the run reaches changes nothing.
-    let mut high = run_backward_at(&limit("[1e6, 1e6]"), &c, NONE, at(-6.7)).unwrap();
+    let mut high = run(&limit("[1e6, 1e6]"), &c, &NONE.at(Some(at(-6.7)))).unwrap();
     let th = high.summary.thermal.as_mut().unwrap();
     assert_eq!(th.charge_limit_start_kw, Some(1e6));
     (th.charge_limit_start_kw, th.charge_limit_end_kw) = (None, None);
     assert_eq!(high.summary, free.summary);
     // 10 kW at −10 °C, 50 kW at 10 °C: at −6.7 °C, 10 + 3.3/20 × 40 = 16.6 kW.
-    let cold = run_backward_at(&limit("[10.0, 50.0]"), &c, NONE, at(-6.7)).unwrap();
+    let cold = run(&limit("[10.0, 50.0]"), &c, &NONE.at(Some(at(-6.7)))).unwrap();
     let s = &cold.summary;
     let th = s.thermal.as_ref().unwrap();
     assert!((th.charge_limit_start_kw.unwrap() - 16.6).abs() < 1e-9);
@@ -264,7 +270,7 @@ fn a_cold_pack_takes_less_regeneration_and_the_books_still_close() {
     assert!(s.friction_brake_energy_wh > free.summary.friction_brake_energy_wh);
     assert!(s.ledger.closure_relative_error < 1e-9);
     // None at all: the friction brakes take every stop.
-    let none = run_backward_at(&limit("[0.0, 0.0]"), &c, NONE, at(-6.7)).unwrap();
+    let none = run(&limit("[0.0, 0.0]"), &c, &NONE.at(Some(at(-6.7)))).unwrap();
     assert_eq!(none.summary.regen_energy_wh, 0.0);
     assert!(none.summary.ledger.closure_relative_error < 1e-9);
 }
@@ -274,9 +280,9 @@ fn fresh_air_is_heated_from_ambient_while_the_hvac_runs() {
     // The cabin held at its set point: the extra heating is the fresh air's ṁ·c_p·ΔT over the
     // time at the set point, within what the warm-up leaves out.
     let c = udds();
-    let base = run_backward_at(&vehicle(&thermal(""), &[]), &c, NONE, at(-6.7)).unwrap();
+    let base = run(&vehicle(&thermal(""), &[]), &c, &NONE.at(Some(at(-6.7)))).unwrap();
     let v = vehicle(&thermal(""), &["thermal.cabin.fresh_air_kg_per_s=0.03"]);
-    let fresh = run_backward_at(&v, &c, NONE, at(-6.7)).unwrap();
+    let fresh = run(&v, &c, &NONE.at(Some(at(-6.7)))).unwrap();
     let (a, b) = (
         base.summary.thermal.as_ref().unwrap(),
         fresh.summary.thermal.as_ref().unwrap(),
@@ -301,8 +307,8 @@ fn a_pack_heater_warms_the_pack_and_its_energy_has_its_own_line() {
             "thermal.pack.heater_set_point_c=5.0",
         ],
     );
-    let base = run_backward_at(&vehicle(&thermal(""), &[]), &c, NONE, at(-6.7)).unwrap();
-    let run = run_backward_at(&v, &c, NONE, at(-6.7)).unwrap();
+    let base = run(&vehicle(&thermal(""), &[]), &c, &NONE.at(Some(at(-6.7)))).unwrap();
+    let run = run(&v, &c, &NONE.at(Some(at(-6.7)))).unwrap();
     let s = &run.summary;
     let th = s.thermal.as_ref().unwrap();
     assert!(s.ledger.closure_relative_error < 1e-9);
@@ -345,7 +351,7 @@ fn a_pack_chiller_holds_the_pack_down_at_its_cop() {
         ambient_c: 40.0,
         soak_c: Some(40.0),
     };
-    let s = run_backward_at(&v, &c, NONE, hot).unwrap().summary;
+    let s = run(&v, &c, &NONE.at(Some(hot))).unwrap().summary;
     let th = s.thermal.as_ref().unwrap();
     assert!(s.ledger.closure_relative_error < 1e-9 && th.heat_closure_relative_error < 1e-9);
     assert!(th.pack_conditioning_heat_wh < 0.0 && th.pack_end_c < 40.0);
@@ -383,11 +389,14 @@ fn conditioning_keys_come_with_their_set_points() {
 
 #[test]
 fn a_forward_run_steps_the_same_thermal_model() {
-    use evsim::sim::{run_forward, run_forward_at, ForwardOptions};
     let c = udds();
-    let options = ForwardOptions {
-        save_interval: 0,
-        ..ForwardOptions::default()
+    let options = evsim::RunSpec {
+        mode: evsim::sim::Mode::Forward {
+            time_step_s: evsim::sim::FORWARD_STEP_S,
+            driver: evsim::control::Driver::default(),
+        },
+        record: evsim::Record::every(0),
+        ..evsim::RunSpec::backward()
     };
     // Nothing changes: the plain forward run, to the bit.
     let still = vehicle(
@@ -398,21 +407,23 @@ fn a_forward_run_steps_the_same_thermal_model() {
             "thermal.hvac.cooling_capacity_w=0.0",
         ],
     );
-    let mut f = run_forward_at(&still, &c, options, at(-6.7)).unwrap();
-    let plain = run_forward(&still, &c, options).unwrap();
-    let l = &mut f.run.summary.ledger;
+    let mut f = evsim::run(&still, &c, &options.at(Some(at(-6.7)))).unwrap();
+    let plain = evsim::run(&still, &c, &options).unwrap();
+    let l = &mut f.summary.ledger;
     l.remove("cabin_heating_wh");
     l.remove("cabin_cooling_wh");
-    f.run.summary.thermal = None;
-    assert_eq!(f.run.summary, plain.run.summary);
-    assert_eq!(f.tolerance, plain.tolerance);
+    f.summary.thermal = None;
+    assert_eq!(f.summary, plain.summary);
+    assert_eq!(
+        f.forward.as_ref().unwrap().tolerance,
+        plain.forward.as_ref().unwrap().tolerance
+    );
     // In the cold, the forward and the backward run agree on the heat and the energy.
     let v = vehicle(&thermal(""), &[]);
-    let fwd = run_forward_at(&v, &c, options, at(-6.7))
+    let fwd = evsim::run(&v, &c, &options.at(Some(at(-6.7))))
         .unwrap()
-        .run
         .summary;
-    let bwd = run_backward_at(&v, &c, NONE, at(-6.7)).unwrap().summary;
+    let bwd = run(&v, &c, &NONE.at(Some(at(-6.7)))).unwrap().summary;
     let (tf, tb) = (fwd.thermal.as_ref().unwrap(), bwd.thermal.as_ref().unwrap());
     assert!(fwd.ledger.closure_relative_error < 1e-9 && tf.heat_closure_relative_error < 1e-9);
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
@@ -431,9 +442,7 @@ fn the_label_and_the_performance_tests_at_an_ambient_temperature() {
     let cold = label_at(&v, Some(-6.7)).unwrap();
     assert_eq!(cold.ambient_c, Some(-6.7));
     // The city figure is the cold UDDS run's, soaked at ambient.
-    let udds_cold = run_backward_at(&v, &udds(), NONE, at(-6.7))
-        .unwrap()
-        .summary;
+    let udds_cold = run(&v, &udds(), &NONE.at(Some(at(-6.7)))).unwrap().summary;
     assert_eq!(
         cold.city.wall_wh_per_mi,
         udds_cold.consumption_wh_per_mi_wall
@@ -469,7 +478,7 @@ fn a_coolant_loop_carries_the_drives_losses_to_the_pack_and_the_radiator() {
         thermal("")
     );
     let v = vehicle(&text, &[]);
-    let s = run_backward_at(&v, &c, NONE, at(-6.7)).unwrap().summary;
+    let s = run(&v, &c, &NONE.at(Some(at(-6.7)))).unwrap().summary;
     let th = s.thermal.as_ref().unwrap();
     let k = th.coolant.unwrap();
     assert!(th.heat_closure_relative_error < 1e-9 && s.ledger.closure_relative_error < 1e-9);
@@ -481,7 +490,7 @@ fn a_coolant_loop_carries_the_drives_losses_to_the_pack_and_the_radiator() {
         k.drive_heat_wh
     );
     // It warms above ambient and warms the pack, which ends warmer than without the loop.
-    let without = run_backward_at(&vehicle(&thermal(""), &[]), &c, NONE, at(-6.7)).unwrap();
+    let without = run(&vehicle(&thermal(""), &[]), &c, &NONE.at(Some(at(-6.7)))).unwrap();
     let pack_without = without.summary.thermal.unwrap().pack_end_c;
     assert!(k.end_c > -6.7 && k.to_pack_wh > 0.0 && k.to_ambient_wh > 0.0);
     assert!(

@@ -2,7 +2,7 @@
 //! the invariants every run must keep.
 
 use evsim::cycle::{builtin, builtin_names, SpeedCycle};
-use evsim::{run_backward, PreparedCycle, Vehicle, VehicleRun, VehicleRunOptions};
+use evsim::{PreparedCycle, Record, Run as VehicleRun, RunSpec, Vehicle};
 
 const MODEL3: &str = include_str!("../../../vehicles/tesla-model-3-lr-awd-2022.toml");
 const BOLT: &str = include_str!("../../../vehicles/chevrolet-bolt-ev-2017.toml");
@@ -14,12 +14,10 @@ fn vehicle(text: &str, set: &[&str]) -> Vehicle {
 }
 
 fn run(v: &Vehicle, cycle: &SpeedCycle, save: usize) -> VehicleRun {
-    run_backward(
+    evsim::run(
         v,
         &PreparedCycle::new(cycle),
-        VehicleRunOptions {
-            save_interval: save,
-        },
+        &RunSpec::backward().recording(Record::every(save)),
     )
     .unwrap()
 }

@@ -11,7 +11,7 @@
 
 use crate::cycle::SpeedCycle;
 use crate::error::{Error, Result};
-use crate::sim::{run_backward, PreparedCycle, VehicleRunOptions};
+use crate::sim::{run, PreparedCycle, RunSpec};
 use crate::vehicle::VehicleTemplate;
 
 mod text;
@@ -84,7 +84,7 @@ impl Problem<'_> {
         self.targets
             .iter()
             .map(|(cycle, measured)| {
-                let run = run_backward(&vehicle, cycle, VehicleRunOptions { save_interval: 0 })?;
+                let run = run(&vehicle, cycle, &RunSpec::backward())?;
                 if run.summary.trace_miss_max_kmh > MAX_TRACE_MISS_KMH {
                     return Err(Error::invalid(
                         self.origin,

@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use crate::cycle::builtin;
 use crate::error::{Error, Result};
-use crate::sim::{run_backward, PreparedCycle, VehicleRunOptions};
+use crate::sim::{run, PreparedCycle, RunSpec};
 use crate::vehicle::Vehicle;
 
 /// One vehicle of an index, as listed.
@@ -240,11 +240,7 @@ pub fn predict(vehicle: &Vehicle) -> Result<[f64; 2]> {
     let mut out = [0.0; 2];
     for (k, name) in ["udds", "hwfet"].iter().enumerate() {
         let cycle = builtin(name).expect("built in");
-        let run = run_backward(
-            vehicle,
-            &PreparedCycle::new(&cycle),
-            VehicleRunOptions { save_interval: 0 },
-        )?;
+        let run = run(vehicle, &PreparedCycle::new(&cycle), &RunSpec::backward())?;
         out[k] = run.summary.consumption_wh_per_mi_wall;
     }
     Ok(out)

@@ -348,10 +348,10 @@ fn the_templates_read_and_run_as_written() {
     let vehicle = template(Kind::Vehicle);
     let v = Vehicle::from_toml_str("new vehicle", &vehicle, &[]).unwrap();
     assert_eq!(v.implausible(), []);
-    let run = crate::run_backward(
+    let run = crate::run(
         &v,
         &crate::PreparedCycle::new(&builtin("udds").unwrap()),
-        crate::VehicleRunOptions { save_interval: 0 },
+        &crate::RunSpec::backward(),
     )
     .unwrap();
     assert!(run.summary.trace_miss_max_kmh < 0.1);

@@ -5,9 +5,9 @@ use crate::components::DcMotor;
 use crate::cycle::builtin;
 use crate::output::ledger_chart::{wh_label, BarKind, LEDGER_MIN_WH};
 use crate::output::plot::{to_png, to_svg};
-use crate::sim::VehicleRun;
+use crate::sim::{Record, Run as VehicleRun, RunSpec};
 use crate::vehicle::DcTraction;
-use crate::{run_backward, PreparedCycle, VehicleRunOptions};
+use crate::{run, PreparedCycle};
 
 const MODEL3: &str = include_str!("../../../../vehicles/tesla-model-3-lr-awd-2022.toml");
 
@@ -17,7 +17,7 @@ fn model3() -> Vehicle {
 
 fn udds(v: &Vehicle) -> VehicleRun {
     let cycle = PreparedCycle::new(&builtin("udds").unwrap());
-    run_backward(v, &cycle, VehicleRunOptions { save_interval: 1 }).unwrap()
+    run(v, &cycle, &RunSpec::backward().recording(Record::every(1))).unwrap()
 }
 
 fn map_motor(v: &Vehicle) -> &MapMotor {

@@ -22,8 +22,8 @@ pub use dc_drive::{DcDriveHistory, DcDriveSample, DcDriveSummary};
 pub use inputs::{CycleInputs, Inputs};
 pub use paper::{PaperHistory, PaperReference, PaperSummary, QuadrantTimes};
 pub use save::{
-    create_folder, save_cycle, save_forward_run, save_paper_run, save_performance,
-    save_vehicle_run, write_chart, write_csv, write_json, SaveOptions,
+    create_folder, save_cycle, save_paper_run, save_performance, save_vehicle_run, write_chart,
+    write_csv, write_json, SaveOptions,
 };
 pub use thermal::{temperature_sweep_figure, CoolantSummary, ThermalHistory, ThermalSummary};
 pub use validation_charts::save_validation_plots;

@@ -87,19 +87,34 @@ pub fn save_paper_run(run: &PaperRun, dir: &Path, options: SaveOptions) -> Resul
     Ok(written)
 }
 
-/// Writes a vehicle run's `summary.json`, `timeseries.csv` and plots into `dir`.
+/// Writes a vehicle run's `summary.json`, `timeseries.csv` and plots into `dir`; a forward
+/// run's `summary.json` adds `mode`, the trace error and the EPA tolerance report to the same
+/// figures, and a DC drive's its own file and plot.
 pub fn save_vehicle_run(
-    run: &crate::sim::VehicleRun,
+    run: &crate::sim::Run,
     vehicle: &crate::vehicle::Vehicle,
     dir: &Path,
     options: SaveOptions,
 ) -> Result<Vec<PathBuf>> {
-    save_vehicle_files(run, &run.summary, vehicle, dir, options)
+    let Some(forward) = &run.forward else {
+        return save_vehicle_files(run, &run.summary, vehicle, dir, options);
+    };
+    let summary = super::ForwardSummary::of(&run.summary, forward);
+    let mut written = save_vehicle_files(run, &summary, vehicle, dir, options)?;
+    if let Some(h) = forward.dc_history.as_ref().filter(|h| !h.is_empty()) {
+        if options.timeseries {
+            written.push(write_csv(dir.join("dc_drive.csv"), &h.columns())?);
+        }
+        if options.plots {
+            written.extend(write_chart(dir, &dc_drive_figure(h, &vehicle.name))?);
+        }
+    }
+    Ok(written)
 }
 
 /// [`save_vehicle_run`] with the summary to write given separately (a forward run adds to it).
 fn save_vehicle_files(
-    run: &crate::sim::VehicleRun,
+    run: &crate::sim::Run,
     summary: &impl serde::Serialize,
     vehicle: &crate::vehicle::Vehicle,
     dir: &Path,
@@ -182,27 +197,6 @@ pub fn save_cycle(cycle: &crate::cycle::SpeedCycle, dir: &Path) -> Result<Vec<Pa
     };
     let mut written = vec![path];
     written.extend(write_chart(dir, &figure)?);
-    Ok(written)
-}
-
-/// Writes a forward run like a backward one ([`save_vehicle_run`]); its `summary.json` adds
-/// `mode`, the trace error and the EPA tolerance report to the same figures.
-pub fn save_forward_run(
-    run: &crate::sim::ForwardRun,
-    vehicle: &crate::vehicle::Vehicle,
-    dir: &Path,
-    options: SaveOptions,
-) -> Result<Vec<PathBuf>> {
-    let summary = super::ForwardSummary::of(run);
-    let mut written = save_vehicle_files(&run.run, &summary, vehicle, dir, options)?;
-    if let Some(h) = run.dc_history.as_ref().filter(|h| !h.is_empty()) {
-        if options.timeseries {
-            written.push(write_csv(dir.join("dc_drive.csv"), &h.columns())?);
-        }
-        if options.plots {
-            written.extend(write_chart(dir, &dc_drive_figure(h, &vehicle.name))?);
-        }
-    }
     Ok(written)
 }
 

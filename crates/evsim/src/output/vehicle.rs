@@ -282,15 +282,15 @@ pub struct ForwardSummary<'a> {
 }
 
 impl<'a> ForwardSummary<'a> {
-    /// The summary of `run`.
-    pub fn of(run: &'a crate::sim::ForwardRun) -> Self {
+    /// The summary of a forward run: its figures and how it followed the trace.
+    pub fn of(summary: &'a VehicleSummary, forward: &'a crate::sim::ForwardFigures) -> Self {
         Self {
             mode: "forward",
-            summary: &run.run.summary,
-            trace_error_max_kmh: run.trace_error_max_kmh,
-            trace_error_rms_kmh: run.trace_error_rms_kmh,
-            epa_tolerance: &run.tolerance,
-            dc_drive: run.dc_summary.as_ref(),
+            summary,
+            trace_error_max_kmh: forward.trace_error_max_kmh,
+            trace_error_rms_kmh: forward.trace_error_rms_kmh,
+            epa_tolerance: &forward.tolerance,
+            dc_drive: forward.dc_summary.as_ref(),
         }
     }
 }

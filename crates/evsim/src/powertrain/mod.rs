@@ -27,7 +27,7 @@ use crate::components::map_motor::MapMotor;
 use crate::error::Result;
 use crate::sim::core::Core;
 use crate::sim::prepared::{CycleStep, PreparedCycle};
-use crate::sim::VehicleRun;
+use crate::sim::Run;
 
 pub use dc::DcTraction;
 pub use electric::Electric;
@@ -227,7 +227,7 @@ pub(crate) trait Drive: Sized {
         core: Core,
         st: Self::State,
         cycle: &PreparedCycle,
-    ) -> Result<VehicleRun>;
+    ) -> Result<Run>;
 
     /// A forward run's own figures of the powertrain's dynamics (a DC drive's armature and gain
     /// loop), at its end `t_end`.

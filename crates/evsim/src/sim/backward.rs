@@ -8,34 +8,16 @@
 //! v̄ = (v₀ + v₁)/2 with acceleration (v₁ − v₀)/h, so that `m·a·v̄·h = ½·m·(v₁² − v₀²)` exactly and
 //! the energies of each step add up with no residual.
 
+use super::api::Run;
 use super::core::Core;
-use super::paths::{Choice, PathCounts};
+use super::paths::Choice;
 use super::prepared::{CycleStep, PreparedCycle};
 use crate::chassis::Chassis;
 use crate::error::Result;
-use crate::output::vehicle::{History, VehicleSummary};
 use crate::powertrain::{each_drive, Drive, Start};
 use crate::vehicle::Vehicle;
 
 pub use super::summary::{MI_KM, WH_PER_GALLON};
-
-/// What to record.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct VehicleRunOptions {
-    /// Record every n-th step (and the first and last); 0 records nothing.
-    pub save_interval: usize,
-}
-
-/// The result of a vehicle run.
-#[derive(Debug, Clone, PartialEq)]
-pub struct VehicleRun {
-    /// Whole-run figures.
-    pub summary: VehicleSummary,
-    /// Recorded signals, if asked for.
-    pub history: Option<History>,
-    /// The thermal steps of a run at an ambient temperature (`thermal.csv`), if asked for.
-    pub thermal: Option<crate::output::ThermalHistory>,
-}
 
 /// A run in progress: its own state (`core`: the speed, the books, the recorder), its
 /// powertrain's state and its caches. The vehicle is passed to each call.
@@ -90,38 +72,26 @@ impl<P: Drive> RunState<P> {
         ch: &Chassis,
         name: &str,
         cycle: &PreparedCycle,
-    ) -> Result<VehicleRun> {
+    ) -> Result<Run> {
         p.finish(ch, name, self.core, self.st, cycle)
     }
 }
 
-/// Runs a vehicle over a prepared cycle, backward-facing.
-pub fn run_backward(
-    veh: &Vehicle,
-    cycle: &PreparedCycle,
-    options: VehicleRunOptions,
-) -> Result<VehicleRun> {
-    run_backward_on(veh, cycle, options, Choice::detect()).map(|(run, _)| run)
-}
-
-/// [`run_backward`], with how many of the run's steps each path took (the same run: the
-/// counts say only how it was computed).
-pub fn run_backward_counted(
-    veh: &Vehicle,
-    cycle: &PreparedCycle,
-    options: VehicleRunOptions,
-) -> Result<(VehicleRun, PathCounts)> {
-    run_backward_on(veh, cycle, options, Choice::detect())
-}
-
-/// [`run_backward_counted`] on the paths `paths` chooses.
+/// The backward run of `veh` on `cycle`, recording every `save_interval`-th step (0: none), on
+/// the paths `paths` chooses.
 pub(crate) fn run_backward_on(
     veh: &Vehicle,
     cycle: &PreparedCycle,
-    options: VehicleRunOptions,
+    save_interval: usize,
     paths: Choice,
-) -> Result<(VehicleRun, PathCounts)> {
-    each_drive!(&veh.powertrain, |p| backward(veh, p, cycle, options, paths))
+) -> Result<Run> {
+    each_drive!(&veh.powertrain, |p| backward(
+        veh,
+        p,
+        cycle,
+        save_interval,
+        paths
+    ))
 }
 
 /// The backward run of `veh`, whose powertrain is `p`.
@@ -129,21 +99,21 @@ fn backward<P: Drive>(
     veh: &Vehicle,
     p: &P,
     cycle: &PreparedCycle,
-    options: VehicleRunOptions,
+    save_interval: usize,
     paths: Choice,
-) -> Result<(VehicleRun, PathCounts)> {
+) -> Result<Run> {
     super::check_history(
         &cycle.name,
         "save_interval",
         cycle.steps.len(),
-        options.save_interval,
+        save_interval,
     )?;
     let ch = &veh.chassis;
     let start = Start {
         dynamics: false,
         paths,
     };
-    let record = (options.save_interval, cycle.steps.len());
+    let record = (save_interval, cycle.steps.len());
     let mut run = RunState::start(p, ch, (cycle.t0, cycle.v0), record, start);
     let weighted = match super::ftp::bag_ends(cycle) {
         None => {
@@ -152,10 +122,9 @@ fn backward<P: Drive>(
         }
         Some(ends) => Some(drive_bags(p, ch, &mut run, cycle, ends)?),
     };
-    let counts = run.core.paths;
     let mut out = run.finish(p, ch, &veh.name, cycle)?;
     out.summary.ftp_weighted_wh_per_mi_wall = weighted.map(|w| w / p.charger_efficiency());
-    Ok((out, counts))
+    Ok(out)
 }
 
 /// Takes `run` over the FTP-75's three bags (ending after steps `ends` and at the end), and

@@ -4,7 +4,7 @@
 use super::backward::run_backward_on;
 use super::paths::{Choice, Kernel, Width};
 use super::prepared::PreparedCycle;
-use super::{run_backward, VehicleRun, VehicleRunOptions};
+use super::{run, Record, Run as VehicleRun, RunSpec};
 use crate::cycle::builtin;
 use crate::error::Result;
 use crate::vehicle::Vehicle;
@@ -59,14 +59,7 @@ fn following_in_blocks_is_stepping_one_at_a_time_to_the_bit() {
         let v = Vehicle::from_toml_str("t", text, &set).unwrap();
         let c = PreparedCycle::new(&builtin(cycle).unwrap());
         for save in [0, 1, 7] {
-            let fast = run_backward(
-                &v,
-                &c,
-                VehicleRunOptions {
-                    save_interval: save,
-                },
-            )
-            .unwrap();
+            let fast = run(&v, &c, &RunSpec::backward().recording(Record::every(save))).unwrap();
             let slow = one_at_a_time(&v, &c, save);
             assert!(binds(&slow), "{set:?} on {cycle}: the limit does not bind");
             assert_eq!(fast, slow, "{set:?} on {cycle}, save {save}");
@@ -156,9 +149,7 @@ fn every_kernel(
     cycle: &PreparedCycle,
     save: usize,
 ) -> Vec<(String, Result<VehicleRun>)> {
-    let options = VehicleRunOptions {
-        save_interval: save,
-    };
+    let options = RunSpec::backward().recording(Record::every(save));
     let ways = [
         (Kernel::Portable, Width::Alone),
         (Kernel::detect(), Width::Alone),
@@ -172,7 +163,7 @@ fn every_kernel(
                 kernel,
                 width,
             };
-            let run = run_backward_on(veh, cycle, options, paths).map(|(run, _)| run);
+            let run = run_backward_on(veh, cycle, options.record.save_interval(), paths);
             (format!("{kernel:?}, map {width:?}"), run)
         })
         .collect()
@@ -196,11 +187,18 @@ pub(super) fn one_at_a_time_or_error(
     cycle: &PreparedCycle,
     save: usize,
 ) -> Result<VehicleRun> {
-    let options = VehicleRunOptions {
-        save_interval: save,
-    };
-    let (run, paths) = run_backward_on(veh, cycle, options, Choice::one_at_a_time())?;
-    assert_eq!(paths.step, cycle.steps.len(), "every step one at a time");
+    let options = RunSpec::backward().recording(Record::every(save));
+    let run = run_backward_on(
+        veh,
+        cycle,
+        options.record.save_interval(),
+        Choice::one_at_a_time(),
+    )?;
+    assert_eq!(
+        run.paths.step,
+        cycle.steps.len(),
+        "every step one at a time"
+    );
     Ok(run)
 }
 
@@ -250,15 +248,11 @@ fn extreme_inputs_end_the_same_way_in_blocks_and_one_at_a_time() {
         let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
         let v = Vehicle::from_toml_str("t", MODEL3, &set).unwrap();
         for save in [0, 1, 7] {
-            let fast = run_backward(
-                &v,
-                c,
-                VehicleRunOptions {
-                    save_interval: save,
-                },
-            );
+            let fast = run(&v, c, &RunSpec::backward().recording(Record::every(save)));
             let slow = one_at_a_time_or_error(&v, c, save);
+            let fast = fast.map(VehicleRun::without_paths);
             for (how, run) in every_kernel(&v, c, save) {
+                let run = run.map(VehicleRun::without_paths);
                 assert_eq!(format!("{run:?}"), format!("{fast:?}"), "{set:?}: {how}");
             }
             match (&fast, &slow) {
@@ -319,7 +313,7 @@ proptest::proptest! {
             return Ok(());
         };
         let c = random_walk(&trace);
-        let fast = run_backward(&v, &c, VehicleRunOptions { save_interval: save });
+        let fast = run(&v, &c, &RunSpec::backward().recording(Record::every(save)));
         let slow = one_at_a_time_or_error(&v, &c, save);
         let others = every_kernel(&v, &c, save).into_iter().map(|(_, run)| run);
         for fast in std::iter::once(fast).chain(others) {
@@ -363,8 +357,8 @@ fn a_run_takes_up_none_of_the_last_runs_rows() {
     // On a thread of its own (no columns to take up), and after the other car's run.
     let alone = std::thread::scope(|s| s.spawn(|| from_rest(&heavy)).join().unwrap());
     let model3 = Vehicle::from_toml_str("model 3", MODEL3, &[]).unwrap();
-    let summary_only = VehicleRunOptions { save_interval: 0 };
-    run_backward(&model3, &cycle, summary_only).unwrap();
+    let summary_only = RunSpec::backward();
+    run(&model3, &cycle, &summary_only).unwrap();
     let after = from_rest(&heavy);
     assert_eq!(format!("{alone:?}"), format!("{after:?}"));
 }

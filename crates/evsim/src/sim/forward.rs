@@ -13,11 +13,11 @@
 //! The drive train's fast states (battery RC voltages, SOC) are stepped with exact exponential
 //! updates inside each step, so the step can be long compared with their time constants.
 
+use super::api::{ForwardFigures, Run};
 use super::backward::RunState;
 use super::paths::Choice;
 use super::prepared::{CycleStep, PreparedCycle};
-use super::tolerance::{check as tolerance_check, ToleranceReport};
-use super::VehicleRun;
+use super::tolerance::check as tolerance_check;
 use crate::chassis::Chassis;
 use crate::control::{Driver, DriverState};
 use crate::error::{require_positive, Result};
@@ -27,7 +27,7 @@ use crate::vehicle::Vehicle;
 
 /// How a forward run steps and records.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ForwardOptions {
+pub(crate) struct ForwardOptions {
     /// Record every n-th step (and the first and last); 0 records nothing.
     pub save_interval: usize,
     /// Step, s.
@@ -36,31 +36,18 @@ pub struct ForwardOptions {
     pub driver: Driver,
 }
 
-impl Default for ForwardOptions {
-    fn default() -> Self {
-        Self {
-            save_interval: 1,
-            time_step_s: 0.1,
-            driver: Driver::default(),
-        }
-    }
+/// The sub-steps a forward run at steps of `time_step_s` takes of each of `cycle`'s steps: each
+/// cycle interval split evenly into steps no longer than it.
+fn splits(cycle: &PreparedCycle, time_step_s: f64) -> impl Iterator<Item = usize> + '_ {
+    cycle
+        .steps
+        .iter()
+        .map(move |s| ((s.h / time_step_s).ceil() as usize).max(1))
 }
 
-/// A forward run: the same run record as a backward run, plus how well it followed the trace.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ForwardRun {
-    /// Summary and history, as in the backward run.
-    pub run: VehicleRun,
-    /// The EPA tolerance check at the cycle's own sample times.
-    pub tolerance: ToleranceReport,
-    /// Largest |achieved − trace| at the cycle's sample times, km/h.
-    pub trace_error_max_kmh: f64,
-    /// Root mean square of achieved − trace at the cycle's sample times, km/h.
-    pub trace_error_rms_kmh: f64,
-    /// The DC drive train's figures, for a vehicle with the paper's DC machine.
-    pub dc_summary: Option<DcDriveSummary>,
-    /// Its armature and gain-loop signals, when a history was recorded.
-    pub dc_history: Option<DcDriveHistory>,
+/// How many steps a forward run at steps of `time_step_s` takes of `cycle`.
+pub(crate) fn steps(cycle: &PreparedCycle, time_step_s: f64) -> usize {
+    splits(cycle, time_step_s).sum()
 }
 
 /// The trace's speed at time `t` (linear between samples, held beyond the ends).
@@ -95,11 +82,7 @@ impl Follow {
     pub(super) fn new(cycle: &PreparedCycle, options: ForwardOptions) -> Result<Self> {
         require_positive(&cycle.name, "time_step_s", options.time_step_s)?;
         options.driver.validate(&cycle.name, "driver")?;
-        let splits: Vec<usize> = cycle
-            .steps
-            .iter()
-            .map(|s| ((s.h / options.time_step_s).ceil() as usize).max(1))
-            .collect();
+        let splits: Vec<usize> = splits(cycle, options.time_step_s).collect();
         let total: usize = splits.iter().sum();
         super::check_history(&cycle.name, "save_interval", total, options.save_interval)?;
         let mut achieved = Vec::with_capacity(cycle.steps.len() + 1);
@@ -162,9 +145,9 @@ impl Follow {
     pub(super) fn finish(
         self,
         cycle: &PreparedCycle,
-        run: VehicleRun,
+        mut run: Run,
         dc: Option<(Option<DcDriveHistory>, DcDriveSummary)>,
-    ) -> ForwardRun {
+    ) -> Run {
         let achieved = self.achieved;
         let trace_t: Vec<f64> = std::iter::once(cycle.t0)
             .chain(cycle.steps.iter().map(|s| s.t))
@@ -184,33 +167,24 @@ impl Follow {
             Some((h, s)) => (h, Some(s)),
             None => (None, None),
         };
-        ForwardRun {
-            run,
+        run.forward = Some(Box::new(ForwardFigures {
             tolerance,
             trace_error_max_kmh: max * 3.6,
             trace_error_rms_kmh: rms * 3.6,
             dc_summary,
             dc_history,
-        }
+        }));
+        run
     }
 }
 
-/// Runs a vehicle over a cycle, forward-facing.
-pub fn run_forward(
-    veh: &Vehicle,
-    cycle: &PreparedCycle,
-    options: ForwardOptions,
-) -> Result<ForwardRun> {
-    run_forward_on(veh, cycle, options, Choice::detect())
-}
-
-/// [`run_forward`] on the paths `paths` chooses.
+/// The forward run of `veh` on `cycle`, on the paths `paths` chooses.
 pub(crate) fn run_forward_on(
     veh: &Vehicle,
     cycle: &PreparedCycle,
     options: ForwardOptions,
     paths: Choice,
-) -> Result<ForwardRun> {
+) -> Result<Run> {
     each_drive!(&veh.powertrain, |p| forward(veh, p, cycle, options, paths))
 }
 
@@ -221,7 +195,7 @@ fn forward<P: Drive>(
     cycle: &PreparedCycle,
     options: ForwardOptions,
     paths: Choice,
-) -> Result<ForwardRun> {
+) -> Result<Run> {
     let mut follow = Follow::new(cycle, options)?;
     let ch = &veh.chassis;
     let start = Start {
@@ -237,27 +211,17 @@ fn forward<P: Drive>(
     Ok(follow.finish(cycle, out, dc))
 }
 
-/// [`run_forward`] at `ambient` for a vehicle with a thermal model (`[thermal]`), the thermal
-/// model stepped as [`super::run_backward_at`] steps it; the plain run for one without. A DC
-/// drive's armature and gain loop are not carried across thermal steps: such a vehicle with a
-/// thermal model is refused.
-pub fn run_forward_at(
-    veh: &Vehicle,
-    cycle: &PreparedCycle,
-    options: ForwardOptions,
-    ambient: super::Ambient,
-) -> Result<ForwardRun> {
-    run_forward_at_on(veh, cycle, options, ambient, Choice::detect())
-}
-
-/// [`run_forward_at`] on the paths `paths` chooses.
+/// The forward run of `veh` on `cycle` at `ambient` for a vehicle with a thermal model
+/// (`[thermal]`), the thermal model stepped as the backward run's is; the plain run for one
+/// without. A DC drive's armature and gain loop are not carried across thermal steps: such a
+/// vehicle with a thermal model is refused.
 pub(crate) fn run_forward_at_on(
     veh: &Vehicle,
     cycle: &PreparedCycle,
     options: ForwardOptions,
     ambient: super::Ambient,
     paths: Choice,
-) -> Result<ForwardRun> {
+) -> Result<Run> {
     let Some(th) = veh.thermal.as_ref() else {
         return run_forward_on(veh, cycle, options, paths);
     };

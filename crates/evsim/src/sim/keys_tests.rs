@@ -7,10 +7,10 @@
 //! is drawn with no change here; it holds every key of the Model 3's file and the optional
 //! limits the shipped files leave out.
 
+use super::backward::run_backward_on;
 use super::follow_tests::{one_at_a_time_or_error, two_rc_pairs};
 use super::paths::{Choice, Kernel, Width};
 use super::prepared::PreparedCycle;
-use super::{backward::run_backward_on, VehicleRunOptions};
 use crate::cycle::builtin;
 use crate::vehicle::Vehicle;
 use proptest::prelude::*;
@@ -303,15 +303,14 @@ proptest! {
             .map(|l| draw_vehicle(&text, &all, seed ^ (l + 1).wrapping_mul(0x2545_F491_4F6C_DD1D)))
             .collect();
         let c = PreparedCycle::new(&builtin(["udds", "us06", "hwfet"][cycle]).unwrap());
-        let options = VehicleRunOptions { save_interval: 0 };
         let alone: Vec<String> = vehicles
             .iter()
-            .map(|v| format!("{:?}", one_at_a_time_or_error(v, &c, 0)))
+            .map(|v| format!("{:?}", one_at_a_time_or_error(v, &c, 0).map(crate::sim::Run::without_paths)))
             .collect();
         for (v, want) in vehicles.iter().zip(&alone) {
             for (kernel, width) in [(Kernel::detect(), Width::detect()), (Kernel::Portable, Width::Alone)] {
                 let paths = Choice { block: true, kernel, width };
-                let run = run_backward_on(v, &c, options, paths).map(|(run, _)| run);
+                let run = run_backward_on(v, &c, 0, paths).map(crate::sim::Run::without_paths);
                 prop_assert_eq!(&format!("{run:?}"), want, "blocks, {:?}", kernel);
             }
         }

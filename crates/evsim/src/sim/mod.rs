@@ -1,5 +1,6 @@
 //! Simulation loops.
 
+mod api;
 pub mod backward;
 pub(crate) mod boundary;
 pub(crate) mod core;
@@ -23,13 +24,16 @@ pub mod thermal;
 pub mod tolerance;
 pub(crate) mod totals;
 
-pub use backward::{run_backward, run_backward_counted, VehicleRun, VehicleRunOptions};
-pub use forward::{coast_down, run_forward, run_forward_at, ForwardOptions, ForwardRun};
+pub use api::{run, ForwardFigures, Mode, Paths, Record, Run, RunSpec};
+pub use forward::coast_down;
 pub use paper::{run_paper, PaperModel, RunOptions};
 pub use paths::PathCounts;
 pub use prepared::PreparedCycle;
 pub use quadrature::split_quadratic;
-pub use thermal::{run_backward_at, soaked, temperature_sweep, Ambient};
+pub use thermal::{soaked, temperature_sweep, Ambient};
+
+/// A forward run's step by default, s.
+pub const FORWARD_STEP_S: f64 = 0.1;
 
 /// The most rows a recorded history may hold (about 150 to 300 MB); beyond it a run asks for a
 /// larger `save_interval` instead of exhausting memory.

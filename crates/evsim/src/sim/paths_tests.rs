@@ -10,7 +10,6 @@ use super::backward::run_backward_on;
 use super::follow_tests::two_rc_pairs;
 use super::paths::{Choice, Kernel, PathCounts};
 use super::prepared::PreparedCycle;
-use super::VehicleRunOptions;
 use crate::cycle::builtin;
 use crate::sweep::Sweep;
 use crate::vehicle::Vehicle;
@@ -24,8 +23,7 @@ fn counts(text: &str, set: &[&str], cycle: &str) -> PathCounts {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
     let v = Vehicle::from_toml_str("t", text, &set).unwrap();
     let c = PreparedCycle::new(&builtin(cycle).unwrap());
-    let options = VehicleRunOptions { save_interval: 0 };
-    let (_, paths) = run_backward_on(&v, &c, options, Choice::detect()).unwrap();
+    let paths = run_backward_on(&v, &c, 0, Choice::detect()).unwrap().paths;
     assert_eq!(
         paths.total(),
         c.steps.len(),
@@ -92,11 +90,12 @@ fn the_10k_sweep_takes_the_blocks() {
     let text = std::fs::read_to_string(dir.join("sweep-10k.toml")).unwrap();
     let sweep = Sweep::from_toml_str("sweep-10k.toml", &text, Some(&dir)).unwrap();
     let cycle = PreparedCycle::new(&builtin("udds").unwrap());
-    let options = VehicleRunOptions { save_interval: 0 };
     let mut all = PathCounts::default();
     for i in (0..sweep.total_cases()).step_by(100) {
         let v = sweep.vehicle(&sweep.case(i)).unwrap();
-        let (_, p) = run_backward_on(&v, &cycle, options, Choice::detect()).unwrap();
+        let p = run_backward_on(&v, &cycle, 0, Choice::detect())
+            .unwrap()
+            .paths;
         all.step += p.step;
         all.stretch += p.stretch;
         all.block += p.block;

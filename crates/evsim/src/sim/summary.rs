@@ -2,10 +2,10 @@
 //! friction brakes, the trace, the limits) and the store's (energy per distance, at the wall,
 //! state of charge, range), whatever the powertrain.
 
+use super::api::Run;
 use super::core::Core;
 use super::prepared::PreparedCycle;
 use super::totals::at;
-use super::VehicleRun;
 use crate::error::{check_finite as check, Result};
 use crate::ledger::{VehicleLedger, J_PER_WH};
 use crate::output::vehicle::VehicleSummary;
@@ -42,7 +42,7 @@ pub(crate) fn finish(
     mut core: Core,
     store: Store,
     ledger: VehicleLedger,
-) -> Result<VehicleRun> {
+) -> Result<Run> {
     let t = &core.totals;
     let net_wh = store.net_j / J_PER_WH;
     let km = t.sum(at::DISTANCE) / 1000.0;
@@ -113,9 +113,11 @@ pub(crate) fn finish(
             ("aux_unserved_wh", summary.aux_unserved_wh),
         ],
     )?;
-    Ok(VehicleRun {
+    Ok(Run {
         summary,
         history: core.recorder.history.take(),
         thermal: None,
+        paths: core.paths,
+        forward: None,
     })
 }

@@ -12,9 +12,8 @@
 //! 10-minute soak after bag 2 is run parked with the key off. A vehicle without a thermal model
 //! runs as [`run_backward`] runs it.
 
-use super::backward::{
-    drive_range, energy_and_distance, run_backward_on, RunState, VehicleRun, VehicleRunOptions,
-};
+use super::api::Run;
+use super::backward::{drive_range, energy_and_distance, run_backward_on, RunState};
 use super::paths::Choice;
 use super::prepared::PreparedCycle;
 use crate::chassis::Chassis;
@@ -37,31 +36,21 @@ pub struct Ambient {
     pub soak_c: Option<f64>,
 }
 
-/// [`run_backward`](super::run_backward) at `ambient` for a vehicle with a thermal model
-/// (`[thermal]`); the plain run for one without. `options.save_interval > 0` also records the
-/// thermal steps.
-pub fn run_backward_at(
-    veh: &Vehicle,
-    cycle: &PreparedCycle,
-    options: VehicleRunOptions,
-    ambient: Ambient,
-) -> Result<VehicleRun> {
-    run_backward_at_on(veh, cycle, options, ambient, Choice::detect())
-}
-
-/// [`run_backward_at`] on the paths `paths` chooses.
+/// The backward run of `veh` on `cycle` at `ambient` for a vehicle with a thermal model
+/// (`[thermal]`), recording every `save_interval`-th step (0: none; a history records the
+/// thermal steps too), on the paths `paths` chooses; the plain run for one without.
 pub(crate) fn run_backward_at_on(
     veh: &Vehicle,
     cycle: &PreparedCycle,
-    options: VehicleRunOptions,
+    save_interval: usize,
     ambient: Ambient,
     paths: Choice,
-) -> Result<VehicleRun> {
+) -> Result<Run> {
     let Some(th) = veh.thermal.as_ref() else {
-        return run_backward_on(veh, cycle, options, paths).map(|(run, _)| run);
+        return run_backward_on(veh, cycle, save_interval, paths);
     };
     let how = How {
-        record: (options.save_interval, cycle.steps.len()),
+        record: (save_interval, cycle.steps.len()),
         ambient,
         start: Start {
             dynamics: false,
@@ -98,7 +87,7 @@ pub(super) fn run_thermal<P: Drive>(
     cycle: &PreparedCycle,
     how: How,
     mut drive: impl FnMut((&P, &Chassis), &mut RunState<P>, usize, usize) -> Result<()>,
-) -> Result<VehicleRun> {
+) -> Result<Run> {
     let (record, ambient) = (how.record, how.ambient);
     let (save_interval, history_steps) = record;
     let origin = cycle.name.as_str();
@@ -376,8 +365,8 @@ pub fn temperature_sweep(
                 ambient_c,
                 soak_c: None,
             };
-            run_backward_at(veh, cycle, VehicleRunOptions { save_interval: 0 }, at)
-                .map(|r| r.summary)
+            let spec = super::api::RunSpec::backward().at(Some(at));
+            super::api::run(veh, cycle, &spec).map(|r| r.summary)
         })
         .collect()
 }

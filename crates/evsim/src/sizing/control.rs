@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::evaluate::{Design, Evaluator};
 use super::spec::{variables, SizingSpec, Variable, VariableFile};
 use crate::error::{Error, Result};
-use crate::sim::{run_backward, run_forward, ForwardOptions, VehicleRunOptions};
+use crate::sim::{run, RunSpec};
 use crate::RunMode;
 
 /// The most candidates the stage's grid may hold.
@@ -174,19 +174,11 @@ fn energy(ev: &Evaluator<'_>, size: &Design, controls: &[f64]) -> Result<f64> {
         ));
     };
     let v = ev.controlled_vehicle(&size.values, size.mass_kg, controls)?;
-    Ok(match em.mode {
-        RunMode::Backward => {
-            run_backward(&v, cycle, VehicleRunOptions { save_interval: 0 })?.summary
-        }
-        RunMode::Forward => {
-            let options = ForwardOptions {
-                save_interval: 0,
-                ..ForwardOptions::default()
-            };
-            run_forward(&v, cycle, options)?.run.summary
-        }
-    }
-    .consumption_wh_per_km)
+    let spec = match em.mode {
+        RunMode::Backward => RunSpec::backward(),
+        RunMode::Forward => RunSpec::forward(crate::sim::FORWARD_STEP_S),
+    };
+    Ok(run(&v, cycle, &spec)?.summary.consumption_wh_per_km)
 }
 
 /// Whether `a` is lower than `b` by more than 10⁻⁶ of it (far below what a measurement

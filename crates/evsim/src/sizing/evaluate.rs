@@ -7,7 +7,7 @@ use super::objective::{Criterion, Objective};
 use super::spec::{RangeBasis, SizingSpec};
 use crate::error::{Error, Result};
 use crate::sim::perf::{acceleration_run, holds, steepest_within, time_between};
-use crate::sim::{run_backward, PreparedCycle, VehicleRunOptions};
+use crate::sim::{run, PreparedCycle, RunSpec};
 use crate::vehicle::{Vehicle, VehicleTemplate};
 
 /// The EPA's speed tolerance, ±2 mph, in km/h: the scale of the cycle-following margin.
@@ -303,9 +303,9 @@ impl<'a> Evaluator<'a> {
                 f64::INFINITY
             },
         };
-        let none = VehicleRunOptions { save_interval: 0 };
+        let none = RunSpec::backward();
         if let (Some(limit), Some(cycle)) = (r.range_km, &self.range_cycle) {
-            let range = run_backward(&v, cycle, none)?.summary.range_km;
+            let range = run(&v, cycle, &none)?.summary.range_km;
             let factor = match r.range_basis {
                 RangeBasis::Unadjusted => 1.0,
                 RangeBasis::Label => crate::label::ADJUSTMENT,
@@ -339,13 +339,9 @@ impl<'a> Evaluator<'a> {
         }
         if let (Some(cycle), false) = (&self.follow_cycle, missed(&checks)) {
             // The largest distance outside the band, over the band's 2 mph: 0 within it.
-            let options = crate::sim::ForwardOptions {
-                save_interval: 0,
-                ..crate::sim::ForwardOptions::default()
-            };
-            let worst = crate::sim::run_forward(&v, cycle, options)?
-                .tolerance
-                .worst_kmh;
+            let spec = RunSpec::forward(crate::sim::FORWARD_STEP_S);
+            let forward = run(&v, cycle, &spec)?.forward;
+            let worst = forward.map_or(0.0, |f| f.tolerance.worst_kmh);
             checks.push(Check {
                 name: "follow_cycle_outside_kmh",
                 value: worst,
@@ -379,7 +375,7 @@ impl<'a> Evaluator<'a> {
                     let cycle = self.objective_cycle.as_ref().ok_or_else(|| {
                         Error::invalid(&self.spec.origin, "objective_cycle", "was not read")
                     })?;
-                    run_backward(&v, cycle, none)?.summary.consumption_wh_per_km
+                    run(&v, cycle, &none)?.summary.consumption_wh_per_km
                 }
             };
             criteria.push(value);

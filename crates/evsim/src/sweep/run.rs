@@ -9,7 +9,7 @@ use super::figures::{Figures, Values};
 use super::spec::{Case, Sweep};
 use crate::error::Result;
 use crate::output::csv_writer::push_f64;
-use crate::sim::{run_backward, run_backward_at, Ambient, VehicleRunOptions};
+use crate::sim::{run, Ambient, RunSpec};
 
 /// What a case produced.
 #[derive(Debug, Clone, PartialEq)]
@@ -22,12 +22,9 @@ pub struct Row {
 }
 
 /// A vehicle run's figures for `kind`, or why it has none.
-fn vehicle_outcome(
-    kind: Figures,
-    run: Result<crate::VehicleRun>,
-    dc: Option<&crate::output::DcDriveSummary>,
-) -> std::result::Result<Values, String> {
+fn vehicle_outcome(kind: Figures, run: Result<crate::Run>) -> std::result::Result<Values, String> {
     let run = run.map_err(|e| e.to_string())?;
+    let dc = run.forward.as_ref().and_then(|f| f.dc_summary.as_ref());
     kind.vehicle_values(&run.summary, dc)
         .ok_or_else(|| "the run has no DC drive figures".to_string())
 }
@@ -52,31 +49,14 @@ impl Sweep {
             ambient_c,
             soak_c: None,
         });
-        let outcome = match (self.vehicle(&case), self.mode) {
-            (Err(e), _) => Err(e.to_string()),
-            (Ok(v), crate::RunMode::Backward) => {
-                let options = VehicleRunOptions { save_interval: 0 };
-                let run = match ambient {
-                    Some(a) => run_backward_at(&v, cycle, options, a),
-                    None => run_backward(&v, cycle, options),
-                };
-                vehicle_outcome(self.figures, run, None)
-            }
-            (Ok(v), crate::RunMode::Forward) => {
-                let options = crate::sim::ForwardOptions {
-                    save_interval: 0,
-                    time_step_s: self.time_step_s,
-                    driver: crate::control::Driver::default(),
-                };
-                let run = match ambient {
-                    Some(a) => crate::sim::run_forward_at(&v, cycle, options, a),
-                    None => crate::sim::run_forward(&v, cycle, options),
-                };
-                match run {
-                    Ok(f) => vehicle_outcome(self.figures, Ok(f.run), f.dc_summary.as_ref()),
-                    Err(e) => Err(e.to_string()),
-                }
-            }
+        let spec = match self.mode {
+            crate::RunMode::Backward => RunSpec::backward(),
+            crate::RunMode::Forward => RunSpec::forward(self.time_step_s),
+        }
+        .at(ambient);
+        let outcome = match self.vehicle(&case) {
+            Err(e) => Err(e.to_string()),
+            Ok(v) => vehicle_outcome(self.figures, run(&v, cycle, &spec)),
         };
         Row { case, outcome }
     }

@@ -18,7 +18,7 @@ use crate::sim::prepared::{CycleStep, PreparedCycle};
 use crate::sim::search::{coast, highest_reachable};
 use crate::sim::summary::{self, Store};
 use crate::sim::totals::{at, book_drive, book_pack, DriveFigures, PARTS};
-use crate::sim::VehicleRun;
+use crate::sim::Run;
 
 /// What a battery-electric run carries from step to step.
 pub(crate) struct State<D> {
@@ -119,7 +119,7 @@ macro_rules! variant {
                 core: Core,
                 st: Self::State,
                 cycle: &PreparedCycle,
-            ) -> Result<VehicleRun> {
+            ) -> Result<Run> {
                 self.finish_run(name, core, st, cycle)
             }
 
@@ -400,7 +400,7 @@ impl<M: Traction> Electric<M> {
         core: Core,
         st: State<M::Dynamics>,
         cycle: &PreparedCycle,
-    ) -> Result<VehicleRun> {
+    ) -> Result<Run> {
         let t = &core.totals;
         let acc = t.accumulator();
         let store = Store {

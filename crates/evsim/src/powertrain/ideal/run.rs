@@ -13,7 +13,7 @@ use crate::sim::prepared::{CycleStep, PreparedCycle};
 use crate::sim::search::{coast, highest_reachable, Candidates};
 use crate::sim::summary::{self, Store};
 use crate::sim::totals::{at, book_drive, DriveFigures, PARTS};
-use crate::sim::VehicleRun;
+use crate::sim::Run;
 
 /// The ideal drive's columns, in file order.
 pub(crate) const COLUMNS: &[&str] = &[
@@ -278,7 +278,7 @@ impl Drive for Ideal {
         core: Core,
         st: State,
         cycle: &PreparedCycle,
-    ) -> Result<VehicleRun> {
+    ) -> Result<Run> {
         let t = &core.totals;
         let s = |at| t.sum(at);
         let sinks = [

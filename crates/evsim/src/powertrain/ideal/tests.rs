@@ -1,7 +1,7 @@
 //! The ideal drive against hand-computed references.
 
 use crate::cycle::builtin;
-use crate::sim::{run_backward, PreparedCycle, VehicleRunOptions};
+use crate::sim::{run, PreparedCycle, RunSpec};
 use crate::vehicle::Vehicle;
 
 /// A small car on a physical road load with the ideal drive: 1,000 kg, C_d·A 0.5 m², C_rr 0.01,
@@ -46,12 +46,7 @@ fn cruise(kmh: f64, seconds: usize) -> PreparedCycle {
 fn a_steady_cruise_draws_the_road_load_through_both_efficiencies_and_the_auxiliaries() {
     let v = Vehicle::from_toml_str("t", IDEAL, &[]).unwrap();
     let (vel, t) = (25.0, 600.0);
-    let run = run_backward(
-        &v,
-        &cruise(90.0, 600),
-        VehicleRunOptions { save_interval: 0 },
-    )
-    .unwrap();
+    let run = run(&v, &cruise(90.0, 600), &RunSpec::backward()).unwrap();
     // F = ½·1.2·0.5·25² + 1000·9.80665·0.01 = 187.5 + 98.0665 N; the store gives F·v/(0.95·0.9)
     // and 300 W for 600 s.
     let force = 0.5 * 1.2 * 0.5 * vel * vel + 1000.0 * 9.80665 * 0.01;
@@ -89,12 +84,7 @@ fn braking_returns_the_kinetic_energy_through_the_final_drive_and_the_regenerati
         .chain((0..=25).map(|t| format!("{t},{}\n", 25 - t)))
         .collect();
     let c = crate::cycle::SpeedCycle::from_csv_bytes("brake", "brake.csv", csv.as_bytes()).unwrap();
-    let run = run_backward(
-        &v,
-        &PreparedCycle::new(&c),
-        VehicleRunOptions { save_interval: 0 },
-    )
-    .unwrap();
+    let run = run(&v, &PreparedCycle::new(&c), &RunSpec::backward()).unwrap();
     let kinetic_wh = 0.5 * 1000.0 * 25.0 * 25.0 / 3600.0;
     let back = -run.summary.ledger.wh("store_in_wh").unwrap();
     assert!(
@@ -122,11 +112,8 @@ fn an_ideal_drive_uses_less_than_the_real_drive_of_the_same_car() {
     .replace("name = \"2022", "powertrain = \"ideal\"\nname = \"2022");
     let ideal = Vehicle::from_toml_str("ideal m3", &ideal_text, &[]).unwrap();
     let c = PreparedCycle::new(&builtin("udds").unwrap());
-    let o = VehicleRunOptions { save_interval: 0 };
-    let (r, i) = (
-        run_backward(&real, &c, o).unwrap(),
-        run_backward(&ideal, &c, o).unwrap(),
-    );
+    let o = RunSpec::backward();
+    let (r, i) = (run(&real, &c, &o).unwrap(), run(&ideal, &c, &o).unwrap());
     let (real_wh, ideal_wh) = (
         r.summary.consumption_wh_per_km,
         i.summary.consumption_wh_per_km,

@@ -1,0 +1,262 @@
+//! The one run API: a vehicle, a prepared cycle and a [`RunSpec`] (backward or forward, the
+//! step, an ambient temperature, what to record, which paths may take the steps) make a
+//! [`Run`]. The command line, the Python binding, drive scenarios, sweeps, sizing, calibration,
+//! the label and the fleet's validation all call [`run`].
+
+use super::backward;
+use super::forward::{self, ForwardOptions};
+use super::paths::{Choice, Kernel, PathCounts, Width};
+use super::prepared::PreparedCycle;
+use super::thermal::{self, Ambient};
+use super::tolerance::ToleranceReport;
+use crate::control::Driver;
+use crate::error::Result;
+use crate::output::vehicle::{History, VehicleSummary};
+use crate::output::{DcDriveHistory, DcDriveSummary, ThermalHistory};
+use crate::vehicle::Vehicle;
+
+/// How a run drives the cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Mode {
+    /// Backward-facing (quasi-static): the trace is followed where the drive train can, at the
+    /// cycle's own steps.
+    #[default]
+    Backward,
+    /// Forward-facing: a driver follows the trace on a grid of its own, and the speed is what
+    /// the physics gives.
+    Forward {
+        /// The step, s (each cycle interval split evenly into steps no longer than it).
+        time_step_s: f64,
+        /// The driver.
+        driver: Driver,
+    },
+}
+
+impl Mode {
+    /// A forward-facing run of the default driver at steps of `time_step_s`.
+    pub fn forward(time_step_s: f64) -> Self {
+        Mode::Forward {
+            time_step_s,
+            driver: Driver::default(),
+        }
+    }
+
+    /// `"backward"` or `"forward"`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Mode::Backward => "backward",
+            Mode::Forward { .. } => "forward",
+        }
+    }
+}
+
+/// What a run records.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Record {
+    /// The summary alone.
+    #[default]
+    Summary,
+    /// A history row every n-th step (and the first and last), with the summary.
+    Every(usize),
+}
+
+impl Record {
+    /// Every how many steps a row (0: none).
+    pub const fn save_interval(self) -> usize {
+        match self {
+            Record::Summary => 0,
+            Record::Every(n) => n,
+        }
+    }
+
+    /// Every `n`-th step, or none for 0.
+    pub const fn every(n: usize) -> Self {
+        if n == 0 {
+            Record::Summary
+        } else {
+            Record::Every(n)
+        }
+    }
+}
+
+/// Which paths may take a run's steps. Each gives the same run, to the bit; they differ in
+/// speed alone (and in [`Run::paths`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Paths {
+    /// The fastest this CPU has: a powertrain's fast path along the trace, in the widest
+    /// vector registers the CPU has.
+    #[default]
+    Fast,
+    /// The fast path compiled for the build's own target, a step at a time (no vector
+    /// instructions): what a CPU without AVX2 runs.
+    Portable,
+    /// Every step one at a time through the powertrain's own step (no fast path): the
+    /// reference the others are held to.
+    OneAtATime,
+}
+
+impl Paths {
+    pub(crate) fn choice(self) -> Choice {
+        match self {
+            Paths::Fast => Choice::detect(),
+            Paths::Portable => Choice {
+                block: true,
+                kernel: Kernel::Portable,
+                width: Width::Alone,
+            },
+            Paths::OneAtATime => Choice {
+                block: false,
+                kernel: Kernel::Portable,
+                width: Width::Alone,
+            },
+        }
+    }
+}
+
+/// How to run a vehicle on a cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RunSpec {
+    /// Backward- or forward-facing.
+    pub mode: Mode,
+    /// The ambient temperature and the soak, for a vehicle with a thermal model (`[thermal]`;
+    /// `None`, or a vehicle without one: the isothermal run).
+    pub ambient: Option<Ambient>,
+    /// What to record.
+    pub record: Record,
+    /// Which paths may take the steps.
+    pub paths: Paths,
+}
+
+impl RunSpec {
+    /// Backward-facing, isothermal, summary only, on the fast paths.
+    pub const fn backward() -> Self {
+        RunSpec {
+            mode: Mode::Backward,
+            ambient: None,
+            record: Record::Summary,
+            paths: Paths::Fast,
+        }
+    }
+
+    /// Forward-facing at steps of `time_step_s`, the default driver, isothermal, summary only.
+    pub fn forward(time_step_s: f64) -> Self {
+        RunSpec {
+            mode: Mode::forward(time_step_s),
+            ..RunSpec::default()
+        }
+    }
+
+    /// The same, recording as `record` says.
+    pub const fn recording(self, record: Record) -> Self {
+        RunSpec { record, ..self }
+    }
+
+    /// The same at `ambient`.
+    pub const fn at(self, ambient: Option<Ambient>) -> Self {
+        RunSpec { ambient, ..self }
+    }
+
+    /// The same on `paths`.
+    pub const fn on(self, paths: Paths) -> Self {
+        RunSpec { paths, ..self }
+    }
+
+    /// How many steps the run takes of `cycle`: its own steps backward-facing, the forward
+    /// grid's (each cycle interval split into steps of at most the time step) forward-facing.
+    pub fn steps(&self, cycle: &PreparedCycle) -> usize {
+        match self.mode {
+            Mode::Backward => cycle.steps.len(),
+            Mode::Forward { time_step_s, .. } => forward::steps(cycle, time_step_s),
+        }
+    }
+}
+
+/// How well a forward run's driver followed the trace, and a DC drive's own figures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForwardFigures {
+    /// The EPA tolerance check at the cycle's own sample times.
+    pub tolerance: ToleranceReport,
+    /// Largest |achieved − trace| at the cycle's sample times, km/h.
+    pub trace_error_max_kmh: f64,
+    /// Root mean square of achieved − trace at the cycle's sample times, km/h.
+    pub trace_error_rms_kmh: f64,
+    /// The DC drive train's figures, for a vehicle with the paper's DC machine.
+    pub dc_summary: Option<DcDriveSummary>,
+    /// Its armature and gain-loop signals, when a history was recorded.
+    pub dc_history: Option<DcDriveHistory>,
+}
+
+/// The result of a vehicle run. Two runs are equal where everything but [`Run::paths`] is
+/// (which paths took the steps says how a run was computed, not what it is).
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// Whole-run figures.
+    pub summary: VehicleSummary,
+    /// Recorded signals, if asked for.
+    pub history: Option<History>,
+    /// The thermal steps of a run at an ambient temperature (`thermal.csv`), if asked for.
+    pub thermal: Option<ThermalHistory>,
+    /// How many of the run's steps each path took (the same run: the counts say only how it
+    /// was computed).
+    pub paths: PathCounts,
+    /// A forward run's figures of how the driver followed the trace.
+    pub forward: Option<Box<ForwardFigures>>,
+}
+
+impl PartialEq for Run {
+    fn eq(&self, other: &Self) -> bool {
+        let Run {
+            summary,
+            history,
+            thermal,
+            paths: _,
+            forward,
+        } = self;
+        (summary, history, thermal, forward)
+            == (
+                &other.summary,
+                &other.history,
+                &other.thermal,
+                &other.forward,
+            )
+    }
+}
+
+impl Run {
+    /// The run with its path counts cleared, for comparing runs through `Debug` (which tells
+    /// −0.0 from 0.0, as `==` does not).
+    pub fn without_paths(mut self) -> Self {
+        self.paths = PathCounts::default();
+        self
+    }
+}
+
+/// Runs `vehicle` on `cycle` as `spec` says.
+pub fn run(vehicle: &Vehicle, cycle: &PreparedCycle, spec: &RunSpec) -> Result<Run> {
+    let paths = spec.paths.choice();
+    let save_interval = spec.record.save_interval();
+    let ambient = spec.ambient.filter(|_| vehicle.thermal.is_some());
+    match (spec.mode, ambient) {
+        (Mode::Backward, None) => backward::run_backward_on(vehicle, cycle, save_interval, paths),
+        (Mode::Backward, Some(a)) => {
+            thermal::run_backward_at_on(vehicle, cycle, save_interval, a, paths)
+        }
+        (
+            Mode::Forward {
+                time_step_s,
+                driver,
+            },
+            ambient,
+        ) => {
+            let options = ForwardOptions {
+                save_interval,
+                time_step_s,
+                driver,
+            };
+            match ambient {
+                None => forward::run_forward_on(vehicle, cycle, options, paths),
+                Some(a) => forward::run_forward_at_on(vehicle, cycle, options, a, paths),
+            }
+        }
+    }
+}
