@@ -15,7 +15,8 @@
 use std::path::{Component, Path};
 
 use evsim::cycle::{SpeedCycle, TorqueCycle};
-use evsim::scenario::{apply_override, PAPER_ORIGIN, PAPER_TOML};
+use evsim::files::path::apply_override;
+use evsim::paper::scenario::{PAPER_ORIGIN, PAPER_TOML};
 use evsim::{PaperModel, PreparedCycle, Record, RunOptions, RunSpec, Scenario, Vehicle};
 
 /// The shipped Model 3 file, the base of the vehicle targets.

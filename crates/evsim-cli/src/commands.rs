@@ -124,8 +124,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
             Scenario::from_toml_str(&path.display().to_string(), text, path.parent(), &args.set)?
         }
         None => Scenario::from_toml_str(
-            evsim::scenario::PAPER_ORIGIN,
-            evsim::scenario::PAPER_TOML,
+            evsim::paper::scenario::PAPER_ORIGIN,
+            evsim::paper::scenario::PAPER_TOML,
             None,
             &args.set,
         )?,
@@ -148,7 +148,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         None => "paper".into(),
     };
     let dir = output_folder(&args.out, name, args.force)?;
-    let written = evsim::output::save_paper_run(&run, &dir, save)?;
+    let written = evsim::paper::save_paper_run(&run, &dir, save)?;
     evsim::output::folder::record_written(&dir, &written)?;
     if !args.quiet {
         let mut out = std::io::stdout().lock();

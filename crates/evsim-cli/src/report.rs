@@ -4,7 +4,7 @@ use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use evsim::output::PaperSummary;
+use evsim::paper::PaperSummary;
 use evsim::Scenario;
 
 /// Prints the paper-model summary as a short aligned table.

@@ -182,8 +182,8 @@ fn run_paper(
     }
     let s = match scenario {
         None => evsim::Scenario::from_toml_str(
-            evsim::scenario::PAPER_ORIGIN,
-            evsim::scenario::PAPER_TOML,
+            evsim::paper::scenario::PAPER_ORIGIN,
+            evsim::paper::scenario::PAPER_TOML,
             None,
             &set,
         ),

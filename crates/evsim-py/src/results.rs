@@ -14,7 +14,7 @@ pub enum Summary {
     /// A vehicle run (its histories taken out).
     Vehicle(Box<evsim::Run>),
     /// A paper-model run.
-    Paper(Box<evsim::output::PaperSummary>),
+    Paper(Box<evsim::paper::PaperSummary>),
     /// A run read back from a pickle.
     Json(serde_json::Value),
 }

@@ -134,7 +134,7 @@ impl Vehicle {
         let mut table: toml::Table =
             toml::from_str(&self.text).map_err(|e| evsim_err(format!("{}: {e}", self.origin)))?;
         for a in &self.overrides {
-            evsim::scenario::apply_override(&mut table, a).map_err(to_py_err)?;
+            evsim::files::path::apply_override(&mut table, a).map_err(to_py_err)?;
         }
         let body = toml::to_string(&table).map_err(|e| evsim_err(e.to_string()))?;
         Ok(format!(

@@ -26,7 +26,7 @@ use serde::Deserialize;
 use crate::control::Driver;
 use crate::cycle::{builtin, resolve_cycle, SpeedCycle};
 use crate::error::{require_positive, Error, Result};
-use crate::scenario::apply_override;
+use crate::files::path::apply_override;
 use crate::vehicle::Vehicle;
 
 /// Backward- or forward-facing.
@@ -243,7 +243,7 @@ mod tests {
             .to_string();
         assert!(e.contains("t.toml") && e.contains("cycle"), "{e}");
         assert!(!DriveScenario::is_drive_scenario(
-            crate::scenario::PAPER_TOML
+            crate::paper::scenario::PAPER_TOML
         ));
     }
 }

@@ -95,7 +95,7 @@ fn cycle_csv_regressions_and_edge_cases() {
 
 #[test]
 fn scenario_toml_regressions_and_edge_cases() {
-    let paper = evsim::scenario::PAPER_TOML;
+    let paper = evsim::paper::scenario::PAPER_TOML;
     let step = |s: &str| paper.replace("time_step_s = 0.001", s);
     let owned = [
         step("time_step_s = nan"),

@@ -342,8 +342,8 @@ fn a_sweep_of_the_paper_scenario_runs_its_model_case_by_case() {
             format!("controller.kp_per_v={:?}", row.case.values[1]),
         ];
         let sc = evsim::Scenario::from_toml_str(
-            evsim::scenario::PAPER_ORIGIN,
-            evsim::scenario::PAPER_TOML,
+            evsim::paper::scenario::PAPER_ORIGIN,
+            evsim::paper::scenario::PAPER_TOML,
             None,
             &set,
         )

@@ -110,7 +110,7 @@ pub fn calibrate_text(
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut table: toml::Table = toml::from_str(text).map_err(|e| Error::toml(origin, &e))?;
     for a in overrides {
-        crate::scenario::apply_override(&mut table, a)?;
+        crate::files::path::apply_override(&mut table, a)?;
     }
     let keys: Vec<String> = if keys.is_empty() {
         vec![RECOMMENDED_KEY.to_string()]

@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use crate::cycle::SpeedCycle;
 use crate::error::{Error, Result};
-use crate::Scenario;
+use crate::paper::Scenario;
 
 /// The identity of a run's cycle.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -124,7 +124,7 @@ impl Inputs {
             description: &'a str,
             simulation: Simulation,
             motor: &'a crate::components::DcMotor,
-            battery: &'a crate::components::PaperBattery,
+            battery: &'a crate::paper::PaperBattery,
             controller: &'a crate::control::PiGain,
         }
         let m = &scenario.model;

@@ -7,10 +7,8 @@ pub mod dc_drive;
 pub mod folder;
 mod inputs;
 mod ledger_chart;
-pub mod paper;
-pub mod paper_plots;
 pub mod plot;
-mod save;
+pub(crate) mod save;
 pub mod scatter;
 pub mod sensitivity_chart;
 mod thermal;
@@ -20,10 +18,9 @@ pub mod vehicle_plots;
 
 pub use dc_drive::{DcDriveHistory, DcDriveSample, DcDriveSummary};
 pub use inputs::{CycleInputs, Inputs};
-pub use paper::{PaperHistory, PaperReference, PaperSummary, QuadrantTimes};
 pub use save::{
-    create_folder, save_cycle, save_paper_run, save_performance, save_vehicle_run, write_chart,
-    write_csv, write_json, SaveOptions,
+    create_folder, save_cycle, save_performance, save_vehicle_run, write_chart, write_csv,
+    write_json, SaveOptions,
 };
 pub use thermal::{temperature_sweep_figure, CoolantSummary, ThermalHistory, ThermalSummary};
 pub use validation_charts::save_validation_plots;

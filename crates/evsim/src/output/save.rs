@@ -4,10 +4,7 @@ use std::fs;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
-use super::csv_writer::write_paper_csv;
-use super::paper_plots::paper_figures;
 use crate::error::{Error, Result};
-use crate::sim::paper::PaperRun;
 
 /// What to write besides `summary.json`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -35,7 +32,7 @@ pub fn write_csv(path: PathBuf, columns: &[(&str, &[f64])]) -> Result<PathBuf> {
     Ok(path)
 }
 
-fn write_error(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
+pub(crate) fn write_error(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
     move |source| Error::Write {
         path: path.to_path_buf(),
         source,
@@ -62,29 +59,6 @@ pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<PathBuf>
     })?;
     fs::write(path, json + "\n").map_err(write_error(path))?;
     Ok(path.to_path_buf())
-}
-
-/// Writes `summary.json`, `timeseries.csv` and the plots into `dir` (created if missing);
-/// returns the files written.
-pub fn save_paper_run(run: &PaperRun, dir: &Path, options: SaveOptions) -> Result<Vec<PathBuf>> {
-    create_folder(dir)?;
-    let mut written = Vec::new();
-    written.push(write_json(&dir.join("summary.json"), &run.summary)?);
-    let Some(history) = &run.history else {
-        return Ok(written);
-    };
-    if options.timeseries {
-        let path = dir.join("timeseries.csv");
-        let file = fs::File::create(&path).map_err(write_error(&path))?;
-        write_paper_csv(history, BufWriter::new(file)).map_err(write_error(&path))?;
-        written.push(path);
-    }
-    if options.plots {
-        for figure in paper_figures(history) {
-            written.extend(write_chart(dir, &figure)?);
-        }
-    }
-    Ok(written)
 }
 
 /// Writes a vehicle run's `summary.json`, `timeseries.csv` and plots into `dir`; a forward

@@ -10,14 +10,11 @@ pub mod forward;
 pub mod ftp;
 #[cfg(test)]
 mod keys_tests;
-pub mod paper;
-mod paper_stats;
 pub(crate) mod paths;
 #[cfg(test)]
 mod paths_tests;
 pub mod perf;
 pub mod prepared;
-mod quadrature;
 pub(crate) mod search;
 pub(crate) mod summary;
 pub mod thermal;
@@ -26,10 +23,8 @@ pub(crate) mod totals;
 
 pub use api::{run, ForwardFigures, Mode, Paths, Record, Run, RunSpec};
 pub use forward::coast_down;
-pub use paper::{run_paper, PaperModel, RunOptions};
 pub use paths::PathCounts;
 pub use prepared::PreparedCycle;
-pub use quadrature::split_quadratic;
 pub use thermal::{soaked, temperature_sweep, Ambient};
 
 /// A forward run's step by default, s.

@@ -86,7 +86,7 @@ pub struct Evaluator<'a> {
 }
 
 fn lookup(table: &toml::Table, path: &str) -> Option<f64> {
-    match crate::scenario::get_value(table, path)? {
+    match crate::files::path::get_value(table, path)? {
         toml::Value::Float(f) => Some(*f),
         toml::Value::Integer(i) => Some(*i as f64),
         _ => None,

@@ -2,7 +2,8 @@
 //! on a cycle, with the DC drive's and the gain loop's figures where the base vehicle has them,
 //! or the paper model's summary.
 
-use crate::output::{DcDriveSummary, PaperSummary, VehicleSummary};
+use crate::output::{DcDriveSummary, VehicleSummary};
+use crate::paper::PaperSummary;
 
 /// A vehicle run's figures, with their column names.
 pub const FIGURES: [&str; 14] = [

@@ -37,7 +37,7 @@ impl Sweep {
             let outcome = self
                 .scenario(&case)
                 .and_then(|s| {
-                    let options = crate::sim::RunOptions { save_interval: 0 };
+                    let options = crate::paper::RunOptions { save_interval: 0 };
                     crate::run_paper(&s.model, options, &s.origin)
                 })
                 .map(|r| Figures::paper_values(&r.summary))

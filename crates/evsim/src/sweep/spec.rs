@@ -38,7 +38,7 @@ use super::design::{permutation, Axis, Method, ParameterFile};
 use super::figures::Figures;
 use crate::cycle::resolve_cycle;
 use crate::error::{Error, Result};
-use crate::scenario::{Scenario, ScenarioTemplate};
+use crate::paper::scenario::{Scenario, ScenarioTemplate};
 use crate::sim::PreparedCycle;
 use crate::vehicle::{Vehicle, VehicleTemplate};
 
@@ -202,8 +202,8 @@ impl Sweep {
                     }
                 }
                 let (base_origin, text, dir) = if scenario.as_os_str() == "paper" {
-                    let text = crate::scenario::PAPER_TOML.to_string();
-                    (crate::scenario::PAPER_ORIGIN.to_string(), text, None)
+                    let text = crate::paper::scenario::PAPER_TOML.to_string();
+                    (crate::paper::scenario::PAPER_ORIGIN.to_string(), text, None)
                 } else {
                     let path = resolve(scenario);
                     let text = crate::error::read_text(&path)?;

@@ -11,9 +11,9 @@ use super::thermal_file::ThermalFile;
 use super::{Chassis, Driveline, RegenBlend, RoadLoad, Vehicle};
 use crate::components::battery::Pack;
 use crate::error::{require_non_negative, require_positive, Error, Result};
+use crate::files::path::apply_override;
 use crate::keys::{self, Kind};
 use crate::powertrain::{Electric, Ideal, Powertrain};
-use crate::scenario::apply_override;
 use crate::table::Table1;
 
 pub(super) const RPM: f64 = std::f64::consts::PI / 30.0;

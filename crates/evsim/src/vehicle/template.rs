@@ -6,7 +6,7 @@
 use super::file::{Reuse, VehicleFile};
 use super::Vehicle;
 use crate::error::Result;
-use crate::scenario::set_value;
+use crate::files::path::set_value;
 
 /// A parsed vehicle-file table and the file read from it.
 #[derive(Debug, Clone)]
@@ -75,7 +75,7 @@ impl VehicleTemplate {
 /// `value` as the table holds the key: a whole number where the file writes an integer there
 /// (cells in series, say), else a float.
 fn numeric(table: &toml::Table, path: &str, value: f64) -> toml::Value {
-    match crate::scenario::get_value(table, path) {
+    match crate::files::path::get_value(table, path) {
         Some(toml::Value::Integer(_)) if value.fract() == 0.0 && value.abs() < 9e15 => {
             toml::Value::Integer(value as i64)
         }

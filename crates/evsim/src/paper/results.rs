@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use crate::ledger::PaperLedger;
+use crate::paper::ledger::PaperLedger;
 
 /// The numeric columns' accessors, from one list of fields (each column is named after its field).
 macro_rules! paper_columns {
@@ -193,7 +193,7 @@ pub struct PaperSummary {
     /// What made the run (set by whoever starts it: the command line, the Python binding);
     /// written last in `summary.json`.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub inputs: Option<Box<super::Inputs>>,
+    pub inputs: Option<Box<crate::output::Inputs>>,
 }
 
 /// A paper scenario's reference figures (its `[reference]` section): any of the summary's

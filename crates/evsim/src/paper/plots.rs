@@ -1,7 +1,7 @@
 //! The paper's figures, drawn from a run's history.
 
-use super::plot::{Figure, Panel, Series};
 use super::PaperHistory;
+use crate::output::plot::{Figure, Panel, Series};
 
 /// The same panel restricted to `span` seconds from `t0` (the start transient).
 fn zoom(mut p: Panel<'_>, t0: f64, span: f64) -> Panel<'_> {

@@ -14,16 +14,18 @@
 //! integral is trapezoidal (second order).
 
 use super::quadrature::split_quadratic;
-use crate::components::{DcMotor, IdealController, PaperBattery};
+use super::{IdealController, PaperBattery};
+use crate::components::DcMotor;
 use crate::control::{gain_loop::Unbounded, LoopPoint, LoopSolution, PiGain, PiGainState};
 use crate::cycle::{Segment, TorqueCycle};
 
 use crate::error::{check_finite, Error, Result};
-use crate::ledger::{PaperAccumulator, PaperLedger, J_PER_WH};
-use crate::output::paper::{PaperHistory, PaperSample, PaperSummary};
+use crate::ledger::J_PER_WH;
+use crate::paper::ledger::{PaperAccumulator, PaperLedger};
+use crate::paper::results::{PaperHistory, PaperSample, PaperSummary};
 use crate::quadrant::quadrant;
 
-use super::paper_stats::Stats;
+use super::stats::Stats;
 
 /// Everything the paper's model needs.
 #[derive(Debug, Clone, PartialEq)]
@@ -207,7 +209,7 @@ fn record(
 /// Runs the paper's model. The model is validated first (`origin` names it in errors).
 pub fn run_paper(model: &PaperModel, options: RunOptions, origin: &str) -> Result<PaperRun> {
     let steps = model.validate(origin)?;
-    super::check_history(
+    crate::sim::check_history(
         origin,
         "simulation.save_interval",
         steps,
@@ -351,7 +353,7 @@ pub fn run_paper(model: &PaperModel, options: RunOptions, origin: &str) -> Resul
         motor_current_max_abs_a: stats.ih_max_abs,
         battery_current_max_a: stats.il_max,
         battery_current_min_a: stats.il_min,
-        quadrant_time_s: crate::output::QuadrantTimes::from_array(
+        quadrant_time_s: super::QuadrantTimes::from_array(
             stats.quadrant_steps.map(|c| c as f64 * dt),
         ),
         ledger_closure_relative_error: ledger.closure_relative_error,

@@ -1,0 +1,89 @@
+//! Dotted key paths in a TOML table (`battery.capacity_ah`): read, set, and `--set
+//! key.path=value` overrides, for every file kind.
+
+use crate::error::{Error, Result};
+
+/// Sets `a.b.c = value` in a TOML table; the value is read as TOML (`1.5`, `true`, `"text"`,
+/// `[1, 2]`), and anything that is not valid TOML is taken as a string.
+pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<()> {
+    let bad = |message: &str| Error::Override {
+        assignment: assignment.to_string(),
+        message: message.to_string(),
+    };
+    let (path, raw) = assignment
+        .split_once('=')
+        .ok_or_else(|| bad("expected key.path=value"))?;
+    let path = path.trim();
+    let raw = raw.trim();
+    if path.is_empty() || path.split('.').any(|k| k.trim().is_empty()) {
+        return Err(bad("the key path is empty or has an empty part"));
+    }
+    if raw.is_empty() {
+        return Err(bad("the value is empty"));
+    }
+    let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+    set_value(table, path, value).map_err(|message| bad(&message))
+}
+
+/// The value at a dotted `path` in `table` (`None` where a part is missing or not a section).
+pub fn get_value<'t>(table: &'t toml::Table, path: &str) -> Option<&'t toml::Value> {
+    let mut parts = path.split('.').map(str::trim).peekable();
+    let mut current = table;
+    while let Some(part) = parts.next() {
+        let value = current.get(part)?;
+        if parts.peek().is_none() {
+            return Some(value);
+        }
+        current = value.as_table()?;
+    }
+    None
+}
+
+/// Sets the value at a dotted key path, creating sections as needed; the error names the part
+/// of the path that is a value, not a section.
+pub fn set_value(
+    table: &mut toml::Table,
+    path: &str,
+    value: toml::Value,
+) -> std::result::Result<(), String> {
+    let keys: Vec<&str> = path.split('.').map(str::trim).collect();
+    let mut current = table;
+    for (i, key) in keys.iter().enumerate() {
+        if i + 1 == keys.len() {
+            current.insert((*key).to_string(), value);
+            return Ok(());
+        }
+        let entry = current
+            .entry((*key).to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        current = entry
+            .as_table_mut()
+            .ok_or_else(|| format!("`{}` is a value, not a section", keys[..=i].join(".")))?;
+    }
+    Err("the key path is empty".to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn override_sets_nested_values_as_toml() {
+        let mut t: toml::Table = toml::from_str("[motor]\na = 1.0\n").unwrap();
+        apply_override(&mut t, "motor.a=2.5").unwrap();
+        apply_override(&mut t, "motor.name=dc").unwrap();
+        apply_override(&mut t, "x.y.z = [1, 2]").unwrap();
+        assert_eq!(t["motor"]["a"].as_float(), Some(2.5));
+        assert_eq!(t["motor"]["name"].as_str(), Some("dc"));
+        assert_eq!(t["x"]["y"]["z"].as_array().map(Vec::len), Some(2));
+        let e = apply_override(&mut t, "motor.a.b=1")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`motor.a` is a value"), "{e}");
+        assert!(apply_override(&mut t, "novalue").is_err());
+        assert!(apply_override(&mut t, "motor..a=1").is_err());
+    }
+}
