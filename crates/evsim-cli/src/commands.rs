@@ -188,7 +188,7 @@ struct VehicleJob {
     save_interval: usize,
     driver: evsim::control::Driver,
     /// The scenario's ambient, unless the command line gives one.
-    ambient: Option<evsim::sim::Ambient>,
+    ambient: Option<evsim::thermal::Ambient>,
 }
 
 fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
@@ -205,7 +205,7 @@ fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
         ambient,
     } = job;
     let ambient = match args.ambient_c {
-        Some(ambient_c) => Some(evsim::sim::Ambient {
+        Some(ambient_c) => Some(evsim::thermal::Ambient {
             ambient_c,
             soak_c: args.soak_c,
         }),

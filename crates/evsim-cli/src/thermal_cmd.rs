@@ -35,7 +35,7 @@ pub fn temperature_sweep(args: TemperatureSweepArgs) -> anyhow::Result<()> {
     let prepared = evsim::PreparedCycle::new(&cycle);
     let folder = format!("{}-temperature", stem(&args.vehicle));
     let dir = output_folder(&args.out, folder, args.force)?;
-    let runs = evsim::sim::temperature_sweep(&vehicle, &prepared, &temps);
+    let runs = evsim::thermal::temperature_sweep(&vehicle, &prepared, &temps);
     let mut summaries = Vec::with_capacity(runs.len());
     for (t, run) in temps.iter().zip(runs) {
         summaries.push(run.with_context(|| format!("at {t} °C"))?);
@@ -74,7 +74,8 @@ pub fn temperature_sweep(args: TemperatureSweepArgs) -> anyhow::Result<()> {
             vehicle.name,
             cycle.name()
         );
-        let figure = evsim::output::temperature_sweep_figure(&temps, &wall, &range, &hvac, title);
+        let figure =
+            evsim::thermal::charts::temperature_sweep_figure(&temps, &wall, &range, &hvac, title);
         written.extend(evsim::output::write_chart(&dir, &figure)?);
     }
     evsim::output::folder::record_written(&dir, &written)?;

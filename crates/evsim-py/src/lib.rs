@@ -86,7 +86,7 @@ fn run(
             ))
         }
         (None, None) => None,
-        (Some(ambient_c), soak_c) => Some(evsim::sim::Ambient { ambient_c, soak_c }),
+        (Some(ambient_c), soak_c) => Some(evsim::thermal::Ambient { ambient_c, soak_c }),
     };
     let thermal = ambient.filter(|_| v.thermal.is_some());
     let pending = |c: Arc<cycle::CycleData>,

@@ -34,7 +34,7 @@ fn vehicle(c: &mut Criterion) {
     let mut g = c.benchmark_group("bev_thermal");
     let cycle = PreparedCycle::new(&builtin("udds").unwrap());
     let none = RunSpec::backward();
-    let cold = evsim::sim::Ambient {
+    let cold = evsim::thermal::Ambient {
         ambient_c: -6.7,
         soak_c: None,
     };

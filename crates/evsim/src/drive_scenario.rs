@@ -114,7 +114,7 @@ pub struct DriveScenario {
     /// The driver of a forward run.
     pub driver: Driver,
     /// The ambient the run is at, for a vehicle with a thermal model (`None`: isothermal).
-    pub ambient: Option<crate::sim::Ambient>,
+    pub ambient: Option<crate::thermal::Ambient>,
 }
 
 /// Whether an override sets the scenario (rather than the vehicle).
@@ -169,11 +169,11 @@ impl DriveScenario {
             }
             (None, None) => None,
             (Some(ambient_c), soak_c) => {
-                crate::vehicle::check_celsius(origin, "simulation.ambient_c", ambient_c)?;
+                crate::thermal::check_celsius(origin, "simulation.ambient_c", ambient_c)?;
                 if let Some(t) = soak_c {
-                    crate::vehicle::check_celsius(origin, "simulation.soak_c", t)?;
+                    crate::thermal::check_celsius(origin, "simulation.soak_c", t)?;
                 }
-                Some(crate::sim::Ambient { ambient_c, soak_c })
+                Some(crate::thermal::Ambient { ambient_c, soak_c })
             }
         };
         file.driver.validate(origin, "driver")?;

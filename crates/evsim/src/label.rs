@@ -14,7 +14,8 @@ use serde::Serialize;
 use crate::cycle::builtin;
 use crate::error::{Error, Result};
 use crate::sim::backward::{MI_KM, WH_PER_GALLON};
-use crate::sim::{run, Ambient, PreparedCycle, RunSpec};
+use crate::sim::{run, PreparedCycle, RunSpec};
+use crate::thermal::Ambient;
 use crate::vehicle::Vehicle;
 
 /// The EPA's factor from unadjusted to label values for BEVs.

@@ -43,6 +43,7 @@ pub mod sim;
 pub mod sizing;
 pub mod sweep;
 pub mod table;
+pub mod thermal;
 pub mod vehicle;
 
 pub use drive_scenario::{DriveScenario, RunMode};

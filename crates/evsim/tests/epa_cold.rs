@@ -5,7 +5,7 @@
 //! the Model 3 and Model Y alone).
 
 use evsim::epa::{self, Facts, Status, TestCarList};
-use evsim::sim::Ambient;
+use evsim::thermal::Ambient;
 use evsim::{run, PreparedCycle, RunSpec, Vehicle};
 
 const LIST: &[u8] = include_bytes!("../../../data/epa/22-tstcar-bev.csv");
@@ -101,8 +101,8 @@ fn every_imported_vehicle_runs_in_the_cold_and_the_heat() {
             .as_ref()
             .expect("every imported vehicle has [thermal]");
         match th.hvac.source {
-            evsim::components::thermal::HeatSource::HeatPump { .. } => heat_pumps += 1,
-            evsim::components::thermal::HeatSource::Resistance => resistance += 1,
+            evsim::thermal::model::HeatSource::HeatPump { .. } => heat_pumps += 1,
+            evsim::thermal::model::HeatSource::Resistance => resistance += 1,
         }
         for ambient_c in [-6.7, 35.0] {
             let at = Ambient {

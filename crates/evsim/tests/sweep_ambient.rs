@@ -4,8 +4,8 @@
 use evsim::run;
 use std::path::Path;
 
-use evsim::sim::Ambient;
 use evsim::sweep::Sweep;
+use evsim::thermal::Ambient;
 use evsim::{PreparedCycle, RunSpec, Vehicle};
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");

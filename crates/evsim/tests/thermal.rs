@@ -2,7 +2,7 @@
 //! steps, the books close with the HVAC's lines, the pack's heat is the circuit's loss, and the
 //! cold costs what the physics says.
 
-use evsim::sim::Ambient;
+use evsim::thermal::Ambient;
 use evsim::{run, PreparedCycle, Record, RunSpec, Vehicle};
 
 const MODEL3: &str = include_str!("../../../vehicles/tesla-model-3-lr-awd-2022.toml");

@@ -69,7 +69,7 @@ pub struct Pack {
 
 impl Pack {
     /// The pack with its resistances (R0 and the RC pairs') `factor` times those of `base` (a
-    /// temperature's, see [`crate::components::thermal::PackThermal::resistance_factor`]); the
+    /// temperature's, see [`crate::thermal::model::PackThermal::resistance_factor`]); the
     /// capacitances stay, so the RC time constants grow with the resistances.
     pub fn set_resistance_factor(&mut self, base: &Pack, factor: f64) {
         self.r0 = base.r0.scaled(factor);

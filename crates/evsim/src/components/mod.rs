@@ -5,7 +5,6 @@ pub mod dc_motor;
 pub(crate) mod inverter;
 pub mod machine;
 pub mod map_motor;
-pub mod thermal;
 
 pub use battery::{Pack, PackState};
 pub use dc_motor::DcMotor;

@@ -176,7 +176,7 @@ impl Inputs {
     }
 
     /// The inputs of a run at `ambient`.
-    pub fn with_ambient(mut self, ambient: crate::sim::Ambient) -> Self {
+    pub fn with_ambient(mut self, ambient: crate::thermal::Ambient) -> Self {
         self.ambient_c = Some(ambient.ambient_c);
         self.soak_c = Some(ambient.soak_c.unwrap_or(ambient.ambient_c));
         self

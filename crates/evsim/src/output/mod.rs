@@ -11,7 +11,6 @@ pub mod plot;
 pub(crate) mod save;
 pub mod scatter;
 pub mod sensitivity_chart;
-mod thermal;
 pub mod validation_charts;
 pub mod vehicle;
 pub mod vehicle_plots;
@@ -22,6 +21,5 @@ pub use save::{
     create_folder, save_cycle, save_performance, save_vehicle_run, write_chart, write_csv,
     write_json, SaveOptions,
 };
-pub use thermal::{temperature_sweep_figure, CoolantSummary, ThermalHistory, ThermalSummary};
 pub use validation_charts::save_validation_plots;
 pub use vehicle::{ForwardSummary, History, VehicleSummary, ELECTRIC_COLUMNS};

@@ -102,8 +102,11 @@ fn save_vehicle_files(
             written.push(write_csv(dir.join("thermal.csv"), &thermal.columns())?);
         }
         if options.plots {
-            let figure =
-                super::thermal::thermal_figure(thermal, &run.summary.vehicle, &run.summary.cycle);
+            let figure = crate::thermal::charts::thermal_figure(
+                thermal,
+                &run.summary.vehicle,
+                &run.summary.cycle,
+            );
             written.extend(write_chart(dir, &figure)?);
         }
     }

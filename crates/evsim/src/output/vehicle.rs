@@ -254,7 +254,7 @@ pub struct VehicleSummary {
     pub ftp_weighted_wh_per_mi_wall: Option<f64>,
     /// A run at an ambient temperature: its temperatures and heat books.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub thermal: Option<Box<super::ThermalSummary>>,
+    pub thermal: Option<Box<crate::thermal::ThermalSummary>>,
     /// What made the run (set by whoever starts it: the command line, the Python binding);
     /// written last in `summary.json`.
     #[serde(skip_serializing_if = "Option::is_none")]

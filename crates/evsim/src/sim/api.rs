@@ -7,12 +7,13 @@ use super::backward;
 use super::forward::{self, ForwardOptions};
 use super::paths::{Choice, Kernel, PathCounts, Width};
 use super::prepared::PreparedCycle;
-use super::thermal::{self, Ambient};
 use super::tolerance::ToleranceReport;
 use crate::control::Driver;
 use crate::error::Result;
 use crate::output::vehicle::{History, VehicleSummary};
-use crate::output::{DcDriveHistory, DcDriveSummary, ThermalHistory};
+use crate::output::{DcDriveHistory, DcDriveSummary};
+use crate::thermal::run as thermal;
+use crate::thermal::{Ambient, ThermalHistory};
 use crate::vehicle::Vehicle;
 
 /// How a run drives the cycle.

@@ -219,7 +219,7 @@ pub(crate) fn run_forward_at_on(
     veh: &Vehicle,
     cycle: &PreparedCycle,
     options: ForwardOptions,
-    ambient: super::Ambient,
+    ambient: crate::thermal::Ambient,
     paths: Choice,
 ) -> Result<Run> {
     let Some(th) = veh.thermal.as_ref() else {
@@ -234,7 +234,7 @@ pub(crate) fn run_forward_at_on(
     }
     let mut follow = Follow::new(cycle, options)?;
     let record = (options.save_interval, follow.total);
-    let how = super::thermal::How {
+    let how = crate::thermal::run::How {
         record,
         ambient,
         start: Start {
@@ -242,7 +242,7 @@ pub(crate) fn run_forward_at_on(
             paths,
         },
     };
-    let run = each_drive!(&veh.powertrain, |p| super::thermal::run_thermal(
+    let run = each_drive!(&veh.powertrain, |p| crate::thermal::run::run_thermal(
         veh,
         p,
         th,

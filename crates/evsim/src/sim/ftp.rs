@@ -16,7 +16,7 @@ pub const WEIGHTS: [f64; 2] = [0.43, 0.57];
 
 /// The indices of the steps after which bags 1 and 2 end, for the built-in `ftp75` (its steps
 /// end there); `None` for any other cycle.
-pub(super) fn bag_ends(cycle: &PreparedCycle) -> Option<[usize; 2]> {
+pub(crate) fn bag_ends(cycle: &PreparedCycle) -> Option<[usize; 2]> {
     if cycle.name != "ftp75" {
         return None;
     }
@@ -32,7 +32,7 @@ pub(super) fn bag_ends(cycle: &PreparedCycle) -> Option<[usize; 2]> {
 
 /// The weighted energy per mile, from each bag's energy (J) and distance (m): `0.43·(E1 + E2)/
 /// (d1 + d2) + 0.57·(E3 + E2)/(d3 + d2)`, Wh/mi.
-pub(super) fn weighted_wh_per_mi(bags: [(f64, f64); 3]) -> f64 {
+pub(crate) fn weighted_wh_per_mi(bags: [(f64, f64); 3]) -> f64 {
     let per_mi = |(e1, d1): (f64, f64), (e2, d2): (f64, f64)| {
         (e1 + e2) / crate::ledger::J_PER_WH / ((d1 + d2) / 1000.0 / super::backward::MI_KM)
     };

@@ -17,7 +17,6 @@ pub mod perf;
 pub mod prepared;
 pub(crate) mod search;
 pub(crate) mod summary;
-pub mod thermal;
 pub mod tolerance;
 pub(crate) mod totals;
 
@@ -25,7 +24,6 @@ pub use api::{run, ForwardFigures, Mode, Paths, Record, Run, RunSpec};
 pub use forward::coast_down;
 pub use paths::PathCounts;
 pub use prepared::PreparedCycle;
-pub use thermal::{soaked, temperature_sweep, Ambient};
 
 /// A forward run's step by default, s.
 pub const FORWARD_STEP_S: f64 = 0.1;

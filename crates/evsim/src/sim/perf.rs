@@ -167,8 +167,8 @@ pub(crate) fn steepest_within(
 pub fn performance_at(veh: &Vehicle, ambient_c: Option<f64>) -> Result<Performance> {
     match ambient_c.filter(|_| veh.thermal.is_some()) {
         Some(t) => {
-            crate::vehicle::check_celsius(&veh.name, "ambient_c", t)?;
-            let mut p = performance(&super::thermal::soaked(veh, t))?;
+            crate::thermal::check_celsius(&veh.name, "ambient_c", t)?;
+            let mut p = performance(&crate::thermal::soaked(veh, t))?;
             p.ambient_c = Some(t);
             Ok(p)
         }

@@ -40,7 +40,7 @@ impl SweepAmbient {
                 ))
             }
             (Some(t), None) => {
-                crate::vehicle::check_celsius(origin, KEY, t)?;
+                crate::thermal::check_celsius(origin, KEY, t)?;
                 Self::Fixed(t)
             }
             (None, Some(k)) => Self::Parameter(k),

@@ -72,7 +72,7 @@ impl Sweep {
             if self.ambient.parameter() == Some(k) {
                 for value in [low[k], high[k]] {
                     let at = format!("parameter[{k}] ({})", p.key);
-                    crate::vehicle::check_celsius(&self.origin, &at, value)?;
+                    crate::thermal::check_celsius(&self.origin, &at, value)?;
                 }
                 continue;
             }

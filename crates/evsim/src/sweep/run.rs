@@ -9,7 +9,8 @@ use super::figures::{Figures, Values};
 use super::spec::{Case, Sweep};
 use crate::error::Result;
 use crate::output::csv_writer::push_f64;
-use crate::sim::{run, Ambient, RunSpec};
+use crate::sim::{run, RunSpec};
+use crate::thermal::Ambient;
 
 /// What a case produced.
 #[derive(Debug, Clone, PartialEq)]

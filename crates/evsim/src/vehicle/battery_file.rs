@@ -3,10 +3,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::file::{fraction, one, optional_positive};
 use crate::components::battery::RcPair;
 use crate::components::Pack;
 use crate::error::{require_non_negative, require_positive, Error, Result};
+use crate::files::check::{fraction, one, optional_positive};
 use crate::table::Table1;
 
 #[derive(Debug, Clone, Deserialize, Serialize)]

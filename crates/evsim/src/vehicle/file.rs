@@ -7,14 +7,15 @@ use serde::{Deserialize, Serialize};
 use super::battery_file::BatteryFile;
 use super::inverter_file::InverterFile;
 use super::motor_file::{Motor, MotorFile};
-use super::thermal_file::ThermalFile;
 use super::{Chassis, Driveline, RegenBlend, RoadLoad, Vehicle};
 use crate::components::battery::Pack;
 use crate::error::{require_non_negative, require_positive, Error, Result};
+use crate::files::check::{fraction, one};
 use crate::files::path::apply_override;
 use crate::keys::{self, Kind};
 use crate::powertrain::{Electric, Ideal, Powertrain};
 use crate::table::Table1;
+use crate::thermal::file::ThermalFile;
 
 pub(super) const RPM: f64 = std::f64::consts::PI / 30.0;
 
@@ -197,40 +198,11 @@ impl ChargerFile {
     }
 }
 
-pub(super) fn one() -> f64 {
-    1.0
-}
 fn default_zero_kmh() -> f64 {
     3.0
 }
 fn default_full_kmh() -> f64 {
     12.0
-}
-
-pub(super) fn fraction(origin: &str, key: &str, v: f64, allow_zero: bool) -> Result<()> {
-    let ok = v.is_finite() && v <= 1.0 && if allow_zero { v >= 0.0 } else { v > 0.0 };
-    if ok {
-        Ok(())
-    } else {
-        let lo = if allow_zero { "0" } else { "more than 0" };
-        let hint = if v > 1.0 && v <= 100.0 {
-            " (a fraction, not a percentage)"
-        } else {
-            ""
-        };
-        Err(Error::invalid(
-            origin,
-            key,
-            format!("found {v}, expected a fraction from {lo} to 1{hint}"),
-        ))
-    }
-}
-
-pub(super) fn optional_positive(origin: &str, key: &str, v: Option<f64>) -> Result<f64> {
-    match v {
-        Some(v) => require_positive(origin, key, v).map(|_| v),
-        None => Ok(f64::INFINITY),
-    }
 }
 
 impl Vehicle {

@@ -3,8 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::file::{fraction, one};
 use crate::error::{require_non_negative, require_positive, Error, Result};
+use crate::files::check::{fraction, one};
 
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]

@@ -7,15 +7,13 @@ mod inverter_file;
 mod motor_file;
 mod plausible;
 mod template;
-mod thermal_file;
 
 pub use crate::chassis::{Chassis, Driveline, Forces, RegenBlend, RoadLoad, G};
 use crate::components::Pack;
 pub use crate::powertrain::{DcTraction, Powertrain};
+pub use crate::thermal::ThermalModel;
 pub use plausible::Implausible;
 pub use template::VehicleTemplate;
-pub(crate) use thermal_file::celsius as check_celsius;
-pub use thermal_file::ThermalModel;
 
 /// A validated vehicle: a chassis and a powertrain.
 #[derive(Debug, Clone, PartialEq)]

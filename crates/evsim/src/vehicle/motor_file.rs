@@ -109,7 +109,7 @@ impl MotorFile {
         .enumerate()
         {
             if let Some(v) = v {
-                super::file::fraction(o, key, v, true)?;
+                crate::files::check::fraction(o, key, v, true)?;
                 inverter_loss[k] = v;
             }
         }
@@ -151,7 +151,7 @@ impl MotorFile {
                 let mut out = Vec::with_capacity(units.len());
                 for (i, u) in units.iter().enumerate() {
                     let key = format!("motor.unit[{i}].power_share");
-                    super::file::fraction(o, &key, u.power_share, false)?;
+                    crate::files::check::fraction(o, &key, u.power_share, false)?;
                     let kind = machine(o, &format!("motor.unit[{i}].machine"), &u.machine)?;
                     out.push(Unit {
                         machine: kind,

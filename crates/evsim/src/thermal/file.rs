@@ -4,10 +4,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::file::optional_positive;
-use crate::components::thermal::{Cabin, Coolant, HeatSource, Hvac, PackConditioning, PackThermal};
 use crate::error::{require_non_negative, require_positive, Error, Result};
+use crate::files::check::optional_positive;
 use crate::table::Table1;
+use crate::thermal::model::{Cabin, Coolant, HeatSource, Hvac, PackConditioning, PackThermal};
 
 /// The thermal model a run at an ambient temperature steps.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,7 +33,7 @@ pub struct ThermalModel {
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-pub(super) struct ThermalFile {
+pub(crate) struct ThermalFile {
     #[serde(default = "default_step")]
     step_s: f64,
     pack: PackFile,
@@ -125,7 +125,7 @@ fn cop_max() -> f64 {
 }
 
 impl ThermalFile {
-    pub(super) fn build(&self, o: &str) -> Result<ThermalModel> {
+    pub(crate) fn build(&self, o: &str) -> Result<ThermalModel> {
         require_positive(o, "thermal.step_s", self.step_s)?;
         let p = &self.pack;
         require_positive(

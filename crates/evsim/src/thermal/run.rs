@@ -12,16 +12,16 @@
 //! 10-minute soak after bag 2 is run parked with the key off. A vehicle without a thermal model
 //! runs as [`run_backward`] runs it.
 
-use super::api::Run;
-use super::backward::{drive_range, energy_and_distance, run_backward_on, RunState};
-use super::paths::Choice;
-use super::prepared::PreparedCycle;
 use crate::chassis::Chassis;
-use crate::components::thermal::{ConditioningFlows, NodeStep, MOVING_MPS};
 use crate::error::{Error, Result};
 use crate::ledger::J_PER_WH;
-use crate::output::{ThermalHistory, ThermalSummary};
 use crate::powertrain::{each_drive, Drive, Start};
+use crate::sim::backward::{drive_range, energy_and_distance, run_backward_on, RunState};
+use crate::sim::paths::Choice;
+use crate::sim::prepared::PreparedCycle;
+use crate::sim::Run;
+use crate::thermal::model::{ConditioningFlows, NodeStep, MOVING_MPS};
+use crate::thermal::{ThermalHistory, ThermalSummary};
 use crate::vehicle::{ThermalModel, Vehicle};
 
 mod nodes;
@@ -71,7 +71,7 @@ pub(crate) fn run_backward_at_on(
 /// many steps the run takes, for the history's size), in `ambient`, its powertrain started as
 /// `start` says.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct How {
+pub(crate) struct How {
     pub record: (usize, usize),
     pub ambient: Ambient,
     pub start: Start,
@@ -80,7 +80,7 @@ pub(super) struct How {
 /// The thermal model `th` of `veh` (whose powertrain is `p`) stepped beside a drive of `cycle`,
 /// whichever way `drive` takes the cycle's steps `first..end` on a run (the backward run's, or
 /// the forward run's driver).
-pub(super) fn run_thermal<P: Drive>(
+pub(crate) fn run_thermal<P: Drive>(
     veh: &Vehicle,
     _p: &P,
     th: &ThermalModel,
@@ -91,10 +91,10 @@ pub(super) fn run_thermal<P: Drive>(
     let (record, ambient) = (how.record, how.ambient);
     let (save_interval, history_steps) = record;
     let origin = cycle.name.as_str();
-    crate::vehicle::check_celsius(origin, "ambient_c", ambient.ambient_c)?;
+    crate::thermal::check_celsius(origin, "ambient_c", ambient.ambient_c)?;
     let soak = ambient.soak_c.unwrap_or(ambient.ambient_c);
-    crate::vehicle::check_celsius(origin, "soak_c", soak)?;
-    super::check_history(origin, "save_interval", history_steps, save_interval)?;
+    crate::thermal::check_celsius(origin, "soak_c", soak)?;
+    crate::sim::check_history(origin, "save_interval", history_steps, save_interval)?;
     let t_amb = ambient.ambient_c;
     let n = cycle.steps.len();
     let (pack, cabin, hvac) = (&th.pack, &th.cabin, &th.hvac);
@@ -131,7 +131,7 @@ pub(super) fn run_thermal<P: Drive>(
     let (mut loss_before, mut drive_before) = (0.0, 0.0);
     let (mut time, mut k) = (cycle.t0, 0);
     let mut last_factor = 1.0;
-    let bag_ends: Vec<usize> = super::ftp::bag_ends(cycle).map_or(Vec::new(), |b| b.to_vec());
+    let bag_ends: Vec<usize> = crate::sim::ftp::bag_ends(cycle).map_or(Vec::new(), |b| b.to_vec());
     let (mut bags, mut bag_start) = (Vec::new(), (0.0, 0.0));
     while k < n {
         // The thermal step: the cycle's steps that end within `step_s` of its start, at least
@@ -238,7 +238,7 @@ pub(super) fn run_thermal<P: Drive>(
                 cabin_ua: cabin.conductance_w_per_k(0.0),
                 ..Sources::default()
             };
-            nodes.step(th, t_amb, &parked, super::ftp::SOAK_S);
+            nodes.step(th, t_amb, &parked, crate::sim::ftp::SOAK_S);
             s.cabin_min_c = s.cabin_min_c.min(nodes.t_cab);
             s.cabin_max_c = s.cabin_max_c.max(nodes.t_cab);
             let f = pack.resistance_factor(nodes.t_pack);
@@ -279,7 +279,7 @@ pub(super) fn run_thermal<P: Drive>(
         ledger.insert_after("cabin_cooling_wh", key, "pack conditioning", conditioning);
     }
     if let [a, b, c] = bags[..] {
-        let w = super::ftp::weighted_wh_per_mi([a, b, c]);
+        let w = crate::sim::ftp::weighted_wh_per_mi([a, b, c]);
         run.summary.ftp_weighted_wh_per_mi_wall = Some(w / veh.powertrain.charger_efficiency());
     }
     run.summary.thermal = Some(Box::new(s));
@@ -290,7 +290,7 @@ pub(super) fn run_thermal<P: Drive>(
 /// The cabin shell's conductance over a thermal step of the cycle's `steps`, W/K: the time at
 /// rest (each step at its mean speed) at rest's, the time moving at that of the mean moving
 /// speed (the node's equation is linear in it; one look-up of the film a step).
-fn cabin_shell_w_per_k(th: &ThermalModel, steps: &[super::prepared::CycleStep]) -> f64 {
+fn cabin_shell_w_per_k(th: &ThermalModel, steps: &[crate::sim::prepared::CycleStep]) -> f64 {
     let (mut rest, mut moving, mut distance) = (0.0, 0.0, 0.0);
     for c in steps {
         let v = 0.5 * (c.v_start + c.v);
@@ -365,8 +365,8 @@ pub fn temperature_sweep(
                 ambient_c,
                 soak_c: None,
             };
-            let spec = super::api::RunSpec::backward().at(Some(at));
-            super::api::run(veh, cycle, &spec).map(|r| r.summary)
+            let spec = crate::sim::RunSpec::backward().at(Some(at));
+            crate::sim::run(veh, cycle, &spec).map(|r| r.summary)
         })
         .collect()
 }

@@ -2,10 +2,10 @@
 //! thermal step (or the FTP-75's parked soak), each seeing the others' temperatures at the
 //! step's start, with the books of every heat flow that the summary's closure checks.
 
-use crate::components::thermal::NodeStep;
 use crate::ledger::J_PER_WH;
-use crate::output::{CoolantSummary, ThermalSummary};
-use crate::vehicle::ThermalModel;
+use crate::thermal::model::NodeStep;
+use crate::thermal::ThermalModel;
+use crate::thermal::{CoolantSummary, ThermalSummary};
 
 /// What heats the nodes over a step, and how the cabin is linked to ambient.
 #[derive(Debug, Clone, Copy, Default)]
