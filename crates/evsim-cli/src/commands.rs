@@ -136,7 +136,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     let mut run = evsim::run_paper(&scenario.model, options, &scenario.origin)?;
     let elapsed = started.elapsed();
-    let inputs = evsim::output::Inputs::paper(&scenario, &args.set)?;
+    let inputs = evsim::results::Inputs::paper(&scenario, &args.set)?;
     run.summary.reference = scenario.reference.clone();
     run.summary.inputs = Some(Box::new(inputs.with_command(command_line())));
     let save = SaveOptions {
@@ -217,7 +217,7 @@ fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
         ambient.map(|a| a.ambient_c),
         args.quiet,
     );
-    let with_ambient = |i: Option<Box<evsim::output::Inputs>>| match (i, ambient) {
+    let with_ambient = |i: Option<Box<evsim::results::Inputs>>| match (i, ambient) {
         (Some(i), Some(a)) if vehicle.thermal.is_some() => Some(Box::new(i.with_ambient(a))),
         (i, _) => i,
     };
@@ -231,7 +231,7 @@ fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
     let spec = match mode {
         Mode::Backward => evsim::RunSpec::backward(),
         Mode::Forward => evsim::RunSpec {
-            mode: evsim::sim::Mode::Forward {
+            mode: evsim::run::Mode::Forward {
                 time_step_s,
                 driver,
             },
@@ -244,7 +244,7 @@ fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
     let file = vehicle_file.display().to_string();
     let mode_name = spec.mode.name();
     let inputs =
-        evsim::output::Inputs::vehicle(&file, &text, &vehicle_overrides, &cycle, mode_name, step)?
+        evsim::results::Inputs::vehicle(&file, &text, &vehicle_overrides, &cycle, mode_name, step)?
             .with_command(command_line());
     let inputs = Some(Box::new(inputs));
     let save = SaveOptions {
@@ -290,9 +290,9 @@ fn save_interval(args: &RunArgs, default: usize, steps: usize) -> usize {
     if let Some(n) = args.save_interval {
         return usize::try_from(n).unwrap_or(usize::MAX);
     }
-    let cap = evsim::sim::MAX_HISTORY_ROWS;
-    if default > 0 && evsim::sim::history_rows(steps, default) > cap {
-        let k = evsim::sim::save_interval_for(steps, cap);
+    let cap = evsim::run::MAX_HISTORY_ROWS;
+    if default > 0 && evsim::run::history_rows(steps, default) > cap {
+        let k = evsim::run::save_interval_for(steps, cap);
         if !args.quiet {
             eprintln!("evsim: note: {steps} steps; recording every {k}-th step to keep the history within {cap} rows (--save-interval to choose)");
         }
@@ -394,7 +394,7 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
 pub fn perf(args: PerfArgs) -> anyhow::Result<()> {
     let vehicle = load_vehicle(&args.vehicle, &args.set, args.strict)?;
     warn_isothermal(&vehicle, &args.vehicle, args.ambient_c, args.quiet);
-    let p = evsim::sim::perf::performance_at(&vehicle, args.ambient_c)?;
+    let p = evsim::run::perf::performance_at(&vehicle, args.ambient_c)?;
     let dir = output_folder(
         &args.out,
         format!("{}-perf", stem(&args.vehicle)),

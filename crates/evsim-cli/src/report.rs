@@ -129,7 +129,7 @@ fn closure(relative: f64) -> String {
 /// Prints a vehicle run's summary.
 pub fn vehicle_table(
     out: &mut impl Write,
-    s: &evsim::output::VehicleSummary,
+    s: &evsim::results::VehicleSummary,
     elapsed: Duration,
     dir: &Path,
     written: &[PathBuf],
@@ -406,7 +406,7 @@ pub fn label_table(out: &mut impl Write, l: &evsim::label::Label) -> io::Result<
 /// Prints the performance figures.
 pub fn perf_table(
     out: &mut impl Write,
-    p: &evsim::sim::perf::Performance,
+    p: &evsim::run::perf::Performance,
     dir: &Path,
     written: &[PathBuf],
 ) -> io::Result<()> {
@@ -436,7 +436,10 @@ pub fn perf_table(
 }
 
 /// The DC drive train's lines after a forward run.
-pub fn dc_drive_lines(out: &mut impl Write, d: &evsim::output::DcDriveSummary) -> io::Result<()> {
+pub fn dc_drive_lines(
+    out: &mut impl Write,
+    d: &evsim::powertrain::dc::results::DcDriveSummary,
+) -> io::Result<()> {
     writeln!(
         out,
         "  DC drive: armature up to {:.0} A and {:.0} V; voltage limit reached on {} step(s)",

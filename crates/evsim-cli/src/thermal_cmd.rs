@@ -40,11 +40,11 @@ pub fn temperature_sweep(args: TemperatureSweepArgs) -> anyhow::Result<()> {
     for (t, run) in temps.iter().zip(runs) {
         summaries.push(run.with_context(|| format!("at {t} °C"))?);
     }
-    let col = |f: &dyn Fn(&evsim::output::VehicleSummary) -> f64| -> Vec<f64> {
+    let col = |f: &dyn Fn(&evsim::results::VehicleSummary) -> f64| -> Vec<f64> {
         summaries.iter().map(f).collect()
     };
     let thermal =
-        |s: &evsim::output::VehicleSummary| s.thermal.as_deref().cloned().unwrap_or_default();
+        |s: &evsim::results::VehicleSummary| s.thermal.as_deref().cloned().unwrap_or_default();
     let wall = col(&|s| s.consumption_wh_per_mi_wall);
     let per_km = col(&|s| s.consumption_wh_per_km);
     let range = col(&|s| s.range_km);

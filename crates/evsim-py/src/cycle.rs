@@ -15,13 +15,13 @@ pub struct CycleData {
     pub cycle: SpeedCycle,
     pub prepared: PreparedCycle,
     /// Its identity in a summary's `inputs` (its data's hash), worked out once.
-    identity: std::sync::OnceLock<evsim::output::CycleInputs>,
+    identity: std::sync::OnceLock<evsim::results::CycleInputs>,
 }
 
 impl CycleData {
-    pub fn identity(&self) -> evsim::output::CycleInputs {
+    pub fn identity(&self) -> evsim::results::CycleInputs {
         self.identity
-            .get_or_init(|| evsim::output::CycleInputs::of(&self.cycle))
+            .get_or_init(|| evsim::results::CycleInputs::of(&self.cycle))
             .clone()
     }
 }

@@ -32,9 +32,9 @@ fn warn(py: Python<'_>, message: &str) -> PyResult<()> {
 /// The recording interval for `steps` steps: as asked, but raised (with a warning) where the
 /// history would pass the library's cap, as the command line does.
 fn recording(py: Python<'_>, save_interval: usize, steps: usize) -> PyResult<usize> {
-    let cap = evsim::sim::MAX_HISTORY_ROWS;
-    if save_interval > 0 && evsim::sim::history_rows(steps, save_interval) > cap {
-        let k = evsim::sim::save_interval_for(steps, cap);
+    let cap = evsim::run::MAX_HISTORY_ROWS;
+    if save_interval > 0 && evsim::run::history_rows(steps, save_interval) > cap {
+        let k = evsim::run::save_interval_for(steps, cap);
         warn(
             py,
             &format!("{steps} steps: recording every {k}-th step to keep the history within {cap} rows (save_interval to choose)"),
@@ -111,7 +111,7 @@ fn run(
             evsim::RunSpec::backward()
         }
         "forward" => {
-            let dt = time_step_s.unwrap_or(evsim::sim::FORWARD_STEP_S);
+            let dt = time_step_s.unwrap_or(evsim::run::FORWARD_STEP_S);
             if !(dt.is_finite() && dt > 0.0) {
                 return Err(evsim_err(format!(
                     "time_step_s = {dt}: expected a positive number of seconds"
@@ -144,8 +144,8 @@ fn run(
         })
         .unwrap_or_default();
     let step = match spec.mode {
-        evsim::sim::Mode::Forward { time_step_s, .. } => Some(time_step_s),
-        evsim::sim::Mode::Backward => None,
+        evsim::run::Mode::Forward { time_step_s, .. } => Some(time_step_s),
+        evsim::run::Mode::Backward => None,
     };
     let inputs = pending(c.clone(), spec.mode.name(), step);
     Ok(Run::new(
@@ -203,7 +203,7 @@ fn run_paper(
     let mut options = s.options;
     let steps = s.model.validate(&s.origin).map_err(to_py_err)?;
     options.save_interval = recording(py, save_interval.unwrap_or(options.save_interval), steps)?;
-    let inputs = evsim::output::Inputs::paper(&s, &set).map_err(to_py_err)?;
+    let inputs = evsim::results::Inputs::paper(&s, &set).map_err(to_py_err)?;
     let model = Arc::new(s.model);
     let origin = s.origin.clone();
     let mut r = py
@@ -270,7 +270,7 @@ fn perf<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let v = vehicle.get().inner.clone();
     let p = py
-        .detach(|| evsim::sim::perf::performance_at(&v, ambient_c))
+        .detach(|| evsim::run::perf::performance_at(&v, ambient_c))
         .map_err(to_py_err)?;
     to_py(py, &p)
 }

@@ -24,7 +24,7 @@ impl Summary {
     fn into_py<'py>(
         self,
         py: Python<'py>,
-        inputs: Option<evsim::output::Inputs>,
+        inputs: Option<evsim::results::Inputs>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let inputs = inputs.map(Box::new);
         match self {
@@ -32,7 +32,7 @@ impl Summary {
                 r.summary.inputs = inputs;
                 match &r.forward {
                     None => to_py(py, &r.summary),
-                    Some(f) => to_py(py, &evsim::output::ForwardSummary::of(&r.summary, f)),
+                    Some(f) => to_py(py, &evsim::results::ForwardSummary::of(&r.summary, f)),
                 }
             }
             Summary::Paper(mut s) => {
@@ -46,7 +46,7 @@ impl Summary {
 
 /// What made a run, worked out when its summary is first read (the vehicle's keys are resolved
 /// once per vehicle, the cycle's hash once per cycle).
-pub type PendingInputs = Box<dyn FnOnce() -> PyResult<evsim::output::Inputs> + Send>;
+pub type PendingInputs = Box<dyn FnOnce() -> PyResult<evsim::results::Inputs> + Send>;
 
 /// One recorded signal.
 pub enum Column {
@@ -58,7 +58,7 @@ pub enum Column {
 pub type Columns = Vec<(&'static str, Column)>;
 
 /// Moves a vehicle history's vectors out as columns.
-pub fn vehicle_columns(h: evsim::output::History) -> Columns {
+pub fn vehicle_columns(h: evsim::results::History) -> Columns {
     h.into_columns()
         .into_iter()
         .map(|(n, v)| (n, Column::F64(v)))

@@ -53,10 +53,10 @@ impl Vehicle {
     /// What a summary's `inputs` says of a run of this vehicle over `cycle`.
     pub(crate) fn inputs(
         &self,
-        cycle: evsim::output::CycleInputs,
+        cycle: evsim::results::CycleInputs,
         mode: &'static str,
         time_step_s: Option<f64>,
-    ) -> PyResult<evsim::output::Inputs> {
+    ) -> PyResult<evsim::results::Inputs> {
         let resolved = self
             .resolved
             .get_or_init(|| {
@@ -65,7 +65,7 @@ impl Vehicle {
             })
             .clone()
             .map_err(evsim_err)?;
-        Ok(evsim::output::Inputs::vehicle_resolved(
+        Ok(evsim::results::Inputs::vehicle_resolved(
             &self.origin,
             resolved,
             &self.overrides,

@@ -13,8 +13,8 @@ use serde::Serialize;
 
 use crate::cycle::builtin;
 use crate::error::{Error, Result};
-use crate::sim::backward::{MI_KM, WH_PER_GALLON};
-use crate::sim::{run, PreparedCycle, RunSpec};
+use crate::run::backward::{MI_KM, WH_PER_GALLON};
+use crate::run::{run, PreparedCycle, RunSpec};
 use crate::thermal::Ambient;
 use crate::vehicle::Vehicle;
 

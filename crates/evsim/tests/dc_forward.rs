@@ -18,7 +18,7 @@ fn forward(v: &Vehicle, cycle: &str, dt: f64, save: usize) -> evsim::Run {
         v,
         &c,
         &evsim::RunSpec {
-            mode: evsim::sim::Mode::Forward {
+            mode: evsim::run::Mode::Forward {
                 time_step_s: dt,
                 driver: evsim::control::Driver::default(),
             },
@@ -131,7 +131,7 @@ fn energy_converges_as_the_step_is_halved() {
 #[test]
 fn full_throttle_acceleration_of_the_dc_car_matches_its_torque_and_power_limits() {
     let v = vehicle(&[]);
-    let p = evsim::sim::perf::performance(&v).unwrap();
+    let p = evsim::run::perf::performance(&v).unwrap();
     // By hand: 350 N·m × 3.0 × 0.97 / 0.30 m = 3,395 N at the wheels, less 106 N of rolling
     // resistance, on 1,200 + 2.0/0.30² = 1,222 kg: 2.69 m/s² up to the corner speed
     // (85 kW / 350 N·m = 242.9 rad/s, 24.3 m/s): 9.0 s; then at 85 kW × 0.97 to 27.78 m/s:
@@ -159,7 +159,7 @@ fn one_very_long_step_stays_finite() {
         &vehicle(&[]),
         &c,
         &evsim::RunSpec {
-            mode: evsim::sim::Mode::Forward {
+            mode: evsim::run::Mode::Forward {
                 time_step_s: 1e5,
                 driver: evsim::control::Driver::default(),
             },
@@ -216,7 +216,7 @@ proptest::proptest! {
             csv.push_str(&format!("{},{s}\n", 2 * (k + 1)));
         }
         let cycle = evsim::cycle::SpeedCycle::from_csv_bytes("random", "random.csv", csv.as_bytes()).unwrap();
-        let options = evsim::RunSpec { mode: evsim::sim::Mode::Forward { time_step_s: dt, driver: evsim::control::Driver::default() }, record: evsim::Record::every(1), ..evsim::RunSpec::backward() };
+        let options = evsim::RunSpec { mode: evsim::run::Mode::Forward { time_step_s: dt, driver: evsim::control::Driver::default() }, record: evsim::Record::every(1), ..evsim::RunSpec::backward() };
         match evsim::run(&v, &PreparedCycle::new(&cycle), &options) {
             Ok(f) => {
                 let s = &f.summary;

@@ -36,7 +36,7 @@ fn teslas() -> Vec<Cold> {
             let (name, text) = i.file.as_ref().unwrap();
             let v = Vehicle::from_toml_str(name, text, &[]).unwrap();
             let weighted =
-                |s: evsim::output::VehicleSummary| s.ftp_weighted_wh_per_mi_wall.unwrap();
+                |s: evsim::results::VehicleSummary| s.ftp_weighted_wh_per_mi_wall.unwrap();
             Some(Cold {
                 model: c.model.clone(),
                 training: c.model.starts_with("Model 3") || c.model.starts_with("Model Y"),

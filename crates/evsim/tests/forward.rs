@@ -2,7 +2,7 @@
 //! references: coast-down with road load alone, constant-power acceleration.
 
 use evsim::cycle::builtin;
-use evsim::sim::coast_down;
+use evsim::run::coast_down;
 use evsim::{run, PreparedCycle, RunSpec, Vehicle};
 
 const MODEL3: &str = include_str!("../../../vehicles/tesla-model-3-lr-awd-2022.toml");
@@ -24,8 +24,8 @@ fn forward_agrees_with_backward_and_stays_in_the_epa_band() {
                 &v,
                 &c,
                 &evsim::RunSpec {
-                    mode: evsim::sim::Mode::Forward {
-                        time_step_s: evsim::sim::FORWARD_STEP_S,
+                    mode: evsim::run::Mode::Forward {
+                        time_step_s: evsim::run::FORWARD_STEP_S,
                         driver: evsim::control::Driver::default(),
                     },
                     record: evsim::Record::every(0),
@@ -60,8 +60,8 @@ fn a_weak_vehicle_falls_behind_and_the_report_says_when() {
         &v,
         &c,
         &evsim::RunSpec {
-            mode: evsim::sim::Mode::Forward {
-                time_step_s: evsim::sim::FORWARD_STEP_S,
+            mode: evsim::run::Mode::Forward {
+                time_step_s: evsim::run::FORWARD_STEP_S,
                 driver: evsim::control::Driver::default(),
             },
             record: evsim::Record::every(0),
@@ -137,7 +137,7 @@ fn constant_power_acceleration_matches_the_energy_balance() {
             &v,
             &c,
             &evsim::RunSpec {
-                mode: evsim::sim::Mode::Forward {
+                mode: evsim::run::Mode::Forward {
                     time_step_s: dt,
                     driver: evsim::control::Driver::default(),
                 },
@@ -168,7 +168,7 @@ fn the_result_converges_as_the_step_shrinks() {
             &v,
             &c,
             &evsim::RunSpec {
-                mode: evsim::sim::Mode::Forward {
+                mode: evsim::run::Mode::Forward {
                     time_step_s: dt,
                     driver: evsim::control::Driver::default(),
                 },
@@ -191,7 +191,7 @@ fn the_result_converges_as_the_step_shrinks() {
 fn performance_figures_are_plausible_for_the_published_model_3() {
     // Published for the 2022 Model 3 Long Range AWD: 0-60 mph in 4.2 s, 233 km/h (an electronic
     // limit; the model has none and stops at the motors' 18,000 rpm, 251.8 km/h).
-    let p = evsim::sim::perf::performance(&vehicle(MODEL3, &[])).unwrap();
+    let p = evsim::run::perf::performance(&vehicle(MODEL3, &[])).unwrap();
     let z60 = p.zero_to_60_mph_s.unwrap();
     assert!((3.6..5.0).contains(&z60), "{z60}");
     assert!(
@@ -207,6 +207,6 @@ fn performance_figures_are_plausible_for_the_published_model_3() {
     );
     assert!(p.hill_start_grade_pct <= p.max_grade_at_50_kmh_pct + 5.0);
     // A front-wheel-drive car with 70 % of its weight on the driven axle and a smaller motor.
-    let b = evsim::sim::perf::performance(&vehicle(BOLT, &[])).unwrap();
+    let b = evsim::run::perf::performance(&vehicle(BOLT, &[])).unwrap();
     assert!(b.zero_to_60_mph_s.unwrap() > z60 && b.top_speed_kmh < p.top_speed_kmh);
 }

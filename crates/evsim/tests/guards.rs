@@ -141,9 +141,9 @@ fn a_ten_million_point_cycle_runs_in_bounded_memory() {
         e.contains("save_interval") && e.contains("record every"),
         "{e}"
     );
-    let k = evsim::sim::save_interval_for(p.steps.len(), evsim::sim::MAX_HISTORY_ROWS);
+    let k = evsim::run::save_interval_for(p.steps.len(), evsim::run::MAX_HISTORY_ROWS);
     let r = run(&veh, &p, &RunSpec::backward().recording(Record::every(k))).unwrap();
-    assert!(r.history.unwrap().len() <= evsim::sim::MAX_HISTORY_ROWS);
+    assert!(r.history.unwrap().len() <= evsim::run::MAX_HISTORY_ROWS);
     assert!(r.summary.ledger.closure_relative_error < 1e-9);
 }
 

@@ -150,7 +150,7 @@ fn the_chosen_design_meets_its_requirements_when_run_from_its_own_file() {
         .unwrap()
         .summary
         .range_km;
-    let perf = evsim::sim::perf::performance(&v).unwrap();
+    let perf = evsim::run::perf::performance(&v).unwrap();
     let check = |name: &str| best.checks.iter().find(|c| c.name == name).unwrap().value;
     assert_eq!(range, check("range_km"));
     assert!(range >= 220.0);
@@ -262,8 +262,8 @@ fn a_cycle_followed_within_the_epa_band_sizes_the_motor() {
     assert_eq!(c.value, 0.0);
     let us06 = PreparedCycle::new(&evsim::cycle::resolve_cycle("us06").unwrap());
     let options = evsim::RunSpec {
-        mode: evsim::sim::Mode::Forward {
-            time_step_s: evsim::sim::FORWARD_STEP_S,
+        mode: evsim::run::Mode::Forward {
+            time_step_s: evsim::run::FORWARD_STEP_S,
             driver: evsim::control::Driver::default(),
         },
         record: evsim::Record::every(0),

@@ -46,7 +46,7 @@ fn the_battery_power_margin_is_the_packs_power_over_the_drives_peak() {
         let text = std::fs::read_to_string(format!("{ROOT}/vehicles/paper-dc-ev.toml")).unwrap();
         let settings: Vec<String> = set.lines().map(|l| l.replace(' ', "")).collect();
         let v = Vehicle::from_toml_str("dc", &text, &settings).unwrap();
-        let (pack, drive) = evsim::sim::perf::battery_power_w(&v).unwrap();
+        let (pack, drive) = evsim::run::perf::battery_power_w(&v).unwrap();
         assert!((drive / demand - 1.0).abs() < 1e-9, "{drive} {demand}");
         assert!((pack / available - 1.0).abs() < 1e-9, "{pack} {available}");
     }

@@ -245,7 +245,7 @@ fn a_forward_sweep_runs_each_case_with_the_driver_and_takes_the_armature_keys() 
         let set = [format!("motor.max_voltage_v={volts:?}")];
         let v = evsim::Vehicle::from_toml_str("v", &vehicle_text, &set).unwrap();
         let options = evsim::RunSpec {
-            mode: evsim::sim::Mode::Forward {
+            mode: evsim::run::Mode::Forward {
                 time_step_s: 0.1,
                 driver: evsim::control::Driver::default(),
             },

@@ -1,4 +1,4 @@
-//! Runs at an ambient temperature (`sim::thermal`): the drive's paths agree across the thermal
+//! Runs at an ambient temperature (`run::thermal`): the drive's paths agree across the thermal
 //! steps, the books close with the HVAC's lines, the pack's heat is the circuit's loss, and the
 //! cold costs what the physics says.
 
@@ -144,7 +144,7 @@ fn the_cold_costs_the_heat_the_cabin_loses_and_a_resistance_that_rises() {
     // The battery's net chemical energy rises by the heater's energy and a little more (the
     // extra current's loss, the colder pack's higher resistance). (Net: while braking, the
     // heater takes regeneration that would have charged the pack.)
-    let net = |s: &evsim::output::VehicleSummary| {
+    let net = |s: &evsim::results::VehicleSummary| {
         s.ledger.wh("battery_out_wh").unwrap() + s.ledger.wh("battery_in_wh").unwrap()
     };
     let extra = net(&cold) - net(&warm);
@@ -391,8 +391,8 @@ fn conditioning_keys_come_with_their_set_points() {
 fn a_forward_run_steps_the_same_thermal_model() {
     let c = udds();
     let options = evsim::RunSpec {
-        mode: evsim::sim::Mode::Forward {
-            time_step_s: evsim::sim::FORWARD_STEP_S,
+        mode: evsim::run::Mode::Forward {
+            time_step_s: evsim::run::FORWARD_STEP_S,
             driver: evsim::control::Driver::default(),
         },
         record: evsim::Record::every(0),
@@ -436,7 +436,7 @@ fn a_forward_run_steps_the_same_thermal_model() {
 #[test]
 fn the_label_and_the_performance_tests_at_an_ambient_temperature() {
     use evsim::label::{label, label_at};
-    use evsim::sim::perf::{performance, performance_at};
+    use evsim::run::perf::{performance, performance_at};
     let v = vehicle(&thermal(""), &[]);
     assert_eq!(label_at(&v, None).unwrap(), label(&v).unwrap());
     let cold = label_at(&v, Some(-6.7)).unwrap();

@@ -11,7 +11,7 @@
 
 use crate::cycle::SpeedCycle;
 use crate::error::{Error, Result};
-use crate::sim::{run, PreparedCycle, RunSpec};
+use crate::run::{run, PreparedCycle, RunSpec};
 use crate::vehicle::VehicleTemplate;
 
 mod text;

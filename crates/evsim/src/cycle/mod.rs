@@ -7,6 +7,7 @@ pub mod builtin;
 mod csv_file;
 mod nedc;
 pub mod speed;
+pub mod tolerance;
 mod torque;
 
 pub use builtin::{builtin, builtin_names, resolve_cycle};

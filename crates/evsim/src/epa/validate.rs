@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use crate::cycle::builtin;
 use crate::error::{Error, Result};
-use crate::sim::{run, PreparedCycle, RunSpec};
+use crate::run::{run, PreparedCycle, RunSpec};
 use crate::vehicle::Vehicle;
 
 /// One vehicle of an index, as listed.

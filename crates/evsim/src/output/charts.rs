@@ -8,8 +8,8 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::plot::{Chart, FONT_FAMILY};
-use super::{History, VehicleSummary};
 use crate::components::MapMotor;
+use crate::results::{History, VehicleSummary};
 use crate::vehicle::{Powertrain, Vehicle};
 
 /// Font sizes as plotters takes them: it draws text at `size / 1.24` pixels per em, so the

@@ -5,7 +5,7 @@ use crate::components::DcMotor;
 use crate::cycle::builtin;
 use crate::output::ledger_chart::{wh_label, BarKind, LEDGER_MIN_WH};
 use crate::output::plot::{to_png, to_svg};
-use crate::sim::{Record, Run as VehicleRun, RunSpec};
+use crate::run::{Record, Run as VehicleRun, RunSpec};
 use crate::vehicle::DcTraction;
 use crate::{run, PreparedCycle};
 

@@ -7,7 +7,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::charts::{integer_tick, titled_body, AXIS_TEXT, TEXT};
 use super::plot::{Chart, FONT_FAMILY, PALETTE};
-use super::VehicleSummary;
+use crate::results::VehicleSummary;
 
 /// What a ledger bar stands for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

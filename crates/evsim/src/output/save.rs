@@ -65,7 +65,7 @@ pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<PathBuf>
 /// run's `summary.json` adds `mode`, the trace error and the EPA tolerance report to the same
 /// figures, and a DC drive's its own file and plot.
 pub fn save_vehicle_run(
-    run: &crate::sim::Run,
+    run: &crate::results::Run,
     vehicle: &crate::vehicle::Vehicle,
     dir: &Path,
     options: SaveOptions,
@@ -73,7 +73,7 @@ pub fn save_vehicle_run(
     let Some(forward) = &run.forward else {
         return save_vehicle_files(run, &run.summary, vehicle, dir, options);
     };
-    let summary = super::ForwardSummary::of(&run.summary, forward);
+    let summary = crate::results::ForwardSummary::of(&run.summary, forward);
     let mut written = save_vehicle_files(run, &summary, vehicle, dir, options)?;
     if let Some(h) = forward.dc_history.as_ref().filter(|h| !h.is_empty()) {
         if options.timeseries {
@@ -88,7 +88,7 @@ pub fn save_vehicle_run(
 
 /// [`save_vehicle_run`] with the summary to write given separately (a forward run adds to it).
 fn save_vehicle_files(
-    run: &crate::sim::Run,
+    run: &crate::results::Run,
     summary: &impl serde::Serialize,
     vehicle: &crate::vehicle::Vehicle,
     dir: &Path,
@@ -179,7 +179,10 @@ pub fn save_cycle(cycle: &crate::cycle::SpeedCycle, dir: &Path) -> Result<Vec<Pa
 
 /// The DC drive train over a forward run: armature voltage, current (mean and target), and the
 /// gain loop's K and battery error (the error's in-step peaks, as the loop runs at 1 ms).
-fn dc_drive_figure<'a>(h: &'a super::DcDriveHistory, vehicle: &str) -> super::plot::Figure<'a> {
+fn dc_drive_figure<'a>(
+    h: &'a crate::powertrain::dc::results::DcDriveHistory,
+    vehicle: &str,
+) -> super::plot::Figure<'a> {
     use super::plot::{Figure, Panel, Series};
     Figure {
         name: "dc_drive".into(),
@@ -215,7 +218,7 @@ fn dc_drive_figure<'a>(h: &'a super::DcDriveHistory, vehicle: &str) -> super::pl
 }
 
 /// Writes `perf.json` and the acceleration run's plot.
-pub fn save_performance(p: &crate::sim::perf::Performance, dir: &Path) -> Result<Vec<PathBuf>> {
+pub fn save_performance(p: &crate::run::perf::Performance, dir: &Path) -> Result<Vec<PathBuf>> {
     create_folder(dir)?;
     let mut written = vec![write_json(&dir.join("perf.json"), p)?];
     let figure = super::plot::Figure {

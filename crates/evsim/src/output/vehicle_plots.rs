@@ -2,7 +2,7 @@
 
 use super::charts::{EfficiencyMapChart, LedgerChart};
 use super::plot::{Figure, Panel, Series};
-use super::{History, VehicleSummary};
+use crate::results::{History, VehicleSummary};
 use crate::vehicle::Vehicle;
 
 /// Speed trace, power flow, battery state.

@@ -8,7 +8,7 @@
 
 use serde::Serialize;
 
-use crate::ledger::J_PER_WH;
+use crate::results::ledger::J_PER_WH;
 
 /// Running sums of a paper-model run, in joules.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

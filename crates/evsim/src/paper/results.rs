@@ -193,7 +193,7 @@ pub struct PaperSummary {
     /// What made the run (set by whoever starts it: the command line, the Python binding);
     /// written last in `summary.json`.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub inputs: Option<Box<crate::output::Inputs>>,
+    pub inputs: Option<Box<crate::results::Inputs>>,
 }
 
 /// A paper scenario's reference figures (its `[reference]` section): any of the summary's

@@ -20,10 +20,10 @@ use crate::control::{gain_loop::Unbounded, LoopPoint, LoopSolution, PiGain, PiGa
 use crate::cycle::{Segment, TorqueCycle};
 
 use crate::error::{check_finite, Error, Result};
-use crate::ledger::J_PER_WH;
 use crate::paper::ledger::{PaperAccumulator, PaperLedger};
 use crate::paper::results::{PaperHistory, PaperSample, PaperSummary};
 use crate::quadrant::quadrant;
+use crate::results::ledger::J_PER_WH;
 
 use super::stats::Stats;
 
@@ -209,7 +209,7 @@ fn record(
 /// Runs the paper's model. The model is validated first (`origin` names it in errors).
 pub fn run_paper(model: &PaperModel, options: RunOptions, origin: &str) -> Result<PaperRun> {
     let steps = model.validate(origin)?;
-    crate::sim::check_history(
+    crate::run::check_history(
         origin,
         "simulation.save_interval",
         steps,

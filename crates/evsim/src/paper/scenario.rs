@@ -278,3 +278,64 @@ impl ScenarioTemplate {
         Ok(scenario)
     }
 }
+
+impl crate::results::Inputs {
+    /// A paper-model run's, from the loaded scenario (its values are the ones it runs with).
+    pub fn paper(scenario: &Scenario, overrides: &[String]) -> Result<Self> {
+        use serde::Serialize;
+        #[derive(Serialize)]
+        struct Simulation {
+            time_step_s: f64,
+            save_interval: usize,
+        }
+        #[derive(Serialize)]
+        struct Resolved<'a> {
+            name: &'a str,
+            description: &'a str,
+            simulation: Simulation,
+            motor: &'a crate::components::DcMotor,
+            battery: &'a crate::paper::PaperBattery,
+            controller: &'a crate::control::PiGain,
+        }
+        let m = &scenario.model;
+        let resolved = Resolved {
+            name: &scenario.name,
+            description: &scenario.description,
+            simulation: Simulation {
+                time_step_s: m.time_step_s,
+                save_interval: scenario.options.save_interval,
+            },
+            motor: &m.motor,
+            battery: &m.battery,
+            controller: &m.controller,
+        };
+        let resolved = match toml::Value::try_from(&resolved) {
+            Ok(toml::Value::Table(t)) => t,
+            other => {
+                return Err(Error::invalid(
+                    &scenario.origin,
+                    "name",
+                    format!("cannot be written as keys: {other:?}"),
+                ))
+            }
+        };
+        let columns = m.cycle.columns();
+        Ok(Self {
+            evsim_version: env!("CARGO_PKG_VERSION"),
+            command: Vec::new(),
+            file: scenario.origin.clone(),
+            overrides: overrides.to_vec(),
+            mode: "paper",
+            time_step_s: Some(m.time_step_s),
+            ambient_c: None,
+            soak_c: None,
+            cycle: crate::results::CycleInputs {
+                name: "paper".to_string(),
+                points: m.cycle.len(),
+                duration_s: m.cycle.duration_s(),
+                data_hash: crate::hash::columns_hash(&columns),
+            },
+            resolved,
+        })
+    }
+}

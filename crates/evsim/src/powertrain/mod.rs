@@ -25,9 +25,9 @@ use crate::chassis::Chassis;
 use crate::components::battery::Pack;
 use crate::components::map_motor::MapMotor;
 use crate::error::Result;
-use crate::sim::core::Core;
-use crate::sim::prepared::{CycleStep, PreparedCycle};
-use crate::sim::Run;
+use crate::results::Run;
+use crate::run::core::Core;
+use crate::run::prepared::{CycleStep, PreparedCycle};
 
 pub use dc::DcTraction;
 pub use electric::Electric;
@@ -150,7 +150,7 @@ pub(crate) struct Start {
     /// as states.
     pub dynamics: bool,
     /// Which paths may take the run's steps.
-    pub paths: crate::sim::paths::Choice,
+    pub paths: crate::run::paths::Choice,
 }
 
 /// A kind of powertrain, as the run loops see it. `State` is what it carries from step to step
@@ -236,8 +236,8 @@ pub(crate) trait Drive: Sized {
         _st: &mut Self::State,
         _t_end: f64,
     ) -> Option<(
-        Option<crate::output::DcDriveHistory>,
-        crate::output::DcDriveSummary,
+        Option<crate::powertrain::dc::results::DcDriveHistory>,
+        crate::powertrain::dc::results::DcDriveSummary,
     )> {
         None
     }

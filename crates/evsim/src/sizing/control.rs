@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::evaluate::{Design, Evaluator};
 use super::spec::{variables, SizingSpec, Variable, VariableFile};
 use crate::error::{Error, Result};
-use crate::sim::{run, RunSpec};
+use crate::run::{run, RunSpec};
 use crate::RunMode;
 
 /// The most candidates the stage's grid may hold.
@@ -176,7 +176,7 @@ fn energy(ev: &Evaluator<'_>, size: &Design, controls: &[f64]) -> Result<f64> {
     let v = ev.controlled_vehicle(&size.values, size.mass_kg, controls)?;
     let spec = match em.mode {
         RunMode::Backward => RunSpec::backward(),
-        RunMode::Forward => RunSpec::forward(crate::sim::FORWARD_STEP_S),
+        RunMode::Forward => RunSpec::forward(crate::run::FORWARD_STEP_S),
     };
     Ok(run(&v, cycle, &spec)?.summary.consumption_wh_per_km)
 }

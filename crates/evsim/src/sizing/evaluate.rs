@@ -6,8 +6,8 @@ use serde::Serialize;
 use super::objective::{Criterion, Objective};
 use super::spec::{RangeBasis, SizingSpec};
 use crate::error::{Error, Result};
-use crate::sim::perf::{acceleration_run, holds, steepest_within, time_between};
-use crate::sim::{run, PreparedCycle, RunSpec};
+use crate::run::perf::{acceleration_run, holds, steepest_within, time_between};
+use crate::run::{run, PreparedCycle, RunSpec};
 use crate::vehicle::{Vehicle, VehicleTemplate};
 
 /// The EPA's speed tolerance, ±2 mph, in km/h: the scale of the cycle-following margin.
@@ -339,7 +339,7 @@ impl<'a> Evaluator<'a> {
         }
         if let (Some(cycle), false) = (&self.follow_cycle, missed(&checks)) {
             // The largest distance outside the band, over the band's 2 mph: 0 within it.
-            let spec = RunSpec::forward(crate::sim::FORWARD_STEP_S);
+            let spec = RunSpec::forward(crate::run::FORWARD_STEP_S);
             let forward = run(&v, cycle, &spec)?.forward;
             let worst = forward.map_or(0.0, |f| f.tolerance.worst_kmh);
             checks.push(Check {
@@ -352,7 +352,7 @@ impl<'a> Evaluator<'a> {
         if let (Some(pct), false) = (r.battery_power_margin_pct, missed(&checks)) {
             // A powertrain without a pack has no such limit: the margin is as large as can be.
             let (available, demand) =
-                crate::sim::perf::battery_power_w(&v).unwrap_or((f64::INFINITY, 0.0));
+                crate::run::perf::battery_power_w(&v).unwrap_or((f64::INFINITY, 0.0));
             let ratio = available / demand.max(1e-9);
             checks.push(Check {
                 name: "battery_power_margin_pct",

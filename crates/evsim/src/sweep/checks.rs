@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::vehicle::{Powertrain, Vehicle};
 use crate::RunMode;
 
-/// Vehicle keys (or sections) that only a forward-facing run reads (`sim::dc_drive`).
+/// Vehicle keys (or sections) that only a forward-facing run reads (`run::dc_drive`).
 const FORWARD_ONLY: [&str; 4] = [
     "motor.gain_controller",
     "motor.armature_inductance_h",

@@ -2,8 +2,9 @@
 //! on a cycle, with the DC drive's and the gain loop's figures where the base vehicle has them,
 //! or the paper model's summary.
 
-use crate::output::{DcDriveSummary, VehicleSummary};
 use crate::paper::PaperSummary;
+use crate::powertrain::dc::results::DcDriveSummary;
+use crate::results::VehicleSummary;
 
 /// A vehicle run's figures, with their column names.
 pub const FIGURES: [&str; 14] = [

@@ -9,7 +9,7 @@ use super::figures::{Figures, Values};
 use super::spec::{Case, Sweep};
 use crate::error::Result;
 use crate::output::csv_writer::push_f64;
-use crate::sim::{run, RunSpec};
+use crate::run::{run, RunSpec};
 use crate::thermal::Ambient;
 
 /// What a case produced.

@@ -39,7 +39,7 @@ use super::figures::Figures;
 use crate::cycle::resolve_cycle;
 use crate::error::{Error, Result};
 use crate::paper::scenario::{Scenario, ScenarioTemplate};
-use crate::sim::PreparedCycle;
+use crate::run::PreparedCycle;
 use crate::vehicle::{Vehicle, VehicleTemplate};
 
 /// The most cases one sweep may define.

@@ -1,5 +1,5 @@
 //! The vehicle file's `[thermal]` section: the lumped pack, the cabin and the HVAC that a run at
-//! an ambient temperature steps (`sim::thermal`). A vehicle without it runs at one implicit
+//! an ambient temperature steps (`run::thermal`). A vehicle without it runs at one implicit
 //! temperature, as the isothermal runs always have.
 
 use serde::{Deserialize, Serialize};

@@ -12,5 +12,6 @@ pub mod run;
 
 pub(crate) use file::celsius as check_celsius;
 pub use file::ThermalModel;
+pub use model::Ambient;
 pub use results::{CoolantSummary, ThermalHistory, ThermalSummary};
-pub use run::{soaked, temperature_sweep, Ambient};
+pub use run::{soaked, temperature_sweep};

@@ -13,6 +13,15 @@ pub mod hvac;
 #[cfg(test)]
 mod tests;
 
+/// Where a thermal run starts and what it runs in.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ambient {
+    /// Ambient temperature, °C.
+    pub ambient_c: f64,
+    /// The pack's and the cabin's temperature at the start, °C (`None`: soaked at ambient).
+    pub soak_c: Option<f64>,
+}
+
 pub use conditioning::{ConditioningFlows, PackConditioning};
 pub use hvac::{HeatSource, Hvac, HvacFlows};
 

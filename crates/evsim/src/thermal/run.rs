@@ -12,29 +12,21 @@
 //! 10-minute soak after bag 2 is run parked with the key off. A vehicle without a thermal model
 //! runs as [`run_backward`] runs it.
 
+use super::model::Ambient;
 use crate::chassis::Chassis;
 use crate::error::{Error, Result};
-use crate::ledger::J_PER_WH;
 use crate::powertrain::{each_drive, Drive, Start};
-use crate::sim::backward::{drive_range, energy_and_distance, run_backward_on, RunState};
-use crate::sim::paths::Choice;
-use crate::sim::prepared::PreparedCycle;
-use crate::sim::Run;
+use crate::results::ledger::J_PER_WH;
+use crate::results::Run;
+use crate::run::backward::{drive_range, energy_and_distance, run_backward_on, RunState};
+use crate::run::paths::Choice;
+use crate::run::prepared::PreparedCycle;
 use crate::thermal::model::{ConditioningFlows, NodeStep, MOVING_MPS};
 use crate::thermal::{ThermalHistory, ThermalSummary};
 use crate::vehicle::{ThermalModel, Vehicle};
 
 mod nodes;
 use nodes::{Nodes, Sources};
-
-/// Where a thermal run starts and what it runs in.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Ambient {
-    /// Ambient temperature, °C.
-    pub ambient_c: f64,
-    /// The pack's and the cabin's temperature at the start, °C (`None`: soaked at ambient).
-    pub soak_c: Option<f64>,
-}
 
 /// The backward run of `veh` on `cycle` at `ambient` for a vehicle with a thermal model
 /// (`[thermal]`), recording every `save_interval`-th step (0: none; a history records the
@@ -94,7 +86,7 @@ pub(crate) fn run_thermal<P: Drive>(
     crate::thermal::check_celsius(origin, "ambient_c", ambient.ambient_c)?;
     let soak = ambient.soak_c.unwrap_or(ambient.ambient_c);
     crate::thermal::check_celsius(origin, "soak_c", soak)?;
-    crate::sim::check_history(origin, "save_interval", history_steps, save_interval)?;
+    crate::run::check_history(origin, "save_interval", history_steps, save_interval)?;
     let t_amb = ambient.ambient_c;
     let n = cycle.steps.len();
     let (pack, cabin, hvac) = (&th.pack, &th.cabin, &th.hvac);
@@ -131,7 +123,7 @@ pub(crate) fn run_thermal<P: Drive>(
     let (mut loss_before, mut drive_before) = (0.0, 0.0);
     let (mut time, mut k) = (cycle.t0, 0);
     let mut last_factor = 1.0;
-    let bag_ends: Vec<usize> = crate::sim::ftp::bag_ends(cycle).map_or(Vec::new(), |b| b.to_vec());
+    let bag_ends: Vec<usize> = crate::run::ftp::bag_ends(cycle).map_or(Vec::new(), |b| b.to_vec());
     let (mut bags, mut bag_start) = (Vec::new(), (0.0, 0.0));
     while k < n {
         // The thermal step: the cycle's steps that end within `step_s` of its start, at least
@@ -238,7 +230,7 @@ pub(crate) fn run_thermal<P: Drive>(
                 cabin_ua: cabin.conductance_w_per_k(0.0),
                 ..Sources::default()
             };
-            nodes.step(th, t_amb, &parked, crate::sim::ftp::SOAK_S);
+            nodes.step(th, t_amb, &parked, crate::run::ftp::SOAK_S);
             s.cabin_min_c = s.cabin_min_c.min(nodes.t_cab);
             s.cabin_max_c = s.cabin_max_c.max(nodes.t_cab);
             let f = pack.resistance_factor(nodes.t_pack);
@@ -279,7 +271,7 @@ pub(crate) fn run_thermal<P: Drive>(
         ledger.insert_after("cabin_cooling_wh", key, "pack conditioning", conditioning);
     }
     if let [a, b, c] = bags[..] {
-        let w = crate::sim::ftp::weighted_wh_per_mi([a, b, c]);
+        let w = crate::run::ftp::weighted_wh_per_mi([a, b, c]);
         run.summary.ftp_weighted_wh_per_mi_wall = Some(w / veh.powertrain.charger_efficiency());
     }
     run.summary.thermal = Some(Box::new(s));
@@ -290,7 +282,7 @@ pub(crate) fn run_thermal<P: Drive>(
 /// The cabin shell's conductance over a thermal step of the cycle's `steps`, W/K: the time at
 /// rest (each step at its mean speed) at rest's, the time moving at that of the mean moving
 /// speed (the node's equation is linear in it; one look-up of the film a step).
-fn cabin_shell_w_per_k(th: &ThermalModel, steps: &[crate::sim::prepared::CycleStep]) -> f64 {
+fn cabin_shell_w_per_k(th: &ThermalModel, steps: &[crate::run::prepared::CycleStep]) -> f64 {
     let (mut rest, mut moving, mut distance) = (0.0, 0.0, 0.0);
     for c in steps {
         let v = 0.5 * (c.v_start + c.v);
@@ -356,7 +348,7 @@ pub fn temperature_sweep(
     veh: &Vehicle,
     cycle: &PreparedCycle,
     ambients_c: &[f64],
-) -> Vec<Result<crate::output::VehicleSummary>> {
+) -> Vec<Result<crate::results::VehicleSummary>> {
     use rayon::prelude::*;
     ambients_c
         .par_iter()
@@ -365,8 +357,8 @@ pub fn temperature_sweep(
                 ambient_c,
                 soak_c: None,
             };
-            let spec = crate::sim::RunSpec::backward().at(Some(at));
-            crate::sim::run(veh, cycle, &spec).map(|r| r.summary)
+            let spec = crate::run::RunSpec::backward().at(Some(at));
+            crate::run::run(veh, cycle, &spec).map(|r| r.summary)
         })
         .collect()
 }

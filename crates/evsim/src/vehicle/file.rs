@@ -594,3 +594,25 @@ impl RoadLoadFile {
         }
     }
 }
+
+impl crate::results::Inputs {
+    /// A vehicle run's: `text` is the vehicle file read from `file`, with `overrides`.
+    pub fn vehicle(
+        file: &str,
+        text: &str,
+        overrides: &[String],
+        cycle: &crate::cycle::SpeedCycle,
+        mode: &'static str,
+        time_step_s: Option<f64>,
+    ) -> Result<Self> {
+        let resolved = Vehicle::resolved_keys(file, text, overrides)?;
+        Ok(Self::vehicle_resolved(
+            file,
+            resolved,
+            overrides,
+            crate::results::CycleInputs::of(cycle),
+            mode,
+            time_step_s,
+        ))
+    }
+}

@@ -21,9 +21,9 @@ use crate::components::battery::Circuit;
 use crate::components::dc_motor::{ArmatureStep, ArmatureWeights};
 use crate::control::{gain_loop::Unbounded, LoopPoint, PiGain, PiGainState};
 use crate::error::{Error, Result};
-use crate::output::{DcDriveHistory, DcDriveSample, DcDriveSummary};
+use crate::powertrain::dc::results::{DcDriveHistory, DcDriveSample, DcDriveSummary};
 use crate::powertrain::electric::step::{power_ratio, Ctx, Step};
-use crate::sim::prepared::CycleStep;
+use crate::run::prepared::CycleStep;
 
 /// The longest step of the gain loop, s: the paper's own step (its time constant K/(K_I·E) is
 /// about 20 ms per unit of K with the paper's gains).

@@ -5,6 +5,7 @@
 //! and the paper's P-I loop of K runs beside it (`dynamics`).
 
 mod dynamics;
+pub mod results;
 
 use super::electric::step::{power_ratio, Ctx, Step};
 use super::electric::Traction;
@@ -12,8 +13,8 @@ use crate::components::battery::Circuit;
 use crate::components::map_motor::Envelope;
 use crate::components::DcMotor;
 use crate::error::Result;
-use crate::output::{DcDriveHistory, DcDriveSummary};
-use crate::sim::prepared::CycleStep;
+use crate::powertrain::dc::results::{DcDriveHistory, DcDriveSummary};
+use crate::run::prepared::CycleStep;
 pub(crate) use dynamics::DcDrive;
 
 /// The paper's DC machine as a traction motor, with its envelope.

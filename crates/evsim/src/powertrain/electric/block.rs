@@ -15,7 +15,7 @@
 //!
 //! Both passes call the formulas `Ctx::evaluate`, `Pack::step` and `Runner::book` are made of
 //! (`chassis::kinematics`, `components::battery::formulas`, `totals`), with a lane type of their own;
-//! `sim::follow_tests` holds the two paths to the same run, to the bit, and `sim::paths_tests`
+//! `run::follow_tests` holds the two paths to the same run, to the bit, and `run::paths_tests`
 //! to the shares of steps each takes.
 //!
 //! The sums and the battery's state are held in locals and written back once per block. A block
@@ -36,9 +36,9 @@ use crate::chassis::Chassis;
 use crate::components::battery::{Pack, Window};
 use crate::components::inverter::Inverter;
 use crate::quadrant::quadrant;
-use crate::sim::core::Core;
-use crate::sim::paths::{Choice, Kernel, Width};
-use crate::sim::prepared::PreparedCycle;
+use crate::run::core::Core;
+use crate::run::paths::{Choice, Kernel, Width};
+use crate::run::prepared::PreparedCycle;
 use battery::{Battery, FlowColumns, PackColumns};
 use chain::ChainColumns;
 
@@ -336,7 +336,7 @@ impl Block<'_> {
             let steps = &steps[..taken];
             // Every step, or the ones picked; each column in one loop, and a column the block
             // holds as it is recorded in one copy when every step is.
-            use crate::output::vehicle::electric_column as col;
+            use crate::results::vehicle::electric_column as col;
             macro_rules! record {
                 ($($column:ident: |$j:ident| $value:expr;)*) => {
                     if picked == taken {

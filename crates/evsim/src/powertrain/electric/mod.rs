@@ -10,8 +10,8 @@ pub(crate) mod step;
 use crate::components::battery::{Circuit, Pack};
 use crate::components::map_motor::{self, Envelope, MapMotor};
 use crate::error::Result;
-use crate::output::{DcDriveHistory, DcDriveSummary};
-use crate::sim::prepared::CycleStep;
+use crate::powertrain::dc::results::{DcDriveHistory, DcDriveSummary};
+use crate::run::prepared::CycleStep;
 use crate::table::Table1;
 use step::{Ctx, Step};
 

@@ -10,15 +10,15 @@ use crate::chassis::Chassis;
 use crate::components::battery::{Circuit, Pack, PackState, StepConstants};
 use crate::components::inverter::Inverter;
 use crate::error::{check_finite as check, Result};
-use crate::output::vehicle::{electric_column as col, ELECTRIC_COLUMNS};
 use crate::powertrain::{Drive, Limit, Powertrain, Start};
 use crate::quadrant::quadrant;
-use crate::sim::core::Core;
-use crate::sim::prepared::{CycleStep, PreparedCycle};
-use crate::sim::search::{coast, highest_reachable};
-use crate::sim::summary::{self, Store};
-use crate::sim::totals::{at, book_drive, book_pack, DriveFigures, PARTS};
-use crate::sim::Run;
+use crate::results::vehicle::{electric_column as col, ELECTRIC_COLUMNS};
+use crate::results::Run;
+use crate::run::core::Core;
+use crate::run::prepared::{CycleStep, PreparedCycle};
+use crate::run::search::{coast, highest_reachable};
+use crate::run::summary::{self, Store};
+use crate::run::totals::{at, book_drive, book_pack, DriveFigures, PARTS};
 
 /// What a battery-electric run carries from step to step.
 pub(crate) struct State<D> {
@@ -128,8 +128,8 @@ macro_rules! variant {
                 st: &mut Self::State,
                 t_end: f64,
             ) -> Option<(
-                Option<crate::output::DcDriveHistory>,
-                crate::output::DcDriveSummary,
+                Option<crate::powertrain::dc::results::DcDriveHistory>,
+                crate::powertrain::dc::results::DcDriveSummary,
             )> {
                 let d = st.dynamics.take()?;
                 self.motor.finish_dynamics(d, t_end)

@@ -9,9 +9,9 @@ use crate::chassis::kinematics::{friction_brake, ChainConstants};
 use crate::chassis::Chassis;
 use crate::components::inverter::Inverter;
 use crate::powertrain::{Limit, Wheels};
-use crate::sim::boundary::{search, Probe};
-use crate::sim::prepared::CycleStep;
-use crate::sim::search::Candidates;
+use crate::run::boundary::{search, Probe};
+use crate::run::prepared::CycleStep;
+use crate::run::search::Candidates;
 
 /// Everything about one step at a candidate end speed.
 #[derive(Debug, Clone, Copy, Default)]

@@ -6,14 +6,14 @@ use crate::chassis::kinematics::ChainConstants;
 use crate::chassis::Chassis;
 use crate::components::battery::Pack;
 use crate::error::{check_finite as check, Result};
-use crate::ledger::VehicleLedger;
 use crate::powertrain::{Drive, Limit, Powertrain, Start, Wheels};
-use crate::sim::core::Core;
-use crate::sim::prepared::{CycleStep, PreparedCycle};
-use crate::sim::search::{coast, highest_reachable, Candidates};
-use crate::sim::summary::{self, Store};
-use crate::sim::totals::{at, book_drive, DriveFigures, PARTS};
-use crate::sim::Run;
+use crate::results::ledger::VehicleLedger;
+use crate::results::Run;
+use crate::run::core::Core;
+use crate::run::prepared::{CycleStep, PreparedCycle};
+use crate::run::search::{coast, highest_reachable, Candidates};
+use crate::run::summary::{self, Store};
+use crate::run::totals::{at, book_drive, DriveFigures, PARTS};
 
 /// The ideal drive's columns, in file order.
 pub(crate) const COLUMNS: &[&str] = &[

@@ -1,7 +1,7 @@
 //! The ideal drive against hand-computed references.
 
 use crate::cycle::builtin;
-use crate::sim::{run, PreparedCycle, RunSpec};
+use crate::run::{run, PreparedCycle, RunSpec};
 use crate::vehicle::Vehicle;
 
 /// A small car on a physical road load with the ideal drive: 1,000 kg, C_d·A 0.5 m², C_rr 0.01,

@@ -2,7 +2,7 @@
 //! thermal step (or the FTP-75's parked soak), each seeing the others' temperatures at the
 //! step's start, with the books of every heat flow that the summary's closure checks.
 
-use crate::ledger::J_PER_WH;
+use crate::results::ledger::J_PER_WH;
 use crate::thermal::model::NodeStep;
 use crate::thermal::ThermalModel;
 use crate::thermal::{CoolantSummary, ThermalSummary};

@@ -19,8 +19,8 @@ use super::BLOCK;
 use crate::components::battery::{
     carried_source_voltage, current, Carry, Circuit, Pack, PackState, StepConstants, Window,
 };
-use crate::sim::paths::Width;
-use crate::sim::totals::{book_drive, book_pack, DriveFigures, Totals, PARTS};
+use crate::run::paths::Width;
+use crate::run::totals::{book_drive, book_pack, DriveFigures, Totals, PARTS};
 use crate::table::segment_value;
 
 /// The fewest groups of four steps the books take in vector lanes: they load and store every
@@ -374,7 +374,7 @@ fn vector_books(
     cols: &BookColumns<'_>,
     first: usize,
     groups: usize,
-    parts: &mut [[f64; crate::sim::totals::at::SUMS]; PARTS],
+    parts: &mut [[f64; crate::run::totals::at::SUMS]; PARTS],
     out: Option<&mut FlowColumns>,
 ) -> bool {
     #[cfg(target_arch = "x86_64")]

@@ -6,8 +6,8 @@ use super::battery::{BookColumns, FlowColumns};
 use super::BLOCK;
 use crate::components::battery::StepConstants;
 use crate::lane::{Avx2 as Avx, F64x4 as V, Wide};
-use crate::sim::totals::{at, PARTS};
-use crate::sim::totals::{book_drive, book_pack, DriveFigures};
+use crate::run::totals::{at, PARTS};
+use crate::run::totals::{book_drive, book_pack, DriveFigures};
 
 /// Steps booked at once, one to each part of the sums.
 const LANES: usize = PARTS;

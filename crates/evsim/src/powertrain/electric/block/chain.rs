@@ -17,8 +17,8 @@ use crate::components::map_motor::MapMotor;
 #[cfg(target_arch = "x86_64")]
 use crate::lane::{Avx2, Avx512, F64x4, F64x8};
 use crate::lane::{Mask, Wide};
-use crate::sim::paths::{Kernel, Width};
-use crate::sim::prepared::Trace;
+use crate::run::paths::{Kernel, Width};
+use crate::run::prepared::Trace;
 
 /// The drive chain over a block of steps.
 #[derive(Debug, Clone)]

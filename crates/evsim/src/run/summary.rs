@@ -7,8 +7,8 @@ use super::core::Core;
 use super::prepared::PreparedCycle;
 use super::totals::at;
 use crate::error::{check_finite as check, Result};
-use crate::ledger::{VehicleLedger, J_PER_WH};
-use crate::output::vehicle::VehicleSummary;
+use crate::results::ledger::{VehicleLedger, J_PER_WH};
+use crate::results::vehicle::VehicleSummary;
 
 /// Kilometres per mile.
 pub const MI_KM: f64 = 1.609_344;

@@ -117,7 +117,7 @@ fn not_drawn(key: &str) -> bool {
         // The inverter's loss model, which builds such a table.
         || ["inverter.switching_loss_fraction", "inverter.conduction_loss_fraction", "inverter.rated_power_kw"].contains(&key)
         // Read by a run at an ambient temperature alone, which sets the vehicle's resistances
-        // and auxiliary draw anew for each stretch (`sim::thermal`); those are drawn here.
+        // and auxiliary draw anew for each stretch (`run::thermal`); those are drawn here.
         || key.starts_with("thermal.")
         // Another powertrain's (`powertrain::ideal`, held to its references by its own tests)
         // and the key that picks it.
@@ -305,12 +305,12 @@ proptest! {
         let c = PreparedCycle::new(&builtin(["udds", "us06", "hwfet"][cycle]).unwrap());
         let alone: Vec<String> = vehicles
             .iter()
-            .map(|v| format!("{:?}", one_at_a_time_or_error(v, &c, 0).map(crate::sim::Run::without_paths)))
+            .map(|v| format!("{:?}", one_at_a_time_or_error(v, &c, 0).map(crate::results::Run::without_paths)))
             .collect();
         for (v, want) in vehicles.iter().zip(&alone) {
             for (kernel, width) in [(Kernel::detect(), Width::detect()), (Kernel::Portable, Width::Alone)] {
                 let paths = Choice { block: true, kernel, width };
-                let run = run_backward_on(v, &c, 0, paths).map(crate::sim::Run::without_paths);
+                let run = run_backward_on(v, &c, 0, paths).map(crate::results::Run::without_paths);
                 prop_assert_eq!(&format!("{run:?}"), want, "blocks, {:?}", kernel);
             }
         }

@@ -88,23 +88,4 @@ impl Choice {
     }
 }
 
-/// How many of a run's steps each path took.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
-pub struct PathCounts {
-    /// Steps taken one at a time by `Runner::step` (a limit binding, the first step after one
-    /// that fell short, a step of its own length, a DC machine's, a forward run's).
-    pub step: usize,
-    /// Steps a block took along the trace with the battery's recurrence in registers (the
-    /// carried source voltage, the window and the OCV's interval all holding).
-    pub stretch: usize,
-    /// Steps a block took along the trace otherwise (the pack's own functions a step at a
-    /// time).
-    pub block: usize,
-}
-
-impl PathCounts {
-    /// Every step counted.
-    pub fn total(&self) -> usize {
-        self.step + self.stretch + self.block
-    }
-}
+pub use crate::results::PathCounts;

@@ -128,7 +128,7 @@ fn backward<P: Drive>(
 }
 
 /// Takes `run` over the FTP-75's three bags (ending after steps `ends` and at the end), and
-/// returns the stores' energy weighted over them, Wh/mi (see `sim::ftp`).
+/// returns the stores' energy weighted over them, Wh/mi (see `run::ftp`).
 fn drive_bags<P: Drive>(
     p: &P,
     ch: &Chassis,

@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use super::vehicle::signals;
+use crate::results::vehicle::signals;
 
 signals! {
     DcDriveSample, DcDriveHistory, "a DC drive train in a forward-facing run";

@@ -17,7 +17,6 @@ pub mod perf;
 pub mod prepared;
 pub(crate) mod search;
 pub(crate) mod summary;
-pub mod tolerance;
 pub(crate) mod totals;
 
 pub use api::{run, ForwardFigures, Mode, Paths, Record, Run, RunSpec};

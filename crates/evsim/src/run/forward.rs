@@ -17,11 +17,11 @@ use super::api::{ForwardFigures, Run};
 use super::backward::RunState;
 use super::paths::Choice;
 use super::prepared::{CycleStep, PreparedCycle};
-use super::tolerance::check as tolerance_check;
 use crate::chassis::Chassis;
 use crate::control::{Driver, DriverState};
+use crate::cycle::tolerance::check as tolerance_check;
 use crate::error::{require_positive, Result};
-use crate::output::{DcDriveHistory, DcDriveSummary};
+use crate::powertrain::dc::results::{DcDriveHistory, DcDriveSummary};
 use crate::powertrain::{each_drive, Drive, Start};
 use crate::vehicle::Vehicle;
 

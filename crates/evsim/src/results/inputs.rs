@@ -5,8 +5,6 @@
 use serde::Serialize;
 
 use crate::cycle::SpeedCycle;
-use crate::error::{Error, Result};
-use crate::paper::Scenario;
 
 /// The identity of a run's cycle.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -67,26 +65,6 @@ impl CycleInputs {
 }
 
 impl Inputs {
-    /// A vehicle run's: `text` is the vehicle file read from `file`, with `overrides`.
-    pub fn vehicle(
-        file: &str,
-        text: &str,
-        overrides: &[String],
-        cycle: &SpeedCycle,
-        mode: &'static str,
-        time_step_s: Option<f64>,
-    ) -> Result<Self> {
-        let resolved = crate::Vehicle::resolved_keys(file, text, overrides)?;
-        Ok(Self::vehicle_resolved(
-            file,
-            resolved,
-            overrides,
-            CycleInputs::of(cycle),
-            mode,
-            time_step_s,
-        ))
-    }
-
     /// [`Inputs::vehicle`] from the file's keys already resolved and the cycle's identity
     /// (which a caller running one vehicle or cycle many times keeps).
     pub fn vehicle_resolved(
@@ -111,64 +89,6 @@ impl Inputs {
         }
     }
 
-    /// A paper-model run's, from the loaded scenario (its values are the ones it runs with).
-    pub fn paper(scenario: &Scenario, overrides: &[String]) -> Result<Self> {
-        #[derive(Serialize)]
-        struct Simulation {
-            time_step_s: f64,
-            save_interval: usize,
-        }
-        #[derive(Serialize)]
-        struct Resolved<'a> {
-            name: &'a str,
-            description: &'a str,
-            simulation: Simulation,
-            motor: &'a crate::components::DcMotor,
-            battery: &'a crate::paper::PaperBattery,
-            controller: &'a crate::control::PiGain,
-        }
-        let m = &scenario.model;
-        let resolved = Resolved {
-            name: &scenario.name,
-            description: &scenario.description,
-            simulation: Simulation {
-                time_step_s: m.time_step_s,
-                save_interval: scenario.options.save_interval,
-            },
-            motor: &m.motor,
-            battery: &m.battery,
-            controller: &m.controller,
-        };
-        let resolved = match toml::Value::try_from(&resolved) {
-            Ok(toml::Value::Table(t)) => t,
-            other => {
-                return Err(Error::invalid(
-                    &scenario.origin,
-                    "name",
-                    format!("cannot be written as keys: {other:?}"),
-                ))
-            }
-        };
-        let columns = m.cycle.columns();
-        Ok(Self {
-            evsim_version: env!("CARGO_PKG_VERSION"),
-            command: Vec::new(),
-            file: scenario.origin.clone(),
-            overrides: overrides.to_vec(),
-            mode: "paper",
-            time_step_s: Some(m.time_step_s),
-            ambient_c: None,
-            soak_c: None,
-            cycle: CycleInputs {
-                name: "paper".to_string(),
-                points: m.cycle.len(),
-                duration_s: m.cycle.duration_s(),
-                data_hash: crate::hash::columns_hash(&columns),
-            },
-            resolved,
-        })
-    }
-
     /// The same, with the command line that started the run.
     pub fn with_command(mut self, command: Vec<String>) -> Self {
         self.command = command;
@@ -176,7 +96,7 @@ impl Inputs {
     }
 
     /// The inputs of a run at `ambient`.
-    pub fn with_ambient(mut self, ambient: crate::thermal::Ambient) -> Self {
+    pub fn with_ambient(mut self, ambient: crate::thermal::model::Ambient) -> Self {
         self.ambient_c = Some(ambient.ambient_c);
         self.soak_c = Some(ambient.soak_c.unwrap_or(ambient.ambient_c));
         self

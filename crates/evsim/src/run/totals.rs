@@ -11,8 +11,8 @@
 
 use crate::components::battery::PackFlows;
 use crate::lane::Lane;
-use crate::ledger::VehicleAccumulator;
-use crate::output::vehicle::LimitCounts;
+use crate::results::ledger::VehicleAccumulator;
+use crate::results::vehicle::LimitCounts;
 
 /// The parts each sum is kept in.
 pub(crate) const PARTS: usize = 4;

@@ -34,7 +34,7 @@ pub(crate) fn bag_ends(cycle: &PreparedCycle) -> Option<[usize; 2]> {
 /// (d1 + d2) + 0.57·(E3 + E2)/(d3 + d2)`, Wh/mi.
 pub(crate) fn weighted_wh_per_mi(bags: [(f64, f64); 3]) -> f64 {
     let per_mi = |(e1, d1): (f64, f64), (e2, d2): (f64, f64)| {
-        (e1 + e2) / crate::ledger::J_PER_WH / ((d1 + d2) / 1000.0 / super::backward::MI_KM)
+        (e1 + e2) / crate::results::ledger::J_PER_WH / ((d1 + d2) / 1000.0 / super::backward::MI_KM)
     };
     WEIGHTS[0] * per_mi(bags[0], bags[1]) + WEIGHTS[1] * per_mi(bags[2], bags[1])
 }

@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use crate::ledger::VehicleLedger;
+use crate::results::ledger::VehicleLedger;
 
 /// A sample struct and its structure-of-arrays history, with CSV column names.
 macro_rules! signals {
@@ -248,7 +248,7 @@ pub struct VehicleSummary {
     pub battery_voltage_min_v: f64,
     /// Energy by mechanism.
     pub ledger: VehicleLedger,
-    /// On the FTP-75, the wall energy weighted as the EPA weights its bags (see `sim::ftp`),
+    /// On the FTP-75, the wall energy weighted as the EPA weights its bags (see `run::ftp`),
     /// Wh/mi.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ftp_weighted_wh_per_mi_wall: Option<f64>,
@@ -258,7 +258,7 @@ pub struct VehicleSummary {
     /// What made the run (set by whoever starts it: the command line, the Python binding);
     /// written last in `summary.json`.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub inputs: Option<Box<super::Inputs>>,
+    pub inputs: Option<Box<super::inputs::Inputs>>,
 }
 
 /// A forward run's `summary.json`: `mode`, the backward run's figures, the trace error and the
@@ -275,15 +275,15 @@ pub struct ForwardSummary<'a> {
     /// Root mean square of achieved − trace at the cycle's sample times, km/h.
     pub trace_error_rms_kmh: f64,
     /// The EPA tolerance check.
-    pub epa_tolerance: &'a crate::sim::tolerance::ToleranceReport,
+    pub epa_tolerance: &'a crate::cycle::tolerance::ToleranceReport,
     /// The DC drive train's figures, for a vehicle with the paper's DC machine.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub dc_drive: Option<&'a super::DcDriveSummary>,
+    pub dc_drive: Option<&'a crate::powertrain::dc::results::DcDriveSummary>,
 }
 
 impl<'a> ForwardSummary<'a> {
     /// The summary of a forward run: its figures and how it followed the trace.
-    pub fn of(summary: &'a VehicleSummary, forward: &'a crate::sim::ForwardFigures) -> Self {
+    pub fn of(summary: &'a VehicleSummary, forward: &'a crate::results::ForwardFigures) -> Self {
         Self {
             mode: "forward",
             summary,

@@ -4,7 +4,7 @@
 
 use super::paths::PathCounts;
 use super::totals::Totals;
-use crate::output::vehicle::History;
+use crate::results::vehicle::History;
 
 /// Records every `save`-th step (and the first and last) into a history, when asked.
 #[derive(Debug, Clone)]
