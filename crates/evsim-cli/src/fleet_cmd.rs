@@ -82,7 +82,7 @@ pub fn validate(args: ValidateArgs) -> anyhow::Result<()> {
         }),
     )?;
     if !args.no_plots {
-        evsim::output::save_validation_plots(&v, &out)?;
+        evsim::epa::charts::save_validation_plots(&v, &out)?;
     }
     if !args.quiet {
         print_validation(&v, &args, started.elapsed().as_secs_f64());

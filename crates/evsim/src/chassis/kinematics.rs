@@ -332,3 +332,40 @@ impl RegenBlend {
         )
     }
 }
+
+/// What a step is of the chassis: the end speed, the forces and the powers at the wheels, as
+/// every kind's step holds them.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Wheels {
+    /// End speed, m/s, and the mean speed over the step.
+    pub v: f64,
+    pub v_mean: f64,
+    /// Road-load forces and the inertial force, N.
+    pub aero: f64,
+    pub rolling: f64,
+    pub grade: f64,
+    pub inertia: f64,
+    /// Tractive force, N, and wheel power, W.
+    pub force: f64,
+    pub wheel: f64,
+    /// Friction-brake power at the wheels, W (≤ 0).
+    pub friction: f64,
+}
+
+impl Wheels {
+    /// The wheels of the step to end speed `v` at mean speed `v_mean`, from kinematics `k`.
+    #[inline(always)]
+    pub(crate) fn of(v: f64, v_mean: f64, k: &Kinematics<f64>) -> Self {
+        Wheels {
+            v,
+            v_mean,
+            aero: k.aero,
+            rolling: k.rolling,
+            grade: k.grade,
+            inertia: k.inertia,
+            force: k.force,
+            wheel: k.wheel,
+            friction: 0.0,
+        }
+    }
+}

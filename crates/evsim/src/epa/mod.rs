@@ -2,6 +2,7 @@
 //! ([`list`], [`facts`], [`heaters`], [`import`]) and checking the model against their measurements
 //! ([`validate`]).
 
+pub mod charts;
 pub mod facts;
 pub mod heaters;
 pub mod import;

@@ -14,9 +14,9 @@ use crate::vehicle::{Powertrain, Vehicle};
 
 /// Font sizes as plotters takes them: it draws text at `size / 1.24` pixels per em, so the
 /// smallest text here is 18 / 1.24 = 14.5 px.
-pub(super) const TEXT: u32 = 18;
+pub(crate) const TEXT: u32 = 18;
 /// Axis descriptions.
-pub(super) const AXIS_TEXT: u32 = 20;
+pub(crate) const AXIS_TEXT: u32 = 20;
 /// Titles, shrunk to fit down to [`TEXT`].
 pub(super) const TITLE_TEXT: u32 = 28;
 
@@ -252,7 +252,7 @@ fn envelope_line(m: &MapMotor) -> Vec<(f64, f64)> {
 }
 
 /// Fills `root` white and draws `title` (shrunk to fit the width); returns the area below it.
-pub(super) fn titled_body<DB: DrawingBackend>(
+pub(crate) fn titled_body<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
 ) -> std::result::Result<DrawingArea<DB, Shift>, DrawingAreaErrorKind<DB::ErrorType>> {

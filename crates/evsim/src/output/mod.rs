@@ -9,11 +9,10 @@ pub mod plot;
 pub(crate) mod save;
 pub mod scatter;
 pub mod sensitivity_chart;
-pub mod validation_charts;
+
 pub mod vehicle_plots;
 
 pub use save::{
     create_folder, save_cycle, save_performance, save_vehicle_run, write_chart, write_csv,
     write_json, SaveOptions,
 };
-pub use validation_charts::save_validation_plots;

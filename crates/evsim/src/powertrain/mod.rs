@@ -21,12 +21,14 @@ pub mod dc;
 pub mod electric;
 pub mod ideal;
 
+pub(crate) use crate::chassis::kinematics::Wheels;
 use crate::chassis::Chassis;
 use crate::components::battery::Pack;
 use crate::components::map_motor::MapMotor;
 use crate::error::Result;
 use crate::results::Run;
 use crate::run::core::Core;
+pub(crate) use crate::run::core::Limit;
 use crate::run::prepared::{CycleStep, PreparedCycle};
 
 pub use dc::DcTraction;
@@ -91,56 +93,6 @@ impl Powertrain {
     pub fn max_speed(&self) -> f64 {
         each_drive!(self, |p| p.max_speed())
     }
-}
-
-/// What a step is of the chassis: the end speed, the forces and the powers at the wheels, as
-/// every kind's step holds them.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct Wheels {
-    /// End speed, m/s, and the mean speed over the step.
-    pub v: f64,
-    pub v_mean: f64,
-    /// Road-load forces and the inertial force, N.
-    pub aero: f64,
-    pub rolling: f64,
-    pub grade: f64,
-    pub inertia: f64,
-    /// Tractive force, N, and wheel power, W.
-    pub force: f64,
-    pub wheel: f64,
-    /// Friction-brake power at the wheels, W (≤ 0).
-    pub friction: f64,
-}
-
-impl Wheels {
-    /// The wheels of the step to end speed `v` at mean speed `v_mean`, from kinematics `k`.
-    #[inline(always)]
-    pub(crate) fn of(v: f64, v_mean: f64, k: &crate::chassis::kinematics::Kinematics<f64>) -> Self {
-        Wheels {
-            v,
-            v_mean,
-            aero: k.aero,
-            rolling: k.rolling,
-            grade: k.grade,
-            inertia: k.inertia,
-            force: k.force,
-            wheel: k.wheel,
-            friction: 0.0,
-        }
-    }
-}
-
-/// Which limit shaped a step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub(crate) enum Limit {
-    #[default]
-    None,
-    /// The powertrain's envelope (a motor's torque, power or speed).
-    Motor,
-    /// The store (a battery's power, current, voltage or state of charge).
-    Battery,
-    /// The driven tyres' grip.
-    Grip,
 }
 
 /// How a run starts a powertrain.

@@ -6,6 +6,19 @@ use super::paths::PathCounts;
 use super::totals::Totals;
 use crate::results::vehicle::History;
 
+/// Which limit shaped a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) enum Limit {
+    #[default]
+    None,
+    /// The powertrain's envelope (a motor's torque, power or speed).
+    Motor,
+    /// The store (a battery's power, current, voltage or state of charge).
+    Battery,
+    /// The driven tyres' grip.
+    Grip,
+}
+
 /// Records every `save`-th step (and the first and last) into a history, when asked.
 #[derive(Debug, Clone)]
 pub(crate) struct Recorder {

@@ -3,8 +3,9 @@
 //! braking force), each over a powertrain's own [`Candidates`].
 
 use super::boundary::{search, Probe};
+use super::core::Limit;
 use super::prepared::CycleStep;
-use crate::powertrain::{Limit, Wheels};
+use crate::chassis::kinematics::Wheels;
 
 /// A powertrain's step at any candidate end speed, with what the searches need of it.
 pub(crate) trait Candidates {

@@ -7,10 +7,10 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::charts::{titled_body, AXIS_TEXT, TEXT};
-use super::plot::{Chart, FONT_FAMILY, PALETTE};
 use crate::epa::validate::{Row, Validation};
 use crate::error::Result;
+use crate::output::charts::{titled_body, AXIS_TEXT, TEXT};
+use crate::output::plot::{Chart, FONT_FAMILY, PALETTE};
 
 /// Predicted against measured wall consumption, one panel per cycle.
 #[derive(Debug, Clone)]
@@ -280,7 +280,10 @@ impl Chart for ErrorByManufacturer {
 /// Writes both charts (SVG and PNG) into `dir`.
 pub fn save_validation_plots(v: &Validation, dir: &Path) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
-    out.extend(super::save::write_chart(dir, &ValidationScatter::new(v))?);
-    out.extend(super::save::write_chart(dir, &ErrorByManufacturer::new(v))?);
+    out.extend(crate::output::write_chart(dir, &ValidationScatter::new(v))?);
+    out.extend(crate::output::write_chart(
+        dir,
+        &ErrorByManufacturer::new(v),
+    )?);
     Ok(out)
 }
