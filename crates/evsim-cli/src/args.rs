@@ -315,14 +315,6 @@ impl SweepFormat {
             SweepFormat::Parquet => "parquet",
         }
     }
-
-    /// The format's name, for messages.
-    pub fn name(self) -> &'static str {
-        match self {
-            SweepFormat::Csv => "CSV",
-            SweepFormat::Parquet => "Parquet",
-        }
-    }
 }
 
 /// A command-line mistake found after parsing (exit code 2, as clap's own).

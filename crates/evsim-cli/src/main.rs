@@ -8,8 +8,6 @@ mod fleet_cmd;
 mod report;
 mod size_cmd;
 mod sweep_cmd;
-#[cfg(feature = "parquet")]
-mod sweep_parquet;
 mod sweep_study;
 mod thermal_cmd;
 

@@ -127,11 +127,7 @@ fn shard_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<(usize, usize)> {
         ))
     };
     let (i, n): (usize, usize) = if let Ok(s) = obj.extract::<String>() {
-        let (i, n) = s.split_once('/').ok_or_else(|| bad(s.clone()))?;
-        (
-            i.trim().parse().map_err(|_| bad(s.clone()))?,
-            n.trim().parse().map_err(|_| bad(s.clone()))?,
-        )
+        evsim::sweep::shards::parse_shard(&s).map_err(|_| bad(s.clone()))?
     } else {
         obj.extract().map_err(|_| bad(obj.to_string()))?
     };
@@ -146,7 +142,11 @@ fn shard_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<(usize, usize)> {
 /// ``case``, ``sample`` (the design point, shared by its rows on every cycle), ``cycle``, the
 /// varied parameters, the figures and ``error``, in case order, the
 /// rows ``evsim sweep`` writes. ``shard="I/N"`` runs the I-th of N contiguous slices, as
-/// ``evsim sweep --shard I/N`` does. A dict's relative paths (``vehicle``, cycle files) are
+/// ``evsim sweep --shard I/N`` does. With ``out``, the rows also go into that results file as
+/// ``evsim sweep`` writes it (CSV, or Parquet where the name ends in ``.parquet`` and the build
+/// has it), its ``.meta`` beside it naming the design and the slice, so that shards run
+/// anywhere join with :func:`merge`; ``resume=True`` keeps the rows a file of the same slice
+/// already holds and runs the rest. A dict's relative paths (``vehicle``, cycle files) are
 /// taken from the working folder.
 ///
 /// >>> import evsim
@@ -158,12 +158,14 @@ fn shard_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<(usize, usize)> {
 /// >>> t["body.mass_kg"].tolist(), len(t)
 /// ([1500.0, 1900.0], 2)
 #[pyfunction]
-#[pyo3(signature = (spec, threads = None, shard = None))]
+#[pyo3(signature = (spec, threads = None, shard = None, out = None, resume = false))]
 pub fn sweep(
     py: Python<'_>,
     spec: &Bound<'_, PyAny>,
     threads: Option<usize>,
     shard: Option<&Bound<'_, PyAny>>,
+    out: Option<&Bound<'_, PyAny>>,
+    resume: bool,
 ) -> PyResult<Table> {
     let sweep = if let Ok(d) = spec.cast::<PyDict>() {
         let table = match py_to_toml(d.as_any(), "sweep")? {
@@ -180,16 +182,45 @@ pub fn sweep(
     };
     let (i, n) = shard_arg(shard)?;
     let range = shard_range(sweep.total_cases(), i - 1, n);
+    let out = out.map(path_arg).transpose()?;
+    if resume && out.is_none() {
+        return Err(evsim_err(
+            "sweep: resume=True needs out, the results file to resume",
+        ));
+    }
     let columns = py
         .detach(|| {
             on_threads(threads, || {
                 let mut columns = Columns::new(sweep.parameters.len(), sweep.figures.len());
-                let ran = sweep.run_range(range, CHUNK, |rows| {
-                    for r in rows {
-                        columns.push_row(&sweep, r);
+                let ran = match &out {
+                    None => sweep.run_range(range, CHUNK, |rows| {
+                        for r in rows {
+                            columns.push_row(&sweep, r);
+                        }
+                        Ok(())
+                    }),
+                    Some(path) => {
+                        use evsim::sweep::shards::{Format, Marker, Writing};
+                        let parquet = path.extension().is_some_and(|e| e == "parquet");
+                        let how = Writing {
+                            format: if parquet {
+                                Format::Parquet
+                            } else {
+                                Format::Csv
+                            },
+                            resume,
+                            chunk: CHUNK,
+                        };
+                        let marker = Marker::of(&sweep, (i, n));
+                        sweep
+                            .write_results(path, &marker, how, |rows, _| {
+                                for r in rows {
+                                    columns.push_row(&sweep, r);
+                                }
+                            })
+                            .map(|_| ())
                     }
-                    Ok(())
-                });
+                };
                 ran.map(|_| columns)
             })
         })?
@@ -210,4 +241,37 @@ pub fn sweep(
     }
     d.set_item("error", object_column(py, columns.error)?)?;
     Ok(Table::new(d, rows))
+}
+
+/// Joins the results files of a sweep's shards (``evsim.sweep(..., shard=..., out=...)`` or
+/// ``evsim sweep --shard``) into ``out``, as ``evsim sweep merge`` does: all CSV or all Parquet,
+/// of one design, each case once; a shard of another design, or a missing or duplicated case,
+/// is an :class:`EvsimError` naming it, and nothing is written. Returns ``{"cases": N,
+/// "format": "csv" or "parquet", "out": path}``.
+///
+/// >>> import evsim, tempfile, os
+/// >>> d = tempfile.mkdtemp()
+/// >>> spec = {"vehicle": "vehicles/chevrolet-bolt-ev-2017.toml", "cycles": ["udds"],
+/// ...         "parameter": [{"key": "body.mass_kg", "values": [1500.0, 1700.0, 1900.0]}]}
+/// >>> parts = [os.path.join(d, f"part-{i}.csv") for i in (1, 2)]
+/// >>> for i, p in enumerate(parts, 1):
+/// ...     _ = evsim.sweep(spec, shard=f"{i}/2", out=p)
+/// >>> evsim.merge(parts, os.path.join(d, "all.csv"))["cases"]
+/// 3
+#[pyfunction]
+pub fn merge<'py>(
+    py: Python<'py>,
+    files: Vec<Bound<'py, PyAny>>,
+    out: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let files: Vec<std::path::PathBuf> = files.iter().map(path_arg).collect::<PyResult<_>>()?;
+    let out = path_arg(out)?;
+    let merged = py
+        .detach(|| evsim::sweep::shards::merge(&files, &out))
+        .map_err(to_py_err)?;
+    let d = PyDict::new(py);
+    d.set_item("cases", merged.total)?;
+    d.set_item("format", merged.format.extension())?;
+    d.set_item("out", out.display().to_string())?;
+    Ok(d)
 }

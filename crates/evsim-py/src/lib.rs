@@ -347,6 +347,7 @@ fn evsim_py(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_paper, m)?)?;
     m.add_function(wrap_pyfunction!(batch::run_many, m)?)?;
     m.add_function(wrap_pyfunction!(batch::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::merge, m)?)?;
     m.add_function(wrap_pyfunction!(label, m)?)?;
     m.add_function(wrap_pyfunction!(perf, m)?)?;
     m.add_function(wrap_pyfunction!(size, m)?)?;

@@ -104,6 +104,39 @@ def test_sweep_matches_the_cli(cli, tmp_path):
             np.testing.assert_array_equal(got, np.array([float(r[name]) for r in rows]), err_msg=name)
 
 
+def test_shards_written_by_the_binding_merge_into_the_clis_whole_sweep(cli, tmp_path):
+    """Three shards run through the binding, each into its results file, join (by the binding's
+    merge and by the command line's) into the file `evsim sweep` writes whole, to the byte; a
+    shard left out, or one of another design, is refused and nothing is written."""
+    spec = tmp_path / "sweep.toml"
+    spec.write_text(
+        f'vehicle = "{ROOT / BOLT}"\n'
+        'cycles = ["udds"]\n'
+        '[[parameter]]\nkey = "body.mass_kg"\nvalues = [1400.0, 1500.0, 1600.0, 1700.0, 1800.0]\n'
+    )
+    run_cli(cli, "sweep", spec, "-q", "--no-plots", "--out", tmp_path / "whole")
+    parts = [tmp_path / f"part-{i}.csv" for i in (1, 2, 3)]
+    for i, p in enumerate(parts, 1):
+        evsim.sweep(spec, shard=f"{i}/3", out=p)
+    merged = evsim.merge(parts, tmp_path / "merged.csv")
+    assert merged["cases"] == 5 and merged["format"] == "csv"
+    whole = (tmp_path / "whole" / "results.csv").read_bytes()
+    assert (tmp_path / "merged.csv").read_bytes() == whole
+    run_cli(cli, "sweep", "merge", *parts, "--out", tmp_path / "by-cli.csv")
+    assert (tmp_path / "by-cli.csv").read_bytes() == whole
+    with pytest.raises(evsim.EvsimError, match="cases are missing"):
+        evsim.merge(parts[:2], tmp_path / "two.csv")
+    assert not (tmp_path / "two.csv").exists()
+    other = tmp_path / "other.toml"
+    other.write_text(spec.read_text().replace("1800.0", "1900.0"))
+    evsim.sweep(other, shard="3/3", out=tmp_path / "other-3.csv")
+    with pytest.raises(evsim.EvsimError, match="another sweep design"):
+        evsim.merge(parts[:2] + [tmp_path / "other-3.csv"], tmp_path / "mixed.csv")
+    # A resumed shard that is already whole runs nothing again and stays the same.
+    before = parts[0].read_bytes()
+    evsim.sweep(spec, shard="1/3", out=parts[0], resume=True)
+    assert parts[0].read_bytes() == before
+
 
 @pytest.mark.parametrize("mode", ["backward", "forward"])
 def test_a_run_at_an_ambient_temperature_matches_the_cli(cli, tmp_path, mode):

@@ -111,6 +111,15 @@ pub enum Error {
         /// What is wrong, from the Parquet library or from the check of the columns.
         message: String,
     },
+    /// A sweep's results file (or a shard of one) is not what it should be: another design's,
+    /// another slice's, unfinished, or missing cases.
+    #[error("{}: {message}", path.display())]
+    Results {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// A plot could not be drawn.
     #[error("plot `{name}`: {message}")]
     Plot {
@@ -145,6 +154,7 @@ impl Error {
                 | Error::Override { .. }
                 | Error::Csv { .. }
                 | Error::Parquet { .. }
+                | Error::Results { .. }
                 | Error::GainLoop { .. }
         )
     }

@@ -13,6 +13,9 @@ pub mod parquet;
 #[cfg(feature = "parquet")]
 mod parquet_read;
 mod run;
+pub mod shards;
+#[cfg(feature = "parquet")]
+pub mod shards_parquet;
 mod spec;
 pub mod study;
 
