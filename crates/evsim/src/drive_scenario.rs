@@ -20,6 +20,7 @@
 //! `vehicle` or `cycle`, set the scenario; any other sets the vehicle file.
 
 use std::path::{Path, PathBuf};
+use std::sync::LazyLock;
 
 use serde::Deserialize;
 
@@ -27,10 +28,12 @@ use crate::control::Driver;
 use crate::cycle::{builtin, resolve_cycle, SpeedCycle};
 use crate::error::{require_positive, Error, Result};
 use crate::files::path::apply_override;
+use crate::keys::schema::{section, Schema};
+use crate::keys::{Key, Reader};
 use crate::vehicle::Vehicle;
 
 /// Backward- or forward-facing.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum RunMode {
     /// Quasi-static: the trace is followed where the drive train can.
@@ -40,52 +43,39 @@ pub enum RunMode {
     Forward,
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct DriveFile {
-    #[serde(default)]
-    name: Option<String>,
-    #[serde(default)]
-    description: Option<String>,
-    vehicle: PathBuf,
-    cycle: String,
-    #[serde(default)]
-    simulation: SimulationSection,
-    #[serde(default)]
-    driver: Driver,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SimulationSection {
-    #[serde(default)]
-    mode: RunMode,
-    #[serde(default = "default_step")]
-    time_step_s: f64,
-    #[serde(default = "default_save")]
-    save_interval: usize,
-    ambient_c: Option<f64>,
-    soak_c: Option<f64>,
-}
-
-impl Default for SimulationSection {
-    fn default() -> Self {
-        Self {
-            mode: RunMode::default(),
-            time_step_s: default_step(),
-            save_interval: default_save(),
-            ambient_c: None,
-            soak_c: None,
-        }
+section! {
+    /// A drive scenario file, as written.
+    #[derive(Debug)]
+    struct DriveFile, defaults DriveFileDefaults {
+        name: String => (optional "the vehicle's and cycle's names") ["", "text", None, "the scenario's name", Set("\"My car on HWFET\"")];
+        description: String => (optional "none") ["", "text", None, "free text", Commented("\"what it is for\"")];
+        vehicle: PathBuf => (required) ["", "a vehicle file's path, relative to this file", None, "the vehicle (`evsim new vehicle --out vehicle.toml` writes one)", Set("\"vehicle.toml\"")];
+        cycle: String => (required) ["", "a built-in name (`evsim cycles`) or a CSV path, relative to this file", None, "the drive cycle", Set("\"hwfet\"")];
+        simulation: SimulationSection => (section default) [];
+        driver: Driver => (section default) [];
     }
 }
 
-fn default_step() -> f64 {
-    0.1
+section! {
+    /// `[simulation]`: how the vehicle runs.
+    #[derive(Debug)]
+    struct SimulationSection, defaults SimulationSectionDefaults {
+        mode: RunMode => (default RunMode::Backward, shown "\"backward\"") ["", "\"backward\" or \"forward\"", None, "quasi-static (the trace followed exactly where it can be) or a driver in the loop", Set("\"forward\"")];
+        time_step_s: f64 => (default crate::run::FORWARD_STEP_S, shown "0.1") ["s", "> 0", None, "the forward run's step", Set("0.1")];
+        save_interval: usize => (default 1) ["", "a whole number ≥ 0 (0: the summary only)", None, "record every n-th step", Set("1")];
+        ambient_c: f64 => (optional "isothermal") ["°C", "-100 to 100", None, "run at this ambient temperature: the vehicle's [thermal] pack, cabin and HVAC stepped beside the drive", Commented("-6.7")];
+        soak_c: f64 => (optional "soaked at ambient_c") ["°C", "-100 to 100", None, "the pack's and the cabin's temperature at the start", Commented("20.0")];
+    }
 }
 
-fn default_save() -> usize {
-    1
+/// The drive scenario's keys as its reader takes them.
+pub(crate) fn reader() -> Reader {
+    static KEYS: LazyLock<Vec<Key>> = LazyLock::new(|| {
+        let mut keys = Vec::new();
+        DriveFile::keys("", &mut keys);
+        keys
+    });
+    Reader::every_key("drive", &KEYS)
 }
 
 /// A loaded drive scenario.
@@ -155,7 +145,7 @@ impl DriveScenario {
         }
         let file: DriveFile = toml::Value::Table(table.clone()).try_into().map_err(|e| {
             let error = Error::toml(origin, &e);
-            crate::keys::or_missing(crate::keys::Kind::Drive, origin, &table, error)
+            crate::keys::or_missing(reader(), origin, &table, error)
         })?;
         let sim = &file.simulation;
         require_positive(origin, "simulation.time_step_s", sim.time_step_s)?;

@@ -56,8 +56,9 @@ const LAYERS: &[&[&str]] = &[
     ],
     // 6. Writing results: files, plots, charts.
     &["output", "thermal::charts", "paper::plots", "paper::save"],
-    // 7. Studies over many runs.
-    &["label", "sweep", "sizing", "calibrate", "epa"],
+    // 7. Studies over many runs; the list of every file kind's keys, gathered from the rooms
+    // that declare them.
+    &["label", "sweep", "sizing", "calibrate", "epa", "keys::kind"],
 ];
 
 fn layer(module: &str) -> Option<usize> {

@@ -7,20 +7,20 @@
 //! In the paper's model the torque is prescribed, so the current and its derivative follow from
 //! the cycle; the motor has no state of its own beyond what the cycle gives.
 
-use serde::{Deserialize, Serialize};
-
 use crate::error::{require_positive, Result};
+use crate::keys::schema::section;
 
-/// Parameters of the DC machine.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DcMotor {
-    /// Torque constant K_m, N·m/A (numerically equal to the back-EMF constant in V·s/rad).
-    pub torque_constant_nm_per_a: f64,
-    /// Armature resistance R_a, Ω.
-    pub armature_resistance_ohm: f64,
-    /// Armature inductance L_H, H.
-    pub armature_inductance_h: f64,
+section! {
+    /// Parameters of the DC machine (a paper scenario's `[motor]`).
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct DcMotor, defaults DcMotorDefaults {
+        /// Torque constant K_m, N·m/A (numerically equal to the back-EMF constant in V·s/rad).
+        pub torque_constant_nm_per_a: f64 => (required) ["N·m/A", "> 0", None, "K_m: torque per armature ampere (= back-EMF per rad/s), eqs. (1)-(3)", Set("1.7")];
+        /// Armature resistance R_a, Ω.
+        pub armature_resistance_ohm: f64 => (required) ["Ω", "> 0", None, "R_a", Set("0.05")];
+        /// Armature inductance L_H, H.
+        pub armature_inductance_h: f64 => (required) ["H", "> 0", None, "L_H", Set("0.01")];
+    }
 }
 
 /// The motor's electrical operating point at one instant.

@@ -7,39 +7,29 @@
 //! uses, so the pedal position is that force over what the drive train can give (reported as
 //! the accelerator and brake commands).
 
-use serde::{Deserialize, Serialize};
-
 use crate::error::{require_non_negative, Result};
+use crate::keys::schema::section;
 
-/// Driver gains.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Driver {
-    /// Proportional gain on the speed error, 1/s (acceleration asked per m/s of error).
-    #[serde(default = "default_kp")]
-    pub kp_per_s: f64,
-    /// Integral gain, 1/s² (acceleration asked per metre of accumulated error).
-    #[serde(default = "default_ki")]
-    pub ki_per_s2: f64,
-    /// How far ahead on the trace the feed-forward looks, s.
-    #[serde(default)]
-    pub look_ahead_s: f64,
-}
-
-fn default_kp() -> f64 {
-    2.0
-}
-
-fn default_ki() -> f64 {
-    0.2
+section! {
+    /// Driver gains (a drive scenario's `[driver]`).
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct Driver, defaults DriverDefaults {
+        /// Proportional gain on the speed error, 1/s (acceleration asked per m/s of error).
+        pub kp_per_s: f64 => (default 2.0) ["1/s", "≥ 0", None, "the driver's gain on the speed error, (m/s²)/(m/s)", Set("2.0")];
+        /// Integral gain, 1/s² (acceleration asked per metre of accumulated error).
+        pub ki_per_s2: f64 => (default 0.2) ["1/s²", "≥ 0", None, "its integral gain, (m/s²)/m", Set("0.2")];
+        /// How far ahead on the trace the feed-forward looks, s.
+        pub look_ahead_s: f64 => (default 0.0) ["s", "≥ 0", None, "how far ahead on the trace the driver's feed-forward looks", Set("0.0")];
+    }
 }
 
 impl Default for Driver {
+    /// The documented gains.
     fn default() -> Self {
         Self {
-            kp_per_s: default_kp(),
-            ki_per_s2: default_ki(),
-            look_ahead_s: 0.0,
+            kp_per_s: DriverDefaults::kp_per_s(),
+            ki_per_s2: DriverDefaults::ki_per_s2(),
+            look_ahead_s: DriverDefaults::look_ahead_s(),
         }
     }
 }

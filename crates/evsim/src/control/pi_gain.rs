@@ -12,29 +12,24 @@
 //! Anti-windup is conditional integration: while K sits at `K_min` and the error pushes it
 //! further down (B < 0), the integral is held.
 
-use serde::{Deserialize, Serialize};
-
 use super::gain_loop::{solve_gain, LoopPoint, LoopSolution, Unbounded};
 use crate::error::{require_finite, require_non_negative, require_positive, Result};
+use crate::keys::schema::section;
 
-/// Parameters of the P-I gain controller.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PiGain {
-    /// Proportional gain K_P, 1/V.
-    pub kp_per_v: f64,
-    /// Integral gain K_I, 1/(V·s).
-    pub ki_per_v_s: f64,
-    /// Initial value of the integral term K_I·∫B_err (the paper's 0.1).
-    #[serde(default = "default_k")]
-    pub integrator_initial: f64,
-    /// Lower limit of K (the paper's 0.1).
-    #[serde(default = "default_k")]
-    pub gain_min: f64,
-}
-
-fn default_k() -> f64 {
-    0.1
+section! {
+    /// Parameters of the P-I gain controller (a paper scenario's `[controller]`, a DC motor's
+    /// `[motor.gain_controller]`).
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct PiGain, defaults PiGainDefaults {
+        /// Proportional gain K_P, 1/V.
+        pub kp_per_v: f64 => (required) ["1/V", "≥ 0", None, "K_P of the paper's eq. (8): the P-I loop of the converter gain K, proportional gain on the battery error", Set("0.002")];
+        /// Integral gain K_I, 1/(V·s).
+        pub ki_per_v_s: f64 => (required) ["1/(V·s)", "≥ 0", None, "K_I of eq. (8), the integral gain", Set("0.25")];
+        /// Initial value of the integral term K_I·∫B_err (the paper's 0.1).
+        pub integrator_initial: f64 => (default 0.1) ["", "finite", None, "the integral term at the start", Set("0.1")];
+        /// Lower limit of K (the paper's 0.1).
+        pub gain_min: f64 => (default 0.1) ["", "> 0", None, "the lowest gain K", Set("0.1")];
+    }
 }
 
 /// State of the P-I gain controller.

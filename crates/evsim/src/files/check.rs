@@ -2,11 +2,6 @@
 
 use crate::error::{require_positive, Error, Result};
 
-/// The default of a key whose default is 1 (efficiencies, fractions).
-pub(crate) fn one() -> f64 {
-    1.0
-}
-
 /// Checks that `v` is a fraction (above 0, or from 0 with `allow_zero`, to 1), naming a value
 /// that looks like a percentage.
 pub(crate) fn fraction(origin: &str, key: &str, v: f64, allow_zero: bool) -> Result<()> {

@@ -2,18 +2,19 @@
 //! resistance `R_A`. The sign is the paper's: `E_B(calculated) = V_L − I_L · R_A` is the internal
 //! voltage that the terminal quantities imply, and the P-I controller drives it to `E_B`.
 
-use serde::{Deserialize, Serialize};
+use crate::keys::schema::section;
 
 use crate::error::{require_positive, Result};
 
-/// Parameters of the paper's battery.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PaperBattery {
-    /// Internal voltage E_B, V (the paper's −200 V error at rest implies 200 V).
-    pub internal_voltage_v: f64,
-    /// Internal resistance R_A, Ω.
-    pub resistance_ohm: f64,
+section! {
+    /// Parameters of the paper's battery (a paper scenario's `[battery]`).
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct PaperBattery, defaults PaperBatteryDefaults {
+        /// Internal voltage E_B, V (the paper's −200 V error at rest implies 200 V).
+        pub internal_voltage_v: f64 => (required) ["V", "> 0", None, "E_B, eq. (6)", Set("200.0")];
+        /// Internal resistance R_A, Ω.
+        pub resistance_ohm: f64 => (required) ["Ω", "> 0", None, "R_A", Set("0.02")];
+    }
 }
 
 impl PaperBattery {

@@ -2,6 +2,7 @@
 
 use serde::Serialize;
 
+use crate::keys::schema::section;
 use crate::paper::ledger::PaperLedger;
 
 /// The numeric columns' accessors, from one list of fields (each column is named after its field).
@@ -196,53 +197,54 @@ pub struct PaperSummary {
     pub inputs: Option<Box<crate::results::Inputs>>,
 }
 
-/// A paper scenario's reference figures (its `[reference]` section): any of the summary's
-/// figures, by the same names, and where they come from.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PaperReference {
-    /// Where the figures come from.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub source: Option<String>,
-    /// See [`PaperSummary::motoring_energy_wh`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub motoring_energy_wh: Option<f64>,
-    /// See [`PaperSummary::regen_energy_wh`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub regen_energy_wh: Option<f64>,
-    /// See [`PaperSummary::net_energy_wh`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub net_energy_wh: Option<f64>,
-    /// See [`PaperSummary::gain_min`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gain_min: Option<f64>,
-    /// See [`PaperSummary::gain_max`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gain_max: Option<f64>,
-    /// See [`PaperSummary::battery_error_initial_v`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub battery_error_initial_v: Option<f64>,
-    /// See [`PaperSummary::battery_error_settle_time_s`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub battery_error_settle_time_s: Option<f64>,
-    /// See [`PaperSummary::battery_error_peak_after_start_v`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub battery_error_peak_after_start_v: Option<f64>,
-    /// See [`PaperSummary::battery_error_within_1v_fraction`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub battery_error_within_1v_fraction: Option<f64>,
-    /// See [`PaperSummary::motor_voltage_max_v`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub motor_voltage_max_v: Option<f64>,
-    /// See [`PaperSummary::motor_current_max_abs_a`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub motor_current_max_abs_a: Option<f64>,
-    /// See [`PaperSummary::battery_current_max_a`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub battery_current_max_a: Option<f64>,
-    /// See [`PaperSummary::battery_current_min_a`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub battery_current_min_a: Option<f64>,
+section! {
+    /// A paper scenario's reference figures (its `[reference]` section): any of the summary's
+    /// figures, by the same names, and where they come from.
+    #[derive(Debug, Clone, Default, PartialEq)]
+    pub struct PaperReference, defaults PaperReferenceDefaults {
+        /// Where the figures come from.
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub source: String => (optional "none") ["", "text", None, "where the reference figures come from ([reference]: figures shown beside the run's by `evsim run` and `evsim compare`)", Commented("\"the paper's text\"")];
+        /// See [`PaperSummary::motoring_energy_wh`].
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub motoring_energy_wh: f64 => (optional "none") ["Wh", "finite", None, "reference: battery energy while motoring", Commented("745.0")];
+        /// See [`PaperSummary::regen_energy_wh`].
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub regen_energy_wh: f64 => (optional "none") ["Wh", "finite", None, "reference: battery energy while regenerating (negative)", Commented("-413.0")];
+        /// See [`PaperSummary::net_energy_wh`].
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub net_energy_wh: f64 => (optional "none") ["Wh", "finite", None, "reference: the sum of the two", Omitted];
+        /// See [`PaperSummary::gain_min`].
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub gain_min: f64 => (optional "none") ["", "finite", None, "reference: smallest gain K", Omitted];
+        /// See [`PaperSummary::gain_max`].
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub gain_max: f64 => (optional "none") ["", "finite", None, "reference: largest gain K", Commented("2.93")];
+        /// See [`PaperSummary::battery_error_initial_v`].
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub battery_error_initial_v: f64 => (optional "none") ["V", "finite", None, "reference: battery error at the start", Omitted];
+        /// See [`PaperSummary::battery_error_settle_time_s`].
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub battery_error_settle_time_s: f64 => (optional "none") ["s", "finite", None, "reference: first time the error is within 1 V", Omitted];
+        /// See [`PaperSummary::battery_error_peak_after_start_v`].
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub battery_error_peak_after_start_v: f64 => (optional "none") ["V", "finite", None, "reference: largest |error| after it first comes within 1 V", Omitted];
+        /// See [`PaperSummary::battery_error_within_1v_fraction`].
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub battery_error_within_1v_fraction: f64 => (optional "none") ["", "finite", None, "reference: fraction of the time within 1 V", Omitted];
+        /// See [`PaperSummary::motor_voltage_max_v`].
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub motor_voltage_max_v: f64 => (optional "none") ["V", "finite", None, "reference: largest motor voltage", Omitted];
+        /// See [`PaperSummary::motor_current_max_abs_a`].
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub motor_current_max_abs_a: f64 => (optional "none") ["A", "finite", None, "reference: largest motor current magnitude", Omitted];
+        /// See [`PaperSummary::battery_current_max_a`].
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub battery_current_max_a: f64 => (optional "none") ["A", "finite", None, "reference: largest battery current", Omitted];
+        /// See [`PaperSummary::battery_current_min_a`].
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pub battery_current_min_a: f64 => (optional "none") ["A", "finite", None, "reference: smallest battery current (charge)", Omitted];
+    }
 }
 
 impl PaperReference {

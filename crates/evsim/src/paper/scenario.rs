@@ -2,8 +2,10 @@
 //! errors. Any key can be overridden with `key.path=value` assignments (the CLI's `--set`).
 
 use std::path::{Path, PathBuf};
+use std::sync::LazyLock;
 
-use serde::Deserialize;
+use crate::keys::schema::{section, Schema};
+use crate::keys::{Key, Reader};
 
 use super::PaperBattery;
 use super::{PaperModel, PaperReference, RunOptions};
@@ -19,62 +21,52 @@ pub const PAPER_TOML: &str = include_str!("../../../../scenarios/paper.toml");
 /// The name the embedded paper scenario goes by in messages.
 pub const PAPER_ORIGIN: &str = "<embedded scenarios/paper.toml>";
 
-/// A scenario file, as written.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ScenarioFile {
-    #[serde(default)]
-    name: Option<String>,
-    #[serde(default)]
-    description: Option<String>,
-    #[serde(default)]
-    simulation: SimulationSection,
-    motor: DcMotor,
-    battery: PaperBattery,
-    controller: PiGain,
-    cycle: CycleSection,
-    #[serde(default)]
-    reference: PaperReference,
-}
-
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SimulationSection {
-    #[serde(default = "default_step")]
-    time_step_s: f64,
-    #[serde(default = "default_save")]
-    save_interval: usize,
-}
-
-impl Default for SimulationSection {
-    fn default() -> Self {
-        Self {
-            time_step_s: default_step(),
-            save_interval: default_save(),
-        }
+section! {
+    /// A scenario file, as written.
+    #[derive(Debug, Clone)]
+    struct ScenarioFile, defaults ScenarioFileDefaults {
+        name: String => (optional "the file's stem") ["", "text", None, "the scenario's name, in outputs", Set("\"My DC drive\"")];
+        description: String => (optional "none") ["", "text", None, "free text", Commented("\"what it is for\"")];
+        simulation: SimulationSection => (section default) [];
+        motor: DcMotor => (section) [];
+        battery: PaperBattery => (section) [];
+        controller: PiGain => (section) [];
+        cycle: CycleSection => (section) [];
+        reference: PaperReference => (section default) [];
     }
 }
 
-fn default_step() -> f64 {
-    1e-3
+section! {
+    /// `[simulation]`: the fixed step and what to record.
+    #[derive(Debug, Clone)]
+    struct SimulationSection, defaults SimulationSectionDefaults {
+        time_step_s: f64 => (default 0.001) ["s", "> 0; divides the cycle's span", None, "the fixed step", Set("0.001")];
+        save_interval: usize => (default 1) ["", "a whole number ≥ 0 (0: the summary only)", None, "record every n-th step in timeseries.csv", Set("10")];
+    }
 }
 
-fn default_save() -> usize {
-    1
+/// The cycle's two forms.
+const INLINE: &str = "file, or time_s with speed_rad_s and torque_nm";
+
+section! {
+    /// `[cycle]`: a CSV file (relative to the scenario file) or the three columns inline.
+    #[derive(Debug, Clone, Default)]
+    struct CycleSection, defaults CycleSectionDefaults {
+        file: PathBuf => (alternative INLINE) ["", "a CSV path, relative to the scenario", None, "a cycle file with the columns time_s, speed_rad_s, torque_nm", Commented("\"my-cycle.csv\"")];
+        time_s: Vec<f64> => (alternative INLINE) ["s", "rising", None, "the cycle's times (linear between points)", Set("[0.0, 2.0, 10.0, 12.0, 20.0]")];
+        speed_rad_s: Vec<f64> => (alternative INLINE) ["rad/s", "one per time_s", None, "motor shaft speed", Set("[0.0, 150.0, 150.0, 150.0, 150.0]")];
+        torque_nm: Vec<f64> => (alternative INLINE) ["N·m", "one per time_s", None, "shaft torque (negative: regeneration)", Set("[0.0, 200.0, 200.0, -150.0, -150.0]")];
+    }
 }
 
-/// The cycle: a CSV file (relative to the scenario file) or the three columns inline.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct CycleSection {
-    #[serde(default)]
-    file: Option<PathBuf>,
-    #[serde(default)]
-    time_s: Option<Vec<f64>>,
-    #[serde(default)]
-    speed_rad_s: Option<Vec<f64>>,
-    #[serde(default)]
-    torque_nm: Option<Vec<f64>>,
+/// The scenario file's keys as its reader takes them.
+pub(crate) fn reader() -> Reader {
+    static KEYS: LazyLock<Vec<Key>> = LazyLock::new(|| {
+        let mut keys = Vec::new();
+        ScenarioFile::keys("", &mut keys);
+        keys
+    });
+    Reader::every_key("scenario", &KEYS)
 }
 
 /// A loaded, validated paper-model scenario.
@@ -125,7 +117,7 @@ impl Scenario {
             let error = Error::toml(origin, &e);
             match text.parse::<toml::Table>() {
                 Ok(t) if hint(&t).is_some() => error.with_kind_hint(text, hint),
-                Ok(t) => crate::keys::or_missing(crate::keys::Kind::Scenario, origin, &t, error),
+                Ok(t) => crate::keys::or_missing(reader(), origin, &t, error),
                 Err(_) => error,
             }
         };
@@ -140,7 +132,7 @@ impl Scenario {
             let origin = format!("{origin} (with --set)");
             toml::Value::Table(table.clone()).try_into().map_err(|e| {
                 let error = Error::toml(&origin, &e);
-                crate::keys::or_missing(crate::keys::Kind::Scenario, &origin, &table, error)
+                crate::keys::or_missing(reader(), &origin, &table, error)
             })?
         };
         file.into_scenario(origin, base_dir)
@@ -271,7 +263,7 @@ impl ScenarioTemplate {
         }
         let file: ScenarioFile = toml::Value::Table(table.clone()).try_into().map_err(|e| {
             let error = Error::toml(origin, &e);
-            crate::keys::or_missing(crate::keys::Kind::Scenario, origin, &table, error)
+            crate::keys::or_missing(reader(), origin, &table, error)
         })?;
         let mut scenario = file.with_cycle(origin, self.base.model.cycle.clone())?;
         scenario.origin = self.base.origin.clone();

@@ -5,11 +5,12 @@
 //! grid's best.
 
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use super::evaluate::{Design, Evaluator};
 use super::spec::{variables, SizingSpec, Variable, VariableFile};
 use crate::error::{Error, Result};
+use crate::keys::schema::section;
 use crate::run::{run, RunSpec};
 use crate::RunMode;
 
@@ -19,20 +20,39 @@ const MAX_GRID: usize = 20_000;
 /// Golden-section steps on a continuous key (the interval shrinks by 0.618 each).
 const GOLDEN_STEPS: usize = 24;
 
-/// `[energy_management]` as the file gives it.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct ControlFile {
-    cycle: Option<String>,
-    mode: Option<String>,
-    #[serde(default, rename = "variable")]
-    variables: Vec<VariableFile>,
-    #[serde(default = "levels")]
-    levels: usize,
+section! {
+    /// `[energy_management]` as the file gives it.
+    #[derive(Debug)]
+    pub(super) struct ControlFile, defaults ControlFileDefaults {
+        cycle: String => (optional "the consumption objective's cycle, else range_cycle") ["", "a built-in cycle or a CSV path", None, "the cycle whose battery Wh/km the second stage minimises at the chosen size ([energy_management]: optional)", Commented("\"udds\"")];
+        mode: String => (given_or "backward".to_string(), shown "\"backward\"") ["", "\"backward\" or \"forward\" (needed for the DC drive's gain-loop keys)", None, "how that cycle runs", Commented("\"backward\"")];
+        levels: usize => (default 5) ["", "2 to 33", None, "a continuous control key's values on the stage's grid", Commented("5")];
+        variables as "variable": ControlVariableFile => (sections default) [];
+    }
 }
 
-fn levels() -> usize {
-    5
+section! {
+    /// An `[[energy_management.variable]]`: a control key and its bounds, read as a sizing
+    /// variable is.
+    #[derive(Debug)]
+    pub(super) struct ControlVariableFile, defaults ControlVariableFileDefaults {
+        key: String => (required) ["", "a numeric vehicle key that no variable or mass term names", None, "a control key ([[energy_management.variable]]): regeneration blending, the gain loop's gains", Commented("\"brakes.regen_full_speed_kmh\"")];
+        min: f64 => (required) ["", "finite, below max", None, "its lowest value", Commented("5.0")];
+        max: f64 => (required) ["", "finite", None, "its highest value", Commented("20.0")];
+        step: f64 => (optional "continuous") ["", "> 0, within the bounds", None, "a discrete control key's step", Commented("1.0")];
+    }
+}
+
+impl ControlVariableFile {
+    /// The control key as a sizing variable.
+    fn as_variable(&self) -> VariableFile {
+        VariableFile {
+            key: self.key.clone(),
+            min: self.min,
+            max: self.max,
+            step: self.step,
+        }
+    }
 }
 
 /// The energy-management stage, read and checked.
@@ -71,10 +91,11 @@ impl SizingSpec {
                 ))
             }
         };
-        let mode = match f.mode.as_deref() {
-            None | Some("backward") => RunMode::Backward,
-            Some("forward") => RunMode::Forward,
-            Some(o) => {
+        let mode = f.mode.clone().unwrap_or_else(ControlFileDefaults::mode);
+        let mode = match mode.as_str() {
+            "backward" => RunMode::Backward,
+            "forward" => RunMode::Forward,
+            o => {
                 return Err(Error::invalid(
                     &origin,
                     "energy_management.mode",
@@ -91,7 +112,8 @@ impl SizingSpec {
         let mut taken: Vec<&str> = self.variables.iter().map(|v| v.key.as_str()).collect();
         taken.push(&self.mass.mass_key);
         taken.extend(self.mass.terms.iter().map(|t| t.key.as_str()));
-        let vars = variables(&origin, "energy_management.variable", &f.variables, &taken)?;
+        let files: Vec<VariableFile> = f.variables.iter().map(|v| v.as_variable()).collect();
+        let vars = variables(&origin, "energy_management.variable", &files, &taken)?;
         for (k, v) in vars.iter().enumerate() {
             if mode == RunMode::Backward && crate::sweep::forward_only(&v.key) {
                 return Err(Error::invalid(

@@ -40,92 +40,96 @@
 //! ```
 
 use std::path::{Path, PathBuf};
+use std::sync::LazyLock;
 
-use serde::Deserialize;
+use crate::keys::schema::{section, Schema};
+use crate::keys::{Key, Reader};
 
 use super::objective::Objective;
 use crate::error::{Error, Result};
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SizingFile {
-    vehicle: PathBuf,
-    #[serde(default = "mass")]
-    objective: String,
-    objective_cycle: Option<String>,
-    pareto: Option<Vec<String>>,
-    #[serde(default)]
-    requirements: RequirementsFile,
-    #[serde(default, rename = "variable")]
-    variables: Vec<VariableFile>,
-    mass_model: MassFile,
-    #[serde(default)]
-    cost: Vec<CostFile>,
-    #[serde(default = "levels")]
-    levels: usize,
-    energy_management: Option<super::control::ControlFile>,
+section! {
+    /// A sizing file, as written.
+    #[derive(Debug)]
+    struct SizingFile, defaults SizingFileDefaults {
+        vehicle: PathBuf => (required) ["", "a vehicle file's path, relative to this file", None, "the base vehicle: every key the variables and the mass model do not set", Set("\"vehicle.toml\"")];
+        objective: String => (default "mass".to_string(), shown "\"mass\"") ["", "\"mass\", \"cost\", \"consumption\" or \"pareto\"", None, "what the search minimises (consumption: battery Wh/km on objective_cycle; pareto: the front over the two criteria of `pareto`, its knee chosen)", Set("\"mass\"")];
+        objective_cycle: String => (optional "with a consumption objective only") ["", "a built-in cycle or a CSV path", None, "the cycle of a consumption objective (or Pareto axis)", Commented("\"udds\"")];
+        pareto: Vec<String> => (optional "with objective = \"pareto\" only") ["", "two different of \"mass\", \"cost\", \"consumption\", \"range\"", None, "the front's two criteria (range: the range requirement's, maximised)", Commented("[\"mass\", \"range\"]")];
+        levels: usize => (default 9) ["", "2 to 65", None, "a continuous variable's values on the search's grid (a Pareto front's resolution)", Commented("9")];
+        requirements: RequirementsFile => (section default) [];
+        variables as "variable": VariableFile => (sections default) [];
+        mass_model: MassFile => (section) [];
+        cost: CostFile => (sections default) [];
+        energy_management: super::control::ControlFile => (section optional) [];
+    }
 }
 
-fn mass() -> String {
-    "mass".into()
+section! {
+    /// `[requirements]`: what every design must meet.
+    #[derive(Debug)]
+    struct RequirementsFile, defaults RequirementsFileDefaults {
+        range_km: f64 => (optional "no range asked for") ["km", "> 0", None, "the least range on range_cycle", Set("500.0")];
+        range_cycle: String => (optional "with range_km only; then required") ["", "a built-in cycle or a CSV path", None, "the range's cycle, driven from full to the bottom of the window", Set("\"udds\"")];
+        range_basis: String => (given_or "unadjusted".to_string(), shown "\"unadjusted\"") ["", "\"unadjusted\" or \"label\"", None, "the range as `evsim run` reports it, or the label's (0.7 times it)", Commented("\"label\"")];
+        zero_to_100_kmh_max_s: f64 => (optional "not asked for") ["s", "> 0", None, "the longest 0-100 km/h at full throttle", Set("6.0")];
+        top_speed_min_kmh: f64 => (optional "not asked for") ["km/h", "> 0", None, "the lowest top speed", Commented("180.0")];
+        grade_pct: f64 => (optional "not asked for") ["%", "> 0; with grade_speed_kmh", None, "a grade held for 10 s at grade_speed_kmh", Commented("30.0")];
+        grade_speed_kmh: f64 => (optional "with grade_pct only; then required") ["km/h", "> 0", None, "the speed the grade is held at", Commented("10.0")];
+        max_mass_kg: f64 => (optional "no limit") ["kg", "> 0", None, "the heaviest design", Commented("2100.0")];
+        follow_cycle: String => (optional "not asked for") ["", "a built-in cycle or a CSV path", None, "a cycle followed forward-facing (the default driver, 0.1 s) within the EPA's ±2 mph band", Commented("\"us06\"")];
+        battery_power_margin_pct: f64 => (optional "not asked for") ["%", "above -100", None, "the least margin of the pack's 10 s power at the bottom of its window (soc_min) over the most the drive draws at full torque", Commented("10.0")];
+    }
 }
 
-fn levels() -> usize {
-    9
+section! {
+    /// A `[[variable]]`: a design variable and its bounds.
+    #[derive(Debug)]
+    pub(super) struct VariableFile, defaults VariableFileDefaults {
+        pub(super) key: String => (required) ["", "a numeric key of the base vehicle (`evsim keys vehicle`), not the mass model's key", None, "a design variable ([[variable]], once per key)", Set("\"battery.cells_parallel\"")];
+        pub(super) min: f64 => (required) ["", "finite, below max", None, "its lowest value (in the key's unit)", Set("30")];
+        pub(super) max: f64 => (required) ["", "finite", None, "its highest value", Set("60")];
+        pub(super) step: f64 => (optional "continuous") ["", "> 0, within the bounds", None, "a discrete variable's step (values min + k·step)", Set("2")];
+    }
 }
 
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RequirementsFile {
-    range_km: Option<f64>,
-    range_cycle: Option<String>,
-    range_basis: Option<String>,
-    zero_to_100_kmh_max_s: Option<f64>,
-    top_speed_min_kmh: Option<f64>,
-    grade_pct: Option<f64>,
-    grade_speed_kmh: Option<f64>,
-    max_mass_kg: Option<f64>,
-    follow_cycle: Option<String>,
-    battery_power_margin_pct: Option<f64>,
+section! {
+    /// `[mass_model]`: the design's mass from its sizes.
+    #[derive(Debug)]
+    struct MassFile, defaults MassFileDefaults {
+        mass_key: String => (default "body.mass_kg".to_string(), shown "\"body.mass_kg\"") ["", "a numeric vehicle key", None, "the key the design's mass is written to", Commented("\"body.mass_kg\"")];
+        glider_kg: f64 => (required) ["kg", "> 0", None, "everything the variables do not size (body, interior, driver and load as tested)", Set("1250.0")];
+        compounding: f64 => (default 0.0) ["", "0 to 0.9", None, "secondary mass (structure, suspension, brakes) per kg of the vehicle: the mass is the fixed point of m = glider + Σ terms + compounding·m", Set("0.1")];
+        per_unit: MassTermFile => (sections default) [];
+    }
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct VariableFile {
-    key: String,
-    min: f64,
-    max: f64,
-    step: Option<f64>,
+section! {
+    /// A `[[mass_model.per_unit]]` term.
+    #[derive(Debug)]
+    struct MassTermFile, defaults MassTermFileDefaults {
+        key: String => (required) ["", "a variable's key or a numeric key of the base vehicle", None, "a mass term ([[mass_model.per_unit]])", Set("\"battery.cells_parallel\"")];
+        kg_per_unit: f64 => (required) ["kg", "≥ 0", None, "kg per unit of the key's value", Set("10.4")];
+    }
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct MassFile {
-    #[serde(default = "mass_key")]
-    mass_key: String,
-    glider_kg: f64,
-    #[serde(default)]
-    compounding: f64,
-    #[serde(default)]
-    per_unit: Vec<MassTermFile>,
+section! {
+    /// A `[[cost]]` term.
+    #[derive(Debug)]
+    struct CostFile, defaults CostFileDefaults {
+        key: String => (required) ["", "a variable's key or a numeric key of the base vehicle", None, "a cost term ([[cost]]; with a cost objective or axis only)", Commented("\"battery.cells_parallel\"")];
+        per_unit: f64 => (required) ["", "≥ 0", None, "cost per unit of the key's value", Commented("1400.0")];
+    }
 }
 
-fn mass_key() -> String {
-    "body.mass_kg".into()
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct MassTermFile {
-    key: String,
-    kg_per_unit: f64,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct CostFile {
-    key: String,
-    per_unit: f64,
+/// The sizing file's keys as its reader takes them.
+pub(crate) fn reader() -> Reader {
+    static KEYS: LazyLock<Vec<Key>> = LazyLock::new(|| {
+        let mut keys = Vec::new();
+        SizingFile::keys("", &mut keys);
+        keys
+    });
+    Reader::every_key("sizing", &KEYS)
 }
 
 /// How the range requirement counts.
@@ -308,7 +312,7 @@ impl SizingSpec {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let f: SizingFile = toml::from_str(text).map_err(|e| {
             let error = Error::toml(origin, &e);
-            crate::keys::text_or_missing(crate::keys::Kind::Sizing, origin, text, error)
+            crate::keys::text_or_missing(reader(), origin, text, error)
         })?;
         let bad = |key: &str, m: String| Error::invalid(origin, key, m);
         let vehicle_file = match base_dir {
@@ -325,10 +329,14 @@ impl SizingSpec {
                 v => Ok(v),
             }
         };
-        let range_basis = match r.range_basis.as_deref() {
-            None | Some("unadjusted") => RangeBasis::Unadjusted,
-            Some("label") => RangeBasis::Label,
-            Some(o) => {
+        let basis = r
+            .range_basis
+            .clone()
+            .unwrap_or_else(RequirementsFileDefaults::range_basis);
+        let range_basis = match basis.as_str() {
+            "unadjusted" => RangeBasis::Unadjusted,
+            "label" => RangeBasis::Label,
+            o => {
                 return Err(bad(
                     "requirements.range_basis",
                     format!("found \"{o}\", expected \"unadjusted\" or \"label\""),

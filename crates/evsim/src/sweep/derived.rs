@@ -1,19 +1,20 @@
 //! `[[derived]]` keys of a sweep file: a vehicle key that follows a varied one,
 //! `base + per_unit × parameter` (pack mass with pack size).
 
-use serde::Deserialize;
+use crate::keys::schema::section;
 
 use super::spec::Parameter;
 use crate::error::{Error, Result};
 
-/// A `[[derived]]` entry, as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct DerivedFile {
-    key: String,
-    from: String,
-    base: f64,
-    per_unit: f64,
+section! {
+    /// A `[[derived]]` entry, as written.
+    #[derive(Debug)]
+    pub(super) struct DerivedFile, defaults DerivedFileDefaults {
+        key: String => (required) ["", "a numeric vehicle key, not also varied", None, "a key that follows a varied one ([[derived]]): set to base + per_unit × from in every case", Commented("\"body.mass_kg\"")];
+        from: String => (required) ["", "a varied parameter's key", None, "the parameter it follows", Commented("\"battery.capacity_kwh\"")];
+        base: f64 => (required) ["", "finite", None, "its value where the parameter is 0 (in the key's unit)", Commented("1450.0")];
+        per_unit: f64 => (required) ["", "finite", None, "its change per unit of the parameter (6 kg per kWh of pack, say)", Commented("6.0")];
+    }
 }
 
 /// A vehicle key set in every case from a varied parameter: `base + per_unit × value`.

@@ -6,7 +6,7 @@
 //! computes it. Latin hypercube designs permute the strata of each parameter with a
 //! seeded shuffle, computed once per sweep.
 
-use serde::Deserialize;
+use crate::keys::schema::section;
 
 use super::spec::Parameter;
 use crate::error::{Error, Result};
@@ -107,17 +107,21 @@ pub fn permutation(n: usize, seed: u64, stream: u64) -> Vec<u32> {
     p
 }
 
-/// A `[[parameter]]` of the sweep file, as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct ParameterFile {
-    pub(super) key: String,
-    values: Option<Vec<f64>>,
-    start: Option<f64>,
-    stop: Option<f64>,
-    step: Option<f64>,
-    uniform: Option<[f64; 2]>,
-    normal: Option<[f64; 2]>,
+/// A parameter's forms.
+const AXIS: &str = "values; start, stop and step; uniform; or normal";
+
+section! {
+    /// A `[[parameter]]` of the sweep file, as written.
+    #[derive(Debug)]
+    pub(super) struct ParameterFile, defaults ParameterFileDefaults {
+        pub(super) key: String => (required) ["", "a numeric key of the base file (`evsim keys vehicle`, `evsim keys scenario`), or \"ambient_c\" (the runs' ambient temperature)", None, "the key varied ([[parameter]], once per key)", Set("\"body.mass_kg\"")];
+        values: Vec<f64> => (alternative AXIS) ["", "finite, at least one", None, "a grid of these values", Commented("[1700.0, 1900.0, 2100.0]")];
+        start: f64 => (alternative AXIS) ["", "finite", None, "a grid from start to stop by step", Set("1700.0")];
+        stop: f64 => (alternative AXIS) ["", "≥ start", None, "the grid's end (included)", Set("2100.0")];
+        step: f64 => (alternative AXIS) ["", "> 0", None, "the grid's step", Set("200.0")];
+        uniform: [f64; 2] => (alternative AXIS) ["", "[low, high], high > low", None, "random, uniform between low and high", Commented("[200.0, 1200.0]")];
+        normal: [f64; 2] => (alternative AXIS) ["", "[mean, sd], sd > 0", None, "random, normal", Commented("[0.9, 0.03]")];
+    }
 }
 
 impl ParameterFile {

@@ -16,7 +16,7 @@ mod run;
 pub mod shards;
 #[cfg(feature = "parquet")]
 pub mod shards_parquet;
-mod spec;
+pub(crate) mod spec;
 pub mod study;
 
 pub(crate) use checks::forward_only;

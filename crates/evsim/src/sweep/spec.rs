@@ -29,9 +29,10 @@
 //! alone.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::sync::{Arc, LazyLock};
 
-use serde::Deserialize;
+use crate::keys::schema::{section, Schema};
+use crate::keys::{Key, Reader};
 
 use super::derived::{Derived, DerivedFile};
 use super::design::{permutation, Axis, Method, ParameterFile};
@@ -45,31 +46,43 @@ use crate::vehicle::{Vehicle, VehicleTemplate};
 /// The most cases one sweep may define.
 pub const MAX_CASES: usize = 1_000_000_000;
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SweepFile {
-    vehicle: Option<PathBuf>,
-    scenario: Option<PathBuf>,
-    #[serde(default)]
-    cycles: Vec<String>,
-    mode: Option<crate::RunMode>,
-    time_step_s: Option<f64>,
-    ambient_c: Option<f64>,
-    #[serde(default)]
-    design: DesignFile,
-    #[serde(default, rename = "parameter")]
-    parameters: Vec<ParameterFile>,
-    #[serde(default, rename = "derived")]
-    derived: Vec<DerivedFile>,
+/// What a sweep's cases are made from.
+const BASE: &str = "vehicle or scenario";
+
+section! {
+    /// A sweep file, as written.
+    #[derive(Debug)]
+    struct SweepFile, defaults SweepFileDefaults {
+        mode: crate::RunMode => (given_or crate::RunMode::Backward, shown "\"backward\"") ["", "\"backward\" or \"forward\"", None, "quasi-static cases; or each with a driver in the loop (needed for the DC drive's gain loop and armature keys, whose figures it then adds as columns)", Commented("\"forward\"")];
+        time_step_s: f64 => (optional "0.1, with mode = \"forward\"") ["s", "> 0; forward only", None, "the forward-facing run's step", Commented("0.1")];
+        vehicle: PathBuf => (alternative BASE) ["", "a vehicle file's path, relative to this file", None, "the base vehicle (`evsim new vehicle --out vehicle.toml` writes one)", Set("\"vehicle.toml\"")];
+        scenario: PathBuf => (alternative BASE) ["", "a paper scenario's path, relative to this file, or \"paper\" (the embedded one)", None, "instead of a vehicle: the base paper scenario, whose cases run the paper's model on its own cycle (no cycles, mode or time_step_s; its keys are `evsim keys scenario`, those of [cycle] excepted)", Commented("\"paper\"")];
+        cycles: Vec<String> => (optional "none; at least one with vehicle") ["", "built-in names or CSV paths", None, "the cycles every design point of a vehicle runs", Set("[\"udds\", \"hwfet\"]")];
+        ambient_c: f64 => (optional "isothermal runs") ["°C", "-100 to 100; a base vehicle with [thermal]", None, "every case run at this ambient temperature, soaked at it (or vary it: a [[parameter]] of key \"ambient_c\")", Commented("-6.7")];
+        design: DesignFile => (section default) [];
+        parameters as "parameter": ParameterFile => (sections default) [];
+        derived: DerivedFile => (sections default) [];
+    }
 }
 
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct DesignFile {
-    samples: Option<usize>,
-    method: Option<String>,
-    #[serde(default)]
-    seed: u64,
+section! {
+    /// `[design]`: how random parameters are drawn.
+    #[derive(Debug)]
+    struct DesignFile, defaults DesignFileDefaults {
+        samples: usize => (optional "1, for grids alone") ["", "a whole number ≥ 1; needed with uniform or normal parameters", None, "random draws per grid point", Commented("8")];
+        method: String => (given_or "latin_hypercube".to_string(), shown "\"latin_hypercube\"") ["", "\"latin_hypercube\" or \"random\"", None, "how the random parameters are drawn", Commented("\"latin_hypercube\"")];
+        seed: u64 => (default 0) ["", "a whole number", None, "the draws' seed (the same seed, the same cases)", Commented("42")];
+    }
+}
+
+/// The sweep file's keys as its reader takes them.
+pub(crate) fn reader() -> Reader {
+    static KEYS: LazyLock<Vec<Key>> = LazyLock::new(|| {
+        let mut keys = Vec::new();
+        SweepFile::keys("", &mut keys);
+        keys
+    });
+    Reader::every_key("sweep", &KEYS)
 }
 
 /// One varied parameter.
@@ -152,7 +165,7 @@ impl Sweep {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let file: SweepFile = toml::from_str(text).map_err(|e| {
             let error = Error::toml(origin, &e);
-            crate::keys::text_or_missing(crate::keys::Kind::Sweep, origin, text, error)
+            crate::keys::text_or_missing(reader(), origin, text, error)
         })?;
         let resolve = |p: &Path| match base_dir {
             Some(d) if p.is_relative() => d.join(p),
@@ -182,7 +195,8 @@ impl Sweep {
                 let figures =
                     super::checks::vehicle_figures(&vehicle, file.mode.unwrap_or_default());
                 let template = VehicleTemplate::new(&base_origin, table)?;
-                let cycles = read_cycles(origin, &file.cycles, base_dir)?;
+                let cycles =
+                    read_cycles(origin, file.cycles.as_deref().unwrap_or_default(), base_dir)?;
                 (
                     Base::Vehicle(Box::new(template)),
                     base_origin,
@@ -193,7 +207,10 @@ impl Sweep {
             }
             (None, Some(scenario)) => {
                 for (key, given) in [
-                    ("cycles", !file.cycles.is_empty()),
+                    (
+                        "cycles",
+                        file.cycles.as_ref().is_some_and(|c| !c.is_empty()),
+                    ),
                     ("mode", file.mode.is_some()),
                     ("time_step_s", file.time_step_s.is_some()),
                 ] {
@@ -243,10 +260,15 @@ impl Sweep {
             }
             (false, None) => 1,
         };
-        let method = match file.design.method.as_deref() {
-            None | Some("latin_hypercube") => Method::LatinHypercube,
-            Some("random") => Method::Random,
-            Some(other) => {
+        let method = file
+            .design
+            .method
+            .clone()
+            .unwrap_or_else(DesignFileDefaults::method);
+        let method = match method.as_str() {
+            "latin_hypercube" => Method::LatinHypercube,
+            "random" => Method::Random,
+            other => {
                 return Err(Error::invalid(
                     origin,
                     "design.method",
@@ -299,7 +321,7 @@ impl Sweep {
             (crate::RunMode::Backward, Some(_)) => {
                 return Err(Error::invalid(origin, "time_step_s", "applies to mode = \"forward\"; a backward-facing sweep takes the cycle's own steps"))
             }
-            (_, h) => h.unwrap_or(0.1),
+            (_, h) => h.unwrap_or(crate::run::FORWARD_STEP_S),
         };
         let design = design_hash(text, &base_text, &cycles);
         let cycle_names = match &base {

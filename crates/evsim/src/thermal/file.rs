@@ -2,7 +2,7 @@
 //! an ambient temperature steps (`run::thermal`). A vehicle without it runs at one implicit
 //! temperature, as the isothermal runs always have.
 
-use serde::{Deserialize, Serialize};
+use crate::keys::schema::section;
 
 use crate::error::{require_non_negative, require_positive, Error, Result};
 use crate::files::check::optional_positive;
@@ -31,97 +31,77 @@ pub struct ThermalModel {
     pub hvac: Hvac,
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct ThermalFile {
-    #[serde(default = "default_step")]
-    step_s: f64,
-    pack: PackFile,
-    cabin: CabinFile,
-    hvac: HvacFile,
-    coolant: Option<CoolantFile>,
+// The values of the keys' examples are FASTSim 3.1.0's thermal 2020 Bolt's.
+section! {
+    /// `[thermal]`: stepped by a run at an ambient temperature (`--ambient-c`).
+    #[derive(Debug, Clone)]
+    pub(crate) struct ThermalFile, defaults ThermalFileDefaults {
+        step_s: f64 => (default 60.0) ["s", "> 0", Some((0.1, 600.0)), "the thermal step: the pack's resistances and the HVAC's power are held over it (a cycle step at least)", Commented("60.0")];
+        pack: PackFile => (section) [];
+        cabin: CabinFile => (section) [];
+        coolant: CoolantFile => (section optional) [];
+        hvac: HvacFile => (section) [];
+    }
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-struct CoolantFile {
-    heat_capacity_j_per_k: f64,
-    conductance_to_pack_w_per_k: f64,
-    radiator_w_per_k: f64,
+section! {
+    /// `[thermal.pack]`: the lumped pack and its conditioning.
+    #[derive(Debug, Clone)]
+    struct PackFile, defaults PackFileDefaults {
+        heat_capacity_j_per_k: f64 => (required) ["J/K", "> 0", Some((1e4, 2e6)), "the pack's heat capacity (cell mass × specific heat, with its structure)", Commented("193522.0")];
+        conductance_to_ambient_w_per_k: f64 => (required) ["W/K", "≥ 0", Some((0.0, 500.0)), "the pack's conductance to ambient", Commented("58.28")];
+        conductance_to_cabin_w_per_k: f64 => (default 0.0) ["W/K", "≥ 0", Some((0.0, 100.0)), "the pack's conductance to the cabin", Commented("1.208")];
+        activation_energy_j_per_mol: f64 => (default 0.0) ["J/mol", "≥ 0", Some((0.0, 100_000.0)), "the Arrhenius activation energy of the pack's resistances, from the cells' data (0: the resistances do not change with temperature)", Commented("0.0")];
+        reference_c: f64 => (default 25.0) ["°C", "-100 to 100", None, "the temperature at which [battery] gives the resistances", Commented("25.0")];
+        charge_limit_c: Vec<f64> => (optional "no limit by temperature") ["°C", "rising, -100 to 100", None, "the temperatures of the pack's charge (regeneration) power limit", Commented("[-10.0, 0.0, 10.0, 25.0]")];
+        charge_limit_kw: Vec<f64> => (optional "with charge_limit_c") ["kW", "≥ 0, one per charge_limit_c", None, "the pack's charge power limit at each charge_limit_c (held beyond the ends; the lesser of it and battery.max_charge_power_kw holds)", Commented("[10.0, 30.0, 80.0, 150.0]")];
+        heater_capacity_w: f64 => (default 0.0) ["W", "≥ 0", Some((0.0, 20_000.0)), "the pack heater's most heat (a resistance; 0: none), on while the key is", Commented("0.0")];
+        heater_set_point_c: f64 => (optional "needed with heater_capacity_w above 0") ["°C", "-100 to 100, below chiller_set_point_c", None, "the heater keeps the pack at or above it", Commented("5.0")];
+        chiller_capacity_w: f64 => (default 0.0) ["W", "≥ 0", Some((0.0, 20_000.0)), "the pack chiller's most heat taken (0: none)", Commented("0.0")];
+        chiller_set_point_c: f64 => (optional "needed with chiller_capacity_w above 0") ["°C", "-100 to 100", None, "the chiller keeps the pack at or below it", Commented("35.0")];
+        chiller_cop: f64 => (optional "needed with chiller_capacity_w above 0") ["", "> 0", Some((0.5, 10.0)), "heat the chiller takes per electrical watt", Commented("3.0")];
+    }
 }
 
-fn default_step() -> f64 {
-    60.0
+section! {
+    /// `[thermal.cabin]`: the cabin's air and trim, and its shell.
+    #[derive(Debug, Clone)]
+    struct CabinFile, defaults CabinFileDefaults {
+        heat_capacity_j_per_k: f64 => (required) ["J/K", "> 0", Some((1e4, 1e6)), "the cabin's heat capacity (air, seats, trim)", Commented("74366.5")];
+        shell_w_per_m2_k: f64 => (required) ["W/(m²·K)", "> 0", Some((0.5, 50.0)), "the shell's heat transfer coefficient (glass, panels), in series with the outer film", Commented("15.03")];
+        film_at_rest_w_per_m2_k: f64 => (required) ["W/(m²·K)", "> 0", Some((1.0, 500.0)), "the outer film's coefficient at rest (free convection; forced convection at speed is a flat plate's)", Commented("234.8")];
+        length_m: f64 => (required) ["m", "> 0", Some((1.0, 20.0)), "the cabin's length along the flow, for the film at speed", Commented("5.703")];
+        area_m2: f64 => (required) ["m²", "> 0", Some((1.0, 60.0)), "the area the cabin exchanges heat with ambient through", Commented("10.07")];
+        fresh_air_kg_per_s: f64 => (default 0.0) ["kg/s", "≥ 0", Some((0.0, 0.2)), "outside air the HVAC draws through the cabin while it runs (the rest recirculated): a load ṁ·c_p·(cabin − ambient)", Commented("0.02")];
+        other_heat_w: f64 => (default 0.0) ["W", "≥ 0", Some((0.0, 2_000.0)), "heat into the cabin from the sun and the occupants", Commented("0.0")];
+    }
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-struct PackFile {
-    heat_capacity_j_per_k: f64,
-    conductance_to_ambient_w_per_k: f64,
-    #[serde(default)]
-    conductance_to_cabin_w_per_k: f64,
-    #[serde(default)]
-    activation_energy_j_per_mol: f64,
-    #[serde(default = "reference")]
-    reference_c: f64,
-    charge_limit_c: Option<Vec<f64>>,
-    charge_limit_kw: Option<Vec<f64>>,
-    #[serde(default)]
-    heater_capacity_w: f64,
-    heater_set_point_c: Option<f64>,
-    #[serde(default)]
-    chiller_capacity_w: f64,
-    chiller_set_point_c: Option<f64>,
-    chiller_cop: Option<f64>,
+section! {
+    /// `[thermal.coolant]`: the drive's coolant loop, heated by the motors' and inverters'
+    /// losses (no loop where the section is left out).
+    #[derive(Debug, Clone)]
+    struct CoolantFile, defaults CoolantFileDefaults {
+        heat_capacity_j_per_k: f64 => (required) ["J/K", "> 0", Some((1e3, 1e6)), "the coolant loop's heat capacity (coolant, drive units, pump), heated by the motors' and inverters' losses", Commented("40000.0")];
+        conductance_to_pack_w_per_k: f64 => (required) ["W/K", "≥ 0", Some((0.0, 500.0)), "the loop's conductance to the pack (its cold plate)", Commented("30.0")];
+        radiator_w_per_k: f64 => (required) ["W/K", "≥ 0", Some((0.0, 2_000.0)), "the radiator's conductance to ambient", Commented("70.0")];
+    }
 }
 
-fn reference() -> f64 {
-    25.0
-}
-
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-struct CabinFile {
-    heat_capacity_j_per_k: f64,
-    shell_w_per_m2_k: f64,
-    film_at_rest_w_per_m2_k: f64,
-    length_m: f64,
-    area_m2: f64,
-    #[serde(default)]
-    other_heat_w: f64,
-    #[serde(default)]
-    fresh_air_kg_per_s: f64,
-}
-
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-struct HvacFile {
-    #[serde(default = "set_point")]
-    set_point_c: f64,
-    #[serde(default = "resistance")]
-    heater: String,
-    heating_capacity_w: f64,
-    #[serde(default)]
-    cooling_capacity_w: f64,
-    cooling_fraction_of_carnot: Option<f64>,
-    heat_pump_fraction_of_carnot: Option<f64>,
-    heat_pump_capacity_w: Option<f64>,
-    heat_pump_min_ambient_c: Option<f64>,
-    #[serde(default = "cop_max")]
-    cop_max: f64,
-}
-
-fn set_point() -> f64 {
-    22.0
-}
-
-fn resistance() -> String {
-    "resistance".into()
-}
-
-fn cop_max() -> f64 {
-    10.0
+section! {
+    /// `[thermal.hvac]`: the cabin's heating and cooling.
+    #[derive(Debug, Clone)]
+    struct HvacFile, defaults HvacFileDefaults {
+        set_point_c: f64 => (default 22.0) ["°C", "-100 to 100", Some((15.0, 30.0)), "the cabin's set point", Commented("22.0")];
+        heater: String => (default "resistance".to_string(), shown "\"resistance\"") ["", "\"resistance\" or \"heat_pump\"", None, "what heats the cabin: a resistance (PTC) heater, or a heat pump backed by one", Commented("\"resistance\"")];
+        heating_capacity_w: f64 => (required) ["W", "≥ 0", Some((0.0, 20_000.0)), "the most heat into the cabin", Commented("15000.0")];
+        cooling_capacity_w: f64 => (default 0.0) ["W", "≥ 0", Some((0.0, 20_000.0)), "the most heat the A/C takes out (0: none)", Commented("5000.0")];
+        cooling_fraction_of_carnot: f64 => (optional "needed with cooling_capacity_w above 0") ["", "more than 0, at most 1", Some((0.05, 0.7)), "the A/C's COP as a fraction of Carnot's", Commented("0.1673")];
+        heat_pump_fraction_of_carnot: f64 => (optional "needed with heater = \"heat_pump\"") ["", "more than 0, at most 1", Some((0.05, 0.7)), "the heat pump's COP as a fraction of Carnot's (cabin over ambient)", Commented("0.3")];
+        heat_pump_capacity_w: f64 => (optional "needed with heater = \"heat_pump\"") ["W", "> 0", Some((500.0, 15_000.0)), "the most heat the heat pump gives; the resistance heater gives the rest", Commented("5000.0")];
+        heat_pump_min_ambient_c: f64 => (optional "needed with heater = \"heat_pump\"") ["°C", "-100 to 100", None, "below this ambient the heat pump is off", Commented("-10.0")];
+        cop_max: f64 => (default 10.0) ["", "≥ 1", Some((1.0, 20.0)), "the highest COP either way (Carnot's grows without bound as the temperatures meet)", Commented("10.0")];
+    }
 }
 
 impl ThermalFile {

@@ -1,41 +1,44 @@
 //! The `[battery]` section of a vehicle file: pack-level values, or cell values scaled by
 //! `cells_series` and `cells_parallel`.
 
-use serde::{Deserialize, Serialize};
+use crate::keys::schema::section;
 
 use crate::components::battery::RcPair;
 use crate::components::Pack;
 use crate::error::{require_non_negative, require_positive, Error, Result};
-use crate::files::check::{fraction, one, optional_positive};
+use crate::files::check::{fraction, optional_positive};
 use crate::table::Table1;
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct BatteryFile {
-    capacity_kwh: Option<f64>,
-    capacity_ah: Option<f64>,
-    soc_initial: f64,
-    #[serde(default)]
-    soc_min: f64,
-    #[serde(default = "one")]
-    soc_max: f64,
-    ocv_soc: Vec<f64>,
-    ocv_v: Vec<f64>,
-    resistance_ohm: Option<f64>,
-    resistance_soc: Option<Vec<f64>>,
-    resistance_table_ohm: Option<Vec<f64>>,
-    #[serde(default)]
-    rc_resistance_ohm: Vec<f64>,
-    #[serde(default)]
-    rc_capacitance_f: Vec<f64>,
-    cells_series: Option<u32>,
-    cells_parallel: Option<u32>,
-    max_discharge_current_a: Option<f64>,
-    max_charge_current_a: Option<f64>,
-    max_discharge_power_kw: Option<f64>,
-    max_charge_power_kw: Option<f64>,
-    min_voltage_v: Option<f64>,
-    max_voltage_v: Option<f64>,
+/// A pack's capacity, in either unit.
+const CAPACITY: &str = "capacity_kwh or capacity_ah";
+/// Its series resistance: one value, or a table over the state of charge.
+const R0: &str = "resistance_ohm, or resistance_soc with resistance_table_ohm";
+
+section! {
+    /// `[battery]`: the pack, or a cell and the pack's cells in series and in parallel.
+    #[derive(Debug, Clone)]
+    pub(super) struct BatteryFile, defaults BatteryFileDefaults {
+        capacity_kwh: f64 => (alternative CAPACITY) ["kWh", "> 0", Some((0.5, 1_000.0)), "pack energy at the mean open-circuit voltage", Commented("82.0")];
+        capacity_ah: f64 => (alternative CAPACITY) ["Ah", "> 0", None, "capacity (of a cell, with cells_series and cells_parallel)", Set("4.8")];
+        cells_series: u32 => (optional "pack-level values") ["", "a whole number ≥ 1", None, "cells in series: then OCV, resistances, voltages and capacity_ah are a cell's", Set("96")];
+        cells_parallel: u32 => (optional "pack-level values") ["", "a whole number ≥ 1", None, "cells in parallel", Set("46")];
+        soc_initial: f64 => (required) ["", "0 to 1", None, "state of charge at the start", Set("0.95")];
+        soc_min: f64 => (default 0.0) ["", "0 to 1, below soc_max", None, "the lowest state of charge used", Set("0.03")];
+        soc_max: f64 => (default 1.0) ["", "more than 0, at most 1", None, "the highest state of charge used (regeneration stops there)", Set("0.97")];
+        ocv_soc: Vec<f64> => (required) ["", "rising, within 0 to 1", None, "the open-circuit voltage table's states of charge", Set("[0.0, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]")];
+        ocv_v: Vec<f64> => (required) ["V", "> 0, one per ocv_soc", None, "open-circuit voltage at each ocv_soc", Set("[3.00, 3.30, 3.42, 3.52, 3.60, 3.66, 3.72, 3.80, 3.88, 3.96, 4.06, 4.18]")];
+        resistance_ohm: f64 => (alternative R0) ["Ω", "> 0", None, "series (ohmic) resistance R0", Set("0.020")];
+        resistance_soc: Vec<f64> => (alternative R0) ["", "rising, within 0 to 1", None, "a resistance table's states of charge", Commented("[0.0, 0.5, 1.0]")];
+        resistance_table_ohm: Vec<f64> => (alternative R0) ["Ω", "> 0", None, "R0 at each resistance_soc", Commented("[0.030, 0.020, 0.022]")];
+        rc_resistance_ohm: Vec<f64> => (default Vec::new(), shown "[]") ["Ω", "> 0 each; 0, 1 or 2 values", None, "resistances of the RC pairs (polarisation)", Set("[0.010]")];
+        rc_capacitance_f: Vec<f64> => (default Vec::new(), shown "[]") ["F", "> 0 each; one per rc_resistance_ohm", None, "capacitances of the RC pairs", Set("[3000.0]")];
+        max_discharge_current_a: f64 => (optional "no limit") ["A", "> 0", None, "discharge current limit (pack)", Commented("1200.0")];
+        max_charge_current_a: f64 => (optional "no limit") ["A", "> 0", None, "charge current limit (pack)", Commented("400.0")];
+        max_discharge_power_kw: f64 => (optional "no limit") ["kW", "> 0", None, "discharge power limit", Commented("350.0")];
+        max_charge_power_kw: f64 => (optional "no limit") ["kW", "> 0", None, "charge (regeneration) power limit", Commented("100.0")];
+        min_voltage_v: f64 => (given_or 0.0) ["V", "≥ 0", None, "lowest terminal voltage (a cell's, with cells_series)", Set("2.7")];
+        max_voltage_v: f64 => (optional "no limit") ["V", "> 0", None, "highest terminal voltage (a cell's, with cells_series)", Set("4.2")];
+    }
 }
 
 impl BatteryFile {
@@ -164,7 +167,7 @@ impl BatteryFile {
             max_charge_power_w: kw("battery.max_charge_power_kw", self.max_charge_power_kw)?,
             min_voltage_v: match self.min_voltage_v {
                 Some(v) => require_non_negative(o, "battery.min_voltage_v", v).map(|_| v * ns)?,
-                None => 0.0,
+                None => BatteryFileDefaults::min_voltage_v() * ns,
             },
             max_voltage_v: optional_positive(o, "battery.max_voltage_v", self.max_voltage_v)? * ns,
         };

@@ -1,52 +1,82 @@
 //! The vehicle file (TOML). Keys carry units; unknown keys are errors; every check names its key.
 
 use std::path::Path;
-
-use serde::{Deserialize, Serialize};
+use std::sync::LazyLock;
 
 use super::battery_file::BatteryFile;
+use super::charger_file::ChargerFile;
+use super::chassis_file::{AuxFile, BodyFile, BrakesFile, DrivelineFile, RoadLoadFile};
 use super::inverter_file::InverterFile;
 use super::motor_file::{Motor, MotorFile};
-use super::{Chassis, Driveline, RegenBlend, RoadLoad, Vehicle};
+use super::{Chassis, RoadLoad, Vehicle};
 use crate::components::battery::Pack;
-use crate::error::{require_non_negative, require_positive, Error, Result};
-use crate::files::check::{fraction, one};
+use crate::error::{require_non_negative, Error, Result};
 use crate::files::path::apply_override;
-use crate::keys::{self, Kind};
+use crate::keys::schema::{from_empty, section, Schema};
+use crate::keys::{self, Key, Reader};
+use crate::powertrain::ideal::file::IdealFile;
 use crate::powertrain::{Electric, Ideal, Powertrain};
 use crate::table::Table1;
 use crate::thermal::file::ThermalFile;
 
 pub(super) const RPM: f64 = std::f64::consts::PI / 30.0;
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct VehicleFile {
-    name: String,
-    #[serde(default)]
-    description: Option<String>,
-    /// The kind of powertrain (`electric` when left out).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    powertrain: Option<String>,
-    body: BodyFile,
-    road_load: RoadLoadFile,
-    driveline: DrivelineFile,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    motor: Option<MotorFile>,
-    #[serde(default)]
-    inverter: InverterFile,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    battery: Option<BatteryFile>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    ideal: Option<IdealFile>,
-    #[serde(default)]
-    brakes: BrakesFile,
-    #[serde(default)]
-    aux: AuxFile,
-    #[serde(default)]
-    charger: ChargerFile,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    thermal: Option<ThermalFile>,
+section! {
+    /// A vehicle file: its name, its powertrain's kind, the chassis's sections and the
+    /// powertrain's.
+    #[derive(Debug, Clone)]
+    pub(super) struct VehicleFile, defaults VehicleFileDefaults {
+        name: String => (required) ["", "text", None, "the vehicle's name, in outputs", Set("\"My sedan\"")];
+        description: String => (optional "none") ["", "text", None, "free text", Commented("\"where the values come from\"")];
+        powertrain: String => (given_or "electric".to_string(), shown "\"electric\"") ["", "\"electric\" or \"ideal\"", None, "what drives the wheels: a battery-electric drive ([motor], [inverter], [battery], [charger]), or an ideal drive of fixed efficiency ([ideal])", Commented("\"electric\"")];
+        body: BodyFile => (section) [];
+        road_load: RoadLoadFile => (section) [];
+        driveline: DrivelineFile => (section) [];
+        motor: MotorFile => (section optional) [];
+        inverter: InverterFile => (section default) [];
+        battery: BatteryFile => (section optional) [];
+        ideal: IdealFile => (section optional) [];
+        brakes: BrakesFile => (section default) [];
+        aux: AuxFile => (section default) [];
+        charger: ChargerFile => (section default) [];
+        thermal: ThermalFile => (section optional) [];
+    }
+}
+
+/// The sections only one kind of powertrain reads, with that kind.
+const POWERTRAIN_SECTIONS: [(&str, &str); 5] = [
+    ("motor", "electric"),
+    ("inverter", "electric"),
+    ("battery", "electric"),
+    ("charger", "electric"),
+    ("ideal", "ideal"),
+];
+
+/// Whether a vehicle file (its table) reads `key`: a key of the chassis, or of the sections
+/// of the file's powertrain.
+fn reads(key: &Key, table: &toml::Table) -> bool {
+    let powertrain = match table.get("powertrain") {
+        Some(toml::Value::String(p)) => p.as_str(),
+        _ => "electric",
+    };
+    let section = key.path.split(['.', '[']).next().unwrap_or_default();
+    POWERTRAIN_SECTIONS
+        .iter()
+        .all(|&(s, kind)| s != section || kind == powertrain)
+}
+
+/// The vehicle file's keys as its reader takes them.
+pub(crate) fn reader() -> Reader {
+    static KEYS: LazyLock<Vec<Key>> = LazyLock::new(|| {
+        let mut keys = Vec::new();
+        VehicleFile::keys("", &mut keys);
+        keys
+    });
+    Reader {
+        kind: "vehicle",
+        keys: &KEYS,
+        reads,
+    }
 }
 
 /// The costly components of a vehicle file (the motor's map, the inverter's, the battery's
@@ -56,153 +86,6 @@ pub(super) struct Reuse {
     motor: Option<(Motor, f64)>,
     inverter: Option<Table1>,
     battery: Option<(Pack, f64)>,
-}
-
-/// `[ideal]`: a drive of fixed efficiency (`powertrain = "ideal"`).
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-struct IdealFile {
-    efficiency: f64,
-    regen_efficiency: Option<f64>,
-    capacity_kwh: f64,
-    #[serde(default = "one")]
-    soc_initial: f64,
-}
-
-impl IdealFile {
-    fn build(&self, o: &str) -> Result<Ideal> {
-        fraction(o, "ideal.efficiency", self.efficiency, false)?;
-        let regen = self.regen_efficiency.unwrap_or(self.efficiency);
-        fraction(o, "ideal.regen_efficiency", regen, false)?;
-        require_positive(o, "ideal.capacity_kwh", self.capacity_kwh)?;
-        fraction(o, "ideal.soc_initial", self.soc_initial, true)?;
-        Ok(Ideal {
-            efficiency: self.efficiency,
-            regen_efficiency: regen,
-            capacity_j: self.capacity_kwh * 3.6e6,
-            soc_initial: self.soc_initial,
-        })
-    }
-}
-
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-struct BodyFile {
-    mass_kg: f64,
-    #[serde(default)]
-    rotating_inertia_kg_m2: f64,
-    #[serde(default = "default_friction")]
-    tyre_friction_coefficient: f64,
-    #[serde(default = "one")]
-    driven_axle_weight_fraction: f64,
-}
-
-fn default_friction() -> f64 {
-    0.9
-}
-
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-struct RoadLoadFile {
-    a_n: Option<f64>,
-    b_n_per_mps: Option<f64>,
-    c_n_per_mps2: Option<f64>,
-    drag_coefficient: Option<f64>,
-    frontal_area_m2: Option<f64>,
-    rolling_resistance_coefficient: Option<f64>,
-    air_density_kg_m3: Option<f64>,
-}
-
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-struct DrivelineFile {
-    gear_ratio: f64,
-    wheel_radius_m: f64,
-    efficiency: f64,
-    regen_efficiency: Option<f64>,
-}
-
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-struct BrakesFile {
-    #[serde(default = "one")]
-    regen_max_fraction: f64,
-    #[serde(default = "default_zero_kmh")]
-    regen_zero_speed_kmh: f64,
-    #[serde(default = "default_full_kmh")]
-    regen_full_speed_kmh: f64,
-}
-
-impl Default for BrakesFile {
-    fn default() -> Self {
-        Self {
-            regen_max_fraction: 1.0,
-            regen_zero_speed_kmh: default_zero_kmh(),
-            regen_full_speed_kmh: default_full_kmh(),
-        }
-    }
-}
-
-#[derive(Debug, Clone, Default, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-struct AuxFile {
-    #[serde(default)]
-    power_w: f64,
-}
-
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-struct ChargerFile {
-    /// Wall to battery, of the conversion alone when `standby_w` is given.
-    #[serde(default = "one")]
-    efficiency: f64,
-    /// Power into the battery while charging, kW (needed with `standby_w`).
-    power_kw: Option<f64>,
-    /// What the vehicle draws from the wall while it charges besides the conversion's loss
-    /// (controllers, battery management, coolant pump), W.
-    standby_w: Option<f64>,
-}
-
-impl Default for ChargerFile {
-    fn default() -> Self {
-        Self {
-            efficiency: 1.0,
-            power_kw: None,
-            standby_w: None,
-        }
-    }
-}
-
-impl ChargerFile {
-    /// Wall-to-battery efficiency at the charging power: `P_batt / (P_batt/η + P_standby)`.
-    fn efficiency(&self, o: &str) -> Result<f64> {
-        fraction(o, "charger.efficiency", self.efficiency, false)?;
-        match (self.power_kw, self.standby_w) {
-            (None, None) => Ok(self.efficiency),
-            (Some(p), Some(standby)) => {
-                require_positive(o, "charger.power_kw", p)?;
-                require_non_negative(o, "charger.standby_w", standby)?;
-                Ok(1.0 / (1.0 / self.efficiency + standby / (p * 1e3)))
-            }
-            (None, Some(_)) => Err(Error::invalid(
-                o,
-                "charger.power_kw",
-                "missing: a charger's standby_w needs the charging power power_kw",
-            )),
-            (Some(_), None) => Err(Error::invalid(
-                o,
-                "charger.standby_w",
-                "missing: power_kw matters only with the standby draw standby_w",
-            )),
-        }
-    }
-}
-
-fn default_zero_kmh() -> f64 {
-    3.0
-}
-fn default_full_kmh() -> f64 {
-    12.0
 }
 
 impl Vehicle {
@@ -253,7 +136,7 @@ impl VehicleFile {
             let error = Error::toml(origin, &e);
             match text.parse::<toml::Table>() {
                 Ok(t) if hint(&t).is_some() => error.with_kind_hint(text, hint),
-                Ok(t) => keys::or_missing(Kind::Vehicle, origin, &t, error),
+                Ok(t) => keys::or_missing(reader(), origin, &t, error),
                 Err(_) => error,
             }
         };
@@ -267,7 +150,7 @@ impl VehicleFile {
             }
             let with_set = format!("{origin} (with --set)");
             toml::Value::Table(table.clone()).try_into().map_err(|e| {
-                keys::or_missing(Kind::Vehicle, &with_set, &table, Error::toml(&with_set, &e))
+                keys::or_missing(reader(), &with_set, &table, Error::toml(&with_set, &e))
             })?
         };
         let origin = if overrides.is_empty() {
@@ -293,7 +176,7 @@ impl VehicleFile {
         toml::Value::Table(table.clone())
             .try_into()
             .map_err(|e: toml::de::Error| {
-                keys::or_missing(Kind::Vehicle, origin, &table, Error::toml(origin, &e))
+                keys::or_missing(reader(), origin, &table, Error::toml(origin, &e))
             })
     }
 
@@ -341,35 +224,8 @@ impl VehicleFile {
     pub(super) fn build_reusing(self, o: &str, reuse: &Reuse, fresh: &[&str]) -> Result<Vehicle> {
         let kept = |section: &str| !fresh.contains(&section);
         let _ = &self.description;
-        require_positive(o, "body.mass_kg", self.body.mass_kg)?;
-        require_non_negative(
-            o,
-            "body.rotating_inertia_kg_m2",
-            self.body.rotating_inertia_kg_m2,
-        )?;
-        require_positive(
-            o,
-            "body.tyre_friction_coefficient",
-            self.body.tyre_friction_coefficient,
-        )?;
-        fraction(
-            o,
-            "body.driven_axle_weight_fraction",
-            self.body.driven_axle_weight_fraction,
-            false,
-        )?;
-        let d = &self.driveline;
-        require_positive(o, "driveline.gear_ratio", d.gear_ratio)?;
-        require_positive(o, "driveline.wheel_radius_m", d.wheel_radius_m)?;
-        fraction(o, "driveline.efficiency", d.efficiency, false)?;
-        let regen_eff = d.regen_efficiency.unwrap_or(d.efficiency);
-        fraction(o, "driveline.regen_efficiency", regen_eff, false)?;
-        let driveline = Driveline {
-            gear_ratio: d.gear_ratio,
-            wheel_radius_m: d.wheel_radius_m,
-            efficiency: d.efficiency,
-            regen_efficiency: regen_eff,
-        };
+        self.body.check(o)?;
+        let driveline = self.driveline.build(o)?;
         let road_load = self.road_load.build(o)?;
         let electric = self.electric(o)?;
         if let Some((_, m, _)) = &electric {
@@ -396,20 +252,8 @@ impl VehicleFile {
             (Some(m), _) => m.max_speed(),
             _ => f64::INFINITY,
         };
-        if let Some((key, v)) = road_load.turns_negative(driveline.road_speed(top)) {
-            return Err(Error::invalid(
-                o,
-                key,
-                format!(
-                    "makes the coastdown force A + B·v + C·v² negative at {:.1} km/h, within the vehicle's top speed ({:.1} km/h): a road load must resist motion at every speed a run reaches",
-                    v * 3.6,
-                    driveline.road_speed(top) * 3.6
-                ),
-            ));
-        }
-        let r = d.wheel_radius_m;
-        let inertial_mass_kg = self.body.mass_kg
-            + (self.body.rotating_inertia_kg_m2 + rotor * d.gear_ratio * d.gear_ratio) / (r * r);
+        resists_to_top_speed(o, &road_load, driveline.road_speed(top))?;
+        let inertial_mass_kg = self.body.inertial_mass_kg(&driveline, rotor);
         let pack = match &electric {
             Some((_, _, battery)) => {
                 let inverter = match &reuse.inverter {
@@ -424,31 +268,40 @@ impl VehicleFile {
             }
             None => None,
         };
-        let b = &self.brakes;
-        fraction(o, "brakes.regen_max_fraction", b.regen_max_fraction, true)?;
-        require_non_negative(o, "brakes.regen_zero_speed_kmh", b.regen_zero_speed_kmh)?;
-        if !(b.regen_full_speed_kmh.is_finite() && b.regen_full_speed_kmh > b.regen_zero_speed_kmh)
-        {
-            return Err(Error::invalid(
-                o,
-                "brakes.regen_full_speed_kmh",
-                format!(
-                    "found {}, expected a speed above brakes.regen_zero_speed_kmh ({})",
-                    b.regen_full_speed_kmh, b.regen_zero_speed_kmh
-                ),
-            ));
-        }
-        let regen = RegenBlend {
-            max_fraction: b.regen_max_fraction,
-            zero_speed_mps: b.regen_zero_speed_kmh / 3.6,
-            full_speed_mps: b.regen_full_speed_kmh / 3.6,
-        };
+        let regen = self.brakes.build(o)?;
         require_non_negative(o, "aux.power_w", self.aux.power_w)?;
         require_non_negative(o, "inverter.standby_w", self.inverter.standby_w)?;
-        let powertrain = match (motor, ideal, pack) {
+        let powertrain = self.powertrain(o, motor, ideal, pack)?;
+        let thermal = self.thermal.as_ref().map(|t| t.build(o)).transpose()?;
+        Ok(Vehicle {
+            name: self.name,
+            chassis: Chassis {
+                mass_kg: self.body.mass_kg,
+                inertial_mass_kg,
+                grip: self.body.grip(),
+                road_load,
+                driveline,
+                regen,
+                aux_power_w: self.aux.power_w + self.inverter.standby_w,
+            },
+            powertrain,
+            thermal,
+        })
+    }
+
+    /// The powertrain of the sections built: an electric drive's machine and its inverter and
+    /// pack, or an ideal drive.
+    fn powertrain(
+        &self,
+        o: &str,
+        motor: Option<Motor>,
+        ideal: Option<Ideal>,
+        pack: Option<(Table1, (Pack, f64))>,
+    ) -> Result<Powertrain> {
+        match (motor, ideal, pack) {
             (Some(motor), None, Some((inverter, (battery, soc_initial)))) => {
                 let charger_efficiency = self.charger.efficiency(o)?;
-                match motor {
+                Ok(match motor {
                     Motor::Map(motor) => Powertrain::Electric(Electric {
                         motor,
                         inverter,
@@ -463,39 +316,25 @@ impl VehicleFile {
                         soc_initial,
                         charger_efficiency,
                     }),
-                }
+                })
             }
-            (None, Some(ideal), None) => Powertrain::Ideal(ideal),
-            _ => {
-                return Err(Error::invalid(
-                    o,
-                    "powertrain",
-                    "has neither its sections nor a kind",
-                ))
-            }
-        };
-        let thermal = self.thermal.as_ref().map(|t| t.build(o)).transpose()?;
-        Ok(Vehicle {
-            name: self.name,
-            chassis: Chassis {
-                mass_kg: self.body.mass_kg,
-                inertial_mass_kg,
-                grip: self.body.tyre_friction_coefficient * self.body.driven_axle_weight_fraction,
-                road_load,
-                driveline,
-                regen,
-                aux_power_w: self.aux.power_w + self.inverter.standby_w,
-            },
-            powertrain,
-            thermal,
-        })
+            (None, Some(ideal), None) => Ok(Powertrain::Ideal(ideal)),
+            _ => Err(Error::invalid(
+                o,
+                "powertrain",
+                "has neither its sections nor a kind",
+            )),
+        }
     }
 
     /// The electric powertrain's sections (`[motor]` and `[battery]`), where the file's
     /// powertrain is electric; `None` for another kind, whose sections are the file's alone.
     #[allow(clippy::type_complexity)]
     fn electric(&self, o: &str) -> Result<Option<((), &MotorFile, &BatteryFile)>> {
-        let kind = self.powertrain.as_deref().unwrap_or("electric");
+        let kind = self
+            .powertrain
+            .clone()
+            .unwrap_or_else(VehicleFileDefaults::powertrain);
         let (electric_sections, ideal_sections): (&[(&str, bool)], &[(&str, bool)]) = (
             &[
                 ("motor", self.motor.is_some()),
@@ -523,7 +362,7 @@ impl VehicleFile {
                 None => Ok(()),
             }
         };
-        match kind {
+        match kind.as_str() {
             "electric" => {
                 refuse(ideal_sections, "\"electric\"")?;
                 need(electric_sections, "\"electric\"")?;
@@ -535,9 +374,12 @@ impl VehicleFile {
             "ideal" => {
                 refuse(electric_sections, "\"ideal\"")?;
                 need(ideal_sections, "\"ideal\"")?;
+                // An electric drive's sections that have defaults, given with other values.
+                let inverter = from_empty::<InverterFile, toml::de::Error>().ok();
+                let charger = from_empty::<ChargerFile, toml::de::Error>().ok();
                 for (key, given) in [
-                    ("inverter", self.inverter != InverterFile::default()),
-                    ("charger", self.charger != ChargerFile::default()),
+                    ("inverter", inverter.as_ref() != Some(&self.inverter)),
+                    ("charger", charger.as_ref() != Some(&self.charger)),
                 ] {
                     if given {
                         refuse(&[(key, true)], "\"ideal\"")?;
@@ -554,44 +396,19 @@ impl VehicleFile {
     }
 }
 
-impl RoadLoadFile {
-    fn build(&self, o: &str) -> Result<RoadLoad> {
-        let coast = [self.a_n, self.b_n_per_mps, self.c_n_per_mps2];
-        let phys = [
-            self.drag_coefficient,
-            self.frontal_area_m2,
-            self.rolling_resistance_coefficient,
-        ];
-        let any_coast = coast.iter().any(Option::is_some);
-        let any_phys = phys.iter().any(Option::is_some) || self.air_density_kg_m3.is_some();
-        match (any_coast, any_phys) {
-            (true, false) => {
-                let names = ["road_load.a_n", "road_load.b_n_per_mps", "road_load.c_n_per_mps2"];
-                let mut v = [0.0; 3];
-                for (k, (x, name)) in coast.iter().zip(names).enumerate() {
-                    let x = x.ok_or_else(|| Error::invalid(o, name, "missing: coastdown road load needs a_n, b_n_per_mps and c_n_per_mps2"))?;
-                    if !x.is_finite() {
-                        return Err(Error::invalid(o, name, format!("found {x}, expected a finite number")));
-                    }
-                    v[k] = x;
-                }
-                Ok(RoadLoad::Coastdown { a_n: v[0], b_n_per_mps: v[1], c_n_per_mps2: v[2] })
-            }
-            (false, true) => {
-                let names = ["road_load.drag_coefficient", "road_load.frontal_area_m2", "road_load.rolling_resistance_coefficient"];
-                let mut v = [0.0; 3];
-                for (k, (x, name)) in phys.iter().zip(names).enumerate() {
-                    let x = x.ok_or_else(|| Error::invalid(o, name, "missing: physical road load needs drag_coefficient, frontal_area_m2 and rolling_resistance_coefficient"))?;
-                    require_non_negative(o, name, x)?;
-                    v[k] = x;
-                }
-                let rho = self.air_density_kg_m3.unwrap_or(1.2);
-                require_positive(o, "road_load.air_density_kg_m3", rho)?;
-                Ok(RoadLoad::Physical { drag_area_m2: v[0] * v[1], rolling_resistance_coefficient: v[2], air_density_kg_m3: rho })
-            }
-            (true, true) => Err(Error::invalid(o, "road_load", "give either coastdown coefficients (a_n, b_n_per_mps, c_n_per_mps2) or physical ones (drag_coefficient, frontal_area_m2, rolling_resistance_coefficient), not both")),
-            (false, false) => Err(Error::invalid(o, "road_load", "is empty: give a_n, b_n_per_mps, c_n_per_mps2 or drag_coefficient, frontal_area_m2, rolling_resistance_coefficient")),
-        }
+/// Checks that the road load resists motion up to `top_mps`, the vehicle's top speed.
+fn resists_to_top_speed(o: &str, road_load: &RoadLoad, top_mps: f64) -> Result<()> {
+    match road_load.turns_negative(top_mps) {
+        Some((key, v)) => Err(Error::invalid(
+            o,
+            key,
+            format!(
+                "makes the coastdown force A + B·v + C·v² negative at {:.1} km/h, within the vehicle's top speed ({:.1} km/h): a road load must resist motion at every speed a run reaches",
+                v * 3.6,
+                top_mps * 3.6
+            ),
+        )),
+        None => Ok(()),
     }
 }
 

@@ -1,42 +1,24 @@
 //! The `[inverter]` section of a vehicle file: one efficiency, a map over power, or a loss model
 //! (switching and conduction) built into a map.
 
-use serde::{Deserialize, Serialize};
+use crate::keys::schema::section;
 
 use crate::error::{require_non_negative, require_positive, Error, Result};
-use crate::files::check::{fraction, one};
+use crate::files::check::fraction;
 
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct InverterFile {
-    #[serde(default = "one")]
-    efficiency: f64,
-    /// A map over the power through the inverter (either direction), instead of one value.
-    efficiency_power_kw: Option<Vec<f64>>,
-    efficiency_table: Option<Vec<f64>>,
-    /// A loss model instead: switching loss, a share of the power through the inverter (∝ the
-    /// current at a given pack voltage), and conduction loss ∝ current², a share of the power
-    /// at `rated_power_kw`.
-    switching_loss_fraction: Option<f64>,
-    conduction_loss_fraction: Option<f64>,
-    rated_power_kw: Option<f64>,
-    /// The drive's draw while the vehicle is on (gate drivers, controllers, coolant pump), W;
-    /// served with the auxiliaries.
-    #[serde(default)]
-    pub(super) standby_w: f64,
-}
-
-impl Default for InverterFile {
-    fn default() -> Self {
-        Self {
-            efficiency: 1.0,
-            efficiency_power_kw: None,
-            efficiency_table: None,
-            switching_loss_fraction: None,
-            conduction_loss_fraction: None,
-            rated_power_kw: None,
-            standby_w: 0.0,
-        }
+section! {
+    /// `[inverter]`: one efficiency, a map over the power through it (either direction), or a
+    /// loss model: switching loss, a share of the power through it (∝ the current at a given
+    /// pack voltage), and conduction loss ∝ current², a share of the power at `rated_power_kw`.
+    #[derive(Debug, Clone, PartialEq)]
+    pub(super) struct InverterFile, defaults InverterFileDefaults {
+        efficiency: f64 => (default 1.0) ["", "more than 0, at most 1", Some((0.8, 1.0)), "one efficiency for every power", Set("0.975")];
+        efficiency_power_kw: Vec<f64> => (optional "one efficiency") ["kW", "rising, ≥ 0", None, "a map over |power| through the inverter (with efficiency_table)", Commented("[0.0, 10.0, 50.0, 300.0]")];
+        efficiency_table: Vec<f64> => (optional "one efficiency") ["", "more than 0, at most 1", None, "the map's efficiencies", Commented("[0.90, 0.96, 0.98, 0.97]")];
+        switching_loss_fraction: f64 => (optional "one efficiency") ["", "0 to 1", None, "a loss model instead (with conduction_loss_fraction and rated_power_kw): switching loss as a share of the power through it", Commented("0.012")];
+        conduction_loss_fraction: f64 => (optional "one efficiency") ["", "0 to 1", None, "conduction loss (∝ current²) as a share of the power at rated_power_kw", Commented("0.01")];
+        rated_power_kw: f64 => (optional "one efficiency") ["kW", "> 0", None, "the power at which conduction_loss_fraction applies", Commented("300.0")];
+        pub(super) standby_w: f64 => (default 0.0) ["W", "≥ 0", Some((0.0, 3_000.0)), "the drive's draw while the vehicle is on (gate drivers, controllers, coolant pump), served with the auxiliaries", Commented("0.0")];
     }
 }
 

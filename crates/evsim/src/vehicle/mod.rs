@@ -2,6 +2,8 @@
 //! and a powertrain (`crate::powertrain`), assembled from a TOML vehicle file (see [`file`]).
 
 mod battery_file;
+mod charger_file;
+mod chassis_file;
 pub mod file;
 mod inverter_file;
 mod motor_file;
@@ -12,6 +14,7 @@ pub use crate::chassis::{Chassis, Driveline, Forces, RegenBlend, RoadLoad, G};
 use crate::components::Pack;
 pub use crate::powertrain::{DcTraction, Powertrain};
 pub use crate::thermal::ThermalModel;
+pub(crate) use file::reader;
 pub use plausible::Implausible;
 pub use template::VehicleTemplate;
 

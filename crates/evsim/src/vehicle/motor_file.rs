@@ -1,6 +1,6 @@
 //! The `[motor]` section of a vehicle file.
 
-use serde::{Deserialize, Serialize};
+use crate::keys::schema::section;
 
 use super::file::RPM;
 use super::DcTraction;
@@ -30,51 +30,43 @@ impl Motor {
     }
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct MotorFile {
-    #[serde(rename = "type")]
-    kind: String,
-    peak_power_kw: f64,
-    peak_torque_nm: f64,
-    max_speed_rpm: f64,
-    regen_peak_power_kw: Option<f64>,
-    regen_peak_torque_nm: Option<f64>,
-    #[serde(default)]
-    rotor_inertia_kg_m2: f64,
-    generic_map_power_kw: Option<f64>,
-    /// The kind of machine the generic map models (`permanent_magnet` by default).
-    machine: Option<String>,
-    /// A factor on every term of the generic loss model.
-    loss_scale: Option<f64>,
-    /// The inverter's losses from the phase current, folded into the generic map: linear and
-    /// quadratic in the current's share of its peak, as fractions of the peak power.
-    inverter_linear_loss_fraction: Option<f64>,
-    inverter_quadratic_loss_fraction: Option<f64>,
-    /// The road load (a coastdown with the drive turning unpowered) holds the drive's drag: the
-    /// generic map counts only the losses above it.
-    #[serde(default)]
-    pub(super) drag_in_road_load: bool,
-    /// The machines of a drive with more than one (one per axle), each with its share of the
-    /// combined ratings.
-    unit: Option<Vec<UnitFile>>,
-    efficiency_speed_rpm: Option<Vec<f64>>,
-    efficiency_torque_nm: Option<Vec<f64>>,
-    efficiency: Option<Vec<Vec<f64>>>,
-    torque_constant_nm_per_a: Option<f64>,
-    armature_resistance_ohm: Option<f64>,
-    armature_inductance_h: Option<f64>,
-    max_voltage_v: Option<f64>,
-    current_loop_time_constant_s: Option<f64>,
-    gain_controller: Option<PiGain>,
+section! {
+    /// `[motor]`: the traction machines, a generic or measured map, or the paper's DC machine.
+    #[derive(Debug, Clone)]
+    pub(super) struct MotorFile, defaults MotorFileDefaults {
+        kind as "type": String => (required) ["", "\"map\" or \"dc\"", None, "an efficiency-map machine, or the paper's separately excited DC machine", Set("\"map\"")];
+        peak_power_kw: f64 => (required) ["kW", "> 0", Some((1.0, 2_000.0)), "peak mechanical power (all machines together)", Set("300.0")];
+        peak_torque_nm: f64 => (required) ["N·m", "> 0", None, "peak torque at the motor shaft", Set("510.0")];
+        max_speed_rpm: f64 => (required) ["rpm", "> 0", None, "top motor speed", Set("18000.0")];
+        regen_peak_power_kw: f64 => (optional "the same as peak_power_kw") ["kW", "> 0", None, "peak regenerative (braking) power, map motors", Set("75.0")];
+        regen_peak_torque_nm: f64 => (optional "the same as peak_torque_nm") ["N·m", "> 0", None, "peak regenerative torque, map motors", Set("300.0")];
+        rotor_inertia_kg_m2: f64 => (default 0.0) ["kg·m²", "≥ 0", None, "rotor inertia, at motor speed (reflected through the gear ratio)", Commented("0.0")];
+        generic_map_power_kw: f64 => (optional "peak_power_kw") ["kW", "> 0", None, "the rating the generic loss map is scaled to (the continuous rating of a machine whose peak is short-term)", Set("211.0")];
+        machine: String => (given_or "permanent_magnet".to_string(), shown "\"permanent_magnet\"") ["", "\"permanent_magnet\", \"induction\" or \"separately_excited\"", None, "the kind of machine the generic map models", Commented("\"permanent_magnet\"")];
+        loss_scale: f64 => (given_or 1.0) ["", "≥ 0", None, "a factor on every loss term of the generic map", Commented("1.0")];
+        inverter_linear_loss_fraction: f64 => (given_or 0.0) ["", "0 to 1", None, "the inverter's loss ∝ phase current (switching, an IGBT's knee), folded into the generic map: its share of each machine's peak power at its peak current (the current taken as the torque's share of the peak); then [inverter] is usually efficiency 1, and the ledger's motor line holds both", Commented("0.015")];
+        inverter_quadratic_loss_fraction: f64 => (given_or 0.0) ["", "0 to 1", None, "the inverter's resistive conduction loss ∝ current², folded into the generic map as the linear one", Commented("0.01")];
+        pub(super) drag_in_road_load: bool => (default false) ["", "true or false; true needs a coastdown road load", None, "the coastdown was run with this drive turning unpowered, so its force already holds the machines' drag (their loss at zero torque: a PM rotor's iron loss, windage): the generic map then counts only the losses above it", Set("true")];
+        efficiency_speed_rpm: Vec<f64> => (optional "the generic map") ["rpm", "rising", None, "a measured map's speeds (with efficiency_torque_nm and efficiency)", Commented("[0.0, 6000.0, 12000.0, 18000.0]")];
+        efficiency_torque_nm: Vec<f64> => (optional "the generic map") ["N·m", "rising, ≥ 0", None, "a measured map's torques (|torque|: the map serves both directions)", Commented("[0.0, 250.0, 510.0]")];
+        efficiency: Vec<Vec<f64>> => (optional "the generic map") ["", "more than 0, at most 1; one row per speed", None, "a measured map: efficiency at each speed (rows) and torque (columns)", Commented("[[0.80, 0.85, 0.84], [0.85, 0.95, 0.94], [0.85, 0.95, 0.93], [0.85, 0.94, 0.92]]")];
+        torque_constant_nm_per_a: f64 => (optional "type = \"dc\" needs it") ["N·m/A", "> 0", None, "DC machine: torque per armature ampere (= back-EMF per rad/s)", Commented("1.7")];
+        armature_resistance_ohm: f64 => (optional "type = \"dc\" needs it") ["Ω", "> 0", None, "DC machine: armature resistance", Commented("0.05")];
+        armature_inductance_h: f64 => (optional "type = \"dc\" needs it") ["H", "> 0", None, "DC machine: armature inductance", Commented("0.01")];
+        max_voltage_v: f64 => (optional "what drives peak torque at top speed") ["V", "> 0", None, "DC machine: the converter's highest armature voltage", Commented("400.0")];
+        current_loop_time_constant_s: f64 => (given_or 0.005) ["s", "> 0", None, "DC machine: time constant of the chopper's current loop", Commented("0.005")];
+        gain_controller: PiGain => (section optional) [commented];
+        unit: UnitFile => (sections) [];
+    }
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-struct UnitFile {
-    machine: String,
-    /// Share of the combined peak power and torque.
-    power_share: f64,
+section! {
+    /// `[[motor.unit]]`: one machine of a drive of several, with its share of the ratings.
+    #[derive(Debug, Clone)]
+    struct UnitFile, defaults UnitFileDefaults {
+        machine: String => (required) ["", "as motor.machine", None, "a drive of several machines (one [[motor.unit]] each): this one's kind", Commented("\"permanent_magnet\"")];
+        power_share: f64 => (required) ["", "more than 0, at most 1; the shares sum to 1", None, "its share of the combined peak power and torque", Commented("0.6")];
+    }
 }
 
 fn machine(o: &str, key: &str, name: &str) -> Result<Machine> {
@@ -94,7 +86,10 @@ impl MotorFile {
     /// The machines the generic map is built from: `[[motor.unit]]`, or one machine of kind
     /// `machine` at the motor's ratings (or `generic_map_power_kw`).
     fn units(&self, o: &str, p: f64, t: f64) -> Result<Vec<Unit>> {
-        let mut inverter_loss = [0.0; 2];
+        let mut inverter_loss = [
+            MotorFileDefaults::inverter_linear_loss_fraction(),
+            MotorFileDefaults::inverter_quadratic_loss_fraction(),
+        ];
         for (k, (key, v)) in [
             (
                 "motor.inverter_linear_loss_fraction",
@@ -115,10 +110,11 @@ impl MotorFile {
         }
         match &self.unit {
             None => {
-                let kind = match &self.machine {
-                    Some(name) => machine(o, "motor.machine", name)?,
-                    None => Machine::PermanentMagnet,
-                };
+                let name = self
+                    .machine
+                    .clone()
+                    .unwrap_or_else(MotorFileDefaults::machine);
+                let kind = machine(o, "motor.machine", &name)?;
                 let loss_power = match self.generic_map_power_kw {
                     Some(v) => {
                         require_positive(o, "motor.generic_map_power_kw", v).map(|_| v * 1e3)?
@@ -224,7 +220,7 @@ impl MotorFile {
                         let units = self.units(o, p, t)?;
                         let scale = match self.loss_scale {
                             Some(v) => require_non_negative(o, "motor.loss_scale", v).map(|_| v)?,
-                            None => 1.0,
+                            None => MotorFileDefaults::loss_scale(),
                         };
                         // Ratings near the limits of f64 overflow the grid or its efficiencies.
                         try_drive_map(&units, t, w, scale, self.drag_in_road_load).map_err(|e| match e {
@@ -302,12 +298,11 @@ impl MotorFile {
                         machine.back_emf(w) + machine.armature_resistance_ohm * machine.current(t)
                     }
                 };
-                // A chopper's current loop: a few milliseconds.
                 let tau_c = match self.current_loop_time_constant_s {
                     Some(v) => {
                         require_positive(o, "motor.current_loop_time_constant_s", v).map(|_| v)?
                     }
-                    None => 0.005,
+                    None => MotorFileDefaults::current_loop_time_constant_s(),
                 };
                 if let Some(g) = &self.gain_controller {
                     g.validate(o, "motor.gain_controller")?;

@@ -3,7 +3,6 @@
 //! tonnes, an area in cm², a pack in Wh), so the binary warns, or with `--strict` refuses.
 
 use super::{Powertrain, RoadLoad, Vehicle};
-use crate::keys::{self, Kind};
 
 /// A parameter outside its typical range.
 #[derive(Debug, Clone, PartialEq)]
@@ -110,7 +109,7 @@ impl Vehicle {
                 let typical = if range_of == DRAG_AREA {
                     DRAG_AREA_TYPICAL
                 } else {
-                    keys::typical(Kind::Vehicle, range_of)?
+                    super::file::reader().typical(range_of)?
                 };
                 let (lo, hi) = typical;
                 (!(lo..=hi).contains(&value)).then_some(Implausible {

@@ -4,6 +4,7 @@
 //! envelope (any torque at any speed; the tyres' grip still binds) and a store with no losses
 //! and no limits, of a given usable energy. The ledger's `drive_wh` is the drive's whole loss.
 
+pub(crate) mod file;
 mod run;
 
 use crate::components::map_motor::Envelope;

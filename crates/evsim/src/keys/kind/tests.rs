@@ -5,10 +5,10 @@
 use super::*;
 use crate::{DriveScenario, Scenario, Vehicle};
 
-const MODEL3: &str = include_str!("../../../../vehicles/tesla-model-3-lr-awd-2022.toml");
-const DC: &str = include_str!("../../../../vehicles/paper-dc-ev.toml");
-const PAPER: &str = include_str!("../../../../scenarios/paper.toml");
-const IDEAL: &str = include_str!("../../../../vehicles/ideal-drive-model-3-chassis.toml");
+const MODEL3: &str = include_str!("../../../../../vehicles/tesla-model-3-lr-awd-2022.toml");
+const DC: &str = include_str!("../../../../../vehicles/paper-dc-ev.toml");
+const PAPER: &str = include_str!("../../../../../scenarios/paper.toml");
+const IDEAL: &str = include_str!("../../../../../vehicles/ideal-drive-model-3-chassis.toml");
 
 fn table(text: &str) -> toml::Table {
     text.parse().unwrap()
@@ -123,6 +123,10 @@ film_at_rest_w_per_m2_k = 234.8
 length_m = 5.7
 area_m2 = 10.07
 other_heat_w = 0.0
+[coolant]
+heat_capacity_j_per_k = 40000.0
+conductance_to_pack_w_per_k = 30.0
+radiator_w_per_k = 70.0
 [hvac]
 set_point_c = 22.0
 heater = \"heat_pump\"
