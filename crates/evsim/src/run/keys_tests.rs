@@ -7,11 +7,13 @@
 //! is drawn with no change here; it holds every key of the Model 3's file and the optional
 //! limits the shipped files leave out.
 
+use super::api::{run, Paths, RunSpec};
 use super::backward::run_backward_on;
 use super::follow_tests::{one_at_a_time_or_error, two_rc_pairs};
 use super::paths::{Choice, Kernel, Width};
 use super::prepared::PreparedCycle;
 use crate::cycle::builtin;
+use crate::thermal::Ambient;
 use crate::vehicle::Vehicle;
 use proptest::prelude::*;
 
@@ -60,6 +62,34 @@ fn full_other_forms() -> String {
             "generic_map_power_kw = 211.0\n",
             "generic_map_power_kw = 211.0\nloss_scale = 0.6\ninverter_linear_loss_fraction = 0.01\ninverter_quadratic_loss_fraction = 0.005\n",
         )
+}
+
+/// A `[thermal]` section with every key set: the pack's charge limit by temperature, its heater
+/// and chiller, a coolant loop, fresh air and other heat into the cabin, and (with
+/// `heat_pump`) a heat pump for the cabin.
+fn thermal_section(heat_pump: bool) -> String {
+    let heater = if heat_pump {
+        "heater = \"heat_pump\"\nheat_pump_fraction_of_carnot = 0.3\n\
+         heat_pump_capacity_w = 4000.0\nheat_pump_min_ambient_c = -15.0\n"
+    } else {
+        "heater = \"resistance\"\n"
+    };
+    format!(
+        "\n[thermal]\nstep_s = 60.0\n\n\
+         [thermal.pack]\nheat_capacity_j_per_k = 300000.0\nconductance_to_ambient_w_per_k = 20.0\n\
+         conductance_to_cabin_w_per_k = 2.0\nactivation_energy_j_per_mol = 20000.0\n\
+         reference_c = 22.0\ncharge_limit_c = [-10.0, 0.0, 10.0]\n\
+         charge_limit_kw = [10.0, 30.0, 150.0]\nheater_capacity_w = 3000.0\n\
+         heater_set_point_c = 5.0\nchiller_capacity_w = 4000.0\nchiller_set_point_c = 35.0\n\
+         chiller_cop = 3.0\n\n\
+         [thermal.cabin]\nheat_capacity_j_per_k = 80000.0\nshell_w_per_m2_k = 12.0\n\
+         film_at_rest_w_per_m2_k = 200.0\nlength_m = 4.7\narea_m2 = 10.0\n\
+         fresh_air_kg_per_s = 0.02\nother_heat_w = 300.0\n\n\
+         [thermal.coolant]\nheat_capacity_j_per_k = 40000.0\nconductance_to_pack_w_per_k = 50.0\n\
+         radiator_w_per_k = 300.0\n\n\
+         [thermal.hvac]\nset_point_c = 22.0\n{heater}heating_capacity_w = 6000.0\n\
+         cooling_capacity_w = 5000.0\ncooling_fraction_of_carnot = 0.2\ncop_max = 8.0\n"
+    )
 }
 
 /// Keys of the vehicle file that the draws leave out, and why.
@@ -116,43 +146,16 @@ fn not_drawn(key: &str) -> bool {
         || key.starts_with("inverter.efficiency_")
         // The inverter's loss model, which builds such a table.
         || ["inverter.switching_loss_fraction", "inverter.conduction_loss_fraction", "inverter.rated_power_kw"].contains(&key)
-        // Read by a run at an ambient temperature alone, which sets the vehicle's resistances
-        // and auxiliary draw anew for each stretch (`run::thermal`); those are drawn here.
-        || key.starts_with("thermal.")
         // Another powertrain's (`powertrain::ideal`, held to its references by its own tests)
         // and the key that picks it.
         || key == "powertrain"
         || key.starts_with("ideal.")
-}
-
-/// The keys a section of the vehicle file takes, as its error for an unknown key lists them.
-fn section_keys(section: &str) -> Vec<String> {
-    let set = if section.is_empty() {
-        "zzz_unknown=1".to_string()
-    } else {
-        format!("{section}.zzz_unknown=1")
-    };
-    let e = Vehicle::from_toml_str("t", MODEL3, &[set])
-        .unwrap_err()
-        .to_string();
-    // "unknown field `zzz_unknown`, expected one of `a`, `b`, ... in `section`": the names
-    // between "expected" and the line's end.
-    let listed = e.split("expected").nth(1).unwrap_or_default();
-    let listed = listed.lines().next().unwrap_or_default();
-    let names: Vec<String> = listed
-        .split('`')
-        .skip(1)
-        .step_by(2)
-        .map(|k| {
-            if section.is_empty() {
-                k.to_string()
-            } else {
-                format!("{section}.{k}")
-            }
-        })
-        .collect();
-    assert!(!names.is_empty(), "{section}: {e}");
-    names
+        // A DC machine's controller, which takes no fast path.
+        || key.starts_with("motor.gain_controller.")
+        // The generic map's machines (see `motor.unit`).
+        || key.starts_with("motor.unit.")
+        // Text: the thermal draws take each heater.
+        || key == "thermal.hvac.heater"
 }
 
 /// Every key the vehicle file takes is drawn (in [`full`] or [`full_other_forms`]) or left out
@@ -160,20 +163,18 @@ fn section_keys(section: &str) -> Vec<String> {
 #[test]
 fn every_key_of_the_vehicle_file_is_drawn_or_left_out_for_a_reason() {
     let mut drawn = Vec::new();
-    for text in [full(), full_other_forms()] {
+    for text in [full(), full_other_forms(), full() + &thermal_section(true)] {
         let table: toml::Table = text.parse().unwrap();
         let mut k = Vec::new();
         keys(&table, "", &mut k);
         drawn.extend(k.iter().map(|k| k.path().to_string()));
     }
-    let sections: Vec<String> = section_keys("")
-        .into_iter()
-        .filter(|k| !["name", "description", "powertrain"].contains(&k.as_str()))
-        .collect();
+    // The vehicle file's schema, from which its reader is built: every key it reads.
     let mut missing = Vec::new();
-    for key in sections.iter().flat_map(|s| section_keys(s)) {
-        if !drawn.contains(&key) && !not_drawn(&key) {
-            missing.push(key);
+    for key in crate::keys::Kind::Vehicle.keys() {
+        let path = key.path.replace("[]", "");
+        if !drawn.contains(&path) && !not_drawn(&path) {
+            missing.push(path);
         }
     }
     assert!(
@@ -312,6 +313,36 @@ proptest! {
                 let paths = Choice { block: true, kernel, width };
                 let run = run_backward_on(v, &c, 0, paths).map(crate::results::Run::without_paths);
                 prop_assert_eq!(&format!("{run:?}"), want, "blocks, {:?}", kernel);
+            }
+        }
+    }
+
+    /// Four cars with every key drawn, the `[thermal]` section's too, each at an ambient drawn
+    /// from cold to hot (soaked at it, or at 22 °C): every path gives the run at that ambient
+    /// as `Runner::step` alone does, to the bit, or the same error.
+    #[test]
+    fn every_thermal_key_drawn_gives_the_same_run_on_every_path(
+        seed: u64,
+        cycle in 0usize..3,
+        heat_pump: bool,
+        ambient_c in -20.0f64..40.0,
+        soaked: bool,
+    ) {
+        let text = full() + &thermal_section(heat_pump);
+        let table: toml::Table = text.parse().unwrap();
+        let mut all = Vec::new();
+        keys(&table, "", &mut all);
+        prop_assert!(all.iter().filter(|k| k.path().starts_with("thermal.")).count() >= 28);
+        let c = PreparedCycle::new(&builtin(["udds", "us06", "hwfet"][cycle]).unwrap());
+        let ambient = Some(Ambient { ambient_c, soak_c: (!soaked).then_some(22.0) });
+        let spec = RunSpec::backward().at(ambient);
+        for l in 0..4u64 {
+            let v = draw_vehicle(&text, &all, seed ^ (l + 1).wrapping_mul(0x2545_F491_4F6C_DD1D));
+            prop_assert!(v.thermal.is_some());
+            let want = format!("{:?}", run(&v, &c, &spec.on(Paths::OneAtATime)).map(crate::results::Run::without_paths));
+            for paths in [Paths::Fast, Paths::Portable] {
+                let got = run(&v, &c, &spec.on(paths)).map(crate::results::Run::without_paths);
+                prop_assert_eq!(&format!("{got:?}"), &want, "{:?}", paths);
             }
         }
     }

@@ -5,6 +5,8 @@ pub mod backward;
 pub(crate) mod boundary;
 pub(crate) mod core;
 #[cfg(test)]
+mod every_path_tests;
+#[cfg(test)]
 mod follow_tests;
 pub mod forward;
 pub mod ftp;

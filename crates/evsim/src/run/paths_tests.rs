@@ -2,10 +2,11 @@
 //! the steps it took when these figures were written down (a new parameter it does not
 //! handle, a test that no longer holds) fails here instead of only slowing the run.
 //!
-//! The figures are those of the build the fast paths were written for, counted on this
-//! machine's widest lanes (AVX-512 where it has them, else AVX2); a CPU without AVX2 takes
-//! every step in blocks a step at a time, which the last test checks instead.
+//! The figures are those of the build the fast paths were written for. The block's choice of
+//! steps does not hang on the lanes it runs in, so every CPU holds the build's own target
+//! (`Paths::Portable`) to them, and a CPU with AVX2 or AVX-512 its widest lanes too.
 
+use super::api::Paths;
 use super::backward::run_backward_on;
 use super::follow_tests::two_rc_pairs;
 use super::paths::{Choice, Kernel, PathCounts};
@@ -18,12 +19,12 @@ const MODEL3: &str = include_str!("../../../../vehicles/tesla-model-3-lr-awd-202
 const BOLT: &str = include_str!("../../../../vehicles/chevrolet-bolt-ev-2017.toml");
 const BOLT_2020: &str = include_str!("../../../../vehicles/chevrolet-bolt-ev-2020.toml");
 
-/// The counts of `text` with `set` on `cycle`, summary only.
-fn counts(text: &str, set: &[&str], cycle: &str) -> PathCounts {
+/// The counts of `text` with `set` on `cycle` on `paths`, summary only.
+fn counts(text: &str, set: &[&str], cycle: &str, paths: Choice) -> PathCounts {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
     let v = Vehicle::from_toml_str("t", text, &set).unwrap();
     let c = PreparedCycle::new(&builtin(cycle).unwrap());
-    let paths = run_backward_on(&v, &c, 0, Choice::detect()).unwrap().paths;
+    let paths = run_backward_on(&v, &c, 0, paths).unwrap().paths;
     assert_eq!(
         paths.total(),
         c.steps.len(),
@@ -49,8 +50,9 @@ type Case<'a> = (&'a str, &'a str, &'a [&'a str], &'a str, [usize; 3]);
 /// binds, its steps go one at a time.
 #[test]
 fn the_standard_runs_take_the_fast_paths_they_took() {
-    if Kernel::detect() == Kernel::Portable {
-        return;
+    let mut on = vec![("the build's target", Paths::Portable.choice())];
+    if Kernel::detect() != Kernel::Portable {
+        on.push(("this CPU's widest lanes", Choice::detect()));
     }
     let two = two_rc_pairs(MODEL3);
     let cases: [Case<'_>; 10] = [
@@ -73,10 +75,14 @@ fn the_standard_runs_take_the_fast_paths_they_took() {
     ];
     let mut wrong = Vec::new();
     for (what, text, set, cycle, want) in cases {
-        let p = counts(text, set, cycle);
-        let got = [p.step, p.stretch, p.block];
-        if got != want {
-            wrong.push(format!("{what} on {cycle}: {got:?}, written down {want:?}"));
+        for (lanes, paths) in &on {
+            let p = counts(text, set, cycle, *paths);
+            let got = [p.step, p.stretch, p.block];
+            if got != want {
+                wrong.push(format!(
+                    "{what} on {cycle} in {lanes}: {got:?}, written down {want:?}"
+                ));
+            }
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
