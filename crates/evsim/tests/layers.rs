@@ -295,3 +295,26 @@ fn the_check_finds_a_use_of_a_higher_layer() {
         ]
     );
 }
+
+/// A file over 500 lines holds more than one thing: every source file of the library and of
+/// the shells (the binary, the binding) stays within it.
+#[test]
+fn no_source_file_is_over_500_lines() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut files = Vec::new();
+    for dir in ["evsim/src", "evsim-cli/src", "evsim-py/src"] {
+        let dir = root.join(dir);
+        if dir.is_dir() {
+            sources(&dir, &mut files);
+        }
+    }
+    assert!(files.len() > 100, "{} files", files.len());
+    let long: Vec<String> = files
+        .iter()
+        .filter_map(|f| {
+            let lines = std::fs::read_to_string(f).unwrap().lines().count();
+            (lines > 500).then(|| format!("{} ({lines} lines)", f.display()))
+        })
+        .collect();
+    assert!(long.is_empty(), "over 500 lines: {long:?}");
+}

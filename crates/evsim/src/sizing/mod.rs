@@ -9,6 +9,7 @@ pub mod objective;
 pub mod pareto;
 pub mod search;
 pub mod spec;
+mod variable;
 
 pub use control::{ControlResult, EnergyManagement};
 pub use evaluate::{Check, Design, Evaluator, MASS_TOLERANCE_KG};
