@@ -93,6 +93,16 @@ impl Powertrain {
     pub fn max_speed(&self) -> f64 {
         each_drive!(self, |p| p.max_speed())
     }
+
+    /// The drive's peak motoring power at the shaft, W (`None`: no envelope).
+    pub fn peak_power_w(&self) -> Option<f64> {
+        each_drive!(self, |p| p.peak_power_w())
+    }
+
+    /// The most the drive draws from its pack at full torque, W (`None`: no pack).
+    pub fn full_torque_demand_w(&self, ch: &Chassis) -> Option<f64> {
+        each_drive!(self, |p| Drive::full_torque_demand_w(p, ch))
+    }
 }
 
 /// How a run starts a powertrain.
@@ -208,4 +218,11 @@ pub(crate) trait Drive: Sized {
 
     /// The driven shaft's top speed, rad/s.
     fn max_speed(&self) -> f64;
+
+    /// The drive's peak motoring power at the shaft, W (`None`: no envelope).
+    fn peak_power_w(&self) -> Option<f64>;
+
+    /// The most the drive draws from its pack at full torque anywhere on its speed range, W
+    /// (`None`: no pack to draw from).
+    fn full_torque_demand_w(&self, ch: &Chassis) -> Option<f64>;
 }

@@ -12,7 +12,7 @@ use super::backward::RunState;
 use super::paths::Choice;
 use super::prepared::CycleStep;
 use crate::error::Result;
-use crate::powertrain::{each_drive, Drive, Powertrain, Start};
+use crate::powertrain::{each_drive, Drive, Start};
 use crate::vehicle::Vehicle;
 
 /// What a full-throttle ask exceeds the current speed by, per second, m/s².
@@ -194,11 +194,8 @@ pub fn battery_power_w(veh: &Vehicle) -> Option<(f64, f64)> {
     /// The pulse, s.
     const PULSE_S: f64 = 10.0;
     let ch = &veh.chassis;
-    let (pack, demand) = match &veh.powertrain {
-        Powertrain::Electric(e) => (&e.battery, e.full_torque_demand_w(ch)),
-        Powertrain::Dc(e) => (&e.battery, e.full_torque_demand_w(ch)),
-        Powertrain::Ideal(_) => return None,
-    };
+    let pack = veh.powertrain.battery()?;
+    let demand = veh.powertrain.full_torque_demand_w(ch)?;
     let soc = pack.soc_min;
     let mut state = pack.initial_state(soc);
     let c = pack.circuit(&mut state, &pack.constants(PULSE_S));

@@ -2,7 +2,7 @@
 //! vehicle may be anything) but is most often a mistake of unit or magnitude (a mass in
 //! tonnes, an area in cm², a pack in Wh), so the binary warns, or with `--strict` refuses.
 
-use super::{Powertrain, RoadLoad, Vehicle};
+use super::{RoadLoad, Vehicle};
 
 /// A parameter outside its typical range.
 #[derive(Debug, Clone, PartialEq)]
@@ -95,12 +95,7 @@ impl Vehicle {
                 ),
             ]),
         }
-        let power_w = match &self.powertrain {
-            Powertrain::Electric(e) => Some(e.motor.peak_power_w),
-            Powertrain::Dc(e) => Some(e.motor.peak_power_w),
-            Powertrain::Ideal(_) => None,
-        };
-        if let Some(p) = power_w {
+        if let Some(p) = self.powertrain.peak_power_w() {
             checks.push(("motor.peak_power_kw", "motor.peak_power_kw", p / 1e3, "kW"));
         }
         checks

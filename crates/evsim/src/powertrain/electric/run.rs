@@ -154,6 +154,14 @@ macro_rules! variant {
             fn max_speed(&self) -> f64 {
                 self.motor.max_speed()
             }
+
+            fn peak_power_w(&self) -> Option<f64> {
+                Some(self.motor.peaks().1)
+            }
+
+            fn full_torque_demand_w(&self, ch: &crate::chassis::Chassis) -> Option<f64> {
+                Some(Electric::full_torque_demand_w(self, ch))
+            }
         }
     };
 }

@@ -341,4 +341,12 @@ impl Drive for Ideal {
     fn max_speed(&self) -> f64 {
         f64::INFINITY
     }
+
+    fn peak_power_w(&self) -> Option<f64> {
+        None
+    }
+
+    fn full_torque_demand_w(&self, _ch: &crate::chassis::Chassis) -> Option<f64> {
+        None
+    }
 }
