@@ -8,6 +8,10 @@
 //! - Range: usable battery energy ÷ adjusted battery energy per mile, per cycle, and combined
 //!   55/45 arithmetically (the EPA combines ranges by distance share). EPA's own range test
 //!   drives the multi-cycle procedure to depletion; this uses the single-cycle consumption.
+//! - An engine vehicle (`fuel`): the EPA's derived five-cycle figures from the FTP-75's
+//!   composite and the HWFET (40 CFR 600.210-12(a)(2)): city = 1/(0.003259 + 1.1805/FTP mpg),
+//!   highway = 1/(0.001376 + 1.3466/HWFET mpg), combined 55/45 harmonically; CO2 55/45 of the
+//!   two tests' grams per mile.
 
 use serde::Serialize;
 
@@ -62,22 +66,83 @@ pub struct Label {
     /// The ambient temperature the cycles were run at, soaked at it, °C (`None`: isothermal).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ambient_c: Option<f64>,
+    /// An engine vehicle's fuel economy label.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fuel: Option<FuelLabel>,
 }
 
-/// The cycle's figures, and the usable energy the range is of, kWh.
-fn figures(vehicle: &Vehicle, cycle: &str, ambient_c: Option<f64>) -> Result<(CycleFigures, f64)> {
+/// An engine vehicle's label: the derived five-cycle method on the FTP-75 and the HWFET.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FuelLabel {
+    /// The method (`"derived 5-cycle"`).
+    pub method: String,
+    /// The fuel.
+    pub fuel: String,
+    /// Unadjusted: the FTP-75's composite and the HWFET's, mpg.
+    pub ftp_mpg_unadjusted: f64,
+    /// The HWFET's, mpg.
+    pub hwfet_mpg_unadjusted: f64,
+    /// The label's city figure, mpg.
+    pub city_mpg: f64,
+    /// The label's highway figure, mpg.
+    pub highway_mpg: f64,
+    /// The label's combined figure, mpg.
+    pub combined_mpg: f64,
+    /// CO2, 55 % the FTP-75's and 45 % the HWFET's grams per mile.
+    pub co2_g_per_mi: f64,
+}
+
+impl FuelLabel {
+    /// The label from the two tests' unadjusted mpg and grams of CO2 a mile.
+    pub fn derived(fuel: &str, ftp: (f64, f64), hwfet: (f64, f64)) -> Self {
+        let inv = |x: f64| if x > 0.0 { 1.0 / x } else { 0.0 };
+        let city = inv(0.003259 + 1.1805 * inv(ftp.0));
+        let highway = inv(0.001376 + 1.3466 * inv(hwfet.0));
+        FuelLabel {
+            method: "derived 5-cycle".to_string(),
+            fuel: fuel.to_string(),
+            ftp_mpg_unadjusted: ftp.0,
+            hwfet_mpg_unadjusted: hwfet.0,
+            city_mpg: city,
+            highway_mpg: highway,
+            combined_mpg: inv(CITY_SHARE * inv(city) + (1.0 - CITY_SHARE) * inv(highway)),
+            co2_g_per_mi: CITY_SHARE * ftp.1 + (1.0 - CITY_SHARE) * hwfet.1,
+        }
+    }
+}
+
+/// The cycle's run.
+fn cycle_run(
+    vehicle: &Vehicle,
+    cycle: &str,
+    ambient_c: Option<f64>,
+) -> Result<crate::results::vehicle::VehicleSummary> {
     let c = builtin(cycle)
         .ok_or_else(|| Error::invalid("<label>", "cycle", format!("{cycle} is not built in")))?;
     let soaked = ambient_c.map(|ambient_c| Ambient {
         ambient_c,
         soak_c: None,
     });
-    let run = run(
+    Ok(run(
         vehicle,
         &PreparedCycle::new(&c),
         &RunSpec::backward().at(soaked),
-    )?;
-    let s = run.summary;
+    )?
+    .summary)
+}
+
+/// The cycle's figures, the usable energy the range is of, kWh, and the run's fuel.
+#[allow(clippy::type_complexity)]
+fn figures(
+    vehicle: &Vehicle,
+    cycle: &str,
+    ambient_c: Option<f64>,
+) -> Result<(CycleFigures, f64, Option<(String, f64, f64)>)> {
+    let s = cycle_run(vehicle, cycle, ambient_c)?;
+    let fuel = s
+        .fuel
+        .as_ref()
+        .map(|f| (f.fuel.clone(), f.fuel_economy_mpg, f.co2_g_per_mi));
     let usable_wh = s.usable_energy_kwh * 1e3;
     let adjusted_battery = s.consumption_wh_per_mi / ADJUSTMENT;
     let f = CycleFigures {
@@ -91,7 +156,7 @@ fn figures(vehicle: &Vehicle, cycle: &str, ambient_c: Option<f64>) -> Result<(Cy
             0.0
         },
     };
-    Ok((f, s.usable_energy_kwh))
+    Ok((f, s.usable_energy_kwh, fuel))
 }
 
 /// Runs the city and highway cycles and derives the label.
@@ -102,8 +167,23 @@ pub fn label(vehicle: &Vehicle) -> Result<Label> {
 /// [`label`] with each cycle run at `ambient_c` (soaked at it), for a vehicle with a thermal
 /// model (`[thermal]`): winter's or summer's figures and range, the HVAC included.
 pub fn label_at(vehicle: &Vehicle, ambient_c: Option<f64>) -> Result<Label> {
-    let (city, usable_energy_kwh) = figures(vehicle, "udds", ambient_c)?;
-    let (highway, _) = figures(vehicle, "hwfet", ambient_c)?;
+    let (city, usable_energy_kwh, city_fuel) = figures(vehicle, "udds", ambient_c)?;
+    let (highway, _, highway_fuel) = figures(vehicle, "hwfet", ambient_c)?;
+    // An engine vehicle's label: the FTP-75's composite (its cold start where the thermal
+    // model has one) and the HWFET.
+    let fuel = match (city_fuel, highway_fuel) {
+        (Some(_), Some((name, hwfet_mpg, hwfet_co2))) => {
+            let ftp = cycle_run(vehicle, "ftp75", ambient_c)?;
+            ftp.fuel.map(|f| {
+                FuelLabel::derived(
+                    &name,
+                    (f.fuel_economy_mpg, f.co2_g_per_mi),
+                    (hwfet_mpg, hwfet_co2),
+                )
+            })
+        }
+        _ => None,
+    };
     let harmonic = |c: f64, h: f64| {
         if c > 0.0 && h > 0.0 {
             1.0 / (CITY_SHARE / c + (1.0 - CITY_SHARE) / h)
@@ -129,5 +209,23 @@ pub fn label_at(vehicle: &Vehicle, ambient_c: Option<f64>) -> Result<Label> {
         range_km: range_mi * MI_KM,
         usable_energy_kwh,
         ambient_c: ambient_c.filter(|_| vehicle.thermal.is_some()),
+        fuel,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// EPA's derived formulas by hand: FTP 36.2 mpg gives city 1/(0.003259 + 1.1805/36.2) =
+    /// 27.879 mpg; HWFET 57.1 gives highway 1/(0.001376 + 1.3466/57.1) = 40.065; combined
+    /// 1/(0.55/27.879 + 0.45/40.065) = 32.30.
+    #[test]
+    fn the_derived_five_cycle_formulas() {
+        let l = FuelLabel::derived("gasoline", (36.2, 245.6), (57.1, 155.9));
+        assert!((l.city_mpg - 27.879).abs() < 1e-3, "{}", l.city_mpg);
+        assert!((l.highway_mpg - 40.065).abs() < 1e-3, "{}", l.highway_mpg);
+        assert!((l.combined_mpg - 32.30).abs() < 1e-2, "{}", l.combined_mpg);
+        assert!((l.co2_g_per_mi - (0.55 * 245.6 + 0.45 * 155.9)).abs() < 1e-9);
+    }
 }

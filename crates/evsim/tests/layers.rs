@@ -31,6 +31,8 @@ const LAYERS: &[&[&str]] = &[
         "paper::quadrature",
         "paper::stats",
         "powertrain::dc::results",
+        "powertrain::conventional::results",
+        "powertrain::conventional::fuel",
     ],
     // 2. The run's kernel: its state, books, prepared cycle, paths, searches, summary.
     &[

@@ -5,7 +5,7 @@ use super::plot::{Figure, Panel, Series};
 use crate::results::{History, VehicleSummary};
 use crate::vehicle::Vehicle;
 
-/// Speed trace, power flow, battery state.
+/// Speed trace, power flow, and the battery's state or the engine's and gearbox's.
 pub fn vehicle_figures<'a>(h: &'a History, s: &VehicleSummary, _v: &Vehicle) -> Vec<Figure<'a>> {
     let x: &[f64] = h.time_s();
     let c = |name: &str| h.column_or_empty(name);
@@ -37,21 +37,28 @@ pub fn vehicle_figures<'a>(h: &'a History, s: &VehicleSummary, _v: &Vehicle) -> 
             vec![Series::new("", c("grade_pct"), 1.0)],
         ));
     }
-    vec![
+    let has = |name: &str| h.column(name).is_some();
+    let mut power = vec![Series::new("wheels", c("wheel_power_w"), 1e-3)];
+    if has("fuel_power_w") {
+        power.push(Series::new("fuel", c("fuel_power_w"), 1e-3));
+    } else {
+        power.push(Series::new("battery", c("battery_power_w"), 1e-3));
+    }
+    power.push(Series::new(
+        "friction brakes",
+        c("friction_brake_power_w"),
+        -1e-3,
+    ));
+    let mut figures = vec![
         fig("speed", title("Speed"), speed),
         fig(
             "power",
             title("Power flow"),
-            vec![Panel::new(
-                "power (kW)",
-                vec![
-                    Series::new("wheels", c("wheel_power_w"), 1e-3),
-                    Series::new("battery", c("battery_power_w"), 1e-3),
-                    Series::new("friction brakes", c("friction_brake_power_w"), -1e-3),
-                ],
-            )],
+            vec![Panel::new("power (kW)", power)],
         ),
-        fig(
+    ];
+    if has("soc") {
+        figures.push(fig(
             "battery",
             title("Battery"),
             vec![
@@ -65,8 +72,26 @@ pub fn vehicle_figures<'a>(h: &'a History, s: &VehicleSummary, _v: &Vehicle) -> 
                     vec![Series::new("", c("battery_voltage_v"), 1.0)],
                 ),
             ],
-        ),
-    ]
+        ));
+    }
+    if has("gear") {
+        figures.push(fig(
+            "engine",
+            title("Engine and gears"),
+            vec![
+                Panel::new("gear", vec![Series::new("", c("gear"), 1.0)]),
+                Panel::new(
+                    "engine speed (rpm)",
+                    vec![Series::new("", c("engine_speed_rpm"), 1.0)],
+                ),
+                Panel::new(
+                    "fuel (g/s)",
+                    vec![Series::new("", c("fuel_rate_g_per_s"), 1.0)],
+                ),
+            ],
+        ));
+    }
+    figures
 }
 
 /// The charts of a vehicle run besides its time series.

@@ -9,7 +9,8 @@
 //! - [`dc`]: the paper's DC machine in a car (the battery-electric drive's step with the DC
 //!   machine's losses, and, forward-facing, its armature current and gain loop as states);
 //! - [`ideal`]: a drive of fixed efficiency from an ideal store, what the car would use with a
-//!   perfect drive.
+//!   perfect drive;
+//! - [`conventional`]: the conventional drive, an engine through a stepped gearbox burning a fuel.
 //!
 //! A kind gives its step (a candidate end speed's figures, its limits, the search where one
 //! binds), its state and caches, its ledger lines, its history columns and its summary; the run
@@ -17,6 +18,7 @@
 //! [`Drive`]. The loops are generic over it, so each kind's step is compiled into them (no
 //! trait object in the hot loop); [`each_drive`] is the one `match` that picks the kind.
 
+pub mod conventional;
 pub mod dc;
 pub mod electric;
 pub mod ideal;
@@ -31,6 +33,7 @@ use crate::run::core::Core;
 pub(crate) use crate::run::core::Limit;
 use crate::run::prepared::{CycleStep, PreparedCycle};
 
+pub use conventional::Conventional;
 pub use dc::DcTraction;
 pub use electric::Electric;
 pub use ideal::Ideal;
@@ -44,6 +47,8 @@ pub enum Powertrain {
     Dc(Electric<DcTraction>),
     /// A drive of fixed efficiency from an ideal energy store.
     Ideal(Ideal),
+    /// An engine through a stepped gearbox, burning a fuel.
+    Conventional(Conventional),
 }
 
 /// Runs `$body` with `$p` bound to the powertrain `$pt`'s own kind (a reference to the
@@ -54,6 +59,7 @@ macro_rules! each_drive {
             $crate::powertrain::Powertrain::Electric($p) => $body,
             $crate::powertrain::Powertrain::Dc($p) => $body,
             $crate::powertrain::Powertrain::Ideal($p) => $body,
+            $crate::powertrain::Powertrain::Conventional($p) => $body,
         }
     };
 }
@@ -66,6 +72,7 @@ impl Powertrain {
             Powertrain::Electric(_) => "electric",
             Powertrain::Dc(_) => "dc",
             Powertrain::Ideal(_) => "ideal",
+            Powertrain::Conventional(_) => "conventional",
         }
     }
 
@@ -92,6 +99,11 @@ impl Powertrain {
     /// The driven shaft's top speed (the final drive's input), rad/s.
     pub fn max_speed(&self) -> f64 {
         each_drive!(self, |p| p.max_speed())
+    }
+
+    /// See [`Drive::complete`].
+    pub(crate) fn complete(&self, summary: &mut crate::results::vehicle::VehicleSummary) {
+        each_drive!(self, |p| p.complete(summary))
     }
 
     /// The drive's peak motoring power at the shaft, W (`None`: no envelope).
@@ -221,6 +233,10 @@ pub(crate) trait Drive: Sized {
 
     /// The drive's peak motoring power at the shaft, W (`None`: no envelope).
     fn peak_power_w(&self) -> Option<f64>;
+
+    /// Completes a finished run's summary with the figures that need the whole run (an engine
+    /// drive's FTP-75 composite fuel economy, from the weighting the run loops did).
+    fn complete(&self, _summary: &mut crate::results::vehicle::VehicleSummary) {}
 
     /// The most the drive draws from its pack at full torque anywhere on its speed range, W
     /// (`None`: no pack to draw from).

@@ -252,6 +252,9 @@ pub struct VehicleSummary {
     /// Wh/mi.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ftp_weighted_wh_per_mi_wall: Option<f64>,
+    /// A conventional drive's fuel: mass, volume, economy, CO2, gears.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fuel: Option<crate::powertrain::conventional::results::FuelSummary>,
     /// A run at an ambient temperature: its temperatures and heat books.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub thermal: Option<Box<crate::thermal::ThermalSummary>>,

@@ -175,7 +175,7 @@ pub fn run(vehicle: &Vehicle, cycle: &PreparedCycle, spec: &RunSpec) -> Result<R
     let paths = spec.paths.choice();
     let save_interval = spec.record.save_interval();
     let ambient = spec.ambient.filter(|_| vehicle.thermal.is_some());
-    match (spec.mode, ambient) {
+    let mut run = match (spec.mode, ambient) {
         (Mode::Backward, None) => backward::run_backward_on(vehicle, cycle, save_interval, paths),
         (Mode::Backward, Some(a)) => {
             thermal::run_backward_at_on(vehicle, cycle, save_interval, a, paths)
@@ -197,5 +197,7 @@ pub fn run(vehicle: &Vehicle, cycle: &PreparedCycle, spec: &RunSpec) -> Result<R
                 Some(a) => forward::run_forward_at_on(vehicle, cycle, options, a, paths),
             }
         }
-    }
+    }?;
+    vehicle.powertrain.complete(&mut run.summary);
+    Ok(run)
 }

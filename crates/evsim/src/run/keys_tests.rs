@@ -146,10 +146,14 @@ fn not_drawn(key: &str) -> bool {
         || key.starts_with("inverter.efficiency_")
         // The inverter's loss model, which builds such a table.
         || ["inverter.switching_loss_fraction", "inverter.conduction_loss_fraction", "inverter.rated_power_kw"].contains(&key)
-        // Another powertrain's (`powertrain::ideal`, held to its references by its own tests)
+        // Other powertrains' (`powertrain::ideal`, `powertrain::conventional`, held to their references
+        // by their own tests; neither has a fast path)
         // and the key that picks it.
         || key == "powertrain"
         || key.starts_with("ideal.")
+        || key.starts_with("engine.")
+        || key.starts_with("transmission.")
+        || key.starts_with("fuel.")
         // A DC machine's controller, which takes no fast path.
         || key.starts_with("motor.gain_controller.")
         // The generic map's machines (see `motor.unit`).

@@ -14,8 +14,9 @@ use crate::error::{require_non_negative, Error, Result};
 use crate::files::path::apply_override;
 use crate::keys::schema::{from_empty, section, Schema};
 use crate::keys::{self, Key, Reader};
+use crate::powertrain::conventional::file::{EngineFile, FuelFile, TransmissionFile};
 use crate::powertrain::ideal::file::IdealFile;
-use crate::powertrain::{Electric, Ideal, Powertrain};
+use crate::powertrain::{Conventional, Electric, Ideal, Powertrain};
 use crate::table::Table1;
 use crate::thermal::file::ThermalFile;
 
@@ -28,7 +29,7 @@ section! {
     pub(super) struct VehicleFile, defaults VehicleFileDefaults {
         name: String => (required) ["", "text", None, "the vehicle's name, in outputs", Set("\"My sedan\"")];
         description: String => (optional "none") ["", "text", None, "free text", Commented("\"where the values come from\"")];
-        powertrain: String => (given_or "electric".to_string(), shown "\"electric\"") ["", "\"electric\" or \"ideal\"", None, "what drives the wheels: a battery-electric drive ([motor], [inverter], [battery], [charger]), or an ideal drive of fixed efficiency ([ideal])", Commented("\"electric\"")];
+        powertrain: String => (given_or "electric".to_string(), shown "\"electric\"") ["", "\"electric\", \"conventional\" or \"ideal\"", None, "what drives the wheels: a battery-electric drive ([motor], [inverter], [battery], [charger]), an engine through a gearbox ([engine], [transmission], [fuel]), or an ideal drive of fixed efficiency ([ideal])", Commented("\"electric\"")];
         body: BodyFile => (section) [];
         road_load: RoadLoadFile => (section) [];
         driveline: DrivelineFile => (section) [];
@@ -36,6 +37,9 @@ section! {
         inverter: InverterFile => (section default) [];
         battery: BatteryFile => (section optional) [];
         ideal: IdealFile => (section optional) [];
+        engine: EngineFile => (section optional) [];
+        transmission: TransmissionFile => (section optional) [];
+        fuel: FuelFile => (section optional) [];
         brakes: BrakesFile => (section default) [];
         aux: AuxFile => (section default) [];
         charger: ChargerFile => (section default) [];
@@ -44,12 +48,15 @@ section! {
 }
 
 /// The sections only one kind of powertrain reads, with that kind.
-const POWERTRAIN_SECTIONS: [(&str, &str); 5] = [
+const POWERTRAIN_SECTIONS: [(&str, &str); 8] = [
     ("motor", "electric"),
     ("inverter", "electric"),
     ("battery", "electric"),
     ("charger", "electric"),
     ("ideal", "ideal"),
+    ("engine", "conventional"),
+    ("transmission", "conventional"),
+    ("fuel", "conventional"),
 ];
 
 /// Whether a vehicle file (its table) reads `key`: a key of the chassis, or of the sections
@@ -195,6 +202,9 @@ impl VehicleFile {
             "inverter" => self.inverter = v.try_into()?,
             "battery" => self.battery = Some(v.try_into()?),
             "ideal" => self.ideal = Some(v.try_into()?),
+            "engine" => self.engine = Some(v.try_into()?),
+            "transmission" => self.transmission = Some(v.try_into()?),
+            "fuel" => self.fuel = Some(v.try_into()?),
             "brakes" => self.brakes = v.try_into()?,
             "aux" => self.aux = v.try_into()?,
             "charger" => self.charger = v.try_into()?,
@@ -248,8 +258,10 @@ impl VehicleFile {
             None => (None, 0.0),
         };
         let ideal = self.ideal.as_ref().map(|i| i.build(o)).transpose()?;
-        let top = match (&motor, &ideal) {
+        let conventional = self.conventional(o)?;
+        let top = match (&motor, &conventional) {
             (Some(m), _) => m.max_speed(),
+            (None, Some(c)) => crate::powertrain::Drive::max_speed(c),
             _ => f64::INFINITY,
         };
         resists_to_top_speed(o, &road_load, driveline.road_speed(top))?;
@@ -271,7 +283,10 @@ impl VehicleFile {
         let regen = self.brakes.build(o)?;
         require_non_negative(o, "aux.power_w", self.aux.power_w)?;
         require_non_negative(o, "inverter.standby_w", self.inverter.standby_w)?;
-        let powertrain = self.powertrain(o, motor, ideal, pack)?;
+        let powertrain = match conventional {
+            Some(c) => Powertrain::Conventional(c),
+            None => self.powertrain(o, motor, ideal, pack)?,
+        };
         let thermal = self.thermal.as_ref().map(|t| t.build(o)).transpose()?;
         Ok(Vehicle {
             name: self.name,
@@ -342,6 +357,11 @@ impl VehicleFile {
             ],
             &[("ideal", self.ideal.is_some())],
         );
+        let conventional_sections: &[(&str, bool)] = &[
+            ("engine", self.engine.is_some()),
+            ("transmission", self.transmission.is_some()),
+            ("fuel", self.fuel.is_some()),
+        ];
         let refuse = |sections: &[(&str, bool)], what: &str| -> Result<()> {
             match sections.iter().find(|(_, given)| *given) {
                 Some((name, _)) => Err(Error::invalid(
@@ -365,15 +385,23 @@ impl VehicleFile {
         match kind.as_str() {
             "electric" => {
                 refuse(ideal_sections, "\"electric\"")?;
+                refuse(conventional_sections, "\"electric\"")?;
                 need(electric_sections, "\"electric\"")?;
                 match (&self.motor, &self.battery) {
                     (Some(m), Some(b)) => Ok(Some(((), m, b))),
                     _ => Ok(None),
                 }
             }
-            "ideal" => {
-                refuse(electric_sections, "\"ideal\"")?;
-                need(ideal_sections, "\"ideal\"")?;
+            "ideal" | "conventional" => {
+                let (own, what) = if kind == "ideal" {
+                    refuse(conventional_sections, "\"ideal\"")?;
+                    (ideal_sections, "\"ideal\"")
+                } else {
+                    refuse(ideal_sections, "\"conventional\"")?;
+                    (&conventional_sections[..2], "\"conventional\"")
+                };
+                refuse(electric_sections, what)?;
+                need(own, what)?;
                 // An electric drive's sections that have defaults, given with other values.
                 let inverter = from_empty::<InverterFile, toml::de::Error>().ok();
                 let charger = from_empty::<ChargerFile, toml::de::Error>().ok();
@@ -382,7 +410,7 @@ impl VehicleFile {
                     ("charger", charger.as_ref() != Some(&self.charger)),
                 ] {
                     if given {
-                        refuse(&[(key, true)], "\"ideal\"")?;
+                        refuse(&[(key, true)], what)?;
                     }
                 }
                 Ok(None)
@@ -390,8 +418,26 @@ impl VehicleFile {
             other => Err(Error::invalid(
                 o,
                 "powertrain",
-                format!("found \"{other}\", expected \"electric\" or \"ideal\""),
+                format!("found \"{other}\", expected \"electric\", \"conventional\" or \"ideal\""),
             )),
+        }
+    }
+}
+
+impl VehicleFile {
+    /// The conventional drive, where the file's sections are a conventional drive's (the kind
+    /// checked by [`VehicleFile::electric`]); `[fuel]` defaults to gasoline.
+    fn conventional(&self, o: &str) -> Result<Option<Conventional>> {
+        match (&self.engine, &self.transmission) {
+            (Some(e), Some(t)) => {
+                let fuel = match &self.fuel {
+                    Some(f) => f.clone(),
+                    None => from_empty::<FuelFile, toml::de::Error>()
+                        .map_err(|e| Error::invalid(o, "fuel", e.to_string()))?,
+                };
+                crate::powertrain::conventional::file::build(o, e, t, &fuel).map(Some)
+            }
+            _ => Ok(None),
         }
     }
 }

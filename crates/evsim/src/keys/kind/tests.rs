@@ -9,6 +9,14 @@ const MODEL3: &str = include_str!("../../../../../vehicles/tesla-model-3-lr-awd-
 const DC: &str = include_str!("../../../../../vehicles/paper-dc-ev.toml");
 const PAPER: &str = include_str!("../../../../../scenarios/paper.toml");
 const IDEAL: &str = include_str!("../../../../../vehicles/ideal-drive-model-3-chassis.toml");
+const CAMRY: &str = include_str!("../../../../../vehicles/toyota-camry-le-2.5-8at-2022.toml");
+
+/// Whether `path` is a key of the conventional drive's sections.
+fn conventional(path: &str) -> bool {
+    ["engine.", "transmission.", "fuel."]
+        .iter()
+        .any(|s| path.starts_with(s))
+}
 
 fn table(text: &str) -> toml::Table {
     text.parse().unwrap()
@@ -232,6 +240,9 @@ fn base_for(path: &str) -> toml::Table {
     if path.starts_with("ideal.") {
         return table(IDEAL);
     }
+    if conventional(path) {
+        return table(CAMRY);
+    }
     if path.starts_with("thermal.") {
         let mut t = table(MODEL3);
         let mut thermal = table(THERMAL);
@@ -323,6 +334,8 @@ fn every_missing_required_key_is_named_at_once() {
     {
         let mut t = if k.path.starts_with("ideal.") {
             table(IDEAL)
+        } else if conventional(k.path) {
+            table(CAMRY)
         } else {
             every_section()
         };

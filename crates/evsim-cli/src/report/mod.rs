@@ -4,8 +4,11 @@ use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
+mod studies;
+
 use evsim::paper::PaperSummary;
 use evsim::Scenario;
+pub use studies::{cycles_table, label_table};
 
 /// Prints the paper-model summary as a short aligned table.
 pub fn paper_table(
@@ -126,6 +129,85 @@ fn closure(relative: f64) -> String {
     }
 }
 
+/// An engine vehicle's rows in place of the store's: its fuel, economy and CO2, its gears,
+/// and its engine's and gearbox's losses.
+fn fuel_rows(
+    rows: &mut Vec<(&str, String)>,
+    s: &evsim::results::VehicleSummary,
+    f: &evsim::powertrain::conventional::results::FuelSummary,
+) {
+    let wh = |key: &str| s.ledger.wh(key).unwrap_or(0.0);
+    let basis = if f.fuel_economy_basis == "ftp_composite" {
+        " (the FTP composite: 0.43 cold-start, 0.57 hot-start UDDS)"
+    } else {
+        ""
+    };
+    let replace = |rows: &mut Vec<(&str, String)>, name: &str, new: (&'static str, String)| {
+        if let Some(r) = rows.iter_mut().find(|r| r.0 == name) {
+            *r = new;
+        }
+    };
+    replace(
+        rows,
+        "battery energy",
+        (
+            "fuel",
+            format!(
+                "{:.3} L of {} ({:.3} kg, {:.1} Wh)",
+                f.fuel_l, f.fuel, f.fuel_kg, f.fuel_energy_wh
+            ),
+        ),
+    );
+    replace(
+        rows,
+        "wall energy",
+        (
+            "economy",
+            format!(
+                "{:.2} mpg unadjusted{basis}, {:.2} L/100 km, {:.1} g CO2/mi",
+                f.fuel_economy_mpg, f.fuel_l_per_100km, f.co2_g_per_mi
+            ),
+        ),
+    );
+    replace(
+        rows,
+        "regenerated",
+        (
+            "braking",
+            format!(
+                "friction brakes {:.1} Wh (the engine's drag takes the rest, its fuel cut off)",
+                s.friction_brake_energy_wh
+            ),
+        ),
+    );
+    let gears: Vec<String> = f.steps_in_gear.iter().map(|n| n.to_string()).collect();
+    replace(
+        rows,
+        "SOC",
+        (
+            "gears",
+            format!(
+                "steps in each gear {}; {} shifts",
+                gears.join(" / "),
+                f.shifts
+            ),
+        ),
+    );
+    replace(
+        rows,
+        "range",
+        (
+            "range",
+            format!("{:.0} km on a full tank at this consumption", s.range_km),
+        ),
+    );
+    replace(rows, "losses", ("losses", format!(
+        "engine heat {:.1}, friction {:.1}, pumping {:.1}, gearbox {:.1}, clutch {:.1}, final drive {:.1}, alternator {:.1}, aux {:.1} Wh",
+        wh("engine_heat_wh"), wh("engine_friction_wh"), wh("engine_pumping_wh"), wh("gearbox_wh"),
+        wh("clutch_slip_wh"), wh("driveline_wh"), wh("alternator_wh"), wh("aux_wh")
+    )));
+}
+
 /// Prints a vehicle run's summary.
 pub fn vehicle_table(
     out: &mut impl Write,
@@ -207,7 +289,9 @@ pub fn vehicle_table(
         ("run time", format!("{:.3} ms", elapsed.as_secs_f64() * 1e3)),
     ];
     let mut rows = rows;
-    if let Some(w) = s.ftp_weighted_wh_per_mi_wall {
+    if let Some(f) = &s.fuel {
+        fuel_rows(&mut rows, s, f);
+    } else if let Some(w) = s.ftp_weighted_wh_per_mi_wall {
         rows.insert(
             3,
             (
@@ -317,89 +401,6 @@ fn print_written(
         "wrote",
         dir.display(),
         names.join(", ")
-    )
-}
-
-/// Prints cycle statistics.
-pub fn cycles_table(
-    out: &mut impl Write,
-    cycles: &[(String, evsim::cycle::CycleStats)],
-) -> io::Result<()> {
-    writeln!(
-        out,
-        "{:<18} {:>10} {:>13} {:>10} {:>11}",
-        "cycle", "duration s", "distance km", "max km/h", "mean km/h"
-    )?;
-    for (name, s) in cycles {
-        writeln!(
-            out,
-            "{:<18} {:>10.0} {:>13.3} {:>10.1} {:>11.1}",
-            name,
-            s.duration_s,
-            s.distance_m / 1000.0,
-            s.max_speed_mps * 3.6,
-            s.mean_speed_mps * 3.6
-        )?;
-    }
-    Ok(())
-}
-
-/// Prints the label.
-pub fn label_table(out: &mut impl Write, l: &evsim::label::Label) -> io::Result<()> {
-    writeln!(out, "evsim label · {}", l.vehicle)?;
-    if let Some(t) = l.ambient_c {
-        writeln!(
-            out,
-            "  at {t:.1} °C ambient, soaked at it, the HVAC included"
-        )?;
-    }
-    writeln!(out, "  {:<28} {:>10} {:>10}", "", "city", "highway")?;
-    let row = |out: &mut dyn Write, name: &str, c: f64, h: f64, digits: usize| {
-        writeln!(out, "  {name:<28} {c:>10.digits$} {h:>10.digits$}")
-    };
-    row(
-        out,
-        "battery Wh/mi (unadjusted)",
-        l.city.battery_wh_per_mi,
-        l.highway.battery_wh_per_mi,
-        1,
-    )?;
-    row(
-        out,
-        "wall Wh/mi (unadjusted)",
-        l.city.wall_wh_per_mi,
-        l.highway.wall_wh_per_mi,
-        1,
-    )?;
-    row(
-        out,
-        "MPGe (unadjusted)",
-        l.city.mpge_unadjusted,
-        l.highway.mpge_unadjusted,
-        1,
-    )?;
-    row(
-        out,
-        "MPGe (label, x0.7)",
-        l.city.mpge_adjusted,
-        l.highway.mpge_adjusted,
-        0,
-    )?;
-    row(
-        out,
-        "range (label) mi",
-        l.city.range_mi,
-        l.highway.range_mi,
-        0,
-    )?;
-    writeln!(
-        out,
-        "  combined: {:.0} MPGe, {:.1} kWh/100 mi, range {:.0} mi ({:.0} km) from {:.1} kWh usable",
-        l.combined_mpge_adjusted,
-        l.combined_kwh_per_100mi,
-        l.range_mi,
-        l.range_km,
-        l.usable_energy_kwh
     )
 }
 

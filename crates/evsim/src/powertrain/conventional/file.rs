@@ -1,0 +1,342 @@
+//! The conventional drive's file sections: `[engine]`, `[transmission]` and `[fuel]`
+//! (`powertrain = "conventional"`), and the engine technologies a file names.
+
+use super::engine::Engine;
+use super::fuel::{Fuel, FUELS};
+use super::gearbox::{rad_s, Gearbox, HYSTERESIS, TORQUE_RESERVE};
+use super::Conventional;
+use crate::error::{require_positive, Error, Result};
+use crate::files::check::fraction;
+use crate::keys::schema::section;
+use crate::table::Table1;
+
+/// An engine technology's constants: the starting values of a class of engine where its own
+/// are not known (a file may set each).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Technology {
+    /// Its name in a file (`engine.technology`).
+    pub name: &'static str,
+    /// Gross indicated efficiency.
+    pub indicated_efficiency: f64,
+    /// Friction mean effective pressure's terms, kPa (`f₀ + f₁·N + f₂·N²`, N in 1000 rpm).
+    pub friction_kpa: [f64; 3],
+    /// Pumping mean effective pressure with the throttle closed, kPa.
+    pub pumping_kpa: f64,
+    /// Peak brake mean effective pressure, kPa: the peak torque where a file gives none.
+    pub peak_bmep_kpa: f64,
+}
+
+/// The technologies. Sources (J. B. Heywood, *Internal Combustion Engine Fundamentals*, 1988):
+/// friction after §13.6 (spark ignition 0.97 + 0.15 N + 0.05 N² bar with about 0.2 bar of
+/// wide-open-throttle pumping taken out; diesels higher, §13.6.3); gross indicated
+/// efficiencies in the ranges of §9.2 and §10.7 (spark ignition at compression ratios of 10 to
+/// 13, 0.36 to 0.41; a diesel 0.45 to 0.50); closed-throttle pumping from an idle manifold of
+/// about 35 kPa (§13.2); peak BMEP, §2.7 (naturally aspirated spark ignition 0.85 to 1.05 MPa
+/// at their torque peak; turbocharged and diesel 1.25 to 2.0). An Atkinson-cycle engine (late
+/// intake closing, compression 13 to 14) throttles less and converts more: Toyota gives 40 %
+/// peak brake efficiency for its 2.5 L A25A-FKS (2017). These are starting values, before a fit
+/// on the EPA list's training makers.
+pub const TECHNOLOGIES: [Technology; 5] = [
+    Technology {
+        name: "port_injection",
+        indicated_efficiency: 0.37,
+        friction_kpa: [75.0, 15.0, 5.0],
+        pumping_kpa: 70.0,
+        peak_bmep_kpa: 1000.0,
+    },
+    Technology {
+        name: "direct_injection",
+        indicated_efficiency: 0.385,
+        friction_kpa: [75.0, 15.0, 5.0],
+        pumping_kpa: 70.0,
+        peak_bmep_kpa: 1100.0,
+    },
+    Technology {
+        name: "turbo_direct_injection",
+        indicated_efficiency: 0.375,
+        friction_kpa: [85.0, 15.0, 5.0],
+        pumping_kpa: 55.0,
+        peak_bmep_kpa: 1800.0,
+    },
+    Technology {
+        name: "atkinson",
+        indicated_efficiency: 0.405,
+        friction_kpa: [75.0, 15.0, 5.0],
+        pumping_kpa: 45.0,
+        peak_bmep_kpa: 1000.0,
+    },
+    Technology {
+        name: "diesel",
+        indicated_efficiency: 0.45,
+        friction_kpa: [100.0, 20.0, 6.0],
+        pumping_kpa: 10.0,
+        peak_bmep_kpa: 1800.0,
+    },
+];
+
+section! {
+    /// `[engine]`: a conventional drive's engine.
+    #[derive(Debug, Clone, PartialEq)]
+    pub(crate) struct EngineFile, defaults EngineFileDefaults {
+        displacement_l: f64 => (required) ["L", "> 0", Some((0.6, 8.5)), "the engine's swept volume", Commented("2.5")];
+        rated_power_kw: f64 => (required) ["kW", "> 0", Some((30.0, 600.0)), "the engine's rated (peak) power", Commented("150.0")];
+        rated_speed_rpm: f64 => (required) ["rpm", "above idle_speed_rpm", Some((2500.0, 8500.0)), "the speed of the rated power", Commented("6600.0")];
+        peak_torque_nm: f64 => (optional "the technology's peak BMEP over the displacement") ["N·m", "> 0", Some((50.0, 1000.0)), "the full-load curve's peak torque (from idle it rises from 75 % of it to all of it at 40 % of the rated speed; the rated power bounds it above)", Commented("250.0")];
+        idle_speed_rpm: f64 => (default 700.0) ["rpm", "> 0", Some((500.0, 1200.0)), "idle speed: the engine turns at least this fast, the launch clutch slipping below it", Commented("700.0")];
+        max_speed_rpm: f64 => (optional "5 % above the rated speed") ["rpm", "at least rated_speed_rpm", None, "the highest engine speed (the full load falls to 85 % of the rated power there)", Commented("6900.0")];
+        full_load_speed_rpm: Vec<f64> => (optional "the generic curve") ["rpm", "rising, from idle_speed_rpm", None, "a measured full-load curve's speeds", Commented("[1000.0, 2000.0, 4000.0, 6000.0]")];
+        full_load_torque_nm: Vec<f64> => (optional "with full_load_speed_rpm only") ["N·m", "> 0, one per full_load_speed_rpm", None, "its brake torque at each speed", Commented("[200.0, 230.0, 250.0, 230.0]")];
+        technology: String => (given_or "port_injection".to_string(), shown "\"port_injection\"") ["", "\"port_injection\", \"direct_injection\", \"turbo_direct_injection\", \"atkinson\" or \"diesel\"", None, "the engine's class: the source of the constants below where the file leaves them out", Commented("\"direct_injection\"")];
+        indicated_efficiency: f64 => (optional "the technology's") ["", "more than 0, at most 0.6", Some((0.3, 0.52)), "gross indicated efficiency (fuel to indicated work), the Willans line's slope", Commented("0.385")];
+        friction_kpa: Vec<f64> => (optional "the technology's") ["kPa", "three values ≥ 0", None, "friction mean effective pressure f₀ + f₁·N + f₂·N², N in 1000 rpm", Commented("[75.0, 15.0, 5.0]")];
+        pumping_kpa: f64 => (optional "the technology's") ["kPa", "≥ 0", Some((0.0, 100.0)), "pumping mean effective pressure with the throttle closed (falling to 0 at full load)", Commented("70.0")];
+        alternator_efficiency: f64 => (default 0.6) ["", "more than 0, at most 1", Some((0.4, 0.8)), "the alternator's: the accessories' electrical draw ([aux]) over what it takes of the crankshaft", Commented("0.6")];
+    }
+}
+
+section! {
+    /// `[transmission]`: a conventional drive's gearbox.
+    #[derive(Debug, Clone, PartialEq)]
+    pub(crate) struct TransmissionFile, defaults TransmissionFileDefaults {
+        ratios: Vec<f64> => (required) ["", "> 0, falling, first gear first", None, "the gear ratios (engine speed over the final drive's input)", Commented("[5.519, 3.184, 2.050, 1.492, 1.235, 1.000, 0.801, 0.673]")];
+        efficiency: f64 => (default 0.95) ["", "more than 0, at most 1", Some((0.85, 0.99)), "the gearbox's, in every gear, either way (gears, bearings, an automatic's pump)", Commented("0.95")];
+        min_speed_rpm: f64 => (optional "1.6 times the engine's idle speed") ["rpm", "> 0", Some((800.0, 2500.0)), "the economy schedule's lugging limit: it takes a gear above first only where the gear turns the engine at least this fast", Commented("1100.0")];
+        torque_reserve: f64 => (default TORQUE_RESERVE, shown "0.2") ["", "0 to less than 1", None, "the share of the full-load torque a gear must leave in reserve for the schedule to take it", Commented("0.2")];
+        hysteresis: f64 => (default HYSTERESIS, shown "0.03") ["", "≥ 0", None, "how much more fuel (a fraction) the present gear may burn than the best gear and be kept", Commented("0.03")];
+    }
+}
+
+section! {
+    /// `[fuel]`: what a conventional drive burns.
+    #[derive(Debug, Clone, PartialEq)]
+    pub(crate) struct FuelFile, defaults FuelFileDefaults {
+        kind: String => (default "gasoline".to_string(), shown "\"gasoline\"") ["", "\"gasoline\" (the EPA's Tier 2 certification fuel), \"diesel\" or \"e85\"", None, "the fuel", Commented("\"gasoline\"")];
+        tank_l: f64 => (default 60.0) ["L", "> 0", Some((10.0, 200.0)), "the tank's usable volume", Commented("60.0")];
+    }
+}
+
+impl EngineFile {
+    fn technology(&self, o: &str) -> Result<Technology> {
+        let name = self
+            .technology
+            .clone()
+            .unwrap_or_else(EngineFileDefaults::technology);
+        TECHNOLOGIES
+            .iter()
+            .copied()
+            .find(|t| t.name == name)
+            .ok_or_else(|| {
+                let names: Vec<&str> = TECHNOLOGIES.iter().map(|t| t.name).collect();
+                Error::invalid(
+                    o,
+                    "engine.technology",
+                    format!("found \"{name}\", expected one of {}", names.join(", ")),
+                )
+            })
+    }
+
+    /// The engine, checked.
+    pub(crate) fn build(&self, o: &str) -> Result<Engine> {
+        let t = self.technology(o)?;
+        require_positive(o, "engine.displacement_l", self.displacement_l)?;
+        require_positive(o, "engine.rated_power_kw", self.rated_power_kw)?;
+        require_positive(o, "engine.idle_speed_rpm", self.idle_speed_rpm)?;
+        if !(self.rated_speed_rpm.is_finite() && self.rated_speed_rpm > self.idle_speed_rpm) {
+            return Err(Error::invalid(
+                o,
+                "engine.rated_speed_rpm",
+                format!(
+                    "{}: expected above idle_speed_rpm ({})",
+                    self.rated_speed_rpm, self.idle_speed_rpm
+                ),
+            ));
+        }
+        let max_rpm = self.max_speed_rpm.unwrap_or(1.05 * self.rated_speed_rpm);
+        if !(max_rpm.is_finite() && max_rpm >= self.rated_speed_rpm) {
+            return Err(Error::invalid(
+                o,
+                "engine.max_speed_rpm",
+                format!(
+                    "{max_rpm}: expected at least rated_speed_rpm ({})",
+                    self.rated_speed_rpm
+                ),
+            ));
+        }
+        let displacement_m3 = self.displacement_l * 1e-3;
+        let k = displacement_m3 / (4.0 * std::f64::consts::PI);
+        let peak = self.peak_torque_nm.unwrap_or(t.peak_bmep_kpa * 1e3 * k);
+        require_positive(o, "engine.peak_torque_nm", peak)?;
+        let (idle, rated, top) = (
+            rad_s(self.idle_speed_rpm),
+            rad_s(self.rated_speed_rpm),
+            rad_s(max_rpm),
+        );
+        let full_load = match (&self.full_load_speed_rpm, &self.full_load_torque_nm) {
+            (Some(x), Some(y)) => {
+                if y.iter().any(|t| !(t.is_finite() && *t > 0.0)) {
+                    return Err(Error::invalid(
+                        o,
+                        "engine.full_load_torque_nm",
+                        "expected every torque above 0",
+                    ));
+                }
+                let x = x.iter().map(|r| rad_s(*r)).collect();
+                Table1::new(
+                    o,
+                    "engine.full_load_speed_rpm",
+                    "engine.full_load_torque_nm",
+                    x,
+                    y.clone(),
+                )?
+            }
+            (None, None) => {
+                let (x, y) =
+                    Engine::generic_full_load(peak, self.rated_power_kw * 1e3, idle, rated, top);
+                Table1::new(o, "engine.rated_speed_rpm", "engine.peak_torque_nm", x, y)?
+            }
+            (Some(_), None) => {
+                return Err(Error::invalid(
+                    o,
+                    "engine.full_load_torque_nm",
+                    "missing: full_load_speed_rpm needs it",
+                ))
+            }
+            (None, Some(_)) => {
+                return Err(Error::invalid(
+                    o,
+                    "engine.full_load_speed_rpm",
+                    "missing: full_load_torque_nm needs it",
+                ))
+            }
+        };
+        let eta = self.indicated_efficiency.unwrap_or(t.indicated_efficiency);
+        if !(eta.is_finite() && eta > 0.0 && eta <= 0.6) {
+            return Err(Error::invalid(
+                o,
+                "engine.indicated_efficiency",
+                format!("{eta}: expected more than 0, at most 0.6"),
+            ));
+        }
+        let friction = match &self.friction_kpa {
+            Some(f) if f.len() == 3 && f.iter().all(|x| x.is_finite() && *x >= 0.0) => {
+                [f[0], f[1], f[2]]
+            }
+            Some(f) => {
+                return Err(Error::invalid(
+                    o,
+                    "engine.friction_kpa",
+                    format!("{f:?}: expected three values ≥ 0"),
+                ))
+            }
+            None => t.friction_kpa,
+        };
+        let pumping = self.pumping_kpa.unwrap_or(t.pumping_kpa);
+        if !(pumping.is_finite() && pumping >= 0.0) {
+            return Err(Error::invalid(
+                o,
+                "engine.pumping_kpa",
+                format!("{pumping}: expected ≥ 0"),
+            ));
+        }
+        Ok(Engine {
+            displacement_m3,
+            full_load,
+            idle_speed: idle,
+            max_speed: top,
+            indicated_efficiency: eta,
+            friction_pa: friction.map(|f| f * 1e3),
+            pumping_pa: pumping * 1e3,
+        })
+    }
+}
+
+impl TransmissionFile {
+    /// The gearbox for `engine`, checked.
+    pub(crate) fn build(&self, o: &str, engine: &Engine) -> Result<Gearbox> {
+        let r = &self.ratios;
+        if r.is_empty()
+            || r.iter().any(|x| !(x.is_finite() && *x > 0.0))
+            || r.windows(2).any(|w| w[1] >= w[0])
+        {
+            return Err(Error::invalid(
+                o,
+                "transmission.ratios",
+                format!(
+                    "{r:?}: expected at least one ratio, each above 0, falling from first gear"
+                ),
+            ));
+        }
+        fraction(o, "transmission.efficiency", self.efficiency, false)?;
+        let min_speed = self
+            .min_speed_rpm
+            .map(rad_s)
+            .unwrap_or(1.6 * engine.idle_speed);
+        require_positive(o, "transmission.min_speed_rpm", min_speed)?;
+        if !(self.torque_reserve.is_finite() && (0.0..1.0).contains(&self.torque_reserve)) {
+            return Err(Error::invalid(
+                o,
+                "transmission.torque_reserve",
+                format!("{}: expected 0 to less than 1", self.torque_reserve),
+            ));
+        }
+        if !(self.hysteresis.is_finite() && self.hysteresis >= 0.0) {
+            return Err(Error::invalid(
+                o,
+                "transmission.hysteresis",
+                format!("{}: expected ≥ 0", self.hysteresis),
+            ));
+        }
+        Ok(Gearbox {
+            ratios: r.clone(),
+            efficiency: self.efficiency,
+            min_speed,
+            torque_reserve: self.torque_reserve,
+            hysteresis: self.hysteresis,
+        })
+    }
+}
+
+impl FuelFile {
+    /// The fuel and the tank's mass of it, kg.
+    pub(crate) fn build(&self, o: &str) -> Result<(Fuel, f64)> {
+        let fuel = Fuel::named(&self.kind).ok_or_else(|| {
+            let names: Vec<&str> = FUELS.iter().map(|f| f.name).collect();
+            Error::invalid(
+                o,
+                "fuel.kind",
+                format!(
+                    "found \"{}\", expected one of {}",
+                    self.kind,
+                    names.join(", ")
+                ),
+            )
+        })?;
+        require_positive(o, "fuel.tank_l", self.tank_l)?;
+        Ok((fuel, self.tank_l * fuel.density_kg_per_l))
+    }
+}
+
+/// The conventional drive of its three sections, checked.
+pub(crate) fn build(
+    o: &str,
+    engine: &EngineFile,
+    transmission: &TransmissionFile,
+    fuel: &FuelFile,
+) -> Result<Conventional> {
+    let e = engine.build(o)?;
+    fraction(
+        o,
+        "engine.alternator_efficiency",
+        engine.alternator_efficiency,
+        false,
+    )?;
+    let gearbox = transmission.build(o, &e)?;
+    let (fuel, tank_kg) = fuel.build(o)?;
+    Ok(Conventional {
+        engine: e,
+        gearbox,
+        fuel,
+        tank_kg,
+        alternator_efficiency: engine.alternator_efficiency,
+    })
+}

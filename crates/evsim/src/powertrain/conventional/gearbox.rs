@@ -1,0 +1,162 @@
+//! The gearbox: stepped ratios, an efficiency, a launch clutch (or an unlocked converter) that
+//! slips below the speed at which first gear turns the engine at idle, and the shift schedule.
+//!
+//! The schedule is an economy schedule: of the gears that turn the engine at least
+//! `min_speed` (the lugging limit; first gear always qualifies) and leave it a reserve of its
+//! full-load torque (`torque_reserve`), the one that burns least. The present gear is kept
+//! while it qualifies and burns at most `hysteresis` more than the best (of equal fuel, the
+//! highest), so that a step's
+//! small change of speed or load does not shift back and forth. Where no gear qualifies, the
+//! lowest gear that delivers.
+/// A gearbox's parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gearbox {
+    /// Ratios, first gear first (engine speed over the final drive's input speed), falling.
+    pub ratios: Vec<f64>,
+    /// Power out over power in, in every gear, either way.
+    pub efficiency: f64,
+    /// The lowest engine speed the schedule takes a gear at above first, rad/s.
+    pub min_speed: f64,
+    /// The share of the full-load torque a gear must leave in reserve to be taken.
+    pub torque_reserve: f64,
+    /// How much more fuel (a fraction) the present gear may burn than the best and be kept.
+    pub hysteresis: f64,
+}
+
+/// Radians a second per rpm.
+const RPM: f64 = std::f64::consts::PI / 30.0;
+
+/// The default torque reserve.
+pub const TORQUE_RESERVE: f64 = 0.2;
+/// The default hysteresis.
+pub const HYSTERESIS: f64 = 0.03;
+
+/// A gear as the schedule sees it: its engine speed, rad/s, its load fraction (brake torque
+/// over the most there) and its fuel power, W; `None` where it cannot deliver.
+pub type Candidate = Option<(f64, f64, f64)>;
+
+impl Gearbox {
+    /// The gears, as indices into `ratios`.
+    pub fn gears(&self) -> std::ops::Range<usize> {
+        0..self.ratios.len()
+    }
+
+    /// The gearbox's input torque (engine side) for output torque `out` (N·m) in gear `g`: more
+    /// than `out / ratio` driving, less braking.
+    pub fn input_torque(&self, g: usize, out: f64) -> f64 {
+        let r = self.ratios[g];
+        if out >= 0.0 {
+            out / (r * self.efficiency)
+        } else {
+            out * self.efficiency / r
+        }
+    }
+
+    /// The output torque for input torque `input` in gear `g` (the inverse of
+    /// [`Gearbox::input_torque`]).
+    pub fn output_torque(&self, g: usize, input: f64) -> f64 {
+        let r = self.ratios[g];
+        if input >= 0.0 {
+            input * r * self.efficiency
+        } else {
+            input * r / self.efficiency
+        }
+    }
+
+    /// The gear for a step from gear `present`, `gear(g)` telling each gear's candidate (see
+    /// the module's description).
+    pub fn choose(&self, present: usize, gear: impl Fn(usize) -> Candidate) -> usize {
+        let qualifies = |g: usize| {
+            gear(g).filter(|&(speed, load, _)| {
+                (g == 0 || speed >= self.min_speed) && load <= 1.0 - self.torque_reserve
+            })
+        };
+        // The highest gear of equal fuel (braking with the fuel cut off, every gear burns none).
+        let mut best: Option<(usize, f64)> = None;
+        for g in self.gears().rev() {
+            if let Some((_, _, fuel)) = qualifies(g) {
+                if best.is_none_or(|(_, f)| fuel < f) {
+                    best = Some((g, fuel));
+                }
+            }
+        }
+        match best {
+            Some((g, fuel)) => match qualifies(present) {
+                Some((_, _, f)) if present != g && f <= fuel * (1.0 + self.hysteresis) => present,
+                _ => g,
+            },
+            None => self.gears().find(|&g| gear(g).is_some()).unwrap_or(0),
+        }
+    }
+}
+
+/// rpm in rad/s.
+pub fn rad_s(rpm: f64) -> f64 {
+    rpm * RPM
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gearbox() -> Gearbox {
+        Gearbox {
+            ratios: vec![4.0, 2.5, 1.6, 1.2, 1.0, 0.8],
+            efficiency: 0.95,
+            min_speed: rad_s(1100.0),
+            torque_reserve: TORQUE_RESERVE,
+            hysteresis: HYSTERESIS,
+        }
+    }
+
+    /// Torque through the gearbox by hand: in third (1.6) 100 N·m out takes 100/(1.6·0.95) =
+    /// 65.789 N·m in; braking, −100 N·m out gives −100·0.95/1.6 = −59.375 N·m in; and back.
+    #[test]
+    fn torque_through_a_gear() {
+        let g = gearbox();
+        assert!((g.input_torque(2, 100.0) - 65.789_473_684).abs() < 1e-9);
+        assert!((g.input_torque(2, -100.0) + 59.375).abs() < 1e-12);
+        for t in [100.0, -100.0] {
+            assert!((g.output_torque(2, g.input_torque(2, t)) - t).abs() < 1e-12);
+        }
+    }
+
+    /// Output at 1,000 rpm: the gears turn the engine at 4,000, 2,500, 1,600, 1,200, 1,000 and
+    /// 800 rpm. Fuel falling with speed, loads rising as the speed falls.
+    fn at_1000_rpm(g: usize) -> Candidate {
+        let rpm = [4000.0, 2500.0, 1600.0, 1200.0, 1000.0, 800.0][g];
+        let load = [0.1, 0.2, 0.4, 0.6, 0.75, 0.95][g];
+        let fuel = [30e3, 25e3, 21e3, 20e3, 19.9e3, 19e3][g];
+        Some((rad_s(rpm), load, fuel))
+    }
+
+    /// The least fuel among the gears above the lugging limit with a fifth of their torque in
+    /// reserve; the present gear kept within 3 % of it; the lowest gear that delivers where none
+    /// qualifies.
+    #[test]
+    fn the_economy_schedule() {
+        let g = gearbox();
+        // Fifth (1,000 rpm) is below 1,100 and sixth has no reserve: fourth, the least fuel of
+        // the rest.
+        assert_eq!(g.choose(0, at_1000_rpm), 3);
+        // From third (21 kW, 5 % more than fourth's 20): fourth.
+        assert_eq!(g.choose(2, at_1000_rpm), 3);
+        // Fourth's fuel 2 % below third's: third kept.
+        let close =
+            |k: usize| at_1000_rpm(k).map(|(w, l, f)| (w, l, if k == 3 { 20.6e3 } else { f }));
+        assert_eq!(g.choose(2, close), 2);
+        assert_eq!(g.choose(0, close), 3);
+        // Only the lowest gears deliver, none with a reserve: the lowest.
+        let heavy = |k: usize| (k <= 1).then_some((rad_s(3000.0), 0.95, 40e3));
+        assert_eq!(g.choose(1, heavy), 0);
+        // Equal fuel (the fuel cut off): the present gear kept, else the highest that qualifies.
+        let cut = |k: usize| at_1000_rpm(k).map(|(w, l, _)| (w, l, 0.0));
+        assert_eq!(g.choose(2, cut), 2);
+        assert_eq!(g.choose(0, |k| cut(k).filter(|_| k != 0)), 3);
+        // Nothing delivers: first.
+        assert_eq!(g.choose(4, |_| None), 0);
+        // First gear qualifies below the lugging limit (launch).
+        let slow = |k: usize| Some((rad_s(700.0 / (k + 1) as f64), 0.3, 5e3 - k as f64));
+        assert_eq!(g.choose(3, slow), 0);
+    }
+}

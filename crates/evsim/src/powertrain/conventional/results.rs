@@ -1,0 +1,110 @@
+//! What a conventional drive's run adds to its summary: the fuel burned, in the units labels
+//! and the EPA's list use.
+
+use serde::{Deserialize, Serialize};
+
+use super::fuel::{Fuel, L_PER_US_GALLON};
+
+/// Metres in a mile (exact).
+const M_PER_MI: f64 = 1_609.344;
+
+/// A run's fuel (`fuel` in `summary.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FuelSummary {
+    /// The fuel (`gasoline`, `diesel`, `e85`).
+    pub fuel: String,
+    /// Mass, kg.
+    pub fuel_kg: f64,
+    /// Volume, L.
+    pub fuel_l: f64,
+    /// Chemical energy at the lower heating value, Wh.
+    pub fuel_energy_wh: f64,
+    /// Miles per US gallon of the fuel, unadjusted (0 where none was burned or no distance
+    /// covered): on the FTP-75 the composite the EPA weighs (see `fuel_economy_basis`).
+    pub fuel_economy_mpg: f64,
+    /// What `fuel_economy_mpg` is of: `"cycle"` (the whole run), or `"ftp_composite"` (43 %
+    /// the cold-start UDDS, bags 1 and 2; 57 % the hot-start, bags 3 and 2; 40 CFR 600.113).
+    pub fuel_economy_basis: String,
+    /// Litres per 100 km.
+    pub fuel_l_per_100km: f64,
+    /// CO2 from burning it completely, g per mile.
+    pub co2_g_per_mi: f64,
+    /// Steps in each gear, first gear first.
+    pub steps_in_gear: Vec<usize>,
+    /// Upshifts and downshifts.
+    pub shifts: usize,
+}
+
+impl FuelSummary {
+    /// The figures of `kg` of `fuel` over `distance_m`.
+    pub fn of(
+        fuel: &Fuel,
+        kg: f64,
+        distance_m: f64,
+        steps_in_gear: Vec<usize>,
+        shifts: usize,
+    ) -> Self {
+        let l = fuel.litres(kg);
+        let per = |x: f64| if distance_m > 0.0 { x } else { 0.0 };
+        FuelSummary {
+            fuel: fuel.name.to_string(),
+            fuel_kg: kg,
+            fuel_l: l,
+            fuel_energy_wh: kg * fuel.lower_heating_value_j_per_kg / 3600.0,
+            fuel_economy_basis: "cycle".to_string(),
+            fuel_economy_mpg: if l > 0.0 {
+                per(distance_m / M_PER_MI / (l / L_PER_US_GALLON))
+            } else {
+                0.0
+            },
+            fuel_l_per_100km: per(l / (distance_m / 1e5)),
+            co2_g_per_mi: per(fuel.co2_g(kg) / (distance_m / M_PER_MI)),
+            steps_in_gear,
+            shifts,
+        }
+    }
+}
+
+impl FuelSummary {
+    /// The FTP-75's composite in place of the whole run's figure, from the fuel energy weighted
+    /// over its bags, `weighted_wh_per_mi` (`run::ftp`'s weighting of the store's energy).
+    pub fn weigh_ftp(&mut self, fuel: &Fuel, weighted_wh_per_mi: f64) {
+        let wh_per_gallon =
+            L_PER_US_GALLON * fuel.density_kg_per_l * fuel.lower_heating_value_j_per_kg / 3600.0;
+        if weighted_wh_per_mi > 0.0 {
+            self.fuel_economy_mpg = wh_per_gallon / weighted_wh_per_mi;
+            self.fuel_economy_basis = "ftp_composite".to_string();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One US gallon of gasoline over 30 miles: 30 mpg, 7.8405 L/100 km (235.215/30), and the
+    /// gallon's CO2 over 30 miles.
+    #[test]
+    fn a_gallon_over_thirty_miles() {
+        let f = Fuel::named("gasoline").unwrap();
+        let kg = L_PER_US_GALLON * f.density_kg_per_l;
+        let s = FuelSummary::of(&f, kg, 30.0 * M_PER_MI, vec![], 0);
+        assert!((s.fuel_economy_mpg - 30.0).abs() < 1e-9);
+        assert!((s.fuel_l_per_100km - 235.214_583 / 30.0).abs() < 1e-6);
+        assert!((s.co2_g_per_mi - f.co2_g(kg) / 30.0).abs() < 1e-9);
+        // Weighted at the gallon's energy over 25 miles: 25 mpg, the composite.
+        let mut w = s.clone();
+        w.weigh_ftp(&f, kg * f.lower_heating_value_j_per_kg / 3600.0 / 25.0);
+        assert!((w.fuel_economy_mpg - 25.0).abs() < 1e-9);
+        assert_eq!(w.fuel_economy_basis, "ftp_composite");
+        let none = FuelSummary::of(&f, 0.0, 0.0, vec![], 0);
+        assert_eq!(
+            (
+                none.fuel_economy_mpg,
+                none.fuel_l_per_100km,
+                none.co2_g_per_mi
+            ),
+            (0.0, 0.0, 0.0)
+        );
+    }
+}

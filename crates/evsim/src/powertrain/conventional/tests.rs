@@ -1,0 +1,262 @@
+//! The conventional drive against hand-computed references: a steady cruise through the final
+//! drive, the gearbox and the Willans line; idling; a stop with the fuel cut off; the books
+//! closing on every standard cycle; its file's checks.
+
+use std::f64::consts::PI;
+
+use crate::cycle::{builtin, SpeedCycle};
+use crate::run::{run, PreparedCycle, Record, RunSpec};
+use crate::vehicle::Vehicle;
+
+/// A small car on a physical road load: 1,200 kg, C_d·A 0.6 m², C_rr 0.01, a 4:1 final drive
+/// of 0.97 on 0.3 m wheels; a 1.6 L engine of 90 kW at 6,000 rpm and 150 N·m, idling at
+/// 800 rpm, gross indicated efficiency 0.4, friction 80 + 15 N + 5 N² kPa, pumping 60 kPa;
+/// five gears of 0.95; 400 W of accessories through a 0.5 alternator.
+const CAR: &str = r#"
+name = "car"
+powertrain = "conventional"
+[body]
+mass_kg = 1200.0
+[road_load]
+drag_coefficient = 0.3
+frontal_area_m2 = 2.0
+rolling_resistance_coefficient = 0.01
+[driveline]
+gear_ratio = 4.0
+wheel_radius_m = 0.3
+efficiency = 0.97
+[engine]
+displacement_l = 1.6
+rated_power_kw = 90.0
+rated_speed_rpm = 6000.0
+peak_torque_nm = 150.0
+idle_speed_rpm = 800.0
+indicated_efficiency = 0.4
+friction_kpa = [80.0, 15.0, 5.0]
+pumping_kpa = 60.0
+alternator_efficiency = 0.5
+[transmission]
+ratios = [3.5, 2.0, 1.4, 1.0, 0.8]
+efficiency = 0.95
+[fuel]
+kind = "gasoline"
+tank_l = 50.0
+[brakes]
+regen_max_fraction = 1.0
+regen_zero_speed_kmh = 0.0
+regen_full_speed_kmh = 0.1
+[aux]
+power_w = 400.0
+"#;
+
+const CAMRY: &str = include_str!("../../../../../vehicles/toyota-camry-le-2.5-8at-2022.toml");
+
+fn car(set: &[&str]) -> Vehicle {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    Vehicle::from_toml_str("car", CAR, &set).unwrap()
+}
+
+fn trace(name: &str, speeds_mps: &[f64]) -> PreparedCycle {
+    let mut csv = String::from("time_s,speed_mps\n");
+    for (t, v) in speeds_mps.iter().enumerate() {
+        csv.push_str(&format!("{t},{v}\n"));
+    }
+    PreparedCycle::new(&SpeedCycle::from_csv_bytes(name, "t.csv", csv.as_bytes()).unwrap())
+}
+
+/// The Willans line by hand for the test car at engine speed `rpm` and brake torque `t` (N·m),
+/// its full load there `most` (N·m): fuel power, W.
+fn fuel_w(rpm: f64, t: f64, most: f64) -> f64 {
+    let n = rpm / 1000.0;
+    let w = rpm * PI / 30.0;
+    let k = 1.6e-3 / (4.0 * PI);
+    let fmep = 80e3 + 15e3 * n + 5e3 * n * n;
+    let load = ((t / k + fmep) / (most / k + fmep)).clamp(0.0, 1.0);
+    let pmep = 60e3 * (1.0 - load);
+    (t * w + (fmep + pmep) * k * w) / 0.4
+}
+
+/// At 90 km/h (25 m/s) the road asks ½·1.2·0.6·25² + 1200·9.80665·0.01 = 225 + 117.68 N; the
+/// final drive's input turns at 25/0.3·4 = 333.3 rad/s and takes F·0.3/(4·0.97) N·m. In fourth
+/// (1.0) the engine turns at 3,183 rpm, in fifth (0.8) at 2,546 rpm: with a fifth of its torque
+/// in reserve both qualify and fifth burns less. The engine gives the gearbox's input torque
+/// and the accessories' 400/0.5 W.
+#[test]
+fn a_steady_cruise_burns_what_the_willans_line_gives_in_top_gear() {
+    let v = car(&[]);
+    let c = trace("cruise", &[25.0; 601]);
+    let r = run(&v, &c, &RunSpec::backward().recording(Record::every(1))).unwrap();
+    let force = 0.5 * 1.2 * 0.6 * 25.0 * 25.0 + 1200.0 * 9.80665 * 0.01;
+    let w_out = 25.0 / 0.3 * 4.0;
+    let t_out = force * 0.3 / (4.0 * 0.97);
+    let rpm = w_out * 0.8 * 30.0 / PI;
+    let t_engine = t_out / (0.8 * 0.95) + 800.0 / (w_out * 0.8);
+    // The generic full load above its knee (2,400 rpm): the peak, below the rated power's.
+    let want_j = fuel_w(rpm, t_engine, 150.0f64.min(90e3 / (w_out * 0.8))) * 600.0;
+    let s = &r.summary;
+    let got_j = s.ledger.wh("fuel_wh").unwrap() * 3600.0;
+    assert!(
+        (got_j / want_j - 1.0).abs() < 1e-9,
+        "{got_j} J against {want_j}"
+    );
+    let f = s.fuel.as_ref().unwrap();
+    assert_eq!(f.steps_in_gear, vec![0, 0, 0, 0, 600]);
+    // The fuel's mass and economy from the table's gasoline.
+    let kg = want_j / 42.914_706e6;
+    assert!((f.fuel_kg / kg - 1.0).abs() < 1e-6);
+    let mpg = 15.0 / 1.609_344 / (kg / 0.743 / 3.785_411_784);
+    assert!(
+        (f.fuel_economy_mpg / mpg - 1.0).abs() < 1e-6,
+        "{} mpg",
+        f.fuel_economy_mpg
+    );
+    // The gearbox loses 5 % of its input, the alternator half the accessories' draw.
+    let gearbox = s.ledger.wh("gearbox_wh").unwrap();
+    assert!((gearbox - t_out / 0.95 * 0.05 * w_out * 600.0 / 3600.0).abs() < 1e-9 * gearbox);
+    let alternator = s.ledger.wh("alternator_wh").unwrap();
+    assert!((alternator - 400.0 * 600.0 / 3600.0).abs() < 1e-9);
+    assert!(s.ledger.closure_relative_error < 1e-12);
+}
+
+/// At rest the engine idles in first with the clutch open: it burns its friction and
+/// pumping at 800 rpm and the accessories' 800 W at the crankshaft, and nothing reaches the
+/// wheels.
+#[test]
+fn idling_burns_the_losses_and_the_accessories() {
+    let v = car(&[]);
+    let r = run(&v, &trace("idle", &[0.0; 101]), &RunSpec::backward()).unwrap();
+    let t_acc = 800.0 / (800.0 * PI / 30.0);
+    // The generic full load at idle: 75 % of the peak.
+    let want_j = fuel_w(800.0, t_acc, 0.75 * 150.0) * 100.0;
+    let got_j = r.summary.ledger.wh("fuel_wh").unwrap() * 3600.0;
+    assert!(
+        (got_j / want_j - 1.0).abs() < 1e-9,
+        "{got_j} against {want_j}"
+    );
+    let f = r.summary.fuel.as_ref().unwrap();
+    assert_eq!((f.steps_in_gear[0], f.shifts), (100, 0));
+    assert_eq!(r.summary.distance_km, 0.0);
+}
+
+/// Braking from 25 m/s at 2.5 m/s² asks more of the engine than its drag: the fuel is cut off
+/// on every braking step above idle, and the friction brakes take the rest.
+#[test]
+fn braking_cuts_the_fuel_off() {
+    let v = car(&["aux.power_w=0"]);
+    let speeds: Vec<f64> = (0..=10).map(|t| 25.0 - 2.5 * t as f64).collect();
+    let r = run(
+        &v,
+        &trace("stop", &speeds),
+        &RunSpec::backward().recording(Record::every(1)),
+    )
+    .unwrap();
+    let h = r.history.as_ref().unwrap();
+    let (fuel, rpm) = (
+        h.column("fuel_rate_g_per_s").unwrap(),
+        h.column("engine_speed_rpm").unwrap(),
+    );
+    let mut cut = 0;
+    for (f, n) in fuel.iter().zip(rpm).skip(1) {
+        if *n > 1.5 * 800.0 {
+            assert_eq!(*f, 0.0, "at {n} rpm");
+            cut += 1;
+        }
+    }
+    assert!(cut >= 5, "{cut} steps cut off");
+    assert!(r.summary.ledger.wh("friction_brake_wh").unwrap() > 0.0);
+    assert!(r.summary.ledger.closure_relative_error < 1e-12);
+}
+
+/// On every standard cycle the Camry's books close: the fuel's energy is every sink's, each
+/// sink at least 0; the trace is followed; on the FTP-75 the economy is the composite.
+#[test]
+fn the_books_close_on_every_standard_cycle() {
+    let v = Vehicle::from_toml_str("camry", CAMRY, &[]).unwrap();
+    for name in ["udds", "hwfet", "us06", "ftp75", "wltc3b", "nedc"] {
+        let c = PreparedCycle::new(&builtin(name).unwrap());
+        let s = run(&v, &c, &RunSpec::backward()).unwrap().summary;
+        assert!(s.ledger.closure_relative_error < 1e-9, "{name}");
+        for key in [
+            "engine_friction_wh",
+            "engine_pumping_wh",
+            "engine_heat_wh",
+            "gearbox_wh",
+            "clutch_slip_wh",
+            "alternator_wh",
+        ] {
+            assert!(s.ledger.wh(key).unwrap() >= 0.0, "{name}: {key}");
+        }
+        assert!(
+            s.trace_miss_max_kmh < 0.5,
+            "{name}: {}",
+            s.trace_miss_max_kmh
+        );
+        let f = s.fuel.unwrap();
+        assert!(
+            (10.0..80.0).contains(&f.fuel_economy_mpg),
+            "{name}: {} mpg",
+            f.fuel_economy_mpg
+        );
+        let basis = if name == "ftp75" {
+            "ftp_composite"
+        } else {
+            "cycle"
+        };
+        assert_eq!(f.fuel_economy_basis, basis);
+    }
+}
+
+/// Every path gives the same run (the conventional drive has no fast path of its own: each
+/// takes its steps one at a time), forward-facing too.
+#[test]
+fn every_path_gives_the_same_run() {
+    use crate::run::Paths;
+    let v = Vehicle::from_toml_str("camry", CAMRY, &[]).unwrap();
+    let c = PreparedCycle::new(&builtin("us06").unwrap());
+    for spec in [RunSpec::backward(), RunSpec::forward(0.1)] {
+        let alone = run(&v, &c, &spec.on(Paths::OneAtATime))
+            .unwrap()
+            .without_paths();
+        let fast = run(&v, &c, &spec.on(Paths::Fast)).unwrap().without_paths();
+        assert_eq!(format!("{alone:?}"), format!("{fast:?}"));
+    }
+}
+
+/// Bad inputs are refused with the key and the value.
+#[test]
+fn bad_inputs_name_their_key() {
+    for (set, key) in [
+        ("engine.displacement_l=-1.6", "engine.displacement_l"),
+        ("transmission.ratios=[]", "transmission.ratios"),
+        ("transmission.ratios=[1.0, 2.0]", "transmission.ratios"),
+        ("fuel.kind=\"kerosene\"", "fuel.kind"),
+        ("engine.technology=\"steam\"", "engine.technology"),
+        ("engine.rated_speed_rpm=500", "engine.rated_speed_rpm"),
+        (
+            "engine.indicated_efficiency=0.9",
+            "engine.indicated_efficiency",
+        ),
+        (
+            "transmission.torque_reserve=1.0",
+            "transmission.torque_reserve",
+        ),
+        (
+            "engine.full_load_speed_rpm=[1000.0, 3000.0]",
+            "engine.full_load_torque_nm",
+        ),
+    ] {
+        let e = Vehicle::from_toml_str("car", CAR, &[set.to_string()])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(key), "{set}: {e}");
+    }
+    // Another kind's sections.
+    let e = Vehicle::from_toml_str(
+        "car",
+        &format!("{CAR}\n[ideal]\nefficiency = 0.9\ncapacity_kwh = 50.0\n"),
+        &[],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("ideal"), "{e}");
+}
