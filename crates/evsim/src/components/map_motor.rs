@@ -106,6 +106,13 @@ pub(crate) struct Envelope<L: Lane> {
 }
 
 impl Envelope<f64> {
+    /// No envelope: any torque at any speed (a drive whose limits are tested elsewhere, or
+    /// none).
+    pub(crate) fn unbounded() -> Self {
+        let m = f64::MAX;
+        Self::of_peaks((m, m), (m, m), m)
+    }
+
     /// The envelope of peak torque and power `motoring` (N·m, W), of the most regeneration
     /// torque and power `regen`, and top speed `max_speed_rad_s`.
     pub(crate) fn of_peaks(motoring: (f64, f64), regen: (f64, f64), max_speed_rad_s: f64) -> Self {

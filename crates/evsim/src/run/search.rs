@@ -114,3 +114,29 @@ pub(crate) fn coast<C: Candidates>(c: &C, s: &CycleStep, v0: f64) -> C::Step {
     C::unlimit(&mut best);
     best
 }
+
+/// A step of a kind whose only limits are traction's: toward `ask` (coasting where `None`),
+/// or, where a limit binds, the highest end speed reachable under it, counted in `limits`.
+/// Returns the step and whether it delivered what was asked.
+pub(crate) fn toward<C: Candidates>(
+    c: &C,
+    limits: &mut crate::results::vehicle::LimitCounts,
+    s: &CycleStep,
+    v0: f64,
+    ask: Option<f64>,
+) -> (C::Step, bool) {
+    let Some(ask) = ask else {
+        return (coast(c, s, v0), true);
+    };
+    let step = c.evaluate(s, v0, ask);
+    match C::limit(&step) {
+        Limit::None => return (step, true),
+        Limit::Grip => limits.grip += 1,
+        Limit::Motor => limits.motor += 1,
+        Limit::Battery => limits.battery += 1,
+    }
+    (
+        highest_reachable(c, &CycleStep { v: ask, ..*s }, v0, &step),
+        false,
+    )
+}

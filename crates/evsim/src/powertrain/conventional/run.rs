@@ -14,7 +14,7 @@ use crate::results::ledger::VehicleLedger;
 use crate::results::Run;
 use crate::run::core::Core;
 use crate::run::prepared::{CycleStep, PreparedCycle};
-use crate::run::search::{coast, highest_reachable, Candidates};
+use crate::run::search::{toward, Candidates};
 use crate::run::summary::{self, Store};
 use crate::run::totals::{at, book_drive, DriveFigures, PARTS};
 
@@ -148,13 +148,6 @@ pub(crate) struct State {
     in_gear: Vec<usize>,
 }
 
-/// No envelope at the final drive's input: the engine's limits are tested in the drive's own
-/// step.
-fn unbounded() -> Envelope<f64> {
-    let m = f64::MAX;
-    Envelope::of_peaks((m, m), (m, m), m)
-}
-
 impl Drive for Conventional {
     type State = State;
     type Cache = ChainConstants<f64>;
@@ -183,7 +176,8 @@ impl Drive for Conventional {
             shifts: 0,
             in_gear: vec![0; self.gearbox.ratios.len()],
         };
-        (state, ChainConstants::new(ch, unbounded()))
+        // No envelope at the final drive's input: the engine's limits are tested in its own step.
+        (state, ChainConstants::new(ch, Envelope::unbounded()))
     }
 
     fn step(
@@ -204,23 +198,7 @@ impl Drive for Conventional {
             present: st.gear,
             accessories: self.accessories_w(ch.aux_power_w),
         };
-        let v0 = core.v;
-        let mut delivered = true;
-        let mut step = match ask {
-            None => coast(&ctx, s, v0),
-            Some(ask) => ctx.evaluate(s, v0, ask),
-        };
-        if let Some(ask) = ask {
-            match step.limit {
-                Limit::Grip => core.totals.limits.grip += 1,
-                Limit::Motor => core.totals.limits.motor += 1,
-                _ => {}
-            }
-            if step.limit != Limit::None {
-                step = highest_reachable(&ctx, &CycleStep { v: ask, ..*s }, v0, &step);
-                delivered = false;
-            }
-        }
+        let (step, delivered) = toward(&ctx, &mut core.totals.limits, s, core.v, ask);
         let (w, p, h) = (step.w, step.p, s.h);
         let fuel = p.engine.fuel;
         let sum = w.force + w.wheel + fuel + w.v;

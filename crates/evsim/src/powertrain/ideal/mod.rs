@@ -7,8 +7,6 @@
 pub(crate) mod file;
 mod run;
 
-use crate::components::map_motor::Envelope;
-
 /// The ideal drive.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ideal {
@@ -23,12 +21,6 @@ pub struct Ideal {
 }
 
 impl Ideal {
-    /// No envelope: any torque at any speed.
-    pub(crate) fn envelope() -> Envelope<f64> {
-        let m = f64::MAX;
-        Envelope::of_peaks((m, m), (m, m), m)
-    }
-
     /// The store's power into the drive for shaft power `shaft`: more than it while driving,
     /// less while regenerating, W.
     #[inline(always)]

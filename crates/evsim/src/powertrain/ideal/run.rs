@@ -5,13 +5,14 @@ use super::Ideal;
 use crate::chassis::kinematics::ChainConstants;
 use crate::chassis::Chassis;
 use crate::components::battery::Pack;
+use crate::components::map_motor::Envelope;
 use crate::error::{check_finite as check, Result};
 use crate::powertrain::{Drive, Limit, Powertrain, Start, Wheels};
 use crate::results::ledger::VehicleLedger;
 use crate::results::Run;
 use crate::run::core::Core;
 use crate::run::prepared::{CycleStep, PreparedCycle};
-use crate::run::search::{coast, highest_reachable, Candidates};
+use crate::run::search::{toward, Candidates};
 use crate::run::summary::{self, Store};
 use crate::run::totals::{at, book_drive, DriveFigures, PARTS};
 
@@ -159,7 +160,7 @@ impl Drive for Ideal {
         }
         (
             State { drawn_j: 0.0 },
-            ChainConstants::new(ch, Ideal::envelope()),
+            ChainConstants::new(ch, Envelope::unbounded()),
         )
     }
 
@@ -180,17 +181,7 @@ impl Drive for Ideal {
             ch,
             chain,
         };
-        let v0 = core.v;
-        let mut delivered = true;
-        let mut step = match ask {
-            None => coast(&ctx, s, v0),
-            Some(ask) => ctx.evaluate(s, v0, ask),
-        };
-        if let (Some(ask), Limit::Grip) = (ask, step.limit) {
-            core.totals.limits.grip += 1;
-            step = highest_reachable(&ctx, &CycleStep { v: ask, ..*s }, v0, &step);
-            delivered = false;
-        }
+        let (step, delivered) = toward(&ctx, &mut core.totals.limits, s, core.v, ask);
         let w = step.w;
         let (h, energy) = (s.h, step.store * s.h);
         st.drawn_j += energy;
