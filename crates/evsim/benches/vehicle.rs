@@ -7,6 +7,8 @@
 //! Then the same car where its limits bind often, summary only: on UDDS with a 10 kW charge
 //! limit (112 braking steps at it, the trace still followed), and on US06 with a 40 kW motor
 //! (90 steps at its envelope, the car behind the trace after them).
+//!
+//! A conventional car (the 2022 Camry LE 2.5 8AT) on UDDS, HWFET and the FTP-75, summary only.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use evsim::cycle::builtin;
@@ -14,6 +16,7 @@ use evsim::{PreparedCycle, Record, RunSpec, Vehicle};
 
 const MODEL3: &str = include_str!("../../../vehicles/tesla-model-3-lr-awd-2022.toml");
 const BOLT: &str = include_str!("../../../vehicles/chevrolet-bolt-ev-2020.toml");
+const CAMRY: &str = include_str!("../../../vehicles/toyota-camry-le-2.5-8at-2022.toml");
 
 /// Times `v`'s run on `cycle`, recording every `save`-th step (0: none).
 fn run(b: &mut criterion::Bencher<'_>, v: &Vehicle, cycle: &PreparedCycle, save: usize) {
@@ -75,6 +78,13 @@ fn vehicle(c: &mut Criterion) {
         let v = Vehicle::from_toml_str("model 3", MODEL3, &set).unwrap();
         let cycle = PreparedCycle::new(&builtin(cycle).unwrap());
         g.bench_function(name, |b| run(b, &v, &cycle, 0));
+    }
+    g.finish();
+    let v = Vehicle::from_toml_str("camry", CAMRY, &[]).unwrap();
+    let mut g = c.benchmark_group("conventional");
+    for name in ["udds", "hwfet", "ftp75"] {
+        let cycle = PreparedCycle::new(&builtin(name).unwrap());
+        g.bench_function(format!("{name}/summary_only"), |b| run(b, &v, &cycle, 0));
     }
     g.finish();
 }

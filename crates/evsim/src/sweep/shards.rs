@@ -354,6 +354,8 @@ fn resume_point(path: &Path, marker: &Marker, header: &str, start: usize) -> Res
 }
 
 mod merge;
+#[cfg(feature = "parquet")]
+pub(super) use merge::Design;
 pub use merge::{merge, Merged};
 
 #[cfg(test)]

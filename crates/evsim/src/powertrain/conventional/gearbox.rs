@@ -63,10 +63,22 @@ impl Gearbox {
         }
     }
 
-    /// The gear for a step from gear `present`, `gear(g)` telling each gear's candidate (see
-    /// the module's description).
-    pub fn choose(&self, present: usize, gear: impl Fn(usize) -> Candidate) -> usize {
+    /// The gear for a step from gear `present` whose output turns at `w_out` (rad/s), the
+    /// engine at least at `idle`; `gear(g)` tells each gear's candidate (see the module's
+    /// description). A gear that turns the engine below the lugging limit is passed over before
+    /// its candidate is worked out.
+    pub fn choose(
+        &self,
+        present: usize,
+        w_out: f64,
+        idle: f64,
+        gear: impl Fn(usize) -> Candidate,
+    ) -> usize {
+        let lugs = |g: usize| g > 0 && (w_out * self.ratios[g]).max(idle) < self.min_speed;
         let qualifies = |g: usize| {
+            if lugs(g) {
+                return None;
+            }
             gear(g).filter(|&(speed, load, _)| {
                 (g == 0 || speed >= self.min_speed) && load <= 1.0 - self.torque_reserve
             })
@@ -136,27 +148,32 @@ mod tests {
     #[test]
     fn the_economy_schedule() {
         let g = gearbox();
+        let w = rad_s(1000.0);
         // Fifth (1,000 rpm) is below 1,100 and sixth has no reserve: fourth, the least fuel of
         // the rest.
-        assert_eq!(g.choose(0, at_1000_rpm), 3);
+        assert_eq!(g.choose(0, w, 0.0, at_1000_rpm), 3);
         // From third (21 kW, 5 % more than fourth's 20): fourth.
-        assert_eq!(g.choose(2, at_1000_rpm), 3);
+        assert_eq!(g.choose(2, w, 0.0, at_1000_rpm), 3);
         // Fourth's fuel 2 % below third's: third kept.
         let close =
             |k: usize| at_1000_rpm(k).map(|(w, l, f)| (w, l, if k == 3 { 20.6e3 } else { f }));
-        assert_eq!(g.choose(2, close), 2);
-        assert_eq!(g.choose(0, close), 3);
+        assert_eq!(g.choose(2, w, 0.0, close), 2);
+        assert_eq!(g.choose(0, w, 0.0, close), 3);
         // Only the lowest gears deliver, none with a reserve: the lowest.
         let heavy = |k: usize| (k <= 1).then_some((rad_s(3000.0), 0.95, 40e3));
-        assert_eq!(g.choose(1, heavy), 0);
+        assert_eq!(g.choose(1, w, 0.0, heavy), 0);
         // Equal fuel (the fuel cut off): the present gear kept, else the highest that qualifies.
         let cut = |k: usize| at_1000_rpm(k).map(|(w, l, _)| (w, l, 0.0));
-        assert_eq!(g.choose(2, cut), 2);
-        assert_eq!(g.choose(0, |k| cut(k).filter(|_| k != 0)), 3);
+        assert_eq!(g.choose(2, w, 0.0, cut), 2);
+        assert_eq!(g.choose(0, w, 0.0, |k| cut(k).filter(|_| k != 0)), 3);
         // Nothing delivers: first.
-        assert_eq!(g.choose(4, |_| None), 0);
-        // First gear qualifies below the lugging limit (launch).
-        let slow = |k: usize| Some((rad_s(700.0 / (k + 1) as f64), 0.3, 5e3 - k as f64));
-        assert_eq!(g.choose(3, slow), 0);
+        assert_eq!(g.choose(4, w, 0.0, |_| None), 0);
+        // First gear qualifies below the lugging limit (launch): output at 200 rpm turns the
+        // engine at 800 rpm in first, less in the others, all below 1,100.
+        let slow = |k: usize| Some((rad_s(800.0 / (k + 1) as f64), 0.3, 5e3 - k as f64));
+        assert_eq!(g.choose(3, rad_s(200.0), 0.0, slow), 0);
+        // An engine idling above the lugging limit: every gear turns it fast enough.
+        let idling = |k: usize| Some((rad_s(1200.0), 0.3, 5e3 * (1.0 - 0.1 * k as f64)));
+        assert_eq!(g.choose(3, rad_s(200.0), rad_s(1200.0), idling), 5);
     }
 }

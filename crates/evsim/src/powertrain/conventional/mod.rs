@@ -99,6 +99,9 @@ impl Conventional {
     /// engine's speed, its load (brake torque over the most there) and its fuel power; `None`
     /// where the gear cannot deliver.
     pub fn candidate(&self, g: usize, w_out: f64, t_out: f64, acc_w: f64) -> gearbox::Candidate {
+        if w_out * self.gearbox.ratios[g] > self.engine.max_speed {
+            return None;
+        }
         let p = self.point(g, w_out, t_out, acc_w);
         let most = self.engine.max_torque(p.engine_speed);
         (!p.beyond).then(|| (p.engine_speed, p.engine_torque / most, p.engine.fuel))

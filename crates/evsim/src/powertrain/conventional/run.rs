@@ -80,7 +80,9 @@ impl Candidates for Ctx<'_> {
         let (w_out, t_out, acc) = (c.k.motor_speed.max(0.0), c.torque, self.accessories);
         let g = d
             .gearbox
-            .choose(self.present, |g| d.candidate(g, w_out, t_out, acc));
+            .choose(self.present, w_out, d.engine.idle_speed, |g| {
+                d.candidate(g, w_out, t_out, acc)
+            });
         let grip = c.bound.then(|| self.chain.body.grip_force(s.cos));
         self.step(w, d.point(g, w_out, t_out, acc), grip)
     }

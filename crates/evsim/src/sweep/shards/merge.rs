@@ -46,7 +46,7 @@ pub fn merge(files: &[PathBuf], out: &Path) -> Result<Merged> {
     let total = match format {
         Format::Csv => merge_csv(files, out)?,
         #[cfg(feature = "parquet")]
-        Format::Parquet => super::shards_parquet::merge(files, out)?,
+        Format::Parquet => crate::sweep::shards_parquet::merge(files, out)?,
         #[cfg(not(feature = "parquet"))]
         Format::Parquet => return Err(no_parquet(out)),
     };
@@ -54,17 +54,17 @@ pub fn merge(files: &[PathBuf], out: &Path) -> Result<Merged> {
 }
 
 /// The marker of the first shard, and whether each later one's design matches it.
-pub(super) struct Design {
+pub(in crate::sweep) struct Design {
     first: Option<Marker>,
 }
 
 impl Design {
-    pub(super) fn new() -> Self {
+    pub(in crate::sweep) fn new() -> Self {
         Design { first: None }
     }
 
     /// Takes shard `f`'s marker `m`: the first sets the design, the others must match it.
-    pub(super) fn take(&mut self, f: &Path, m: Marker) -> Result<()> {
+    pub(in crate::sweep) fn take(&mut self, f: &Path, m: Marker) -> Result<()> {
         match &self.first {
             Some(first) => first.same_design(f, &m),
             None => {
@@ -75,7 +75,7 @@ impl Design {
     }
 
     /// The whole sweep's marker: its design and every case.
-    pub(super) fn whole(&self) -> Marker {
+    pub(in crate::sweep) fn whole(&self) -> Marker {
         let (design, total) = self
             .first
             .as_ref()
