@@ -11,6 +11,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[3]
 TESLA = "vehicles/tesla-model-3-lr-awd-2022.toml"
 BOLT = "vehicles/chevrolet-bolt-ev-2017.toml"
 DC = "vehicles/paper-dc-ev.toml"
+CAMRY = "vehicles/toyota-camry-le-2.5-8at-2022.toml"
 
 
 @pytest.fixture(autouse=True)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import evsim
-from conftest import BOLT, DC, ROOT, TESLA, run_cli
+from conftest import BOLT, CAMRY, DC, ROOT, TESLA, run_cli
 
 
 def without_command(summary):
@@ -33,6 +33,7 @@ def read_csv_columns(path):
         (TESLA, "us06", "backward"),
         (TESLA, "hwfet", "forward"),
         (DC, "hwfet", "forward"),
+        (CAMRY, "ftp75", "backward"),
     ],
 )
 def test_vehicle_run_matches_the_cli(cli, tmp_path, vehicle, cycle, mode):
@@ -79,6 +80,17 @@ def test_label_and_perf_match_the_cli(cli, tmp_path):
     bolt = evsim.Vehicle.from_file(BOLT)
     assert evsim.label(bolt) == json.loads((tmp_path / "label" / "label.json").read_text())
     assert evsim.perf(bolt) == json.loads((tmp_path / "perf" / "perf.json").read_text())
+
+
+def test_a_conventional_cars_label_and_fuel_match_the_cli(cli, tmp_path):
+    run_cli(cli, "label", "--vehicle", CAMRY, "-q", "--out", tmp_path / "label")
+    camry = evsim.Vehicle.from_file(CAMRY)
+    label = evsim.label(camry)
+    assert label == json.loads((tmp_path / "label" / "label.json").read_text())
+    assert label["fuel"]["method"] == "derived 5-cycle"
+    fuel = evsim.run(camry, "hwfet").summary["fuel"]
+    assert fuel["fuel"] == "gasoline" and fuel["fuel_economy_basis"] == "cycle"
+    assert 10.0 < fuel["fuel_economy_mpg"] < 80.0
 
 
 def test_sweep_matches_the_cli(cli, tmp_path):
