@@ -160,7 +160,12 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
 
 /// Says that an ambient temperature changes nothing for a vehicle without a thermal model.
 fn warn_isothermal(vehicle: &Vehicle, file: &Path, ambient_c: Option<f64>, quiet: bool) {
-    if ambient_c.is_some() && vehicle.thermal.is_none() && !quiet {
+    // An engine is soaked at the ambient whether or not the vehicle has a thermal model.
+    let engine = matches!(
+        vehicle.powertrain,
+        evsim::powertrain::Powertrain::Conventional(_)
+    );
+    if ambient_c.is_some() && vehicle.thermal.is_none() && !engine && !quiet {
         eprintln!(
             "evsim: warning: {} has no [thermal] section: the ambient temperature changes nothing (`evsim keys vehicle` lists its keys)",
             file.display()

@@ -125,6 +125,8 @@ pub(crate) struct Start {
     pub dynamics: bool,
     /// Which paths may take the run's steps.
     pub paths: crate::run::paths::Choice,
+    /// The engine's temperature at the start, °C, soaked at it (`None`: warm).
+    pub engine_c: Option<f64>,
 }
 
 /// A kind of powertrain, as the run loops see it. `State` is what it carries from step to step

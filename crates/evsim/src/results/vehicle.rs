@@ -252,6 +252,10 @@ pub struct VehicleSummary {
     /// Wh/mi.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ftp_weighted_wh_per_mi_wall: Option<f64>,
+    /// On the FTP-75, each bag's net energy out of the stores, J, and distance, m (not written:
+    /// a drive's summary reports them in its own terms).
+    #[serde(skip)]
+    pub ftp_bags: Option<[(f64, f64); 3]>,
     /// A conventional drive's fuel: mass, volume, economy, CO2, gears.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fuel: Option<crate::powertrain::conventional::results::FuelSummary>,

@@ -174,7 +174,8 @@ impl RunSpec {
 pub fn run(vehicle: &Vehicle, cycle: &PreparedCycle, spec: &RunSpec) -> Result<Run> {
     let paths = spec.paths.choice();
     let save_interval = spec.record.save_interval();
-    let ambient = spec.ambient.filter(|_| vehicle.thermal.is_some());
+    // A vehicle without a thermal model takes the ambient as its engine's soak only.
+    let ambient = spec.ambient;
     let mut run = match (spec.mode, ambient) {
         (Mode::Backward, None) => backward::run_backward_on(vehicle, cycle, save_interval, paths),
         (Mode::Backward, Some(a)) => {

@@ -85,12 +85,25 @@ pub(crate) fn run_backward_on(
     save_interval: usize,
     paths: Choice,
 ) -> Result<Run> {
+    run_backward_soaked(veh, cycle, save_interval, paths, None)
+}
+
+/// [`run_backward_on`] with an engine soaked at `soak_c` °C at the start (`None`: as the cycle
+/// has it, cold on the FTP-75, warm on the others; see `powertrain::conventional::warmup`).
+pub(crate) fn run_backward_soaked(
+    veh: &Vehicle,
+    cycle: &PreparedCycle,
+    save_interval: usize,
+    paths: Choice,
+    soak_c: Option<f64>,
+) -> Result<Run> {
+    let engine_c = soak_c.or_else(|| super::ftp::engine_soak_c(cycle));
     each_drive!(&veh.powertrain, |p| backward(
         veh,
         p,
         cycle,
         save_interval,
-        paths
+        (paths, engine_c)
     ))
 }
 
@@ -100,7 +113,7 @@ fn backward<P: Drive>(
     p: &P,
     cycle: &PreparedCycle,
     save_interval: usize,
-    paths: Choice,
+    (paths, engine_c): (Choice, Option<f64>),
 ) -> Result<Run> {
     super::check_history(
         &cycle.name,
@@ -112,6 +125,7 @@ fn backward<P: Drive>(
     let start = Start {
         dynamics: false,
         paths,
+        engine_c,
     };
     let record = (save_interval, cycle.steps.len());
     let mut run = RunState::start(p, ch, (cycle.t0, cycle.v0), record, start);
@@ -123,19 +137,21 @@ fn backward<P: Drive>(
         Some(ends) => Some(drive_bags(p, ch, &mut run, cycle, ends)?),
     };
     let mut out = run.finish(p, ch, &veh.name, cycle)?;
-    out.summary.ftp_weighted_wh_per_mi_wall = weighted.map(|w| w / p.charger_efficiency());
+    out.summary.ftp_weighted_wh_per_mi_wall =
+        weighted.map(|b| super::ftp::weighted_wh_per_mi(b) / p.charger_efficiency());
+    out.summary.ftp_bags = weighted;
     Ok(out)
 }
 
 /// Takes `run` over the FTP-75's three bags (ending after steps `ends` and at the end), and
-/// returns the stores' energy weighted over them, Wh/mi (see `run::ftp`).
+/// returns each bag's net energy out of the stores, J, and distance, m.
 fn drive_bags<P: Drive>(
     p: &P,
     ch: &Chassis,
     run: &mut RunState<P>,
     cycle: &PreparedCycle,
     ends: [usize; 2],
-) -> Result<f64> {
+) -> Result<[(f64, f64); 3]> {
     let mut bags = [(0.0, 0.0); 3];
     let (mut before, mut k) = ((0.0, 0.0), 0);
     for (bag, end) in ends.into_iter().chain([cycle.steps.len()]).enumerate() {
@@ -146,7 +162,7 @@ fn drive_bags<P: Drive>(
         (before, k) = (now, end);
     }
     run.core.end = usize::MAX;
-    Ok(super::ftp::weighted_wh_per_mi(bags))
+    Ok(bags)
 }
 
 /// The stores' net energy so far (out less in), J, and the distance, m.

@@ -349,6 +349,7 @@ fn a_run_takes_up_none_of_the_last_runs_rows() {
         let start = Start {
             dynamics: false,
             paths: Choice::detect(),
+            engine_c: None,
         };
         let mut r = RunState::start(p, ch, (cycle.t0, 0.0), (1, n), start);
         drive_range(p, ch, &mut r, &cycle, first, n).unwrap();

@@ -185,7 +185,26 @@ pub(crate) fn run_forward_on(
     options: ForwardOptions,
     paths: Choice,
 ) -> Result<Run> {
-    each_drive!(&veh.powertrain, |p| forward(veh, p, cycle, options, paths))
+    run_forward_soaked(veh, cycle, options, paths, None)
+}
+
+/// [`run_forward_on`] with an engine soaked at `soak_c` °C at the start (`None`: as the cycle
+/// has it; see `run::backward::run_backward_soaked`).
+fn run_forward_soaked(
+    veh: &Vehicle,
+    cycle: &PreparedCycle,
+    options: ForwardOptions,
+    paths: Choice,
+    soak_c: Option<f64>,
+) -> Result<Run> {
+    let engine_c = soak_c.or_else(|| super::ftp::engine_soak_c(cycle));
+    each_drive!(&veh.powertrain, |p| forward(
+        veh,
+        p,
+        cycle,
+        options,
+        (paths, engine_c)
+    ))
 }
 
 /// The forward run of `veh`, whose powertrain is `p`.
@@ -194,13 +213,14 @@ fn forward<P: Drive>(
     p: &P,
     cycle: &PreparedCycle,
     options: ForwardOptions,
-    paths: Choice,
+    (paths, engine_c): (Choice, Option<f64>),
 ) -> Result<Run> {
     let mut follow = Follow::new(cycle, options)?;
     let ch = &veh.chassis;
     let start = Start {
         dynamics: true,
         paths,
+        engine_c,
     };
     let record = (options.save_interval, follow.total);
     let mut run = RunState::start(p, ch, (cycle.t0, cycle.v0), record, start);
@@ -223,7 +243,8 @@ pub(crate) fn run_forward_at_on(
     paths: Choice,
 ) -> Result<Run> {
     let Some(th) = veh.thermal.as_ref() else {
-        return run_forward_on(veh, cycle, options, paths);
+        let soak = ambient.soak_c.unwrap_or(ambient.ambient_c);
+        return run_forward_soaked(veh, cycle, options, paths, Some(soak));
     };
     if matches!(veh.powertrain, crate::powertrain::Powertrain::Dc(_)) {
         return Err(crate::Error::invalid(
@@ -240,6 +261,7 @@ pub(crate) fn run_forward_at_on(
         start: Start {
             dynamics: true,
             paths,
+            engine_c: Some(ambient.soak_c.unwrap_or(ambient.ambient_c)),
         },
     };
     let run = each_drive!(&veh.powertrain, |p| crate::thermal::run::run_thermal(
@@ -266,6 +288,7 @@ fn coasting<P: Drive>(veh: &Vehicle, p: &P, v0: f64, duration: f64, dt: f64) -> 
     let start = Start {
         dynamics: true,
         paths: Choice::detect(),
+        engine_c: None,
     };
     let mut run = RunState::start(p, ch, (0.0, v0), (0, n), start);
     let mut speeds = Vec::with_capacity(n);

@@ -30,6 +30,12 @@ pub(crate) fn bag_ends(cycle: &PreparedCycle) -> Option<[usize; 2]> {
     Some([at(BAG_ENDS_S[0])?, at(BAG_ENDS_S[1])?])
 }
 
+/// The engine's temperature at the start of `cycle`: the FTP-75's soak where it is the
+/// built-in `ftp75` (a cold-start test), `None` (warm) for any other cycle.
+pub(crate) fn engine_soak_c(cycle: &PreparedCycle) -> Option<f64> {
+    bag_ends(cycle).map(|_| crate::powertrain::conventional::warmup::FTP_SOAK_C)
+}
+
 /// The weighted energy per mile, from each bag's energy (J) and distance (m): `0.43·(E1 + E2)/
 /// (d1 + d2) + 0.57·(E3 + E2)/(d3 + d2)`, Wh/mi.
 pub(crate) fn weighted_wh_per_mi(bags: [(f64, f64); 3]) -> f64 {

@@ -77,6 +77,7 @@ fn test_run<P: Drive>(veh: &Vehicle, p: &P, v0: f64, n: usize) -> RunState<P> {
     let start = Start {
         dynamics: true,
         paths: Choice::detect(),
+        engine_c: None,
     };
     RunState::start(p, &veh.chassis, (0.0, v0), (0, n), start)
 }

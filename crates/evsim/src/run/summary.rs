@@ -89,6 +89,7 @@ pub(crate) fn finish(
         battery_voltage_min_v: if any { ranges[1][1] } else { 0.0 },
         ledger,
         ftp_weighted_wh_per_mi_wall: None,
+        ftp_bags: None,
         fuel: None,
         thermal: None,
         inputs: None,

@@ -18,7 +18,7 @@ use crate::error::{Error, Result};
 use crate::powertrain::{each_drive, Drive, Start};
 use crate::results::ledger::J_PER_WH;
 use crate::results::Run;
-use crate::run::backward::{drive_range, energy_and_distance, run_backward_on, RunState};
+use crate::run::backward::{drive_range, energy_and_distance, run_backward_soaked, RunState};
 use crate::run::paths::Choice;
 use crate::run::prepared::PreparedCycle;
 use crate::thermal::model::{ConditioningFlows, NodeStep, MOVING_MPS};
@@ -39,7 +39,8 @@ pub(crate) fn run_backward_at_on(
     paths: Choice,
 ) -> Result<Run> {
     let Some(th) = veh.thermal.as_ref() else {
-        return run_backward_on(veh, cycle, save_interval, paths);
+        let soak = ambient.soak_c.unwrap_or(ambient.ambient_c);
+        return run_backward_soaked(veh, cycle, save_interval, paths, Some(soak));
     };
     let how = How {
         record: (save_interval, cycle.steps.len()),
@@ -47,6 +48,7 @@ pub(crate) fn run_backward_at_on(
         start: Start {
             dynamics: false,
             paths,
+            engine_c: Some(ambient.soak_c.unwrap_or(ambient.ambient_c)),
         },
     };
     each_drive!(&veh.powertrain, |p| run_thermal(
@@ -273,6 +275,7 @@ pub(crate) fn run_thermal<P: Drive>(
     if let [a, b, c] = bags[..] {
         let w = crate::run::ftp::weighted_wh_per_mi([a, b, c]);
         run.summary.ftp_weighted_wh_per_mi_wall = Some(w / veh.powertrain.charger_efficiency());
+        run.summary.ftp_bags = Some([a, b, c]);
     }
     run.summary.thermal = Some(Box::new(s));
     run.thermal = history;

@@ -74,15 +74,17 @@ impl Engine {
         f0 + (f1 + f2 * n) * n
     }
 
-    /// The operating point delivering brake torque `torque` (N·m) at speed `w` (rad/s), the fuel
-    /// cut off where the torque is negative enough that friction and pumping absorb it (the
-    /// brake torque is held at least minus them: see [`Engine::drag_torque`]).
-    pub fn at(&self, w: f64, torque: f64) -> Operating {
+    /// The operating point delivering brake torque `torque` (N·m) at speed `w` (rad/s), its
+    /// friction `cold` times the warm engine's, the fuel cut off where the torque is negative
+    /// enough that friction and pumping absorb it (the brake torque is held at least minus
+    /// them: see [`Engine::drag_torque`]). The load that sets the pumping is counted against
+    /// the warm engine's indicated work at full load.
+    pub fn at(&self, w: f64, torque: f64, cold: f64) -> Operating {
         let k = self.volume_per_rad();
-        let fmep = self.fmep(w);
+        let fmep = self.fmep(w) * cold;
         // Indicated work net of pumping, as a pressure, against its most at this speed.
         let bmep = torque / k;
-        let full = self.max_torque(w) / k + fmep;
+        let full = self.max_torque(w) / k + self.fmep(w);
         let load = if full > 0.0 {
             ((bmep + fmep) / full).clamp(0.0, 1.0)
         } else {
@@ -99,9 +101,10 @@ impl Engine {
         }
     }
 
-    /// The torque friction and pumping absorb with the fuel cut off at speed `w`, N·m (≥ 0).
-    pub fn drag_torque(&self, w: f64) -> f64 {
-        (self.fmep(w) + self.pumping_pa) * self.volume_per_rad()
+    /// The torque friction (`cold` times the warm engine's) and pumping absorb with the fuel
+    /// cut off at speed `w`, N·m (≥ 0).
+    pub fn drag_torque(&self, w: f64, cold: f64) -> f64 {
+        (self.fmep(w) * cold + self.pumping_pa) * self.volume_per_rad()
     }
 
     /// The full-load curve of an engine whose curve is not published: the peak torque from
@@ -175,7 +178,7 @@ mod tests {
         let e = engine();
         let w = 3000.0 * RPM;
         assert!((e.max_torque(w) - 250.0).abs() < 1e-9);
-        let op = e.at(w, 100.0);
+        let op = e.at(w, 100.0, 1.0);
         assert!((op.brake - 31_415.93).abs() < 0.01);
         assert!((op.friction - 10_312.5).abs() < 1e-6);
         assert!((op.pumping - 2_320.33).abs() < 0.01, "{}", op.pumping);
@@ -188,14 +191,14 @@ mod tests {
     fn idle_burns_its_losses_and_braking_cuts_the_fuel() {
         let e = engine();
         let w = e.idle_speed;
-        let idle = e.at(w, 0.0);
+        let idle = e.at(w, 0.0, 1.0);
         assert!((idle.fuel - (idle.friction + idle.pumping) / 0.4).abs() < 1e-9);
         // 0.5 to 1 L/h of gasoline (42.9 MJ/kg, 0.743 kg/L) for a warm 2.5 L engine.
         let l_per_h = idle.fuel / 42.9e6 / 0.743 * 3600.0;
         assert!((0.5..1.0).contains(&l_per_h), "{l_per_h} L/h");
-        let braking = e.at(w, -1000.0);
+        let braking = e.at(w, -1000.0, 1.0);
         assert_eq!(braking.fuel, 0.0);
-        let drag = e.drag_torque(w) * w;
+        let drag = e.drag_torque(w, 1.0) * w;
         assert!((braking.brake + drag).abs() < 1e-9 * drag);
         assert!((braking.friction + braking.pumping - drag).abs() < 1e-9 * drag);
     }

@@ -11,6 +11,8 @@
 /// A gearbox's parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Gearbox {
+    /// Its kind (`transmission.kind`).
+    pub kind: &'static str,
     /// Ratios, first gear first (engine speed over the final drive's input speed), falling.
     pub ratios: Vec<f64>,
     /// Power out over power in, in every gear, either way.
@@ -102,6 +104,69 @@ impl Gearbox {
     }
 }
 
+/// A kind of gearbox: its name in a file, whether its ratio is continuous, its default
+/// efficiency and its lugging limit over the engine's idle speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kind {
+    /// Its name (`transmission.kind`).
+    pub name: &'static str,
+    /// A CVT's.
+    pub continuous: bool,
+    /// The default efficiency.
+    pub efficiency: f64,
+    /// The default lugging limit over idle.
+    pub lugging: f64,
+}
+
+/// The kinds. Efficiencies are typical mid-load figures (a planetary automatic 0.92 to 0.96
+/// with its pump, a dual clutch's wet or dry clutches and gears 0.95 to 0.97, a manual's
+/// gears 0.96 to 0.98, a steel-belt CVT's 0.86 to 0.92 with its pump: Kluger and Long, SAE
+/// 1999-01-1259, "An Overview of Current Automatic, Manual and Continuously Variable
+/// Transmission Efficiencies"); a manual's lugging limit is higher because an EPA test shifts
+/// a manual at the maker's recommended shift speeds, not at the economy schedule's.
+pub const KINDS: [Kind; 5] = [
+    Kind {
+        name: "automatic",
+        continuous: false,
+        efficiency: 0.95,
+        lugging: 1.6,
+    },
+    Kind {
+        name: "dual_clutch",
+        continuous: false,
+        efficiency: 0.96,
+        lugging: 1.6,
+    },
+    Kind {
+        name: "automated_manual",
+        continuous: false,
+        efficiency: 0.96,
+        lugging: 1.6,
+    },
+    Kind {
+        name: "manual",
+        continuous: false,
+        efficiency: 0.97,
+        lugging: 2.4,
+    },
+    Kind {
+        name: "cvt",
+        continuous: true,
+        efficiency: 0.90,
+        lugging: 1.6,
+    },
+];
+
+/// The ratios a CVT's range is taken at (the schedule's candidates).
+pub const CVT_STEPS: usize = 24;
+
+impl Kind {
+    /// The kind of this name.
+    pub fn named(name: &str) -> Option<Kind> {
+        KINDS.iter().copied().find(|k| k.name == name)
+    }
+}
+
 /// rpm in rad/s.
 pub fn rad_s(rpm: f64) -> f64 {
     rpm * RPM
@@ -113,6 +178,7 @@ mod tests {
 
     fn gearbox() -> Gearbox {
         Gearbox {
+            kind: "automatic",
             ratios: vec![4.0, 2.5, 1.6, 1.2, 1.0, 0.8],
             efficiency: 0.95,
             min_speed: rad_s(1100.0),

@@ -11,10 +11,12 @@ pub mod fuel;
 pub mod gearbox;
 pub mod results;
 pub(crate) mod run;
+pub mod warmup;
 
 pub use engine::{Engine, Operating};
 pub use fuel::Fuel;
 pub use gearbox::Gearbox;
+pub use warmup::Warmup;
 
 /// A conventional drive's parameters.
 #[derive(Debug, Clone, PartialEq)]
@@ -29,6 +31,8 @@ pub struct Conventional {
     pub tank_kg: f64,
     /// Electrical to mechanical: the alternator's efficiency serving the accessories.
     pub alternator_efficiency: f64,
+    /// The engine's warm-up.
+    pub warmup: Warmup,
 }
 
 /// The drive at one operating point: a gear, the engine's speed and its work, the slip.
@@ -61,10 +65,11 @@ impl Conventional {
     }
 
     /// The gear `g`'s operating point for output speed `w_out` (rad/s, ≥ 0) and torque `t_out`
-    /// (N·m), the accessories drawing `acc_w` at the crankshaft. Below the speed at which gear
+    /// (N·m), the accessories drawing `acc_w` at the crankshaft, the engine's friction `cold`
+    /// times the warm engine's. Below the speed at which gear
     /// `g` turns the engine at idle, the engine idles and the launch clutch slips (passing the
     /// gearbox's input torque driving, nothing braking).
-    pub fn point(&self, g: usize, w_out: f64, t_out: f64, acc_w: f64) -> Point {
+    pub fn point(&self, g: usize, w_out: f64, t_out: f64, acc_w: f64, cold: f64) -> Point {
         let e = &self.engine;
         let w_in = w_out * self.gearbox.ratios[g];
         let slipping = w_in < e.idle_speed;
@@ -77,9 +82,9 @@ impl Conventional {
         let t_acc = acc_w / w_e;
         // Braking, the engine absorbs up to its drag with the accessories' draw: what it cannot
         // the brakes take.
-        let t_in = t_in.max(-(e.drag_torque(w_e) + t_acc));
+        let t_in = t_in.max(-(e.drag_torque(w_e, cold) + t_acc));
         let torque = t_in + t_acc;
-        let op = e.at(w_e, torque);
+        let op = e.at(w_e, torque, cold);
         let gearbox_in = t_in * w_in;
         let shaft = self.gearbox.output_torque(g, t_in) * w_out;
         Point {
@@ -98,11 +103,18 @@ impl Conventional {
     /// Gear `g` as the shift schedule sees it at output speed `w_out` and torque `t_out`: the
     /// engine's speed, its load (brake torque over the most there) and its fuel power; `None`
     /// where the gear cannot deliver.
-    pub fn candidate(&self, g: usize, w_out: f64, t_out: f64, acc_w: f64) -> gearbox::Candidate {
+    pub fn candidate(
+        &self,
+        g: usize,
+        w_out: f64,
+        t_out: f64,
+        acc_w: f64,
+        cold: f64,
+    ) -> gearbox::Candidate {
         if w_out * self.gearbox.ratios[g] > self.engine.max_speed {
             return None;
         }
-        let p = self.point(g, w_out, t_out, acc_w);
+        let p = self.point(g, w_out, t_out, acc_w, cold);
         let most = self.engine.max_torque(p.engine_speed);
         (!p.beyond).then(|| (p.engine_speed, p.engine_torque / most, p.engine.fuel))
     }

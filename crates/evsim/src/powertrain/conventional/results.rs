@@ -33,6 +33,35 @@ pub struct FuelSummary {
     pub steps_in_gear: Vec<usize>,
     /// Upshifts and downshifts.
     pub shifts: usize,
+    /// The engine's temperatures.
+    pub engine: EngineTemperatures,
+    /// On the FTP-75, each bag's miles per gallon (cold start, stabilised, hot start).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ftp_bags_mpg: Option<[f64; 3]>,
+}
+
+/// The engine's thermal node over a run (`fuel.engine` in `summary.json`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct EngineTemperatures {
+    /// At the start, °C.
+    pub start_c: f64,
+    /// At the end, °C.
+    pub end_c: f64,
+    /// When its thermostat first opened, s from the start (0: warm from the start; absent:
+    /// never).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub warm_after_s: Option<f64>,
+}
+
+impl EngineTemperatures {
+    /// Of the node at a run's end.
+    pub fn of(n: &super::warmup::Node) -> Self {
+        EngineTemperatures {
+            start_c: n.start_c,
+            end_c: n.engine_c,
+            warm_after_s: n.warm_after_s,
+        }
+    }
 }
 
 impl FuelSummary {
@@ -61,20 +90,31 @@ impl FuelSummary {
             co2_g_per_mi: per(fuel.co2_g(kg) / (distance_m / M_PER_MI)),
             steps_in_gear,
             shifts,
+            engine: EngineTemperatures::default(),
+            ftp_bags_mpg: None,
         }
     }
 }
 
 impl FuelSummary {
     /// The FTP-75's composite in place of the whole run's figure, from the fuel energy weighted
-    /// over its bags, `weighted_wh_per_mi` (`run::ftp`'s weighting of the store's energy).
-    pub fn weigh_ftp(&mut self, fuel: &Fuel, weighted_wh_per_mi: f64) {
-        let wh_per_gallon =
-            L_PER_US_GALLON * fuel.density_kg_per_l * fuel.lower_heating_value_j_per_kg / 3600.0;
+    /// over its bags, `weighted_wh_per_mi` (`run::ftp`'s weighting of the store's energy), and
+    /// each bag's figure from its fuel energy, J, and distance, m (`bags`).
+    pub fn weigh_ftp(&mut self, fuel: &Fuel, weighted_wh_per_mi: f64, bags: [(f64, f64); 3]) {
+        let j_per_gallon =
+            L_PER_US_GALLON * fuel.density_kg_per_l * fuel.lower_heating_value_j_per_kg;
         if weighted_wh_per_mi > 0.0 {
-            self.fuel_economy_mpg = wh_per_gallon / weighted_wh_per_mi;
+            self.fuel_economy_mpg = j_per_gallon / 3600.0 / weighted_wh_per_mi;
             self.fuel_economy_basis = "ftp_composite".to_string();
         }
+        let mpg = |(j, m): (f64, f64)| {
+            if j > 0.0 {
+                m / M_PER_MI / (j / j_per_gallon)
+            } else {
+                0.0
+            }
+        };
+        self.ftp_bags_mpg = Some(bags.map(mpg));
     }
 }
 
@@ -94,8 +134,16 @@ mod tests {
         assert!((s.co2_g_per_mi - f.co2_g(kg) / 30.0).abs() < 1e-9);
         // Weighted at the gallon's energy over 25 miles: 25 mpg, the composite.
         let mut w = s.clone();
-        w.weigh_ftp(&f, kg * f.lower_heating_value_j_per_kg / 3600.0 / 25.0);
+        let gallon_j = kg * f.lower_heating_value_j_per_kg;
+        let bags = [
+            (gallon_j, 20.0 * M_PER_MI),
+            (2.0 * gallon_j, 50.0 * M_PER_MI),
+            (0.0, 1.0),
+        ];
+        w.weigh_ftp(&f, gallon_j / 3600.0 / 25.0, bags);
         assert!((w.fuel_economy_mpg - 25.0).abs() < 1e-9);
+        let [b1, b2, b3] = w.ftp_bags_mpg.unwrap();
+        assert!((b1 - 20.0).abs() < 1e-9 && (b2 - 25.0).abs() < 1e-9 && b3 == 0.0);
         assert_eq!(w.fuel_economy_basis, "ftp_composite");
         let none = FuelSummary::of(&f, 0.0, 0.0, vec![], 0);
         assert_eq!(

@@ -2,7 +2,8 @@
 //! drive's input, a gear by the schedule, the engine's operating point and fuel), its books,
 //! history and summary.
 
-use super::results::FuelSummary;
+use super::results::{EngineTemperatures, FuelSummary};
+use super::warmup::Node;
 use super::{Conventional, Point};
 use crate::chassis::kinematics::{friction_brake, ChainConstants};
 use crate::chassis::Chassis;
@@ -64,9 +65,11 @@ pub(crate) struct Step {
 struct Ctx<'a> {
     drive: &'a Conventional,
     chain: &'a ChainConstants<f64>,
-    /// The gear the step starts in, and the accessories' draw at the crankshaft, W.
+    /// The gear the step starts in, the accessories' draw at the crankshaft, W, and the
+    /// engine's friction over a warm engine's.
     present: usize,
     accessories: f64,
+    cold: f64,
 }
 
 impl Candidates for Ctx<'_> {
@@ -81,10 +84,10 @@ impl Candidates for Ctx<'_> {
         let g = d
             .gearbox
             .choose(self.present, w_out, d.engine.idle_speed, |g| {
-                d.candidate(g, w_out, t_out, acc)
+                d.candidate(g, w_out, t_out, acc, self.cold)
             });
         let grip = c.bound.then(|| self.chain.body.grip_force(s.cos));
-        self.step(w, d.point(g, w_out, t_out, acc), grip)
+        self.step(w, d.point(g, w_out, t_out, acc, self.cold), grip)
     }
 
     fn wheels(t: &Step) -> &Wheels {
@@ -109,7 +112,9 @@ impl Candidates for Ctx<'_> {
     }
 
     fn idle(&self, t: &mut Step, _h: f64) {
-        let p = self.drive.point(t.p.gear, 0.0, 0.0, self.accessories);
+        let p = self
+            .drive
+            .point(t.p.gear, 0.0, 0.0, self.accessories, self.cold);
         *t = self.step(t.w, p, None);
     }
 }
@@ -148,6 +153,9 @@ pub(crate) struct State {
     fuel_j: f64,
     shifts: usize,
     in_gear: Vec<usize>,
+    /// The engine's thermal node, and the time from the run's start, s.
+    node: Node,
+    t0: f64,
 }
 
 impl Drive for Conventional {
@@ -165,7 +173,7 @@ impl Drive for Conventional {
         COLUMNS
     }
 
-    fn start(&self, ch: &Chassis, core: &mut Core, _start: Start) -> (State, Self::Cache) {
+    fn start(&self, ch: &Chassis, core: &mut Core, start: Start) -> (State, Self::Cache) {
         if let Some(h) = &mut core.recorder.history {
             let mut row = [0.0; COLUMNS.len()];
             (row[0], row[1], row[2], row[7]) = (core.t0, core.v0 * 3.6, core.v0 * 3.6, 1.0);
@@ -177,6 +185,8 @@ impl Drive for Conventional {
             fuel_j: 0.0,
             shifts: 0,
             in_gear: vec![0; self.gearbox.ratios.len()],
+            node: self.warmup.start(start.engine_c),
+            t0: core.t0,
         };
         // No envelope at the final drive's input: the engine's limits are tested in its own step.
         (state, ChainConstants::new(ch, Envelope::unbounded()))
@@ -199,6 +209,7 @@ impl Drive for Conventional {
             chain,
             present: st.gear,
             accessories: self.accessories_w(ch.aux_power_w),
+            cold: self.warmup.friction_factor(st.node.engine_c),
         };
         let (step, delivered) = toward(&ctx, &mut core.totals.limits, s, core.v, ask);
         let (w, p, h) = (step.w, step.p, s.h);
@@ -222,6 +233,7 @@ impl Drive for Conventional {
         }
         st.in_gear[p.gear] += 1;
         st.fuel_j += fuel * h;
+        self.warmup.step(&mut st.node, fuel, h, s.t - st.t0);
         let t = &mut core.totals;
         let part = &mut t.parts[t.steps % PARTS];
         book_drive(
@@ -333,6 +345,9 @@ impl Drive for Conventional {
         run.summary.fuel = Some(FuelSummary::of(
             &self.fuel, fuel_kg, distance_m, st.in_gear, st.shifts,
         ));
+        if let Some(f) = run.summary.fuel.as_mut() {
+            f.engine = EngineTemperatures::of(&st.node);
+        }
         Ok(run)
     }
 
@@ -368,8 +383,9 @@ impl Drive for Conventional {
     }
 
     fn complete(&self, summary: &mut crate::results::vehicle::VehicleSummary) {
-        if let (Some(f), Some(w)) = (summary.fuel.as_mut(), summary.ftp_weighted_wh_per_mi_wall) {
-            f.weigh_ftp(&self.fuel, w);
+        let ftp = summary.ftp_weighted_wh_per_mi_wall.zip(summary.ftp_bags);
+        if let (Some(f), Some((w, bags))) = (summary.fuel.as_mut(), ftp) {
+            f.weigh_ftp(&self.fuel, w, bags);
         }
     }
 }

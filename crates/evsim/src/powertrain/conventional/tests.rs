@@ -244,6 +244,22 @@ fn bad_inputs_name_their_key() {
             "engine.full_load_speed_rpm=[1000.0, 3000.0]",
             "engine.full_load_torque_nm",
         ),
+        ("transmission.kind=\"dsg\"", "transmission.kind"),
+        ("transmission.kind=\"cvt\"", "transmission.ratios"),
+        (
+            "transmission.ratio_range=[2.5, 0.4]",
+            "transmission.ratio_range",
+        ),
+        ("engine.warm_c=200", "engine.warm_c"),
+        (
+            "engine.thermal_mass_kj_per_k=0",
+            "engine.thermal_mass_kj_per_k",
+        ),
+        ("engine.coolant_heat_share=1.5", "engine.coolant_heat_share"),
+        (
+            "engine.friction_viscosity_exponent=-1",
+            "engine.friction_viscosity_exponent",
+        ),
     ] {
         let e = Vehicle::from_toml_str("car", CAR, &[set.to_string()])
             .unwrap_err()
@@ -259,4 +275,77 @@ fn bad_inputs_name_their_key() {
     .unwrap_err()
     .to_string();
     assert!(e.contains("ideal"), "{e}");
+}
+
+/// A CVT takes its range as 24 ratios spaced evenly on a logarithmic scale, first and last the
+/// range's ends; a range that rises is refused.
+#[test]
+fn a_cvt_takes_its_range() {
+    let cvt = |range: &str| {
+        let text = CAR.replace(
+            "ratios = [3.5, 2.0, 1.4, 1.0, 0.8]\nefficiency = 0.95",
+            &format!("kind = \"cvt\"\nratio_range = {range}"),
+        );
+        Vehicle::from_toml_str("cvt", &text, &[])
+    };
+    let v = cvt("[2.6, 0.4]").unwrap();
+    let crate::powertrain::Powertrain::Conventional(p) = &v.powertrain else {
+        panic!("conventional")
+    };
+    let r = &p.gearbox.ratios;
+    assert_eq!(r.len(), 24);
+    assert!((r[0] - 2.6).abs() < 1e-12 && (r[23] - 0.4).abs() < 1e-12);
+    let step = (0.4_f64 / 2.6).powf(1.0 / 23.0);
+    assert!(r.windows(2).all(|w| (w[1] / w[0] - step).abs() < 1e-12));
+    assert_eq!((p.gearbox.hysteresis, p.gearbox.efficiency), (0.0, 0.90));
+    let e = cvt("[0.4, 2.6]").unwrap_err().to_string();
+    assert!(e.contains("transmission.ratio_range"), "{e}");
+}
+
+/// Warm-up: on the FTP-75 the cold-start bag burns more than the hot-start bag over the same
+/// trace (its friction higher while the engine warms), the thermostat opening within the
+/// first bag's 505 s for a 1.6 L engine; a 20 °F FTP burns more again; on the HWFET the engine
+/// is warm from the start; with no viscosity exponent, no warm-up cost.
+#[test]
+fn a_cold_start_costs_fuel() {
+    let ftp = PreparedCycle::new(&builtin("ftp75").unwrap());
+    let fuel = |v: &Vehicle, spec: RunSpec| run(v, &ftp, &spec).unwrap().summary.fuel.unwrap();
+    let v = car(&[]);
+    let warm = fuel(&v, RunSpec::backward());
+    let [b1, _, b3] = warm.ftp_bags_mpg.unwrap();
+    assert!(b1 < 0.97 * b3, "bags {b1} {b3}");
+    assert_eq!(
+        warm.engine.start_c,
+        crate::powertrain::conventional::warmup::FTP_SOAK_C
+    );
+    let opened = warm.engine.warm_after_s.unwrap();
+    assert!(opened > 60.0 && opened < 505.0, "{opened}");
+    let cold = crate::thermal::Ambient {
+        ambient_c: -6.7,
+        soak_c: None,
+    };
+    let cold = fuel(&v, RunSpec::backward().at(Some(cold)));
+    assert!(
+        cold.fuel_economy_mpg < 0.995 * warm.fuel_economy_mpg,
+        "{} {} {:?}",
+        cold.fuel_economy_mpg,
+        warm.fuel_economy_mpg,
+        cold.engine
+    );
+    assert_eq!(cold.engine.start_c, -6.7);
+    let hot = run(
+        &v,
+        &PreparedCycle::new(&builtin("hwfet").unwrap()),
+        &RunSpec::backward(),
+    );
+    assert_eq!(
+        hot.unwrap().summary.fuel.unwrap().engine.warm_after_s,
+        Some(0.0)
+    );
+    let none = fuel(
+        &car(&["engine.friction_viscosity_exponent=0"]),
+        RunSpec::backward(),
+    );
+    let [n1, _, n3] = none.ftp_bags_mpg.unwrap();
+    assert!((n1 / n3 - 1.0).abs() < 1e-12, "{n1} {n3}");
 }
