@@ -26,8 +26,9 @@ pub fn import(args: ImportArgs) -> anyhow::Result<()> {
     })?;
     let list = TestCarList::parse(&file.display().to_string(), &bytes)?;
     let imported = epa::import(&list, &Facts::embedded(), &d);
+    let engines = epa::engines::import(&epa::engines::parse(&file.display().to_string(), &bytes)?);
     evsim::output::create_folder(&out)?;
-    epa::import::save(&out, &imported)?;
+    epa::index::save(&out, &imported, &engines)?;
     if !quiet {
         let count =
             |f: &dyn Fn(&epa::Status) -> bool| imported.iter().filter(|i| f(&i.status)).count();
@@ -48,14 +49,42 @@ pub fn import(args: ImportArgs) -> anyhow::Result<()> {
                 );
             }
         }
+        print_engines(&engines);
         println!(
             "  written         {} vehicle files and index.csv in {} ({:.0} ms)",
-            imported.iter().filter(|i| i.file.is_some()).count(),
+            imported.iter().filter(|i| i.file.is_some()).count()
+                + engines.iter().filter(|i| i.file.is_some()).count(),
             out.display(),
             started.elapsed().as_secs_f64() * 1e3
         );
     }
     Ok(())
+}
+
+/// The engine configurations' counts, and each one that is not usable or is suspect, a line
+/// per reason with its count.
+fn print_engines(engines: &[epa::engines::EngineImported]) {
+    let count = |f: &dyn Fn(&epa::Status) -> bool| engines.iter().filter(|i| f(&i.status)).count();
+    println!("  engine configurations {}", engines.len());
+    println!("  ok              {}", count(&|s| *s == epa::Status::Ok));
+    println!(
+        "  suspect         {}",
+        count(&|s| matches!(s, epa::Status::Suspect(_)))
+    );
+    println!(
+        "  not simulated   {}",
+        count(&|s| matches!(s, epa::Status::Unusable(_)))
+    );
+    let mut reasons: std::collections::BTreeMap<String, usize> = Default::default();
+    for i in engines {
+        if let epa::Status::Unusable(why) | epa::Status::Suspect(why) = &i.status {
+            let short = why.split(':').next().unwrap_or(why).to_string();
+            *reasons.entry(short).or_default() += 1;
+        }
+    }
+    for (why, n) in reasons {
+        println!("    {n:>4}  {why}");
+    }
 }
 
 fn percent(x: f64) -> String {
@@ -69,9 +98,29 @@ pub fn validate(args: ValidateArgs) -> anyhow::Result<()> {
         path: index.clone(),
         source,
     })?;
-    let entries = epa::validate::read_index(&index.display().to_string(), &text)?;
-    let v = epa::validate::validate(&args.dir, &entries, &args.set, args.calibrate_on_udds)?;
+    let origin = index.display().to_string();
+    let entries = epa::validate::read_index(&origin, &text)?;
+    let engines = epa::engines::validate::read_index(&origin, &text)?;
     let out = args.out.clone().unwrap_or_else(|| args.dir.clone());
+    if !engines.is_empty() {
+        let e = epa::engines::validate::validate(&args.dir, &engines, &args.set)?;
+        evsim::output::create_folder(&out)?;
+        write(&out.join("validation-engines.csv"), &e.csv()?)?;
+        evsim::output::write_json(
+            &out.join("validation-engines.json"),
+            &serde_json::json!({
+                "all": e.all, "training": e.training, "held_out": e.held_out,
+                "by_transmission": e.by_transmission, "left_out": e.left_out, "overrides": args.set,
+            }),
+        )?;
+        if !args.quiet {
+            print_engine_validation(&e);
+        }
+        if entries.is_empty() {
+            return Ok(());
+        }
+    }
+    let v = epa::validate::validate(&args.dir, &entries, &args.set, args.calibrate_on_udds)?;
     evsim::output::create_folder(&out)?;
     write(&out.join("validation.csv"), &v.csv()?)?;
     evsim::output::write_json(
@@ -96,6 +145,44 @@ fn write(path: &Path, text: &str) -> anyhow::Result<()> {
         source,
     })?;
     Ok(())
+}
+
+fn print_engine_validation(e: &epa::engines::validate::EngineValidation) {
+    use epa::engines::validate::EngineStats;
+    println!(
+        "evsim · validation of the engine vehicles (unadjusted mpg, predicted against measured)"
+    );
+    println!(
+        "  {:<30} {:>8} {:>10} {:>10} {:>10}",
+        "set", "vehicles", "mean", "mean |err|", "within 5 %"
+    );
+    let line = |name: &str, s: &EngineStats| {
+        for (cycle, c) in [
+            ("FTP", s.ftp),
+            ("HWFET", s.hwfet),
+            ("US06", s.us06),
+            ("20 °F FTP", s.cold_ftp),
+            ("FTP CO2", s.co2),
+        ] {
+            if c.vehicles > 0 {
+                println!(
+                    "  {:<30} {:>8} {:>10} {:>10} {:>9.0} %",
+                    format!("{name}, {cycle}"),
+                    c.vehicles,
+                    percent(c.mean_error),
+                    format!("{:.1} %", 100.0 * c.mean_absolute_error),
+                    100.0 * c.within_5_percent
+                );
+            }
+        }
+    };
+    line("all usable", &e.all);
+    line("training (A-M)", &e.training);
+    line("held out (N-Z)", &e.held_out);
+    for (kind, s) in &e.by_transmission {
+        line(kind, s);
+    }
+    println!("  left out for their status: {}", e.left_out);
 }
 
 fn print_validation(v: &Validation, args: &ValidateArgs, seconds: f64) {

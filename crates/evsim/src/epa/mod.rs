@@ -3,9 +3,11 @@
 //! ([`validate`]).
 
 pub mod charts;
+pub mod engines;
 pub mod facts;
 pub mod heaters;
 pub mod import;
+pub mod index;
 pub mod inverters;
 pub mod list;
 pub mod validate;

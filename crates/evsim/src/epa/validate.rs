@@ -43,7 +43,8 @@ impl Entry {
 }
 
 /// Reads `index.csv` (the importer's, or any with its columns `file`, `manufacturer`, `make`,
-/// `model`, `udds_wh_per_mi`, `hwfet_wh_per_mi`, `status`); rows without a file are left out.
+/// `model`, `udds_wh_per_mi`, `hwfet_wh_per_mi`, `status`); rows without a file, or whose
+/// `powertrain` is not `electric`, are left out.
 pub fn read_index(origin: &str, text: &str) -> Result<Vec<Entry>> {
     let mut reader = csv::Reader::from_reader(text.as_bytes());
     let headers = reader
@@ -64,6 +65,7 @@ pub fn read_index(origin: &str, text: &str) -> Result<Vec<Entry>> {
         "hwfet_wh_per_mi",
         "status",
     ];
+    let powertrain = headers.iter().position(|h| h == "powertrain");
     let mut at = [0usize; 7];
     for (k, name) in need.iter().enumerate() {
         at[k] = headers
@@ -86,7 +88,8 @@ pub fn read_index(origin: &str, text: &str) -> Result<Vec<Entry>> {
             message: e.to_string(),
         })?;
         let get = |k: usize| record.get(at[k]).unwrap_or("").to_string();
-        if get(0).is_empty() {
+        let electric = powertrain.is_none_or(|p| record.get(p).unwrap_or("electric") == "electric");
+        if get(0).is_empty() || !electric {
             continue;
         }
         let number = |k: usize| {
