@@ -218,9 +218,10 @@ def evsim(*args: str) -> subprocess.CompletedProcess:
     return r
 
 
-def evsim_bench(cycle: str, *extra: str) -> dict:
-    vehicle = str(VEHICLE_FILE.relative_to(REPO))
-    out = evsim("bench", "--vehicle", vehicle, "--cycle", cycle, "--runs", str(RUNS), *extra)
+def evsim_bench(cycle: str, *extra: str, vehicle: Path | None = None) -> dict:
+    """`evsim bench`'s JSON for a vehicle file (default: the Bolt's) on a cycle, RUNS runs."""
+    path = str(vehicle or VEHICLE_FILE.relative_to(REPO))
+    out = evsim("bench", "--vehicle", path, "--cycle", cycle, "--runs", str(RUNS), *extra)
     return json.loads(out.stdout)
 
 
