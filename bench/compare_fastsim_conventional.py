@@ -15,9 +15,9 @@ warm-up runs, side by side (and, for information, with the same per-step recordi
 sides), and last `speedup: N.Nx` is printed.
 
 FASTSim 3.1.0 ships UDDS and HWFET but no FTP-75 cycle, so the timing is of UDDS; evsim has both
-built in. Neither tool starts the engine cold on these files, except FASTSim's `_thrml` variant,
-whose engine starts at 22 °C and warms up (evsim's engine has no temperature, so its FTP-75
-composite is its UDDS figure: the cold and hot bags burn the same).
+built in. Neither tool starts the engine cold on UDDS and HWFET, except FASTSim's `_thrml`
+variant, whose engine starts at 22 °C and warms up; evsim's starts cold on the FTP-75 (soaked at
+23.9 °C, its warm-up model) and warm on the others.
 
 What the conversion takes from FASTSim (every key in the file it writes says its source):
 - body: mass_kg = the vehicle's `mass_kilograms` (FASTSim's test mass, cargo included);
@@ -180,7 +180,7 @@ power_w = {d["pwr_aux_base_watts"]!r}  # FASTSim pwr_aux_base_watts
     if not conv["dfco_cntrl"]["dfco_enabled"]:
         lacks.append("fuel while braking (no cut-off)")
     if fc.get("thrml") not in (None, "None"):
-        lacks.append("engine warm-up from 22 °C")
+        lacks.append("engine warm-up from 22 °C on UDDS and HWFET")
     info = {
         "name": d["name"],
         "gears": len(ratios),
