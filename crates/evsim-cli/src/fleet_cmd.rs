@@ -176,6 +176,18 @@ fn print_engine_validation(e: &epa::engines::validate::EngineValidation) {
             }
         }
     };
+    let bag = |name: &str, s: &EngineStats| {
+        let b = s.bag1_over_bag3;
+        println!(
+            "  {:<30} {:>8} {:>10} {:>10}",
+            format!("{name}, bag 1 / bag 3 − measured"),
+            b.vehicles,
+            format!("{:+.3}", b.mean_error),
+            format!("{:.3}", b.mean_absolute_error)
+        );
+    };
+    bag("all usable", &e.all);
+    bag("training (A-M)", &e.training);
     line("all usable", &e.all);
     line("training (A-M)", &e.training);
     line("held out (N-Z)", &e.held_out);

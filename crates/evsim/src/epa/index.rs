@@ -5,8 +5,8 @@ use super::import::Imported;
 
 /// The header of `index.csv`: the columns the issue names, then the 20 °F result, the other
 /// tests listed and the notes; then the test fuel, the powertrain and an engine vehicle's own
-/// (its transmission kind and its measured mpg and CO2).
-pub const INDEX_HEADER: [&str; 20] = [
+/// (its transmission kind, its measured mpg and CO2, and the FTP's bags as `b1;b2;b3`).
+pub const INDEX_HEADER: [&str; 21] = [
     "file",
     "test_vehicle_id",
     "configuration",
@@ -27,6 +27,7 @@ pub const INDEX_HEADER: [&str; 20] = [
     "us06_mpg",
     "cold_ftp_mpg",
     "ftp_co2_g_per_mi",
+    "ftp_bags_mpg",
 ];
 
 /// `index.csv` of an import: the BEV configurations, then the engine configurations.
@@ -87,6 +88,9 @@ pub fn index_csv(
             mpg(c.us06.mpg()),
             mpg(c.cold_ftp.mpg()),
             mpg(c.ftp.co2_g_per_mi()),
+            c.ftp
+                .bags()
+                .map_or(String::new(), |b| b.map(|v| format!("{v:.4}")).join(";")),
         ];
         w.write_record(&row).map_err(io)?;
     }

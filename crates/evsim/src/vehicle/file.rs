@@ -8,7 +8,7 @@ use super::charger_file::ChargerFile;
 use super::chassis_file::{AuxFile, BodyFile, BrakesFile, DrivelineFile, RoadLoadFile};
 use super::inverter_file::InverterFile;
 use super::motor_file::{Motor, MotorFile};
-use super::{Chassis, RoadLoad, Vehicle};
+use super::{Chassis, Driveline, RoadLoad, Vehicle};
 use crate::components::battery::Pack;
 use crate::error::{require_non_negative, Error, Result};
 use crate::files::path::apply_override;
@@ -258,7 +258,7 @@ impl VehicleFile {
             None => (None, 0.0),
         };
         let ideal = self.ideal.as_ref().map(|i| i.build(o)).transpose()?;
-        let conventional = self.conventional(o)?;
+        let conventional = self.conventional(o, &driveline)?;
         let top = match (&motor, &conventional) {
             (Some(m), _) => m.max_speed(),
             (None, Some(c)) => crate::powertrain::Drive::max_speed(c),
@@ -427,7 +427,7 @@ impl VehicleFile {
 impl VehicleFile {
     /// The conventional drive, where the file's sections are a conventional drive's (the kind
     /// checked by [`VehicleFile::electric`]); `[fuel]` defaults to gasoline.
-    fn conventional(&self, o: &str) -> Result<Option<Conventional>> {
+    fn conventional(&self, o: &str, driveline: &Driveline) -> Result<Option<Conventional>> {
         match (&self.engine, &self.transmission) {
             (Some(e), Some(t)) => {
                 let fuel = match &self.fuel {
@@ -435,7 +435,7 @@ impl VehicleFile {
                     None => from_empty::<FuelFile, toml::de::Error>()
                         .map_err(|e| Error::invalid(o, "fuel", e.to_string()))?,
                 };
-                crate::powertrain::conventional::file::build(o, e, t, &fuel).map(Some)
+                crate::powertrain::conventional::file::build(o, e, t, &fuel, driveline).map(Some)
             }
             _ => Ok(None),
         }

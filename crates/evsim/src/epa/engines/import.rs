@@ -410,6 +410,9 @@ fn text(
         "ratios"
     };
     let _ = writeln!(w, "{key} = [{}]", list.join(", "));
+    if !c.lockup && (kind == "automatic" || kind == "cvt") {
+        let _ = writeln!(w, "lockup = false   # the list's Transmission Lockup? N");
+    }
     let _ = writeln!(w);
     let _ = writeln!(w, "[fuel]");
     let _ = writeln!(w, "kind = \"{fuel}\"");

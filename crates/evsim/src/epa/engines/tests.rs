@@ -185,7 +185,8 @@ fn the_files_run_at_the_lists_nv() {
             ("cvt", 24)
         };
         assert_eq!((p.gearbox.kind, p.gearbox.ratios.len()), (kind, gears));
-        let (mpg, _) = super::validate::predict(&v, [true, true, false, false]).unwrap();
+        let (mpg, _, bags) = super::validate::predict(&v, [true, true, false, false]).unwrap();
+        assert!(bags.is_some_and(|b| b[0] < b[2]), "{id}: {bags:?}");
         assert!(mpg[0] > 15.0 && mpg[1] > mpg[0] * 0.9, "{id}: {mpg:?}");
     }
 }

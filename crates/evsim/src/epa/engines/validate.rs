@@ -43,10 +43,12 @@ pub struct Entry {
     pub measured: [f64; 4],
     /// Measured FTP CO2, g/mi (0: none).
     pub co2_g_per_mi: f64,
+    /// The measured FTP's bags, mpg (`None`: not given).
+    pub bags: Option<[f64; 3]>,
 }
 
 /// The index's columns an engine vehicle is read from.
-const COLUMNS: [&str; 11] = [
+const COLUMNS: [&str; 12] = [
     "file",
     "manufacturer",
     "make",
@@ -58,6 +60,7 @@ const COLUMNS: [&str; 11] = [
     "us06_mpg",
     "cold_ftp_mpg",
     "ftp_co2_g_per_mi",
+    "ftp_bags_mpg",
 ];
 
 /// The engine vehicles of an `index.csv` (rows whose `powertrain` is `conventional`, that name
@@ -126,9 +129,22 @@ pub fn read_index(origin: &str, text: &str) -> Result<Vec<Entry>> {
             transmission: get(5),
             measured,
             co2_g_per_mi: number(10)?,
+            bags: bags(&get(11)),
         });
     }
     Ok(out)
+}
+
+/// Three bags written `b1;b2;b3`, each above 0.
+fn bags(text: &str) -> Option<[f64; 3]> {
+    let v: Vec<f64> = text
+        .split(';')
+        .filter_map(|x| x.trim().parse().ok())
+        .collect();
+    match v[..] {
+        [a, b, c] if a > 0.0 && b > 0.0 && c > 0.0 => Some([a, b, c]),
+        _ => None,
+    }
 }
 
 /// One vehicle's result.
@@ -172,6 +188,11 @@ pub struct Row {
     pub cold_ftp_predicted_mpg: f64,
     /// Error.
     pub cold_ftp_error: Option<f64>,
+    /// The FTP's cold-start penalty, bag 1 over bag 3 mpg, measured and predicted, and the
+    /// predicted penalty (1 − ratio) over the measured less 1 (absent: no bags).
+    pub bag1_over_bag3_measured: Option<f64>,
+    /// Predicted.
+    pub bag1_over_bag3_predicted: Option<f64>,
     /// FTP CO2, g/mi, measured and predicted, and the error.
     pub co2_measured_g_per_mi: f64,
     /// Predicted.
@@ -193,6 +214,9 @@ pub struct EngineStats {
     pub cold_ftp: Stats,
     /// FTP CO2.
     pub co2: Stats,
+    /// Bag 1 over bag 3: predicted less measured (not a ratio's error: the penalty's
+    /// difference, in points).
+    pub bag1_over_bag3: Stats,
 }
 
 /// A validation of the engine vehicles.
@@ -222,6 +246,7 @@ fn stats(rows: &[&Row]) -> EngineStats {
         us06: of(&|r| r.us06_error),
         cold_ftp: of(&|r| r.cold_ftp_error),
         co2: of(&|r| r.co2_error),
+        bag1_over_bag3: of(&|r| Some(r.bag1_over_bag3_predicted? - r.bag1_over_bag3_measured?)),
     }
 }
 
@@ -262,10 +287,12 @@ impl EngineValidation {
     }
 }
 
-/// A vehicle's predicted mpg on [`CYCLES`] (each only where `want` says) and its FTP CO2, g/mi.
-pub fn predict(vehicle: &Vehicle, want: [bool; 4]) -> Result<([f64; 4], f64)> {
+/// A vehicle's predicted mpg on [`CYCLES`] (each only where `want` says), its FTP CO2, g/mi,
+/// and its FTP's bags.
+pub fn predict(vehicle: &Vehicle, want: [bool; 4]) -> Result<([f64; 4], f64, Option<[f64; 3]>)> {
     let mut out = [0.0; 4];
     let mut co2 = 0.0;
+    let mut bags = None;
     for (k, name) in ["ftp75", "hwfet", "us06", "ftp75"].iter().enumerate() {
         if !want[k] {
             continue;
@@ -288,13 +315,16 @@ pub fn predict(vehicle: &Vehicle, want: [bool; 4]) -> Result<([f64; 4], f64)> {
             )
         })?;
         out[k] = fuel.fuel_economy_mpg;
+        if k == 0 {
+            bags = fuel.ftp_bags_mpg;
+        }
         if k == 0 && fuel.fuel_economy_mpg > 0.0 {
             // The composite's CO2: a gallon's over the composite's miles per gallon.
             let f = Fuel::named(&fuel.fuel).unwrap_or(FUELS[0]);
             co2 = f.co2_g(L_PER_US_GALLON * f.density_kg_per_l) / fuel.fuel_economy_mpg;
         }
     }
-    Ok((out, co2))
+    Ok((out, co2, bags))
 }
 
 /// Validates every engine vehicle of `entries` (files relative to `dir`), each with `overrides`.
@@ -304,7 +334,8 @@ pub fn validate(dir: &Path, entries: &[Entry], overrides: &[String]) -> Result<E
         .map(|e| {
             let v = Vehicle::from_file(&dir.join(&e.file), overrides)?;
             let want = [true, true, e.measured[2] > 0.0, e.measured[3] > 0.0];
-            let (p, co2) = predict(&v, want)?;
+            let (p, co2, predicted_bags) = predict(&v, want)?;
+            let ratio = |b: Option<[f64; 3]>| b.filter(|b| b[2] > 0.0).map(|b| b[0] / b[2]);
             let err = |k: usize| (e.measured[k] > 0.0).then(|| p[k] / e.measured[k] - 1.0);
             Ok(Row {
                 file: e.file.clone(),
@@ -326,6 +357,8 @@ pub fn validate(dir: &Path, entries: &[Entry], overrides: &[String]) -> Result<E
                 cold_ftp_measured_mpg: e.measured[3],
                 cold_ftp_predicted_mpg: p[3],
                 cold_ftp_error: err(3),
+                bag1_over_bag3_measured: ratio(e.bags),
+                bag1_over_bag3_predicted: ratio(predicted_bags),
                 co2_measured_g_per_mi: e.co2_g_per_mi,
                 co2_predicted_g_per_mi: co2,
                 co2_error: (e.co2_g_per_mi > 0.0).then(|| co2 / e.co2_g_per_mi - 1.0),

@@ -1,11 +1,13 @@
-//! The conventional drive's file sections: `[engine]`, `[transmission]` and `[fuel]`
-//! (`powertrain = "conventional"`), and the engine technologies a file names.
+//! The conventional drive's file sections: `[engine]` and `[fuel]` (`[transmission]` in
+//! `transmission_file`), and the engine technologies a file names.
 
 use super::engine::Engine;
 use super::fuel::{Fuel, FUELS};
-use super::gearbox::{rad_s, Gearbox, Kind, CVT_STEPS, HYSTERESIS, KINDS, TORQUE_RESERVE};
+use super::gearbox::rad_s;
+pub(crate) use super::transmission_file::TransmissionFile;
 use super::warmup::Warmup;
 use super::Conventional;
+use crate::chassis::road::Driveline;
 use crate::error::{require_positive, Error, Result};
 use crate::files::check::fraction;
 use crate::keys::schema::section;
@@ -47,30 +49,30 @@ pub const TECHNOLOGIES: [Technology; 5] = [
     },
     Technology {
         name: "direct_injection",
-        indicated_efficiency: 0.385,
-        friction_kpa: [75.0, 15.0, 5.0],
-        pumping_kpa: 70.0,
+        indicated_efficiency: 0.428,
+        friction_kpa: [83.0, 16.6, 5.5],
+        pumping_kpa: 35.0,
         peak_bmep_kpa: 1100.0,
     },
     Technology {
         name: "turbo_direct_injection",
-        indicated_efficiency: 0.375,
-        friction_kpa: [85.0, 15.0, 5.0],
-        pumping_kpa: 55.0,
+        indicated_efficiency: 0.419,
+        friction_kpa: [110.5, 19.5, 6.5],
+        pumping_kpa: 29.4,
         peak_bmep_kpa: 1800.0,
     },
     Technology {
         name: "atkinson",
-        indicated_efficiency: 0.405,
-        friction_kpa: [75.0, 15.0, 5.0],
-        pumping_kpa: 45.0,
+        indicated_efficiency: 0.428,
+        friction_kpa: [78.9, 15.8, 5.3],
+        pumping_kpa: 43.0,
         peak_bmep_kpa: 1000.0,
     },
     Technology {
         name: "diesel",
-        indicated_efficiency: 0.45,
-        friction_kpa: [100.0, 20.0, 6.0],
-        pumping_kpa: 10.0,
+        indicated_efficiency: 0.493,
+        friction_kpa: [130.0, 26.0, 7.8],
+        pumping_kpa: 15.0,
         peak_bmep_kpa: 1800.0,
     },
 ];
@@ -92,25 +94,11 @@ section! {
         friction_kpa: Vec<f64> => (optional "the technology's") ["kPa", "three values ≥ 0", None, "friction mean effective pressure f₀ + f₁·N + f₂·N², N in 1000 rpm", Commented("[75.0, 15.0, 5.0]")];
         pumping_kpa: f64 => (optional "the technology's") ["kPa", "≥ 0", Some((0.0, 100.0)), "pumping mean effective pressure with the throttle closed (falling to 0 at full load)", Commented("70.0")];
         warm_c: f64 => (default 90.0) ["°C", "above 0, at most 130", Some((80.0, 110.0)), "the thermostat's temperature: the engine's when warm, its friction the friction_kpa there", Commented("90.0")];
-        thermal_mass_kj_per_k: f64 => (optional "15 kJ/K per litre of displacement") ["kJ/K", "> 0", Some((5.0, 150.0)), "the heat capacity of the engine's thermal node (the oil, the coolant in the engine and the metal around them)", Commented("37.5")];
+        thermal_mass_kj_per_k_l: f64 => (default THERMAL_MASS_KJ_PER_K_L, shown "68.0") ["kJ/(K·L)", "> 0", Some((10.0, 100.0)), "the heat capacity of the engine's thermal node (the block, its oil and coolant: the friction follows the oil) per litre of displacement", Commented("68.0")];
         coolant_heat_share: f64 => (default 0.3) ["", "0 to 1", Some((0.2, 0.4)), "the share of the fuel's energy the node gains while it warms (friction included)", Commented("0.3")];
         heat_loss_w_per_k: f64 => (default 20.0) ["W/K", "≥ 0", Some((5.0, 60.0)), "the node's conductance to the air around it", Commented("20.0")];
-        friction_viscosity_exponent: f64 => (default 0.24) ["", "0 to 1", Some((0.15, 0.35)), "the power of the oil's viscosity over a warm engine's that the friction scales by (0: no warm-up)", Commented("0.24")];
+        friction_viscosity_exponent: f64 => (default FRICTION_VISCOSITY_EXPONENT, shown "0.32") ["", "0 to 1", Some((0.15, 0.35)), "the power of the oil's viscosity over a warm engine's that the friction scales by (0: no warm-up)", Commented("0.32")];
         alternator_efficiency: f64 => (default 0.6) ["", "more than 0, at most 1", Some((0.4, 0.8)), "the alternator's: the accessories' electrical draw ([aux]) over what it takes of the crankshaft", Commented("0.6")];
-    }
-}
-
-section! {
-    /// `[transmission]`: a conventional drive's gearbox.
-    #[derive(Debug, Clone, PartialEq)]
-    pub(crate) struct TransmissionFile, defaults TransmissionFileDefaults {
-        kind: String => (given_or "automatic".to_string(), shown "\"automatic\"") ["", "\"automatic\", \"dual_clutch\", \"automated_manual\", \"manual\" or \"cvt\"", None, "the kind: its default efficiency and lugging limit, and for a CVT a continuous ratio", Commented("\"automatic\"")];
-        ratios: Vec<f64> => (optional "required, except for a CVT") ["", "> 0, falling, first gear first", None, "the gear ratios (engine speed over the final drive's input)", Commented("[5.519, 3.184, 2.050, 1.492, 1.235, 1.000, 0.801, 0.673]")];
-        ratio_range: Vec<f64> => (optional "a CVT's only") ["", "two values > 0, the lowest gear first, falling", None, "a CVT's ratio at its lowest and at its highest (it takes any between)", Commented("[2.63, 0.38]")];
-        efficiency: f64 => (optional "by kind: 0.95 automatic, 0.96 dual clutch and automated manual, 0.97 manual, 0.90 CVT") ["", "more than 0, at most 1", Some((0.85, 0.99)), "the gearbox's, in every gear, either way (gears, bearings, an automatic's pump, a CVT's belt and its pump)", Commented("0.95")];
-        min_speed_rpm: f64 => (optional "1.6 times the engine's idle speed; 2.4 times for a manual") ["rpm", "> 0", Some((800.0, 2500.0)), "the schedule's lugging limit: it takes a gear above first only where the gear turns the engine at least this fast (for a manual, the shift points an EPA test follows keep the engine faster)", Commented("1100.0")];
-        torque_reserve: f64 => (default TORQUE_RESERVE, shown "0.2") ["", "0 to less than 1", None, "the share of the full-load torque a gear must leave in reserve for the schedule to take it", Commented("0.2")];
-        hysteresis: f64 => (optional "0.03; 0 for a CVT") ["", "≥ 0", None, "how much more fuel (a fraction) the present gear may burn than the best gear and be kept", Commented("0.03")];
     }
 }
 
@@ -268,10 +256,12 @@ impl EngineFile {
                 format!("{}: expected above 0, at most 130", self.warm_c),
             ));
         }
-        let mass = self
-            .thermal_mass_kj_per_k
-            .unwrap_or(THERMAL_MASS_KJ_PER_K_L * self.displacement_l);
-        require_positive(o, "engine.thermal_mass_kj_per_k", mass)?;
+        require_positive(
+            o,
+            "engine.thermal_mass_kj_per_k_l",
+            self.thermal_mass_kj_per_k_l,
+        )?;
+        let mass = self.thermal_mass_kj_per_k_l * self.displacement_l;
         fraction(
             o,
             "engine.coolant_heat_share",
@@ -298,119 +288,15 @@ impl EngineFile {
 }
 
 /// The engine's thermal node's heat capacity per litre of displacement where a file gives none,
-/// kJ/K: for a 2.5 L engine 37.5 kJ/K, about its 5 L of oil (8.5 kJ/K), the 3 L of coolant in
-/// its jackets (11 kJ/K) and 20 kg of the metal around them (18 kJ/K); an assumption, which
-/// puts the thermostat's opening 7 to 8 minutes into a UDDS from 24 °C.
-pub const THERMAL_MASS_KJ_PER_K_L: f64 = 15.0;
+/// kJ/(K·L): fitted on the EPA 2022 list's training makers to each car's FTP bag 1 over bag 3
+/// and its 20 °F FTP (`bench/fit_engines.py`): 68, for a 2.5 L engine 170 kJ/K, about its
+/// whole mass (100 to 150 kg of iron and aluminium, its oil and coolant): the friction follows
+/// the oil, which warms with the block, not with the coolant at the thermostat.
+pub const THERMAL_MASS_KJ_PER_K_L: f64 = 68.0;
 
-impl TransmissionFile {
-    /// The kind, checked.
-    fn kind(&self, o: &str) -> Result<Kind> {
-        let name = self
-            .kind
-            .clone()
-            .unwrap_or_else(TransmissionFileDefaults::kind);
-        Kind::named(&name).ok_or_else(|| {
-            let names: Vec<&str> = KINDS.iter().map(|k| k.name).collect();
-            Error::invalid(
-                o,
-                "transmission.kind",
-                format!("found \"{name}\", expected one of {}", names.join(", ")),
-            )
-        })
-    }
-
-    /// The ratios: a stepped box's own, or a CVT's range as [`CVT_STEPS`] ratios spaced evenly
-    /// on a logarithmic scale.
-    fn ratios(&self, o: &str, kind: &Kind) -> Result<Vec<f64>> {
-        let falling = |r: &[f64]| {
-            !r.is_empty()
-                && r.iter().all(|x| x.is_finite() && *x > 0.0)
-                && r.windows(2).all(|w| w[1] < w[0])
-        };
-        match (kind.continuous, &self.ratios, &self.ratio_range) {
-            (false, Some(r), None) if falling(r) => Ok(r.clone()),
-            (false, Some(r), None) => Err(Error::invalid(
-                o,
-                "transmission.ratios",
-                format!(
-                    "{r:?}: expected at least one ratio, each above 0, falling from first gear"
-                ),
-            )),
-            (false, None, _) => Err(Error::invalid(
-                o,
-                "transmission.ratios",
-                format!("missing: a {} gearbox needs its ratios", kind.name),
-            )),
-            (false, Some(_), Some(_)) => Err(Error::invalid(
-                o,
-                "transmission.ratio_range",
-                format!(
-                    "a {} gearbox has ratios, not a range (a range is a CVT's)",
-                    kind.name
-                ),
-            )),
-            (true, None, Some(r)) if r.len() == 2 && falling(r) => {
-                let n = CVT_STEPS;
-                let step = (r[1] / r[0]).powf(1.0 / (n - 1) as f64);
-                Ok((0..n).map(|k| r[0] * step.powi(k as i32)).collect())
-            }
-            (true, None, Some(r)) => Err(Error::invalid(
-                o,
-                "transmission.ratio_range",
-                format!("{r:?}: expected two ratios above 0, the lowest gear's first and larger"),
-            )),
-            (true, Some(_), _) => Err(Error::invalid(
-                o,
-                "transmission.ratios",
-                "a CVT takes ratio_range, not ratios",
-            )),
-            (true, None, None) => Err(Error::invalid(
-                o,
-                "transmission.ratio_range",
-                "missing: a CVT needs its ratio range",
-            )),
-        }
-    }
-
-    /// The gearbox for `engine`, checked.
-    pub(crate) fn build(&self, o: &str, engine: &Engine) -> Result<Gearbox> {
-        let kind = self.kind(o)?;
-        let ratios = self.ratios(o, &kind)?;
-        let efficiency = self.efficiency.unwrap_or(kind.efficiency);
-        fraction(o, "transmission.efficiency", efficiency, false)?;
-        let min_speed = self
-            .min_speed_rpm
-            .map(rad_s)
-            .unwrap_or(kind.lugging * engine.idle_speed);
-        require_positive(o, "transmission.min_speed_rpm", min_speed)?;
-        if !(self.torque_reserve.is_finite() && (0.0..1.0).contains(&self.torque_reserve)) {
-            return Err(Error::invalid(
-                o,
-                "transmission.torque_reserve",
-                format!("{}: expected 0 to less than 1", self.torque_reserve),
-            ));
-        }
-        let hysteresis = self
-            .hysteresis
-            .unwrap_or(if kind.continuous { 0.0 } else { HYSTERESIS });
-        if !(hysteresis.is_finite() && hysteresis >= 0.0) {
-            return Err(Error::invalid(
-                o,
-                "transmission.hysteresis",
-                format!("{hysteresis}: expected ≥ 0"),
-            ));
-        }
-        Ok(Gearbox {
-            kind: kind.name,
-            ratios,
-            efficiency,
-            min_speed,
-            torque_reserve: self.torque_reserve,
-            hysteresis,
-        })
-    }
-}
+/// The power of the oil's viscosity ratio the friction scales by: fitted with the heat
+/// capacity above, within the 0.15 to 0.35 of Shayler, Leong and Murphy (2005).
+pub const FRICTION_VISCOSITY_EXPONENT: f64 = 0.32;
 
 impl FuelFile {
     /// The fuel and the tank's mass of it, kg.
@@ -438,6 +324,7 @@ pub(crate) fn build(
     engine: &EngineFile,
     transmission: &TransmissionFile,
     fuel: &FuelFile,
+    driveline: &Driveline,
 ) -> Result<Conventional> {
     let e = engine.build(o)?;
     fraction(
@@ -446,7 +333,7 @@ pub(crate) fn build(
         engine.alternator_efficiency,
         false,
     )?;
-    let gearbox = transmission.build(o, &e)?;
+    let gearbox = transmission.build(o, &e, driveline)?;
     let (fuel, tank_kg) = fuel.build(o)?;
     let warmup = engine.warmup(o)?;
     Ok(Conventional {

@@ -23,6 +23,8 @@ pub struct Gearbox {
     pub torque_reserve: f64,
     /// How much more fuel (a fraction) the present gear may burn than the best and be kept.
     pub hysteresis: f64,
+    /// A torque converter between the engine and the gears (an automatic's, a CVT's).
+    pub converter: Option<super::converter::Converter>,
 }
 
 /// Radians a second per rpm.
@@ -116,6 +118,8 @@ pub struct Kind {
     pub efficiency: f64,
     /// The default lugging limit over idle.
     pub lugging: f64,
+    /// Whether it has a torque converter by default.
+    pub converter: bool,
 }
 
 /// The kinds. Efficiencies are typical mid-load figures (a planetary automatic 0.92 to 0.96
@@ -130,30 +134,35 @@ pub const KINDS: [Kind; 5] = [
         continuous: false,
         efficiency: 0.95,
         lugging: 1.6,
+        converter: true,
     },
     Kind {
         name: "dual_clutch",
         continuous: false,
         efficiency: 0.96,
         lugging: 1.6,
+        converter: false,
     },
     Kind {
         name: "automated_manual",
         continuous: false,
         efficiency: 0.96,
         lugging: 1.6,
+        converter: false,
     },
     Kind {
         name: "manual",
         continuous: false,
         efficiency: 0.97,
         lugging: 2.4,
+        converter: false,
     },
     Kind {
         name: "cvt",
         continuous: true,
         efficiency: 0.90,
         lugging: 1.6,
+        converter: true,
     },
 ];
 
@@ -184,6 +193,7 @@ mod tests {
             min_speed: rad_s(1100.0),
             torque_reserve: TORQUE_RESERVE,
             hysteresis: HYSTERESIS,
+            converter: None,
         }
     }
 

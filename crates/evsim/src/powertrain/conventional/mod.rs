@@ -5,12 +5,14 @@
 //! the wheels' demand into a gear, an engine operating point and a fuel rate; its books close
 //! from the fuel's chemical energy to the road.
 
+pub mod converter;
 pub mod engine;
 pub mod file;
 pub mod fuel;
 pub mod gearbox;
 pub mod results;
 pub(crate) mod run;
+pub(crate) mod transmission_file;
 pub mod warmup;
 
 pub use engine::{Engine, Operating};
@@ -35,6 +37,18 @@ pub struct Conventional {
     pub warmup: Warmup,
 }
 
+/// How the engine meets the gearbox in a step: the engine's speed, rad/s; the gearbox's input
+/// torque and what the engine gives for it (before the accessories), N·m; whether the torque
+/// passes through unchanged (a clutch or a locked converter: braking, the engine's drag then
+/// bounds it).
+#[derive(Debug, Clone, Copy)]
+struct Coupling {
+    engine_speed: f64,
+    t_in: f64,
+    t_pump: f64,
+    through: bool,
+}
+
 /// The drive at one operating point: a gear, the engine's speed and its work, the slip.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Point {
@@ -50,7 +64,7 @@ pub struct Point {
     pub gearbox_in: f64,
     /// Its output power (the final drive's input), W.
     pub shaft: f64,
-    /// The launch clutch's slip loss, W (≥ 0).
+    /// The launch clutch's or the torque converter's slip loss, W (≥ 0).
     pub slip: f64,
     /// The accessories' draw at the crankshaft, W.
     pub accessories: f64,
@@ -72,31 +86,87 @@ impl Conventional {
     pub fn point(&self, g: usize, w_out: f64, t_out: f64, acc_w: f64, cold: f64) -> Point {
         let e = &self.engine;
         let w_in = w_out * self.gearbox.ratios[g];
-        let slipping = w_in < e.idle_speed;
-        let w_e = w_in.max(e.idle_speed);
+        let c = self.couple(g, w_out, t_out, w_in);
+        let t_acc = acc_w / c.engine_speed;
+        // Braking, the engine absorbs up to its drag with the accessories' draw: what it cannot
+        // the brakes take.
+        let t_in = c.t_in.max(-(e.drag_torque(c.engine_speed, cold) + t_acc));
+        let t_pump = if c.through { t_in } else { c.t_pump };
+        let torque = t_pump + t_acc;
+        let op = e.at(c.engine_speed, torque, cold);
+        let gearbox_in = t_in * w_in;
+        let shaft = self.gearbox.output_torque(g, t_in) * w_out;
+        Point {
+            gear: g,
+            engine_speed: c.engine_speed,
+            engine_torque: torque,
+            engine: op,
+            gearbox_in,
+            shaft,
+            slip: t_pump * c.engine_speed - gearbox_in,
+            accessories: acc_w,
+            beyond: w_in > e.max_speed || torque > e.max_torque(c.engine_speed) * (1.0 + 1e-12),
+        }
+    }
+
+    /// How the engine meets the gearbox's input turning at `w_in` in gear `g` (output speed
+    /// `w_out`, torque `t_out`): through an unlocked converter (see [`converter`]); through a
+    /// slipping clutch (or a locked converter) below the speed at which the gear turns the
+    /// engine at idle, passing the input torque driving and nothing braking; else directly.
+    /// At rest the converter's load is taken off (the neutral idle of a 2022 automatic).
+    fn couple(&self, g: usize, w_out: f64, t_out: f64, w_in: f64) -> Coupling {
+        let idle = self.engine.idle_speed;
+        let unlocked = self
+            .gearbox
+            .converter
+            .filter(|c| w_out > 0.0 && w_out < c.lockup_w_out);
+        if let Some(c) = unlocked {
+            if t_out > 0.0 {
+                let t_in = self.gearbox.input_torque(g, t_out);
+                let p = c.pump(w_in, t_in);
+                if p.speed >= idle {
+                    return Coupling {
+                        engine_speed: p.speed,
+                        t_in,
+                        t_pump: p.torque,
+                        through: false,
+                    };
+                }
+                // The engine at idle turns the pump faster than the demand needs: the turbine's
+                // excess (creep) goes to the brakes with the slip.
+                let t_pump = c.pump_torque(idle, w_in / idle);
+                return Coupling {
+                    engine_speed: idle,
+                    t_in,
+                    t_pump: t_pump.max(t_in * w_in / idle),
+                    through: false,
+                };
+            }
+            // Braking unlocked: below idle the engine creeps against the brakes; above it, it
+            // idles in overrun, passing nothing.
+            let t_pump = if w_in < idle {
+                c.pump_torque(idle, w_in / idle)
+            } else {
+                0.0
+            };
+            return Coupling {
+                engine_speed: idle,
+                t_in: 0.0,
+                t_pump,
+                through: false,
+            };
+        }
+        let slipping = w_in < idle;
         let t_in = if slipping && t_out < 0.0 {
             0.0
         } else {
             self.gearbox.input_torque(g, t_out)
         };
-        let t_acc = acc_w / w_e;
-        // Braking, the engine absorbs up to its drag with the accessories' draw: what it cannot
-        // the brakes take.
-        let t_in = t_in.max(-(e.drag_torque(w_e, cold) + t_acc));
-        let torque = t_in + t_acc;
-        let op = e.at(w_e, torque, cold);
-        let gearbox_in = t_in * w_in;
-        let shaft = self.gearbox.output_torque(g, t_in) * w_out;
-        Point {
-            gear: g,
-            engine_speed: w_e,
-            engine_torque: torque,
-            engine: op,
-            gearbox_in,
-            shaft,
-            slip: if slipping { t_in * (w_e - w_in) } else { 0.0 },
-            accessories: acc_w,
-            beyond: w_in > e.max_speed || torque > e.max_torque(w_e) * (1.0 + 1e-12),
+        Coupling {
+            engine_speed: w_in.max(idle),
+            t_in,
+            t_pump: t_in,
+            through: true,
         }
     }
 

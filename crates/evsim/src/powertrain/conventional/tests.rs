@@ -252,8 +252,8 @@ fn bad_inputs_name_their_key() {
         ),
         ("engine.warm_c=200", "engine.warm_c"),
         (
-            "engine.thermal_mass_kj_per_k=0",
-            "engine.thermal_mass_kj_per_k",
+            "engine.thermal_mass_kj_per_k_l=0",
+            "engine.thermal_mass_kj_per_k_l",
         ),
         ("engine.coolant_heat_share=1.5", "engine.coolant_heat_share"),
         (
@@ -303,9 +303,9 @@ fn a_cvt_takes_its_range() {
 }
 
 /// Warm-up: on the FTP-75 the cold-start bag burns more than the hot-start bag over the same
-/// trace (its friction higher while the engine warms), the thermostat opening within the
-/// first bag's 505 s for a 1.6 L engine; a 20 °F FTP burns more again; on the HWFET the engine
-/// is warm from the start; with no viscosity exponent, no warm-up cost.
+/// trace (its friction higher while the engine warms), the node warming through the run; a
+/// 20 °F FTP burns more again; on the HWFET the engine is warm from the start; with no
+/// viscosity exponent, no warm-up cost.
 #[test]
 fn a_cold_start_costs_fuel() {
     let ftp = PreparedCycle::new(&builtin("ftp75").unwrap());
@@ -318,8 +318,7 @@ fn a_cold_start_costs_fuel() {
         warm.engine.start_c,
         crate::powertrain::conventional::warmup::FTP_SOAK_C
     );
-    let opened = warm.engine.warm_after_s.unwrap();
-    assert!(opened > 60.0 && opened < 505.0, "{opened}");
+    assert!(warm.engine.end_c > 60.0, "{:?}", warm.engine);
     let cold = crate::thermal::Ambient {
         ambient_c: -6.7,
         soak_c: None,

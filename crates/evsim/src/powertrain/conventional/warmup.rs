@@ -9,7 +9,9 @@
 //!   allows 9.3 to 12.5 at 100 °C, SAE J300): `B = ln(62/10.5) / (1/313.15 − 1/373.15)` =
 //!   3,459 K. At 24 °C the friction is then 1.66 times the warm engine's at 90 °C, at −7 °C
 //!   2.29 times: Shayler's measured 20 °C and −10 °C figures are about 1.6 and 2.5.
-//! - The node gains a share of the fuel's energy (the coolant's and oil's share of the heat,
+//! - The node (the block, its oil and coolant; its heat capacity and the viscosity exponent are
+//!   fitted on the EPA list's training makers to each car's cold-start bag: see
+//!   `file::THERMAL_MASS_KJ_PER_K_L`) gains a share of the fuel's energy (the coolant's and oil's share of the heat,
 //!   friction included: 25 to 35 % at part load, Heywood, *Internal Combustion Engine
 //!   Fundamentals*, §12.1) and loses heat to the air around it through a conductance; the
 //!   thermostat holds it at its warm temperature once there (the radiator takes the rest).
