@@ -80,11 +80,17 @@ impl Engine {
     /// them: see [`Engine::drag_torque`]). The load that sets the pumping is counted against
     /// the warm engine's indicated work at full load.
     pub fn at(&self, w: f64, torque: f64, cold: f64) -> Operating {
+        self.at_most(w, torque, cold, self.max_torque(w))
+    }
+
+    /// [`Engine::at`] where the most brake torque at `w` is known: `most`, N·m.
+    pub fn at_most(&self, w: f64, torque: f64, cold: f64, most: f64) -> Operating {
         let k = self.volume_per_rad();
-        let fmep = self.fmep(w) * cold;
+        let warm = self.fmep(w);
+        let fmep = warm * cold;
         // Indicated work net of pumping, as a pressure, against its most at this speed.
         let bmep = torque / k;
-        let full = self.max_torque(w) / k + self.fmep(w);
+        let full = most / k + warm;
         let load = if full > 0.0 {
             ((bmep + fmep) / full).clamp(0.0, 1.0)
         } else {

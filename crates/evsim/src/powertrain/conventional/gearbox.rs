@@ -36,8 +36,12 @@ pub const TORQUE_RESERVE: f64 = 0.2;
 pub const HYSTERESIS: f64 = 0.03;
 
 /// A gear as the schedule sees it: its engine speed, rad/s, its load fraction (brake torque
-/// over the most there) and its fuel power, W; `None` where it cannot deliver.
-pub type Candidate = Option<(f64, f64, f64)>;
+/// over the most there), its fuel power, W, and what the caller carries with it (its operating
+/// point); `None` where it cannot deliver.
+pub type Candidate<P = ()> = Option<(f64, f64, f64, P)>;
+
+/// The most gears a file may give (a CVT's range is taken at [`CVT_STEPS`] ratios).
+pub const MAX_GEARS: usize = 32;
 
 impl Gearbox {
     /// The gears, as indices into `ratios`.
@@ -68,40 +72,60 @@ impl Gearbox {
     }
 
     /// The gear for a step from gear `present` whose output turns at `w_out` (rad/s), the
-    /// engine at least at `idle`; `gear(g)` tells each gear's candidate (see the module's
-    /// description). A gear that turns the engine below the lugging limit is passed over before
-    /// its candidate is worked out.
-    pub fn choose(
+    /// engine at least at `idle`, and what `gear` carried with it (`None`: no gear delivers);
+    /// `gear(g)` tells each gear's candidate (see the module's description), each worked out at
+    /// most once. A gear that turns the engine below the lugging limit is passed over before its
+    /// candidate is worked out; so are the gears below one whose `bound` (a lower bound of its
+    /// fuel power that rises as the gears fall: see [`Conventional::fuel_bound`]) is above the
+    /// least fuel found so far with the hysteresis on it, which neither could beat nor be kept.
+    ///
+    /// [`Conventional::fuel_bound`]: super::Conventional::fuel_bound
+    pub fn choose<P: Copy>(
         &self,
         present: usize,
-        w_out: f64,
-        idle: f64,
-        gear: impl Fn(usize) -> Candidate,
-    ) -> usize {
+        (w_out, idle): (f64, f64),
+        bound: impl Fn(usize) -> f64,
+        gear: impl Fn(usize) -> Candidate<P>,
+    ) -> (usize, Option<P>) {
         let lugs = |g: usize| g > 0 && (w_out * self.ratios[g]).max(idle) < self.min_speed;
-        let qualifies = |g: usize| {
-            if lugs(g) {
-                return None;
-            }
-            gear(g).filter(|&(speed, load, _)| {
+        let qualifies = |g: usize, c: Candidate<P>| {
+            c.filter(|&(speed, load, _, _)| {
                 (g == 0 || speed >= self.min_speed) && load <= 1.0 - self.torque_reserve
             })
         };
-        // The highest gear of equal fuel (braking with the fuel cut off, every gear burns none).
-        let mut best: Option<(usize, f64)> = None;
+        // The highest gear of equal fuel (braking with the fuel cut off, every gear burns none);
+        // the present gear's candidate as it passes.
+        let mut best: Option<(usize, f64, P)> = None;
+        let mut kept: Candidate<P> = None;
         for g in self.gears().rev() {
-            if let Some((_, _, fuel)) = qualifies(g) {
-                if best.is_none_or(|(_, f)| fuel < f) {
-                    best = Some((g, fuel));
+            if lugs(g) {
+                continue;
+            }
+            if best.is_some_and(|(_, f, _)| bound(g) > f * (1.0 + self.hysteresis)) {
+                break;
+            }
+            let c = qualifies(g, gear(g));
+            if g == present {
+                kept = c;
+            }
+            if let Some((_, _, fuel, p)) = c {
+                if best.is_none_or(|(_, f, _)| fuel < f) {
+                    best = Some((g, fuel, p));
                 }
             }
         }
-        match best {
-            Some((g, fuel)) => match qualifies(present) {
-                Some((_, _, f)) if present != g && f <= fuel * (1.0 + self.hysteresis) => present,
-                _ => g,
-            },
-            None => self.gears().find(|&g| gear(g).is_some()).unwrap_or(0),
+        match (best, kept) {
+            (Some((g, fuel, _)), Some((_, _, f, p)))
+                if present != g && f <= fuel * (1.0 + self.hysteresis) =>
+            {
+                (present, Some(p))
+            }
+            (Some((g, _, p)), _) => (g, Some(p)),
+            // No gear qualifies (a rare step): the lowest that delivers, worked out again.
+            (None, _) => self
+                .gears()
+                .find_map(|g| gear(g).map(|c| (g, Some(c.3))))
+                .unwrap_or((0, None)),
         }
     }
 }
@@ -215,7 +239,31 @@ mod tests {
         let rpm = [4000.0, 2500.0, 1600.0, 1200.0, 1000.0, 800.0][g];
         let load = [0.1, 0.2, 0.4, 0.6, 0.75, 0.95][g];
         let fuel = [30e3, 25e3, 21e3, 20e3, 19.9e3, 19e3][g];
-        Some((rad_s(rpm), load, fuel))
+        Some((rad_s(rpm), load, fuel, ()))
+    }
+
+    /// The gear `choose` takes, each candidate worked out at most twice (counted: once where a
+    /// gear qualifies, again only where none does).
+    fn gear_of(
+        g: &Gearbox,
+        present: usize,
+        w: f64,
+        idle: f64,
+        c: impl Fn(usize) -> Candidate,
+    ) -> usize {
+        let calls = std::cell::Cell::new([0u8; MAX_GEARS]);
+        let count = |k: usize| {
+            let mut n = calls.get();
+            n[k] += 1;
+            calls.set(n);
+            c(k)
+        };
+        let (chosen, _) = g.choose(present, (w, idle), |_| 0.0, count);
+        assert!(calls.get().iter().all(|&n| n <= 2), "{:?}", calls.get());
+        // With each gear's own fuel as its bound (the tightest there is), the same gear.
+        let tight = |k: usize| c(k).map_or(0.0, |x| x.2);
+        assert_eq!(g.choose(present, (w, idle), tight, &c).0, chosen);
+        chosen
     }
 
     /// The least fuel among the gears above the lugging limit with a fifth of their torque in
@@ -227,29 +275,34 @@ mod tests {
         let w = rad_s(1000.0);
         // Fifth (1,000 rpm) is below 1,100 and sixth has no reserve: fourth, the least fuel of
         // the rest.
-        assert_eq!(g.choose(0, w, 0.0, at_1000_rpm), 3);
+        assert_eq!(gear_of(&g, 0, w, 0.0, at_1000_rpm), 3);
         // From third (21 kW, 5 % more than fourth's 20): fourth.
-        assert_eq!(g.choose(2, w, 0.0, at_1000_rpm), 3);
+        assert_eq!(gear_of(&g, 2, w, 0.0, at_1000_rpm), 3);
         // Fourth's fuel 2 % below third's: third kept.
-        let close =
-            |k: usize| at_1000_rpm(k).map(|(w, l, f)| (w, l, if k == 3 { 20.6e3 } else { f }));
-        assert_eq!(g.choose(2, w, 0.0, close), 2);
-        assert_eq!(g.choose(0, w, 0.0, close), 3);
+        let close = |k: usize| {
+            at_1000_rpm(k).map(|(w, l, f, _)| (w, l, if k == 3 { 20.6e3 } else { f }, ()))
+        };
+        assert_eq!(gear_of(&g, 2, w, 0.0, close), 2);
+        assert_eq!(gear_of(&g, 0, w, 0.0, close), 3);
         // Only the lowest gears deliver, none with a reserve: the lowest.
-        let heavy = |k: usize| (k <= 1).then_some((rad_s(3000.0), 0.95, 40e3));
-        assert_eq!(g.choose(1, w, 0.0, heavy), 0);
+        let heavy = |k: usize| (k <= 1).then_some((rad_s(3000.0), 0.95, 40e3, ()));
+        assert_eq!(gear_of(&g, 1, w, 0.0, heavy), 0);
         // Equal fuel (the fuel cut off): the present gear kept, else the highest that qualifies.
-        let cut = |k: usize| at_1000_rpm(k).map(|(w, l, _)| (w, l, 0.0));
-        assert_eq!(g.choose(2, w, 0.0, cut), 2);
-        assert_eq!(g.choose(0, w, 0.0, |k| cut(k).filter(|_| k != 0)), 3);
+        let cut = |k: usize| at_1000_rpm(k).map(|(w, l, _, _)| (w, l, 0.0, ()));
+        assert_eq!(gear_of(&g, 2, w, 0.0, cut), 2);
+        assert_eq!(gear_of(&g, 0, w, 0.0, |k| cut(k).filter(|_| k != 0)), 3);
         // Nothing delivers: first.
-        assert_eq!(g.choose(4, w, 0.0, |_| None), 0);
+        assert_eq!(gear_of(&g, 4, w, 0.0, |_| None), 0);
+        assert_eq!(
+            g.choose(4, (w, 0.0), |_| 0.0, |_| None::<(f64, f64, f64, ())>),
+            (0, None)
+        );
         // First gear qualifies below the lugging limit (launch): output at 200 rpm turns the
         // engine at 800 rpm in first, less in the others, all below 1,100.
-        let slow = |k: usize| Some((rad_s(800.0 / (k + 1) as f64), 0.3, 5e3 - k as f64));
-        assert_eq!(g.choose(3, rad_s(200.0), 0.0, slow), 0);
+        let slow = |k: usize| Some((rad_s(800.0 / (k + 1) as f64), 0.3, 5e3 - k as f64, ()));
+        assert_eq!(gear_of(&g, 3, rad_s(200.0), 0.0, slow), 0);
         // An engine idling above the lugging limit: every gear turns it fast enough.
-        let idling = |k: usize| Some((rad_s(1200.0), 0.3, 5e3 * (1.0 - 0.1 * k as f64)));
-        assert_eq!(g.choose(3, rad_s(200.0), rad_s(1200.0), idling), 5);
+        let idling = |k: usize| Some((rad_s(1200.0), 0.3, 5e3 * (1.0 - 0.1 * k as f64), ()));
+        assert_eq!(gear_of(&g, 3, rad_s(200.0), rad_s(1200.0), idling), 5);
     }
 }

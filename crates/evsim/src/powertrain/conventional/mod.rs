@@ -68,6 +68,8 @@ pub struct Point {
     pub slip: f64,
     /// The accessories' draw at the crankshaft, W.
     pub accessories: f64,
+    /// The most brake torque at the engine's speed, N·m.
+    pub most: f64,
     /// Whether the engine could not deliver (beyond its full load or its speed in every gear).
     pub beyond: bool,
 }
@@ -93,7 +95,8 @@ impl Conventional {
         let t_in = c.t_in.max(-(e.drag_torque(c.engine_speed, cold) + t_acc));
         let t_pump = if c.through { t_in } else { c.t_pump };
         let torque = t_pump + t_acc;
-        let op = e.at(c.engine_speed, torque, cold);
+        let most = e.max_torque(c.engine_speed);
+        let op = e.at_most(c.engine_speed, torque, cold, most);
         let gearbox_in = t_in * w_in;
         let shaft = self.gearbox.output_torque(g, t_in) * w_out;
         Point {
@@ -105,7 +108,8 @@ impl Conventional {
             shaft,
             slip: t_pump * c.engine_speed - gearbox_in,
             accessories: acc_w,
-            beyond: w_in > e.max_speed || torque > e.max_torque(c.engine_speed) * (1.0 + 1e-12),
+            most,
+            beyond: w_in > e.max_speed || torque > most * (1.0 + 1e-12),
         }
     }
 
@@ -170,6 +174,29 @@ impl Conventional {
         }
     }
 
+    /// A lower bound of gear `g`'s fuel power at output speed `w_out` and torque `t_out`, the
+    /// accessories drawing `acc_w`, the friction `cold` times a warm engine's: the brake power at
+    /// least the gearbox's input power (the same in every gear) and the accessories', pumping at
+    /// least 0, and the engine at least as fast as the gear turns it and idle (only idle where
+    /// an unlocked converter overruns, braking). It rises as the gears fall, the friction's
+    /// power rising with the speed.
+    pub fn fuel_bound(&self, g: usize, w_out: f64, t_out: f64, acc_w: f64, cold: f64) -> f64 {
+        let e = &self.engine;
+        let gb = &self.gearbox;
+        let p_in = gb.input_torque(g, t_out) * gb.ratios[g] * w_out;
+        let overrun = t_out <= 0.0
+            && gb
+                .converter
+                .is_some_and(|c| w_out > 0.0 && w_out < c.lockup_w_out);
+        let w = if overrun {
+            e.idle_speed
+        } else {
+            (w_out * gb.ratios[g]).max(e.idle_speed)
+        };
+        let friction = e.fmep(w) * cold * e.displacement_m3 / (4.0 * std::f64::consts::PI) * w;
+        (p_in + acc_w + friction) / e.indicated_efficiency
+    }
+
     /// Gear `g` as the shift schedule sees it at output speed `w_out` and torque `t_out`: the
     /// engine's speed, its load (brake torque over the most there) and its fuel power; `None`
     /// where the gear cannot deliver.
@@ -180,13 +207,12 @@ impl Conventional {
         t_out: f64,
         acc_w: f64,
         cold: f64,
-    ) -> gearbox::Candidate {
+    ) -> gearbox::Candidate<Point> {
         if w_out * self.gearbox.ratios[g] > self.engine.max_speed {
             return None;
         }
         let p = self.point(g, w_out, t_out, acc_w, cold);
-        let most = self.engine.max_torque(p.engine_speed);
-        (!p.beyond).then(|| (p.engine_speed, p.engine_torque / most, p.engine.fuel))
+        (!p.beyond).then(|| (p.engine_speed, p.engine_torque / p.most, p.engine.fuel, p))
     }
 }
 

@@ -81,13 +81,16 @@ impl Candidates for Ctx<'_> {
         let w = Wheels::of(v, v_mean, &c.k);
         let d = self.drive;
         let (w_out, t_out, acc) = (c.k.motor_speed.max(0.0), c.torque, self.accessories);
-        let g = d
-            .gearbox
-            .choose(self.present, w_out, d.engine.idle_speed, |g| {
-                d.candidate(g, w_out, t_out, acc, self.cold)
-            });
+        let cold = self.cold;
+        let (g, p) = d.gearbox.choose(
+            self.present,
+            (w_out, d.engine.idle_speed),
+            |g| d.fuel_bound(g, w_out, t_out, acc, cold),
+            |g| d.candidate(g, w_out, t_out, acc, cold),
+        );
+        let p = p.unwrap_or_else(|| d.point(g, w_out, t_out, acc, self.cold));
         let grip = c.bound.then(|| self.chain.body.grip_force(s.cos));
-        self.step(w, d.point(g, w_out, t_out, acc, self.cold), grip)
+        self.step(w, p, grip)
     }
 
     fn wheels(t: &Step) -> &Wheels {
@@ -128,7 +131,7 @@ impl Ctx<'_> {
         } else {
             0.0
         };
-        let most = self.drive.engine.max_torque(p.engine_speed);
+        let most = p.most;
         let over = if most > 0.0 {
             p.engine_torque / most - 1.0
         } else {

@@ -348,3 +348,30 @@ fn a_cold_start_costs_fuel() {
     let [n1, _, n3] = none.ftp_bags_mpg.unwrap();
     assert!((n1 / n3 - 1.0).abs() < 1e-12, "{n1} {n3}");
 }
+
+/// The schedule's fuel bound is never above a gear's fuel and rises as the gears fall, over a
+/// grid of output speeds, torques (driving and braking) and cold factors, so that passing over
+/// the gears below a bound above the best changes no choice.
+#[test]
+fn the_fuel_bound_bounds() {
+    let v = Vehicle::from_toml_str("camry", CAMRY, &[]).unwrap();
+    let crate::powertrain::Powertrain::Conventional(d) = &v.powertrain else {
+        panic!("conventional")
+    };
+    let acc = d.accessories_w(300.0);
+    for w_out in [0.0, 20.0, 60.0, 150.0, 300.0] {
+        for t_out in [-300.0, 0.0, 50.0, 200.0, 600.0] {
+            for cold in [1.0, 2.3] {
+                let mut above = f64::NEG_INFINITY;
+                for g in d.gearbox.gears().rev() {
+                    let b = d.fuel_bound(g, w_out, t_out, acc, cold);
+                    assert!(b >= above - 1e-9, "{w_out} {t_out} {g}");
+                    above = b;
+                    if let Some((_, _, fuel, _)) = d.candidate(g, w_out, t_out, acc, cold) {
+                        assert!(b <= fuel + 1e-9, "{w_out} {t_out} {cold} {g}: {b} > {fuel}");
+                    }
+                }
+            }
+        }
+    }
+}

@@ -3,7 +3,9 @@
 
 use super::converter::Converter;
 use super::engine::Engine;
-use super::gearbox::{rad_s, Gearbox, Kind, CVT_STEPS, HYSTERESIS, KINDS, TORQUE_RESERVE};
+use super::gearbox::{
+    rad_s, Gearbox, Kind, CVT_STEPS, HYSTERESIS, KINDS, MAX_GEARS, TORQUE_RESERVE,
+};
 use crate::chassis::road::Driveline;
 use crate::error::{require_positive, Error, Result};
 use crate::files::check::fraction;
@@ -55,6 +57,11 @@ impl TransmissionFile {
                 && r.windows(2).all(|w| w[1] < w[0])
         };
         match (kind.continuous, &self.ratios, &self.ratio_range) {
+            (false, Some(r), None) if r.len() > MAX_GEARS => Err(Error::invalid(
+                o,
+                "transmission.ratios",
+                format!("{} ratios: expected at most {MAX_GEARS}", r.len()),
+            )),
             (false, Some(r), None) if falling(r) => Ok(r.clone()),
             (false, Some(r), None) => Err(Error::invalid(
                 o,
