@@ -375,3 +375,36 @@ fn the_fuel_bound_bounds() {
         }
     }
 }
+
+/// The shipped engine cars against their EPA list rows (unadjusted mpg, the FTP-75's composite
+/// and the HWFET): each within 8 %, the fleet's spread (docs/engine-model.md).
+#[test]
+fn the_shipped_cars_meet_their_measurements() {
+    let cars = [
+        (CAMRY, 36.2, 57.1),
+        (
+            include_str!("../../../../../vehicles/honda-civic-2.0-cvt-2022.toml"),
+            41.5,
+            59.5,
+        ),
+        (
+            include_str!("../../../../../vehicles/ford-f-150-3.5-ecoboost-10at-2022.toml"),
+            20.3,
+            27.3,
+        ),
+    ];
+    for (text, ftp, hwfet) in cars {
+        let v = Vehicle::from_toml_str("car", text, &[]).unwrap();
+        for (cycle, measured) in [("ftp75", ftp), ("hwfet", hwfet)] {
+            let c = PreparedCycle::new(&builtin(cycle).unwrap());
+            let s = run(&v, &c, &RunSpec::backward()).unwrap().summary;
+            let mpg = s.fuel.unwrap().fuel_economy_mpg;
+            assert!(
+                (mpg / measured - 1.0).abs() < 0.08,
+                "{} {cycle}: {mpg}",
+                v.name
+            );
+            assert_eq!(s.trace_miss_max_kmh, 0.0, "{} {cycle}", v.name);
+        }
+    }
+}
