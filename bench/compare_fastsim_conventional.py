@@ -34,8 +34,8 @@ What the conversion takes from FASTSim (every key in the file it writes says its
 Assumed, because FASTSim's engine is an efficiency over the fraction of its peak power, with no
 speed, size or gears (generic values, not fitted to FASTSim or to any car):
 - displacement: the rated power at 55 kW per litre, a naturally aspirated gasoline engine's
-  typical specific power; technology "port_injection" (evsim's default, whose peak BMEP over
-  the displacement gives the peak torque); rated speed 6,000 rpm; evsim's default idle
+  typical specific power; technology "direct_injection" (evsim's default, fitted on the EPA
+  list's training makers, whose peak BMEP over the displacement gives the peak torque); rated speed 6,000 rpm; evsim's default idle
   (700 rpm) and top speed (5 % above the rated speed).
 - gearbox: 6 speeds for model years before 2015, 8 from 2015 on; the ratios a geometric series
   from the top gear (0.75 with 6 speeds, 0.67 with 8) to first at a spread of 6.0 (6 speeds)
@@ -83,7 +83,7 @@ M_PER_MILE = 1609.344
 # Assumptions where FASTSim has no value (the docstring gives their grounds).
 SPECIFIC_POWER_KW_PER_L = 55.0
 RATED_SPEED_RPM = 6000.0
-TECHNOLOGY = "port_injection"
+TECHNOLOGY = "direct_injection"
 FIRST_YEAR_OF_8_SPEEDS = 2015
 GEARBOXES = {  # gears: (top gear ratio, spread first/top, N/V in top gear, rpm/mph)
     6: (0.75, 6.0, 30.0),
