@@ -44,6 +44,16 @@ pub fn figures(s: &VehicleSummary) -> [f64; 14] {
     ]
 }
 
+/// A conventional drive's fuel figures (`fuel` in `summary.json`; on the FTP-75 the
+/// composite's economy).
+const FUEL: [&str; 5] = [
+    "fuel_economy_mpg",
+    "fuel_l_per_100km",
+    "fuel_kg",
+    "co2_g_per_mi",
+    "shifts",
+];
+
 /// The DC armature's figures of a forward-facing run (`dc_drive` in `summary.json`).
 const DC_DRIVE: [&str; 4] = [
     "armature_current_peak_a",
@@ -93,6 +103,8 @@ pub enum Figures {
     GainLoop,
     /// The paper model's.
     Paper,
+    /// A conventional vehicle's: [`FIGURES`] and its fuel's.
+    Fuel,
 }
 
 /// One case's figures, in [`Figures::names`] order.
@@ -100,11 +112,12 @@ pub type Values = Box<[f64]>;
 
 impl Figures {
     /// Every kind, for reading a results file back by its columns.
-    pub const ALL: [Figures; 4] = [
+    pub const ALL: [Figures; 5] = [
         Figures::Vehicle,
         Figures::DcDrive,
         Figures::GainLoop,
         Figures::Paper,
+        Figures::Fuel,
     ];
 
     /// The column names, in order.
@@ -114,6 +127,7 @@ impl Figures {
             Figures::DcDrive => (&FIGURES, &DC_DRIVE, &[], &[]),
             Figures::GainLoop => (&FIGURES, &DC_DRIVE, &GAIN_LOOP, &[]),
             Figures::Paper => (&[], &[], &[], &PAPER),
+            Figures::Fuel => (&FIGURES, &FUEL, &[], &[]),
         };
         [vehicle, dc, gain, paper].concat()
     }
@@ -125,6 +139,7 @@ impl Figures {
             Figures::DcDrive => FIGURES.len() + DC_DRIVE.len(),
             Figures::GainLoop => FIGURES.len() + DC_DRIVE.len() + GAIN_LOOP.len(),
             Figures::Paper => PAPER.len(),
+            Figures::Fuel => FIGURES.len() + FUEL.len(),
         }
     }
 
@@ -145,6 +160,7 @@ impl Figures {
                 "regen_energy_wh",
                 "battery_error_peak_after_settling_v",
             ],
+            Figures::Fuel => &["fuel_economy_mpg", "co2_g_per_mi", "shifts"],
             Figures::Paper => &[
                 "motoring_energy_wh",
                 "regen_energy_wh",
@@ -159,10 +175,20 @@ impl Figures {
     }
 
     /// A vehicle run's values (`dc` is the run's DC drive summary, where it has one); `None`
-    /// where this kind has the DC drive's figures and the run has none.
+    /// where this kind has the DC drive's or the fuel's figures and the run has none.
     pub fn vehicle_values(self, s: &VehicleSummary, dc: Option<&DcDriveSummary>) -> Option<Values> {
         let mut v = Vec::with_capacity(self.len());
         v.extend(figures(s));
+        if self == Figures::Fuel {
+            let f = s.fuel.as_ref()?;
+            v.extend([
+                f.fuel_economy_mpg,
+                f.fuel_l_per_100km,
+                f.fuel_kg,
+                f.co2_g_per_mi,
+                f.shifts as f64,
+            ]);
+        }
         if matches!(self, Figures::DcDrive | Figures::GainLoop) {
             let d = dc?;
             v.extend([
@@ -222,5 +248,32 @@ mod tests {
             }
         }
         assert_eq!(Figures::from_names(&["distance_km"]), None);
+    }
+
+    /// A conventional car's sweep rows carry its fuel: the values are its summary's, and a run
+    /// without a fuel block (an electric car's) has none of this kind.
+    #[test]
+    fn a_conventional_sweep_carries_its_fuel() {
+        use crate::cycle::builtin;
+        use crate::run::{run, PreparedCycle, RunSpec};
+        let camry = include_str!("../../../../vehicles/toyota-camry-le-2.5-8at-2022.toml");
+        let v = crate::vehicle::Vehicle::from_toml_str("camry", camry, &[]).unwrap();
+        let s = run(
+            &v,
+            &PreparedCycle::new(&builtin("hwfet").unwrap()),
+            &RunSpec::backward(),
+        )
+        .unwrap()
+        .summary;
+        let values = Figures::Fuel.vehicle_values(&s, None).unwrap();
+        let names = Figures::Fuel.names();
+        let at = |n: &str| values[names.iter().position(|x| *x == n).unwrap()];
+        let f = s.fuel.clone().unwrap();
+        assert_eq!(at("fuel_economy_mpg"), f.fuel_economy_mpg);
+        assert_eq!(at("co2_g_per_mi"), f.co2_g_per_mi);
+        assert_eq!(at("distance_km"), s.distance_km);
+        let mut electric = s;
+        electric.fuel = None;
+        assert!(Figures::Fuel.vehicle_values(&electric, None).is_none());
     }
 }
