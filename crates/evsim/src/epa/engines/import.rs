@@ -19,7 +19,7 @@ pub const HYBRID_WORDS: [&str; 10] = [
 
 /// Models sold only as hybrids in 2022 whose names do not say so (make, model's first word):
 /// Toyota's Sienna and Venza (hybrid only from 2021), Hyundai's Ioniq and Kia's Niro (their
-/// engine versions are hybrids), Lexus's `h` models are caught by [`lexus_hybrid`].
+/// engine versions are hybrids), Lexus's `h` models are caught by `lexus_hybrid`.
 pub const HYBRID_MODELS: [(&str, &str); 4] = [
     ("TOYOTA", "SIENNA"),
     ("TOYOTA", "VENZA"),

@@ -85,7 +85,7 @@ section! {
         rated_power_kw: f64 => (required) ["kW", "> 0", Some((30.0, 600.0)), "the engine's rated (peak) power", Commented("150.0")];
         rated_speed_rpm: f64 => (required) ["rpm", "above idle_speed_rpm", Some((2500.0, 8500.0)), "the speed of the rated power", Commented("6600.0")];
         peak_torque_nm: f64 => (optional "the technology's peak BMEP over the displacement") ["N·m", "> 0", Some((50.0, 1000.0)), "the full-load curve's peak torque (from idle it rises from 75 % of it to all of it at 40 % of the rated speed; the rated power bounds it above)", Commented("250.0")];
-        idle_speed_rpm: f64 => (default 700.0) ["rpm", "> 0", Some((500.0, 1200.0)), "idle speed: the engine turns at least this fast, the launch clutch slipping below it", Commented("700.0")];
+        idle_speed_rpm: f64 => (default 700.0) ["rpm", "> 0", Some((500.0, 1200.0)), "idle speed: the engine turns at least this fast, the launch clutch or the torque converter slipping below it", Commented("700.0")];
         max_speed_rpm: f64 => (optional "5 % above the rated speed") ["rpm", "at least rated_speed_rpm", None, "the highest engine speed (the full load falls to 85 % of the rated power there)", Commented("6900.0")];
         full_load_speed_rpm: Vec<f64> => (optional "the generic curve") ["rpm", "rising, from idle_speed_rpm", None, "a measured full-load curve's speeds", Commented("[1000.0, 2000.0, 4000.0, 6000.0]")];
         full_load_torque_nm: Vec<f64> => (optional "with full_load_speed_rpm only") ["N·m", "> 0, one per full_load_speed_rpm", None, "its brake torque at each speed", Commented("[200.0, 230.0, 250.0, 230.0]")];

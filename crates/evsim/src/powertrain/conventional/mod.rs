@@ -82,9 +82,8 @@ impl Conventional {
 
     /// The gear `g`'s operating point for output speed `w_out` (rad/s, ≥ 0) and torque `t_out`
     /// (N·m), the accessories drawing `acc_w` at the crankshaft, the engine's friction `cold`
-    /// times the warm engine's. Below the speed at which gear
-    /// `g` turns the engine at idle, the engine idles and the launch clutch slips (passing the
-    /// gearbox's input torque driving, nothing braking).
+    /// times the warm engine's; how the engine meets the gearbox (an unlocked converter, a
+    /// slipping clutch, directly) is `Conventional::couple`'s.
     pub fn point(&self, g: usize, w_out: f64, t_out: f64, acc_w: f64, cold: f64) -> Point {
         let e = &self.engine;
         let w_in = w_out * self.gearbox.ratios[g];

@@ -29,7 +29,7 @@ pub(crate) const COLUMNS: &[&str] = &[
     "tractive_force_n",
     "wheel_power_w",
     // The gear (1: first), the engine's speed, rpm, and brake torque, N·m; its fuel, g/s and
-    // W; the final drive's input power, W; the launch clutch's slip, W.
+    // W; the final drive's input power, W; the launch clutch's or the converter's slip, W.
     "gear",
     "engine_speed_rpm",
     "engine_torque_nm",
@@ -318,7 +318,7 @@ impl Drive for Conventional {
             ("kinetic_wh", "kinetic (net)", s(at::KINETIC)),
             ("driveline_wh", "final drive", s(at::DRIVELINE)),
             ("gearbox_wh", "gearbox", s(GEARBOX)),
-            ("clutch_slip_wh", "launch clutch slip", s(SLIP)),
+            ("clutch_slip_wh", "clutch or converter slip", s(SLIP)),
             ("engine_friction_wh", "engine friction", s(FRICTION)),
             ("engine_pumping_wh", "engine pumping", s(PUMPING)),
             ("engine_heat_wh", "engine heat (exhaust, coolant)", s(HEAT)),
