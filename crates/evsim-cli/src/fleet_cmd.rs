@@ -113,6 +113,10 @@ pub fn validate(args: ValidateArgs) -> anyhow::Result<()> {
                 "by_transmission": e.by_transmission, "left_out": e.left_out, "overrides": args.set,
             }),
         )?;
+        if !args.no_plots {
+            let chart = evsim::epa::charts::ValidationScatter::engines(&e);
+            evsim::output::write_chart(&out, &chart)?;
+        }
         if !args.quiet {
             print_engine_validation(&e);
         }

@@ -1,6 +1,6 @@
 //! Charts of a fleet validation: predicted against measured consumption on UDDS and HWFET with
-//! the ±5 % band ([`ValidationScatter`]), and the mean error by manufacturer
-//! ([`ErrorByManufacturer`]).
+//! the ±5 % band ([`ValidationScatter`], the engine vehicles' fuel economy likewise), and the
+//! mean error by manufacturer ([`ErrorByManufacturer`]).
 
 use std::path::{Path, PathBuf};
 
@@ -12,12 +12,17 @@ use crate::error::Result;
 use crate::output::charts::{titled_body, AXIS_TEXT, TEXT};
 use crate::output::plot::{Chart, FONT_FAMILY, PALETTE};
 
-/// Predicted against measured wall consumption, one panel per cycle.
+/// Predicted against measured, one panel per cycle: the BEVs' wall consumption, or the engine
+/// vehicles' fuel economy.
 #[derive(Debug, Clone)]
 pub struct ValidationScatter {
     /// (measured, predicted, training?, usable?) per vehicle, per cycle.
     points: [Vec<(f64, f64, bool, bool)>; 2],
     title: String,
+    /// The chart's file name, its panels' cycles and its axes.
+    name: &'static str,
+    cycles: [&'static str; 2],
+    axes: [&'static str; 2],
 }
 
 impl ValidationScatter {
@@ -43,13 +48,44 @@ impl ValidationScatter {
                 100.0 * v.all.hwfet.mean_absolute_error,
                 v.all.udds.vehicles
             ),
+            name: "validation",
+            cycles: ["UDDS", "HWFET"],
+            axes: ["measured (Wh/mi, wall, unadjusted)", "predicted (Wh/mi)"],
+        }
+    }
+
+    /// The chart of an engine vehicles' validation `v`: the FTP-75's composite and the HWFET.
+    pub fn engines(v: &crate::epa::engines::validate::EngineValidation) -> Self {
+        let pts = |f: fn(&crate::epa::engines::validate::Row) -> (f64, f64)| {
+            v.rows
+                .iter()
+                .map(|r| {
+                    let (m, p) = f(r);
+                    (m, p, r.training, r.status == "ok")
+                })
+                .collect()
+        };
+        Self {
+            points: [
+                pts(|r| (r.ftp_measured_mpg, r.ftp_predicted_mpg)),
+                pts(|r| (r.hwfet_measured_mpg, r.hwfet_predicted_mpg)),
+            ],
+            title: format!(
+                "Predicted against measured fuel economy: FTP mean |error| {:.1} %, HWFET {:.1} % ({} vehicles)",
+                100.0 * v.all.ftp.mean_absolute_error,
+                100.0 * v.all.hwfet.mean_absolute_error,
+                v.all.ftp.vehicles
+            ),
+            name: "validation-engines",
+            cycles: ["FTP-75 composite", "HWFET"],
+            axes: ["measured (mpg, unadjusted)", "predicted (mpg)"],
         }
     }
 }
 
 impl Chart for ValidationScatter {
     fn name(&self) -> &str {
-        "validation"
+        self.name
     }
 
     fn size(&self) -> (u32, u32) {
@@ -63,11 +99,7 @@ impl Chart for ValidationScatter {
         let body = titled_body(root, &self.title)?;
         let (w, _) = body.dim_in_pixel();
         let (left, right) = body.split_horizontally(w / 2);
-        for ((area, points), cycle) in [left, right]
-            .iter()
-            .zip(&self.points)
-            .zip(["UDDS", "HWFET"])
-        {
+        for ((area, points), cycle) in [left, right].iter().zip(&self.points).zip(self.cycles) {
             let all = points.iter().flat_map(|p| [p.0, p.1]);
             let lo = all.clone().fold(f64::INFINITY, f64::min);
             let hi = all.fold(f64::NEG_INFINITY, f64::max);
@@ -84,8 +116,8 @@ impl Chart for ValidationScatter {
                 .build_cartesian_2d(lo..hi, lo..hi)?;
             chart
                 .configure_mesh()
-                .x_desc("measured (Wh/mi, wall, unadjusted)")
-                .y_desc("predicted (Wh/mi)")
+                .x_desc(self.axes[0])
+                .y_desc(self.axes[1])
                 .label_style((FONT_FAMILY, TEXT))
                 .axis_desc_style((FONT_FAMILY, AXIS_TEXT))
                 .light_line_style(RGBColor(246, 246, 246))

@@ -12,10 +12,15 @@ use crate::cycle::builtin;
 use crate::epa::import::{wheel_energy, Status, HP_W, LBF_N, LB_KG, MPH_MPS};
 
 /// Words in a model's name that mark a hybrid or a plug-in hybrid (upper case).
-pub const HYBRID_WORDS: [&str; 10] = [
-    "HYBRID", "PHEV", "PLUG-IN", "PLUG IN", "PRIUS", "INSIGHT", "ENERGI", "4XE", "RECHARGE",
-    "TFSIE",
+pub const HYBRID_WORDS: [&str; 12] = [
+    "HYBRID", "PHEV", "FHEV", "PLUG-IN", "PLUG IN", "PRIUS", "PRIME", "INSIGHT", "ENERGI", "4XE",
+    "RECHARGE", "TFSIE",
 ];
+
+/// The FTP's share of the highway result at and above which a configuration reads as a hybrid
+/// whatever its name: a conventional car's FTP composite is 55 to 85 % of its highway mpg (it
+/// loses its braking and idles at rest), a hybrid's city result is at or above its highway.
+pub const HYBRID_FTP_OVER_HIGHWAY: f64 = 0.95;
 
 /// Models sold only as hybrids in 2022 whose names do not say so (make, model's first word):
 /// Toyota's Sienna and Venza (hybrid only from 2021), Hyundai's Ioniq and Kia's Niro (their
@@ -247,8 +252,9 @@ fn import_one(c: &EngineConfiguration, hwfet: &crate::cycle::SpeedCycle) -> Engi
     }
 }
 
-/// Doubtful results: a cycle whose only results are derived by analysis, or a highway result
-/// whose wheel energy is a share of the fuel's energy no engine gives.
+/// Doubtful results: a cycle whose only results are derived by analysis, an FTP result a hybrid
+/// gives, or a highway result whose wheel energy is a share of the fuel's energy no engine
+/// gives.
 fn status_of(
     c: &EngineConfiguration,
     mass: f64,
@@ -256,12 +262,18 @@ fn status_of(
     hwy_mpg: f64,
     fuel: &str,
     hwfet: &crate::cycle::SpeedCycle,
-    _ftp: f64,
+    ftp: f64,
 ) -> Status {
     if c.ftp.mpg().is_none() || c.highway.mpg().is_none() {
         return Status::Suspect(
             "its FTP or highway result is derived by analysis, not measured".into(),
         );
+    }
+    if ftp >= HYBRID_FTP_OVER_HIGHWAY * hwy_mpg {
+        return Status::Suspect(format!(
+            "its FTP ({ftp} mpg) is at least {:.0} % of its highway result ({hwy_mpg} mpg), as a hybrid's is and a conventional car's is not",
+            100.0 * HYBRID_FTP_OVER_HIGHWAY
+        ));
     }
     let f = crate::powertrain::conventional::Fuel::named(fuel).expect("a fuel of the table");
     let wh_per_gallon = f.density_kg_per_l

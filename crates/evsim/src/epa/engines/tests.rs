@@ -104,6 +104,9 @@ fn list_text() -> String {
     rows.push(row(
         "LEX", "Lexus", "ES 300h", "CVT", 1, GAS, "FTP", 60.0, false,
     ));
+    // A hybrid by its results alone: its FTP above its highway.
+    rows.push(row("FHV", "Acme", "UTE", "CVT", 1, GAS, "FTP", 56.0, false));
+    rows.push(row("FHV", "Acme", "UTE", "CVT", 1, GAS, "HWY", 50.0, false));
     // Derived by analysis only; another transmission; a fuel not in the table.
     rows.push(row("ADF", "Acme", "COUPE", "A", 6, GAS, "FTP", 30.0, true));
     rows.push(row("ADF", "Acme", "COUPE", "A", 6, GAS, "HWY", 40.0, true));
@@ -123,7 +126,7 @@ fn every_kind_of_row_is_classified() {
         .collect();
     assert_eq!(
         ids,
-        ["CAR", "CVT", "HEV", "PHV", "LEX", "ADF", "OTH", "E10"]
+        ["CAR", "CVT", "HEV", "PHV", "LEX", "FHV", "ADF", "OTH", "E10"]
     );
     let car = &configurations[0];
     assert_eq!(car.ftp.mpg(), Some(36.5));
@@ -159,6 +162,11 @@ fn every_kind_of_row_is_classified() {
         assert!(w.contains(why), "{id}: {w}");
     }
     assert!(matches!(status("ADF"), Status::Suspect(w) if w.contains("derived")));
+    assert!(
+        matches!(status("FHV"), Status::Suspect(ref w) if w.contains("hybrid")),
+        "{:?}",
+        status("FHV")
+    );
 }
 
 /// The written files run, and their top gear turns the engine at the list's N/V: 25.1 rpm/mph
@@ -202,13 +210,14 @@ fn the_index_is_read_by_both_validations() {
         .is_empty());
     let rows = super::validate::read_index("index.csv", &text).unwrap();
     let files: Vec<&str> = rows.iter().map(|r| r.file.as_str()).collect();
-    // The hybrids, the other transmission and the E10 car have no file; the derived car
-    // nothing measured.
+    // The hybrids by name, the other transmission and the E10 car have no file; the derived
+    // car nothing measured; the hybrid by its results is read, its status suspect.
     assert_eq!(
         files,
         [
             "acme-sedan-car-0-gasoline.toml",
-            "acme-hatch-cvt-0-gasoline.toml"
+            "acme-hatch-cvt-0-gasoline.toml",
+            "acme-ute-fhv-0-gasoline.toml"
         ]
     );
     let car = rows.iter().find(|r| r.file.contains("sedan-car")).unwrap();
