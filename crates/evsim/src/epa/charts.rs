@@ -28,15 +28,7 @@ pub struct ValidationScatter {
 impl ValidationScatter {
     /// The chart of `v`.
     pub fn new(v: &Validation) -> Self {
-        let pts = |f: fn(&Row) -> (f64, f64)| {
-            v.rows
-                .iter()
-                .map(|r| {
-                    let (m, p) = f(r);
-                    (m, p, r.training, r.status == "ok")
-                })
-                .collect()
-        };
+        let pts = |f: fn(&Row) -> (f64, f64)| points(&v.rows, |r| (f(r), r.training, &r.status));
         Self {
             points: [
                 pts(|r| (r.udds_measured_wh_per_mi, r.udds_predicted_wh_per_mi)),
@@ -57,13 +49,7 @@ impl ValidationScatter {
     /// The chart of an engine vehicles' validation `v`: the FTP-75's composite and the HWFET.
     pub fn engines(v: &crate::epa::engines::validate::EngineValidation) -> Self {
         let pts = |f: fn(&crate::epa::engines::validate::Row) -> (f64, f64)| {
-            v.rows
-                .iter()
-                .map(|r| {
-                    let (m, p) = f(r);
-                    (m, p, r.training, r.status == "ok")
-                })
-                .collect()
+            points(&v.rows, |r| (f(r), r.training, &r.status))
         };
         Self {
             points: [
@@ -81,6 +67,20 @@ impl ValidationScatter {
             axes: ["measured (mpg, unadjusted)", "predicted (mpg)"],
         }
     }
+}
+
+/// A scatter's points of `rows`: (measured, predicted, training?, usable?), from each row's
+/// (measured, predicted), half and status.
+fn points<R>(
+    rows: &[R],
+    of: impl Fn(&R) -> ((f64, f64), bool, &str),
+) -> Vec<(f64, f64, bool, bool)> {
+    rows.iter()
+        .map(|r| {
+            let ((m, p), training, status) = of(r);
+            (m, p, training, status == "ok")
+        })
+        .collect()
 }
 
 impl Chart for ValidationScatter {

@@ -228,7 +228,8 @@ pub fn import(list: &TestCarList, facts: &Facts, d: &Defaults) -> Vec<Imported> 
         .collect()
 }
 
-fn slug(text: &str) -> String {
+/// `text` as a file name's part: lower-case letters and digits, runs of anything else one `-`.
+pub(super) fn slug(text: &str) -> String {
     let mut out = String::new();
     for ch in text.chars() {
         if ch.is_ascii_alphanumeric() {

@@ -268,6 +268,31 @@ pub struct TestCarList {
     pub bev_rows: usize,
 }
 
+/// Where each of `names` stands in a list's header `headers`, by its trimmed name; a missing one
+/// is an error naming it and who `needs` it.
+pub(crate) fn column_index(
+    origin: &str,
+    headers: &csv::StringRecord,
+    names: &[&'static str],
+    needs: &str,
+) -> Result<BTreeMap<&'static str, usize>> {
+    names
+        .iter()
+        .map(|&name| {
+            let i = headers
+                .iter()
+                .position(|h| h.trim() == name)
+                .ok_or_else(|| Error::Csv {
+                    origin: origin.to_string(),
+                    line: 1,
+                    column: Some(name.to_string()),
+                    message: format!("the header lacks the column `{name}`, which {needs}"),
+                })?;
+            Ok((name, i))
+        })
+        .collect()
+}
+
 /// Text of a file that is UTF-8 (with or without a byte-order mark) or, failing that, Latin-1.
 pub fn decode(bytes: &[u8]) -> String {
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
@@ -296,21 +321,13 @@ impl TestCarList {
             .headers()
             .map_err(|e| csv_error(1, e.to_string()))?
             .clone();
-        let mut index = BTreeMap::new();
-        for name in col::ALL {
-            let Some(i) = headers.iter().position(|h| h.trim() == name) else {
-                return Err(Error::Csv {
-                    origin: origin.to_string(),
-                    line: 1,
-                    column: Some(name.to_string()),
-                    message: format!(
-                        "the header lacks the column `{name}`, which the importer needs (it reads {})",
-                        col::ALL.map(|c| format!("`{c}`")).join(", ")
-                    ),
-                });
-            };
-            index.insert(name, i);
-        }
+        let reads = col::ALL.map(|c| format!("`{c}`")).join(", ");
+        let index = column_index(
+            origin,
+            &headers,
+            &col::ALL,
+            &format!("the importer needs (it reads {reads})"),
+        )?;
         let mut rows = 0;
         let mut bev_rows = 0;
         let mut order: Vec<(String, String)> = Vec::new();

@@ -18,7 +18,8 @@ fn machine_name(m: Machine) -> &'static str {
     }
 }
 
-fn quoted(s: &str) -> String {
+/// `s` as a TOML string.
+pub(super) fn quoted(s: &str) -> String {
     toml::Value::String(s.to_string()).to_string()
 }
 

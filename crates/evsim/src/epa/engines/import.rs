@@ -9,7 +9,8 @@ use std::fmt::Write as _;
 use super::list::EngineConfiguration;
 use super::ratios;
 use crate::cycle::builtin;
-use crate::epa::import::{wheel_energy, Status, HP_W, LBF_N, LB_KG, MPH_MPS};
+use crate::epa::import::{slug, wheel_energy, Status, HP_W, LBF_N, LB_KG, MPH_MPS};
+use crate::epa::write::quoted;
 
 /// Words in a model's name that mark a hybrid or a plug-in hybrid (upper case).
 pub const HYBRID_WORDS: [&str; 12] = [
@@ -275,7 +276,9 @@ fn status_of(
             100.0 * HYBRID_FTP_OVER_HIGHWAY
         ));
     }
-    let f = crate::powertrain::conventional::Fuel::named(fuel).expect("a fuel of the table");
+    let Some(f) = crate::powertrain::conventional::Fuel::named(fuel) else {
+        return Status::Unusable(format!("the fuel `{fuel}` is not in the fuels table"));
+    };
     let wh_per_gallon = f.density_kg_per_l
         * crate::powertrain::conventional::fuel::L_PER_US_GALLON
         * f.lower_heating_value_j_per_kg
@@ -291,22 +294,6 @@ fn status_of(
         ));
     }
     Status::Ok
-}
-
-fn slug(text: &str) -> String {
-    let mut out = String::new();
-    for ch in text.chars() {
-        if ch.is_ascii_alphanumeric() {
-            out.push(ch.to_ascii_lowercase());
-        } else if !out.ends_with('-') && !out.is_empty() {
-            out.push('-');
-        }
-    }
-    out.trim_end_matches('-').to_string()
-}
-
-fn quoted(s: &str) -> String {
-    toml::Value::String(s.to_string()).to_string()
 }
 
 /// The vehicle file's text.

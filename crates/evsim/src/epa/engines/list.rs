@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::epa::list::{col, decode};
+use crate::epa::list::{col, column_index, decode};
 use crate::error::{Error, Result};
 
 /// The columns an engine configuration needs beyond [`col::ALL`].
@@ -200,21 +200,8 @@ pub fn parse(origin: &str, bytes: &[u8]) -> Result<Vec<EngineConfiguration>> {
         .headers()
         .map_err(|e| csv_error(1, e.to_string()))?
         .clone();
-    let mut index = BTreeMap::new();
-    for name in col::ALL.iter().chain(more::ALL.iter()) {
-        let i = headers
-            .iter()
-            .position(|h| h.trim() == *name)
-            .ok_or_else(|| Error::Csv {
-                origin: origin.to_string(),
-                line: 1,
-                column: Some(name.to_string()),
-                message: format!(
-                    "the header lacks the column `{name}`, which the engine import needs"
-                ),
-            })?;
-        index.insert(*name, i);
-    }
+    let names: Vec<&'static str> = col::ALL.iter().chain(more::ALL.iter()).copied().collect();
+    let index = column_index(origin, &headers, &names, "the engine import needs")?;
     let mut order = Vec::new();
     let mut by_key: BTreeMap<(String, String, String), EngineConfiguration> = BTreeMap::new();
     let mut cold = Vec::new();

@@ -13,7 +13,6 @@ use serde::Serialize;
 use crate::cycle::builtin;
 use crate::epa::validate::Stats;
 use crate::error::{Error, Result};
-use crate::powertrain::conventional::fuel::{Fuel, FUELS, L_PER_US_GALLON};
 use crate::run::{run, PreparedCycle, RunSpec};
 use crate::thermal::Ambient;
 use crate::vehicle::Vehicle;
@@ -316,12 +315,7 @@ pub fn predict(vehicle: &Vehicle, want: [bool; 4]) -> Result<([f64; 4], f64, Opt
         })?;
         out[k] = fuel.fuel_economy_mpg;
         if k == 0 {
-            bags = fuel.ftp_bags_mpg;
-        }
-        if k == 0 && fuel.fuel_economy_mpg > 0.0 {
-            // The composite's CO2: a gallon's over the composite's miles per gallon.
-            let f = Fuel::named(&fuel.fuel).unwrap_or(FUELS[0]);
-            co2 = f.co2_g(L_PER_US_GALLON * f.density_kg_per_l) / fuel.fuel_economy_mpg;
+            (bags, co2) = (fuel.ftp_bags_mpg, fuel.co2_g_per_mi);
         }
     }
     Ok((out, co2, bags))

@@ -25,9 +25,9 @@ pub struct FuelSummary {
     /// What `fuel_economy_mpg` is of: `"cycle"` (the whole run), or `"ftp_composite"` (43 %
     /// the cold-start UDDS, bags 1 and 2; 57 % the hot-start, bags 3 and 2; 40 CFR 600.113).
     pub fuel_economy_basis: String,
-    /// Litres per 100 km.
+    /// Litres per 100 km (of the same basis as `fuel_economy_mpg`).
     pub fuel_l_per_100km: f64,
-    /// CO2 from burning it completely, g per mile.
+    /// CO2 from burning it completely, g per mile (of the same basis).
     pub co2_g_per_mi: f64,
     /// Steps in each gear, first gear first.
     pub steps_in_gear: Vec<usize>,
@@ -97,14 +97,18 @@ impl FuelSummary {
 }
 
 impl FuelSummary {
-    /// The FTP-75's composite in place of the whole run's figure, from the fuel energy weighted
-    /// over its bags, `weighted_wh_per_mi` (`run::ftp`'s weighting of the store's energy), and
+    /// The FTP-75's composite (economy, litres per 100 km and CO2) in place of the whole run's
+    /// figures, from the fuel energy weighted over its bags, `weighted_wh_per_mi` (`run::ftp`'s weighting of the store's energy), and
     /// each bag's figure from its fuel energy, J, and distance, m (`bags`).
     pub fn weigh_ftp(&mut self, fuel: &Fuel, weighted_wh_per_mi: f64, bags: [(f64, f64); 3]) {
         let j_per_gallon =
             L_PER_US_GALLON * fuel.density_kg_per_l * fuel.lower_heating_value_j_per_kg;
         if weighted_wh_per_mi > 0.0 {
-            self.fuel_economy_mpg = j_per_gallon / 3600.0 / weighted_wh_per_mi;
+            let mpg = j_per_gallon / 3600.0 / weighted_wh_per_mi;
+            let gallon_kg = L_PER_US_GALLON * fuel.density_kg_per_l;
+            self.fuel_economy_mpg = mpg;
+            self.fuel_l_per_100km = L_PER_US_GALLON * 100.0 / (mpg * M_PER_MI / 1e3);
+            self.co2_g_per_mi = fuel.co2_g(gallon_kg) / mpg;
             self.fuel_economy_basis = "ftp_composite".to_string();
         }
         let mpg = |(j, m): (f64, f64)| {
@@ -142,6 +146,8 @@ mod tests {
         ];
         w.weigh_ftp(&f, gallon_j / 3600.0 / 25.0, bags);
         assert!((w.fuel_economy_mpg - 25.0).abs() < 1e-9);
+        assert!((w.fuel_l_per_100km - 235.214_583 / 25.0).abs() < 1e-6);
+        assert!((w.co2_g_per_mi - f.co2_g(kg) / 25.0).abs() < 1e-9);
         let [b1, b2, b3] = w.ftp_bags_mpg.unwrap();
         assert!((b1 - 20.0).abs() < 1e-9 && (b2 - 25.0).abs() < 1e-9 && b3 == 0.0);
         assert_eq!(w.fuel_economy_basis, "ftp_composite");
