@@ -102,6 +102,19 @@ pub(crate) trait Lane:
     }
 }
 
+/// `x` as whole groups of `N` (a partial last group left out): what `slice::as_chunks` gives,
+/// written so that the web build's older compiler takes it.
+#[inline(always)]
+pub(crate) fn arrays<const N: usize>(x: &[f64]) -> impl Iterator<Item = &[f64; N]> {
+    x.chunks_exact(N).filter_map(|c| c.try_into().ok())
+}
+
+/// [`arrays`], to write into.
+#[inline(always)]
+pub(crate) fn arrays_mut<const N: usize>(x: &mut [f64]) -> impl Iterator<Item = &mut [f64; N]> {
+    x.chunks_exact_mut(N).filter_map(|c| c.try_into().ok())
+}
+
 /// A lane type of `N` lanes, whose lanes can be filled and read one by one.
 pub(crate) trait Wide<const N: usize>: Lane {
     fn from_array(p: Self::Proof, x: [f64; N]) -> Self;

@@ -20,6 +20,9 @@
 //! # Ok::<(), evsim::Error>(())
 //! ```
 #![deny(missing_docs)]
+// The vector lanes (AVX2, AVX-512) and the block paths built on them are x86 code; elsewhere (the
+// browser's wasm32) the portable path takes the steps and parts of them go unused.
+#![cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 
 pub mod calibrate;
 pub mod chassis;

@@ -2,14 +2,13 @@
 //! (DejaVu Sans), so that no system font library is needed.
 
 use std::cell::Cell;
-use std::sync::OnceLock;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::FontStyle;
 
 use crate::error::{Error, Result};
 
+#[cfg_attr(target_arch = "wasm32", allow(dead_code))]
 static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 const FAMILY: &str = "sans-serif";
 
@@ -315,12 +314,18 @@ fn pale(c: RGBColor) -> RGBColor {
 }
 
 fn register_font() {
-    static DONE: OnceLock<()> = OnceLock::new();
-    DONE.get_or_init(|| {
-        // The font is part of the binary; failing to parse it would be a build defect that every
-        // plot test would show.
-        let _ = plotters::style::register_font(FAMILY, FontStyle::Normal, FONT);
-    });
+    // The browser draws its own charts: plotters has no font registry on wasm32, and evsim's
+    // pictures are not drawn there.
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        static DONE: std::sync::OnceLock<()> = std::sync::OnceLock::new();
+        DONE.get_or_init(|| {
+            // The font is part of the binary; failing to parse it would be a build defect that
+            // every plot test would show.
+            let style = plotters::style::FontStyle::Normal;
+            let _ = plotters::style::register_font(FAMILY, style, FONT);
+        });
+    }
 }
 
 /// A tick label: at most four decimals, no trailing zeros, no "-0".

@@ -14,9 +14,9 @@ use super::BLOCK;
 use crate::chassis::kinematics::{Chain, ChainConstants};
 use crate::components::inverter::Inverter;
 use crate::components::map_motor::MapMotor;
+use crate::lane::{arrays, arrays_mut, Mask, Wide};
 #[cfg(target_arch = "x86_64")]
 use crate::lane::{Avx2, Avx512, F64x4, F64x8};
-use crate::lane::{Mask, Wide};
 use crate::run::paths::{Kernel, Width};
 use crate::run::prepared::Trace;
 
@@ -293,14 +293,11 @@ fn map_in<L: Wide<N>, const N: usize>(
         return false;
     };
     let groups = n.min(BLOCK).div_ceil(N);
-    let (speed, torque) = (speed.as_chunks::<N>().0, torque.as_chunks::<N>().0);
-    let eta = out.eta.as_chunks_mut::<N>().0;
-    let electrical = out.electrical.as_chunks_mut::<N>().0;
-    let dc = out.dc.as_chunks_mut::<N>().0;
-    let steps = speed
-        .iter()
-        .zip(torque)
-        .zip(eta.iter_mut().zip(electrical).zip(dc));
+    let (speed, torque) = (arrays::<N>(speed), arrays::<N>(torque));
+    let eta = arrays_mut::<N>(&mut out.eta[..]);
+    let electrical = arrays_mut::<N>(&mut out.electrical[..]);
+    let dc = arrays_mut::<N>(&mut out.dc[..]);
+    let steps = speed.zip(torque).zip(eta.zip(electrical).zip(dc));
     for ((s, t), ((eta, electrical), dc)) in steps.take(groups) {
         let f = maps.figures(L::load(p, s), L::load(p, t));
         f.0.store(eta);
