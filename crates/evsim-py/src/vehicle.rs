@@ -128,20 +128,8 @@ impl Vehicle {
     /// with the overrides set (comments are not kept), which :meth:`from_toml` reads back to the
     /// same vehicle.
     fn to_toml(&self) -> PyResult<String> {
-        if self.overrides.is_empty() {
-            return Ok(self.text.to_string());
-        }
-        let mut table: toml::Table =
-            toml::from_str(&self.text).map_err(|e| evsim_err(format!("{}: {e}", self.origin)))?;
-        for a in &self.overrides {
-            evsim::files::path::apply_override(&mut table, a).map_err(to_py_err)?;
-        }
-        let body = toml::to_string(&table).map_err(|e| evsim_err(e.to_string()))?;
-        Ok(format!(
-            "# {} with {}\n{body}",
-            self.origin,
-            self.overrides.join(", ")
-        ))
+        evsim::files::path::text_with_overrides(&self.origin, &self.text, &self.overrides)
+            .map_err(to_py_err)
     }
 
     /// A new vehicle with keys set: ``{"body.mass_kg": 1900.0, "battery.soc_initial": 0.9}``,

@@ -28,6 +28,23 @@ pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<()> {
     set_value(table, path, value).map_err(|message| bad(&message))
 }
 
+/// A file's text with `overrides` set: the text itself when there are none, else its keys
+/// with the overrides applied under a comment naming them (the file's comments are not kept),
+/// which reads back to the same file.
+pub fn text_with_overrides(origin: &str, text: &str, overrides: &[String]) -> Result<String> {
+    if overrides.is_empty() {
+        return Ok(text.to_string());
+    }
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut table: toml::Table = toml::from_str(text).map_err(|e| Error::toml(origin, &e))?;
+    for a in overrides {
+        apply_override(&mut table, a)?;
+    }
+    let body =
+        toml::to_string(&table).map_err(|e| Error::invalid(origin, "name", e.to_string()))?;
+    Ok(format!("# {origin} with {}\n{body}", overrides.join(", ")))
+}
+
 /// The value at a dotted `path` in `table` (`None` where a part is missing or not a section).
 pub fn get_value<'t>(table: &'t toml::Table, path: &str) -> Option<&'t toml::Value> {
     let mut parts = path.split('.').map(str::trim).peekable();
@@ -85,5 +102,28 @@ mod tests {
         assert!(e.contains("`motor.a` is a value"), "{e}");
         assert!(apply_override(&mut t, "novalue").is_err());
         assert!(apply_override(&mut t, "motor..a=1").is_err());
+    }
+
+    #[test]
+    fn a_text_with_overrides_reads_back_to_the_overridden_values() {
+        let text = "# a comment\nname = \"car\"\n[body]\nmass_kg = 1500.0\n";
+        assert_eq!(text_with_overrides("car.toml", text, &[]).unwrap(), text);
+        let set = [
+            "body.mass_kg=1900".to_string(),
+            "body.extra=\"x y\"".to_string(),
+        ];
+        let out = text_with_overrides("car.toml", text, &set).unwrap();
+        assert!(out.starts_with("# car.toml with body.mass_kg=1900, body.extra=\"x y\"\n"));
+        let back: toml::Table = toml::from_str(&out).unwrap();
+        assert_eq!(
+            get_value(&back, "body.mass_kg"),
+            Some(&toml::Value::Integer(1900))
+        );
+        assert_eq!(
+            get_value(&back, "name").and_then(|v| v.as_str()),
+            Some("car")
+        );
+        let e = text_with_overrides("car.toml", "[body\n", &set).unwrap_err();
+        assert!(e.to_string().contains("car.toml"), "{e}");
     }
 }

@@ -9,6 +9,7 @@ pub mod plot;
 pub(crate) mod save;
 pub mod scatter;
 pub mod sensitivity_chart;
+pub mod text;
 
 pub mod vehicle_plots;
 

@@ -57,7 +57,12 @@ pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<PathBuf>
         path: path.to_path_buf(),
         source: std::io::Error::other(e),
     })?;
-    fs::write(path, json + "\n").map_err(write_error(path))?;
+    write_text(path, &(json + "\n"))
+}
+
+/// Writes `text` at `path` and returns the path.
+fn write_text(path: &Path, text: &str) -> Result<PathBuf> {
+    fs::write(path, text).map_err(write_error(path))?;
     Ok(path.to_path_buf())
 }
 
@@ -70,11 +75,10 @@ pub fn save_vehicle_run(
     dir: &Path,
     options: SaveOptions,
 ) -> Result<Vec<PathBuf>> {
+    let mut written = save_vehicle_files(run, vehicle, dir, options)?;
     let Some(forward) = &run.forward else {
-        return save_vehicle_files(run, &run.summary, vehicle, dir, options);
+        return Ok(written);
     };
-    let summary = crate::results::ForwardSummary::of(&run.summary, forward);
-    let mut written = save_vehicle_files(run, &summary, vehicle, dir, options)?;
     if let Some(h) = forward.dc_history.as_ref().filter(|h| !h.is_empty()) {
         if options.timeseries {
             written.push(write_csv(dir.join("dc_drive.csv"), &h.columns())?);
@@ -86,17 +90,17 @@ pub fn save_vehicle_run(
     Ok(written)
 }
 
-/// [`save_vehicle_run`] with the summary to write given separately (a forward run adds to it).
+/// [`save_vehicle_run`] but for a forward run's DC drive files.
 fn save_vehicle_files(
     run: &crate::results::Run,
-    summary: &impl serde::Serialize,
     vehicle: &crate::vehicle::Vehicle,
     dir: &Path,
     options: SaveOptions,
 ) -> Result<Vec<PathBuf>> {
     create_folder(dir)?;
     let mut written = Vec::new();
-    written.push(write_json(&dir.join("summary.json"), summary)?);
+    let summary = super::text::summary_json(run)?;
+    written.push(write_text(&dir.join("summary.json"), &summary)?);
     if let Some(thermal) = &run.thermal {
         if options.timeseries {
             written.push(write_csv(dir.join("thermal.csv"), &thermal.columns())?);
@@ -113,13 +117,8 @@ fn save_vehicle_files(
     let Some(history) = &run.history else {
         return Ok(written);
     };
-    if options.timeseries {
-        let mut columns = history.columns();
-        // A thermal run's temperatures, HVAC and resistance factor beside each row.
-        let thermal = run.thermal.as_ref().map(|h| h.at_times(history.time_s()));
-        if let Some(t) = &thermal {
-            columns.extend(t.iter().map(|(name, v)| (*name, v.as_slice())));
-        }
+    if let Some(columns) = super::text::timeseries_columns(run).filter(|_| options.timeseries) {
+        let columns = super::text::views(&columns);
         written.push(write_csv(dir.join("timeseries.csv"), &columns)?);
     }
     if options.plots {

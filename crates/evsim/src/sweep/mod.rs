@@ -16,6 +16,7 @@ mod run;
 pub mod shards;
 #[cfg(feature = "parquet")]
 pub mod shards_parquet;
+pub mod source;
 pub(crate) mod spec;
 pub mod study;
 

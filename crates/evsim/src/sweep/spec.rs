@@ -37,7 +37,6 @@ use crate::keys::{Key, Reader};
 use super::derived::{Derived, DerivedFile};
 use super::design::{permutation, Axis, Method, ParameterFile};
 use super::figures::Figures;
-use crate::cycle::resolve_cycle;
 use crate::error::{Error, Result};
 use crate::paper::scenario::{Scenario, ScenarioTemplate};
 use crate::run::PreparedCycle;
@@ -162,6 +161,16 @@ impl Sweep {
 
     /// Parses a sweep; relative paths are resolved against `base_dir`.
     pub fn from_toml_str(origin: &str, text: &str, base_dir: Option<&Path>) -> Result<Self> {
+        Self::from_toml_str_in(origin, text, base_dir, &super::source::Disk)
+    }
+
+    /// [`Sweep::from_toml_str`], reading the files it names from `source`.
+    pub fn from_toml_str_in(
+        origin: &str,
+        text: &str,
+        base_dir: Option<&Path>,
+        source: &dyn super::source::Source,
+    ) -> Result<Self> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let file: SweepFile = toml::from_str(text).map_err(|e| {
             let error = Error::toml(origin, &e);
@@ -181,10 +190,7 @@ impl Sweep {
             )),
             (Some(vehicle), None) => {
                 let path = resolve(vehicle);
-                let text = std::fs::read_to_string(&path).map_err(|source| Error::Read {
-                    path: path.clone(),
-                    source,
-                })?;
+                let text = source.text(&path)?;
                 let base_origin = path.display().to_string();
                 let table: toml::Table =
                     toml::from_str(text.strip_prefix('\u{feff}').unwrap_or(&text))
@@ -195,8 +201,12 @@ impl Sweep {
                 let figures =
                     super::checks::vehicle_figures(&vehicle, file.mode.unwrap_or_default());
                 let template = VehicleTemplate::new(&base_origin, table)?;
-                let cycles =
-                    read_cycles(origin, file.cycles.as_deref().unwrap_or_default(), base_dir)?;
+                let cycles = super::source::read_cycles(
+                    origin,
+                    file.cycles.as_deref().unwrap_or_default(),
+                    base_dir,
+                    source,
+                )?;
                 (
                     Base::Vehicle(Box::new(template)),
                     base_origin,
@@ -223,7 +233,7 @@ impl Sweep {
                     (crate::paper::scenario::PAPER_ORIGIN.to_string(), text, None)
                 } else {
                     let path = resolve(scenario);
-                    let text = crate::error::read_text(&path)?;
+                    let text = source.text(&path)?;
                     let dir = path.parent().map(Path::to_path_buf);
                     (path.display().to_string(), text, dir)
                 };
@@ -432,35 +442,6 @@ impl Sweep {
             Base::Scenario(t) => t.build(origin, values).map(drop),
         }
     }
-}
-
-/// The cycles of a vehicle sweep, built-in or read (relative to the sweep file).
-fn read_cycles(
-    origin: &str,
-    names: &[String],
-    base_dir: Option<&Path>,
-) -> Result<Vec<Arc<PreparedCycle>>> {
-    if names.is_empty() {
-        return Err(Error::invalid(
-            origin,
-            "cycles",
-            "is empty or missing; name at least one cycle",
-        ));
-    }
-    names
-        .iter()
-        .map(|name| {
-            let resolved = match base_dir {
-                Some(d)
-                    if crate::cycle::builtin(name).is_none() && Path::new(name).is_relative() =>
-                {
-                    d.join(name).display().to_string()
-                }
-                _ => name.clone(),
-            };
-            Ok(Arc::new(PreparedCycle::new(&resolve_cycle(&resolved)?)))
-        })
-        .collect()
 }
 
 /// FNV-1a over the sweep file's text, the base file's, each cycle's name and steps (time,
