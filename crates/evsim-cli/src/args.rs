@@ -48,6 +48,22 @@ pub enum Command {
     /// Size a vehicle to its requirements: the design variables' values that meet them at the
     /// least mass, cost or consumption (`evsim size SPEC.toml`).
     Size(SizeArgs),
+    /// Serve a folder of static files over HTTP, for the browser page built by `web/build.sh`
+    /// (`evsim serve`, then open the address it prints).
+    Serve(ServeArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct ServeArgs {
+    /// The folder to serve, holding an index.html.
+    #[arg(default_value = "web/dist")]
+    pub dir: PathBuf,
+    /// The port to listen on; 0 takes any free one (the line printed at the start names it).
+    #[arg(long, default_value_t = 8000)]
+    pub port: u16,
+    /// The address to listen on; the default is reachable from this machine only.
+    #[arg(long, default_value = "127.0.0.1")]
+    pub host: String,
 }
 
 #[derive(Debug, Args)]

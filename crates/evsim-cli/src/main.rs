@@ -6,6 +6,7 @@ mod commands;
 mod compare_cmd;
 mod fleet_cmd;
 mod report;
+mod serve_cmd;
 mod size_cmd;
 mod sweep_cmd;
 mod sweep_study;
@@ -41,6 +42,7 @@ fn main() -> ExitCode {
         Command::Compare(args) => compare_cmd::compare(args),
         Command::TemperatureSweep(args) => thermal_cmd::temperature_sweep(args),
         Command::Size(args) => size_cmd::size(args),
+        Command::Serve(args) => serve_cmd::serve(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
