@@ -85,7 +85,8 @@ impl TransmissionFile {
             )),
             (true, None, Some(r)) if r.len() == 2 && falling(r) => {
                 let n = CVT_STEPS;
-                let step = (r[1] / r[0]).powf(1.0 / (n - 1) as f64);
+                // libm's pow: the same ratios on every target (see `Warmup::friction_factor`).
+                let step = libm::pow(r[1] / r[0], 1.0 / (n - 1) as f64);
                 Ok((0..n).map(|k| r[0] * step.powi(k as i32)).collect())
             }
             (true, None, Some(r)) => Err(Error::invalid(

@@ -75,7 +75,9 @@ impl Warmup {
             return 1.0;
         }
         let inv = |c: f64| 1.0 / (c + KELVIN);
-        (OIL_VISCOSITY_K * (inv(engine_c) - inv(self.warm_c)) * self.friction_exponent).exp()
+        // libm's exp, not the platform's: the same bits natively and in the browser, where one
+        // last digit of friction can change a gear chosen at the margin and the run after it.
+        libm::exp(OIL_VISCOSITY_K * (inv(engine_c) - inv(self.warm_c)) * self.friction_exponent)
     }
 
     /// Steps `node` over `h` s ending at time `t` s from the start, the engine burning
