@@ -9,8 +9,19 @@ use std::process::Command;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
 
-/// Commands of the README that this test does not run, by how they start.
-const NOT_EVSIM: [&str; 5] = ["cargo test", "cargo build", "pip ", "python", "maturin"];
+/// Commands of the README that this test does not run, by how they start: building, testing,
+/// Python, and the browser page (its build installs toolchains; `serve` runs until stopped;
+/// `.ci/run` builds and tests the page).
+const NOT_EVSIM: [&str; 8] = [
+    "cargo test",
+    "cargo build",
+    "pip ",
+    "python",
+    "maturin",
+    "web/",
+    "cargo run --release -- serve",
+    "node ",
+];
 
 /// The shell lines of the README's `sh` blocks, comments and blank lines left out.
 fn commands(readme: &str) -> Vec<String> {

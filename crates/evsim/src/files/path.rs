@@ -28,6 +28,27 @@ pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<()> {
     set_value(table, path, value).map_err(|message| bad(&message))
 }
 
+/// Every value of `table` that is not a section, with its dotted path, depth first in the
+/// table's order (an array of tables is a value here: a dotted path cannot reach inside it).
+pub fn leaves(table: &toml::Table) -> Vec<(String, &toml::Value)> {
+    fn walk<'t>(table: &'t toml::Table, prefix: &str, out: &mut Vec<(String, &'t toml::Value)>) {
+        for (name, value) in table {
+            let path = if prefix.is_empty() {
+                name.clone()
+            } else {
+                format!("{prefix}.{name}")
+            };
+            match value {
+                toml::Value::Table(t) => walk(t, &path, out),
+                v => out.push((path, v)),
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(table, "", &mut out);
+    out
+}
+
 /// A file's text with `overrides` set: the text itself when there are none, else its keys
 /// with the overrides applied under a comment naming them (the file's comments are not kept),
 /// which reads back to the same file.

@@ -170,7 +170,7 @@ fn every_key_of_the_vehicle_file_is_drawn_or_left_out_for_a_reason() {
     for text in [full(), full_other_forms(), full() + &thermal_section(true)] {
         let table: toml::Table = text.parse().unwrap();
         let mut k = Vec::new();
-        keys(&table, "", &mut k);
+        keys(&table, &mut k);
         drawn.extend(k.iter().map(|k| k.path().to_string()));
     }
     // The vehicle file's schema, from which its reader is built: every key it reads.
@@ -205,13 +205,8 @@ impl Key {
 }
 
 /// Every numeric key of `table`, by path.
-fn keys(table: &toml::Table, prefix: &str, out: &mut Vec<Key>) {
-    for (name, value) in table {
-        let path = if prefix.is_empty() {
-            name.clone()
-        } else {
-            format!("{prefix}.{name}")
-        };
+fn keys(table: &toml::Table, out: &mut Vec<Key>) {
+    for (path, value) in crate::files::path::leaves(table) {
         match value {
             toml::Value::Float(x) => out.push(Key::Float(path, *x)),
             toml::Value::Integer(n) => out.push(Key::Integer(path, *n)),
@@ -224,7 +219,6 @@ fn keys(table: &toml::Table, prefix: &str, out: &mut Vec<Key>) {
                     out.push(Key::Floats(path, xs));
                 }
             }
-            toml::Value::Table(t) => keys(t, &path, out),
             _ => {}
         }
     }
@@ -302,7 +296,7 @@ proptest! {
         let text = if other_forms { full_other_forms() } else { full() };
         let table: toml::Table = text.parse().unwrap();
         let mut all = Vec::new();
-        keys(&table, "", &mut all);
+        keys(&table, &mut all);
         prop_assert!(all.len() >= 40, "{} keys", all.len());
         let vehicles: Vec<Vehicle> = (0..8u64)
             .map(|l| draw_vehicle(&text, &all, seed ^ (l + 1).wrapping_mul(0x2545_F491_4F6C_DD1D)))
@@ -335,7 +329,7 @@ proptest! {
         let text = full() + &thermal_section(heat_pump);
         let table: toml::Table = text.parse().unwrap();
         let mut all = Vec::new();
-        keys(&table, "", &mut all);
+        keys(&table, &mut all);
         prop_assert!(all.iter().filter(|k| k.path().starts_with("thermal.")).count() >= 28);
         let c = PreparedCycle::new(&builtin(["udds", "us06", "hwfet"][cycle]).unwrap());
         let ambient = Some(Ambient { ambient_c, soak_c: (!soaked).then_some(22.0) });
