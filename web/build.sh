@@ -22,10 +22,12 @@ if [ ${#need_deb[@]} -gt 0 ]; then
 fi
 
 # wasm-bindgen-cli must be the version of the wasm-bindgen crate the lock file holds.
-wbg_version=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' crates/evsim-web/Cargo.lock)
+wbg_version=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)
 if ! "$tools/bin/wasm-bindgen" --version 2>/dev/null | grep -qx "wasm-bindgen $wbg_version"; then
   echo "installing wasm-bindgen-cli $wbg_version"
-  cargo install --quiet wasm-bindgen-cli --version "$wbg_version" --root "$tools"
+  # Without its TLS features: only its test runner's downloads use them, and they take the most
+  # of its build.
+  cargo install --quiet wasm-bindgen-cli --version "$wbg_version" --no-default-features --root "$tools"
 fi
 
 # The CLI (the host's toolchain) imports the EPA list's electric cars for the picker: the one
@@ -36,18 +38,15 @@ if [ -z "${EVSIM_BIN:-}" ]; then
 fi
 
 echo "building crates/evsim-web for wasm32-unknown-unknown"
-(
-  cd crates/evsim-web
-  RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 \
-    CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_LINKER=wasm-ld \
-    /usr/bin/cargo build --quiet --locked --release --target wasm32-unknown-unknown \
-    -Zbuild-std=std,panic_abort --ignore-rust-version
-)
+RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 \
+  CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_LINKER=wasm-ld \
+  /usr/bin/cargo build --quiet --locked -p evsim-web --profile wasm \
+  --target wasm32-unknown-unknown -Zbuild-std=std,panic_abort --ignore-rust-version
 
 rm -rf "$dist.tmp"
 mkdir -p "$dist.tmp/vendor" "$dist.tmp/vehicles"
 "$tools/bin/wasm-bindgen" --target web --no-typescript --out-dir "$dist.tmp/pkg" \
-  crates/evsim-web/target/wasm32-unknown-unknown/release/evsim_web.wasm
+  target/wasm32-unknown-unknown/wasm/evsim_web.wasm
 
 (cd web && npm ci --silent --no-audit --no-fund)
 cp web/node_modules/uplot/dist/uPlot.esm.js web/node_modules/uplot/dist/uPlot.min.css "$dist.tmp/vendor/"
