@@ -189,9 +189,16 @@ fn the_result_converges_as_the_step_shrinks() {
 
 #[test]
 fn performance_figures_are_plausible_for_the_published_model_3() {
-    // Published for the 2022 Model 3 Long Range AWD: 0-60 mph in 4.2 s, 233 km/h (an electronic
-    // limit; the model has none and stops at the motors' 18,000 rpm, 251.8 km/h).
+    // Published for the 2022 Model 3 Long Range AWD: 0-60 mph in 4.2 s, 145 mph (233.4 km/h:
+    // the controller's limit, `limits.top_speed_kmh`); without it the model stops at the
+    // motors' 18,000 rpm, 251.8 km/h.
     let p = evsim::run::perf::performance(&vehicle(MODEL3, &[])).unwrap();
+    assert!(
+        (p.top_speed_kmh - 233.4).abs() < 1e-9,
+        "{}",
+        p.top_speed_kmh
+    );
+    let p = evsim::run::perf::performance(&vehicle(MODEL3, &["limits.top_speed_kmh=400"])).unwrap();
     let z60 = p.zero_to_60_mph_s.unwrap();
     assert!((3.6..5.0).contains(&z60), "{z60}");
     assert!(
@@ -209,4 +216,56 @@ fn performance_figures_are_plausible_for_the_published_model_3() {
     // A front-wheel-drive car with 70 % of its weight on the driven axle and a smaller motor.
     let b = evsim::run::perf::performance(&vehicle(BOLT, &[])).unwrap();
     assert!(b.zero_to_60_mph_s.unwrap() > z60 && b.top_speed_kmh < p.top_speed_kmh);
+}
+
+#[test]
+fn the_limiter_holds_a_forward_run_at_its_speed_and_the_driver_does_not_wind_up() {
+    // A trace to 200 km/h held for a minute, then down to 100 km/h held: limited to 150 km/h,
+    // the car holds 150 while the trace asks 200, and once the trace is at 100 it follows it
+    // with no overshoot from an integral wound up while the limiter held it back.
+    let text = "time_s,speed_kmh\n0,0\n60,200\n120,200\n150,100\n240,100\n";
+    let c = evsim::cycle::SpeedCycle::from_csv_bytes("limit", "test", text.as_bytes()).unwrap();
+    let c = PreparedCycle::new(&c);
+    let spec = RunSpec::forward(0.1).recording(evsim::Record::every(1));
+    let limited = vehicle(MODEL3, &["limits.top_speed_kmh=150"]);
+    let r = run(&limited, &c, &spec).unwrap();
+    let h = r.history.as_ref().unwrap();
+    let at = |t0: f64, t1: f64| {
+        h.time_s()
+            .iter()
+            .zip(h.column_or_empty("speed_kmh"))
+            .filter(move |(t, _)| (t0..=t1).contains(*t))
+            .map(|(_, v)| *v)
+    };
+    let top = at(0.0, 240.0).fold(0.0, f64::max);
+    assert!(top <= 150.0 + 1e-9 && top > 149.9, "{top}");
+    assert!(at(80.0, 120.0).all(|v| (v - 150.0).abs() < 0.1));
+    assert!(
+        at(160.0, 240.0).all(|v| (v - 100.0).abs() < 1.0),
+        "no overshoot at 100 km/h"
+    );
+    assert!(
+        r.summary.trace_miss_max_kmh > 49.0,
+        "{}",
+        r.summary.trace_miss_max_kmh
+    );
+    // Without a limit the same car follows the trace.
+    let free = run(&vehicle(MODEL3, &["limits.top_speed_kmh=400"]), &c, &spec).unwrap();
+    assert!(
+        free.summary.trace_miss_max_kmh < 3.2,
+        "{}",
+        free.summary.trace_miss_max_kmh
+    );
+}
+
+#[test]
+fn a_limit_that_is_no_speed_is_refused_naming_its_key() {
+    let set = ["limits.top_speed_kmh=-5".to_string()];
+    let e = Vehicle::from_toml_str("car.toml", MODEL3, &set)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("limits.top_speed_kmh") && e.contains("-5"),
+        "{e}"
+    );
 }

@@ -28,4 +28,7 @@ pub struct Chassis {
     pub regen: RegenBlend,
     /// Constant load while the car is on: the auxiliaries and the drive's standby draw, W.
     pub aux_power_w: f64,
+    /// The speed the car's controller holds it to, m/s (infinite: no limiter). Forward runs
+    /// and the performance tests honour it; a backward run follows its trace.
+    pub top_speed_mps: f64,
 }

@@ -129,10 +129,14 @@ impl Follow {
                     (v_ref_a, v_ref_b)
                 };
                 let v0 = run.core.v;
-                let ask = driver.target(&self.state, v0, ahead_a, ahead_b, hs);
+                let wanted = driver.target(&self.state, v0, ahead_a, ahead_b, hs);
+                // The car's limiter caps what the driver asks; while it does, the driver's
+                // integral holds, as when the drive train cannot deliver (anti-windup).
+                let ask = wanted.min(ch.top_speed_mps);
                 self.index += 1;
                 let last = self.index == self.total;
-                let delivered = run.step(p, ch, &sub, Some(ask), self.index, last)?;
+                let delivered =
+                    run.step(p, ch, &sub, Some(ask), self.index, last)? && ask == wanted;
                 let stopped = v_ref_a <= 0.0 && v_ref_b <= 0.0;
                 driver.update(&mut self.state, v_ref_a - v0, hs, delivered, stopped);
             }

@@ -96,7 +96,8 @@ fn throttle<P: Drive>(
     for k in 0..n {
         let t = (k + 1) as f64 * DT;
         let mut s = flat(t, grade);
-        s.v = r.core.v + ASK_MPS2 * DT;
+        // Full throttle, up to the car's limiter.
+        s.v = (r.core.v + ASK_MPS2 * DT).min(veh.chassis.top_speed_mps.max(r.core.v));
         r.step(p, &veh.chassis, &s, Some(s.v), k + 1, false)?;
         let prev = out[out.len() - 1].1;
         out.push((t, r.core.v));

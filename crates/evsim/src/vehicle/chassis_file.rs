@@ -1,5 +1,5 @@
-//! The vehicle file's chassis sections: `[body]`, `[road_load]`, `[driveline]`, `[brakes]` and
-//! `[aux]`, each read and checked into the chassis's parts (`crate::chassis`).
+//! The vehicle file's chassis sections: `[body]`, `[road_load]`, `[driveline]`, `[brakes]`,
+//! `[aux]` and `[limits]`, each read and checked into the chassis's parts (`crate::chassis`).
 
 use super::{Driveline, RegenBlend, RoadLoad};
 use crate::error::{require_non_negative, require_positive, Error, Result};
@@ -60,6 +60,27 @@ section! {
     #[derive(Debug, Clone)]
     pub(super) struct AuxFile, defaults AuxFileDefaults {
         pub(super) power_w: f64 => (default 0.0) ["W", "≥ 0", Some((0.0, 20_000.0)), "constant auxiliary draw from the pack (12 V loads, controllers)", Set("250.0")];
+    }
+}
+
+section! {
+    /// `[limits]`: what the car's own controller holds it to.
+    #[derive(Debug, Clone)]
+    pub(super) struct LimitsFile, defaults LimitsFileDefaults {
+        top_speed_kmh: f64 => (optional "none: as fast as the drive train goes") ["km/h", "> 0", Some((60.0, 420.0)), "the speed the car's controller limits it to (its governor): forward runs and `evsim perf` hold it there; a backward run follows its trace whatever it asks", Set("233.4")];
+    }
+}
+
+impl LimitsFile {
+    /// The top speed the controller holds, m/s (infinite without a limiter).
+    pub(super) fn top_speed_mps(&self, o: &str) -> Result<f64> {
+        match self.top_speed_kmh {
+            None => Ok(f64::INFINITY),
+            Some(v) => {
+                require_positive(o, "limits.top_speed_kmh", v)?;
+                Ok(v / 3.6)
+            }
+        }
     }
 }
 

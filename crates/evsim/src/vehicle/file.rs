@@ -5,7 +5,7 @@ use std::sync::LazyLock;
 
 use super::battery_file::BatteryFile;
 use super::charger_file::ChargerFile;
-use super::chassis_file::{AuxFile, BodyFile, BrakesFile, DrivelineFile, RoadLoadFile};
+use super::chassis_file::{AuxFile, BodyFile, BrakesFile, DrivelineFile, LimitsFile, RoadLoadFile};
 use super::inverter_file::InverterFile;
 use super::motor_file::{Motor, MotorFile};
 use super::{Chassis, Driveline, RoadLoad, Vehicle};
@@ -42,6 +42,7 @@ section! {
         fuel: FuelFile => (section optional) [];
         brakes: BrakesFile => (section default) [];
         aux: AuxFile => (section default) [];
+        limits: LimitsFile => (section optional) [];
         charger: ChargerFile => (section default) [];
         thermal: ThermalFile => (section optional) [];
     }
@@ -207,6 +208,7 @@ impl VehicleFile {
             "fuel" => self.fuel = Some(v.try_into()?),
             "brakes" => self.brakes = v.try_into()?,
             "aux" => self.aux = v.try_into()?,
+            "limits" => self.limits = Some(v.try_into()?),
             "charger" => self.charger = v.try_into()?,
             "thermal" => self.thermal = Some(v.try_into()?),
             _ => return Err(serde::de::Error::custom(format!("no section `{name}`"))),
@@ -288,6 +290,10 @@ impl VehicleFile {
             None => self.powertrain(o, motor, ideal, pack)?,
         };
         let thermal = self.thermal.as_ref().map(|t| t.build(o)).transpose()?;
+        let top_speed_mps = match &self.limits {
+            Some(l) => l.top_speed_mps(o)?,
+            None => f64::INFINITY,
+        };
         Ok(Vehicle {
             name: self.name,
             chassis: Chassis {
@@ -298,6 +304,7 @@ impl VehicleFile {
                 driveline,
                 regen,
                 aux_power_w: self.aux.power_w + self.inverter.standby_w,
+                top_speed_mps,
             },
             powertrain,
             thermal,
