@@ -6,6 +6,7 @@
 Plots need matplotlib and the sweep's table pandas; without them those steps are skipped.
 """
 
+import os
 import pathlib
 
 import evsim
@@ -41,8 +42,9 @@ try:
     bottom.set_ylabel("battery power (kW)")
     bottom.set_xlabel("time (s)")
     fig.suptitle(f"{tesla.name} on UDDS")
-    fig.savefig("python_tour.png", dpi=100)
-    print("wrote python_tour.png")
+    os.makedirs("out", exist_ok=True)
+    fig.savefig("out/python_tour.png", dpi=100)
+    print("wrote out/python_tour.png")
 except ImportError:
     print("(matplotlib is not installed: no plot)")
 

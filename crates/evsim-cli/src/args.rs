@@ -355,9 +355,10 @@ pub struct RunArgs {
     /// Vehicle file (TOML): run it backward-facing on --cycle.
     #[arg(long)]
     pub vehicle: Option<PathBuf>,
-    /// Drive cycle for --vehicle: a built-in name (see `evsim cycles`) or a CSV file.
-    #[arg(long, default_value = "udds", requires = "vehicle")]
-    pub cycle: String,
+    /// Drive cycle for --vehicle: a built-in name (see `evsim cycles`) or a CSV file
+    /// [default: udds].
+    #[arg(long)]
+    pub cycle: Option<String>,
     /// For a vehicle: backward-facing (the trace is followed where the drive train can) or
     /// forward-facing (a driver follows the trace; the speed is what the physics gives).
     /// Default: backward, or the drive scenario's `simulation.mode`.

@@ -11,33 +11,8 @@ use evsim::{PreparedCycle, Scenario, Vehicle};
 use crate::args::{
     BenchArgs, CyclesArgs, CyclesCommand, KeysArgs, LabelArgs, Mode, NewArgs, PerfArgs, RunArgs,
 };
+use crate::checks::{check_plausible, check_plausible_cycle, no_vehicle_message};
 use crate::report;
-
-/// Says which of `vehicle`'s parameters lie outside their typical ranges: a warning on
-/// standard error each (`--quiet` prints them too, as cargo's does: they are about the input,
-/// not progress), or, with `strict`, an error that lists them.
-fn check_plausible(vehicle: &Vehicle, origin: &Path, strict: bool) -> anyhow::Result<()> {
-    let found = vehicle.implausible();
-    if found.is_empty() {
-        return Ok(());
-    }
-    let lines: Vec<String> = found.iter().map(|i| i.to_string()).collect();
-    if strict {
-        return Err(crate::args::UsageError(format!(
-            "{} (--strict): {}",
-            origin.display(),
-            lines.join("; ")
-        ))
-        .into());
-    }
-    for line in lines {
-        eprintln!(
-            "evsim: warning: {}: {line} (--strict makes this an error)",
-            origin.display()
-        );
-    }
-    Ok(())
-}
 
 /// The stem of a file's name ("tesla-model-3" of vehicles/tesla-model-3.toml).
 pub(crate) fn stem(path: &Path) -> String {
@@ -66,13 +41,16 @@ pub(crate) fn load_vehicle(path: &Path, set: &[String], strict: bool) -> anyhow:
 }
 
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
+    if args.vehicle.is_none() && args.cycle.is_some() {
+        anyhow::bail!(crate::args::UsageError(no_vehicle_message(&args)));
+    }
     if let Some(path) = &args.vehicle {
         let job = VehicleJob {
             vehicle: load_vehicle(path, &args.set, args.strict)?,
             vehicle_file: path.clone(),
             vehicle_overrides: args.set.clone(),
             folder: String::new(),
-            cycle: resolve_cycle(&args.cycle)?,
+            cycle: resolve_cycle(args.cycle.as_deref().unwrap_or("udds"))?,
             mode: args.mode.unwrap_or(Mode::Backward),
             time_step_s: args.time_step.unwrap_or(0.1),
             save_interval: 1,
@@ -209,6 +187,7 @@ fn run_vehicle(args: &RunArgs, job: VehicleJob) -> anyhow::Result<()> {
         driver,
         ambient,
     } = job;
+    check_plausible_cycle(&cycle, args.strict)?;
     let ambient = match args.ambient_c {
         Some(ambient_c) => Some(evsim::thermal::Ambient {
             ambient_c,

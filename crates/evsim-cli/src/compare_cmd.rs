@@ -135,11 +135,8 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
         for v in &row.values[1..] {
             match (row.values[0], *v) {
                 (Some(a), Some(b)) => {
-                    let rel = if a != 0.0 {
-                        format!("{:+.2} %", 100.0 * (b / a - 1.0))
-                    } else {
-                        "-".into()
-                    };
+                    let rel = relative_change(a, b)
+                        .map_or_else(|| "-".into(), |r| format!("{:+.2} %", 100.0 * r));
                     write!(
                         out,
                         "  {:>12}  {:>8}",
@@ -170,11 +167,36 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The change from `a` to `b` over `a`, unless `a` is near zero: below 1e-12, or below a
+/// billionth of `b` (a ledger's closure, friction brakes of 4e-14 Wh: rounding, not a base a
+/// percentage of which means anything).
+fn relative_change(a: f64, b: f64) -> Option<f64> {
+    (a.abs() > 1e-12 && a.abs() > 1e-9 * b.abs()).then(|| b / a - 1.0)
+}
+
 fn truncate(s: &str, n: usize) -> String {
     if s.chars().count() <= n {
         s.to_string()
     } else {
         let t: String = s.chars().take(n - 1).collect();
         format!("{t}…")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::relative_change;
+
+    #[test]
+    fn no_percentage_of_a_base_that_is_rounding() {
+        assert_eq!(relative_change(200.0, 150.0), Some(-0.25));
+        assert_eq!(
+            relative_change(-724.0, -641.9).map(|r| (r * 1e4).round()),
+            Some(-1134.0)
+        );
+        assert_eq!(relative_change(3.9e-14, 22.35), None);
+        assert_eq!(relative_change(1.4e-16, 0.0), None);
+        assert_eq!(relative_change(0.0, 1.0), None);
+        assert_eq!(relative_change(1e-6, 2e-6), Some(1.0));
     }
 }

@@ -2,6 +2,7 @@
 //! library, prints a short table and maps errors to exit codes (0 ok, 2 bad input, 1 internal).
 
 mod args;
+mod checks;
 mod commands;
 mod compare_cmd;
 mod fleet_cmd;

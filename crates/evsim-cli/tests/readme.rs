@@ -2,7 +2,8 @@
 //! holding only the repository's input files (vehicles/, scenarios/, examples/, data/):
 //! `cargo run --release -- ARGS` and `target/release/evsim ARGS` run this build of evsim. The
 //! commands that are not evsim's (building, testing, Python) are skipped and listed below; the
-//! Parquet commands run where the test is built with the `parquet` feature.
+//! Parquet commands run where the test is built with the `parquet` feature. What they write
+//! lands under `out/`, which git ignores.
 
 use std::path::Path;
 use std::process::Command;
@@ -116,5 +117,32 @@ fn every_readme_command_runs_as_written() {
         failures.is_empty(),
         "README commands that fail as written:\n{}",
         failures.join("\n")
+    );
+    // What they wrote is under out/ (ignored by git): the working tree stays as it was.
+    let mut written: Vec<String> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| {
+            ![
+                "vehicles",
+                "scenarios",
+                "examples",
+                "data",
+                "target",
+                "bin",
+                "out",
+            ]
+            .contains(&n.as_str())
+        })
+        .collect();
+    written.sort();
+    assert!(
+        written.is_empty(),
+        "README commands wrote outside out/: {written:?}"
+    );
+    let ignored = std::fs::read_to_string(format!("{ROOT}/.gitignore")).unwrap();
+    assert!(
+        ignored.lines().any(|l| l.trim() == "out/"),
+        "out/ is not ignored"
     );
 }

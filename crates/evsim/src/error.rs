@@ -161,9 +161,14 @@ impl Error {
 
     /// A TOML file (or table) that does not parse or does not fit its schema.
     pub(crate) fn toml(origin: &str, e: &toml::de::Error) -> Self {
+        let mut message = e.to_string().trim_end().to_string();
+        // An unknown key: the known one nearest to it.
+        if let Some(hint) = crate::files::suggest::for_unknown_field(&message) {
+            message = format!("{message}\n{hint}");
+        }
         Error::Toml {
             origin: origin.to_string(),
-            message: e.to_string().trim_end().to_string(),
+            message,
         }
     }
 

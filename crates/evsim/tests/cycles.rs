@@ -354,3 +354,21 @@ proptest::proptest! {
         assert!((whole.duration_s - 1874.0).abs() < 1e-9);
     }
 }
+
+#[test]
+fn the_built_in_cycles_are_plausible_and_a_rocket_sled_is_not() {
+    for name in evsim::cycle::builtin_names() {
+        let c = evsim::cycle::builtin(name).unwrap();
+        assert!(c.implausible().is_empty(), "{name}: {:?}", c.implausible());
+    }
+    // 1,000 km/h in 10 s: 27.8 m/s² rising, the same falling.
+    let text = "time_s,speed_kmh\n0,0\n10,1000\n20,0\n";
+    let c = evsim::cycle::SpeedCycle::from_csv_bytes("sled", "sled.csv", text.as_bytes()).unwrap();
+    let found = c.implausible();
+    assert_eq!(found.len(), 3, "{found:?}");
+    assert!(found[0].contains("1000 km/h") && found[0].contains("0 to 300 km/h"));
+    assert!(
+        found[1].contains("27.7") && found[2].contains("-27.7"),
+        "{found:?}"
+    );
+}

@@ -259,7 +259,7 @@ pub fn vehicle_table(
         (
             "range",
             format!(
-                "{:.0} km at this consumption ({:.1} kWh usable)",
+                "{:.0} km: the {:.1} kWh usable at this cycle's consumption, unadjusted (`evsim label` gives the label's)",
                 s.range_km, s.usable_energy_kwh
             ),
         ),

@@ -97,5 +97,10 @@ pub fn label_table(out: &mut impl Write, l: &evsim::label::Label) -> io::Result<
         l.range_mi,
         l.range_km,
         l.usable_energy_kwh
+    )?;
+    writeln!(
+        out,
+        "  range: the usable energy over each cycle's label consumption (unadjusted ÷ 0.7, battery \
+         side), combined 55/45; EPA's own test drives its cycles until the pack is empty"
     )
 }

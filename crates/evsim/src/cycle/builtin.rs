@@ -111,11 +111,14 @@ pub fn resolve_cycle(name_or_path: &str) -> Result<SpeedCycle> {
     if path.exists() {
         return SpeedCycle::from_csv_file(path);
     }
+    let hint = crate::files::suggest::nearest(name_or_path, NAMES.iter().copied())
+        .map(|n| format!(" (did you mean `{n}`?)"))
+        .unwrap_or_default();
     Err(Error::invalid(
         name_or_path,
         "cycle",
         format!(
-            "not a built-in cycle and no such file; the built-in cycles are {}",
+            "not a built-in cycle and no such file{hint}; the built-in cycles are {}",
             NAMES.join(", ")
         ),
     ))

@@ -148,6 +148,33 @@ impl SpeedCycle {
         }
     }
 
+    /// What in the trace lies outside a road vehicle's drive cycles, each as a sentence: a top
+    /// speed over 300 km/h, or an acceleration or a deceleration beyond 6 m/s² (the US06, the
+    /// hardest of the standard cycles, peaks at 3.8 m/s² rising; a hard stop is about 8 falling).
+    pub fn implausible(&self) -> Vec<String> {
+        let st = self.stats();
+        let mut out = Vec::new();
+        let top_kmh = st.max_speed_mps * 3.6;
+        if top_kmh > 300.0 {
+            out.push(format!(
+                "its top speed, {top_kmh} km/h, lies outside the typical 0 to 300 km/h of a drive cycle"
+            ));
+        }
+        if st.max_acceleration_mps2 > 6.0 {
+            out.push(format!(
+                "its steepest acceleration, {} m/s², lies outside the typical 0 to 6 m/s² of a drive cycle",
+                st.max_acceleration_mps2
+            ));
+        }
+        if st.max_deceleration_mps2 < -10.0 {
+            out.push(format!(
+                "its hardest deceleration, {} m/s², lies outside the typical -10 to 0 m/s² of a drive cycle (1 g)",
+                st.max_deceleration_mps2
+            ));
+        }
+        out
+    }
+
     /// Duration, distance, speeds, idle share and extreme accelerations.
     pub fn stats(&self) -> CycleStats {
         let (t, v) = (&self.time_s, &self.speed_mps);

@@ -3,3 +3,4 @@
 
 pub(crate) mod check;
 pub mod path;
+pub mod suggest;

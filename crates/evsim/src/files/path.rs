@@ -23,8 +23,16 @@ pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<()> {
     }
     let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
         .ok()
-        .and_then(|mut t| t.remove("v"))
-        .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+        .and_then(|mut t| t.remove("v"));
+    // A number written with thousands separators (`2,000`) would be taken as text and refused
+    // with "expected f64": say what it is instead.
+    if let Some(meant) = value.is_none().then(|| comma_number(raw)).flatten() {
+        return Err(bad(&format!(
+            "`{raw}` is not a number as TOML writes one: no thousands separators, a point for \
+             the decimals (`{meant}`)"
+        )));
+    }
+    let value = value.unwrap_or_else(|| toml::Value::String(raw.to_string()));
     set_value(table, path, value).map_err(|message| bad(&message))
 }
 
@@ -64,6 +72,30 @@ pub fn text_with_overrides(origin: &str, text: &str, overrides: &[String]) -> Re
     let body =
         toml::to_string(&table).map_err(|e| Error::invalid(origin, "name", e.to_string()))?;
     Ok(format!("# {origin} with {}\n{body}", overrides.join(", ")))
+}
+
+/// The number a value written with commas means, if it is one: thousands separators
+/// (`2,000` → `2000`, each group after the first of three digits) or a decimal comma (`1,5` →
+/// `1.5`).
+fn comma_number(raw: &str) -> Option<String> {
+    let groups: Vec<&str> = raw.split(',').collect();
+    let digits = |g: &str| !g.is_empty() && g.bytes().all(|b| b.is_ascii_digit());
+    let head = groups[0].strip_prefix(['-', '+']).unwrap_or(groups[0]);
+    if groups.len() < 2 || !digits(head) {
+        return None;
+    }
+    let tail = &groups[1..];
+    let (last, middle) = tail.split_last()?;
+    let (last_int, decimals) = last.split_once('.').unwrap_or((last, ""));
+    let thousands = head.len() <= 3
+        && middle.iter().all(|g| g.len() == 3 && digits(g))
+        && last_int.len() == 3
+        && digits(last_int)
+        && (decimals.is_empty() || digits(decimals));
+    if thousands {
+        return Some(raw.replace(',', ""));
+    }
+    (groups.len() == 2 && digits(last)).then(|| raw.replace(',', "."))
 }
 
 /// The value at a dotted `path` in `table` (`None` where a part is missing or not a section).
@@ -146,5 +178,26 @@ mod tests {
         );
         let e = text_with_overrides("car.toml", "[body\n", &set).unwrap_err();
         assert!(e.to_string().contains("car.toml"), "{e}");
+    }
+
+    #[test]
+    fn a_number_with_thousands_separators_is_refused_with_the_number_meant() {
+        let mut t = toml::Table::new();
+        let e = apply_override(&mut t, "body.mass_kg=2,000")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`2,000`") && e.contains("(`2000`)"), "{e}");
+        let e = apply_override(&mut t, "body.mass_kg=1,234,567.5")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("(`1234567.5`)"), "{e}");
+        let e = apply_override(&mut t, "battery.soc_initial=0,95")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("(`0.95`)"), "{e}");
+        // A list stays a list, and text with commas stays text.
+        apply_override(&mut t, "a.b=[1, 2]").unwrap();
+        apply_override(&mut t, "a.c=x,y").unwrap();
+        assert_eq!(get_value(&t, "a.c").and_then(|v| v.as_str()), Some("x,y"));
     }
 }

@@ -10,10 +10,10 @@ section! {
     /// A `[[derived]]` entry, as written.
     #[derive(Debug)]
     pub(super) struct DerivedFile, defaults DerivedFileDefaults {
-        key: String => (required) ["", "a numeric vehicle key, not also varied", None, "a key that follows a varied one ([[derived]]): set to base + per_unit × from in every case", Commented("\"body.mass_kg\"")];
-        from: String => (required) ["", "a varied parameter's key", None, "the parameter it follows", Commented("\"battery.capacity_kwh\"")];
-        base: f64 => (required) ["", "finite", None, "its value where the parameter is 0 (in the key's unit)", Commented("1450.0")];
-        per_unit: f64 => (required) ["", "finite", None, "its change per unit of the parameter (6 kg per kWh of pack, say)", Commented("6.0")];
+        key: String => (required) ["", "a numeric vehicle key, not also varied", None, "a key that follows a varied one ([[derived]]): set to base + per_unit × from in every case", Commented("\"road_load.a_n\"")];
+        from: String => (required) ["", "a varied parameter's key", None, "the parameter it follows", Commented("\"body.mass_kg\"")];
+        base: f64 => (required) ["", "finite", None, "its value where the parameter is 0 (in the key's unit)", Commented("0.0")];
+        per_unit: f64 => (required) ["", "finite", None, "its change per unit of the parameter (a coastdown's A, the tyres' rolling resistance, grows 0.083 N per kg: C_rr 0.0085 × g; a pack's mass about 6 kg per kWh)", Commented("0.083")];
     }
 }
 
