@@ -213,7 +213,10 @@ function href(id, text, type) {
   a.setAttribute("aria-disabled", "false");
 }
 
-// The summary's figures the table shows, when the run has them.
+// The summary's figures the table shows, when the run has them; a battery's not for a run on
+// fuel (its summary fills them from the fuel's energy).
+const BATTERY = new Set(["consumption_wh_per_mi", "consumption_wh_per_mi_wall", "mpge_unadjusted",
+  "range_km", "soc_final", "regen_energy_wh"]);
 const FIGURES = [
   ["distance_km", "distance, km"], ["duration_s", "duration, s"],
   ["consumption_wh_per_mi", "consumption, Wh/mi (battery)"],
@@ -225,7 +228,8 @@ const FIGURES = [
   ["fuel.co2_g_per_mi", "CO2, g/mi"], ["fuel.shifts", "shifts"],
   ["ledger.closure_relative_error", "ledger closure, relative"],
 ];
-const at = (o, path) => path.split(".").reduce((v, k) => (v == null ? v : v[k]), o);
+const at = (o, path) => (o.fuel && BATTERY.has(path)
+  ? undefined : path.split(".").reduce((v, k) => (v == null ? v : v[k]), o));
 
 function showRuns() {
   const runs = state.runs;
@@ -317,9 +321,15 @@ async function restoreUrl() {
     $("cycle-pick").value = c;
     pickCycle(c);
     const edits = p.getAll("set").map((s) => s.split(/=(.*)/s).slice(0, 2));
-    const v = p.get("v") ?? $("vehicle-pick").options[0]?.value;
-    $("vehicle-pick").value = v;
-    await pickVehicle(v, edits);
+    const first = $("vehicle-pick").options[0]?.value;
+    const v = p.get("v") ?? first;
+    try {
+      await pickVehicle(v, edits);
+    } catch (e) {
+      // A link to a vehicle this page does not have: say so, and open the first.
+      await pickVehicle(first);
+      $("vehicle-error").textContent = `${v}: ${e?.message ?? e}; opened ${first} instead`;
+    }
   } finally {
     restoring = false;
   }

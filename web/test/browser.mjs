@@ -222,6 +222,11 @@ await check("the URL holds the vehicle, its edits and the cycle", async () => {
     window.evsimPage.state.cycleSource.name]);
   assert.equal(mass, "2000");
   assert.equal(cycle, cycleShown);
+  // A link to a vehicle the page does not have says so and opens the first.
+  await other.goto(`${url}#v=shipped:no-such-car.toml&c=udds`);
+  await other.reload();
+  await other.waitForFunction(() => window.evsimPage?.ready);
+  assert.match(await other.textContent("#vehicle-error"), /no-such-car\.toml: .*404.*opened shipped:/);
   await other.close();
 });
 

@@ -1,12 +1,13 @@
 //! A vehicle's keys as the page's key editor shows them: each value the run takes beside what
 //! the library's key table says of it (unit, default, valid and typical range, meaning).
 
-use evsim::keys::{find, Kind, Need};
+use evsim::keys::{find, reads, Kind, Need};
 use serde_json::{json, Value};
 
-/// Every value of `table` that `--set` can set (a number, a string, a bool, a list of numbers),
-/// depth first in file order, as a JSON array of `{path, value, unit, need, valid, typical,
-/// meaning}`; a key the table does not describe has its value alone.
+/// Every value of `table` that `--set` can set (a number, a string, a bool, a list of numbers)
+/// and the vehicle's powertrain reads, depth first in the table's (alphabetical) order, as a JSON
+/// array of `{path, value, unit, need, valid, typical, meaning}`; a key the table does not
+/// describe has its value alone.
 pub fn keys_json(table: &toml::Table) -> String {
     let keys = evsim::files::path::leaves(table)
         .into_iter()
@@ -14,6 +15,11 @@ pub fn keys_json(table: &toml::Table) -> String {
         .filter(|(_, v)| {
             !v.as_array()
                 .is_some_and(|a| a.iter().any(toml::Value::is_table))
+        })
+        // The sections of another powertrain that the resolved table fills with defaults (a
+        // conventional car's `[charger]`) are not the vehicle's.
+        .filter(|(path, _)| {
+            find(Kind::Vehicle, path).is_none() || reads(Kind::Vehicle, table, path)
         })
         .map(|(path, v)| entry(&path, v))
         .collect();
@@ -58,5 +64,16 @@ mod tests {
         assert!(!keys
             .iter()
             .any(|k| k["path"].as_str().unwrap().starts_with("motor")));
+    }
+
+    #[test]
+    fn a_conventional_car_shows_no_electric_drives_keys() {
+        let table: toml::Table = toml::from_str(
+            "powertrain = \"conventional\"\n[body]\nmass_kg = 1500.0\n[charger]\nefficiency = 0.9\n",
+        )
+        .unwrap();
+        let keys: Vec<Value> = serde_json::from_str(&keys_json(&table)).unwrap();
+        let paths: Vec<&str> = keys.iter().map(|k| k["path"].as_str().unwrap()).collect();
+        assert_eq!(paths, ["body.mass_kg", "powertrain"]);
     }
 }

@@ -80,6 +80,13 @@ pub fn find(kind: Kind, path: &str) -> Option<&'static Key> {
     kind.keys().iter().find(|k| k.path == path)
 }
 
+/// Whether a file of `kind` whose table is `table` reads the key at `path`: a vehicle file reads
+/// only its own powertrain's sections (a conventional car no `[charger]`); the other kinds read
+/// all their keys. A path no key of `kind` has is not read.
+pub fn reads(kind: Kind, table: &toml::Table, path: &str) -> bool {
+    find(kind, path).is_some_and(|k| (kind.reader().reads)(k, table))
+}
+
 /// The typical range of a key, if it has one.
 pub fn typical(kind: Kind, path: &str) -> Option<(f64, f64)> {
     find(kind, path).and_then(|k| k.typical)

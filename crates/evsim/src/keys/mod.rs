@@ -8,7 +8,7 @@
 mod kind;
 pub(crate) mod schema;
 
-pub use kind::{find, markdown, template, text, typical, Kind};
+pub use kind::{find, markdown, reads, template, text, typical, Kind};
 
 /// Whether a key must be given, and what its absence means.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
