@@ -15,26 +15,12 @@ pub(crate) fn check_plausible(
     origin: &Path,
     strict: bool,
 ) -> anyhow::Result<()> {
-    let found = vehicle.implausible();
-    if found.is_empty() {
-        return Ok(());
-    }
-    let lines: Vec<String> = found.iter().map(|i| i.to_string()).collect();
-    if strict {
-        return Err(crate::args::UsageError(format!(
-            "{} (--strict): {}",
-            origin.display(),
-            lines.join("; ")
-        ))
-        .into());
-    }
-    for line in lines {
-        eprintln!(
-            "evsim: warning: {}: {line} (--strict makes this an error)",
-            origin.display()
-        );
-    }
-    Ok(())
+    let found: Vec<String> = vehicle
+        .implausible()
+        .iter()
+        .map(|i| i.to_string())
+        .collect();
+    warn_or_refuse(&origin.display().to_string(), found, strict)
 }
 
 /// Warns of a cycle no road vehicle drives (`--strict`: refuses it), as of a vehicle's values.
@@ -42,20 +28,21 @@ pub(crate) fn check_plausible_cycle(
     cycle: &evsim::cycle::SpeedCycle,
     strict: bool,
 ) -> anyhow::Result<()> {
-    let found = cycle.implausible();
+    warn_or_refuse(
+        &format!("cycle {}", cycle.name()),
+        cycle.implausible(),
+        strict,
+    )
+}
+
+/// What is implausible about `what`: a warning each, or with `strict` one error naming all.
+fn warn_or_refuse(what: &str, found: Vec<String>, strict: bool) -> anyhow::Result<()> {
     if strict && !found.is_empty() {
-        return Err(crate::args::UsageError(format!(
-            "cycle {} (--strict): {}",
-            cycle.name(),
-            found.join("; ")
-        ))
-        .into());
+        let all = found.join("; ");
+        return Err(crate::args::UsageError(format!("{what} (--strict): {all}")).into());
     }
     for line in found {
-        eprintln!(
-            "evsim: warning: cycle {}: {line} (--strict makes this an error)",
-            cycle.name()
-        );
+        eprintln!("evsim: warning: {what}: {line} (--strict makes this an error)");
     }
     Ok(())
 }

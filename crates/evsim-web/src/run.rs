@@ -114,10 +114,7 @@ impl WebRun {
 
     /// One column of its time series (`speed_kmh`, `soc`, ...), or `undefined`.
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
-        text::timeseries_columns(&self.run)?
-            .into_iter()
-            .find(|(n, _)| *n == name)
-            .map(|(_, v)| v.into_owned())
+        text::timeseries_column(&self.run, name).map(|v| v.into_owned())
     }
 
     /// The text of a thermal run's `thermal.csv` (its thermal steps), or `undefined`.

@@ -92,7 +92,7 @@ impl WebVehicle {
     /// The EPA label (`evsim label`): the text of `label.json`.
     pub fn label_json(&self) -> Result<String, JsError> {
         let label = evsim::label::label_at(&self.inner, None).map_err(js_error)?;
-        evsim::output::text::json_text(serde_json::to_string_pretty(&label)).map_err(js_error)
+        evsim::output::text::json_text("label.json", &label).map_err(js_error)
     }
 }
 

@@ -53,11 +53,8 @@ pub fn create_folder(dir: &Path) -> Result<()> {
 
 /// Writes a value as pretty-printed JSON (with a final line end) and returns the path.
 pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<PathBuf> {
-    let json = serde_json::to_string_pretty(value).map_err(|e| Error::Write {
-        path: path.to_path_buf(),
-        source: std::io::Error::other(e),
-    })?;
-    write_text(path, &(json + "\n"))
+    let json = super::text::json_text(&path.display().to_string(), value)?;
+    write_text(path, &json)
 }
 
 /// Writes `text` at `path` and returns the path.

@@ -9,19 +9,21 @@ use crate::results::{ForwardSummary, Run};
 /// The text of a vehicle run's `summary.json`: pretty-printed, with a final line end; a
 /// forward run's adds `mode`, the trace error and the EPA tolerance report.
 pub fn summary_json(run: &Run) -> Result<String> {
-    let json = match &run.forward {
-        None => serde_json::to_string_pretty(&run.summary),
-        Some(forward) => serde_json::to_string_pretty(&ForwardSummary::of(&run.summary, forward)),
-    };
-    json_text(json)
+    match &run.forward {
+        None => json_text("summary.json", &run.summary),
+        Some(forward) => json_text("summary.json", &ForwardSummary::of(&run.summary, forward)),
+    }
 }
 
-/// A value as pretty-printed JSON with a final line end: `write_json`'s text.
-pub fn json_text(json: serde_json::Result<String>) -> Result<String> {
-    json.map(|j| j + "\n").map_err(|e| Error::Write {
-        path: "summary.json".into(),
-        source: std::io::Error::other(e),
-    })
+/// A value as the JSON text evsim writes: pretty-printed, with a final line end; `file` names
+/// it in the error of a value JSON cannot hold.
+pub fn json_text(file: &str, value: &impl serde::Serialize) -> Result<String> {
+    serde_json::to_string_pretty(value)
+        .map(|j| j + "\n")
+        .map_err(|e| Error::Write {
+            path: file.into(),
+            source: std::io::Error::other(e),
+        })
 }
 
 /// Named columns, borrowed from a history or worked out for it.
@@ -41,6 +43,18 @@ pub fn timeseries_columns(run: &Run) -> Option<Columns<'_>> {
         columns.extend(at.into_iter().map(|(name, v)| (name, Cow::Owned(v))));
     }
     Some(columns)
+}
+
+/// One column of [`timeseries_columns`] by name, working out the thermal ones only when it is
+/// one of them.
+pub fn timeseries_column<'a>(run: &'a Run, name: &str) -> Option<Cow<'a, [f64]>> {
+    let history = run.history.as_ref()?;
+    if let Some(c) = history.column(name) {
+        return Some(Cow::Borrowed(c));
+    }
+    let thermal = run.thermal.as_ref()?.at_times(history.time_s());
+    let (_, values) = thermal.into_iter().find(|(n, _)| *n == name)?;
+    Some(Cow::Owned(values))
 }
 
 /// Named columns as the CSV text [`super::write_csv`] writes.
