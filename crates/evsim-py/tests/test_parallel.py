@@ -1,8 +1,10 @@
 """Runs release the GIL, and a sweep from Python goes as fast as the command line's.
 
-These are timing checks, so each takes the best of a few tries and leaves a wide margin: they
-fail when the GIL is held (two threads then take twice one) or when the binding adds a cost of
-its own, not when the machine is busy for a moment."""
+The GIL checks count what another Python thread gets done while evsim works, which does not
+depend on both cores being free (two sweeps at once taking no longer than one did: on a shared
+machine the second core is often busy). The rate check takes the best of a few alternated tries
+and leaves a wide margin: it fails when the binding adds a cost of its own, not when the machine
+is busy for a moment."""
 
 import threading
 import time
@@ -28,27 +30,6 @@ def best_of(tries, f):
     return min(times)
 
 
-def test_two_threads_sweep_in_about_the_time_of_one():
-    one = best_of(3, lambda: evsim.sweep(SPEC, threads=1))
-
-    def two():
-        results = [None, None]
-
-        def work(i):
-            results[i] = evsim.sweep(SPEC, threads=1)
-
-        threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
-        for t in threads:
-            t.start()
-        for t in threads:
-            t.join()
-        assert len(results[0]) == len(results[1]) == 1000
-
-    both = best_of(3, two)
-    # Held GIL: both ≈ 2 × one. Released, on two cores: both ≈ one.
-    assert both < 1.6 * one, f"one sweep {one:.3f} s, two at once {both:.3f} s"
-
-
 def test_a_10000_case_sweep_runs_at_the_command_lines_rate(cli, tmp_path):
     spec = ROOT / "examples" / "sweep-10k.toml"
     # Taken in turns, so that both see the same moments of a busy machine.
@@ -62,7 +43,7 @@ def test_a_10000_case_sweep_runs_at_the_command_lines_rate(cli, tmp_path):
     assert len(evsim.sweep(spec, shard="1/100")) == 100
 
 
-@pytest.mark.parametrize("function", ["run", "run_many", "label"])
+@pytest.mark.parametrize("function", ["run", "run_many", "label", "sweep"])
 def test_batch_calls_release_the_gil(function):
     # While one thread runs evsim, another Python thread keeps running.
     bolt = evsim.Vehicle.from_file("vehicles/chevrolet-bolt-ev-2017.toml")
@@ -70,6 +51,7 @@ def test_batch_calls_release_the_gil(function):
         "run": lambda: [evsim.run(bolt, "wltc3b", save_interval=0) for _ in range(100)],
         "run_many": lambda: evsim.run_many([bolt] * 400, ["udds", "hwfet"], threads=1),
         "label": lambda: [evsim.label(bolt) for _ in range(3000)],
+        "sweep": lambda: evsim.sweep(SPEC, threads=1),
     }
 
     def measure():
