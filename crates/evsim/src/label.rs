@@ -11,7 +11,8 @@
 //! - An engine vehicle (`fuel`): the EPA's derived five-cycle figures from the FTP-75's
 //!   composite and the HWFET (40 CFR 600.210-12(a)(2)): city = 1/(0.003259 + 1.1805/FTP mpg),
 //!   highway = 1/(0.001376 + 1.3466/HWFET mpg), combined 55/45 harmonically; CO2 55/45 of the
-//!   two tests' grams per mile.
+//!   two tests' grams per mile. A hybrid's test figures are corrected to no net change of its
+//!   pack's energy, as SAE J1711 corrects them (`run::charge`).
 
 use serde::Serialize;
 
@@ -142,7 +143,8 @@ fn figures(
     let fuel = s
         .fuel
         .as_ref()
-        .map(|f| (f.fuel.clone(), f.fuel_economy_mpg, f.co2_g_per_mi));
+        .zip(s.test_fuel_economy())
+        .map(|(f, (mpg, co2))| (f.fuel.clone(), mpg, co2));
     let usable_wh = s.usable_energy_kwh * 1e3;
     let adjusted_battery = s.consumption_wh_per_mi / ADJUSTMENT;
     let f = CycleFigures {
@@ -174,13 +176,8 @@ pub fn label_at(vehicle: &Vehicle, ambient_c: Option<f64>) -> Result<Label> {
     let fuel = match (city_fuel, highway_fuel) {
         (Some(_), Some((name, hwfet_mpg, hwfet_co2))) => {
             let ftp = cycle_run(vehicle, "ftp75", ambient_c)?;
-            ftp.fuel.map(|f| {
-                FuelLabel::derived(
-                    &name,
-                    (f.fuel_economy_mpg, f.co2_g_per_mi),
-                    (hwfet_mpg, hwfet_co2),
-                )
-            })
+            ftp.test_fuel_economy()
+                .map(|ftp| FuelLabel::derived(&name, ftp, (hwfet_mpg, hwfet_co2)))
         }
         _ => None,
     };

@@ -33,6 +33,7 @@ const LAYERS: &[&[&str]] = &[
         "powertrain::dc::results",
         "powertrain::conventional::results",
         "powertrain::conventional::fuel",
+        "powertrain::parallel::results",
     ],
     // 2. The run's kernel: its state, books, prepared cycle, paths, searches, summary.
     &[

@@ -4,6 +4,7 @@ use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
+mod hybrid;
 mod studies;
 
 use evsim::paper::PaperSummary;
@@ -291,6 +292,9 @@ pub fn vehicle_table(
     let mut rows = rows;
     if let Some(f) = &s.fuel {
         fuel_rows(&mut rows, s, f);
+        if let Some(h) = &s.hybrid {
+            hybrid::rows(&mut rows, s, h);
+        }
     } else if let Some(w) = s.ftp_weighted_wh_per_mi_wall {
         rows.insert(
             3,

@@ -10,7 +10,9 @@
 //!   machine's losses, and, forward-facing, its armature current and gain loop as states);
 //! - [`ideal`]: a drive of fixed efficiency from an ideal store, what the car would use with a
 //!   perfect drive;
-//! - [`conventional`]: the conventional drive, an engine through a stepped gearbox burning a fuel.
+//! - [`conventional`]: the conventional drive, an engine through a stepped gearbox burning a fuel;
+//! - [`parallel`]: the parallel (P2) hybrid, the conventional drive's engine and gearbox with a
+//!   machine and a pack between them, and its energy management.
 //!
 //! A kind gives its step (a candidate end speed's figures, its limits, the search where one
 //! binds), its state and caches, its ledger lines, its history columns and its summary; the run
@@ -22,6 +24,7 @@ pub mod conventional;
 pub mod dc;
 pub mod electric;
 pub mod ideal;
+pub mod parallel;
 
 pub(crate) use crate::chassis::kinematics::Wheels;
 use crate::chassis::Chassis;
@@ -37,9 +40,13 @@ pub use conventional::Conventional;
 pub use dc::DcTraction;
 pub use electric::Electric;
 pub use ideal::Ideal;
+pub use parallel::Parallel;
 
-/// A vehicle's powertrain: one variant per kind.
+/// A vehicle's powertrain: one variant per kind. (The hybrid, an engine drive and an electric
+/// one, is the largest; a vehicle is built once and borrowed by every run, so its size costs
+/// nothing a step, where a box would cost an indirection in every kind's match.)
 #[derive(Debug, Clone, PartialEq)]
+#[allow(clippy::large_enum_variant)]
 pub enum Powertrain {
     /// A battery-electric drive: efficiency-map machines, inverter, pack and charger.
     Electric(Electric<MapMotor>),
@@ -49,6 +56,8 @@ pub enum Powertrain {
     Ideal(Ideal),
     /// An engine through a stepped gearbox, burning a fuel.
     Conventional(Conventional),
+    /// A parallel hybrid: an engine and a machine at the gearbox's input, a pack.
+    Parallel(Parallel),
 }
 
 /// Runs `$body` with `$p` bound to the powertrain `$pt`'s own kind (a reference to the
@@ -60,6 +69,7 @@ macro_rules! each_drive {
             $crate::powertrain::Powertrain::Dc($p) => $body,
             $crate::powertrain::Powertrain::Ideal($p) => $body,
             $crate::powertrain::Powertrain::Conventional($p) => $body,
+            $crate::powertrain::Powertrain::Parallel($p) => $body,
         }
     };
 }
@@ -73,6 +83,7 @@ impl Powertrain {
             Powertrain::Dc(_) => "dc",
             Powertrain::Ideal(_) => "ideal",
             Powertrain::Conventional(_) => "conventional",
+            Powertrain::Parallel(_) => "parallel",
         }
     }
 

@@ -259,6 +259,9 @@ pub struct VehicleSummary {
     /// A conventional drive's fuel: mass, volume, economy, CO2, gears.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fuel: Option<crate::powertrain::conventional::results::FuelSummary>,
+    /// A hybrid's engine starts, modes and the pack's net energy as J1711 judges it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hybrid: Option<crate::powertrain::parallel::results::HybridSummary>,
     /// A run at an ambient temperature: its temperatures and heat books.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub thermal: Option<Box<crate::thermal::ThermalSummary>>,
@@ -266,6 +269,21 @@ pub struct VehicleSummary {
     /// written last in `summary.json`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub inputs: Option<Box<super::inputs::Inputs>>,
+}
+
+impl VehicleSummary {
+    /// The fuel economy (mpg) and CO2 (g/mi) as a test reports them: a hybrid's corrected to no
+    /// net change of its pack's energy (SAE J1711), another engine vehicle's as run; `None`
+    /// without fuel.
+    pub fn test_fuel_economy(&self) -> Option<(f64, f64)> {
+        let f = self.fuel.as_ref()?;
+        Some(
+            match self.hybrid.as_ref().and_then(|h| h.correction.as_ref()) {
+                Some(c) => (c.fuel_economy_mpg, c.co2_g_per_mi),
+                None => (f.fuel_economy_mpg, f.co2_g_per_mi),
+            },
+        )
+    }
 }
 
 /// A forward run's `summary.json`: `mode`, the backward run's figures, the trace error and the

@@ -170,8 +170,20 @@ impl RunSpec {
     }
 }
 
-/// Runs `vehicle` on `cycle` as `spec` says.
+/// Runs `vehicle` on `cycle` as `spec` says (a hybrid's result corrected to no net change of
+/// its pack's energy, where its run is outside J1711's tolerance: see `run::charge`).
 pub fn run(vehicle: &Vehicle, cycle: &PreparedCycle, spec: &RunSpec) -> Result<Run> {
+    let mut run = run_uncorrected(vehicle, cycle, spec)?;
+    super::charge::correct(vehicle, cycle, spec, &mut run)?;
+    Ok(run)
+}
+
+/// [`run`] without a hybrid's charge correction.
+pub(crate) fn run_uncorrected(
+    vehicle: &Vehicle,
+    cycle: &PreparedCycle,
+    spec: &RunSpec,
+) -> Result<Run> {
     let paths = spec.paths.choice();
     let save_interval = spec.record.save_interval();
     // A vehicle without a thermal model takes the ambient as its engine's soak only.

@@ -19,6 +19,18 @@ pub(crate) enum Limit {
     Grip,
 }
 
+impl Limit {
+    /// Counts a step's regeneration limited by this limit (the machine's envelope or the pack).
+    #[inline(always)]
+    pub(crate) fn count_regen(self, counts: &mut crate::results::vehicle::LimitCounts) {
+        match self {
+            Limit::Motor => counts.regen_motor += 1,
+            Limit::Battery => counts.regen_battery += 1,
+            Limit::None | Limit::Grip => {}
+        }
+    }
+}
+
 /// Records every `save`-th step (and the first and last) into a history, when asked.
 #[derive(Debug, Clone)]
 pub(crate) struct Recorder {

@@ -154,6 +154,8 @@ fn not_drawn(key: &str) -> bool {
         || key.starts_with("engine.")
         || key.starts_with("transmission.")
         || key.starts_with("fuel.")
+        // The hybrid's controller (`powertrain::parallel`, held by its own tests; no fast path).
+        || key.starts_with("hybrid.")
         // A DC machine's controller, which takes no fast path.
         || key.starts_with("motor.gain_controller.")
         // The generic map's machines (see `motor.unit`).

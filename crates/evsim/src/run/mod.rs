@@ -3,6 +3,7 @@
 mod api;
 pub mod backward;
 pub(crate) mod boundary;
+mod charge;
 pub(crate) mod core;
 #[cfg(test)]
 mod every_path_tests;

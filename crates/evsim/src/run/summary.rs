@@ -91,6 +91,7 @@ pub(crate) fn finish(
         ftp_weighted_wh_per_mi_wall: None,
         ftp_bags: None,
         fuel: None,
+        hybrid: None,
         thermal: None,
         inputs: None,
     };

@@ -48,7 +48,9 @@ pub(crate) mod at {
     pub(crate) const I_MIN: usize = 20;
     pub(crate) const V_MAX: usize = 21;
     pub(crate) const V_MIN: usize = 22;
-    pub(crate) const SUMS: usize = 23;
+    /// A hybrid's fuel, J (its pack's energies are in the slots above).
+    pub(crate) const FUEL: usize = 23;
+    pub(crate) const SUMS: usize = 24;
 }
 
 /// The running sums of a vehicle run.
@@ -163,7 +165,7 @@ impl Totals {
             let mut energy = [false; PARTS * at::SUMS];
             let mut i = 0;
             while i < energy.len() {
-                energy[i] = i % at::SUMS < at::ENERGIES;
+                energy[i] = i % at::SUMS < at::ENERGIES || i % at::SUMS == at::FUEL;
                 i += 1;
             }
             energy

@@ -25,14 +25,15 @@ pub(crate) fn forward_only(key: &str) -> bool {
 const GAIN_LOOP: &str = "motor.gain_controller";
 
 /// The figures of a sweep of `vehicle` in `mode`: a DC machine's forward-facing runs add the
-/// armature's, and, with the paper's gain loop, the loop's; a conventional drive's its fuel's.
+/// armature's, and, with the paper's gain loop, the loop's; an engine drive's its fuel's (a
+/// hybrid's as run, before J1711's correction).
 pub(super) fn vehicle_figures(vehicle: &Vehicle, mode: RunMode) -> Figures {
     match (mode, &vehicle.powertrain) {
         (RunMode::Forward, Powertrain::Dc(dc)) if dc.motor.gain_controller.is_some() => {
             Figures::GainLoop
         }
         (RunMode::Forward, Powertrain::Dc(_)) => Figures::DcDrive,
-        (_, Powertrain::Conventional(_)) => Figures::Fuel,
+        (_, Powertrain::Conventional(_) | Powertrain::Parallel(_)) => Figures::Fuel,
         _ => Figures::Vehicle,
     }
 }

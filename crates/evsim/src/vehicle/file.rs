@@ -8,17 +8,21 @@ use super::charger_file::ChargerFile;
 use super::chassis_file::{AuxFile, BodyFile, BrakesFile, DrivelineFile, LimitsFile, RoadLoadFile};
 use super::inverter_file::InverterFile;
 use super::motor_file::{Motor, MotorFile};
-use super::{Chassis, Driveline, RoadLoad, Vehicle};
+use super::{Chassis, RoadLoad, Vehicle};
 use crate::components::battery::Pack;
 use crate::error::{require_non_negative, Error, Result};
 use crate::files::path::apply_override;
-use crate::keys::schema::{from_empty, section, Schema};
+use crate::keys::schema::{section, Schema};
 use crate::keys::{self, Key, Reader};
 use crate::powertrain::conventional::file::{EngineFile, FuelFile, TransmissionFile};
 use crate::powertrain::ideal::file::IdealFile;
-use crate::powertrain::{Conventional, Electric, Ideal, Powertrain};
+use crate::powertrain::parallel::file::HybridFile;
+use crate::powertrain::Powertrain;
 use crate::table::Table1;
 use crate::thermal::file::ThermalFile;
+
+mod powertrain;
+use powertrain::POWERTRAIN_SECTIONS;
 
 pub(super) const RPM: f64 = std::f64::consts::PI / 30.0;
 
@@ -29,7 +33,7 @@ section! {
     pub(super) struct VehicleFile, defaults VehicleFileDefaults {
         name: String => (required) ["", "text", None, "the vehicle's name, in outputs", Set("\"My sedan\"")];
         description: String => (optional "none") ["", "text", None, "free text", Commented("\"where the values come from\"")];
-        powertrain: String => (given_or "electric".to_string(), shown "\"electric\"") ["", "\"electric\", \"conventional\" or \"ideal\"", None, "what drives the wheels: a battery-electric drive ([motor], [inverter], [battery], [charger]), an engine through a gearbox ([engine], [transmission], [fuel]), or an ideal drive of fixed efficiency ([ideal])", Commented("\"electric\"")];
+        powertrain: String => (given_or "electric".to_string(), shown "\"electric\"") ["", "\"electric\", \"conventional\", \"parallel\" or \"ideal\"", None, "what drives the wheels: a battery-electric drive ([motor], [inverter], [battery], [charger]), an engine through a gearbox ([engine], [transmission], [fuel]), a parallel hybrid of the two ([engine], [transmission], [fuel], [motor], [inverter], [battery], [hybrid]), or an ideal drive of fixed efficiency ([ideal])", Commented("\"electric\"")];
         body: BodyFile => (section) [];
         road_load: RoadLoadFile => (section) [];
         driveline: DrivelineFile => (section) [];
@@ -40,6 +44,7 @@ section! {
         engine: EngineFile => (section optional) [];
         transmission: TransmissionFile => (section optional) [];
         fuel: FuelFile => (section optional) [];
+        hybrid: HybridFile => (section optional) [];
         brakes: BrakesFile => (section default) [];
         aux: AuxFile => (section default) [];
         limits: LimitsFile => (section optional) [];
@@ -47,18 +52,6 @@ section! {
         thermal: ThermalFile => (section optional) [];
     }
 }
-
-/// The sections only one kind of powertrain reads, with that kind.
-const POWERTRAIN_SECTIONS: [(&str, &str); 8] = [
-    ("motor", "electric"),
-    ("inverter", "electric"),
-    ("battery", "electric"),
-    ("charger", "electric"),
-    ("ideal", "ideal"),
-    ("engine", "conventional"),
-    ("transmission", "conventional"),
-    ("fuel", "conventional"),
-];
 
 /// Whether a vehicle file (its table) reads `key`: a key of the chassis, or of the sections
 /// of the file's powertrain.
@@ -70,7 +63,7 @@ fn reads(key: &Key, table: &toml::Table) -> bool {
     let section = key.path.split(['.', '[']).next().unwrap_or_default();
     POWERTRAIN_SECTIONS
         .iter()
-        .all(|&(s, kind)| s != section || kind == powertrain)
+        .all(|&(s, kinds)| s != section || kinds.contains(&powertrain))
 }
 
 /// The vehicle file's keys as its reader takes them.
@@ -206,6 +199,7 @@ impl VehicleFile {
             "engine" => self.engine = Some(v.try_into()?),
             "transmission" => self.transmission = Some(v.try_into()?),
             "fuel" => self.fuel = Some(v.try_into()?),
+            "hybrid" => self.hybrid = Some(v.try_into()?),
             "brakes" => self.brakes = v.try_into()?,
             "aux" => self.aux = v.try_into()?,
             "limits" => self.limits = Some(v.try_into()?),
@@ -240,7 +234,7 @@ impl VehicleFile {
         let driveline = self.driveline.build(o)?;
         let road_load = self.road_load.build(o)?;
         let electric = self.electric(o)?;
-        if let Some((_, m, _)) = &electric {
+        if let Some((m, _)) = &electric {
             if m.drag_in_road_load && matches!(road_load, RoadLoad::Physical { .. }) {
                 return Err(Error::invalid(
                     o,
@@ -250,7 +244,7 @@ impl VehicleFile {
             }
         }
         let (motor, rotor) = match &electric {
-            Some((_, m, _)) => match &reuse.motor {
+            Some((m, _)) => match &reuse.motor {
                 Some(built) if kept("motor") => (Some(built.0.clone()), built.1),
                 _ => {
                     let (motor, rotor) = m.build(o)?;
@@ -261,15 +255,9 @@ impl VehicleFile {
         };
         let ideal = self.ideal.as_ref().map(|i| i.build(o)).transpose()?;
         let conventional = self.conventional(o, &driveline)?;
-        let top = match (&motor, &conventional) {
-            (Some(m), _) => m.max_speed(),
-            (None, Some(c)) => crate::powertrain::Drive::max_speed(c),
-            _ => f64::INFINITY,
-        };
-        resists_to_top_speed(o, &road_load, driveline.road_speed(top))?;
         let inertial_mass_kg = self.body.inertial_mass_kg(&driveline, rotor);
         let pack = match &electric {
-            Some((_, _, battery)) => {
+            Some((_, battery)) => {
                 let inverter = match &reuse.inverter {
                     Some(built) if kept("inverter") => built.clone(),
                     _ => self.inverter.build(o)?,
@@ -286,9 +274,15 @@ impl VehicleFile {
         require_non_negative(o, "aux.power_w", self.aux.power_w)?;
         require_non_negative(o, "inverter.standby_w", self.inverter.standby_w)?;
         let powertrain = match conventional {
+            Some(c) if self.kind() == "parallel" => self.parallel(o, c, motor, rotor, pack)?,
             Some(c) => Powertrain::Conventional(c),
             None => self.powertrain(o, motor, ideal, pack)?,
         };
+        let top = match &powertrain {
+            Powertrain::Ideal(_) => f64::INFINITY,
+            p => p.max_speed(),
+        };
+        resists_to_top_speed(o, &road_load, driveline.road_speed(top))?;
         let thermal = self.thermal.as_ref().map(|t| t.build(o)).transpose()?;
         let top_speed_mps = match &self.limits {
             Some(l) => l.top_speed_mps(o)?,
@@ -309,143 +303,6 @@ impl VehicleFile {
             powertrain,
             thermal,
         })
-    }
-
-    /// The powertrain of the sections built: an electric drive's machine and its inverter and
-    /// pack, or an ideal drive.
-    fn powertrain(
-        &self,
-        o: &str,
-        motor: Option<Motor>,
-        ideal: Option<Ideal>,
-        pack: Option<(Table1, (Pack, f64))>,
-    ) -> Result<Powertrain> {
-        match (motor, ideal, pack) {
-            (Some(motor), None, Some((inverter, (battery, soc_initial)))) => {
-                let charger_efficiency = self.charger.efficiency(o)?;
-                Ok(match motor {
-                    Motor::Map(motor) => Powertrain::Electric(Electric {
-                        motor,
-                        inverter,
-                        battery,
-                        soc_initial,
-                        charger_efficiency,
-                    }),
-                    Motor::Dc(motor) => Powertrain::Dc(Electric {
-                        motor,
-                        inverter,
-                        battery,
-                        soc_initial,
-                        charger_efficiency,
-                    }),
-                })
-            }
-            (None, Some(ideal), None) => Ok(Powertrain::Ideal(ideal)),
-            _ => Err(Error::invalid(
-                o,
-                "powertrain",
-                "has neither its sections nor a kind",
-            )),
-        }
-    }
-
-    /// The electric powertrain's sections (`[motor]` and `[battery]`), where the file's
-    /// powertrain is electric; `None` for another kind, whose sections are the file's alone.
-    #[allow(clippy::type_complexity)]
-    fn electric(&self, o: &str) -> Result<Option<((), &MotorFile, &BatteryFile)>> {
-        let kind = self
-            .powertrain
-            .clone()
-            .unwrap_or_else(VehicleFileDefaults::powertrain);
-        let (electric_sections, ideal_sections): (&[(&str, bool)], &[(&str, bool)]) = (
-            &[
-                ("motor", self.motor.is_some()),
-                ("battery", self.battery.is_some()),
-            ],
-            &[("ideal", self.ideal.is_some())],
-        );
-        let conventional_sections: &[(&str, bool)] = &[
-            ("engine", self.engine.is_some()),
-            ("transmission", self.transmission.is_some()),
-            ("fuel", self.fuel.is_some()),
-        ];
-        let refuse = |sections: &[(&str, bool)], what: &str| -> Result<()> {
-            match sections.iter().find(|(_, given)| *given) {
-                Some((name, _)) => Err(Error::invalid(
-                    o,
-                    name,
-                    format!("belongs to another powertrain; this vehicle's is {what}: leave the section out or set `powertrain`"),
-                )),
-                None => Ok(()),
-            }
-        };
-        let need = |sections: &[(&str, bool)], what: &str| -> Result<()> {
-            match sections.iter().find(|(_, given)| !*given) {
-                Some((name, _)) => Err(Error::invalid(
-                    o,
-                    name,
-                    format!("missing: a vehicle whose powertrain is {what} needs [{name}]"),
-                )),
-                None => Ok(()),
-            }
-        };
-        match kind.as_str() {
-            "electric" => {
-                refuse(ideal_sections, "\"electric\"")?;
-                refuse(conventional_sections, "\"electric\"")?;
-                need(electric_sections, "\"electric\"")?;
-                match (&self.motor, &self.battery) {
-                    (Some(m), Some(b)) => Ok(Some(((), m, b))),
-                    _ => Ok(None),
-                }
-            }
-            "ideal" | "conventional" => {
-                let (own, what) = if kind == "ideal" {
-                    refuse(conventional_sections, "\"ideal\"")?;
-                    (ideal_sections, "\"ideal\"")
-                } else {
-                    refuse(ideal_sections, "\"conventional\"")?;
-                    (&conventional_sections[..2], "\"conventional\"")
-                };
-                refuse(electric_sections, what)?;
-                need(own, what)?;
-                // An electric drive's sections that have defaults, given with other values.
-                let inverter = from_empty::<InverterFile, toml::de::Error>().ok();
-                let charger = from_empty::<ChargerFile, toml::de::Error>().ok();
-                for (key, given) in [
-                    ("inverter", inverter.as_ref() != Some(&self.inverter)),
-                    ("charger", charger.as_ref() != Some(&self.charger)),
-                ] {
-                    if given {
-                        refuse(&[(key, true)], what)?;
-                    }
-                }
-                Ok(None)
-            }
-            other => Err(Error::invalid(
-                o,
-                "powertrain",
-                format!("found \"{other}\", expected \"electric\", \"conventional\" or \"ideal\""),
-            )),
-        }
-    }
-}
-
-impl VehicleFile {
-    /// The conventional drive, where the file's sections are a conventional drive's (the kind
-    /// checked by [`VehicleFile::electric`]); `[fuel]` defaults to gasoline.
-    fn conventional(&self, o: &str, driveline: &Driveline) -> Result<Option<Conventional>> {
-        match (&self.engine, &self.transmission) {
-            (Some(e), Some(t)) => {
-                let fuel = match &self.fuel {
-                    Some(f) => f.clone(),
-                    None => from_empty::<FuelFile, toml::de::Error>()
-                        .map_err(|e| Error::invalid(o, "fuel", e.to_string()))?,
-                };
-                crate::powertrain::conventional::file::build(o, e, t, &fuel, driveline).map(Some)
-            }
-            _ => Ok(None),
-        }
     }
 }
 

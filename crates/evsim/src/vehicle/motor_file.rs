@@ -20,16 +20,6 @@ pub(super) enum Motor {
     Dc(DcTraction),
 }
 
-impl Motor {
-    /// Top speed, rad/s.
-    pub(super) fn max_speed(&self) -> f64 {
-        match self {
-            Motor::Map(m) => m.max_speed_rad_s,
-            Motor::Dc(d) => d.max_speed_rad_s,
-        }
-    }
-}
-
 section! {
     /// `[motor]`: the traction machines, a generic or measured map, or the paper's DC machine.
     #[derive(Debug, Clone)]

@@ -10,6 +10,8 @@ const DC: &str = include_str!("../../../../../vehicles/paper-dc-ev.toml");
 const PAPER: &str = include_str!("../../../../../scenarios/paper.toml");
 const IDEAL: &str = include_str!("../../../../../vehicles/ideal-drive-model-3-chassis.toml");
 const CAMRY: &str = include_str!("../../../../../vehicles/toyota-camry-le-2.5-8at-2022.toml");
+const ELANTRA_HYBRID: &str =
+    include_str!("../../../../../vehicles/hyundai-elantra-hybrid-blue-2022.toml");
 
 /// Whether `path` is a key of the conventional drive's sections.
 fn conventional(path: &str) -> bool {
@@ -239,6 +241,9 @@ fn base_for(path: &str) -> toml::Table {
     }
     if path.starts_with("ideal.") {
         return table(IDEAL);
+    }
+    if path.starts_with("hybrid.") {
+        return table(ELANTRA_HYBRID);
     }
     if conventional(path) {
         return table(CAMRY);

@@ -312,11 +312,7 @@ impl<M: Traction> Electric<M> {
         last: bool,
     ) -> Result<()> {
         let pack = &self.battery;
-        match step.regen_limit {
-            Limit::Motor => core.totals.limits.regen_motor += 1,
-            Limit::Battery => core.totals.limits.regen_battery += 1,
-            Limit::None | Limit::Grip => {}
-        }
+        step.regen_limit.count_regen(&mut core.totals.limits);
         let flows = pack.step(&mut st.pack, kc, circuit, step.terminal);
         st.current_prev = step.dc_current;
         if let Some(d) = &mut st.dynamics {

@@ -1,0 +1,216 @@
+//! Which sections each kind of powertrain reads, the checks that a file has its kind's and no
+//! other's, and the powertrains built from them (the electric and DC drives, the ideal drive,
+//! the conventional drive and the parallel hybrid).
+
+use super::super::battery_file::BatteryFile;
+use super::super::charger_file::ChargerFile;
+use super::super::inverter_file::InverterFile;
+use super::super::motor_file::{Motor, MotorFile};
+use super::{VehicleFile, VehicleFileDefaults};
+use crate::chassis::road::Driveline;
+use crate::components::battery::Pack;
+use crate::error::{Error, Result};
+use crate::keys::schema::from_empty;
+use crate::powertrain::conventional::file::FuelFile;
+use crate::powertrain::parallel::file::HybridFile;
+use crate::powertrain::{Conventional, Electric, Ideal, Parallel, Powertrain};
+use crate::table::Table1;
+
+/// The sections only some kinds of powertrain read, with those kinds.
+pub(super) const POWERTRAIN_SECTIONS: [(&str, &[&str]); 9] = [
+    ("motor", &["electric", "parallel"]),
+    ("inverter", &["electric", "parallel"]),
+    ("battery", &["electric", "parallel"]),
+    ("charger", &["electric"]),
+    ("ideal", &["ideal"]),
+    ("engine", &["conventional", "parallel"]),
+    ("transmission", &["conventional", "parallel"]),
+    ("fuel", &["conventional", "parallel"]),
+    ("hybrid", &["parallel"]),
+];
+
+/// Each kind's sections: those it needs, and those it may have (with defaults).
+fn kind_sections(kind: &str) -> Option<(&'static [&'static str], &'static [&'static str])> {
+    Some(match kind {
+        "electric" => (&["motor", "battery"], &["inverter", "charger"]),
+        "ideal" => (&["ideal"], &[]),
+        "conventional" => (&["engine", "transmission"], &["fuel"]),
+        "parallel" => (
+            &["engine", "transmission", "motor", "battery"],
+            &["fuel", "inverter", "hybrid"],
+        ),
+        _ => return None,
+    })
+}
+
+impl VehicleFile {
+    /// The powertrain of the sections built: an electric drive's machine and its inverter and
+    /// pack, or an ideal drive.
+    pub(super) fn powertrain(
+        &self,
+        o: &str,
+        motor: Option<Motor>,
+        ideal: Option<Ideal>,
+        pack: Option<(Table1, (Pack, f64))>,
+    ) -> Result<Powertrain> {
+        match (motor, ideal, pack) {
+            (Some(motor), None, Some((inverter, (battery, soc_initial)))) => {
+                let charger_efficiency = self.charger.efficiency(o)?;
+                Ok(match motor {
+                    Motor::Map(motor) => Powertrain::Electric(Electric {
+                        motor,
+                        inverter,
+                        battery,
+                        soc_initial,
+                        charger_efficiency,
+                    }),
+                    Motor::Dc(motor) => Powertrain::Dc(Electric {
+                        motor,
+                        inverter,
+                        battery,
+                        soc_initial,
+                        charger_efficiency,
+                    }),
+                })
+            }
+            (None, Some(ideal), None) => Ok(Powertrain::Ideal(ideal)),
+            _ => Err(Error::invalid(
+                o,
+                "powertrain",
+                "has neither its sections nor a kind",
+            )),
+        }
+    }
+
+    /// The file's powertrain kind.
+    pub(super) fn kind(&self) -> String {
+        self.powertrain
+            .clone()
+            .unwrap_or_else(VehicleFileDefaults::powertrain)
+    }
+
+    /// The machine's and the pack's sections (`[motor]` and `[battery]`), where the file's
+    /// powertrain has them (electric, parallel); `None` for another kind. Checks that the file
+    /// has its kind's sections and none of another's.
+    pub(super) fn electric(&self, o: &str) -> Result<Option<(&MotorFile, &BatteryFile)>> {
+        let kind = self.kind();
+        let Some((needs, may)) = kind_sections(&kind) else {
+            return Err(Error::invalid(
+                o,
+                "powertrain",
+                format!("found \"{kind}\", expected \"electric\", \"conventional\", \"parallel\" or \"ideal\""),
+            ));
+        };
+        // The sections with defaults count as given where they differ from them.
+        let inverter = from_empty::<InverterFile, toml::de::Error>().ok();
+        let charger = from_empty::<ChargerFile, toml::de::Error>().ok();
+        let given = |name: &str| match name {
+            "motor" => self.motor.is_some(),
+            "battery" => self.battery.is_some(),
+            "ideal" => self.ideal.is_some(),
+            "engine" => self.engine.is_some(),
+            "transmission" => self.transmission.is_some(),
+            "fuel" => self.fuel.is_some(),
+            "hybrid" => self.hybrid.is_some(),
+            "inverter" => inverter.as_ref() != Some(&self.inverter),
+            "charger" => charger.as_ref() != Some(&self.charger),
+            _ => false,
+        };
+        for (name, _) in POWERTRAIN_SECTIONS {
+            if given(name) && !needs.contains(&name) && !may.contains(&name) {
+                return Err(Error::invalid(
+                    o,
+                    name,
+                    format!("belongs to another powertrain; this vehicle's is \"{kind}\": leave the section out or set `powertrain`"),
+                ));
+            }
+        }
+        if let Some(name) = needs.iter().find(|n| !given(n)) {
+            return Err(Error::invalid(
+                o,
+                name,
+                format!("missing: a vehicle whose powertrain is \"{kind}\" needs [{name}]"),
+            ));
+        }
+        match (&self.motor, &self.battery) {
+            (Some(m), Some(b)) => Ok(Some((m, b))),
+            _ => Ok(None),
+        }
+    }
+}
+
+impl VehicleFile {
+    /// The parallel hybrid of the conventional drive `engine`, the machine `motor` (of rotor
+    /// inertia `rotor`) and the inverter and pack `pack`, with its `[hybrid]` controller.
+    pub(super) fn parallel(
+        &self,
+        o: &str,
+        engine: Conventional,
+        motor: Option<Motor>,
+        rotor: f64,
+        pack: Option<(Table1, (Pack, f64))>,
+    ) -> Result<Powertrain> {
+        let (Some(motor), Some((inverter, (battery, soc_initial)))) = (motor, pack) else {
+            return Err(Error::invalid(
+                o,
+                "motor",
+                "missing: a parallel hybrid needs [motor] and [battery]",
+            ));
+        };
+        let Motor::Map(motor) = motor else {
+            return Err(Error::invalid(
+                o,
+                "motor.type",
+                "found \"dc\": a parallel hybrid's machine is a map machine (\"map\")",
+            ));
+        };
+        if rotor != 0.0 {
+            return Err(Error::invalid(
+                o,
+                "motor.rotor_inertia_kg_m2",
+                format!("{rotor} given: a parallel hybrid's machine turns with the gearbox's input, whose ratio changes; give its inertia at wheel speed in body.rotating_inertia_kg_m2"),
+            ));
+        }
+        if engine.gearbox.converter.is_some() {
+            return Err(Error::invalid(
+                o,
+                "transmission.converter",
+                "true: a parallel hybrid here joins its engine to the gears by a clutch (its machine launches the car); set it false",
+            ));
+        }
+        let hybrid = match &self.hybrid {
+            Some(h) => h.clone(),
+            None => from_empty::<HybridFile, toml::de::Error>()
+                .map_err(|e| Error::invalid(o, "hybrid", e.to_string()))?,
+        };
+        let control = hybrid.build(o, &engine.fuel)?;
+        Ok(Powertrain::Parallel(Parallel {
+            engine,
+            motor,
+            inverter,
+            battery,
+            soc_initial,
+            control,
+        }))
+    }
+
+    /// The conventional drive, where the file's sections are a conventional drive's (the kind
+    /// checked by [`VehicleFile::electric`]); `[fuel]` defaults to gasoline.
+    pub(super) fn conventional(
+        &self,
+        o: &str,
+        driveline: &Driveline,
+    ) -> Result<Option<Conventional>> {
+        match (&self.engine, &self.transmission) {
+            (Some(e), Some(t)) => {
+                let fuel = match &self.fuel {
+                    Some(f) => f.clone(),
+                    None => from_empty::<FuelFile, toml::de::Error>()
+                        .map_err(|e| Error::invalid(o, "fuel", e.to_string()))?,
+                };
+                crate::powertrain::conventional::file::build(o, e, t, &fuel, driveline).map(Some)
+            }
+            _ => Ok(None),
+        }
+    }
+}
