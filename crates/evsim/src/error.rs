@@ -141,6 +141,29 @@ fn csv_location(line: usize, column: Option<&str>) -> String {
 }
 
 impl Error {
+    /// The error of a section read with another section's checks (a power split's
+    /// `[generator]` with `[motor]`'s): its key named in section `to` instead of `from`.
+    pub(crate) fn in_section(self, from: &str, to: &str) -> Self {
+        match self {
+            Error::InvalidValue {
+                origin,
+                key,
+                message,
+            } => {
+                let key = match key.strip_prefix(from).filter(|k| k.starts_with('.')) {
+                    Some(rest) => format!("{to}{rest}"),
+                    None => key,
+                };
+                Error::InvalidValue {
+                    origin,
+                    key,
+                    message,
+                }
+            }
+            other => other,
+        }
+    }
+
     /// True when the error is the user's input (file, key, value): the CLI exits with 2.
     pub fn is_input_error(&self) -> bool {
         matches!(

@@ -24,10 +24,10 @@ pub(super) fn rows(rows: &mut Vec<(&str, String)>, s: &VehicleSummary, h: &Hybri
         rows,
         "losses",
         format!(
-            "engine heat {:.1}, friction {:.1}, pumping {:.1}, gearbox {:.1}, clutch {:.1}, motor {:.1}, inverter {:.1}, battery {:.1}, final drive {:.1}, aux {:.1} Wh",
+            "engine heat {:.1}, friction {:.1}, pumping {:.1}, gearbox {:.1}, clutch {:.1}, generator {:.1}, motor {:.1}, inverter {:.1}, battery {:.1}, final drive {:.1}, aux {:.1} Wh",
             wh("engine_heat_wh"), wh("engine_friction_wh"), wh("engine_pumping_wh"), wh("gearbox_wh"),
-            wh("clutch_slip_wh"), wh("motor_wh"), wh("inverter_wh"), wh("battery_resistive_wh"),
-            wh("driveline_wh"), wh("aux_wh")
+            wh("clutch_slip_wh"), wh("generator_wh"), wh("motor_wh"), wh("inverter_wh"),
+            wh("battery_resistive_wh"), wh("driveline_wh"), wh("aux_wh")
         ),
     );
     let at = rows

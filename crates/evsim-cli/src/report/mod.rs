@@ -182,18 +182,16 @@ fn fuel_rows(
         ),
     );
     let gears: Vec<String> = f.steps_in_gear.iter().map(|n| n.to_string()).collect();
-    replace(
-        rows,
-        "SOC",
-        (
-            "gears",
-            format!(
-                "steps in each gear {}; {} shifts",
-                gears.join(" / "),
-                f.shifts
-            ),
-        ),
-    );
+    let gears = if gears.is_empty() {
+        "none: the engine's speed is free (a power split)".to_string()
+    } else {
+        format!(
+            "steps in each gear {}; {} shifts",
+            gears.join(" / "),
+            f.shifts
+        )
+    };
+    replace(rows, "SOC", ("gears", gears));
     replace(
         rows,
         "range",

@@ -198,6 +198,10 @@ pub fn template(kind: Kind) -> String {
              #   evsim size FILE --out DIR\n",
         ),
     };
+    // A vehicle template is of the default powertrain: another kind's sections (a power
+    // split's [generator], which has [motor]'s keys) are written commented out.
+    let default_file = toml::Table::new();
+    let read = |k: &Key| (kind.reader().reads)(k, &default_file);
     let mut section: Option<&str> = None;
     for k in kind.keys() {
         let (s, name) = split(k.path);
@@ -207,7 +211,9 @@ pub fn template(kind: Kind) -> String {
                     .keys()
                     .iter()
                     .filter(|x| split(x.path).0 == s)
-                    .all(|x| matches!(x.example, Example::Commented(_) | Example::Omitted));
+                    .all(|x| {
+                        !read(x) || matches!(x.example, Example::Commented(_) | Example::Omitted)
+                    });
                 let header = match s.strip_suffix("[]") {
                     Some(array) => format!("[[{array}]]"),
                     None => format!("[{s}]"),
@@ -224,8 +230,8 @@ pub fn template(kind: Kind) -> String {
         };
         let comment = format!("{}{unit}; {}", k.meaning, need_text(k.need));
         let (hash, value) = match k.example {
-            Example::Set(v) => ("", v),
-            Example::Commented(v) => ("# ", v),
+            Example::Set(v) if read(k) => ("", v),
+            Example::Set(v) | Example::Commented(v) => ("# ", v),
             Example::Omitted => continue,
         };
         let _ = writeln!(out, "{hash}{name} = {value}    # {comment}");

@@ -12,7 +12,8 @@
 //!   perfect drive;
 //! - [`conventional`]: the conventional drive, an engine through a stepped gearbox burning a fuel;
 //! - [`parallel`]: the parallel (P2) hybrid, the conventional drive's engine and gearbox with a
-//!   machine and a pack between them, and its energy management.
+//!   machine and a pack between them, and its energy management;
+//! - [`split`]: the power-split hybrid, an engine and two machines on a planetary gear set.
 //!
 //! A kind gives its step (a candidate end speed's figures, its limits, the search where one
 //! binds), its state and caches, its ledger lines, its history columns and its summary; the run
@@ -25,6 +26,7 @@ pub mod dc;
 pub mod electric;
 pub mod ideal;
 pub mod parallel;
+pub mod split;
 
 pub(crate) use crate::chassis::kinematics::Wheels;
 use crate::chassis::Chassis;
@@ -41,6 +43,7 @@ pub use dc::DcTraction;
 pub use electric::Electric;
 pub use ideal::Ideal;
 pub use parallel::Parallel;
+pub use split::PowerSplit;
 
 /// A vehicle's powertrain: one variant per kind. (The hybrid, an engine drive and an electric
 /// one, is the largest; a vehicle is built once and borrowed by every run, so its size costs
@@ -58,6 +61,8 @@ pub enum Powertrain {
     Conventional(Conventional),
     /// A parallel hybrid: an engine and a machine at the gearbox's input, a pack.
     Parallel(Parallel),
+    /// A power-split hybrid: an engine and two machines on a planetary gear set, a pack.
+    PowerSplit(PowerSplit),
 }
 
 /// Runs `$body` with `$p` bound to the powertrain `$pt`'s own kind (a reference to the
@@ -70,6 +75,7 @@ macro_rules! each_drive {
             $crate::powertrain::Powertrain::Ideal($p) => $body,
             $crate::powertrain::Powertrain::Conventional($p) => $body,
             $crate::powertrain::Powertrain::Parallel($p) => $body,
+            $crate::powertrain::Powertrain::PowerSplit($p) => $body,
         }
     };
 }
@@ -84,6 +90,7 @@ impl Powertrain {
             Powertrain::Ideal(_) => "ideal",
             Powertrain::Conventional(_) => "conventional",
             Powertrain::Parallel(_) => "parallel",
+            Powertrain::PowerSplit(_) => "power_split",
         }
     }
 

@@ -28,12 +28,16 @@ pub(crate) fn correct(
         ChargeCorrection::within_tolerance(mpg, co2)
     } else {
         let mut second = vehicle.clone();
-        let Powertrain::Parallel(p) = &mut second.powertrain else {
+        let soc_initial = match &mut second.powertrain {
+            Powertrain::Parallel(p) => &mut p.soc_initial,
+            Powertrain::PowerSplit(p) => &mut p.soc_initial,
+            _ => return Ok(()),
+        };
+        let Some(pack) = vehicle.powertrain.battery() else {
             return Ok(());
         };
-        let (lo, hi) = (p.battery.soc_min, p.battery.soc_max);
-        let soc2 = s.soc_final.clamp(lo, hi);
-        p.soc_initial = soc2;
+        let soc2 = s.soc_final.clamp(pack.soc_min, pack.soc_max);
+        *soc_initial = soc2;
         let spec2 = RunSpec {
             record: Record::Summary,
             ..*spec

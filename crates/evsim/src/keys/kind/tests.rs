@@ -10,6 +10,7 @@ const DC: &str = include_str!("../../../../../vehicles/paper-dc-ev.toml");
 const PAPER: &str = include_str!("../../../../../scenarios/paper.toml");
 const IDEAL: &str = include_str!("../../../../../vehicles/ideal-drive-model-3-chassis.toml");
 const CAMRY: &str = include_str!("../../../../../vehicles/toyota-camry-le-2.5-8at-2022.toml");
+const PRIUS: &str = include_str!("../../../../../vehicles/toyota-prius-2022.toml");
 const ELANTRA_HYBRID: &str =
     include_str!("../../../../../vehicles/hyundai-elantra-hybrid-blue-2022.toml");
 
@@ -114,6 +115,9 @@ fn every_section() -> toml::Table {
         "unit".into(),
         toml::Value::Array(vec![toml::Value::Table(unit)]),
     );
+    // A power split's [generator] takes [motor]'s keys.
+    let generator = t["motor"].clone();
+    t.insert("generator".into(), generator);
     t.insert("thermal".into(), toml::Value::Table(table(THERMAL)));
     t
 }
@@ -245,6 +249,9 @@ fn base_for(path: &str) -> toml::Table {
     if path.starts_with("hybrid.") {
         return table(ELANTRA_HYBRID);
     }
+    if path.starts_with("planetary.") {
+        return table(PRIUS);
+    }
     if conventional(path) {
         return table(CAMRY);
     }
@@ -286,6 +293,10 @@ fn each_documented_default_is_what_a_vehicle_takes_without_the_key() {
         let Need::Default(value) = k.need else {
             continue;
         };
+        // [generator] is [motor]'s schema, whose defaults are checked as [motor]'s.
+        if k.path.starts_with("generator.") {
+            continue;
+        }
         let mut without = base_for(k.path);
         remove(&mut without, k.path);
         let mut with = without.clone();
@@ -335,10 +346,12 @@ fn every_missing_required_key_is_named_at_once() {
     for k in Kind::Vehicle
         .keys()
         .iter()
-        .filter(|k| k.need == Need::Required)
+        .filter(|k| k.need == Need::Required && !k.path.starts_with("generator."))
     {
         let mut t = if k.path.starts_with("ideal.") {
             table(IDEAL)
+        } else if k.path.starts_with("planetary.") {
+            table(PRIUS)
         } else if conventional(k.path) {
             table(CAMRY)
         } else {

@@ -248,7 +248,7 @@ impl EngineFile {
 
 impl EngineFile {
     /// The engine's warm-up, checked.
-    fn warmup(&self, o: &str) -> Result<Warmup> {
+    pub(crate) fn warmup(&self, o: &str) -> Result<Warmup> {
         if !(self.warm_c.is_finite() && self.warm_c > 0.0 && self.warm_c <= 130.0) {
             return Err(Error::invalid(
                 o,

@@ -112,6 +112,33 @@ impl Control {
     }
 }
 
+/// What the equivalent-consumption cost works with over a step: the factor, a start's fuel
+/// over the step, W, and the pack's circuit with the auxiliaries it serves, W.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Costing {
+    pub equivalence: f64,
+    pub start_w: f64,
+    pub circuit: crate::components::battery::Circuit,
+    pub aux: f64,
+}
+
+impl Costing {
+    /// The cost of an operating point burning `fuel` W with the machines' DC side at `dc` W,
+    /// the engine starting in it (`starts`): fuel, the start's, and the factor times the pack's
+    /// source power for that terminal power (`e·i`, its resistive loss counted); infinite
+    /// beyond the most the circuit gives.
+    pub(crate) fn cost(&self, fuel: f64, dc: f64, starts: bool) -> f64 {
+        let start = if starts { self.start_w } else { 0.0 };
+        let source =
+            match crate::components::battery::Pack::current_for_power(&self.circuit, dc + self.aux)
+            {
+                Some(i) => self.circuit.e * i,
+                None => f64::INFINITY,
+            };
+        fuel + start + self.equivalence * source
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -14,6 +14,7 @@
 //! and the gear of least cost is taken (with hysteresis), so the gearbox serves the hybrid as
 //! the conventional schedule serves the engine.
 
+pub(crate) mod books;
 pub mod control;
 pub mod file;
 pub mod results;

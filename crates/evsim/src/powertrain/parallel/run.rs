@@ -1,25 +1,20 @@
-//! The parallel hybrid as the run loops see it: its step (the chassis's chain to the gearbox's
-//! output, the controller's engine decision, each gear's split and the gear of least cost, the
-//! pack stepped under it), its books, history and summary.
+//! The parallel hybrid as the run loops see it: its step (the controller's split of least cost
+//! over the gears, `step`), the books both hybrids keep (`books`), and its gear's own.
 
-use super::results::HybridSummary;
-use super::step::{Ctx, Step};
-use super::{Mode, PackRoom, Parallel, Split};
+use super::books::{Books, Taken};
+use super::step::Ctx;
+use super::{Parallel, Split};
 use crate::chassis::kinematics::ChainConstants;
 use crate::chassis::Chassis;
-use crate::components::battery::{Circuit, Pack, PackState, StepConstants};
+use crate::components::battery::{Pack, StepConstants};
 use crate::components::map_motor::Envelope;
-use crate::error::{check_finite as check, Result};
-use crate::powertrain::conventional::results::{EngineTemperatures, FuelSummary};
-use crate::powertrain::conventional::warmup::Node;
+use crate::error::Result;
 use crate::powertrain::{Drive, Powertrain, Start};
-use crate::results::ledger::VehicleLedger;
 use crate::results::Run;
 use crate::run::core::Core;
 use crate::run::prepared::{CycleStep, PreparedCycle};
 use crate::run::search::toward;
-use crate::run::summary::{self, Store};
-use crate::run::totals::{at, book_drive, book_pack, DriveFigures, PARTS};
+use crate::run::totals::at;
 
 /// The hybrid's columns, in file order.
 pub(crate) const COLUMNS: &[&str] = &[
@@ -58,29 +53,12 @@ const RPM: f64 = 30.0 / std::f64::consts::PI;
 const GEARBOX: usize = at::MOTOR;
 const SLIP: usize = at::INVERTER;
 
-/// What the hybrid carries from step to step.
+/// What the hybrid carries from step to step: the books both hybrids keep, and its gear's.
 pub(crate) struct State {
+    books: Books,
     gear: usize,
-    on: bool,
-    pack: PackState,
-    node: Node,
-    t0: f64,
     shifts: usize,
     in_gear: Vec<usize>,
-    starts: usize,
-    /// Plain sums, J (the hybrid has one path, so its own books need no parts): fuel (starts
-    /// included), the engine's friction, pumping and heat, the machine's and the inverter's
-    /// losses, the machine's shaft energy out and in; times, s.
-    fuel_j: f64,
-    friction_j: f64,
-    pumping_j: f64,
-    heat_j: f64,
-    motor_j: f64,
-    inverter_j: f64,
-    shaft_out_j: f64,
-    shaft_in_j: f64,
-    engine_s: f64,
-    electric_s: f64,
 }
 
 /// What the hybrid keeps to be quick.
@@ -105,35 +83,27 @@ impl Drive for Parallel {
     }
 
     fn start(&self, ch: &Chassis, core: &mut Core, start: Start) -> (State, Cache) {
-        let mut pack = self.battery.initial_state(self.soc_initial);
+        let mut books = Books::start(
+            &self.battery,
+            self.soc_initial,
+            &self.engine.warmup,
+            core,
+            start,
+        );
         if let Some(h) = &mut core.recorder.history {
             let c = self
                 .battery
-                .circuit(&mut pack, &self.battery.constants(1.0));
+                .circuit(&mut books.pack, &self.battery.constants(1.0));
             let mut row = [0.0; COLUMNS.len()];
             (row[0], row[1], row[2], row[8]) = (core.t0, core.v0 * 3.6, core.v0 * 3.6, 1.0);
-            (row[18], row[19]) = (c.ocv_v, pack.soc);
+            (row[18], row[19]) = (c.ocv_v, books.pack.soc);
             h.push(&row);
         }
         let state = State {
+            books,
             gear: 0,
-            on: false,
-            pack,
-            node: self.engine.warmup.start(start.engine_c),
-            t0: core.t0,
             shifts: 0,
             in_gear: vec![0; self.engine.gearbox.ratios.len()],
-            starts: 0,
-            fuel_j: 0.0,
-            friction_j: 0.0,
-            pumping_j: 0.0,
-            heat_j: 0.0,
-            motor_j: 0.0,
-            inverter_j: 0.0,
-            shaft_out_j: 0.0,
-            shaft_in_j: 0.0,
-            engine_s: 0.0,
-            electric_s: 0.0,
         };
         let cache = Cache {
             chain: ChainConstants::new(ch, Envelope::unbounded()),
@@ -154,43 +124,51 @@ impl Drive for Parallel {
         last: bool,
     ) -> Result<bool> {
         core.paths.step += 1;
-        let pack = &self.battery;
-        if cache.constants.h() != s.h {
-            cache.constants = pack.constants(s.h);
-        }
-        let circuit = pack.circuit(&mut st.pack, &cache.constants);
-        let discharge = pack.available_discharge(st.pack.soc, &circuit);
-        let aux = ch.aux_power_w.min(discharge.max(0.0));
-        let control = &self.control;
+        let b = &mut st.books;
+        let sp = b.step_pack(&self.battery, &mut cache.constants, ch, &self.control, s.h);
         let ctx = Ctx {
-            circuit,
-            aux,
-            equivalence: control.equivalence_at(st.pack.soc),
-            start_w: control.start_fuel_j / s.h,
+            costing: sp.costing,
             drive: self,
             chain: &cache.chain,
             present: st.gear,
-            was_on: st.on,
-            soc: st.pack.soc,
-            cold: self.engine.warmup.friction_factor(st.node.engine_c),
-            room: PackRoom {
-                discharge: (discharge - aux).max(0.0),
-                charge: pack.available_charge(st.pack.soc, &circuit).min(0.0),
-            },
+            was_on: b.on,
+            soc: b.pack.soc,
+            cold: self.engine.warmup.friction_factor(b.node.engine_c),
+            room: sp.room,
         };
         let (step, delivered) = toward(&ctx, &mut core.totals.limits, s, core.v, ask);
-        self.book(
-            ch,
+        let (w, p) = (step.w, step.p);
+        p.regen_limit.count_regen(&mut core.totals.limits);
+        let fuel = b.fuel(p.mode, p.engine.fuel, sp.costing.start_w);
+        let taken = Taken {
+            mode: p.mode,
+            engine: p.engine,
+            fuel,
+            motor: (p.motor_speed, p.motor_torque, p.electrical),
+            generator_loss: 0.0,
+            dc: p.dc,
+            // The gearbox's loss and the clutch's slip in the machine's and the inverter's
+            // slots.
+            drive: (p.shaft, p.gearbox_in, p.gearbox_in + p.slip),
+        };
+        let kc = &cache.constants;
+        let flows = b.book(
+            (&self.battery, kc, &self.engine.warmup),
             core,
-            st,
-            &cache.constants,
-            s,
-            &step,
-            &circuit,
-            aux,
-            index,
-            last,
-        )?;
+            (ch, s, &w),
+            &sp,
+            &taken,
+        );
+        b.check((index, s), &w, fuel, p.dc, &flows)?;
+        b.add_inverter(p.dc, p.electrical, s.h);
+        if p.gear != st.gear {
+            st.shifts += 1;
+            st.gear = p.gear;
+        }
+        st.in_gear[p.gear] += 1;
+        if let Some(hist) = core.recorder.due(last) {
+            hist.push(&self.row(s, &w, &p, fuel, &flows, b.pack.soc));
+        }
         Ok(delivered)
     }
 
@@ -220,40 +198,21 @@ impl Drive for Parallel {
         cycle: &PreparedCycle,
     ) -> Result<Run> {
         let t = &core.totals;
-        let s = |at| t.sum(at);
-        let ledger = ledger(t, &st);
-        let fuel = &self.engine.fuel;
-        let fuel_kg = fuel.kg_of_j(st.fuel_j);
-        let store = Store {
-            net_j: st.fuel_j,
-            charger_efficiency: 1.0,
-            usable_j: self.engine.tank_kg * fuel.lower_heating_value_j_per_kg,
-            soc_initial: self.soc_initial,
-            soc_final: st.pack.soc,
-            terminal_out_j: s(at::TERMINAL_OUT),
-            regen_j: s(at::REGEN),
-            ranges: t.ranges(),
-        };
-        let battery_net_wh = (s(at::TERMINAL_OUT) + s(at::REGEN)) / 3600.0;
-        let mut run = summary::finish(name, cycle, core, store, ledger)?;
-        let distance_m = run.summary.distance_km * 1e3;
-        let mut f = FuelSummary::of(fuel, fuel_kg, distance_m, st.in_gear, st.shifts);
-        f.engine = EngineTemperatures::of(&st.node);
-        run.summary.fuel = Some(f);
-        let (ratio, sustaining) = HybridSummary::net_energy(battery_net_wh, st.fuel_j / 3600.0);
-        run.summary.hybrid = Some(HybridSummary {
-            controller: self.control.strategy.name().to_string(),
-            engine_starts: st.starts,
-            engine_on_s: st.engine_s,
-            electric_s: st.electric_s,
-            motor_shaft_out_wh: st.shaft_out_j / 3600.0,
-            motor_shaft_in_wh: st.shaft_in_j / 3600.0,
-            battery_net_wh,
-            net_energy_change_fraction: ratio,
-            charge_sustaining: sustaining,
-            correction: None,
-        });
-        Ok(run)
+        let own = [
+            ("gearbox_wh", "gearbox", t.sum(GEARBOX)),
+            ("clutch_slip_wh", "engine clutch slip", t.sum(SLIP)),
+        ];
+        let ledger = st.books.ledger(t, &own, false);
+        let e = &self.engine;
+        st.books.finish(
+            (name, cycle),
+            core,
+            ledger,
+            (&e.fuel, e.tank_kg),
+            self.soc_initial,
+            &self.control,
+            (st.in_gear, st.shifts),
+        )
     }
 
     fn pack(&self) -> Option<&Pack> {
@@ -288,119 +247,6 @@ impl Drive for Parallel {
 
     fn complete(&self, summary: &mut crate::results::vehicle::VehicleSummary) {
         Drive::complete(&self.engine, summary);
-    }
-}
-
-impl Parallel {
-    /// Steps the pack under the chosen step (its circuit `circuit` was computed for it, the
-    /// auxiliaries `aux` served from it) and books the step: the engine's and the machine's
-    /// sums, the ledger, the limits, the history.
-    #[allow(clippy::too_many_arguments)]
-    fn book(
-        &self,
-        ch: &Chassis,
-        core: &mut Core,
-        st: &mut State,
-        kc: &StepConstants,
-        s: &CycleStep,
-        step: &Step,
-        circuit: &Circuit,
-        aux: f64,
-        index: usize,
-        last: bool,
-    ) -> Result<()> {
-        let pack = &self.battery;
-        let (w, p, h) = (step.w, step.p, s.h);
-        p.regen_limit.count_regen(&mut core.totals.limits);
-        let on = p.mode == Mode::Engine;
-        let start_j = if on && !st.on {
-            st.starts += 1;
-            self.control.start_fuel_j / h
-        } else {
-            0.0
-        };
-        let fuel = p.engine.fuel + start_j;
-        let flows = pack.step(&mut st.pack, kc, circuit, p.dc + aux);
-        let sum = w.force + w.wheel + fuel + w.v + p.dc + flows.current_a + st.pack.soc;
-        if !sum.is_finite() {
-            check(
-                index,
-                s.t,
-                &[
-                    ("tractive_force_n", w.force),
-                    ("wheel_power_w", w.wheel),
-                    ("fuel_power_w", fuel),
-                    ("speed_kmh", w.v),
-                    ("motor_power_w", p.dc),
-                    ("battery_current_a", flows.current_a),
-                    ("soc", st.pack.soc),
-                ],
-            )?;
-        }
-        st.add(&p, fuel, h);
-        self.engine.warmup.step(&mut st.node, fuel, h, s.t - st.t0);
-        let t = &mut core.totals;
-        let part = &mut t.parts[t.steps % PARTS];
-        book_drive(
-            part,
-            &DriveFigures {
-                h,
-                v_mean: w.v_mean,
-                aero: w.aero,
-                rolling: w.rolling,
-                grade: w.grade,
-                inertia: w.inertia,
-                wheel: w.wheel,
-                friction: w.friction,
-                shaft: p.shaft,
-                electrical: p.gearbox_in,
-                magnetic: 0.0,
-                dc: p.gearbox_in + p.slip,
-                aux,
-            },
-        );
-        book_pack(part, h, &flows);
-        part[at::FUEL] += fuel * h;
-        t.aux_unserved += (ch.aux_power_w - aux) * h;
-        let shortfall = s.v - w.v;
-        t.book_shortfall(shortfall, h);
-        core.v = w.v;
-        t.steps += 1;
-        if let Some(hist) = core.recorder.due(last) {
-            hist.push(&self.row(s, &w, &p, fuel, &flows, st.pack.soc));
-        }
-        Ok(())
-    }
-}
-
-impl State {
-    /// Adds a step of split `p` burning `fuel` W (a start's included) over `h` s to the
-    /// hybrid's own sums.
-    fn add(&mut self, p: &Split, fuel: f64, h: f64) {
-        self.on = p.mode == Mode::Engine;
-        if p.gear != self.gear {
-            self.shifts += 1;
-            self.gear = p.gear;
-        }
-        self.in_gear[p.gear] += 1;
-        let op = p.engine;
-        self.fuel_j += fuel * h;
-        self.friction_j += op.friction * h;
-        self.pumping_j += op.pumping * h;
-        self.heat_j += (fuel - (op.brake + op.friction + op.pumping)) * h;
-        let shaft = p.motor_torque * p.motor_speed;
-        self.motor_j += (p.electrical - shaft) * h;
-        self.inverter_j += (p.dc - p.electrical) * h;
-        if shaft >= 0.0 {
-            self.shaft_out_j += shaft * h;
-        } else {
-            self.shaft_in_j += shaft * h;
-        }
-        if p.mode == Mode::Engine {
-            self.engine_s += h;
-        } else if p.mode == Mode::Electric {
-            self.electric_s += h;
-        }
     }
 }
 
@@ -443,48 +289,4 @@ impl Parallel {
             -w.friction,
         ]
     }
-}
-
-/// The run's ledger: its chassis's, gearbox's and pack's sums in `t`, the engine's and the
-/// machine's in `st`; fuel and the pack's chemical energy its sources.
-fn ledger(t: &crate::run::totals::Totals, st: &State) -> VehicleLedger {
-    let s = |at| t.sum(at);
-    let sinks: [(&str, &str, f64); 16] = [
-        ("aero_wh", "aerodynamic", s(at::AERO)),
-        ("rolling_wh", "rolling", s(at::ROLLING)),
-        ("grade_wh", "grade", s(at::GRADE)),
-        ("kinetic_wh", "kinetic (net)", s(at::KINETIC)),
-        ("driveline_wh", "final drive", s(at::DRIVELINE)),
-        ("gearbox_wh", "gearbox", s(GEARBOX)),
-        ("clutch_slip_wh", "engine clutch slip", s(SLIP)),
-        ("engine_friction_wh", "engine friction", st.friction_j),
-        ("engine_pumping_wh", "engine pumping", st.pumping_j),
-        (
-            "engine_heat_wh",
-            "engine heat (exhaust, coolant)",
-            st.heat_j,
-        ),
-        ("motor_wh", "motor", st.motor_j),
-        ("inverter_wh", "inverter", st.inverter_j),
-        ("aux_wh", "auxiliaries", s(at::AUX)),
-        ("friction_brake_wh", "friction brakes", s(at::FRICTION)),
-        (
-            "battery_resistive_wh",
-            "battery resistance",
-            s(at::R0) + s(at::RC),
-        ),
-        (
-            "battery_rc_stored_wh",
-            "battery RC stored",
-            s(at::RC_STORED),
-        ),
-    ];
-    let sources = [
-        ("fuel_wh", "fuel", st.fuel_j),
-        ("battery_out_wh", "battery out", s(at::CHEM_OUT)),
-        ("battery_in_wh", "battery in", s(at::CHEM_IN)),
-    ];
-    let sink_j: Vec<f64> = sinks.iter().map(|l| l.2).collect();
-    let source_j: Vec<f64> = sources.iter().map(|l| l.2).collect();
-    VehicleLedger::new(&sinks, &sources, VehicleLedger::closure(&source_j, &sink_j))
 }

@@ -3,10 +3,9 @@
 //! each gear's splits and their costs, the split of least cost with the gearbox's hysteresis,
 //! and the limits the searches need.
 
-use super::control::{Strategy, ECMS_LEVELS};
+use super::control::{Costing, Strategy, ECMS_LEVELS};
 use super::{Mode, PackRoom, Parallel, Split};
 use crate::chassis::kinematics::{friction_brake, ChainConstants};
-use crate::components::battery::{Circuit, Pack};
 use crate::powertrain::{Limit, Wheels};
 use crate::run::prepared::CycleStep;
 use crate::run::search::Candidates;
@@ -29,12 +28,8 @@ pub(super) struct Ctx<'a> {
     pub(super) soc: f64,
     pub(super) cold: f64,
     pub(super) room: PackRoom,
-    /// The pack's circuit over the step and the auxiliaries it serves, W.
-    pub(super) circuit: Circuit,
-    pub(super) aux: f64,
-    /// The equivalence factor, and a start's fuel over the step, W.
-    pub(super) equivalence: f64,
-    pub(super) start_w: f64,
+    /// The cost's terms over the step.
+    pub(super) costing: Costing,
 }
 
 impl Ctx<'_> {
@@ -42,16 +37,8 @@ impl Ctx<'_> {
     /// factor times the pack's source power for its terminal power (infinite beyond the most
     /// the circuit gives).
     fn cost(&self, mut s: Split) -> Split {
-        let start = if s.mode == Mode::Engine && !self.was_on {
-            self.start_w
-        } else {
-            0.0
-        };
-        let source = match Pack::current_for_power(&self.circuit, s.dc + self.aux) {
-            Some(i) => self.circuit.e * i,
-            None => f64::INFINITY,
-        };
-        s.cost = s.engine.fuel + start + self.equivalence * source;
+        let starts = s.mode == Mode::Engine && !self.was_on;
+        s.cost = self.costing.cost(s.engine.fuel, s.dc, starts);
         s
     }
 

@@ -13,20 +13,22 @@ use crate::error::{Error, Result};
 use crate::keys::schema::from_empty;
 use crate::powertrain::conventional::file::FuelFile;
 use crate::powertrain::parallel::file::HybridFile;
-use crate::powertrain::{Conventional, Electric, Ideal, Parallel, Powertrain};
+use crate::powertrain::{Conventional, Electric, Ideal, Parallel, PowerSplit, Powertrain};
 use crate::table::Table1;
 
 /// The sections only some kinds of powertrain read, with those kinds.
-pub(super) const POWERTRAIN_SECTIONS: [(&str, &[&str]); 9] = [
-    ("motor", &["electric", "parallel"]),
-    ("inverter", &["electric", "parallel"]),
-    ("battery", &["electric", "parallel"]),
+pub(super) const POWERTRAIN_SECTIONS: [(&str, &[&str]); 11] = [
+    ("motor", &["electric", "parallel", "power_split"]),
+    ("inverter", &["electric", "parallel", "power_split"]),
+    ("battery", &["electric", "parallel", "power_split"]),
     ("charger", &["electric"]),
     ("ideal", &["ideal"]),
-    ("engine", &["conventional", "parallel"]),
+    ("engine", &["conventional", "parallel", "power_split"]),
     ("transmission", &["conventional", "parallel"]),
-    ("fuel", &["conventional", "parallel"]),
-    ("hybrid", &["parallel"]),
+    ("fuel", &["conventional", "parallel", "power_split"]),
+    ("hybrid", &["parallel", "power_split"]),
+    ("generator", &["power_split"]),
+    ("planetary", &["power_split"]),
 ];
 
 /// Each kind's sections: those it needs, and those it may have (with defaults).
@@ -37,6 +39,10 @@ fn kind_sections(kind: &str) -> Option<(&'static [&'static str], &'static [&'sta
         "conventional" => (&["engine", "transmission"], &["fuel"]),
         "parallel" => (
             &["engine", "transmission", "motor", "battery"],
+            &["fuel", "inverter", "hybrid"],
+        ),
+        "power_split" => (
+            &["engine", "motor", "generator", "planetary", "battery"],
             &["fuel", "inverter", "hybrid"],
         ),
         _ => return None,
@@ -98,7 +104,7 @@ impl VehicleFile {
             return Err(Error::invalid(
                 o,
                 "powertrain",
-                format!("found \"{kind}\", expected \"electric\", \"conventional\", \"parallel\" or \"ideal\""),
+                format!("found \"{kind}\", expected \"electric\", \"conventional\", \"parallel\", \"power_split\" or \"ideal\""),
             ));
         };
         // The sections with defaults count as given where they differ from them.
@@ -112,6 +118,8 @@ impl VehicleFile {
             "transmission" => self.transmission.is_some(),
             "fuel" => self.fuel.is_some(),
             "hybrid" => self.hybrid.is_some(),
+            "generator" => self.generator.is_some(),
+            "planetary" => self.planetary.is_some(),
             "inverter" => inverter.as_ref() != Some(&self.inverter),
             "charger" => charger.as_ref() != Some(&self.charger),
             _ => false,
@@ -190,6 +198,74 @@ impl VehicleFile {
             inverter,
             battery,
             soc_initial,
+            control,
+        }))
+    }
+
+    /// The power-split hybrid of the `[engine]`, `[fuel]`, `[generator]`, `[planetary]` and
+    /// `[hybrid]` sections, the machine `motor` (MG2) and the inverter and pack `pack`.
+    pub(super) fn power_split(
+        &self,
+        o: &str,
+        motor: Option<Motor>,
+        rotor: f64,
+        pack: Option<(Table1, (Pack, f64))>,
+    ) -> Result<Powertrain> {
+        let (Some(motor), Some((inverter, (battery, soc_initial))), Some(e), Some(g), Some(pl)) =
+            (motor, pack, &self.engine, &self.generator, &self.planetary)
+        else {
+            return Err(Error::invalid(
+                o,
+                "powertrain",
+                "a power split needs [engine], [motor], [generator], [planetary] and [battery]",
+            ));
+        };
+        let map = |m: Motor, key: &str| match m {
+            Motor::Map(m) => Ok(m),
+            Motor::Dc(_) => Err(Error::invalid(
+                o,
+                key,
+                "found \"dc\": a power split's machines are map machines (\"map\")",
+            )),
+        };
+        let motor = map(motor, "motor.type")?;
+        let (generator, generator_rotor) =
+            g.build(o).map_err(|e| e.in_section("motor", "generator"))?;
+        let generator = map(generator, "generator.type")?;
+        for (key, r) in [
+            ("motor.rotor_inertia_kg_m2", rotor),
+            ("generator.rotor_inertia_kg_m2", generator_rotor),
+        ] {
+            if r != 0.0 {
+                return Err(Error::invalid(o, key, format!("{r} given: a power split's machines' inertias are not modelled; give the wheels' in body.rotating_inertia_kg_m2")));
+            }
+        }
+        let fuel = match &self.fuel {
+            Some(f) => f.clone(),
+            None => from_empty::<FuelFile, toml::de::Error>()
+                .map_err(|e| Error::invalid(o, "fuel", e.to_string()))?,
+        };
+        let (fuel, tank_kg) = fuel.build(o)?;
+        let hybrid = match &self.hybrid {
+            Some(h) => h.clone(),
+            None => from_empty::<HybridFile, toml::de::Error>()
+                .map_err(|e| Error::invalid(o, "hybrid", e.to_string()))?,
+        };
+        let control = hybrid.build(o, &fuel)?;
+        if control.strategy != crate::powertrain::parallel::control::Strategy::Ecms {
+            return Err(Error::invalid(o, "hybrid.controller", "a power split takes \"ecms\" (its engine's speed is free: the rule-based controller has no rule for it)"));
+        }
+        Ok(Powertrain::PowerSplit(PowerSplit {
+            engine: e.build(o)?,
+            warmup: e.warmup(o)?,
+            fuel,
+            tank_kg,
+            generator,
+            motor,
+            inverter,
+            battery,
+            soc_initial,
+            planetary: pl.build(o)?,
             control,
         }))
     }

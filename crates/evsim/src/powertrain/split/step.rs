@@ -1,0 +1,146 @@
+//! One step of the power split at a candidate end speed: the chassis's chain to the ring,
+//! ECMS over the engine off and a grid of engine speeds and torques, and the limits the
+//! searches need.
+
+use super::{Point, PowerSplit};
+use crate::chassis::kinematics::{friction_brake, ChainConstants};
+use crate::powertrain::parallel::control::{Costing, ECMS_LEVELS};
+use crate::powertrain::parallel::PackRoom;
+use crate::powertrain::{Limit, Wheels};
+use crate::run::prepared::CycleStep;
+use crate::run::search::Candidates;
+
+/// The engine speeds ECMS tries, evenly from idle to the top speed.
+pub const ENGINE_SPEEDS: usize = 8;
+
+/// A step at a candidate end speed.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Step {
+    pub(super) w: Wheels,
+    pub(super) p: Point,
+    limit: Limit,
+    over: f64,
+}
+
+/// What a step works with.
+pub(super) struct Ctx<'a> {
+    pub(super) drive: &'a PowerSplit,
+    pub(super) chain: &'a ChainConstants<f64>,
+    pub(super) was_on: bool,
+    pub(super) cold: f64,
+    pub(super) room: PackRoom,
+    pub(super) costing: Costing,
+}
+
+impl Ctx<'_> {
+    /// The point of least cost with the ring at `w_r` asking `t_r`: the engine off, and,
+    /// driving, the engine at each speed of the grid and each torque level; the engine off's
+    /// point where none delivers.
+    fn choose(&self, w_r: f64, t_r: f64) -> Point {
+        let d = self.drive;
+        let e = &d.engine;
+        let mut best: Option<Point> = None;
+        let mut take = |p: Option<Point>, on: bool| {
+            if let Some(mut p) = p {
+                p.cost = self.costing.cost(p.engine.fuel, p.dc, on && !self.was_on);
+                if !p.beyond && p.cost.is_finite() && best.is_none_or(|b| p.cost < b.cost) {
+                    best = Some(p);
+                }
+            }
+        };
+        let off = d.point((w_r, t_r), None, self.cold, self.room);
+        take(off, false);
+        if t_r > 0.0 {
+            for i in 0..ENGINE_SPEEDS {
+                let w_e = e.idle_speed
+                    + (e.max_speed - e.idle_speed) * i as f64 / (ENGINE_SPEEDS - 1) as f64;
+                let most = e.max_torque(w_e);
+                for k in 1..=ECMS_LEVELS {
+                    let t_e = most * k as f64 / ECMS_LEVELS as f64;
+                    take(
+                        d.point((w_r, t_r), Some((w_e, t_e)), self.cold, self.room),
+                        true,
+                    );
+                }
+            }
+        }
+        best.or(off).unwrap_or(Point {
+            beyond: true,
+            ..Point::default()
+        })
+    }
+
+    fn step(&self, mut w: Wheels, p: Point, grip: Option<f64>) -> Step {
+        w.friction = if w.force < 0.0 {
+            friction_brake(w.wheel, p.shaft, self.chain.regen_efficiency)
+        } else {
+            0.0
+        };
+        let d = self.drive;
+        let pl = &d.planetary;
+        let peak = d
+            .engine
+            .full_load
+            .y()
+            .iter()
+            .fold(0.0, |m: f64, &t| m.max(t));
+        let engine_ring = pl.torques(peak).1;
+        let capacity = engine_ring + d.motor.max_torque(p.motor_speed) * pl.motor_ratio;
+        let over = if capacity > 0.0 {
+            p.ring_torque / capacity - 1.0
+        } else {
+            1.0
+        };
+        let limit = if p.beyond && w.force > 0.0 {
+            Limit::Motor
+        } else if grip.is_some_and(|g| w.force > g) {
+            Limit::Grip
+        } else {
+            Limit::None
+        };
+        Step { w, p, limit, over }
+    }
+}
+
+impl Candidates for Ctx<'_> {
+    type Step = Step;
+
+    fn evaluate(&self, s: &CycleStep, v0: f64, v: f64) -> Step {
+        let v_mean = 0.5 * (v0 + v);
+        let c = self.chain.chain(v_mean, (v - v0) / s.h, s.sin, s.cos);
+        let w = Wheels::of(v, v_mean, &c.k);
+        let p = self.choose(c.k.motor_speed.max(0.0), c.torque);
+        let grip = c.bound.then(|| self.chain.body.grip_force(s.cos));
+        let mut step = self.step(w, p, grip);
+        // Beyond every point: the search's margin is the ring's torque over its most.
+        if p.beyond {
+            step.over = step.over.max(1e-9);
+        }
+        step
+    }
+
+    fn wheels(t: &Step) -> &Wheels {
+        &t.w
+    }
+
+    fn wheels_mut(t: &mut Step) -> &mut Wheels {
+        &mut t.w
+    }
+
+    fn limit(t: &Step) -> Limit {
+        t.limit
+    }
+
+    fn unlimit(t: &mut Step) {
+        t.limit = Limit::None;
+    }
+
+    fn margin(&self, s: &CycleStep, t: &Step) -> f64 {
+        let grip = t.w.force / self.chain.body.grip_force(s.cos).max(1e-9) - 1.0;
+        grip.max(t.over)
+    }
+
+    fn idle(&self, t: &mut Step, _h: f64) {
+        *t = self.step(t.w, Point::default(), None);
+    }
+}
