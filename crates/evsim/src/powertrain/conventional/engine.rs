@@ -67,6 +67,11 @@ impl Engine {
         }
     }
 
+    /// The full-load curve's highest torque, N·m.
+    pub fn peak_torque(&self) -> f64 {
+        self.full_load.y().iter().fold(0.0, |m: f64, &t| m.max(t))
+    }
+
     /// The friction mean effective pressure at speed `w` (rad/s), Pa.
     pub fn fmep(&self, w: f64) -> f64 {
         let n = w / RPM / 1000.0;

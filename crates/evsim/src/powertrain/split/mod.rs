@@ -20,8 +20,6 @@ pub mod file;
 pub(crate) mod run;
 mod step;
 
-pub use step::ENGINE_SPEEDS;
-
 use crate::components::battery::Pack;
 use crate::components::inverter::Inverter;
 use crate::components::map_motor::MapMotor;
@@ -78,6 +76,45 @@ pub struct PowerSplit {
     pub planetary: Planetary,
     /// The energy management (ECMS).
     pub control: Control,
+    /// The engine's operating line: the speed of least fuel for each brake power (W → rad/s).
+    pub line: Table1,
+}
+
+/// The powers the operating line is worked out at, evenly from none to the most.
+const LINE_POWERS: usize = 40;
+/// The speeds each power's least fuel is sought among, evenly from idle to the top speed.
+const LINE_SPEEDS: usize = 200;
+
+/// The engine's operating line (warm): for each brake power from none to its most, the speed
+/// at which it burns least giving it within its full load.
+pub fn operating_line(e: &Engine) -> crate::error::Result<Table1> {
+    let speed =
+        |i: usize| e.idle_speed + (e.max_speed - e.idle_speed) * i as f64 / LINE_SPEEDS as f64;
+    let most = (0..=LINE_SPEEDS)
+        .map(|i| speed(i) * e.max_torque(speed(i)))
+        .fold(0.0, f64::max);
+    let mut powers = Vec::with_capacity(LINE_POWERS + 1);
+    let mut speeds = Vec::with_capacity(LINE_POWERS + 1);
+    for k in 0..=LINE_POWERS {
+        let p = most * k as f64 / LINE_POWERS as f64;
+        let best = (0..=LINE_SPEEDS)
+            .map(speed)
+            .filter(|&w| p / w <= e.max_torque(w))
+            .map(|w| (e.at(w, p / w, 1.0).fuel, w))
+            .fold(
+                (f64::INFINITY, e.idle_speed),
+                |b, c| if c.0 < b.0 { c } else { b },
+            );
+        powers.push(p);
+        speeds.push(best.1);
+    }
+    Table1::new(
+        "",
+        "engine.operating_line_power_w",
+        "engine.operating_line_speed",
+        powers,
+        speeds,
+    )
 }
 
 /// The drive at one operating point.
@@ -124,8 +161,23 @@ impl PowerSplit {
     /// engine outside idle to its top speed.
     pub fn point(
         &self,
+        at: (f64, f64),
+        engine: Option<(f64, f64)>,
+        cold: f64,
+        room: PackRoom,
+    ) -> Option<Point> {
+        let w_e = engine.map_or(0.0, |(w, _)| w);
+        let most = self.engine.max_torque(w_e);
+        self.point_knowing(at, engine, most, cold, room)
+    }
+
+    /// [`PowerSplit::point`] where the engine's full-load torque at its speed is known
+    /// (`most`).
+    pub(crate) fn point_knowing(
+        &self,
         (w_r, t_r): (f64, f64),
         engine: Option<(f64, f64)>,
+        most: f64,
         cold: f64,
         room: PackRoom,
     ) -> Option<Point> {
@@ -140,7 +192,6 @@ impl PowerSplit {
         if w_s.abs() > self.generator.max_speed_rad_s || w_m > self.motor.max_speed_rad_s {
             return None;
         }
-        let most = e.max_torque(w_e);
         let t_e = if engine.is_some() {
             t_e.clamp(0.0, most)
         } else {

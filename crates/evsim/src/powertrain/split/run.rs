@@ -108,6 +108,7 @@ impl Drive for PowerSplit {
             cold: self.warmup.friction_factor(b.node.engine_c),
             room: sp.room,
             costing: sp.costing,
+            engine_ring: self.planetary.torques(self.engine.peak_torque()).1,
         };
         let (step, delivered) = toward(&ctx, &mut core.totals.limits, s, core.v, ask);
         let (w, p) = (step.w, step.p);

@@ -10,9 +10,6 @@ use crate::powertrain::{Limit, Wheels};
 use crate::run::prepared::CycleStep;
 use crate::run::search::Candidates;
 
-/// The engine speeds ECMS tries, evenly from idle to the top speed.
-pub const ENGINE_SPEEDS: usize = 8;
-
 /// A step at a candidate end speed.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Step {
@@ -30,6 +27,8 @@ pub(super) struct Ctx<'a> {
     pub(super) cold: f64,
     pub(super) room: PackRoom,
     pub(super) costing: Costing,
+    /// The most torque the engine gives the ring (at its peak torque), N·m.
+    pub(super) engine_ring: f64,
 }
 
 impl Ctx<'_> {
@@ -51,17 +50,23 @@ impl Ctx<'_> {
         let off = d.point((w_r, t_r), None, self.cold, self.room);
         take(off, false);
         if t_r > 0.0 {
-            for i in 0..ENGINE_SPEEDS {
-                let w_e = e.idle_speed
-                    + (e.max_speed - e.idle_speed) * i as f64 / (ENGINE_SPEEDS - 1) as f64;
+            // The engine on its operating line at each power level, its speed held where the
+            // generator can turn (`ω_MG1 = (1 + k)·ω_e − k·ω_ring` within its top speed).
+            let pl = &d.planetary;
+            let (k, w_g) = (pl.ring_over_sun, d.generator.max_speed_rad_s);
+            let lo = ((k * w_r - w_g) / (1.0 + k)).max(e.idle_speed);
+            let hi = ((k * w_r + w_g) / (1.0 + k)).min(e.max_speed);
+            let p_most = d.line.x().last().copied().unwrap_or(0.0);
+            for i in 1..=ECMS_LEVELS {
+                let p = p_most * i as f64 / ECMS_LEVELS as f64;
+                let w_e = d.line.eval(p).clamp(lo, hi.max(lo));
                 let most = e.max_torque(w_e);
-                for k in 1..=ECMS_LEVELS {
-                    let t_e = most * k as f64 / ECMS_LEVELS as f64;
-                    take(
-                        d.point((w_r, t_r), Some((w_e, t_e)), self.cold, self.room),
-                        true,
-                    );
-                }
+                let t_e = (p / w_e).min(most);
+                let at = Some((w_e, t_e));
+                take(
+                    d.point_knowing((w_r, t_r), at, most, self.cold, self.room),
+                    true,
+                );
             }
         }
         best.or(off).unwrap_or(Point {
@@ -78,14 +83,7 @@ impl Ctx<'_> {
         };
         let d = self.drive;
         let pl = &d.planetary;
-        let peak = d
-            .engine
-            .full_load
-            .y()
-            .iter()
-            .fold(0.0, |m: f64, &t| m.max(t));
-        let engine_ring = pl.torques(peak).1;
-        let capacity = engine_ring + d.motor.max_torque(p.motor_speed) * pl.motor_ratio;
+        let capacity = self.engine_ring + d.motor.max_torque(p.motor_speed) * pl.motor_ratio;
         let over = if capacity > 0.0 {
             p.ring_torque / capacity - 1.0
         } else {

@@ -255,8 +255,11 @@ impl VehicleFile {
         if control.strategy != crate::powertrain::parallel::control::Strategy::Ecms {
             return Err(Error::invalid(o, "hybrid.controller", "a power split takes \"ecms\" (its engine's speed is free: the rule-based controller has no rule for it)"));
         }
+        let engine = e.build(o)?;
+        let line = crate::powertrain::split::operating_line(&engine)?;
         Ok(Powertrain::PowerSplit(PowerSplit {
-            engine: e.build(o)?,
+            line,
+            engine,
             warmup: e.warmup(o)?,
             fuel,
             tank_kg,
