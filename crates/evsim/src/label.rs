@@ -176,8 +176,14 @@ pub fn label_at(vehicle: &Vehicle, ambient_c: Option<f64>) -> Result<Label> {
     let fuel = match (city_fuel, highway_fuel) {
         (Some(_), Some((name, hwfet_mpg, hwfet_co2))) => {
             let ftp = cycle_run(vehicle, "ftp75", ambient_c)?;
-            ftp.test_fuel_economy()
-                .map(|ftp| FuelLabel::derived(&name, ftp, (hwfet_mpg, hwfet_co2)))
+            let corrected = ftp.hybrid.is_some();
+            ftp.test_fuel_economy().map(|t| {
+                let mut l = FuelLabel::derived(&name, t, (hwfet_mpg, hwfet_co2));
+                if corrected {
+                    l.method = "derived 5-cycle of J1711-corrected tests".to_string();
+                }
+                l
+            })
         }
         _ => None,
     };

@@ -42,7 +42,7 @@ pub fn label_table(out: &mut impl Write, l: &evsim::label::Label) -> io::Result<
     if let Some(f) = &l.fuel {
         row(
             out,
-            "mpg (unadjusted: FTP, HWFET)",
+            "mpg (unadjusted tests: FTP, HWFET)",
             f.ftp_mpg_unadjusted,
             f.hwfet_mpg_unadjusted,
             1,

@@ -51,6 +51,39 @@ pub(crate) struct Books {
     pub electric_s: f64,
 }
 
+/// What a hybrid keeps to be quick: the chain's constants to its driven shaft (no envelope
+/// there: each hybrid tests its machines' and engine's own), and the pack's step constants.
+pub(crate) struct Cache {
+    pub chain: crate::chassis::kinematics::ChainConstants<f64>,
+    pub constants: StepConstants,
+}
+
+impl Cache {
+    /// At a run's start (the pack's constants worked out at the first step).
+    pub(crate) fn new(ch: &Chassis, pack: &Pack) -> Self {
+        Cache {
+            chain: crate::chassis::kinematics::ChainConstants::new(
+                ch,
+                crate::components::map_motor::Envelope::unbounded(),
+            ),
+            constants: pack.constants(f64::NAN),
+        }
+    }
+
+    /// The pack's parameters changed (a thermal step's): its constants are worked out anew.
+    pub(crate) fn changed(&mut self, pack: &Pack, changed: bool) {
+        if changed {
+            self.constants = pack.constants(f64::NAN);
+        }
+    }
+}
+
+/// A hybrid run's net energy from its stores as its test counts it: the fuel's (the pack's
+/// net change is reported and judged beside it, J1711), J.
+pub(crate) fn net_energy_j(core: &Core) -> f64 {
+    core.totals.sum(at::FUEL)
+}
+
 /// A step's pack: its circuit, the auxiliaries it serves (W), its room for the machines and
 /// the cost's terms.
 pub(crate) struct StepPack {

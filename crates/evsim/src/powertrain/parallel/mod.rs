@@ -205,7 +205,7 @@ impl Parallel {
         }
         self.electrics(&mut s, w_in, t);
         if s.dc < room.charge {
-            let t = self.torque_for_dc(w_in, t, room.charge);
+            let t = torque_for_dc(&self.motor, &self.inverter, w_in, t, room.charge);
             self.electrics(&mut s, w_in, t);
             s.regen_limit = crate::powertrain::Limit::Battery;
         }
@@ -251,7 +251,7 @@ impl Parallel {
         // it gives (the engine gives more, to its full load).
         if s.dc < room.charge || s.dc > room.discharge {
             let target = s.dc.clamp(room.charge, room.discharge);
-            let t_fit = self.torque_for_dc(w_in, t_m, target);
+            let t_fit = torque_for_dc(&self.motor, &self.inverter, w_in, t_m, target);
             let t_e_fit = t_in - t_fit;
             t_e = t_e_fit.clamp(0.0, most);
             t_m = t_in - t_e;
@@ -276,51 +276,57 @@ impl Parallel {
         s.electrical = electrical;
         s.dc = Inverter::new(&self.inverter).dc_side(electrical);
     }
+}
 
-    /// The machine torque between 0 and `t` (same sign) whose DC-side power is `target`
-    /// (which lies between 0's and `t`'s): bisection, the DC power rising with the torque.
-    fn torque_for_dc(&self, w: f64, t: f64, target: f64) -> f64 {
-        let dc = |t: f64| {
-            let (e, _) = self.motor.electrical_power(w, t);
-            Inverter::new(&self.inverter).dc_side(e)
-        };
-        // At zero torque the machine draws its no-load loss: a target beyond it takes 0.
-        let (mut lo, mut hi) = if t >= 0.0 { (0.0, t) } else { (t, 0.0) };
-        if (dc(lo) - target) * (dc(hi) - target) > 0.0 {
-            return if (dc(0.0) - target).abs() < (dc(t) - target).abs() {
-                0.0
-            } else {
-                t
-            };
-        }
-        // False position with the Illinois halving (the DC power is nearly linear in the
-        // torque): to 10⁻⁹ of the target within it, or the bracket to 10⁻¹² of the torque.
-        let (mut f_lo, mut f_hi) = (dc(lo) - target, dc(hi) - target);
-        for _ in 0..60 {
-            if hi - lo <= 1e-12 * t.abs().max(1.0) {
-                break;
-            }
-            let x = hi - f_hi * (hi - lo) / (f_hi - f_lo);
-            let x = if x > lo && x < hi { x } else { 0.5 * (lo + hi) };
-            let f = dc(x) - target;
-            // Close enough, and on the side that keeps within the target.
-            if f.abs() <= 1e-9 * target.abs().max(1.0) && (t >= 0.0) == (f <= 0.0) {
-                return x;
-            }
-            if f > 0.0 {
-                (hi, f_hi) = (x, f);
-                f_lo *= 0.5;
-            } else {
-                (lo, f_lo) = (x, f);
-                f_hi *= 0.5;
-            }
-        }
-        // The side that keeps within the target.
-        if t >= 0.0 {
-            lo
+/// The torque of `motor` at speed `w`, between 0 and `t` (same sign), whose DC side through
+/// `inverter` is `target` (which lies between 0's and `t`'s), on the side that keeps within
+/// it: false position, the DC power rising with the torque. Both hybrids hold a machine to
+/// the pack's room with it.
+pub(crate) fn torque_for_dc(
+    motor: &MapMotor,
+    inverter: &Table1,
+    w: f64,
+    t: f64,
+    target: f64,
+) -> f64 {
+    let inverter = Inverter::new(inverter);
+    let dc = |t: f64| inverter.dc_side(motor.electrical_power(w, t).0);
+    // At zero torque the machine draws its no-load loss: a target beyond it takes 0.
+    let (mut lo, mut hi) = if t >= 0.0 { (0.0, t) } else { (t, 0.0) };
+    if (dc(lo) - target) * (dc(hi) - target) > 0.0 {
+        return if (dc(0.0) - target).abs() < (dc(t) - target).abs() {
+            0.0
         } else {
-            hi
+            t
+        };
+    }
+    // False position with the Illinois halving (the DC power is nearly linear in the
+    // torque): to 10⁻⁹ of the target within it, or the bracket to 10⁻¹² of the torque.
+    let (mut f_lo, mut f_hi) = (dc(lo) - target, dc(hi) - target);
+    for _ in 0..60 {
+        if hi - lo <= 1e-12 * t.abs().max(1.0) {
+            break;
         }
+        let x = hi - f_hi * (hi - lo) / (f_hi - f_lo);
+        let x = if x > lo && x < hi { x } else { 0.5 * (lo + hi) };
+        let f = dc(x) - target;
+        // Close enough, and on the side that keeps within the target.
+        if f.abs() <= 1e-9 * target.abs().max(1.0) && (t >= 0.0) == (f <= 0.0) {
+            return x;
+        }
+        if f > 0.0 {
+            (hi, f_hi) = (x, f);
+            f_lo *= 0.5;
+        } else {
+            (lo, f_lo) = (x, f);
+            f_hi *= 0.5;
+        }
+    }
+    // The side that keeps within the target.
+    if t >= 0.0 {
+        lo
+    } else {
+        hi
     }
 }
 

@@ -1,13 +1,11 @@
 //! The parallel hybrid as the run loops see it: its step (the controller's split of least cost
 //! over the gears, `step`), the books both hybrids keep (`books`), and its gear's own.
 
-use super::books::{Books, Taken};
+use super::books::{self, Books, Cache, Taken};
 use super::step::Ctx;
 use super::{Parallel, Split};
-use crate::chassis::kinematics::ChainConstants;
 use crate::chassis::Chassis;
-use crate::components::battery::{Pack, StepConstants};
-use crate::components::map_motor::Envelope;
+use crate::components::battery::Pack;
 use crate::error::Result;
 use crate::powertrain::{Drive, Powertrain, Start};
 use crate::results::Run;
@@ -61,12 +59,6 @@ pub(crate) struct State {
     in_gear: Vec<usize>,
 }
 
-/// What the hybrid keeps to be quick.
-pub(crate) struct Cache {
-    chain: ChainConstants<f64>,
-    constants: StepConstants,
-}
-
 impl Drive for Parallel {
     type State = State;
     type Cache = Cache;
@@ -105,10 +97,7 @@ impl Drive for Parallel {
             shifts: 0,
             in_gear: vec![0; self.engine.gearbox.ratios.len()],
         };
-        let cache = Cache {
-            chain: ChainConstants::new(ch, Envelope::unbounded()),
-            constants: self.battery.constants(f64::NAN),
-        };
+        let cache = Cache::new(ch, &self.battery);
         (state, cache)
     }
 
@@ -173,15 +162,11 @@ impl Drive for Parallel {
     }
 
     fn changed(&self, _st: &mut State, cache: &mut Cache, pack: bool) {
-        if pack {
-            cache.constants = self.battery.constants(f64::NAN);
-        }
+        cache.changed(&self.battery, pack);
     }
 
     fn net_energy_j(core: &Core) -> f64 {
-        // The fuel's: a hybrid's test result is its fuel, the pack's net change reported and
-        // judged beside it (J1711).
-        core.totals.sum(at::FUEL)
+        books::net_energy_j(core)
     }
 
     fn losses_j(core: &Core) -> (f64, f64) {

@@ -3,7 +3,7 @@
 //! whose ring drives the final drive, with the traction machine (MG2) on the ring through a
 //! reduction gear. It is composed of the parts the other drives have: the conventional drive's
 //! engine, warm-up and fuel, two map machines, an inverter and a pack, and the parallel
-//! hybrid's energy management (`parallel::control`: ECMS) and summary.
+//! hybrid's energy management (`parallel::control`: ECMS), books and summary.
 //!
 //! The planetary's speeds (Willis): `(1 + k)·ω_carrier = ω_sun + k·ω_ring`, `k` the ring's
 //! teeth over the sun's. Its torques, lossless and at steady speed: the engine's torque `T_e`
@@ -25,7 +25,7 @@ use crate::components::inverter::Inverter;
 use crate::components::map_motor::MapMotor;
 use crate::powertrain::conventional::engine::Operating;
 use crate::powertrain::conventional::{Engine, Fuel, Warmup};
-use crate::powertrain::parallel::{Control, Mode, PackRoom};
+use crate::powertrain::parallel::{torque_for_dc, Control, Mode, PackRoom};
 use crate::table::Table1;
 
 /// The planetary gear set and MG2's reduction.
@@ -42,6 +42,16 @@ impl Planetary {
     /// `w_r`, rad/s.
     pub fn sun_speed(&self, w_e: f64, w_r: f64) -> f64 {
         (1.0 + self.ring_over_sun) * w_e - self.ring_over_sun * w_r
+    }
+
+    /// The engine speeds at which the sun turns within `±w_sun_max` with the ring at `w_r`
+    /// (Willis's relation solved for the carrier), rad/s: (lowest, highest).
+    pub fn carrier_speeds(&self, w_r: f64, w_sun_max: f64) -> (f64, f64) {
+        let k = self.ring_over_sun;
+        (
+            (k * w_r - w_sun_max) / (1.0 + k),
+            (k * w_r + w_sun_max) / (1.0 + k),
+        )
     }
 
     /// The engine's torque `t_e` split: (on the sun, on the ring), N·m.
@@ -231,9 +241,11 @@ impl PowerSplit {
         }
         self.electrics(&mut p, t_m);
         if p.dc < room.charge && p.mode == Mode::Regen {
-            // The pack takes no more: the machine regenerates less.
-            let scale = room.charge / p.dc;
-            self.electrics(&mut p, t_m * scale * (1.0 - 1e-9));
+            // The pack takes no more: MG2 regenerates less (MG1 turns free, drawing nothing).
+            let generator_dc = p.dc - Inverter::new(&self.inverter).dc_side(p.motor_electrical);
+            let target = room.charge - generator_dc;
+            let t = torque_for_dc(&self.motor, &self.inverter, p.motor_speed, t_m, target);
+            self.electrics(&mut p, t);
             p.regen_limit = crate::powertrain::Limit::Battery;
         }
         if p.dc > room.discharge * (1.0 + 1e-12) || p.dc < room.charge * (1.0 + 1e-12) {

@@ -1,14 +1,12 @@
-//! The power split as the run loops see it: its step (ECMS over the engine off and a grid of
-//! engine speeds and torques, `step`), and the books both hybrids keep (`parallel::books`).
+//! The power split as the run loops see it: its step (ECMS over the engine off and the engine
+//! on its operating line, `step`), and the books both hybrids keep (`parallel::books`).
 
 use super::step::Ctx;
 use super::{Point, PowerSplit};
-use crate::chassis::kinematics::ChainConstants;
 use crate::chassis::Chassis;
-use crate::components::battery::{Pack, PackFlows, StepConstants};
-use crate::components::map_motor::Envelope;
+use crate::components::battery::{Pack, PackFlows};
 use crate::error::Result;
-use crate::powertrain::parallel::books::{Books, Taken};
+use crate::powertrain::parallel::books::{self, Books, Cache, Taken};
 use crate::powertrain::{Drive, Powertrain, Start, Wheels};
 use crate::results::Run;
 use crate::run::core::Core;
@@ -49,12 +47,6 @@ pub(crate) const COLUMNS: &[&str] = &[
 
 const RPM: f64 = 30.0 / std::f64::consts::PI;
 
-/// What the power split keeps to be quick.
-pub(crate) struct Cache {
-    chain: ChainConstants<f64>,
-    constants: StepConstants,
-}
-
 impl Drive for PowerSplit {
     type State = Books;
     type Cache = Cache;
@@ -81,10 +73,7 @@ impl Drive for PowerSplit {
             (row[20], row[21]) = (c.ocv_v, books.pack.soc);
             h.push(&row);
         }
-        let cache = Cache {
-            chain: ChainConstants::new(ch, Envelope::unbounded()),
-            constants: self.battery.constants(f64::NAN),
-        };
+        let cache = Cache::new(ch, &self.battery);
         (books, cache)
     }
 
@@ -143,13 +132,11 @@ impl Drive for PowerSplit {
     }
 
     fn changed(&self, _st: &mut Books, cache: &mut Cache, pack: bool) {
-        if pack {
-            cache.constants = self.battery.constants(f64::NAN);
-        }
+        cache.changed(&self.battery, pack);
     }
 
     fn net_energy_j(core: &Core) -> f64 {
-        core.totals.sum(at::FUEL)
+        books::net_energy_j(core)
     }
 
     fn losses_j(core: &Core) -> (f64, f64) {

@@ -1,6 +1,6 @@
 //! One step of the power split at a candidate end speed: the chassis's chain to the ring,
-//! ECMS over the engine off and a grid of engine speeds and torques, and the limits the
-//! searches need.
+//! ECMS over the engine off and the engine at power levels on its operating line, and the
+//! limits the searches need.
 
 use super::{Point, PowerSplit};
 use crate::chassis::kinematics::{friction_brake, ChainConstants};
@@ -33,8 +33,8 @@ pub(super) struct Ctx<'a> {
 
 impl Ctx<'_> {
     /// The point of least cost with the ring at `w_r` asking `t_r`: the engine off, and,
-    /// driving, the engine at each speed of the grid and each torque level; the engine off's
-    /// point where none delivers.
+    /// driving, the engine at each power level on its operating line; the engine off's point
+    /// where none delivers.
     fn choose(&self, w_r: f64, t_r: f64) -> Point {
         let d = self.drive;
         let e = &d.engine;
@@ -52,10 +52,8 @@ impl Ctx<'_> {
         if t_r > 0.0 {
             // The engine on its operating line at each power level, its speed held where the
             // generator can turn (`ω_MG1 = (1 + k)·ω_e − k·ω_ring` within its top speed).
-            let pl = &d.planetary;
-            let (k, w_g) = (pl.ring_over_sun, d.generator.max_speed_rad_s);
-            let lo = ((k * w_r - w_g) / (1.0 + k)).max(e.idle_speed);
-            let hi = ((k * w_r + w_g) / (1.0 + k)).min(e.max_speed);
+            let (lo, hi) = d.planetary.carrier_speeds(w_r, d.generator.max_speed_rad_s);
+            let (lo, hi) = (lo.max(e.idle_speed), hi.min(e.max_speed));
             let p_most = d.line.x().last().copied().unwrap_or(0.0);
             for i in 1..=ECMS_LEVELS {
                 let p = p_most * i as f64 / ECMS_LEVELS as f64;
