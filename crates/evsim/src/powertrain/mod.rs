@@ -13,7 +13,9 @@
 //! - [`conventional`]: the conventional drive, an engine through a stepped gearbox burning a fuel;
 //! - [`parallel`]: the parallel (P2) hybrid, the conventional drive's engine and gearbox with a
 //!   machine and a pack between them, and its energy management;
-//! - [`split`]: the power-split hybrid, an engine and two machines on a planetary gear set.
+//! - [`two_motor`]: the two-machine hybrids, an engine and two machines on a planetary gear set
+//!   (a power split) or the engine on the generator with a clutch to the wheels (series,
+//!   series-parallel).
 //!
 //! A kind gives its step (a candidate end speed's figures, its limits, the search where one
 //! binds), its state and caches, its ledger lines, its history columns and its summary; the run
@@ -26,7 +28,7 @@ pub mod dc;
 pub mod electric;
 pub mod ideal;
 pub mod parallel;
-pub mod split;
+pub mod two_motor;
 
 pub(crate) use crate::chassis::kinematics::Wheels;
 use crate::chassis::Chassis;
@@ -43,7 +45,7 @@ pub use dc::DcTraction;
 pub use electric::Electric;
 pub use ideal::Ideal;
 pub use parallel::Parallel;
-pub use split::PowerSplit;
+pub use two_motor::TwoMotor;
 
 /// A vehicle's powertrain: one variant per kind. (The hybrid, an engine drive and an electric
 /// one, is the largest; a vehicle is built once and borrowed by every run, so its size costs
@@ -61,8 +63,9 @@ pub enum Powertrain {
     Conventional(Conventional),
     /// A parallel hybrid: an engine and a machine at the gearbox's input, a pack.
     Parallel(Parallel),
-    /// A power-split hybrid: an engine and two machines on a planetary gear set, a pack.
-    PowerSplit(PowerSplit),
+    /// A two-machine hybrid: an engine, a generator and a traction machine, coupled by a
+    /// planetary gear set (a power split) or in series with a clutch to the wheels, a pack.
+    TwoMotor(TwoMotor),
 }
 
 /// Runs `$body` with `$p` bound to the powertrain `$pt`'s own kind (a reference to the
@@ -75,7 +78,7 @@ macro_rules! each_drive {
             $crate::powertrain::Powertrain::Ideal($p) => $body,
             $crate::powertrain::Powertrain::Conventional($p) => $body,
             $crate::powertrain::Powertrain::Parallel($p) => $body,
-            $crate::powertrain::Powertrain::PowerSplit($p) => $body,
+            $crate::powertrain::Powertrain::TwoMotor($p) => $body,
         }
     };
 }
@@ -90,7 +93,7 @@ impl Powertrain {
             Powertrain::Ideal(_) => "ideal",
             Powertrain::Conventional(_) => "conventional",
             Powertrain::Parallel(_) => "parallel",
-            Powertrain::PowerSplit(_) => "power_split",
+            Powertrain::TwoMotor(p) => p.coupling.kind(),
         }
     }
 

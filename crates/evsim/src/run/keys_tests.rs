@@ -154,10 +154,11 @@ fn not_drawn(key: &str) -> bool {
         || key.starts_with("engine.")
         || key.starts_with("transmission.")
         || key.starts_with("fuel.")
-        // The hybrids' controller and a power split's gear set and generator
-        // (`powertrain::{parallel, split}`, held by their own tests; no fast path).
+        // The hybrids' controller and the two-machine hybrids' couplings and generator
+        // (`powertrain::{parallel, two_motor}`, held by their own tests; no fast path).
         || key.starts_with("hybrid.")
         || key.starts_with("planetary.")
+        || key.starts_with("series.")
         || key.starts_with("generator.")
         // A DC machine's controller, which takes no fast path.
         || key.starts_with("motor.gain_controller.")

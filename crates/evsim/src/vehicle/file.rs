@@ -17,7 +17,7 @@ use crate::keys::{self, Key, Reader};
 use crate::powertrain::conventional::file::{EngineFile, FuelFile, TransmissionFile};
 use crate::powertrain::ideal::file::IdealFile;
 use crate::powertrain::parallel::file::HybridFile;
-use crate::powertrain::split::file::PlanetaryFile;
+use crate::powertrain::two_motor::file::{PlanetaryFile, SeriesFile};
 use crate::powertrain::Powertrain;
 use crate::table::Table1;
 use crate::thermal::file::ThermalFile;
@@ -34,7 +34,7 @@ section! {
     pub(super) struct VehicleFile, defaults VehicleFileDefaults {
         name: String => (required) ["", "text", None, "the vehicle's name, in outputs", Set("\"My sedan\"")];
         description: String => (optional "none") ["", "text", None, "free text", Commented("\"where the values come from\"")];
-        powertrain: String => (given_or "electric".to_string(), shown "\"electric\"") ["", "\"electric\", \"conventional\", \"parallel\", \"power_split\" or \"ideal\"", None, "what drives the wheels: a battery-electric drive ([motor], [inverter], [battery], [charger]), an engine through a gearbox ([engine], [transmission], [fuel]), a parallel hybrid of the two ([engine], [transmission], [fuel], [motor], [inverter], [battery], [hybrid]), a power-split hybrid ([engine], [fuel], [generator], [motor], [planetary], [inverter], [battery], [hybrid]), or an ideal drive of fixed efficiency ([ideal])", Commented("\"electric\"")];
+        powertrain: String => (given_or "electric".to_string(), shown "\"electric\"") ["", "\"electric\", \"conventional\", \"parallel\", \"power_split\", \"series\" or \"ideal\"", None, "what drives the wheels: a battery-electric drive ([motor], [inverter], [battery], [charger]), an engine through a gearbox ([engine], [transmission], [fuel]), a parallel hybrid of the two ([engine], [transmission], [fuel], [motor], [inverter], [battery], [hybrid]), a power-split hybrid ([engine], [fuel], [generator], [motor], [planetary], [inverter], [battery], [hybrid]), a series or series-parallel hybrid (the same with [series] for [planetary]), or an ideal drive of fixed efficiency ([ideal])", Commented("\"electric\"")];
         body: BodyFile => (section) [];
         road_load: RoadLoadFile => (section) [];
         driveline: DrivelineFile => (section) [];
@@ -48,6 +48,7 @@ section! {
         fuel: FuelFile => (section optional) [];
         hybrid: HybridFile => (section optional) [];
         planetary: PlanetaryFile => (section optional) [];
+        series: SeriesFile => (section optional) [];
         brakes: BrakesFile => (section default) [];
         aux: AuxFile => (section default) [];
         limits: LimitsFile => (section optional) [];
@@ -205,6 +206,7 @@ impl VehicleFile {
             "hybrid" => self.hybrid = Some(v.try_into()?),
             "generator" => self.generator = Some(v.try_into()?),
             "planetary" => self.planetary = Some(v.try_into()?),
+            "series" => self.series = Some(v.try_into()?),
             "brakes" => self.brakes = v.try_into()?,
             "aux" => self.aux = v.try_into()?,
             "limits" => self.limits = Some(v.try_into()?),
@@ -279,7 +281,9 @@ impl VehicleFile {
         require_non_negative(o, "aux.power_w", self.aux.power_w)?;
         require_non_negative(o, "inverter.standby_w", self.inverter.standby_w)?;
         let powertrain = match conventional {
-            _ if self.kind() == "power_split" => self.power_split(o, motor, rotor, pack)?,
+            _ if ["power_split", "series"].contains(&self.kind().as_str()) => {
+                self.two_motor(o, motor, rotor, pack)?
+            }
             Some(c) if self.kind() == "parallel" => self.parallel(o, c, motor, rotor, pack)?,
             Some(c) => Powertrain::Conventional(c),
             None => self.powertrain(o, motor, ideal, pack)?,

@@ -11,6 +11,7 @@ const PAPER: &str = include_str!("../../../../../scenarios/paper.toml");
 const IDEAL: &str = include_str!("../../../../../vehicles/ideal-drive-model-3-chassis.toml");
 const CAMRY: &str = include_str!("../../../../../vehicles/toyota-camry-le-2.5-8at-2022.toml");
 const PRIUS: &str = include_str!("../../../../../vehicles/toyota-prius-2022.toml");
+const ACCORD: &str = include_str!("../../../../../vehicles/honda-accord-hybrid-2022.toml");
 const ELANTRA_HYBRID: &str =
     include_str!("../../../../../vehicles/hyundai-elantra-hybrid-blue-2022.toml");
 
@@ -252,6 +253,9 @@ fn base_for(path: &str) -> toml::Table {
     if path.starts_with("planetary.") {
         return table(PRIUS);
     }
+    if path.starts_with("series.") {
+        return table(ACCORD);
+    }
     if conventional(path) {
         return table(CAMRY);
     }
@@ -352,6 +356,8 @@ fn every_missing_required_key_is_named_at_once() {
             table(IDEAL)
         } else if k.path.starts_with("planetary.") {
             table(PRIUS)
+        } else if k.path.starts_with("series.") {
+            table(ACCORD)
         } else if conventional(k.path) {
             table(CAMRY)
         } else {

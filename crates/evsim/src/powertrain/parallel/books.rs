@@ -39,8 +39,9 @@ pub(crate) mod sum {
 
 /// What a hybrid carries from step to step besides its own (a gear).
 pub(crate) struct Books {
-    /// Whether the engine ran in the last step.
+    /// Whether the engine ran in the last step, and for how long since it started, s.
     pub on: bool,
+    pub on_s: f64,
     pub pack: PackState,
     pub node: Node,
     pub t0: f64,
@@ -118,6 +119,7 @@ impl Books {
     ) -> Self {
         Books {
             on: false,
+            on_s: 0.0,
             pack: pack.initial_state(soc_initial),
             node: warmup.start(start.engine_c),
             t0: core.t0,
@@ -155,6 +157,7 @@ impl Books {
             costing: Costing {
                 equivalence: control.equivalence_at(soc),
                 start_w: control.start_fuel_j / h,
+                held: self.on && self.on_s < control.min_on_s,
                 circuit,
                 aux,
             },
@@ -184,7 +187,14 @@ impl Books {
     ) -> PackFlows {
         let h = s.h;
         let flows = pack.step(&mut self.pack, kc, &sp.circuit, t.dc + sp.aux);
-        self.on = t.mode == Mode::Engine;
+        let on = t.mode == Mode::Engine;
+        // The time since the engine started: from a start's step on.
+        self.on_s = match (on, self.on) {
+            (true, true) => self.on_s + h,
+            (true, false) => h,
+            (false, _) => 0.0,
+        };
+        self.on = on;
         let (op, m) = (t.engine, &mut self.sums);
         m[sum::FUEL] += t.fuel * h;
         m[sum::FRICTION] += op.friction * h;

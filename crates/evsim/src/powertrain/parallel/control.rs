@@ -69,6 +69,8 @@ pub struct Control {
     pub equivalence_soc_gain: f64,
     /// The fuel of an engine start, J.
     pub start_fuel_j: f64,
+    /// Once started, the engine runs at least this long while the car drives, s.
+    pub min_on_s: f64,
 }
 
 impl Control {
@@ -113,11 +115,13 @@ impl Control {
 }
 
 /// What the equivalent-consumption cost works with over a step: the factor, a start's fuel
-/// over the step, W, and the pack's circuit with the auxiliaries it serves, W.
+/// over the step, W, whether the engine is held on (started less than its minimum on-time
+/// ago: no electric driving), and the pack's circuit with the auxiliaries it serves, W.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Costing {
     pub equivalence: f64,
     pub start_w: f64,
+    pub held: bool,
     pub circuit: crate::components::battery::Circuit,
     pub aux: f64,
 }
@@ -155,6 +159,7 @@ mod tests {
             charge_power_w: 6e3,
             equivalence: 2.6,
             start_fuel_j: 0.0,
+            min_on_s: 0.0,
         }
     }
 

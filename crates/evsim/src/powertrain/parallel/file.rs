@@ -24,6 +24,7 @@ section! {
         equivalence: f64 => (default 2.6) ["", "> 0", Some((1.5, 4.0)), "fuel power per watt of the pack's source power at soc_target, in choosing a gear and (ecms) the split: about 1 over the engine's and the machine's efficiency in charging", Commented("2.6")];
         equivalence_soc_gain: f64 => (default 1.0) ["", "≥ 0", Some((0.2, 3.0)), "ecms: the factor times 1 + this × (soc_target − soc)/(soc_target − soc_low), within a quarter and four times equivalence", Commented("1.0")];
         engine_start_fuel_g: f64 => (default 0.1) ["g", "≥ 0", Some((0.0, 1.0)), "the fuel of each engine start", Commented("0.1")];
+        engine_min_on_s: f64 => (default 30.0) ["s", "≥ 0", Some((0.0, 60.0)), "once started, the engine runs at least this long while the car drives (it may stop braking or at rest): FASTSim's min_fc_time_on for every hybrid of its vehicle table", Commented("30.0")];
     }
 }
 
@@ -70,6 +71,7 @@ impl HybridFile {
         require_non_negative(o, "hybrid.charge_power_kw", self.charge_power_kw)?;
         require_positive(o, "hybrid.equivalence", self.equivalence)?;
         require_non_negative(o, "hybrid.engine_start_fuel_g", self.engine_start_fuel_g)?;
+        require_non_negative(o, "hybrid.engine_min_on_s", self.engine_min_on_s)?;
         Ok(Control {
             strategy,
             equivalence_soc_gain: self.equivalence_soc_gain,
@@ -81,6 +83,7 @@ impl HybridFile {
             charge_power_w: self.charge_power_kw * 1e3,
             equivalence: self.equivalence,
             start_fuel_j: self.engine_start_fuel_g * 1e-3 * fuel.lower_heating_value_j_per_kg,
+            min_on_s: self.engine_min_on_s,
         })
     }
 }

@@ -38,7 +38,11 @@ impl Ctx<'_> {
     /// the circuit gives).
     fn cost(&self, mut s: Split) -> Split {
         let starts = s.mode == Mode::Engine && !self.was_on;
-        s.cost = self.costing.cost(s.engine.fuel, s.dc, starts);
+        s.cost = if self.costing.held && s.mode == Mode::Electric {
+            f64::INFINITY
+        } else {
+            self.costing.cost(s.engine.fuel, s.dc, starts)
+        };
         s
     }
 
@@ -152,7 +156,9 @@ impl Candidates for Ctx<'_> {
         let w = Wheels::of(v, v_mean, &c.k);
         let at = (c.k.motor_speed.max(0.0), c.torque);
         let control = &self.drive.control;
-        let on = control.engine_on(self.was_on, v_mean, at.0 * at.1, self.soc);
+        let p_out = at.0 * at.1;
+        let held = self.costing.held && p_out > 0.0;
+        let on = held || control.engine_on(self.was_on, v_mean, p_out, self.soc);
         // The rule-based controller's machine alone where it can, the engine where it cannot.
         let split = match self.choose(on, at) {
             Some(p) if !on && p.beyond && at.1 > 0.0 => self.choose(true, at).or(Some(p)),

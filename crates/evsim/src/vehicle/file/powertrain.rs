@@ -13,22 +13,36 @@ use crate::error::{Error, Result};
 use crate::keys::schema::from_empty;
 use crate::powertrain::conventional::file::FuelFile;
 use crate::powertrain::parallel::file::HybridFile;
-use crate::powertrain::{Conventional, Electric, Ideal, Parallel, PowerSplit, Powertrain};
+use crate::powertrain::two_motor::Coupling;
+use crate::powertrain::{Conventional, Electric, Ideal, Parallel, Powertrain, TwoMotor};
 use crate::table::Table1;
 
 /// The sections only some kinds of powertrain read, with those kinds.
-pub(super) const POWERTRAIN_SECTIONS: [(&str, &[&str]); 11] = [
-    ("motor", &["electric", "parallel", "power_split"]),
-    ("inverter", &["electric", "parallel", "power_split"]),
-    ("battery", &["electric", "parallel", "power_split"]),
+pub(super) const POWERTRAIN_SECTIONS: [(&str, &[&str]); 12] = [
+    ("motor", &["electric", "parallel", "power_split", "series"]),
+    (
+        "inverter",
+        &["electric", "parallel", "power_split", "series"],
+    ),
+    (
+        "battery",
+        &["electric", "parallel", "power_split", "series"],
+    ),
     ("charger", &["electric"]),
     ("ideal", &["ideal"]),
-    ("engine", &["conventional", "parallel", "power_split"]),
+    (
+        "engine",
+        &["conventional", "parallel", "power_split", "series"],
+    ),
     ("transmission", &["conventional", "parallel"]),
-    ("fuel", &["conventional", "parallel", "power_split"]),
-    ("hybrid", &["parallel", "power_split"]),
-    ("generator", &["power_split"]),
+    (
+        "fuel",
+        &["conventional", "parallel", "power_split", "series"],
+    ),
+    ("hybrid", &["parallel", "power_split", "series"]),
+    ("generator", &["power_split", "series"]),
     ("planetary", &["power_split"]),
+    ("series", &["series"]),
 ];
 
 /// Each kind's sections: those it needs, and those it may have (with defaults).
@@ -43,6 +57,10 @@ fn kind_sections(kind: &str) -> Option<(&'static [&'static str], &'static [&'sta
         ),
         "power_split" => (
             &["engine", "motor", "generator", "planetary", "battery"],
+            &["fuel", "inverter", "hybrid"],
+        ),
+        "series" => (
+            &["engine", "motor", "generator", "series", "battery"],
             &["fuel", "inverter", "hybrid"],
         ),
         _ => return None,
@@ -104,7 +122,7 @@ impl VehicleFile {
             return Err(Error::invalid(
                 o,
                 "powertrain",
-                format!("found \"{kind}\", expected \"electric\", \"conventional\", \"parallel\", \"power_split\" or \"ideal\""),
+                format!("found \"{kind}\", expected \"electric\", \"conventional\", \"parallel\", \"power_split\", \"series\" or \"ideal\""),
             ));
         };
         // The sections with defaults count as given where they differ from them.
@@ -120,6 +138,7 @@ impl VehicleFile {
             "hybrid" => self.hybrid.is_some(),
             "generator" => self.generator.is_some(),
             "planetary" => self.planetary.is_some(),
+            "series" => self.series.is_some(),
             "inverter" => inverter.as_ref() != Some(&self.inverter),
             "charger" => charger.as_ref() != Some(&self.charger),
             _ => false,
@@ -202,22 +221,40 @@ impl VehicleFile {
         }))
     }
 
-    /// The power-split hybrid of the `[engine]`, `[fuel]`, `[generator]`, `[planetary]` and
-    /// `[hybrid]` sections, the machine `motor` (MG2) and the inverter and pack `pack`.
-    pub(super) fn power_split(
+    /// The two-machine hybrid (a power split, or a series or series-parallel hybrid) of the
+    /// `[engine]`, `[fuel]`, `[generator]`, `[planetary]` or `[series]` and `[hybrid]`
+    /// sections, the machine `motor` (MG2) and the inverter and pack `pack`.
+    pub(super) fn two_motor(
         &self,
         o: &str,
         motor: Option<Motor>,
         rotor: f64,
         pack: Option<(Table1, (Pack, f64))>,
     ) -> Result<Powertrain> {
-        let (Some(motor), Some((inverter, (battery, soc_initial))), Some(e), Some(g), Some(pl)) =
-            (motor, pack, &self.engine, &self.generator, &self.planetary)
+        let kind = self.kind();
+        let coupling = match (&self.planetary, &self.series) {
+            (Some(pl), _) if kind == "power_split" => Coupling::Planetary(pl.build(o)?),
+            (_, Some(s)) if kind == "series" => Coupling::Series(s.build(o)?),
+            _ => {
+                let section = if kind == "series" {
+                    "series"
+                } else {
+                    "planetary"
+                };
+                return Err(Error::invalid(
+                    o,
+                    section,
+                    format!("missing: a \"{kind}\" hybrid needs [{section}]"),
+                ));
+            }
+        };
+        let (Some(motor), Some((inverter, (battery, soc_initial))), Some(e), Some(g)) =
+            (motor, pack, &self.engine, &self.generator)
         else {
             return Err(Error::invalid(
                 o,
                 "powertrain",
-                "a power split needs [engine], [motor], [generator], [planetary] and [battery]",
+                format!("a \"{kind}\" hybrid needs [engine], [motor], [generator] and [battery]"),
             ));
         };
         let map = |m: Motor, key: &str| match m {
@@ -225,7 +262,7 @@ impl VehicleFile {
             Motor::Dc(_) => Err(Error::invalid(
                 o,
                 key,
-                "found \"dc\": a power split's machines are map machines (\"map\")",
+                "found \"dc\": a two-machine hybrid's machines are map machines (\"map\")",
             )),
         };
         let motor = map(motor, "motor.type")?;
@@ -237,7 +274,7 @@ impl VehicleFile {
             ("generator.rotor_inertia_kg_m2", generator_rotor),
         ] {
             if r != 0.0 {
-                return Err(Error::invalid(o, key, format!("{r} given: a power split's machines' inertias are not modelled; give the wheels' in body.rotating_inertia_kg_m2")));
+                return Err(Error::invalid(o, key, format!("{r} given: a two-machine hybrid's machines' inertias are not modelled; give the wheels' in body.rotating_inertia_kg_m2")));
             }
         }
         let fuel = match &self.fuel {
@@ -253,11 +290,12 @@ impl VehicleFile {
         };
         let control = hybrid.build(o, &fuel)?;
         if control.strategy != crate::powertrain::parallel::control::Strategy::Ecms {
-            return Err(Error::invalid(o, "hybrid.controller", "a power split takes \"ecms\" (its engine's speed is free: the rule-based controller has no rule for it)"));
+            return Err(Error::invalid(o, "hybrid.controller", format!("a \"{kind}\" hybrid takes \"ecms\" (its engine's speed is free: the rule-based controller has no rule for it)")));
         }
         let engine = e.build(o)?;
-        let line = crate::powertrain::split::operating_line(&engine)?;
-        Ok(Powertrain::PowerSplit(PowerSplit {
+        let line = crate::powertrain::two_motor::operating_line(&engine)?;
+        refuse_infeasible(o, &coupling, &engine, &generator)?;
+        Ok(Powertrain::TwoMotor(TwoMotor {
             line,
             engine,
             warmup: e.warmup(o)?,
@@ -268,7 +306,7 @@ impl VehicleFile {
             inverter,
             battery,
             soc_initial,
-            planetary: pl.build(o)?,
+            coupling,
             control,
         }))
     }
@@ -292,4 +330,50 @@ impl VehicleFile {
             _ => Ok(None),
         }
     }
+}
+
+/// Refuses a coupling whose generator cannot turn the engine where it must: a power split's
+/// MG1 starts the engine with the car at rest, turning `1 + k` times its speed, so it must
+/// reach `(1 + k)` times idle; a series hybrid's generator must let the engine reach the speed
+/// of its peak power.
+fn refuse_infeasible(
+    o: &str,
+    coupling: &Coupling,
+    engine: &crate::powertrain::conventional::Engine,
+    generator: &crate::components::map_motor::MapMotor,
+) -> Result<()> {
+    let rpm = 30.0 / std::f64::consts::PI;
+    let w_g = generator.max_speed_rad_s;
+    let (need, why, keys) = match coupling {
+        Coupling::Planetary(pl) => (
+            (1.0 + pl.ring_over_sun) * engine.idle_speed,
+            "to start the engine at rest it turns (1 + ring/sun teeth) times the engine's idle speed",
+            "planetary.ring_teeth and planetary.sun_teeth, or the generator's top speed",
+        ),
+        Coupling::Series(s) => {
+            let (x, y) = (engine.full_load.x(), engine.full_load.y());
+            let w_peak = x
+                .iter()
+                .zip(y)
+                .fold((0.0, 0.0), |b, (&w, &t)| if w * t > b.0 { (w * t, w) } else { b })
+                .1;
+            (
+                s.generator_ratio * w_peak,
+                "the engine's speed of peak power times series.generator_ratio",
+                "series.generator_ratio or the generator's top speed",
+            )
+        }
+    };
+    if need > w_g * (1.0 + 1e-12) {
+        return Err(Error::invalid(
+            o,
+            "generator.max_speed_rpm",
+            format!(
+                "{:.0} rpm: the generator must reach {:.0} rpm ({why}); change {keys}",
+                w_g * rpm,
+                need * rpm
+            ),
+        ));
+    }
+    Ok(())
 }

@@ -1,11 +1,12 @@
-//! One step of the power split at a candidate end speed: the chassis's chain to the ring,
-//! ECMS over the engine off and the engine at power levels on its operating line, and the
-//! limits the searches need.
+//! One step of a two-machine hybrid at a candidate end speed: the chassis's chain to the
+//! ring (the final drive's input), ECMS over the engine off, the engine at power levels on its
+//! operating line and, a series-parallel's clutch closed, at torque levels, and the limits the
+//! searches need.
 
-use super::{Point, PowerSplit};
+use super::{Point, TwoMotor};
 use crate::chassis::kinematics::{friction_brake, ChainConstants};
 use crate::powertrain::parallel::control::{Costing, ECMS_LEVELS};
-use crate::powertrain::parallel::PackRoom;
+use crate::powertrain::parallel::{Mode, PackRoom};
 use crate::powertrain::{Limit, Wheels};
 use crate::run::prepared::CycleStep;
 use crate::run::search::Candidates;
@@ -21,7 +22,7 @@ pub(crate) struct Step {
 
 /// What a step works with.
 pub(super) struct Ctx<'a> {
-    pub(super) drive: &'a PowerSplit,
+    pub(super) drive: &'a TwoMotor,
     pub(super) chain: &'a ChainConstants<f64>,
     pub(super) was_on: bool,
     pub(super) cold: f64,
@@ -32,27 +33,29 @@ pub(super) struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
-    /// The point of least cost with the ring at `w_r` asking `t_r`: the engine off, and,
-    /// driving, the engine at each power level on its operating line; the engine off's point
-    /// where none delivers.
-    fn choose(&self, w_r: f64, t_r: f64) -> Point {
+    /// The point of least cost at road speed `v` with the ring at `w_r` asking `t_r`: the
+    /// engine off, and, driving, the engine at each power level on its operating line and, a
+    /// series-parallel's clutch closed where the road speed allows, at torque levels; the
+    /// engine off's point where none delivers.
+    fn choose(&self, v: f64, w_r: f64, t_r: f64) -> Point {
         let d = self.drive;
         let e = &d.engine;
         let mut best: Option<Point> = None;
         let mut take = |p: Option<Point>, on: bool| {
-            if let Some(mut p) = p {
+            // Held on: the engine may not stop while the car drives.
+            if let Some(mut p) = p.filter(|p| !(self.costing.held && p.mode == Mode::Electric)) {
                 p.cost = self.costing.cost(p.engine.fuel, p.dc, on && !self.was_on);
                 if !p.beyond && p.cost.is_finite() && best.is_none_or(|b| p.cost < b.cost) {
                     best = Some(p);
                 }
             }
         };
-        let off = d.point((w_r, t_r), None, self.cold, self.room);
+        let off = d.point((w_r, t_r), None, false, self.cold, self.room);
         take(off, false);
         if t_r > 0.0 {
             // The engine on its operating line at each power level, its speed held where the
-            // generator can turn (`ω_MG1 = (1 + k)·ω_e − k·ω_ring` within its top speed).
-            let (lo, hi) = d.planetary.carrier_speeds(w_r, d.generator.max_speed_rad_s);
+            // generator can turn.
+            let (lo, hi) = d.coupling.engine_speeds(w_r, d.generator.max_speed_rad_s);
             let (lo, hi) = (lo.max(e.idle_speed), hi.min(e.max_speed));
             let p_most = d.line.x().last().copied().unwrap_or(0.0);
             for i in 1..=ECMS_LEVELS {
@@ -60,11 +63,26 @@ impl Ctx<'_> {
                 let w_e = d.line.eval(p).clamp(lo, hi.max(lo));
                 let most = e.max_torque(w_e);
                 let t_e = (p / w_e).min(most);
-                let at = Some((w_e, t_e));
+                let at = (Some((w_e, t_e)), false);
                 take(
                     d.point_knowing((w_r, t_r), at, most, self.cold, self.room),
                     true,
                 );
+            }
+            if let Some(l) = d.coupling.lockup().filter(|l| v >= l.min_speed) {
+                // The clutch closed: the engine alone, and at torque levels with MG2 making up
+                // the difference.
+                let w_e = l.ratio * w_r;
+                let most = e.max_torque(w_e);
+                let alone = std::iter::once(t_r / l.ratio);
+                let levels = (1..=ECMS_LEVELS).map(|i| most * i as f64 / ECMS_LEVELS as f64);
+                for t_e in alone.chain(levels) {
+                    let at = (Some((w_e, t_e)), true);
+                    take(
+                        d.point_knowing((w_r, t_r), at, most, self.cold, self.room),
+                        true,
+                    );
+                }
             }
         }
         best.or(off).unwrap_or(Point {
@@ -80,8 +98,8 @@ impl Ctx<'_> {
             0.0
         };
         let d = self.drive;
-        let pl = &d.planetary;
-        let capacity = self.engine_ring + d.motor.max_torque(p.motor_speed) * pl.motor_ratio;
+        let ratio = d.coupling.motor_ratio();
+        let capacity = self.engine_ring + d.motor.max_torque(p.motor_speed) * ratio;
         let over = if capacity > 0.0 {
             p.ring_torque / capacity - 1.0
         } else {
@@ -105,7 +123,7 @@ impl Candidates for Ctx<'_> {
         let v_mean = 0.5 * (v0 + v);
         let c = self.chain.chain(v_mean, (v - v0) / s.h, s.sin, s.cos);
         let w = Wheels::of(v, v_mean, &c.k);
-        let p = self.choose(c.k.motor_speed.max(0.0), c.torque);
+        let p = self.choose(v_mean, c.k.motor_speed.max(0.0), c.torque);
         let grip = c.bound.then(|| self.chain.body.grip_force(s.cos));
         let mut step = self.step(w, p, grip);
         // Beyond every point: the search's margin is the ring's torque over its most.

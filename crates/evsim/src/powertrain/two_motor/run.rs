@@ -1,8 +1,9 @@
-//! The power split as the run loops see it: its step (ECMS over the engine off and the engine
-//! on its operating line, `step`), and the books both hybrids keep (`parallel::books`).
+//! A two-machine hybrid as the run loops see it: its step (ECMS over the engine off, the engine
+//! on its operating line and a series-parallel's clutch closed, `step`), and the books every
+//! hybrid keeps (`parallel::books`).
 
 use super::step::Ctx;
-use super::{Point, PowerSplit};
+use super::{Coupling, Point, TwoMotor};
 use crate::chassis::Chassis;
 use crate::components::battery::{Pack, PackFlows};
 use crate::error::Result;
@@ -14,7 +15,7 @@ use crate::run::prepared::{CycleStep, PreparedCycle};
 use crate::run::search::toward;
 use crate::run::totals::at;
 
-/// The power split's columns, in file order.
+/// A two-machine hybrid's columns, in file order.
 pub(crate) const COLUMNS: &[&str] = &[
     "time_s",
     "target_speed_kmh",
@@ -23,7 +24,8 @@ pub(crate) const COLUMNS: &[&str] = &[
     "grade_pct",
     "tractive_force_n",
     "wheel_power_w",
-    // 0 off, 1 electric, 2 engine, 3 regenerating; the engine's speed, rpm, torque, N·m, fuel,
+    // 0 off, 1 electric, 2 engine, 3 regenerating, 4 the engine through a series-parallel's
+    // clutch; the engine's speed, rpm, torque, N·m, fuel,
     // g/s and W; MG1's speed, rpm, torque, N·m, electrical power, W; MG2's the same; the pack's
     // terminal power, W, current, A, voltage, V, state of charge; the ring's power, W.
     "mode",
@@ -47,13 +49,13 @@ pub(crate) const COLUMNS: &[&str] = &[
 
 const RPM: f64 = 30.0 / std::f64::consts::PI;
 
-impl Drive for PowerSplit {
+impl Drive for TwoMotor {
     type State = Books;
     type Cache = Cache;
 
     fn of(pt: &Powertrain) -> Option<&Self> {
         match pt {
-            Powertrain::PowerSplit(p) => Some(p),
+            Powertrain::TwoMotor(p) => Some(p),
             _ => None,
         }
     }
@@ -97,7 +99,7 @@ impl Drive for PowerSplit {
             cold: self.warmup.friction_factor(b.node.engine_c),
             room: sp.room,
             costing: sp.costing,
-            engine_ring: self.planetary.torques(self.engine.peak_torque()).1,
+            engine_ring: self.coupling.engine_ring(self.engine.peak_torque()),
         };
         let (step, delivered) = toward(&ctx, &mut core.totals.limits, s, core.v, ask);
         let (w, p) = (step.w, step.p);
@@ -181,13 +183,17 @@ impl Drive for PowerSplit {
     }
 
     fn max_speed(&self) -> f64 {
-        // The ring's top speed: MG2's through its reduction, and the generator's backwards
-        // with the engine at its top speed.
-        let pl = &self.planetary;
-        let by_motor = self.motor.max_speed_rad_s / pl.motor_ratio;
-        let k = pl.ring_over_sun;
-        let by_generator = ((1.0 + k) * self.engine.max_speed + self.generator.max_speed_rad_s) / k;
-        by_motor.min(by_generator)
+        // The ring's top speed: MG2's through its reduction, and a power split's generator's
+        // backwards with the engine at its top speed.
+        let by_motor = self.motor.max_speed_rad_s / self.coupling.motor_ratio();
+        match &self.coupling {
+            Coupling::Planetary(pl) => {
+                let k = pl.ring_over_sun;
+                let w_g = self.generator.max_speed_rad_s;
+                by_motor.min(((1.0 + k) * self.engine.max_speed + w_g) / k)
+            }
+            Coupling::Series(_) => by_motor,
+        }
     }
 
     fn peak_power_w(&self) -> Option<f64> {
@@ -227,7 +233,7 @@ fn row(
         s.grade * 100.0,
         w.force,
         w.wheel,
-        p.mode.code(),
+        if p.locked { 4.0 } else { p.mode.code() },
         p.engine_speed * RPM,
         p.engine_torque,
         fuel_kg_per_s * 1e3,

@@ -11,14 +11,21 @@ fn vehicle(overrides: &[&str]) -> Vehicle {
     Vehicle::from_toml_str("prius", PRIUS, &o).unwrap()
 }
 
-fn drive(v: &Vehicle) -> &PowerSplit {
-    match &v.powertrain {
-        crate::powertrain::Powertrain::PowerSplit(p) => p,
+fn planetary(d: &TwoMotor) -> Planetary {
+    match d.coupling {
+        Coupling::Planetary(p) => p,
         _ => panic!("not a power split"),
     }
 }
 
-const ROOM: PackRoom = PackRoom {
+pub(super) fn drive(v: &Vehicle) -> &TwoMotor {
+    match &v.powertrain {
+        crate::powertrain::Powertrain::TwoMotor(p) => p,
+        _ => panic!("not a two-machine hybrid"),
+    }
+}
+
+pub(super) const ROOM: PackRoom = PackRoom {
     discharge: 1e6,
     charge: -1e6,
 };
@@ -28,7 +35,7 @@ const ROOM: PackRoom = PackRoom {
 /// −100/3.6 = −27.78 N·m on the sun and 72.22 on the ring; the powers balance.
 #[test]
 fn the_planetary_by_hand() {
-    let pl = drive(&vehicle(&[])).planetary;
+    let pl = planetary(drive(&vehicle(&[])));
     assert!((pl.ring_over_sun - 2.6).abs() < 1e-15);
     let rpm = std::f64::consts::PI / 30.0;
     let w_s = pl.sun_speed(2000.0 * rpm, 3000.0 * rpm);
@@ -49,9 +56,9 @@ fn a_point_splits_the_engines_torque_between_the_ring_and_the_generator() {
     let rpm = std::f64::consts::PI / 30.0;
     let (w_r, t_r) = (2500.0 * rpm, 150.0);
     let p = d
-        .point((w_r, t_r), Some((1800.0 * rpm, 90.0)), 1.0, ROOM)
+        .point((w_r, t_r), Some((1800.0 * rpm, 90.0)), false, 1.0, ROOM)
         .unwrap();
-    let (t_s, t_ring) = d.planetary.torques(90.0);
+    let (t_s, t_ring) = planetary(d).torques(90.0);
     assert_eq!(p.generator_torque, t_s);
     assert!((p.motor_torque - (150.0 - t_ring) / 2.636).abs() < 1e-12);
     assert!((p.ring_torque - 150.0).abs() < 1e-9 && (p.shaft - 150.0 * w_r).abs() < 1e-6);
@@ -61,11 +68,13 @@ fn a_point_splits_the_engines_torque_between_the_ring_and_the_generator() {
     assert!((p.dc - (dc(g) + dc(m))).abs() < 1e-9);
     assert_eq!(p.engine, d.engine.at(1800.0 * rpm, 90.0, 1.0));
     // The engine off, the generator turns backwards at −2.6 × the ring, free.
-    let off = d.point((w_r, t_r), None, 1.0, ROOM).unwrap();
+    let off = d.point((w_r, t_r), None, false, 1.0, ROOM).unwrap();
     assert!((off.generator_speed + 2.6 * w_r).abs() < 1e-9 && off.generator_torque == 0.0);
     assert!((off.motor_torque - 150.0 / 2.636).abs() < 1e-12);
     // Beyond the generator's top speed the engine cannot stay off.
-    assert!(d.point((5000.0 * rpm, 10.0), None, 1.0, ROOM).is_none());
+    assert!(d
+        .point((5000.0 * rpm, 10.0), None, false, 1.0, ROOM)
+        .is_none());
 }
 
 /// Every run's ledger closes; the pack ends near its target; the trace is followed within the
@@ -123,4 +132,35 @@ fn bad_power_split_files_are_refused_with_their_key() {
     refused("transmission.ratios=[1.0]", "transmission");
     let no_set = PRIUS.replace("[planetary]", "[unused]");
     assert!(Vehicle::from_toml_str("prius", &no_set, &[]).is_err());
+}
+
+/// The shortest run of the engine that ends in electric driving (not in braking or at rest),
+/// s, on UDDS with `set`.
+fn shortest_run_into_electric(set: &[&str]) -> f64 {
+    let c = PreparedCycle::new(&builtin("udds").unwrap());
+    let spec = RunSpec::backward().recording(crate::run::Record::Every(1));
+    let r = run(&vehicle(set), &c, &spec).unwrap();
+    let h = r.history.unwrap();
+    let (t, mode) = (h.column("time_s").unwrap(), h.column("mode").unwrap());
+    let (mut since, mut shortest) = (None, f64::INFINITY);
+    for i in 1..t.len() {
+        match (mode[i - 1] == 2.0, mode[i] == 2.0) {
+            (false, true) => since = Some(t[i - 1]),
+            (true, false) if mode[i] == 1.0 => {
+                shortest = shortest.min(t[i - 1] - since.unwrap_or(0.0));
+            }
+            (true, false) => since = None,
+            _ => {}
+        }
+    }
+    shortest
+}
+
+/// Once started, the engine runs `hybrid.engine_min_on_s` before the car drives on electric
+/// alone; without the minimum ECMS stops it sooner.
+#[test]
+fn the_engine_runs_its_minimum_time_before_electric_driving() {
+    assert!(shortest_run_into_electric(&[]) >= 30.0);
+    let free = shortest_run_into_electric(&["hybrid.engine_min_on_s=0.0"]);
+    assert!(free < 30.0, "{free}");
 }
