@@ -139,9 +139,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
 /// Says that an ambient temperature changes nothing for a vehicle without a thermal model.
 fn warn_isothermal(vehicle: &Vehicle, file: &Path, ambient_c: Option<f64>, quiet: bool) {
     // An engine is soaked at the ambient whether or not the vehicle has a thermal model.
+    use evsim::powertrain::Powertrain;
     let engine = matches!(
         vehicle.powertrain,
-        evsim::powertrain::Powertrain::Conventional(_)
+        Powertrain::Conventional(_) | Powertrain::Parallel(_) | Powertrain::TwoMotor(_)
     );
     if ambient_c.is_some() && vehicle.thermal.is_none() && !engine && !quiet {
         eprintln!(

@@ -420,3 +420,66 @@ fn an_implausible_value_warns_and_strict_refuses_it() {
     let o = sb.evsim(&["label", "--vehicle", MODEL3_PATH, "--strict"]);
     assert!(o.status.success() && o.stderr.is_empty(), "{}", stderr(&o));
 }
+
+/// A fuel-cell car reports hydrogen in miles per kilogram, its stack's and converter's losses
+/// and no engine; its label in miles per kilogram. A hybrid run at an ambient is not warned
+/// that the ambient changes nothing (its engine is soaked at it).
+#[test]
+fn a_fuel_cell_car_speaks_of_hydrogen_and_a_hybrid_of_its_engine() {
+    let sb = Sandbox::new();
+    let mirai = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../vehicles/toyota-mirai-2022.toml"
+    );
+    let o = sb.evsim(&[
+        "run",
+        "--vehicle",
+        mirai,
+        "--cycle",
+        "hwfet",
+        "--no-plots",
+        "--out",
+        "m",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8(o.stdout).unwrap();
+    for says in [
+        "kg of hydrogen",
+        "mi/kg",
+        "fuel cell heat",
+        "DC/DC",
+        "fuel cell on",
+        "none: a fuel-cell car",
+    ] {
+        assert!(text.contains(says), "{says}: {text}");
+    }
+    assert!(!text.contains("engine"), "{text}");
+    let o = sb.evsim(&["label", "--vehicle", mirai]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        text.contains("mi/kg (label)") && !text.contains("mpg"),
+        "{text}"
+    );
+    let prius = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../vehicles/toyota-prius-2022.toml"
+    );
+    let o = sb.evsim(&[
+        "run",
+        "--vehicle",
+        prius,
+        "--cycle",
+        "udds",
+        "--ambient-c",
+        "-7",
+        "-q",
+        "--no-plots",
+        "--out",
+        "p",
+    ]);
+    assert!(
+        o.status.success() && !stderr(&o).contains("changes nothing"),
+        "{}",
+        stderr(&o)
+    );
+}

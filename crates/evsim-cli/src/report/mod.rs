@@ -148,28 +148,31 @@ fn fuel_rows(
             *r = new;
         }
     };
-    replace(
-        rows,
-        "battery energy",
+    let hydrogen = f.fuel == "hydrogen";
+    let (fuel, economy) = if hydrogen {
+        // A kilogram counted as a gallon: kg/100 km from the (composite) figure.
+        let per_100km = 100.0 / (f.fuel_economy_mpg * 1.609_344).max(1e-9);
         (
-            "fuel",
+            format!("{:.3} kg of hydrogen ({:.1} Wh)", f.fuel_kg, f.fuel_energy_wh),
+            format!(
+                "{:.2} mi/kg unadjusted{basis} (a kilogram counted as a gallon), {:.3} kg/100 km, no CO2",
+                f.fuel_economy_mpg, per_100km
+            ),
+        )
+    } else {
+        (
             format!(
                 "{:.3} L of {} ({:.3} kg, {:.1} Wh)",
                 f.fuel_l, f.fuel, f.fuel_kg, f.fuel_energy_wh
             ),
-        ),
-    );
-    replace(
-        rows,
-        "wall energy",
-        (
-            "economy",
             format!(
                 "{:.2} mpg unadjusted{basis}, {:.2} L/100 km, {:.1} g CO2/mi",
                 f.fuel_economy_mpg, f.fuel_l_per_100km, f.co2_g_per_mi
             ),
-        ),
-    );
+        )
+    };
+    replace(rows, "battery energy", ("fuel", fuel));
+    replace(rows, "wall energy", ("economy", economy));
     replace(
         rows,
         "regenerated",
@@ -182,8 +185,10 @@ fn fuel_rows(
         ),
     );
     let gears: Vec<String> = f.steps_in_gear.iter().map(|n| n.to_string()).collect();
-    let gears = if gears.is_empty() {
-        "none: the engine's speed is free (a power split)".to_string()
+    let gears = if hydrogen {
+        "none: a fuel-cell car".to_string()
+    } else if gears.is_empty() {
+        "none: the engine's speed is free (a power split or a series hybrid)".to_string()
     } else {
         format!(
             "steps in each gear {}; {} shifts",

@@ -40,17 +40,25 @@ pub fn label_table(out: &mut impl Write, l: &evsim::label::Label) -> io::Result<
         writeln!(out, "  {name:<28} {c:>10.digits$} {h:>10.digits$}")
     };
     if let Some(f) = &l.fuel {
+        // Hydrogen's economy is miles per kilogram (a kilogram counted as a gallon).
+        let unit = if f.fuel == "hydrogen" { "mi/kg" } else { "mpg" };
         row(
             out,
-            "mpg (unadjusted tests: FTP, HWFET)",
+            &format!("{unit} (unadjusted tests: FTP, HWFET)"),
             f.ftp_mpg_unadjusted,
             f.hwfet_mpg_unadjusted,
             1,
         )?;
-        row(out, "mpg (label)", f.city_mpg, f.highway_mpg, 0)?;
+        row(
+            out,
+            &format!("{unit} (label)"),
+            f.city_mpg,
+            f.highway_mpg,
+            0,
+        )?;
         return writeln!(
             out,
-            "  combined: {:.0} mpg of {}, {:.0} g CO2/mi ({}: the FTP-75's composite and the HWFET)",
+            "  combined: {:.0} {unit} of {}, {:.0} g CO2/mi ({}: the FTP-75's composite and the HWFET)",
             f.combined_mpg, f.fuel, f.co2_g_per_mi, f.method
         );
     }

@@ -15,7 +15,9 @@
 //!   machine and a pack between them, and its energy management;
 //! - [`two_motor`]: the two-machine hybrids, an engine and two machines on a planetary gear set
 //!   (a power split) or the engine on the generator with a clutch to the wheels (series,
-//!   series-parallel).
+//!   series-parallel);
+//! - [`fuel_cell`]: the fuel-cell car, a stack and a buffer pack on the traction machine's DC
+//!   link.
 //!
 //! A kind gives its step (a candidate end speed's figures, its limits, the search where one
 //! binds), its state and caches, its ledger lines, its history columns and its summary; the run
@@ -26,6 +28,7 @@
 pub mod conventional;
 pub mod dc;
 pub mod electric;
+pub mod fuel_cell;
 pub mod ideal;
 pub mod parallel;
 pub mod two_motor;
@@ -43,6 +46,7 @@ use crate::run::prepared::{CycleStep, PreparedCycle};
 pub use conventional::Conventional;
 pub use dc::DcTraction;
 pub use electric::Electric;
+pub use fuel_cell::FuelCell;
 pub use ideal::Ideal;
 pub use parallel::Parallel;
 pub use two_motor::TwoMotor;
@@ -66,6 +70,8 @@ pub enum Powertrain {
     /// A two-machine hybrid: an engine, a generator and a traction machine, coupled by a
     /// planetary gear set (a power split) or in series with a clutch to the wheels, a pack.
     TwoMotor(TwoMotor),
+    /// A fuel-cell car: a stack and a buffer pack on the traction machine's DC link.
+    FuelCell(FuelCell),
 }
 
 /// Runs `$body` with `$p` bound to the powertrain `$pt`'s own kind (a reference to the
@@ -79,6 +85,7 @@ macro_rules! each_drive {
             $crate::powertrain::Powertrain::Conventional($p) => $body,
             $crate::powertrain::Powertrain::Parallel($p) => $body,
             $crate::powertrain::Powertrain::TwoMotor($p) => $body,
+            $crate::powertrain::Powertrain::FuelCell($p) => $body,
         }
     };
 }
@@ -94,6 +101,7 @@ impl Powertrain {
             Powertrain::Conventional(_) => "conventional",
             Powertrain::Parallel(_) => "parallel",
             Powertrain::TwoMotor(p) => p.coupling.kind(),
+            Powertrain::FuelCell(_) => "fuel_cell",
         }
     }
 

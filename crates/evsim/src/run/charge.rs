@@ -31,6 +31,7 @@ pub(crate) fn correct(
         let soc_initial = match &mut second.powertrain {
             Powertrain::Parallel(p) => &mut p.soc_initial,
             Powertrain::TwoMotor(p) => &mut p.soc_initial,
+            Powertrain::FuelCell(p) => &mut p.soc_initial,
             _ => return Ok(()),
         };
         let Some(pack) = vehicle.powertrain.battery() else {

@@ -159,6 +159,8 @@ fn not_drawn(key: &str) -> bool {
         || key.starts_with("hybrid.")
         || key.starts_with("planetary.")
         || key.starts_with("series.")
+        // The fuel-cell car's stack (`powertrain::fuel_cell`, held by its own tests).
+        || key.starts_with("fuel_cell.")
         || key.starts_with("generator.")
         // A DC machine's controller, which takes no fast path.
         || key.starts_with("motor.gain_controller.")

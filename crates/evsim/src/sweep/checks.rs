@@ -25,15 +25,21 @@ pub(crate) fn forward_only(key: &str) -> bool {
 const GAIN_LOOP: &str = "motor.gain_controller";
 
 /// The figures of a sweep of `vehicle` in `mode`: a DC machine's forward-facing runs add the
-/// armature's, and, with the paper's gain loop, the loop's; an engine drive's its fuel's (a
-/// hybrid's as run, before J1711's correction).
+/// armature's, and, with the paper's gain loop, the loop's; an engine drive's or a fuel cell's
+/// its fuel's (a hybrid's as run, before J1711's correction).
 pub(super) fn vehicle_figures(vehicle: &Vehicle, mode: RunMode) -> Figures {
     match (mode, &vehicle.powertrain) {
         (RunMode::Forward, Powertrain::Dc(dc)) if dc.motor.gain_controller.is_some() => {
             Figures::GainLoop
         }
         (RunMode::Forward, Powertrain::Dc(_)) => Figures::DcDrive,
-        (_, Powertrain::Conventional(_) | Powertrain::Parallel(_)) => Figures::Fuel,
+        (
+            _,
+            Powertrain::Conventional(_)
+            | Powertrain::Parallel(_)
+            | Powertrain::TwoMotor(_)
+            | Powertrain::FuelCell(_),
+        ) => Figures::Fuel,
         _ => Figures::Vehicle,
     }
 }
@@ -138,5 +144,35 @@ impl Sweep {
             }
         }
         (low, high)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every shipped vehicle that burns a fuel sweeps with its fuel's figures; the electric
+    /// car without.
+    #[test]
+    fn every_fuel_burning_kind_sweeps_with_its_fuel() {
+        let file = |text: &str| Vehicle::from_toml_str("v", text, &[]).unwrap();
+        for text in [
+            include_str!("../../../../vehicles/toyota-camry-le-2.5-8at-2022.toml"),
+            include_str!("../../../../vehicles/hyundai-elantra-hybrid-blue-2022.toml"),
+            include_str!("../../../../vehicles/toyota-prius-2022.toml"),
+            include_str!("../../../../vehicles/honda-accord-hybrid-2022.toml"),
+            include_str!("../../../../vehicles/toyota-mirai-2022.toml"),
+        ] {
+            let v = file(text);
+            assert!(
+                vehicle_figures(&v, RunMode::Backward) == Figures::Fuel,
+                "{}",
+                v.name
+            );
+        }
+        let ev = file(include_str!(
+            "../../../../vehicles/tesla-model-3-lr-awd-2022.toml"
+        ));
+        assert!(vehicle_figures(&ev, RunMode::Backward) == Figures::Vehicle);
     }
 }

@@ -15,6 +15,7 @@ use crate::files::path::apply_override;
 use crate::keys::schema::{section, Schema};
 use crate::keys::{self, Key, Reader};
 use crate::powertrain::conventional::file::{EngineFile, FuelFile, TransmissionFile};
+use crate::powertrain::fuel_cell::file::FuelCellFile;
 use crate::powertrain::ideal::file::IdealFile;
 use crate::powertrain::parallel::file::HybridFile;
 use crate::powertrain::two_motor::file::{PlanetaryFile, SeriesFile};
@@ -34,7 +35,7 @@ section! {
     pub(super) struct VehicleFile, defaults VehicleFileDefaults {
         name: String => (required) ["", "text", None, "the vehicle's name, in outputs", Set("\"My sedan\"")];
         description: String => (optional "none") ["", "text", None, "free text", Commented("\"where the values come from\"")];
-        powertrain: String => (given_or "electric".to_string(), shown "\"electric\"") ["", "\"electric\", \"conventional\", \"parallel\", \"power_split\", \"series\" or \"ideal\"", None, "what drives the wheels: a battery-electric drive ([motor], [inverter], [battery], [charger]), an engine through a gearbox ([engine], [transmission], [fuel]), a parallel hybrid of the two ([engine], [transmission], [fuel], [motor], [inverter], [battery], [hybrid]), a power-split hybrid ([engine], [fuel], [generator], [motor], [planetary], [inverter], [battery], [hybrid]), a series or series-parallel hybrid (the same with [series] for [planetary]), or an ideal drive of fixed efficiency ([ideal])", Commented("\"electric\"")];
+        powertrain: String => (given_or "electric".to_string(), shown "\"electric\"") ["", "\"electric\", \"conventional\", \"parallel\", \"power_split\", \"series\", \"fuel_cell\" or \"ideal\"", None, "what drives the wheels: a battery-electric drive ([motor], [inverter], [battery], [charger]), an engine through a gearbox ([engine], [transmission], [fuel]), a parallel hybrid of the two ([engine], [transmission], [fuel], [motor], [inverter], [battery], [hybrid]), a power-split hybrid ([engine], [fuel], [generator], [motor], [planetary], [inverter], [battery], [hybrid]), a series or series-parallel hybrid (the same with [series] for [planetary]), a fuel-cell car ([fuel_cell], [motor], [inverter], [battery], [hybrid]), or an ideal drive of fixed efficiency ([ideal])", Commented("\"electric\"")];
         body: BodyFile => (section) [];
         road_load: RoadLoadFile => (section) [];
         driveline: DrivelineFile => (section) [];
@@ -49,6 +50,7 @@ section! {
         hybrid: HybridFile => (section optional) [];
         planetary: PlanetaryFile => (section optional) [];
         series: SeriesFile => (section optional) [];
+        fuel_cell: FuelCellFile => (section optional) [];
         brakes: BrakesFile => (section default) [];
         aux: AuxFile => (section default) [];
         limits: LimitsFile => (section optional) [];
@@ -207,6 +209,7 @@ impl VehicleFile {
             "generator" => self.generator = Some(v.try_into()?),
             "planetary" => self.planetary = Some(v.try_into()?),
             "series" => self.series = Some(v.try_into()?),
+            "fuel_cell" => self.fuel_cell = Some(v.try_into()?),
             "brakes" => self.brakes = v.try_into()?,
             "aux" => self.aux = v.try_into()?,
             "limits" => self.limits = Some(v.try_into()?),
@@ -284,6 +287,7 @@ impl VehicleFile {
             _ if ["power_split", "series"].contains(&self.kind().as_str()) => {
                 self.two_motor(o, motor, rotor, pack)?
             }
+            _ if self.kind() == "fuel_cell" => self.fuel_cell_car(o, motor, rotor, pack)?,
             Some(c) if self.kind() == "parallel" => self.parallel(o, c, motor, rotor, pack)?,
             Some(c) => Powertrain::Conventional(c),
             None => self.powertrain(o, motor, ideal, pack)?,

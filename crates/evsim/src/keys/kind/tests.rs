@@ -12,6 +12,7 @@ const IDEAL: &str = include_str!("../../../../../vehicles/ideal-drive-model-3-ch
 const CAMRY: &str = include_str!("../../../../../vehicles/toyota-camry-le-2.5-8at-2022.toml");
 const PRIUS: &str = include_str!("../../../../../vehicles/toyota-prius-2022.toml");
 const ACCORD: &str = include_str!("../../../../../vehicles/honda-accord-hybrid-2022.toml");
+const MIRAI: &str = include_str!("../../../../../vehicles/toyota-mirai-2022.toml");
 const ELANTRA_HYBRID: &str =
     include_str!("../../../../../vehicles/hyundai-elantra-hybrid-blue-2022.toml");
 
@@ -256,6 +257,9 @@ fn base_for(path: &str) -> toml::Table {
     if path.starts_with("series.") {
         return table(ACCORD);
     }
+    if path.starts_with("fuel_cell.") {
+        return table(MIRAI);
+    }
     if conventional(path) {
         return table(CAMRY);
     }
@@ -358,6 +362,8 @@ fn every_missing_required_key_is_named_at_once() {
             table(PRIUS)
         } else if k.path.starts_with("series.") {
             table(ACCORD)
+        } else if k.path.starts_with("fuel_cell.") {
+            table(MIRAI)
         } else if conventional(k.path) {
             table(CAMRY)
         } else {

@@ -12,6 +12,13 @@
 //! - E85: the same table's E85 (about 74 % ethanol as sold): lower heating value 29.2 MJ/kg,
 //!   density 0.781 kg/L, carbon 0.576 by mass.
 //!
+//! - Hydrogen: the US DOE Hydrogen Program's "Hydrogen Fuel Cell" and HyARC property tables:
+//!   lower heating value 119.96 MJ/kg, 0.0402 kg/L compressed to 70 MPa at 15 °C, no carbon;
+//!   the EPA's test car list gives a fuel-cell car's economy in miles per kilogram (a kilogram
+//!   holds about a gallon of gasoline's energy, 33.3 kWh against 33.7), so a hydrogen "gallon"
+//!   here is a kilogram: `fuel_economy_mpg` is miles per kilogram, the litres are the
+//!   compressed gas's.
+//!
 //! The EPA's own CO2 factors (8,887 g a gallon of gasoline, 10,180 of diesel, for retail fuels)
 //! serve as the tests' check: the table gives 8,904 and 10,209 (0.2 % and 0.3 % above them).
 
@@ -26,6 +33,9 @@ pub struct Fuel {
     pub density_kg_per_l: f64,
     /// Carbon, by mass.
     pub carbon_fraction: f64,
+    /// The mass a test counts as a gallon where that is not a volume (hydrogen's kilogram),
+    /// kg; `None`: a US gallon of the liquid.
+    pub gallon_kg: Option<f64>,
 }
 
 /// Litres in a US gallon (exact).
@@ -40,20 +50,33 @@ pub const FUELS: [Fuel; 3] = [
         lower_heating_value_j_per_kg: 18_450.0 * 1055.056 / 0.453_592_37,
         density_kg_per_l: 0.7430,
         carbon_fraction: 0.8640,
+        gallon_kg: None,
     },
     Fuel {
         name: "diesel",
         lower_heating_value_j_per_kg: 42.6e6,
         density_kg_per_l: 0.846,
         carbon_fraction: 0.87,
+        gallon_kg: None,
     },
     Fuel {
         name: "e85",
         lower_heating_value_j_per_kg: 29.2e6,
         density_kg_per_l: 0.781,
         carbon_fraction: 0.576,
+        gallon_kg: None,
     },
 ];
+
+/// Hydrogen, as a fuel-cell car stores it (not a `[fuel]` kind: a fuel-cell car's tank is
+/// `fuel_cell.tank_kg`).
+pub const HYDROGEN: Fuel = Fuel {
+    name: "hydrogen",
+    lower_heating_value_j_per_kg: 119.96e6,
+    density_kg_per_l: 0.0402,
+    carbon_fraction: 0.0,
+    gallon_kg: Some(1.0),
+};
 
 impl Fuel {
     /// The fuel named `name`.

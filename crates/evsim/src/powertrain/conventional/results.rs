@@ -81,10 +81,10 @@ impl FuelSummary {
             fuel_l: l,
             fuel_energy_wh: kg * fuel.lower_heating_value_j_per_kg / 3600.0,
             fuel_economy_basis: "cycle".to_string(),
-            fuel_economy_mpg: if l > 0.0 {
-                per(distance_m / M_PER_MI / (l / L_PER_US_GALLON))
-            } else {
-                0.0
+            fuel_economy_mpg: match fuel.gallon_kg {
+                _ if l <= 0.0 => 0.0,
+                Some(g) => per(distance_m / M_PER_MI / (kg / g)),
+                None => per(distance_m / M_PER_MI / (l / L_PER_US_GALLON)),
             },
             fuel_l_per_100km: per(l / (distance_m / 1e5)),
             co2_g_per_mi: per(fuel.co2_g(kg) / (distance_m / M_PER_MI)),
@@ -101,13 +101,20 @@ impl FuelSummary {
     /// figures, from the fuel energy weighted over its bags, `weighted_wh_per_mi` (`run::ftp`'s weighting of the store's energy), and
     /// each bag's figure from its fuel energy, J, and distance, m (`bags`).
     pub fn weigh_ftp(&mut self, fuel: &Fuel, weighted_wh_per_mi: f64, bags: [(f64, f64); 3]) {
-        let j_per_gallon =
-            L_PER_US_GALLON * fuel.density_kg_per_l * fuel.lower_heating_value_j_per_kg;
+        // A gallon's mass and volume: a US gallon of a liquid, or the mass a test counts as
+        // one (hydrogen's kilogram) and its volume.
+        let (gallon_kg, gallon_l) = match fuel.gallon_kg {
+            Some(g) => (g, g / fuel.density_kg_per_l),
+            None => (L_PER_US_GALLON * fuel.density_kg_per_l, L_PER_US_GALLON),
+        };
+        let j_per_gallon = match fuel.gallon_kg {
+            Some(g) => g * fuel.lower_heating_value_j_per_kg,
+            None => L_PER_US_GALLON * fuel.density_kg_per_l * fuel.lower_heating_value_j_per_kg,
+        };
         if weighted_wh_per_mi > 0.0 {
             let mpg = j_per_gallon / 3600.0 / weighted_wh_per_mi;
-            let gallon_kg = L_PER_US_GALLON * fuel.density_kg_per_l;
             self.fuel_economy_mpg = mpg;
-            self.fuel_l_per_100km = L_PER_US_GALLON * 100.0 / (mpg * M_PER_MI / 1e3);
+            self.fuel_l_per_100km = gallon_l * 100.0 / (mpg * M_PER_MI / 1e3);
             self.co2_g_per_mi = fuel.co2_g(gallon_kg) / mpg;
             self.fuel_economy_basis = "ftp_composite".to_string();
         }

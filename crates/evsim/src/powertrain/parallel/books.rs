@@ -37,13 +37,23 @@ pub(crate) mod sum {
     pub(crate) const N: usize = 9;
 }
 
+/// What a hybrid's fuel turns into before its machines, for the ledger's lines: an engine's
+/// friction, pumping and heat (and a generator's loss), or a fuel cell's heat and its DC/DC
+/// converter's loss.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Source {
+    Engine { generator: bool },
+    FuelCell,
+}
+
 /// What a hybrid carries from step to step besides its own (a gear).
 pub(crate) struct Books {
     /// Whether the engine ran in the last step, and for how long since it started, s.
     pub on: bool,
     pub on_s: f64,
     pub pack: PackState,
-    pub node: Node,
+    /// The engine's thermal node (`None`: no engine, a fuel cell's).
+    pub node: Option<Node>,
     pub t0: f64,
     pub starts: usize,
     pub sums: [f64; sum::N],
@@ -113,7 +123,7 @@ impl Books {
     pub(crate) fn start(
         pack: &Pack,
         soc_initial: f64,
-        warmup: &Warmup,
+        warmup: Option<&Warmup>,
         core: &Core,
         start: Start,
     ) -> Self {
@@ -121,7 +131,7 @@ impl Books {
             on: false,
             on_s: 0.0,
             pack: pack.initial_state(soc_initial),
-            node: warmup.start(start.engine_c),
+            node: warmup.map(|w| w.start(start.engine_c)),
             t0: core.t0,
             starts: 0,
             sums: [0.0; sum::N],
@@ -179,7 +189,7 @@ impl Books {
     /// the run's books in `core`; the pack's flows.
     pub(crate) fn book(
         &mut self,
-        (pack, kc, warmup): (&Pack, &StepConstants, &Warmup),
+        (pack, kc, warmup): (&Pack, &StepConstants, Option<&Warmup>),
         core: &mut Core,
         (ch, s, w): (&Chassis, &CycleStep, &Wheels),
         sp: &StepPack,
@@ -214,7 +224,9 @@ impl Books {
             Mode::Electric => self.electric_s += h,
             _ => {}
         }
-        warmup.step(&mut self.node, t.fuel, h, s.t - self.t0);
+        if let (Some(w), Some(n)) = (warmup, &mut self.node) {
+            w.step(n, t.fuel, h, s.t - self.t0);
+        }
         let totals = &mut core.totals;
         let part = &mut totals.parts[totals.steps % PARTS];
         let (shaft, electrical, dc) = t.drive;
@@ -280,9 +292,9 @@ impl Books {
         self.sums[sum::INVERTER] += (dc - electrical) * h;
     }
 
-    /// The ledger's engine, machine and pack lines from these sums and the run's `t`, with a
+    /// The ledger's source, machine and pack lines from these sums and the run's `t`, with a
     /// kind's own lines `own` (its gearbox's) after the final drive's.
-    pub(crate) fn ledger(&self, t: &Totals, own: &[Line], generator: bool) -> VehicleLedger {
+    pub(crate) fn ledger(&self, t: &Totals, own: &[Line], source: Source) -> VehicleLedger {
         let s = |at| t.sum(at);
         let m = &self.sums;
         let mut sinks: Vec<Line> = vec![
@@ -293,17 +305,25 @@ impl Books {
             ("driveline_wh", "final drive", s(at::DRIVELINE)),
         ];
         sinks.extend_from_slice(own);
-        sinks.extend_from_slice(&[
-            ("engine_friction_wh", "engine friction", m[sum::FRICTION]),
-            ("engine_pumping_wh", "engine pumping", m[sum::PUMPING]),
-            (
-                "engine_heat_wh",
-                "engine heat (exhaust, coolant)",
-                m[sum::HEAT],
-            ),
-        ]);
-        if generator {
-            sinks.push(("generator_wh", "generator (MG1)", m[sum::GENERATOR]));
+        match source {
+            Source::Engine { generator } => {
+                sinks.extend_from_slice(&[
+                    ("engine_friction_wh", "engine friction", m[sum::FRICTION]),
+                    ("engine_pumping_wh", "engine pumping", m[sum::PUMPING]),
+                    (
+                        "engine_heat_wh",
+                        "engine heat (exhaust, coolant)",
+                        m[sum::HEAT],
+                    ),
+                ]);
+                if generator {
+                    sinks.push(("generator_wh", "generator (MG1)", m[sum::GENERATOR]));
+                }
+            }
+            Source::FuelCell => sinks.extend_from_slice(&[
+                ("fuel_cell_wh", "fuel cell (heat)", m[sum::HEAT]),
+                ("dc_dc_wh", "DC/DC converter", m[sum::GENERATOR]),
+            ]),
         }
         sinks.extend_from_slice(&[
             ("motor_wh", "motor", m[sum::MOTOR]),
@@ -361,7 +381,9 @@ impl Books {
         let mut run = summary::finish(name, cycle, core, store, ledger)?;
         let distance_m = run.summary.distance_km * 1e3;
         let mut f = FuelSummary::of(fuel, fuel.kg_of_j(fuel_j), distance_m, gears.0, gears.1);
-        f.engine = EngineTemperatures::of(&self.node);
+        if let Some(n) = &self.node {
+            f.engine = EngineTemperatures::of(n);
+        }
         run.summary.fuel = Some(f);
         let (ratio, sustaining) = HybridSummary::net_energy(battery_net_wh, fuel_j / 3600.0);
         run.summary.hybrid = Some(HybridSummary {

@@ -1,7 +1,7 @@
 //! The parallel hybrid as the run loops see it: its step (the controller's split of least cost
 //! over the gears, `step`), the books both hybrids keep (`books`), and its gear's own.
 
-use super::books::{self, Books, Cache, Taken};
+use super::books::{self, Books, Cache, Source, Taken};
 use super::step::Ctx;
 use super::{Parallel, Split};
 use crate::chassis::Chassis;
@@ -78,7 +78,7 @@ impl Drive for Parallel {
         let mut books = Books::start(
             &self.battery,
             self.soc_initial,
-            &self.engine.warmup,
+            Some(&self.engine.warmup),
             core,
             start,
         );
@@ -122,7 +122,9 @@ impl Drive for Parallel {
             present: st.gear,
             was_on: b.on,
             soc: b.pack.soc,
-            cold: self.engine.warmup.friction_factor(b.node.engine_c),
+            cold: b
+                .node
+                .map_or(1.0, |n| self.engine.warmup.friction_factor(n.engine_c)),
             room: sp.room,
         };
         let (step, delivered) = toward(&ctx, &mut core.totals.limits, s, core.v, ask);
@@ -142,7 +144,7 @@ impl Drive for Parallel {
         };
         let kc = &cache.constants;
         let flows = b.book(
-            (&self.battery, kc, &self.engine.warmup),
+            (&self.battery, kc, Some(&self.engine.warmup)),
             core,
             (ch, s, &w),
             &sp,
@@ -187,7 +189,9 @@ impl Drive for Parallel {
             ("gearbox_wh", "gearbox", t.sum(GEARBOX)),
             ("clutch_slip_wh", "engine clutch slip", t.sum(SLIP)),
         ];
-        let ledger = st.books.ledger(t, &own, false);
+        let ledger = st
+            .books
+            .ledger(t, &own, Source::Engine { generator: false });
         let e = &self.engine;
         st.books.finish(
             (name, cycle),

@@ -31,8 +31,9 @@
 //! (the chassis's rotating inertia holds the wheels').
 
 pub mod file;
+pub(crate) mod picking;
 pub(crate) mod run;
-mod step;
+pub(crate) mod step;
 
 use crate::components::battery::Pack;
 use crate::components::inverter::Inverter;
@@ -408,7 +409,7 @@ impl TwoMotor {
 
 /// The most torque `machine` gives at speed `w` in the direction of `t` (motoring where `t·w`
 /// is positive, its regenerating envelope where negative), N·m.
-fn machine_cap(machine: &MapMotor, w: f64, t: f64) -> f64 {
+pub(crate) fn machine_cap(machine: &MapMotor, w: f64, t: f64) -> f64 {
     if t * w >= 0.0 {
         machine.max_torque(w.abs())
     } else {

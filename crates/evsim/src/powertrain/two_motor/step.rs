@@ -14,43 +14,62 @@ use crate::run::search::Candidates;
 /// A step at a candidate end speed.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Step {
-    pub(super) w: Wheels,
-    pub(super) p: Point,
+    pub(crate) w: Wheels,
+    pub(crate) p: Point,
     limit: Limit,
     over: f64,
 }
 
-/// What a step works with.
-pub(super) struct Ctx<'a> {
-    pub(super) drive: &'a TwoMotor,
-    pub(super) chain: &'a ChainConstants<f64>,
-    pub(super) was_on: bool,
-    pub(super) cold: f64,
-    pub(super) room: PackRoom,
-    pub(super) costing: Costing,
-    /// The most torque the engine gives the ring (at its peak torque), N·m.
-    pub(super) engine_ring: f64,
+/// A drive whose step picks one operating point at the ring (the final drive's input): the
+/// two-machine hybrids and the fuel-cell car, which share this step's search and limits.
+pub(crate) trait Picks: Sized {
+    /// The point of least cost at road speed `v` with the ring at `w_r` asking `t_r`.
+    fn choose(&self, ctx: &Ctx<'_, Self>, v: f64, w_r: f64, t_r: f64) -> Point;
+    /// The most torque the traction machine gives the ring at its speed `w_m`, N·m.
+    fn motor_ring_torque(&self, w_m: f64) -> f64;
+    /// The loss between the generator's (or a stack's converter's) shaft or source and its
+    /// electrical power at `p`, W.
+    fn generator_loss(&self, p: &Point) -> f64 {
+        p.generator_electrical - p.generator_torque * p.generator_speed
+    }
 }
 
-impl Ctx<'_> {
+/// What a step works with.
+pub(crate) struct Ctx<'a, D> {
+    pub(crate) drive: &'a D,
+    pub(crate) chain: &'a ChainConstants<f64>,
+    pub(crate) was_on: bool,
+    pub(crate) cold: f64,
+    pub(crate) room: PackRoom,
+    pub(crate) costing: Costing,
+    /// The most torque the engine gives the ring (at its peak torque), N·m.
+    pub(crate) engine_ring: f64,
+}
+
+impl<D> Ctx<'_, D> {
+    /// Keeps `p` (the engine or stack on where `on`) in `best` where it delivers at less cost;
+    /// a point that drives electrically while the engine is held on is not a candidate.
+    pub(crate) fn take(&self, best: &mut Option<Point>, p: Option<Point>, on: bool) {
+        if let Some(mut p) = p.filter(|p| !(self.costing.held && p.mode == Mode::Electric)) {
+            p.cost = self.costing.cost(p.engine.fuel, p.dc, on && !self.was_on);
+            if !p.beyond && p.cost.is_finite() && best.is_none_or(|b| p.cost < b.cost) {
+                *best = Some(p);
+            }
+        }
+    }
+}
+
+impl Picks for TwoMotor {
     /// The point of least cost at road speed `v` with the ring at `w_r` asking `t_r`: the
     /// engine off, and, driving, the engine at each power level on its operating line and, a
     /// series-parallel's clutch closed where the road speed allows, at torque levels; the
     /// engine off's point where none delivers.
-    fn choose(&self, v: f64, w_r: f64, t_r: f64) -> Point {
-        let d = self.drive;
-        let e = &d.engine;
+    fn choose(&self, ctx: &Ctx<'_, Self>, v: f64, w_r: f64, t_r: f64) -> Point {
+        let (d, e) = (self, &self.engine);
+        let (cold, room) = (ctx.cold, ctx.room);
         let mut best: Option<Point> = None;
-        let mut take = |p: Option<Point>, on: bool| {
-            // Held on: the engine may not stop while the car drives.
-            if let Some(mut p) = p.filter(|p| !(self.costing.held && p.mode == Mode::Electric)) {
-                p.cost = self.costing.cost(p.engine.fuel, p.dc, on && !self.was_on);
-                if !p.beyond && p.cost.is_finite() && best.is_none_or(|b| p.cost < b.cost) {
-                    best = Some(p);
-                }
-            }
-        };
-        let off = d.point((w_r, t_r), None, false, self.cold, self.room);
+        let mut take = |p: Option<Point>, on: bool| ctx.take(&mut best, p, on);
+        let off = d.point((w_r, t_r), None, false, cold, room);
         take(off, false);
         if t_r > 0.0 {
             // The engine on its operating line at each power level, its speed held where the
@@ -64,10 +83,7 @@ impl Ctx<'_> {
                 let most = e.max_torque(w_e);
                 let t_e = (p / w_e).min(most);
                 let at = (Some((w_e, t_e)), false);
-                take(
-                    d.point_knowing((w_r, t_r), at, most, self.cold, self.room),
-                    true,
-                );
+                take(d.point_knowing((w_r, t_r), at, most, cold, room), true);
             }
             if let Some(l) = d.coupling.lockup().filter(|l| v >= l.min_speed) {
                 // The clutch closed: the engine alone, and at torque levels with MG2 making up
@@ -78,10 +94,7 @@ impl Ctx<'_> {
                 let levels = (1..=ECMS_LEVELS).map(|i| most * i as f64 / ECMS_LEVELS as f64);
                 for t_e in alone.chain(levels) {
                     let at = (Some((w_e, t_e)), true);
-                    take(
-                        d.point_knowing((w_r, t_r), at, most, self.cold, self.room),
-                        true,
-                    );
+                    take(d.point_knowing((w_r, t_r), at, most, cold, room), true);
                 }
             }
         }
@@ -91,15 +104,19 @@ impl Ctx<'_> {
         })
     }
 
+    fn motor_ring_torque(&self, w_m: f64) -> f64 {
+        self.motor.max_torque(w_m) * self.coupling.motor_ratio()
+    }
+}
+
+impl<D: Picks> Ctx<'_, D> {
     fn step(&self, mut w: Wheels, p: Point, grip: Option<f64>) -> Step {
         w.friction = if w.force < 0.0 {
             friction_brake(w.wheel, p.shaft, self.chain.regen_efficiency)
         } else {
             0.0
         };
-        let d = self.drive;
-        let ratio = d.coupling.motor_ratio();
-        let capacity = self.engine_ring + d.motor.max_torque(p.motor_speed) * ratio;
+        let capacity = self.engine_ring + self.drive.motor_ring_torque(p.motor_speed);
         let over = if capacity > 0.0 {
             p.ring_torque / capacity - 1.0
         } else {
@@ -116,14 +133,16 @@ impl Ctx<'_> {
     }
 }
 
-impl Candidates for Ctx<'_> {
+impl<D: Picks> Candidates for Ctx<'_, D> {
     type Step = Step;
 
     fn evaluate(&self, s: &CycleStep, v0: f64, v: f64) -> Step {
         let v_mean = 0.5 * (v0 + v);
         let c = self.chain.chain(v_mean, (v - v0) / s.h, s.sin, s.cos);
         let w = Wheels::of(v, v_mean, &c.k);
-        let p = self.choose(v_mean, c.k.motor_speed.max(0.0), c.torque);
+        let p = self
+            .drive
+            .choose(self, v_mean, c.k.motor_speed.max(0.0), c.torque);
         let grip = c.bound.then(|| self.chain.body.grip_force(s.cos));
         let mut step = self.step(w, p, grip);
         // Beyond every point: the search's margin is the ring's torque over its most.

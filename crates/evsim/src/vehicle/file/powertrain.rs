@@ -12,21 +12,26 @@ use crate::components::battery::Pack;
 use crate::error::{Error, Result};
 use crate::keys::schema::from_empty;
 use crate::powertrain::conventional::file::FuelFile;
+use crate::powertrain::conventional::Fuel;
+use crate::powertrain::parallel::control::{Control, Strategy};
 use crate::powertrain::parallel::file::HybridFile;
 use crate::powertrain::two_motor::Coupling;
-use crate::powertrain::{Conventional, Electric, Ideal, Parallel, Powertrain, TwoMotor};
+use crate::powertrain::{Conventional, Electric, FuelCell, Ideal, Parallel, Powertrain, TwoMotor};
 use crate::table::Table1;
 
 /// The sections only some kinds of powertrain read, with those kinds.
-pub(super) const POWERTRAIN_SECTIONS: [(&str, &[&str]); 12] = [
-    ("motor", &["electric", "parallel", "power_split", "series"]),
+pub(super) const POWERTRAIN_SECTIONS: [(&str, &[&str]); 13] = [
+    (
+        "motor",
+        &["electric", "parallel", "power_split", "series", "fuel_cell"],
+    ),
     (
         "inverter",
-        &["electric", "parallel", "power_split", "series"],
+        &["electric", "parallel", "power_split", "series", "fuel_cell"],
     ),
     (
         "battery",
-        &["electric", "parallel", "power_split", "series"],
+        &["electric", "parallel", "power_split", "series", "fuel_cell"],
     ),
     ("charger", &["electric"]),
     ("ideal", &["ideal"]),
@@ -39,10 +44,14 @@ pub(super) const POWERTRAIN_SECTIONS: [(&str, &[&str]); 12] = [
         "fuel",
         &["conventional", "parallel", "power_split", "series"],
     ),
-    ("hybrid", &["parallel", "power_split", "series"]),
+    (
+        "hybrid",
+        &["parallel", "power_split", "series", "fuel_cell"],
+    ),
     ("generator", &["power_split", "series"]),
     ("planetary", &["power_split"]),
     ("series", &["series"]),
+    ("fuel_cell", &["fuel_cell"]),
 ];
 
 /// Each kind's sections: those it needs, and those it may have (with defaults).
@@ -63,6 +72,7 @@ fn kind_sections(kind: &str) -> Option<(&'static [&'static str], &'static [&'sta
             &["engine", "motor", "generator", "series", "battery"],
             &["fuel", "inverter", "hybrid"],
         ),
+        "fuel_cell" => (&["fuel_cell", "motor", "battery"], &["inverter", "hybrid"]),
         _ => return None,
     })
 }
@@ -122,7 +132,7 @@ impl VehicleFile {
             return Err(Error::invalid(
                 o,
                 "powertrain",
-                format!("found \"{kind}\", expected \"electric\", \"conventional\", \"parallel\", \"power_split\", \"series\" or \"ideal\""),
+                format!("found \"{kind}\", expected \"electric\", \"conventional\", \"parallel\", \"power_split\", \"series\", \"fuel_cell\" or \"ideal\""),
             ));
         };
         // The sections with defaults count as given where they differ from them.
@@ -139,6 +149,7 @@ impl VehicleFile {
             "generator" => self.generator.is_some(),
             "planetary" => self.planetary.is_some(),
             "series" => self.series.is_some(),
+            "fuel_cell" => self.fuel_cell.is_some(),
             "inverter" => inverter.as_ref() != Some(&self.inverter),
             "charger" => charger.as_ref() != Some(&self.charger),
             _ => false,
@@ -205,12 +216,7 @@ impl VehicleFile {
                 "true: a parallel hybrid here joins its engine to the gears by a clutch (its machine launches the car); set it false",
             ));
         }
-        let hybrid = match &self.hybrid {
-            Some(h) => h.clone(),
-            None => from_empty::<HybridFile, toml::de::Error>()
-                .map_err(|e| Error::invalid(o, "hybrid", e.to_string()))?,
-        };
-        let control = hybrid.build(o, &engine.fuel)?;
+        let control = self.control(o, &engine.fuel, None)?;
         Ok(Powertrain::Parallel(Parallel {
             engine,
             motor,
@@ -269,29 +275,22 @@ impl VehicleFile {
         let (generator, generator_rotor) =
             g.build(o).map_err(|e| e.in_section("motor", "generator"))?;
         let generator = map(generator, "generator.type")?;
-        for (key, r) in [
-            ("motor.rotor_inertia_kg_m2", rotor),
-            ("generator.rotor_inertia_kg_m2", generator_rotor),
-        ] {
-            if r != 0.0 {
-                return Err(Error::invalid(o, key, format!("{r} given: a two-machine hybrid's machines' inertias are not modelled; give the wheels' in body.rotating_inertia_kg_m2")));
-            }
-        }
+        refuse_rotor(
+            o,
+            "motor.rotor_inertia_kg_m2",
+            rotor,
+            "a two-machine hybrid's",
+        )?;
+        let key = "generator.rotor_inertia_kg_m2";
+        refuse_rotor(o, key, generator_rotor, "a two-machine hybrid's")?;
         let fuel = match &self.fuel {
             Some(f) => f.clone(),
             None => from_empty::<FuelFile, toml::de::Error>()
                 .map_err(|e| Error::invalid(o, "fuel", e.to_string()))?,
         };
         let (fuel, tank_kg) = fuel.build(o)?;
-        let hybrid = match &self.hybrid {
-            Some(h) => h.clone(),
-            None => from_empty::<HybridFile, toml::de::Error>()
-                .map_err(|e| Error::invalid(o, "hybrid", e.to_string()))?,
-        };
-        let control = hybrid.build(o, &fuel)?;
-        if control.strategy != crate::powertrain::parallel::control::Strategy::Ecms {
-            return Err(Error::invalid(o, "hybrid.controller", format!("a \"{kind}\" hybrid takes \"ecms\" (its engine's speed is free: the rule-based controller has no rule for it)")));
-        }
+        let why = format!("a \"{kind}\" hybrid takes \"ecms\" (its engine's speed is free: the rule-based controller has no rule for it)");
+        let control = self.control(o, &fuel, Some(&why))?;
         let engine = e.build(o)?;
         let line = crate::powertrain::two_motor::operating_line(&engine)?;
         refuse_infeasible(o, &coupling, &engine, &generator)?;
@@ -309,6 +308,66 @@ impl VehicleFile {
             coupling,
             control,
         }))
+    }
+
+    /// The fuel-cell car of the `[fuel_cell]` and `[hybrid]` sections, the machine `motor` and
+    /// the inverter and pack `pack`.
+    pub(super) fn fuel_cell_car(
+        &self,
+        o: &str,
+        motor: Option<Motor>,
+        rotor: f64,
+        pack: Option<(Table1, (Pack, f64))>,
+    ) -> Result<Powertrain> {
+        let (Some(motor), Some((inverter, (battery, soc_initial))), Some(f)) =
+            (motor, pack, &self.fuel_cell)
+        else {
+            return Err(Error::invalid(
+                o,
+                "powertrain",
+                "a fuel-cell car needs [fuel_cell], [motor] and [battery]",
+            ));
+        };
+        let Motor::Map(motor) = motor else {
+            return Err(Error::invalid(
+                o,
+                "motor.type",
+                "found \"dc\": a fuel-cell car's machine is a map machine (\"map\")",
+            ));
+        };
+        refuse_rotor(o, "motor.rotor_inertia_kg_m2", rotor, "a fuel-cell car's")?;
+        let fuel = crate::powertrain::conventional::fuel::HYDROGEN;
+        let why = "a fuel-cell car takes \"ecms\" (the rule-based controller's thresholds are an engine's)";
+        let control = self.control(o, &fuel, Some(why))?;
+        let (stack, dc_dc_efficiency, tank_kg) = f.build(o)?;
+        Ok(Powertrain::FuelCell(FuelCell {
+            stack,
+            dc_dc_efficiency,
+            fuel,
+            tank_kg,
+            motor,
+            inverter,
+            battery,
+            soc_initial,
+            control,
+        }))
+    }
+
+    /// The `[hybrid]` controller (its defaults where the section is absent) burning `fuel`;
+    /// where `ecms_only` says why, any but ECMS is refused.
+    fn control(&self, o: &str, fuel: &Fuel, ecms_only: Option<&str>) -> Result<Control> {
+        let hybrid = match &self.hybrid {
+            Some(h) => h.clone(),
+            None => from_empty::<HybridFile, toml::de::Error>()
+                .map_err(|e| Error::invalid(o, "hybrid", e.to_string()))?,
+        };
+        let control = hybrid.build(o, fuel)?;
+        match ecms_only {
+            Some(why) if control.strategy != Strategy::Ecms => {
+                Err(Error::invalid(o, "hybrid.controller", why))
+            }
+            _ => Ok(control),
+        }
     }
 
     /// The conventional drive, where the file's sections are a conventional drive's (the kind
@@ -376,4 +435,13 @@ fn refuse_infeasible(
         ));
     }
     Ok(())
+}
+
+/// Refuses a machine's rotor inertia `rotor` (at `key`) where its drive (`whose` machine)
+/// does not model it.
+fn refuse_rotor(o: &str, key: &str, rotor: f64, whose: &str) -> Result<()> {
+    if rotor == 0.0 {
+        return Ok(());
+    }
+    Err(Error::invalid(o, key, format!("{rotor} given: {whose} machines' inertias are not modelled; give it at wheel speed in body.rotating_inertia_kg_m2")))
 }
