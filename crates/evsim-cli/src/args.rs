@@ -29,6 +29,9 @@ pub enum Command {
     Perf(PerfArgs),
     /// Time repeated backward-facing runs of a vehicle on a cycle; prints JSON (median, spread).
     Bench(BenchArgs),
+    /// A two-machine hybrid's fuel optimum on a cycle by dynamic programming over its state of
+    /// charge, beside its ECMS controller's runs (`evsim optimum --vehicle V --cycle udds`).
+    Optimum(OptimumArgs),
     /// Import vehicles from public data (`evsim import epa-test-car-list FILE --out DIR`).
     Import(ImportArgs),
     /// Run every vehicle of an import's index on UDDS and HWFET against its measurements.
@@ -220,6 +223,23 @@ pub struct PerfArgs {
     /// Print nothing (the files are still written).
     #[arg(short, long)]
     pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct OptimumArgs {
+    /// Vehicle file (TOML): a power-split or series hybrid.
+    #[arg(long)]
+    pub vehicle: PathBuf,
+    /// Override a key of the vehicle file (repeatable), as `run` does.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Built-in cycle or CSV file.
+    #[arg(long, default_value = "udds")]
+    pub cycle: String,
+    /// State-of-charge nodes of the grid, evenly over the starting SOC ± 0.15 (within the
+    /// pack's window).
+    #[arg(long, default_value_t = 1201)]
+    pub nodes: usize,
 }
 
 #[derive(Debug, Args)]

@@ -6,6 +6,7 @@ mod checks;
 mod commands;
 mod compare_cmd;
 mod fleet_cmd;
+mod optimum_cmd;
 mod report;
 mod serve_cmd;
 mod size_cmd;
@@ -34,6 +35,7 @@ fn main() -> ExitCode {
         Command::Label(args) => commands::label(args),
         Command::Sweep(args) => sweep_cmd::sweep(args),
         Command::Bench(args) => commands::bench(args),
+        Command::Optimum(args) => optimum_cmd::optimum(args),
         Command::Perf(args) => commands::perf(args),
         Command::Import(args) => fleet_cmd::import(args),
         Command::Validate(args) => fleet_cmd::validate(args),

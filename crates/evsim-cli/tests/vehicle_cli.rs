@@ -483,3 +483,45 @@ fn a_fuel_cell_car_speaks_of_hydrogen_and_a_hybrid_of_its_engine() {
         stderr(&o)
     );
 }
+
+/// `optimum` sets the dynamic-programming optimum beside ECMS's runs for a power split, and
+/// refuses a car it has none for, saying why.
+#[test]
+fn optimum_prints_the_bound_and_refuses_a_conventional_car() {
+    let sb = Sandbox::new();
+    let prius = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../vehicles/toyota-prius-2022.toml"
+    );
+    let o = sb.evsim(&[
+        "optimum",
+        "--vehicle",
+        prius,
+        "--cycle",
+        "udds",
+        "--nodes",
+        "101",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8(o.stdout).unwrap();
+    for says in [
+        "optimum, no net change",
+        "ecms, as run",
+        "ecms, no minimum on-time, J1711-corrected",
+    ] {
+        assert!(text.contains(says), "{says}: {text}");
+    }
+    // As run, ECMS burns more than the optimum to its own final SOC.
+    let line = text.lines().find(|l| l.contains("ecms, as run")).unwrap();
+    assert!(line.contains("(+"), "{line}");
+    let camry = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../vehicles/toyota-camry-le-2.5-8at-2022.toml"
+    );
+    let o = sb.evsim(&["optimum", "--vehicle", camry]);
+    assert!(
+        !o.status.success() && stderr(&o).contains("\"conventional\""),
+        "{}",
+        stderr(&o)
+    );
+}

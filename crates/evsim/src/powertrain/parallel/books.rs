@@ -104,6 +104,25 @@ pub(crate) struct StepPack {
     pub costing: Costing,
 }
 
+/// The pack in `state` over a step (`kc`): its circuit, the auxiliaries' `aux_w` it serves
+/// (W: all of it where it can), and the machines' room beside them.
+pub(crate) fn pack_room(
+    pack: &Pack,
+    state: &mut PackState,
+    kc: &StepConstants,
+    aux_w: f64,
+) -> (Circuit, f64, PackRoom) {
+    let circuit = pack.circuit(state, kc);
+    let soc = state.soc;
+    let discharge = pack.available_discharge(soc, &circuit);
+    let aux = aux_w.min(discharge.max(0.0));
+    let room = PackRoom {
+        discharge: (discharge - aux).max(0.0),
+        charge: pack.available_charge(soc, &circuit).min(0.0),
+    };
+    (circuit, aux, room)
+}
+
 /// What a step gives the books: the operating point's mode, the engine's powers and fuel
 /// (W, a start's included), the machines' (traction: speed, torque, electrical; the
 /// generator's loss), the DC side (W), and the figures `book_drive` takes between the final
@@ -153,17 +172,12 @@ impl Books {
         if kc.h() != h {
             *kc = pack.constants(h);
         }
-        let circuit = pack.circuit(&mut self.pack, kc);
+        let (circuit, aux, room) = pack_room(pack, &mut self.pack, kc, ch.aux_power_w);
         let soc = self.pack.soc;
-        let discharge = pack.available_discharge(soc, &circuit);
-        let aux = ch.aux_power_w.min(discharge.max(0.0));
         StepPack {
             circuit,
             aux,
-            room: PackRoom {
-                discharge: (discharge - aux).max(0.0),
-                charge: pack.available_charge(soc, &circuit).min(0.0),
-            },
+            room,
             costing: Costing {
                 equivalence: control.equivalence_at(soc),
                 start_w: control.start_fuel_j / h,

@@ -31,6 +31,7 @@
 //! (the chassis's rotating inertia holds the wheels').
 
 pub mod file;
+pub mod optimum;
 pub(crate) mod picking;
 pub(crate) mod run;
 pub(crate) mod step;

@@ -59,45 +59,67 @@ impl<D> Ctx<'_, D> {
     }
 }
 
-impl Picks for TwoMotor {
-    /// The point of least cost at road speed `v` with the ring at `w_r` asking `t_r`: the
-    /// engine off, and, driving, the engine at each power level on its operating line and, a
-    /// series-parallel's clutch closed where the road speed allows, at torque levels; the
-    /// engine off's point where none delivers.
-    fn choose(&self, ctx: &Ctx<'_, Self>, v: f64, w_r: f64, t_r: f64) -> Point {
-        let (d, e) = (self, &self.engine);
-        let (cold, room) = (ctx.cold, ctx.room);
-        let mut best: Option<Point> = None;
-        let mut take = |p: Option<Point>, on: bool| ctx.take(&mut best, p, on);
-        let off = d.point((w_r, t_r), None, false, cold, room);
-        take(off, false);
-        if t_r > 0.0 {
-            // The engine on its operating line at each power level, its speed held where the
-            // generator can turn.
-            let (lo, hi) = d.coupling.engine_speeds(w_r, d.generator.max_speed_rad_s);
-            let (lo, hi) = (lo.max(e.idle_speed), hi.min(e.max_speed));
-            let p_most = d.line.x().last().copied().unwrap_or(0.0);
-            for i in 1..=ECMS_LEVELS {
-                let p = p_most * i as f64 / ECMS_LEVELS as f64;
-                let w_e = d.line.eval(p).clamp(lo, hi.max(lo));
-                let most = e.max_torque(w_e);
-                let t_e = (p / w_e).min(most);
-                let at = (Some((w_e, t_e)), false);
-                take(d.point_knowing((w_r, t_r), at, most, cold, room), true);
-            }
-            if let Some(l) = d.coupling.lockup().filter(|l| v >= l.min_speed) {
-                // The clutch closed: the engine alone, and at torque levels with MG2 making up
-                // the difference.
-                let w_e = l.ratio * w_r;
-                let most = e.max_torque(w_e);
-                let alone = std::iter::once(t_r / l.ratio);
-                let levels = (1..=ECMS_LEVELS).map(|i| most * i as f64 / ECMS_LEVELS as f64);
-                for t_e in alone.chain(levels) {
-                    let at = (Some((w_e, t_e)), true);
-                    take(d.point_knowing((w_r, t_r), at, most, cold, room), true);
-                }
+impl TwoMotor {
+    /// Each point a controller may choose at road speed `v` with the ring at `w_r` asking
+    /// `t_r`, given to `f` with whether the engine runs: the engine off, and, driving, the
+    /// engine at `levels` power levels on its operating line and, a series-parallel's clutch
+    /// closed where the road speed allows, alone and at `levels` torque levels. The engine's
+    /// friction is `cold` times a warm one's; the pack's room is `room`.
+    pub(crate) fn candidates(
+        &self,
+        (cold, room): (f64, PackRoom),
+        (v, w_r, t_r): (f64, f64, f64),
+        levels: usize,
+        f: &mut impl FnMut(Option<Point>, bool),
+    ) {
+        let e = &self.engine;
+        f(self.point((w_r, t_r), None, false, cold, room), false);
+        if t_r <= 0.0 {
+            return;
+        }
+        // The engine on its operating line at each power level, its speed held where the
+        // generator can turn.
+        let (lo, hi) = self
+            .coupling
+            .engine_speeds(w_r, self.generator.max_speed_rad_s);
+        let (lo, hi) = (lo.max(e.idle_speed), hi.min(e.max_speed));
+        let p_most = self.line.x().last().copied().unwrap_or(0.0);
+        for i in 1..=levels {
+            let p = p_most * i as f64 / levels as f64;
+            let w_e = self.line.eval(p).clamp(lo, hi.max(lo));
+            let most = e.max_torque(w_e);
+            let t_e = (p / w_e).min(most);
+            let at = (Some((w_e, t_e)), false);
+            f(self.point_knowing((w_r, t_r), at, most, cold, room), true);
+        }
+        if let Some(l) = self.coupling.lockup().filter(|l| v >= l.min_speed) {
+            // The clutch closed: the engine alone, and at torque levels with MG2 making up the
+            // difference.
+            let w_e = l.ratio * w_r;
+            let most = e.max_torque(w_e);
+            let alone = std::iter::once(t_r / l.ratio);
+            let torques = (1..=levels).map(|i| most * i as f64 / levels as f64);
+            for t_e in alone.chain(torques) {
+                let at = (Some((w_e, t_e)), true);
+                f(self.point_knowing((w_r, t_r), at, most, cold, room), true);
             }
         }
+    }
+}
+
+impl Picks for TwoMotor {
+    /// The candidate of least cost ([`TwoMotor::candidates`] at ECMS's levels); the engine
+    /// off's point where none delivers.
+    fn choose(&self, ctx: &Ctx<'_, Self>, v: f64, w_r: f64, t_r: f64) -> Point {
+        let mut best: Option<Point> = None;
+        let mut off: Option<Point> = None;
+        let mut take = |p: Option<Point>, on: bool| {
+            if !on {
+                off = p;
+            }
+            ctx.take(&mut best, p, on)
+        };
+        self.candidates((ctx.cold, ctx.room), (v, w_r, t_r), ECMS_LEVELS, &mut take);
         best.or(off).unwrap_or(Point {
             beyond: true,
             ..Point::default()

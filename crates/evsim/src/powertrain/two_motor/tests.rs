@@ -164,3 +164,41 @@ fn the_engine_runs_its_minimum_time_before_electric_driving() {
     let free = shortest_run_into_electric(&["hybrid.engine_min_on_s=0.0"]);
     assert!(free < 30.0, "{free}");
 }
+
+/// The optimum bounds the controllers: to the final state of charge ECMS ended at, with or
+/// without its minimum on-time, dynamic programming burns no more than ECMS did; and ending
+/// higher costs more fuel.
+#[test]
+fn dynamic_programming_bounds_ecms() {
+    use super::optimum::Grid;
+    let c = PreparedCycle::new(&builtin("udds").unwrap());
+    let grid = Grid {
+        low: 0.45,
+        high: 0.65,
+        nodes: 81,
+    };
+    let v = vehicle(&[]);
+    let d = drive(&v);
+    for set in [&[][..], &["hybrid.engine_min_on_s=0.0"][..]] {
+        let s = run(&vehicle(set), &c, &RunSpec::backward())
+            .unwrap()
+            .summary;
+        let ecms = s.fuel.as_ref().unwrap().fuel_kg;
+        let o = d.optimum(&v.chassis, &c, grid, Some(s.soc_final)).unwrap();
+        assert!(o.fuel_kg < ecms, "{set:?}: {} against {ecms}", o.fuel_kg);
+        assert!(
+            o.soc_final > s.soc_final - 0.002,
+            "{} {}",
+            o.soc_final,
+            s.soc_final
+        );
+    }
+    let level = d.optimum(&v.chassis, &c, grid, None).unwrap();
+    let higher = d.optimum(&v.chassis, &c, grid, Some(0.60)).unwrap();
+    assert!(higher.fuel_kg > level.fuel_kg && higher.soc_final > 0.598);
+    assert!(
+        (level.soc_final - 0.55).abs() < 0.005,
+        "{}",
+        level.soc_final
+    );
+}
