@@ -525,3 +525,37 @@ fn optimum_prints_the_bound_and_refuses_a_conventional_car() {
         stderr(&o)
     );
 }
+
+/// A hybrid's run draws its modes and power flows, with each part it has and none it has not.
+#[test]
+fn a_hybrid_run_draws_its_modes_and_power_flows() {
+    let sb = Sandbox::new();
+    let accord = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../vehicles/honda-accord-hybrid-2022.toml"
+    );
+    let o = sb.evsim(&[
+        "run",
+        "--vehicle",
+        accord,
+        "--cycle",
+        "udds",
+        "-q",
+        "--out",
+        "a",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(sb.path("a/hybrid.svg")).unwrap();
+    for says in [
+        "Modes and power flows",
+        "engine",
+        "generator (electrical)",
+        "battery",
+        "mode",
+    ] {
+        assert!(svg.contains(says), "{says}");
+    }
+    assert!(!svg.contains("fuel cell"));
+    let csv = std::fs::read_to_string(sb.path("a/timeseries.csv")).unwrap();
+    assert!(csv.lines().next().unwrap().ends_with("engine_power_w"));
+}

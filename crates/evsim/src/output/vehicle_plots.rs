@@ -74,6 +74,32 @@ pub fn vehicle_figures<'a>(h: &'a History, s: &VehicleSummary, _v: &Vehicle) -> 
             ],
         ));
     }
+    if has("mode") {
+        // A hybrid's or a fuel-cell car's modes (0 off, 1 electric, 2 the engine or stack on,
+        // 3 regenerating, 4 a series-parallel's clutch closed), its pack, and the power between
+        // its parts.
+        let mut flows = vec![Series::new("wheels", c("wheel_power_w"), 1e-3)];
+        for (name, label) in [
+            ("engine_power_w", "engine"),
+            ("fuel_cell_power_w", "fuel cell"),
+            ("generator_power_w", "generator (electrical)"),
+            ("motor_power_w", "motor (electrical)"),
+            ("battery_power_w", "battery"),
+        ] {
+            if has(name) {
+                flows.push(Series::new(label, c(name), 1e-3));
+            }
+        }
+        figures.push(fig(
+            "hybrid",
+            title("Modes and power flows"),
+            vec![
+                Panel::new("mode", vec![Series::new("", c("mode"), 1.0)]),
+                Panel::new("SOC (%)", vec![Series::new("", c("soc"), 100.0)]),
+                Panel::new("power (kW)", flows),
+            ],
+        ));
+    }
     if has("gear") {
         figures.push(fig(
             "engine",

@@ -43,6 +43,8 @@ pub(crate) const COLUMNS: &[&str] = &[
     "shaft_power_w",
     "clutch_slip_w",
     "friction_brake_power_w",
+    // The engine's brake power, W.
+    "engine_power_w",
 ];
 
 const RPM: f64 = 30.0 / std::f64::consts::PI;
@@ -276,6 +278,7 @@ impl Parallel {
             p.shaft,
             p.slip,
             -w.friction,
+            p.engine.brake,
         ]
     }
 }

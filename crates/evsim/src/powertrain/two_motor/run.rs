@@ -39,6 +39,8 @@ pub(crate) const COLUMNS: &[&str] = &[
     "soc",
     "shaft_power_w",
     "friction_brake_power_w",
+    // The engine's brake power, W.
+    "engine_power_w",
 ];
 
 const RPM: f64 = 30.0 / std::f64::consts::PI;
@@ -126,5 +128,6 @@ fn row(
         soc,
         p.shaft,
         -w.friction,
+        p.engine.brake,
     ]
 }

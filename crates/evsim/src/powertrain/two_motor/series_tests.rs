@@ -67,6 +67,18 @@ fn the_clutch_closes_above_its_speed_and_saves_fuel_on_the_highway() {
         .map(|i| speed[i])
         .collect();
     assert!(locked.len() > 100, "{}", locked.len());
+    // The engine's power column is its speed times its torque.
+    let (n, t_e, p_e) = (
+        h.column("engine_speed_rpm").unwrap(),
+        h.column("engine_torque_nm").unwrap(),
+        h.column("engine_power_w").unwrap(),
+    );
+    for i in 0..n.len() {
+        assert!(
+            (p_e[i] - n[i] * RPM * t_e[i]).abs() < 1e-6 * (1.0 + p_e[i].abs()),
+            "{i}"
+        );
+    }
     // Each locked row's speed is the step's end; its mean speed was at least 70 km/h.
     assert!(locked.iter().all(|&v| v > 68.0), "{locked:?}");
     let series = vehicle(&["series.lockup_min_speed_kmh=1000.0"]);
