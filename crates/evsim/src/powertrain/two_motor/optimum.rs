@@ -32,6 +32,9 @@ use crate::run::prepared::PreparedCycle;
 /// The power and torque levels of the engine the recursion tries each step.
 pub const LEVELS: usize = 16;
 
+/// The most nodes a grid may have (the recursion keeps a cost-to-go for every step and node).
+pub const MAX_NODES: usize = 20_001;
+
 /// The state-of-charge grid: `nodes` evenly from `low` to `high`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Grid {
@@ -80,18 +83,20 @@ impl TwoMotor {
         grid: Grid,
         soc_end: Option<f64>,
     ) -> Result<Optimum> {
-        if !(grid.nodes >= 2 && grid.low < grid.high && grid.low >= 0.0 && grid.high <= 1.0) {
+        let soc0 = self.soc_initial;
+        let spans = grid.low <= soc0 && soc0 <= grid.high && grid.low < grid.high;
+        if !((2..=MAX_NODES).contains(&grid.nodes) && 0.0 <= grid.low && grid.high <= 1.0 && spans)
+        {
             return Err(Error::invalid(
                 "optimum",
                 "grid",
-                format!("{grid:?}: expected at least 2 nodes, 0 ≤ low < high ≤ 1"),
+                format!("{grid:?}: expected 2 to {MAX_NODES} nodes, 0 ≤ low ≤ the starting SOC {soc0} ≤ high ≤ 1, low < high"),
             ));
         }
         let stages = self.stages(ch, cycle);
         let soc: Vec<f64> = (0..grid.nodes)
             .map(|i| grid.low + (grid.high - grid.low) * i as f64 / (grid.nodes - 1) as f64)
             .collect();
-        let soc0 = self.soc_initial;
         // Fuel per joule of the pack's shortfall, tenfold.
         let pack = &self.battery;
         let e0 = pack

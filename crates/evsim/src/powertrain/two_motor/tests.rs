@@ -201,4 +201,15 @@ fn dynamic_programming_bounds_ecms() {
         "{}",
         level.soc_final
     );
+    // A grid that is not one, or that leaves out the starting SOC, is refused.
+    let bad = [
+        (0.45, 0.65, 1),
+        (0.6, 0.7, 81),
+        (0.55, 0.55, 81),
+        (0.45, 0.65, 1 << 40),
+    ];
+    for (low, high, nodes) in bad {
+        let g = Grid { low, high, nodes };
+        assert!(d.optimum(&v.chassis, &c, g, None).is_err(), "{g:?}");
+    }
 }
