@@ -120,6 +120,11 @@ impl Powertrain {
         each_drive!(self, |p| p.soc_initial())
     }
 
+    /// See [`Drive::set_soc_initial`].
+    pub fn set_soc_initial(&mut self, soc: f64) -> bool {
+        each_drive!(self, |p| p.set_soc_initial(soc))
+    }
+
     /// Wall to store: the charger's efficiency (1 where nothing is charged from the wall).
     pub fn charger_efficiency(&self) -> f64 {
         each_drive!(self, |p| p.charger_efficiency())
@@ -255,6 +260,12 @@ pub(crate) trait Drive: Sized {
 
     /// The state of charge a run starts at.
     fn soc_initial(&self) -> f64;
+
+    /// Starts runs at state of charge `soc`, where the kind's store has one of its own (a
+    /// charge correction's second run starts where the first ended); whether it has.
+    fn set_soc_initial(&mut self, _soc: f64) -> bool {
+        false
+    }
 
     /// Wall to store.
     fn charger_efficiency(&self) -> f64;

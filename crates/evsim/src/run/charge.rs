@@ -9,7 +9,6 @@ use super::api::{run_uncorrected, Record, Run, RunSpec};
 use super::PreparedCycle;
 use crate::error::Result;
 use crate::powertrain::parallel::results::ChargeCorrection;
-use crate::powertrain::Powertrain;
 use crate::vehicle::Vehicle;
 
 /// Fills `run`'s hybrid summary's correction (nothing for another powertrain).
@@ -28,17 +27,13 @@ pub(crate) fn correct(
         ChargeCorrection::within_tolerance(mpg, co2)
     } else {
         let mut second = vehicle.clone();
-        let soc_initial = match &mut second.powertrain {
-            Powertrain::Parallel(p) => &mut p.soc_initial,
-            Powertrain::TwoMotor(p) => &mut p.soc_initial,
-            Powertrain::FuelCell(p) => &mut p.soc_initial,
-            _ => return Ok(()),
-        };
         let Some(pack) = vehicle.powertrain.battery() else {
             return Ok(());
         };
         let soc2 = s.soc_final.clamp(pack.soc_min, pack.soc_max);
-        *soc_initial = soc2;
+        if !second.powertrain.set_soc_initial(soc2) {
+            return Ok(());
+        }
         let spec2 = RunSpec {
             record: Record::Summary,
             ..*spec

@@ -147,6 +147,11 @@ macro_rules! variant {
                 self.soc_initial
             }
 
+            fn set_soc_initial(&mut self, soc: f64) -> bool {
+                self.soc_initial = soc;
+                true
+            }
+
             fn charger_efficiency(&self) -> f64 {
                 self.charger_efficiency
             }

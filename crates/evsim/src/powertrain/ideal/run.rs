@@ -325,6 +325,11 @@ impl Drive for Ideal {
         self.soc_initial
     }
 
+    fn set_soc_initial(&mut self, soc: f64) -> bool {
+        self.soc_initial = soc;
+        true
+    }
+
     fn charger_efficiency(&self) -> f64 {
         1.0
     }

@@ -123,16 +123,17 @@ pub(crate) fn pack_room(
     (circuit, aux, room)
 }
 
-/// What a step gives the books: the operating point's mode, the engine's powers and fuel
-/// (W, a start's included), the machines' (traction: speed, torque, electrical; the
-/// generator's loss), the DC side (W), and the figures `book_drive` takes between the final
-/// drive and the machines (`shaft`, `electrical`, `dc`: see the kinds' slot use).
+/// What a step gives the books: the operating point's mode, the engine's powers (its fuel
+/// without a start's, W), the machines' (traction: speed, torque, electrical; the generator's
+/// loss; all machines' electrical power, W), the DC side (W), and the figures `book_drive`
+/// takes between the final drive and the machines (`shaft`, `electrical`, `dc`: see the
+/// kinds' slot use).
 pub(crate) struct Taken {
     pub mode: Mode,
     pub engine: Operating,
-    pub fuel: f64,
     pub motor: (f64, f64, f64),
     pub generator_loss: f64,
+    pub electrical: f64,
     pub dc: f64,
     pub drive: (f64, f64, f64),
 }
@@ -190,7 +191,7 @@ impl Books {
 
     /// The fuel power of a step in `mode` burning `fuel` W: a start's `start_w` added (and
     /// counted) where the engine starts.
-    pub(crate) fn fuel(&mut self, mode: Mode, fuel: f64, start_w: f64) -> f64 {
+    fn fuel(&mut self, mode: Mode, fuel: f64, start_w: f64) -> f64 {
         if mode == Mode::Engine && !self.on {
             self.starts += 1;
             fuel + start_w
@@ -201,13 +202,42 @@ impl Books {
 
     /// Steps the pack under the step `t` (the pack's `sp` for it), adds it to the sums and to
     /// the run's books in `core`; the pack's flows.
+    /// Books step `t` (the `index`-th, the pack's `sp` for it): its fuel with a start's
+    /// (counted), the pack's step, the sums, the run's books in `core` and the inverters'
+    /// loss; refuses figures that are not finite. The fuel power (W) and the pack's flows.
     pub(crate) fn book(
+        &mut self,
+        parts: (&Pack, &StepConstants, Option<&Warmup>),
+        core: &mut Core,
+        (ch, s, w, index): (&Chassis, &CycleStep, &Wheels, usize),
+        sp: &StepPack,
+        t: &Taken,
+    ) -> Result<(f64, PackFlows)> {
+        let fuel = self.fuel(t.mode, t.engine.fuel, sp.costing.start_w);
+        let flows = self.book_flows(parts, core, (ch, s, w), sp, t, fuel);
+        self.check((index, s), w, fuel, t.dc, &flows)?;
+        self.sums[sum::INVERTER] += (t.dc - t.electrical) * s.h;
+        Ok((fuel, flows))
+    }
+
+    /// The engine's friction over a warm one's, from the thermal node (1: no engine, or
+    /// `warmup` not given).
+    pub(crate) fn cold(&self, warmup: Option<&Warmup>) -> f64 {
+        match (warmup, self.node) {
+            (Some(w), Some(n)) => w.friction_factor(n.engine_c),
+            _ => 1.0,
+        }
+    }
+
+    /// [`Books::book`]'s pack step and sums, with the step's `fuel` power (W).
+    fn book_flows(
         &mut self,
         (pack, kc, warmup): (&Pack, &StepConstants, Option<&Warmup>),
         core: &mut Core,
         (ch, s, w): (&Chassis, &CycleStep, &Wheels),
         sp: &StepPack,
         t: &Taken,
+        fuel: f64,
     ) -> PackFlows {
         let h = s.h;
         let flows = pack.step(&mut self.pack, kc, &sp.circuit, t.dc + sp.aux);
@@ -220,10 +250,10 @@ impl Books {
         };
         self.on = on;
         let (op, m) = (t.engine, &mut self.sums);
-        m[sum::FUEL] += t.fuel * h;
+        m[sum::FUEL] += fuel * h;
         m[sum::FRICTION] += op.friction * h;
         m[sum::PUMPING] += op.pumping * h;
-        m[sum::HEAT] += (t.fuel - (op.brake + op.friction + op.pumping)) * h;
+        m[sum::HEAT] += (fuel - (op.brake + op.friction + op.pumping)) * h;
         let (w_m, t_m, e_m) = t.motor;
         let shaft = t_m * w_m;
         m[sum::MOTOR] += (e_m - shaft) * h;
@@ -239,7 +269,7 @@ impl Books {
             _ => {}
         }
         if let (Some(w), Some(n)) = (warmup, &mut self.node) {
-            w.step(n, t.fuel, h, s.t - self.t0);
+            w.step(n, fuel, h, s.t - self.t0);
         }
         let totals = &mut core.totals;
         let part = &mut totals.parts[totals.steps % PARTS];
@@ -263,7 +293,7 @@ impl Books {
             },
         );
         book_pack(part, h, &flows);
-        part[at::FUEL] += t.fuel * h;
+        part[at::FUEL] += fuel * h;
         totals.aux_unserved += (ch.aux_power_w - sp.aux) * h;
         totals.book_shortfall(s.v - w.v, h);
         core.v = w.v;
@@ -272,7 +302,7 @@ impl Books {
     }
 
     /// Refuses a step whose figures are not finite, naming them (`index` numbers the step).
-    pub(crate) fn check(
+    fn check(
         &self,
         (index, s): (usize, &CycleStep),
         w: &Wheels,
@@ -298,12 +328,6 @@ impl Books {
                 ("soc", soc),
             ],
         )
-    }
-
-    /// The inverters' loss of a step whose machines' electrical powers sum to `electrical` and
-    /// whose DC side is `dc`, added over `h`.
-    pub(crate) fn add_inverter(&mut self, dc: f64, electrical: f64, h: f64) {
-        self.sums[sum::INVERTER] += (dc - electrical) * h;
     }
 
     /// The ledger's source, machine and pack lines from these sums and the run's `t`, with a

@@ -124,36 +124,31 @@ impl Drive for Parallel {
             present: st.gear,
             was_on: b.on,
             soc: b.pack.soc,
-            cold: b
-                .node
-                .map_or(1.0, |n| self.engine.warmup.friction_factor(n.engine_c)),
+            cold: b.cold(Some(&self.engine.warmup)),
             room: sp.room,
         };
         let (step, delivered) = toward(&ctx, &mut core.totals.limits, s, core.v, ask);
         let (w, p) = (step.w, step.p);
         p.regen_limit.count_regen(&mut core.totals.limits);
-        let fuel = b.fuel(p.mode, p.engine.fuel, sp.costing.start_w);
         let taken = Taken {
             mode: p.mode,
             engine: p.engine,
-            fuel,
             motor: (p.motor_speed, p.motor_torque, p.electrical),
             generator_loss: 0.0,
+            electrical: p.electrical,
             dc: p.dc,
             // The gearbox's loss and the clutch's slip in the machine's and the inverter's
             // slots.
             drive: (p.shaft, p.gearbox_in, p.gearbox_in + p.slip),
         };
         let kc = &cache.constants;
-        let flows = b.book(
+        let (fuel, flows) = b.book(
             (&self.battery, kc, Some(&self.engine.warmup)),
             core,
-            (ch, s, &w),
+            (ch, s, &w, index),
             &sp,
             &taken,
-        );
-        b.check((index, s), &w, fuel, p.dc, &flows)?;
-        b.add_inverter(p.dc, p.electrical, s.h);
+        )?;
         if p.gear != st.gear {
             st.shifts += 1;
             st.gear = p.gear;
@@ -216,6 +211,11 @@ impl Drive for Parallel {
 
     fn soc_initial(&self) -> f64 {
         self.soc_initial
+    }
+
+    fn set_soc_initial(&mut self, soc: f64) -> bool {
+        self.soc_initial = soc;
+        true
     }
 
     fn charger_efficiency(&self) -> f64 {

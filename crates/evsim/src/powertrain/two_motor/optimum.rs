@@ -23,6 +23,7 @@
 use super::TwoMotor;
 use crate::chassis::kinematics::ChainConstants;
 use crate::chassis::Chassis;
+use crate::components::battery::StepConstants;
 use crate::components::map_motor::Envelope;
 use crate::error::{Error, Result};
 use crate::powertrain::parallel::books::pack_room;
@@ -68,6 +69,7 @@ pub struct Optimum {
 /// (their room is checked per node), a braking step's regeneration does (`braking`).
 struct Stage {
     h: f64,
+    constants: StepConstants,
     controls: Vec<(bool, f64, f64)>,
     braking: Option<(f64, f64)>,
 }
@@ -114,10 +116,7 @@ impl TwoMotor {
             let next = to_go.last().map(Vec::as_slice).unwrap_or(&[]);
             let j: Vec<[f64; 2]> = soc
                 .iter()
-                .map(|&s| {
-                    let on = |was_on| self.best(ch, st, (s, was_on), (&soc, next)).0;
-                    [on(false), on(true)]
-                })
+                .map(|&s| self.best(ch, st, s, (&soc, next)).map(|b| b.0))
                 .collect();
             to_go.push(j);
         }
@@ -125,7 +124,7 @@ impl TwoMotor {
         // Forward from the exact start.
         let (mut s, mut on, mut fuel_j, mut starts) = (soc0, false, 0.0, 0);
         for (k, st) in stages.iter().enumerate() {
-            let (cost, pick) = self.best(ch, st, (s, on), (&soc, &to_go[k + 1]));
+            let (cost, pick) = self.best(ch, st, s, (&soc, &to_go[k + 1]))[usize::from(on)];
             let Some((now_on, fuel_w, soc_next)) = pick.filter(|_| cost.is_finite()) else {
                 return Err(Error::invalid(
                     "optimum",
@@ -177,6 +176,7 @@ impl TwoMotor {
                 }
                 Stage {
                     h: s.h,
+                    constants: self.battery.constants(s.h),
                     controls,
                     braking: (t_r <= 0.0).then_some((w_r, t_r)),
                 }
@@ -185,35 +185,34 @@ impl TwoMotor {
     }
 
     /// The control of least cost plus cost-to-go (`next`, on the grid `soc`) at state of charge
-    /// `s` with the engine on or off before (`was_on`): its cost, and (the engine on, its fuel
-    /// power, W, the state of charge after).
+    /// `s`, for the engine off and on before the step (indexed by it): its cost, and (the engine
+    /// on, its fuel power, W, the state of charge after). The pack is looked up once for both.
     #[allow(clippy::type_complexity)]
     fn best(
         &self,
         ch: &Chassis,
         st: &Stage,
-        (s, was_on): (f64, bool),
+        s: f64,
         (soc, next): (&[f64], &[[f64; 2]]),
-    ) -> (f64, Option<(bool, f64, f64)>) {
-        let pack = &self.battery;
-        let kc = pack.constants(st.h);
+    ) -> [(f64, Option<(bool, f64, f64)>); 2] {
+        let (pack, kc) = (&self.battery, &st.constants);
         let mut state = pack.initial_state(s);
-        let (circuit, aux, room) = pack_room(pack, &mut state, &kc, ch.aux_power_w);
-        let mut best = (f64::INFINITY, None);
+        let (circuit, aux, room) = pack_room(pack, &mut state, kc, ch.aux_power_w);
+        let mut best = [(f64::INFINITY, None); 2];
         let mut consider = |on: bool, fuel_w: f64, dc: f64| {
             if dc > room.discharge * (1.0 + 1e-12) || dc < room.charge * (1.0 + 1e-12) {
                 return;
             }
             let mut after = state;
-            pack.step(&mut after, &kc, &circuit, dc + aux);
-            let start = if on && !was_on {
-                self.control.start_fuel_j
-            } else {
-                0.0
-            };
-            let cost = fuel_w * st.h + start + interpolate(soc, next, after.soc, on);
-            if cost < best.0 {
-                best = (cost, Some((on, fuel_w, after.soc)));
+            pack.step(&mut after, kc, &circuit, dc + aux);
+            let cost = fuel_w * st.h + interpolate(soc, next, after.soc, on);
+            // A start's fuel where the engine was off.
+            let start = if on { self.control.start_fuel_j } else { 0.0 };
+            for (was_on, b) in best.iter_mut().enumerate() {
+                let c = if was_on == 0 { cost + start } else { cost };
+                if c < b.0 {
+                    *b = (c, Some((on, fuel_w, after.soc)));
+                }
             }
         };
         match st.braking {

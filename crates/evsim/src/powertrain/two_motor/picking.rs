@@ -70,15 +70,11 @@ pub(crate) fn step<D: Picks, const N: usize>(
 ) -> Result<bool> {
     core.paths.step += 1;
     let sp = b.step_pack(parts.battery, &mut cache.constants, ch, parts.control, s.h);
-    let cold = match (parts.warmup, b.node) {
-        (Some(w), Some(n)) => w.friction_factor(n.engine_c),
-        _ => 1.0,
-    };
     let ctx = Ctx {
         drive: d,
         chain: &cache.chain,
         was_on: b.on,
-        cold,
+        cold: b.cold(parts.warmup),
         room: sp.room,
         costing: sp.costing,
         engine_ring: parts.engine_ring,
@@ -86,27 +82,24 @@ pub(crate) fn step<D: Picks, const N: usize>(
     let (step, delivered) = toward(&ctx, &mut core.totals.limits, s, core.v, ask);
     let (w, p) = (step.w, step.p);
     p.regen_limit.count_regen(&mut core.totals.limits);
-    let fuel = b.fuel(p.mode, p.engine.fuel, sp.costing.start_w);
     let taken = Taken {
         mode: p.mode,
         engine: p.engine,
-        fuel,
         motor: (p.motor_speed, p.motor_torque, p.motor_electrical),
         generator_loss: d.generator_loss(&p),
+        electrical: p.motor_electrical + p.generator_electrical,
         dc: p.dc,
         // The ring's power is the final drive's input; no gearbox, no slip.
         drive: (p.shaft, p.shaft, p.shaft),
     };
     let kc = &cache.constants;
-    let flows = b.book(
+    let (fuel, flows) = b.book(
         (parts.battery, kc, parts.warmup),
         core,
-        (ch, s, &w),
+        (ch, s, &w, index),
         &sp,
         &taken,
-    );
-    b.check((index, s), &w, fuel, p.dc, &flows)?;
-    b.add_inverter(p.dc, p.motor_electrical + p.generator_electrical, s.h);
+    )?;
     if let Some(hist) = core.recorder.due(last) {
         let kg = parts.fuel.kg_of_j(fuel);
         hist.push(&row(s, &w, &p, fuel, &flows, b.pack.soc, kg));
@@ -219,6 +212,11 @@ macro_rules! shared_drive {
 
         fn soc_initial(&self) -> f64 {
             self.soc_initial
+        }
+
+        fn set_soc_initial(&mut self, soc: f64) -> bool {
+            self.soc_initial = soc;
+            true
         }
 
         fn charger_efficiency(&self) -> f64 {
